@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages aeoss needs to build, test, benchmark and
+# chart. Idempotent: installs only what is missing, and runs `apt-get update` only
+# when something is missing. Run as root (or with sudo on PATH).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libembree-dev                                 # ray-casting cross-check (Embree 3)
+  libopenimageio-dev libopenexr-dev             # image files, the EXR tape
+  openimageio-tools python3-imath               # OIIO's and Imath's CMake configs reference their files
+  libopencv-core-dev libopencv-imgproc-dev      # fast filtering; OIIO's CMake config needs its headers
+  libgeographiclib-dev                           # geodesy (FindGeographicLib.cmake)
+  libglm-dev libtbb-dev libfmt-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  catch2                                        # tests (v2 on Debian 12)
+  libbenchmark-dev                              # bench/
+  ffmpeg                                        # aeoss video; tests read frames back through it
+  python3-matplotlib                            # charts (run with /usr/bin/python3)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,33 @@
+// aeoss: simulated airborne electro-optical sensor displays. `main` only wires the
+// verbs together; each verb's work lives in the aeoss_app library.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/render.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  using aeoss::ExitCode;
+  CLI::App app{"aeoss: simulated FLIR and LLLTV sensor displays along a flight path"};
+  app.require_subcommand(1);
+  aeoss::RenderOptions render;
+  aeoss::setup_render(app, render);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : static_cast<int>(ExitCode::usage);
+  }
+  try {
+    if (app.got_subcommand("render")) aeoss::run_render(render);
+  } catch (const aeoss::InputError& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return static_cast<int>(ExitCode::input);
+  } catch (const aeoss::OutputError& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return static_cast<int>(ExitCode::output);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return static_cast<int>(ExitCode::failure);
+  }
+  return 0;
+}

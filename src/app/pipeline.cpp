@@ -1,0 +1,95 @@
+#include "app/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+#include <stdexcept>
+
+#include "illuminate/illuminate.hpp"
+
+namespace aeoss {
+
+namespace {
+double since_ms(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+  using clock = std::chrono::steady_clock;
+  RenderedFrame out;
+  auto t = clock::now();
+  // DATBAS: a tone per face under this frame's illumination and day/night factor.
+  const std::vector<float> tones = face_tones(env, spec.conditions);
+  out.times.illuminate_ms = since_ms(t);
+
+  t = clock::now();
+  // Frame 2: station point coordinates, clipped, projected to pixels, priority order.
+  const View view = build_view(env, tones, spec.camera);
+  out.stats = view.stats;
+  out.times.view_ms = since_ms(t);
+
+  t = clock::now();
+  // Frame 3: spans per scan line (the Video Assembler), then tone, depth and face id.
+  const VideoAssembler vas = assemble(view, spec.camera.width, spec.camera.height);
+  out.tones = expand(vas, view, spec.camera, spec.conditions);
+  out.times.scan_ms = since_ms(t);
+
+  t = clock::now();
+  // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.
+  out.display = run_frame4(out.tones.tone, spec.sensor, spec.seed, spec.frame);
+  out.times.sensor_ms = since_ms(t);
+  return out;
+}
+
+std::vector<int> parse_frame_selection(const std::string& text, int frame_count) {
+  std::set<int> frames;
+  if (text == "all" || text.empty()) {
+    for (int f = 1; f <= frame_count; ++f) frames.insert(f);
+    return {frames.begin(), frames.end()};
+  }
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty() || v < 1)
+      throw std::invalid_argument("\"" + s + "\" is not a frame number (1 or more)");
+    if (v > frame_count)
+      throw std::invalid_argument("frame " + s + " is beyond the sequence's " +
+                                  std::to_string(frame_count) + " frames");
+    return v;
+  };
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::string part = text.substr(start, comma - start);
+    int step = 1;
+    if (const auto x = part.find('x'); x != std::string::npos) {
+      const std::string s = part.substr(x + 1);
+      std::size_t used = 0;
+      try {
+        step = std::stoi(s, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != s.size() || step < 1)
+        throw std::invalid_argument("\"" + s + "\" is not a step (1 or more)");
+      part = part.substr(0, x);
+    }
+    if (const auto dash = part.find('-'); dash != std::string::npos) {
+      const int a = number(part.substr(0, dash)), b = number(part.substr(dash + 1));
+      if (b < a) throw std::invalid_argument("range " + part + " runs backwards");
+      for (int f = a; f <= b; f += step) frames.insert(f);
+    } else {
+      frames.insert(number(part));
+    }
+    start = comma + 1;
+  }
+  return {frames.begin(), frames.end()};
+}
+
+}  // namespace aeoss

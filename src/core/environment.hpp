@@ -1,0 +1,65 @@
+#pragma once
+/// The compiled environment: the seed's Extended Data Base (spatial and tonal data)
+/// and the priority information every frame is rendered from. Produced by
+/// `src/scene/` (the Object Compiler); read by illumination, view and ray casting.
+///
+/// All positions are metres in the scene's local east-north-up frame about `origin`.
+/// Faces are convex planar polygons, wound counter-clockwise seen from outside, so
+/// that `normal` points out of the solid: `dot(normal, p) == offset` on the plane.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/math.hpp"
+
+namespace aeoss {
+
+/// WGS84 latitude and longitude in degrees, ellipsoidal height in metres.
+struct Geodetic {
+  double lat = 0.0;
+  double lon = 0.0;
+  double height = 0.0;
+};
+
+/// The four tones of a face on the 0–255 scale (the seed's day-bright, day-dark,
+/// night-bright, night-dark).
+struct FourTones {
+  float day_bright = 0.0f;
+  float day_dark = 0.0f;
+  float night_bright = 0.0f;
+  float night_dark = 0.0f;
+};
+
+/// Explicit priority layers, nearest first when objects of different layers overlap
+/// on screen: solids before decals (pads, roads) before the terrain they lie on.
+enum class Layer : std::uint8_t { solid = 0, decal = 1, terrain = 2 };
+
+struct Face {
+  std::vector<std::uint32_t> vertices;  ///< indices into Environment::vertices, CCW from outside
+  dvec3 normal{0.0};                    ///< unit outward normal
+  double offset = 0.0;                  ///< plane: dot(normal, p) == offset
+  FourTones tones;
+  std::uint32_t object = 0;             ///< index into Environment::objects
+};
+
+struct Object {
+  std::string name;
+  SourceLocation where;  ///< where the scene file defines it
+  Layer layer = Layer::solid;
+  std::uint32_t first_face = 0;
+  std::uint32_t face_count = 0;
+  dvec3 centroid{0.0};
+  dvec3 bounds_min{0.0};
+  dvec3 bounds_max{0.0};
+};
+
+struct Environment {
+  std::string name;
+  Geodetic origin;
+  std::vector<dvec3> vertices;
+  std::vector<Face> faces;
+  std::vector<Object> objects;
+};
+
+}  // namespace aeoss

@@ -1,0 +1,90 @@
+#pragma once
+/// Reading TOML descriptions with every value's source location kept.
+///
+/// `TomlTable` wraps one table of a parsed document. Each accessor marks its key as
+/// read; `finish()` turns any key left unread into an error ("unknown key"), so a typo
+/// is never silently ignored. Every error is an `InputError` naming
+/// `file:line:column`, the key's dotted path (`waypoint[2].lat`) and what is wrong.
+/// Used by `src/scene/` and `src/flight/` only: renderers never see TOML.
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace toml {
+inline namespace v3 {
+class table;
+class node;
+}  // namespace v3
+}  // namespace toml
+
+namespace aeoss {
+
+/// An inclusive range a number must lie in.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool exclusive_min = false;  ///< `min` itself is not allowed (for "positive")
+};
+inline constexpr Range positive{0.0, std::numeric_limits<double>::infinity(), true};
+inline constexpr Range non_negative{0.0, std::numeric_limits<double>::infinity(), false};
+
+class TomlDocument;
+class TomlTable;
+TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
+
+class TomlTable {
+ public:
+  /// A required number (integers are accepted as numbers).
+  double number(std::string_view key, Range range = {}) const;
+  double number_or(std::string_view key, double fallback, Range range = {}) const;
+  /// A required integer.
+  long long integer(std::string_view key, Range range = {}) const;
+  long long integer_or(std::string_view key, long long fallback, Range range = {}) const;
+  std::string string(std::string_view key) const;
+  std::string string_or(std::string_view key, std::string fallback) const;
+  std::vector<double> number_array(std::string_view key, Range range = {}) const;
+  bool has(std::string_view key) const;
+
+  TomlTable table(std::string_view key) const;
+  std::optional<TomlTable> optional_table(std::string_view key) const;
+  /// An array of tables (`[[key]]`); empty when absent.
+  std::vector<TomlTable> tables(std::string_view key) const;
+
+  /// Where the key's value starts (or where this table starts, for an empty key).
+  SourceLocation location(std::string_view key = {}) const;
+  /// The key's dotted path from the document root.
+  std::string path(std::string_view key) const;
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+
+  /// Fails on the first key of this table that no accessor read.
+  void finish() const;
+
+  /// The file this table was read from.
+  const std::filesystem::path& file() const;
+
+ private:
+  friend TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
+  TomlTable(std::shared_ptr<const TomlDocument> doc, const toml::table* table, std::string prefix);
+  const toml::node* get(std::string_view key) const;
+  const toml::node& require(std::string_view key) const;
+  double checked(std::string_view key, double value, Range range) const;
+
+  std::shared_ptr<const TomlDocument> doc_;
+  const toml::table* table_;
+  std::string prefix_;
+  std::set<std::string, std::less<>>* read_;  ///< keys read, shared by every view of this table
+};
+
+/// Parses a whole file; a missing file or malformed TOML is an `InputError`.
+TomlTable read_toml_file(const std::filesystem::path& file);
+/// Parses text as if it were the named file (for tests and in-memory descriptions).
+TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
+
+}  // namespace aeoss

@@ -1,0 +1,2 @@
+add_library(aeoss_illuminate STATIC illuminate.cpp)
+target_link_libraries(aeoss_illuminate PUBLIC aeoss_core)

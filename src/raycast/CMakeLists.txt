@@ -1,0 +1,2 @@
+add_library(aeoss_raycast STATIC raycast.cpp)
+target_link_libraries(aeoss_raycast PUBLIC aeoss_core PRIVATE embree)

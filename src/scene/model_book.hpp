@@ -1,0 +1,43 @@
+#pragma once
+/// The model book: parametric models a scene names by `model = "..."`. Each page reads
+/// its own parameters from the object's table and appends its faces through
+/// `SolidBuilder`. One page is one file and one line in `model_book.cpp`.
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/toml_reader.hpp"
+#include "scene/solid_builder.hpp"
+
+namespace aeoss {
+
+/// Placement of an object: its local x runs along the heading (length), y to the left
+/// (width), z up; the local origin sits at `at` on the ground.
+struct Placement {
+  dvec3 at{0.0};        ///< ENU metres of the local origin
+  double heading = 0.0; ///< degrees clockwise from north
+  /// ENU position of a point given in the object's local frame.
+  [[nodiscard]] dvec3 to_enu(const dvec3& local) const;
+};
+
+struct ModelPage {
+  std::string_view name;
+  std::string_view summary;
+  Layer layer;
+  /// Reads `object`'s parameters (size, tones) and adds the faces.
+  std::function<void(const TomlTable& object, const Placement& place, SolidBuilder& out)> build;
+};
+
+/// All pages, in the order documented.
+const std::vector<ModelPage>& model_book();
+/// The page of that name, or nullptr.
+const ModelPage* find_model(std::string_view name);
+
+/// Reads a `{ day_bright, day_dark, night_bright, night_dark }` table (0–255 each).
+FourTones read_tones(const TomlTable& table);
+/// Reads `tones.<group>` of an object.
+FourTones read_tone_group(const TomlTable& object, std::string_view group);
+
+}  // namespace aeoss
