@@ -219,7 +219,7 @@ TomlTable read_toml_file(const std::filesystem::path& file) {
   std::error_code ec;
   std::ifstream in;
   if (std::filesystem::is_regular_file(file, ec)) in.open(file, std::ios::binary);
-  if (!in) throw InputError({file.string()}, "", "cannot open file");
+  if (!in.is_open()) throw InputError({file.string()}, "", "cannot open file");
   std::ostringstream text;
   text << in.rdbuf();
   return read_toml_text(text.str(), file);

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Quick start, second command: installs what is missing, builds, and runs every test
+# with ctest — in the Release build, then in the sanitizer build (ASan + UBSan).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh release
+(cd build && ctest --output-on-failure -j "$(nproc)")
+bash scripts/build.sh sanitize
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --output-on-failure -j "$(nproc)")

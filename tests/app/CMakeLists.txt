@@ -1,0 +1,7 @@
+aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
+
+# The command line: bad input gives one line naming file:line:column and the key, exit
+# code 3, and no output folder.
+add_test(NAME cli.bad_inputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:aeoss>
+                 ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# For each tests/data/bad/*.toml with a first line "# expect: MESSAGE": `aeoss render`
+# must print exactly "aeoss: MESSAGE" on stderr (one line, paths relative to the data
+# folder), exit with code 3 (input error), print nothing on stdout, and create no
+# output folder. Also a missing file, and a bad command line (exit code 2).
+set -u
+aeoss=$1
+tests=$2
+cd "$tests/data" || exit 1
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+failures=0
+
+check() {  # check NAME EXPECTED_CODE EXPECTED_STDERR -- ARGS...
+  local name=$1 code=$2 expected=$3
+  shift 4
+  "$aeoss" "$@" --out "$scratch/out" >"$scratch/stdout" 2>"$scratch/stderr"
+  local got=$?
+  local err
+  err=$(cat "$scratch/stderr")
+  if [ "$got" -ne "$code" ]; then
+    echo "FAIL $name: exit code $got, expected $code"; failures=$((failures + 1))
+  elif [ -n "$expected" ] && [ "$err" != "$expected" ]; then
+    printf 'FAIL %s:\n  got:      %s\n  expected: %s\n' "$name" "$err" "$expected"; failures=$((failures + 1))
+  elif [ -e "$scratch/out" ]; then
+    echo "FAIL $name: an output folder was created"; failures=$((failures + 1))
+  elif [ -s "$scratch/stdout" ]; then
+    echo "FAIL $name: printed on stdout"; failures=$((failures + 1))
+  else
+    echo "ok   $name"
+  fi
+  rm -rf "$scratch/out"
+}
+
+for f in bad/*.toml; do
+  expected=$(sed -n '1s/^# expect: //p' "$f")
+  [ -n "$expected" ] || continue
+  check "$f" 3 "aeoss: $expected" -- render "$f"
+done
+check missing-file 3 "aeoss: bad/no-such-file.toml: cannot open file" -- render bad/no-such-file.toml
+check bad-frames 3 "aeoss: --frames: 9-12: frame 9 is beyond the sequence's 6 frames" -- \
+  render ../cases/tiny/fly-in.toml --frames 9-12
+check usage 2 "" -- render
+
+[ "$failures" -eq 0 ] && echo "all bad inputs rejected" || { echo "$failures failed"; exit 1; }

@@ -1,0 +1,1 @@
+aeoss_test(illuminate_test SOURCES illuminate_test.cpp LIBS aeoss_illuminate)

@@ -1,0 +1,39 @@
+#include "output/output.hpp"
+
+#include <OpenImageIO/imageio.h>
+#include <catch2/catch.hpp>
+
+#include "../test_util.hpp"
+
+using namespace aeoss;
+
+TEST_CASE("frame names are 1-based, zero-padded and match their pattern", "[output]") {
+  CHECK(frame_file_name(1, 240) == "frame_0001.png");
+  CHECK(frame_file_name(240, 240) == "frame_0240.png");
+  CHECK(frame_file_name(7, 123456) == "frame_000007.png");
+  CHECK(frame_file_pattern(240) == "frame_%04d.png");
+  CHECK(frame_file_pattern(123456) == "frame_%06d.png");
+}
+
+TEST_CASE("a PNG frame reads back with its values and leaves no temporary file", "[output]") {
+  const auto dir = test::scratch_dir("output-png");
+  DisplayImage d{Image<std::uint16_t>(5, 3), 8};
+  for (std::size_t i = 0; i < d.levels.size(); ++i) d.levels.pixels[i] = static_cast<std::uint16_t>(i * 17);
+  write_png8(dir / "frame_0001.png", d);
+  auto in = OIIO::ImageInput::open((dir / "frame_0001.png").string());
+  REQUIRE(in);
+  CHECK(in->spec().width == 5);
+  CHECK(in->spec().height == 3);
+  CHECK(in->spec().nchannels == 1);
+  std::vector<std::uint8_t> px(15);
+  REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, px.data()));
+  for (std::size_t i = 0; i < px.size(); ++i) CHECK(px[i] == i * 17);
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  CHECK(files == 1);
+}
+
+TEST_CASE("a frame that cannot be written is an output error", "[output][errors]") {
+  DisplayImage d{Image<std::uint16_t>(2, 2), 8};
+  CHECK_THROWS_AS(write_png8("/nonexistent-dir/frame_0001.png", d), OutputError);
+}

@@ -1,0 +1,1 @@
+aeoss_test(raycast_test SOURCES raycast_test.cpp LIBS aeoss_raycast aeoss_scan aeoss_scene aeoss_flight aeoss_illuminate)

@@ -1,0 +1,1 @@
+aeoss_test(scene_test SOURCES scene_test.cpp LIBS aeoss_scene)

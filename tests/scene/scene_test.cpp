@@ -1,0 +1,106 @@
+#include "scene/scene.hpp"
+
+#include <catch2/catch.hpp>
+#include <map>
+
+#include "../test_util.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+const char* ground = R"(
+[scene]
+name = "t"
+origin = { lat = 30.0, lon = -86.0, height = 5.0 }
+[terrain]
+size = { east = 1000.0, north = 1000.0 }
+tones = { day_bright = 1, day_dark = 2, night_bright = 3, night_dark = 4 }
+)";
+
+const char* box = R"(
+[[object]]
+model = "box_building"
+name = "b"
+at = { east = 10.0, north = -5.0 }
+heading = 30.0
+size = { length = 40.0, width = 20.0, height = 8.0 }
+tones.roof  = { day_bright = 200, day_dark = 100, night_bright = 50, night_dark = 40 }
+tones.walls = { day_bright = 150, day_dark = 90, night_bright = 160, night_dark = 150 }
+)";
+
+Environment compile_text(const std::string& text) { return compile_scene(read_toml_text(text, "s.toml")); }
+
+std::string error_of(const std::string& text) {
+  try {
+    compile_text(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a box building compiles to a closed solid with outward normals", "[scene]") {
+  const Environment env = compile_text(std::string(ground) + box);
+  REQUIRE(env.objects.size() == 2);
+  const Object& b = env.objects[1];
+  CHECK(b.face_count == 6);
+  CHECK(b.layer == Layer::solid);
+  // Closed: every edge is used once in each direction.
+  std::map<std::pair<unsigned, unsigned>, int> edges;
+  for (unsigned f = b.first_face; f < b.first_face + b.face_count; ++f) {
+    const auto& v = env.faces[f].vertices;
+    for (std::size_t i = 0; i < v.size(); ++i) ++edges[{v[i], v[(i + 1) % v.size()]}];
+  }
+  for (const auto& [e, count] : edges) {
+    CHECK(count == 1);
+    CHECK(edges.count({e.second, e.first}) == 1);
+  }
+  // Outward: each face's normal points away from the centroid.
+  for (unsigned f = b.first_face; f < b.first_face + b.face_count; ++f)
+    CHECK(glm::dot(env.faces[f].normal, b.centroid) - env.faces[f].offset < 0.0);
+  // Bounds of a 40 x 20 box rotated 30 degrees about (10, -5).
+  const double c = std::cos(30 * degrees), s = std::sin(30 * degrees);
+  CHECK(b.bounds_max.x - b.bounds_min.x == Approx(40 * s + 20 * c));
+  CHECK(b.bounds_max.y - b.bounds_min.y == Approx(40 * c + 20 * s));
+  CHECK(b.bounds_max.z == Approx(8.0));
+  CHECK(b.centroid.x == Approx(10.0));
+  CHECK(b.centroid.y == Approx(-5.0));
+  CHECK(b.centroid.z == Approx(4.0));
+  // Roof tones on the face whose normal is up.
+  for (unsigned f = b.first_face; f < b.first_face + b.face_count; ++f)
+    if (env.faces[f].normal.z > 0.5) CHECK(env.faces[f].tones.day_bright == 200.0f);
+}
+
+TEST_CASE("the shipped missile complex compiles", "[scene]") {
+  const Environment env = compile_scene(test::source_dir() / "terrain/missile-complex/scene.toml");
+  CHECK(env.name == "missile-complex");
+  int buildings = 0, pads = 0;
+  for (const Object& o : env.objects) {
+    buildings += o.layer == Layer::solid;
+    pads += o.layer == Layer::decal;
+  }
+  CHECK(buildings + pads >= 12);
+  CHECK(pads >= 3);
+}
+
+TEST_CASE("bad scenes fail with file:line:column, key and reason", "[scene][errors]") {
+  CHECK(error_of(std::string(ground) + box + "\n[[object]]\nmodel = \"castle\"\nname = \"c\"\n") ==
+        "s.toml:19:9: object[2].model: unknown model \"castle\"");
+  std::string negative = std::string(ground) + box;
+  negative.replace(negative.find("length = 40.0"), 13, "length = -4.0");
+  CHECK(error_of(negative) ==
+        "s.toml:14:19: object[1].size.length: value -4 is out of range: must be greater than 0");
+  std::string unknown = std::string(ground) + box + "colour = 3\n";
+  CHECK(error_of(unknown) == "s.toml:17:1: object[1].colour: unknown key");
+  std::string lat = ground;
+  lat.replace(lat.find("lat = 30.0"), 10, "lat = 95.0");
+  CHECK(error_of(lat) == "s.toml:4:18: scene.origin.lat: value 95 is out of range: must be between -90 and 90");
+  std::string missing = ground;
+  missing.replace(missing.find("name = \"t\"\n"), 11, "");
+  CHECK(error_of(missing) == "s.toml:2:1: scene.name: required key is missing");
+  CHECK(error_of(std::string(ground) + box + box).find("object[2].name: object name \"b\" is already used") !=
+        std::string::npos);
+}

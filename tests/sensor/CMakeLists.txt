@@ -1,0 +1,1 @@
+aeoss_test(sensor_test SOURCES sensor_test.cpp LIBS aeoss_sensor)

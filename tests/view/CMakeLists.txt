@@ -1,0 +1,1 @@
+aeoss_test(view_test SOURCES projection_test.cpp LIBS aeoss_view aeoss_scan aeoss_scene aeoss_illuminate)
