@@ -37,6 +37,9 @@ enum class Layer : std::uint8_t { solid = 0, decal = 1, terrain = 2 };
 
 struct Face {
   std::vector<std::uint32_t> vertices;  ///< indices into Environment::vertices, CCW from outside
+  /// Unit normals of the smooth surface the face approximates, one per corner (the
+  /// seed's curvature simulation); empty for a flat-shaded face.
+  std::vector<dvec3> vertex_normals;
   dvec3 normal{0.0};                    ///< unit outward normal
   double offset = 0.0;                  ///< plane: dot(normal, p) == offset
   FourTones tones;
@@ -52,6 +55,38 @@ struct Object {
   dvec3 centroid{0.0};
   dvec3 bounds_min{0.0};
   dvec3 bounds_max{0.0};
+  std::uint32_t cluster = 0;  ///< index into Environment::clusters
+};
+
+/// A group of objects ordered as one unit by the priority tree (the seed's "groups").
+struct Cluster {
+  std::string name;
+  std::vector<std::uint32_t> objects;
+  Layer layer = Layer::solid;
+  dvec3 centroid{0.0};
+  dvec3 bounds_min{0.0};
+  dvec3 bounds_max{0.0};
+};
+
+/// One node of the tree of separating planes over clusters (the seed's PRIF). A node
+/// with a plane splits its clusters: those wholly on the plane's front side
+/// (dot(normal, p) > offset) under `front`, the rest under `back`; from a viewpoint on
+/// the front side the front subtree has priority (is nearer), and the other way about.
+/// A leaf (front == back == -1) holds clusters no plane separates; the view stage orders
+/// those by distance to their centroids.
+struct PriorityNode {
+  dvec3 normal{0.0};
+  double offset = 0.0;
+  std::int32_t front = -1;  ///< child node index, or -1
+  std::int32_t back = -1;   ///< child node index, or -1
+  std::vector<std::uint32_t> clusters;  ///< leaf only
+  [[nodiscard]] bool is_leaf() const { return front < 0 && back < 0; }
+};
+
+/// Two clusters that no plane separates and whose bounds overlap (interpenetrating).
+struct UnseparatedPair {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
 };
 
 struct Environment {
@@ -60,6 +95,11 @@ struct Environment {
   std::vector<dvec3> vertices;
   std::vector<Face> faces;
   std::vector<Object> objects;
+  std::vector<Cluster> clusters;
+  /// The separating-plane tree, root first; empty: order clusters by layer, then by
+  /// distance to their centroids.
+  std::vector<PriorityNode> priority;
+  std::vector<UnseparatedPair> unseparated;
 };
 
 }  // namespace aeoss

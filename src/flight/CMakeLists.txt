@@ -1,3 +1,3 @@
-add_library(aeoss_flight STATIC flight_path.cpp)
+add_library(aeoss_flight STATIC flight_path.cpp sensor_reader.cpp)
 target_link_libraries(aeoss_flight PUBLIC aeoss_core PRIVATE aeoss_sensor ${GeographicLib_LIBRARIES})
 target_include_directories(aeoss_flight SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/toml_reader.hpp"
-#include "sensor/sensor.hpp"
+#include "flight/sensor_reader.hpp"
 
 namespace aeoss {
 
@@ -19,13 +19,7 @@ Geodetic read_geodetic(const TomlTable& t) {
   return g;
 }
 
-void read_sensor(const TomlTable& t, FlightPath& path) {
-  const std::string preset = t.string("preset");
-  if (!sensor_preset(preset, path.sensor)) {
-    std::string names;
-    for (auto n : sensor_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-    t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + names + ")");
-  }
+void read_camera(const TomlTable& t, FlightPath& path) {
   const std::vector<double> res = t.number_array("resolution", {1.0, 16384.0});
   if (res.size() != 2) t.fail("resolution", "expected [width, height]");
   if (res[0] != std::floor(res[0]) || res[1] != std::floor(res[1]))
@@ -44,27 +38,6 @@ void read_sensor(const TomlTable& t, FlightPath& path) {
   path.look_at_where = t.location("look_at");
   look.finish();
   path.near = t.number_or("near", 1.0, positive);
-
-  SensorSettings& s = path.sensor;
-  s.noise_percent = t.number_or("noise", s.noise_percent, non_negative);
-  s.gain = t.number_or("gain", s.gain);
-  s.brightness = t.number_or("brightness", s.brightness);
-  s.bits = static_cast<int>(t.integer_or("bits", s.bits, {1.0, 16.0}));
-  if (auto k = t.optional_table("kernel")) {
-    s.kernel_width = static_cast<int>(k->integer("width", {1.0, 99.0}));
-    s.kernel_height = static_cast<int>(k->integer("height", {1.0, 99.0}));
-    if (s.kernel_width % 2 == 0) k->fail("width", "kernel width must be odd");
-    if (s.kernel_height % 2 == 0) k->fail("height", "kernel height must be odd");
-    s.kernel = k->number_array("weights");
-    k->finish();
-  }
-  if (t.has("sensitivity")) {
-    s.line_gains.clear();
-    for (double percent : t.number_array("sensitivity", non_negative))
-      s.line_gains.push_back(percent / 100.0);
-    if (s.line_gains.empty()) t.fail("sensitivity", "needs at least one gain");
-  }
-  if (const std::string problem = validate(s); !problem.empty()) t.fail("", problem);
   t.finish();
 }
 
@@ -118,7 +91,8 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
   path.seed = static_cast<std::uint64_t>(seq.integer_or("seed", 1, non_negative));
   seq.finish();
 
-  read_sensor(root.table("sensor"), path);
+  read_camera(root.table("camera"), path);
+  path.sensor = read_sensor_settings(root.table("sensor"));
 
   for (const TomlTable& w : root.tables("waypoint")) {
     Waypoint wp;
@@ -181,7 +155,7 @@ FrameSpec frame_spec(const FlightPath& path, const Environment& env, int frame) 
   const dvec3 to_target = target - cam.position;
   const double range = glm::length(to_target);
   if (!(range > 1e-3))
-    throw InputError(path.look_at_where, "sensor.look_at",
+    throw InputError(path.look_at_where, "camera.look_at",
                      "the look-at point is at the camera's position at frame " +
                          std::to_string(frame));
   // Station point axes: u along the boresight, v to the right, w up (no roll).

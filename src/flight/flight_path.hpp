@@ -11,17 +11,14 @@
 ///     duration = 8.0                        # seconds; frames = round(duration * fps)
 ///     seed     = 1                          # optional; noise seed
 ///
-///     [sensor]
-///     preset     = "flir"                   # visual, flir, llltv
+///     [camera]
 ///     resolution = [640, 480]
 ///     fov        = { horizontal = 4.0, vertical = 3.0 }   # degrees
 ///     look_at    = { lat = 30.4702, lon = -86.5297, height = 25.0 }
 ///     near       = 1.0                      # optional clipping distance, metres
-///     # optional overrides of the preset:
-///     noise = 10.0                          # % of full scale
-///     gain = 1.0, brightness = 0.0, bits = 8
-///     kernel = { width = 5, height = 5, weights = [ ... ] }
-///     sensitivity = [70, 75, 100, 85, 70, 95, 100, 95]   # % per line, repeating
+///
+///     [sensor]                              # Frame 4: see flight/sensor_reader.hpp
+///     preset = "flir"
 ///
 ///     [[waypoint]]                          # at least two, times strictly increasing
 ///     time = 0.0                            # seconds

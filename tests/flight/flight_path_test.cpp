@@ -78,16 +78,16 @@ TEST_CASE("frames interpolate linearly between waypoints and condition keys", "[
 
 TEST_CASE("bad flight paths fail with file:line:column, key and reason", "[flight][errors]") {
   CHECK(error_with("lat = 30.4660", "lat = 95.0") ==
-        "f.toml:15:7: waypoint[1].lat: value 95 is out of range: must be between -90 and 90");
+        "f.toml:17:7: waypoint[1].lat: value 95 is out of range: must be between -90 and 90");
   CHECK(error_with("time = 2.0\nlat", "time = 0.0\nlat") ==
-        "f.toml:19:1: waypoint[2].time: two keys at the same time");
+        "f.toml:21:1: waypoint[2].time: two keys at the same time");
   CHECK(error_with("time = 0.0\nlat", "time = 3.0\nlat") ==
-        "f.toml:19:1: waypoint[2].time: times out of order: must increase from one key to the next");
+        "f.toml:21:1: waypoint[2].time: times out of order: must increase from one key to the next");
   CHECK(error_with("preset = \"flir\"", "preset = \"radar\"") ==
-        "f.toml:8:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
+        "f.toml:13:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
   CHECK(error_with("fps = 3\n", "fps = 3\nfsp = 3\n") == "f.toml:5:1: sequence.fsp: unknown key");
   CHECK(error_with("duration = 2.0\n", "") == "f.toml:2:1: sequence.duration: required key is missing");
   CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }",
                    "look_at = { lat = 30.4660, lon = -86.5300, height = 300.0 }") ==
-        "f.toml:11:11: sensor.look_at: the look-at point is at the camera's position at frame 1");
+        "f.toml:10:11: camera.look_at: the look-at point is at the camera's position at frame 1");
 }
