@@ -104,3 +104,16 @@ TEST_CASE("bad scenes fail with file:line:column, key and reason", "[scene][erro
   CHECK(error_of(std::string(ground) + box + box).find("object[2].name: object name \"b\" is already used") !=
         std::string::npos);
 }
+
+TEST_CASE("every shipped scene compiles", "[scene]") {
+  int scenes = 0;
+  for (const auto& dir : std::filesystem::directory_iterator(test::source_dir() / "terrain")) {
+    if (!std::filesystem::exists(dir.path() / "scene.toml")) continue;
+    INFO(dir.path().string());
+    const Environment env = compile_scene(dir.path() / "scene.toml");
+    CHECK(env.name == dir.path().filename().string());
+    CHECK(env.objects.size() >= 2);
+    ++scenes;
+  }
+  CHECK(scenes >= 4);
+}
