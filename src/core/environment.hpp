@@ -89,9 +89,27 @@ struct UnseparatedPair {
   std::uint32_t b = 0;
 };
 
+/// Terrain heights on a regular grid in the ENU frame (metres above the origin's
+/// height), for placing objects and flight-path points above the terrain. Row 0 is the
+/// southern row; `heights[row * columns + column]` is at
+/// (west + column * spacing, south + row * spacing). Empty: flat ground at up = 0.
+struct HeightField {
+  double west = 0.0;
+  double south = 0.0;
+  double spacing = 1.0;
+  int columns = 0;
+  int rows = 0;
+  std::vector<double> heights;
+
+  [[nodiscard]] bool empty() const { return heights.empty(); }
+  /// Bilinear height at (east, north), clamped to the grid's edge; 0 when empty.
+  [[nodiscard]] double height_at(double east, double north) const;
+};
+
 struct Environment {
   std::string name;
   Geodetic origin;
+  HeightField terrain;
   std::vector<dvec3> vertices;
   std::vector<Face> faces;
   std::vector<Object> objects;

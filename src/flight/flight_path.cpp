@@ -92,7 +92,7 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
   seq.finish();
 
   read_camera(root.table("camera"), path);
-  path.sensor = read_sensor_settings(root.table("sensor"));
+  path.sensor = read_sensor_schedule(root);
 
   for (const TomlTable& w : root.tables("waypoint")) {
     Waypoint wp;
@@ -137,7 +137,7 @@ FrameSpec frame_spec(const FlightPath& path, const Environment& env, int frame) 
   spec.frame = frame;
   spec.time = (frame - 1) / path.fps;
   spec.seed = path.seed;
-  spec.sensor = path.sensor;
+  spec.sensor = sensor_at(path.sensor, spec.time);
 
   const auto [wi, wf] = bracket(path.waypoints, spec.time);
   const Geodetic& a = path.waypoints[wi].position;

@@ -41,6 +41,7 @@
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "flight/sensor_reader.hpp"
 
 namespace aeoss {
 
@@ -74,7 +75,7 @@ struct FlightPath {
   double near = 1.0;
   Geodetic look_at;
   SourceLocation look_at_where;
-  SensorSettings sensor;
+  SensorSchedule sensor;
   std::vector<Waypoint> waypoints;
   std::vector<ConditionKey> conditions;
 };

@@ -35,4 +35,10 @@ SensorSettings read_sensor_settings(const TomlTable& t) {
   return s;
 }
 
+SensorSchedule read_sensor_schedule(const TomlTable& root) {
+  return {read_sensor_settings(root.table("sensor"))};
+}
+
+SensorSettings sensor_at(const SensorSchedule& schedule, double /*time*/) { return schedule.base; }
+
 }  // namespace aeoss

@@ -15,7 +15,18 @@
 
 namespace aeoss {
 
+/// Frame 4's settings over a sequence's time.
+struct SensorSchedule {
+  SensorSettings base;  ///< the preset with the table's overrides
+};
+
 /// Reads and validates the table; throws `InputError` naming the key.
 SensorSettings read_sensor_settings(const TomlTable& table);
+
+/// Reads the flight path's sensor settings (the `[sensor]` table of `root`).
+SensorSchedule read_sensor_schedule(const TomlTable& root);
+
+/// The settings in force at `time` seconds into the sequence.
+SensorSettings sensor_at(const SensorSchedule& schedule, double time);
 
 }  // namespace aeoss
