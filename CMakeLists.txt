@@ -38,6 +38,9 @@ target_compile_options(aeoss_warnings INTERFACE
 
 add_library(aeoss_options INTERFACE)
 target_link_libraries(aeoss_options INTERFACE aeoss_warnings)
+# Neither changes a computed value (no fast-math reassociation): they only drop errno
+# and floating-point trap semantics, which lets the per-element loops vectorize.
+target_compile_options(aeoss_options INTERFACE -fno-math-errno -fno-trapping-math)
 if(AEOSS_SANITIZE)
   target_compile_options(aeoss_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)

@@ -41,41 +41,51 @@ void BM_illuminate(benchmark::State& state) {
 
 void BM_view(benchmark::State& state) {
   const Fixture& f = fixture();
-  const auto tones = face_tones(f.env, f.spec.conditions);
+  const SceneTones tones = scene_tones(f.env, f.spec.conditions);
   for (auto _ : state) benchmark::DoNotOptimize(build_view(f.env, tones, f.spec.camera));
 }
 
-void BM_view_scan(benchmark::State& state) {
+/// Frames 2 + 3 at a resolution (the fly-in's field of view), anti-aliased or point sampled.
+void view_scan(benchmark::State& state, int width, int height, bool antialias) {
   const Fixture& f = fixture();
-  const auto tones = face_tones(f.env, f.spec.conditions);
-  const Camera& c = f.spec.camera;
+  const SceneTones tones = scene_tones(f.env, f.spec.conditions);
+  Camera c = f.spec.camera;
+  c.width = width;
+  c.height = height;
   for (auto _ : state) {
     const View view = build_view(f.env, tones, c);
-    benchmark::DoNotOptimize(expand(assemble(view, c.width, c.height), view, c, f.spec.conditions));
+    benchmark::DoNotOptimize(expand(assemble(view, c, antialias), view, c, f.spec.conditions));
   }
 }
 
 void BM_sensor(benchmark::State& state) {
   const Fixture& f = fixture();
   const Camera& c = f.spec.camera;
-  const View view = build_view(f.env, face_tones(f.env, f.spec.conditions), c);
-  const ToneFrame frame = expand(assemble(view, c.width, c.height), view, c, f.spec.conditions);
+  const View view = build_view(f.env, scene_tones(f.env, f.spec.conditions), c);
+  const ToneFrame frame = expand(assemble(view, c, true), view, c, f.spec.conditions);
   for (auto _ : state)
     benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, f.spec.seed, f.spec.frame));
 }
 
-void BM_embree(benchmark::State& state) {
+void embree(benchmark::State& state, int width, int height) {
   const Fixture& f = fixture();
   const RayCaster caster(f.env);
-  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(f.spec.camera));
+  Camera c = f.spec.camera;
+  c.width = width;
+  c.height = height;
+  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(c));
 }
 
 }  // namespace
 
 BENCHMARK(BM_illuminate)->Name("BM_illuminate/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view)->Name("BM_view/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_view_scan)->Name("BM_view_scan/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, aa_640, 640, 480, true)->Name("BM_view_scan/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)->Name("BM_view_scan/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)->Name("BM_view_scan_point/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)->Name("BM_view_scan_point/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_embree)->Name("BM_embree/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree, 640, 640, 480)->Name("BM_embree/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree, 1920, 1920, 1080)->Name("BM_embree/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

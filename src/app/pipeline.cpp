@@ -5,7 +5,6 @@
 #include <set>
 #include <stdexcept>
 
-#include "illuminate/illuminate.hpp"
 
 namespace aeoss {
 
@@ -15,31 +14,50 @@ double since_ms(std::chrono::steady_clock::time_point start) {
 }
 }  // namespace
 
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+ViewOptions view_options(const FrameSpec& spec) {
+  ViewOptions o;
+  o.min_object_pixels = spec.render.min_object_pixels >= 0.0
+                            ? spec.render.min_object_pixels
+                            : std::max(spec.sensor.kernel_width, spec.sensor.kernel_height) / 4.0;
+  o.resolve_depth = spec.render.resolve_depth;
+  return o;
+}
+
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& cache,
+                           bool visibility) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
-  // DATBAS: a tone per face under this frame's illumination and day/night factor.
-  const std::vector<float> tones = face_tones(env, spec.conditions);
+  // DATBAS: a tone per face (and per corner of curved faces) under this frame's light.
+  const std::shared_ptr<const SceneTones> tones = cache.get(spec.conditions, spec.render.curvature);
   out.times.illuminate_ms = since_ms(t);
 
   t = clock::now();
   // Frame 2: station point coordinates, clipped, projected to pixels, priority order.
-  const View view = build_view(env, tones, spec.camera);
+  const View view = build_view(env, *tones, spec.camera, view_options(spec));
   out.stats = view.stats;
   out.times.view_ms = since_ms(t);
 
   t = clock::now();
   // Frame 3: spans per scan line (the Video Assembler), then tone, depth and face id.
-  const VideoAssembler vas = assemble(view, spec.camera.width, spec.camera.height);
-  out.tones = expand(vas, view, spec.camera, spec.conditions);
+  const VideoAssembler vas = assemble(view, spec.camera, spec.render.antialias);
+  out.tones = expand(vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
+  if (visibility && spec.render.antialias)
+    out.visible = visible_faces(assemble(view, spec.camera, false), view);
+  else
+    out.visible = out.tones.face;
 
   t = clock::now();
   // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.
   out.display = run_frame4(out.tones.tone, spec.sensor, spec.seed, spec.frame);
   out.times.sensor_ms = since_ms(t);
   return out;
+}
+
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+  ToneCache cache(env);
+  return render_frame(env, spec, cache);
 }
 
 std::vector<int> parse_frame_selection(const std::string& text, int frame_count) {

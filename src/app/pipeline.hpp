@@ -6,6 +6,7 @@
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "illuminate/illuminate.hpp"
 #include "scan/scan.hpp"
 #include "sensor/sensor.hpp"
 #include "view/view.hpp"
@@ -17,14 +18,25 @@ struct StageTimes {
 };
 
 struct RenderedFrame {
-  ToneFrame tones;       ///< Frame 3's output: tone, depth, face id
+  ToneFrame tones;       ///< Frame 3's output: tone, depth, face id, coverage
+  /// The face seen through each element's centre (point-sampled visibility), for the
+  /// cross-check; in point-sampled renders the same as `tones.face`.
+  FaceIdImage visible;
   DisplayImage display;  ///< Frame 4's output
   ViewStats stats;
   StageTimes times;
 };
 
-/// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame.
+/// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame. `tones` caches the
+/// illumination across frames (computed again only when its conditions change);
+/// `visibility` asks for point-sampled face ids when the render is anti-aliased.
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& tones,
+                           bool visibility = false);
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec);
+
+/// The view options a frame's settings ask for: the projected-size threshold defaults
+/// to a quarter of the transfer function's width (a detail that small is blurred away).
+ViewOptions view_options(const FrameSpec& spec);
 
 /// Parses a frame selection in the render-farm syntax: `1-100`, `1-100x5` (every 5th),
 /// `7,9,20-30`, or `all`; frames beyond `frame_count` are an error. Returns sorted,

@@ -58,12 +58,13 @@ RenderSummary run_render(const RenderOptions& o) {
   summary.files.resize(n);
   summary.agreement.assign(caster ? n : 0, 0.0);
   std::vector<nlohmann::json> records(n);
+  ToneCache tone_cache(env);
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     const FrameSpec& spec = specs[i];
-    const RenderedFrame frame = render_frame(env, spec);
+    const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr);
     const std::string name = frame_file_name(spec.frame, path.frame_count);
     write_png8(summary.directory / name, frame.display);
     nlohmann::json record = frame_record(spec, name);
@@ -79,7 +80,7 @@ RenderSummary run_render(const RenderOptions& o) {
       const auto t = clock::now();
       const Visibility seen = caster->cast(spec.camera);
       const double ms = std::chrono::duration<double, std::milli>(clock::now() - t).count();
-      summary.agreement[i] = face_agreement(frame.tones.face, seen.face);
+      summary.agreement[i] = face_agreement(frame.visible, seen.face);
       record["crosscheck"] = {{"agreement", summary.agreement[i]}, {"embree_ms", ms}};
     }
     summary.files[i] = name;

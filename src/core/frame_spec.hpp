@@ -57,6 +57,23 @@ struct SensorSettings {
   int bits = 8;                       ///< display quantization
 };
 
+/// How Frames 2 and 3 trade speed for accuracy.
+enum class FogMode : std::uint8_t {
+  exact,           ///< F = exp(−k·d) with the exact distance of every element
+  per_span_linear  ///< exact at each span's ends, linear in between
+};
+
+struct RenderSettings {
+  bool antialias = true;  ///< area-coverage edges; false: point samples at element centres
+  FogMode fog = FogMode::exact;
+  bool curvature = true;  ///< interpolate tones from vertex normals where a face has them
+  /// Objects whose projected size (bounding-sphere diameter, elements) is below this
+  /// are dropped; negative: a quarter of the transfer function's width.
+  double min_object_pixels = -1.0;
+  /// Clusters the priority list cannot order are resolved by depth along spans.
+  bool resolve_depth = true;
+};
+
 struct FrameSpec {
   int frame = 1;        ///< 1-based frame number in its sequence
   double time = 0.0;    ///< seconds from the sequence start
@@ -65,6 +82,7 @@ struct FrameSpec {
   Attitude attitude;
   Conditions conditions;
   SensorSettings sensor;
+  RenderSettings render;
   std::uint64_t seed = 1;
 };
 

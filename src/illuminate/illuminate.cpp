@@ -16,4 +16,37 @@ std::vector<float> face_tones(const Environment& env, const Conditions& conditio
   return tones;
 }
 
+SceneTones scene_tones(const Environment& env, const Conditions& conditions, bool curvature) {
+  SceneTones out;
+  out.face = face_tones(env, conditions);
+  out.corner_first.assign(env.faces.size(), -1);
+  if (!curvature) return out;
+  for (std::size_t f = 0; f < env.faces.size(); ++f) {
+    const Face& face = env.faces[f];
+    if (face.vertex_normals.empty()) continue;
+    out.corner_first[f] = static_cast<int>(out.corner.size());
+    for (const dvec3& n : face.vertex_normals)
+      out.corner.push_back(illuminated_tone(face.tones, n, conditions));
+  }
+  return out;
+}
+
+namespace {
+bool same_illumination(const Conditions& a, const Conditions& b) {
+  return a.day_night == b.day_night && a.illumination == b.illumination &&
+         a.illumination_strength == b.illumination_strength;
+}
+}  // namespace
+
+std::shared_ptr<const SceneTones> ToneCache::get(const Conditions& conditions, bool curvature) {
+  const std::lock_guard lock(mutex_);
+  if (!last_ || last_curvature_ != curvature || !same_illumination(last_conditions_, conditions)) {
+    last_ = std::make_shared<const SceneTones>(scene_tones(env_, conditions, curvature));
+    last_conditions_ = conditions;
+    last_curvature_ = curvature;
+    ++computed_;
+  }
+  return last_;
+}
+
 }  // namespace aeoss

@@ -1,7 +1,9 @@
 #include "scan/scan.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace aeoss {
@@ -13,57 +15,157 @@ double fog_factor(double distance, double half_distance) {
 
 namespace {
 
-/// A polygon's covered elements on one scan line, [first, last).
-struct Extent {
-  int first = std::numeric_limits<int>::max();
-  int last = std::numeric_limits<int>::min();
+constexpr int samples_per_side = 8;  // 8 × 8 sub-element samples: one bit each of a uint64
+constexpr std::uint64_t all_samples = ~std::uint64_t{0};
+
+/// An edge with its endpoints in canonical order (by y, then x), so that the two
+/// polygons sharing it compute bit-identical crossings.
+struct Edge {
+  double x0, y0, x1, y1;
+  float t0, t1;
+  double inside_sign;  ///< +1 or −1: sign of the edge function inside the polygon
+  bool tie_inside;     ///< a sample exactly on the edge belongs to this polygon
 };
 
-/// For each scan line the polygon touches, the elements whose centres it covers.
-/// An edge is crossed by centre row y if min(y0,y1) <= y+0.5 < max(y0,y1); the crossing
-/// x is computed from the endpoints in a canonical order, so a shared edge gives the
-/// same x to both its polygons. Centre x+0.5 is covered if left <= x+0.5 < right.
-void polygon_extents(const ProjectedPolygon& poly, int width, int height, int& y_begin,
-                     std::vector<Extent>& rows) {
-  double ymin = poly.corners[0].y, ymax = ymin;
-  for (const ScreenVertex& c : poly.corners) {
-    ymin = std::min(ymin, c.y);
-    ymax = std::max(ymax, c.y);
-  }
-  y_begin = std::max(0, static_cast<int>(std::ceil(ymin - 0.5)));
-  const int y_end = std::min(height, static_cast<int>(std::ceil(ymax - 0.5)));
-  rows.assign(static_cast<std::size_t>(std::max(0, y_end - y_begin)), Extent{});
-  if (rows.empty()) return;
-  std::vector<double> lo(rows.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> hi(rows.size(), -std::numeric_limits<double>::infinity());
-  const std::size_t n = poly.corners.size();
+/// A polygon ready for scanning.
+struct Prepared {
+  std::vector<Edge> edges;
+  double ymin = 0.0, ymax = 0.0;
+  float tmin = 0.0f, tmax = 0.0f;
+};
+
+Prepared prepare(const ProjectedPolygon& poly) {
+  Prepared p;
+  const auto& c = poly.corners;
+  const std::size_t n = c.size();
+  double area = 0.0;
+  for (std::size_t i = 0; i < n; ++i) area += c[i].x * c[(i + 1) % n].y - c[(i + 1) % n].x * c[i].y;
+  const double orientation = area >= 0.0 ? 1.0 : -1.0;
+  // Flat faces carry their face tone at every corner: gradient 0.
+  auto tone = [&](const ScreenVertex& v) { return poly.smooth ? v.tone : poly.tone; };
+  p.ymin = p.ymax = c[0].y;
+  p.tmin = p.tmax = tone(c[0]);
   for (std::size_t i = 0; i < n; ++i) {
-    ScreenVertex a = poly.corners[i], b = poly.corners[(i + 1) % n];
-    if (a.y == b.y) continue;
-    if (b.y < a.y || (b.y == a.y && b.x < a.x)) std::swap(a, b);
-    const int r0 = std::max(y_begin, static_cast<int>(std::ceil(a.y - 0.5)));
-    const int r1 = std::min(y_end, static_cast<int>(std::ceil(b.y - 0.5)));
-    const double slope = (b.x - a.x) / (b.y - a.y);
-    for (int y = r0; y < r1; ++y) {
-      const double x = a.x + (y + 0.5 - a.y) * slope;
-      const auto r = static_cast<std::size_t>(y - y_begin);
-      lo[r] = std::min(lo[r], x);
-      hi[r] = std::max(hi[r], x);
+    const ScreenVertex& a = c[i];
+    const ScreenVertex& b = c[(i + 1) % n];
+    p.ymin = std::min(p.ymin, a.y), p.ymax = std::max(p.ymax, a.y);
+    p.tmin = std::min(p.tmin, tone(a)), p.tmax = std::max(p.tmax, tone(a));
+    if (a.x == b.x && a.y == b.y) continue;
+    const bool forward = std::tie(a.y, a.x) <= std::tie(b.y, b.x);
+    const ScreenVertex& s = forward ? a : b;
+    const ScreenVertex& e = forward ? b : a;
+    // Traversal direction normalized to positive area; inside is to its left.
+    const double dx = (b.x - a.x) * orientation, dy = (b.y - a.y) * orientation;
+    p.edges.push_back({s.x, s.y, e.x, e.y, tone(s), tone(e), forward ? orientation : -orientation,
+                       dy > 0.0 || (dy == 0.0 && dx > 0.0)});
+  }
+  return p;
+}
+
+/// The polygon's left and right boundary at height `yy`, with their tones. `closed`:
+/// count edges that end at yy (for extents); otherwise half-open [y0, y1) (fill rule).
+bool cross_section(const Prepared& p, double yy, bool closed, double& xl, float& tl, double& xr,
+                   float& tr) {
+  xl = std::numeric_limits<double>::infinity();
+  xr = -xl;
+  for (const Edge& e : p.edges) {
+    if (e.y0 == e.y1) continue;
+    if (yy < e.y0 || yy > e.y1 || (!closed && yy == e.y1)) continue;
+    const double f = (yy - e.y0) / (e.y1 - e.y0);
+    const double x = e.x0 + (e.x1 - e.x0) * f;
+    const float t = static_cast<float>(e.t0 + (e.t1 - e.t0) * f);
+    if (x < xl) xl = x, tl = t;
+    if (x > xr) xr = x, tr = t;
+  }
+  return xl <= xr;
+}
+
+/// The 8 × 8 samples of element (x, y) inside the polygon.
+std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+  std::uint64_t mask = 0;
+  for (int j = 0; j < samples_per_side; ++j) {
+    const double sy = y + (j + 0.5) / samples_per_side;
+    for (int i = 0; i < samples_per_side; ++i) {
+      const double sx = x + (i + 0.5) / samples_per_side;
+      bool inside = true;
+      for (const Edge& e : p.edges) {
+        const double f = ((e.x1 - e.x0) * (sy - e.y0) - (e.y1 - e.y0) * (sx - e.x0)) * e.inside_sign;
+        if (f < 0.0 || (f == 0.0 && !e.tie_inside)) {
+          inside = false;
+          break;
+        }
+      }
+      if (inside) mask |= std::uint64_t{1} << (j * samples_per_side + i);
     }
   }
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    if (!(lo[r] < hi[r])) continue;
-    const double first = std::ceil(lo[r] - 0.5), last = std::ceil(hi[r] - 0.5);
-    rows[r].first = static_cast<int>(std::clamp(first, 0.0, static_cast<double>(width)));
-    rows[r].last = static_cast<int>(std::clamp(last, 0.0, static_cast<double>(width)));
+  return mask;
+}
+
+/// One polygon on one scan line.
+struct Row {
+  std::uint32_t polygon = 0;
+  int first = 0, last = 0;            ///< elements covered (point) or touched (AA), [first, last)
+  int full_first = 0, full_last = 0;  ///< AA: elements wholly inside
+  double tone_x = 0.0;                ///< tone(x) = tone + gradient · (x + 0.5 − tone_x)
+  float tone = 0.0f, gradient = 0.0f;
+
+  [[nodiscard]] float tone_at(int x) const {
+    return tone + gradient * static_cast<float>(x + 0.5 - tone_x);
   }
+};
+
+bool point_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& row) {
+  double xl, xr;
+  float tl = 0, tr = 0;
+  if (!cross_section(p, y + 0.5, false, xl, tl, xr, tr)) return false;
+  row.polygon = polygon;
+  row.first = static_cast<int>(std::clamp(std::ceil(xl - 0.5), 0.0, static_cast<double>(width)));
+  row.last = static_cast<int>(std::clamp(std::ceil(xr - 0.5), 0.0, static_cast<double>(width)));
+  row.tone_x = xl;
+  row.tone = tl;
+  row.gradient = xr > xl ? static_cast<float>((tr - tl) / (xr - xl)) : 0.0f;
+  return row.first < row.last;
+}
+
+bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& row,
+              const std::vector<ScreenVertex>& corners) {
+  const double ya = std::max<double>(y, p.ymin), yb = std::min<double>(y + 1, p.ymax);
+  if (!(ya < yb)) return false;
+  double la, ra, lb, rb;
+  float ta = 0, tb = 0, tc = 0, td = 0;
+  if (!cross_section(p, ya, true, la, ta, ra, tb) || !cross_section(p, yb, true, lb, tc, rb, td))
+    return false;
+  double lo = std::min(la, lb), hi = std::max(ra, rb);
+  for (const ScreenVertex& c : corners)
+    if (c.y > ya && c.y < yb) lo = std::min(lo, c.x), hi = std::max(hi, c.x);
+  row.polygon = polygon;
+  row.first = static_cast<int>(std::clamp(std::floor(lo), 0.0, static_cast<double>(width)));
+  row.last = static_cast<int>(std::clamp(std::ceil(hi), 0.0, static_cast<double>(width)));
+  row.full_first = row.full_last = row.first;
+  if (ya == y && yb == y + 1) {
+    const double inner_l = std::max(la, lb), inner_r = std::min(ra, rb);
+    const int f0 = static_cast<int>(std::clamp(std::ceil(inner_l), 0.0, static_cast<double>(width)));
+    const int f1 = static_cast<int>(std::clamp(std::floor(inner_r), 0.0, static_cast<double>(width)));
+    if (f0 < f1) row.full_first = f0, row.full_last = f1;
+  }
+  // Tones from the cross-section through the element centres (or the band's middle).
+  double xl, xr;
+  float tl = 0, tr = 0;
+  const double ym = (y + 0.5 >= p.ymin && y + 0.5 <= p.ymax) ? y + 0.5 : (ya + yb) / 2;
+  if (cross_section(p, ym, true, xl, tl, xr, tr)) {
+    row.tone_x = xl;
+    row.tone = tl;
+    row.gradient = xr > xl ? static_cast<float>((tr - tl) / (xr - xl)) : 0.0f;
+  }
+  return row.first < row.last;
 }
 
 /// "Next uncovered element" per scan line: a path-compressed forest over elements, so
 /// that front-to-back writing touches each element once.
 class CoverageLine {
  public:
-  explicit CoverageLine(int width) : next_(static_cast<std::size_t>(width) + 1) {
+  explicit CoverageLine(int width) : next_(static_cast<std::size_t>(width) + 1) { reset(); }
+  void reset() {
     for (std::size_t i = 0; i < next_.size(); ++i) next_[i] = static_cast<int>(i);
   }
   int find(int x) {
@@ -82,74 +184,414 @@ class CoverageLine {
   std::vector<int> next_;
 };
 
+/// Depth along the boresight where element (x, y)'s centre ray meets the polygon's plane.
+double depth_at(const ProjectedPolygon& poly, const Camera& camera, int x, int y) {
+  const double sx = ((x + 0.5) * 2.0 / camera.width - 1.0) * camera.tan_half_h;
+  const double sy = (1.0 - (y + 0.5) * 2.0 / camera.height) * camera.tan_half_v;
+  const double denom = poly.normal.x + poly.normal.y * sx + poly.normal.z * sy;
+  const double u = denom != 0.0 ? poly.offset / denom : camera.near;
+  return u >= camera.near ? u : camera.near;
+}
+
+/// Whether polygon a, at depth ua, is in front of b at ub: nearer, or within a small
+/// tolerance and of a nearer layer (a decal on its terrain).
+bool in_front(const ProjectedPolygon& a, double ua, const ProjectedPolygon& b, double ub) {
+  const double tolerance = 1e-5 * std::max(ua, ub);
+  if (std::abs(ua - ub) <= tolerance && a.layer != b.layer) return a.layer < b.layer;
+  return ua < ub;
+}
+
+/// Scans one line; `rows` receives the line's rows of each polygon in `bucket`.
+class LineScanner {
+ public:
+  LineScanner(const View& view, const Camera& camera, bool antialias,
+              const std::vector<Prepared>& prepared)
+      : view_(view),
+        camera_(camera),
+        antialias_(antialias),
+        prepared_(prepared),
+        coverage_(camera.width),
+        mask_(static_cast<std::size_t>(camera.width)),
+        weight_(static_cast<std::size_t>(camera.width)),
+        pending_(static_cast<std::size_t>(camera.width), none) {}
+
+  void scan(int y, const std::vector<std::uint32_t>& bucket,
+            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& out) {
+    out.clear();
+    if (antialias_) {
+      std::fill(mask_.begin(), mask_.end(), 0);
+      std::fill(weight_.begin(), weight_.end(), 0.0f);
+      std::fill(pending_.begin(), pending_.end(), none);
+    } else {
+      coverage_.reset();
+    }
+    std::size_t i = 0;
+    while (i < bucket.size()) {
+      const std::uint32_t unit = unit_of[bucket[i]];
+      std::size_t j = i;
+      while (j < bucket.size() && unit_of[bucket[j]] == unit) ++j;
+      rows_.clear();
+      for (std::size_t k = i; k < j; ++k) {
+        Row row;
+        const std::uint32_t p = bucket[k];
+        const bool touched = antialias_
+                                 ? band_row(prepared_[p], p, y, camera_.width, row, view_.polygons[p].corners)
+                                 : point_row(prepared_[p], p, y, camera_.width, row);
+        if (touched) rows_.push_back(row);
+      }
+      const bool by_depth = view_.units[unit].by_depth && rows_.size() > 1;
+      if (antialias_)
+        by_depth ? aa_by_depth(y, out) : aa_in_order(y, out);
+      else
+        by_depth ? point_by_depth(y, out) : point_in_order(out);
+      i = j;
+    }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Span& a, const Span& b) { return a.first < b.first; });
+  }
+
+ private:
+  void point_in_order(std::vector<Span>& out) {
+    for (const Row& row : rows_) {
+      int x = coverage_.find(row.first);
+      while (x < row.last) {
+        const int start = x;
+        while (x < row.last && coverage_.find(x) == x) coverage_.cover(x++);
+        out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
+        x = coverage_.find(x);
+      }
+    }
+  }
+
+  void point_by_depth(int y, std::vector<Span>& out) {
+    int lo = camera_.width, hi = 0;
+    for (const Row& r : rows_) lo = std::min(lo, r.first), hi = std::max(hi, r.last);
+    best_.assign(static_cast<std::size_t>(hi - lo), Best{});
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Row& row = rows_[r];
+      const ProjectedPolygon& poly = view_.polygons[row.polygon];
+      for (int x = coverage_.find(row.first); x < row.last; x = coverage_.find(x + 1)) {
+        const double u = depth_at(poly, camera_, x, y);
+        Best& b = best_[static_cast<std::size_t>(x - lo)];
+        if (b.row < 0 || in_front(poly, u, view_.polygons[rows_[static_cast<std::size_t>(b.row)].polygon], b.u))
+          b = {static_cast<int>(r), u};
+      }
+    }
+    int x = lo;
+    while (x < hi) {
+      const int r = best_[static_cast<std::size_t>(x - lo)].row;
+      if (r < 0) {
+        ++x;
+        continue;
+      }
+      const int start = x;
+      while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) coverage_.cover(x++);
+      const Row& row = rows_[static_cast<std::size_t>(r)];
+      out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
+    }
+  }
+
+  /// Adds a polygon's share of element (x, y): `area` of it inside (1: wholly inside).
+  /// Sample masks are needed only where two polygons share an element partly, so they
+  /// are computed then: the first partial polygon of an element is kept pending.
+  void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
+    const auto k = static_cast<std::size_t>(x);
+    if (weight_[k] >= 1.0f) return;
+    const bool whole = area >= 1.0;
+    std::uint64_t samples = all_samples;
+    float w;
+    if (whole) {
+      w = 1.0f - weight_[k];
+    } else if (weight_[k] == 0.0f) {
+      w = static_cast<float>(area);  // nothing nearer here: the exact area
+      pending_[k] = row.polygon;
+      samples = 0;
+    } else {
+      if (pending_[k] != none) {
+        mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
+        pending_[k] = none;
+      }
+      samples = sample_mask(prepared_[row.polygon], x, y);
+      const int drawn = std::popcount(samples);
+      // The polygon's exact area, reduced by the share of its samples nearer polygons
+      // hold; a sliver between samples keeps its area (capped below by what is left).
+      w = drawn > 0 ? static_cast<float>(area) * static_cast<float>(std::popcount(samples & ~mask_[k])) /
+                          static_cast<float>(drawn)
+                    : static_cast<float>(area);
+      w = std::min(w, 1.0f - weight_[k]);
+    }
+    if (whole) pending_[k] = none;
+    mask_[k] |= samples;
+    if (whole) weight_[k] = 1.0f;
+    else weight_[k] += w;
+    if (w <= 0.0f) return;
+    const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
+    // Whole, previously empty elements next to each other form one span.
+    if (w == 1.0f && !out.empty()) {
+      Span& last = out.back();
+      if (last.coverage == 1.0f && last.polygon == row.polygon && last.first + last.count == x) {
+        ++last.count;
+        return;
+      }
+    }
+    out.push_back({x, 1, w == 1.0f ? row.tone_at(x) : tone, row.gradient, row.polygon, w});
+  }
+
+  void aa_row(const Row& row, int y, std::vector<Span>& out) {
+    const ProjectedPolygon& poly = view_.polygons[row.polygon];
+    for (int x = row.first; x < row.last; ++x) {
+      if (x >= row.full_first && x < row.full_last) {
+        add_fragment(row, x, y, 1.0, out);
+      } else {
+        const double area = element_coverage(poly.corners, x, y);
+        if (area > 0.0) add_fragment(row, x, y, area, out);
+      }
+    }
+  }
+
+  void aa_in_order(int y, std::vector<Span>& out) {
+    for (const Row& row : rows_) aa_row(row, y, out);
+  }
+
+  void aa_by_depth(int y, std::vector<Span>& out) {
+    entries_.clear();
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+      for (int x = rows_[r].first; x < rows_[r].last; ++x)
+        entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
+    std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
+      if (a.x != b.x) return a.x < b.x;
+      return in_front(view_.polygons[rows_[a.row].polygon], a.u, view_.polygons[rows_[b.row].polygon], b.u);
+    });
+    for (const Entry& e : entries_) {
+      const Row& row = rows_[e.row];
+      if (e.x >= row.full_first && e.x < row.full_last) {
+        add_fragment(row, e.x, y, 1.0, out);
+      } else {
+        const double area = element_coverage(view_.polygons[row.polygon].corners, e.x, y);
+        if (area > 0.0) add_fragment(row, e.x, y, area, out);
+      }
+    }
+  }
+
+  struct Best {
+    int row = -1;
+    double u = 0.0;
+  };
+  struct Entry {
+    int x;
+    double u;
+    std::size_t row;
+  };
+
+  const View& view_;
+  const Camera& camera_;
+  bool antialias_;
+  const std::vector<Prepared>& prepared_;
+  CoverageLine coverage_;
+  std::vector<std::uint64_t> mask_;
+  std::vector<float> weight_;
+  static constexpr std::uint32_t none = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
+  std::vector<Row> rows_;
+  std::vector<Best> best_;
+  std::vector<Entry> entries_;
+};
+
 }  // namespace
 
-VideoAssembler assemble(const View& view, int width, int height) {
+double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) {
+  // Clip to the element's square (Sutherland–Hodgman), then the shoelace area. A
+  // convex n-gon clipped by four lines has at most n + 4 corners.
+  constexpr std::size_t capacity = 64;
+  if (corners.size() + 4 > capacity) return 0.0;
+  dvec2 buffer[2][capacity];
+  std::size_t n = corners.size();
+  for (std::size_t i = 0; i < n; ++i) buffer[0][i] = {corners[i].x, corners[i].y};
+  const double bounds[4] = {static_cast<double>(x), static_cast<double>(x + 1), static_cast<double>(y),
+                            static_cast<double>(y + 1)};
+  int from = 0;
+  for (int side = 0; side < 4 && n >= 3; ++side) {
+    const int axis = side / 2;
+    const bool keep_above = side % 2 == 0;
+    const double limit = bounds[side];
+    const dvec2* in = buffer[from];
+    dvec2* out = buffer[1 - from];
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const dvec2& a = in[i];
+      const dvec2& b = in[(i + 1) % n];
+      const bool ia = keep_above ? a[axis] >= limit : a[axis] <= limit;
+      const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
+      if (ia) out[m++] = a;
+      if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
+    }
+    n = m;
+    from = 1 - from;
+  }
+  double area = 0.0;
+  const dvec2* poly = buffer[from];
+  for (std::size_t i = 0; n >= 3 && i < n; ++i) {
+    const dvec2& a = poly[i];
+    const dvec2& b = poly[(i + 1) % n];
+    area += a.x * b.y - b.x * a.y;
+  }
+  return std::min(1.0, std::abs(area) / 2.0);
+}
+
+namespace {
+
+/// exp2(x) for x <= 0 in float, branch-free so that span loops vectorize: 2^i by the
+/// exponent bits, 2^f on [0, 1) by a degree-6 polynomial (relative error < 2e-7).
+inline float exp2_nonpositive(float x) {
+  x = std::max(x, -126.0f);
+  // floor without a library call (x <= 0: truncation rounds up, so step down when inexact)
+  const int truncated = static_cast<int>(x);
+  const int i = truncated - static_cast<int>(x < static_cast<float>(truncated));
+  const float f = x - static_cast<float>(i);
+  const float p =
+      1.0f + f * (0.693147182f + f * (0.240226507f + f * (0.0555041086f +
+      f * (0.00961812911f + f * (0.00133335581f + f * 0.000154035304f)))));
+  const std::int32_t bits = (i + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+}  // namespace
+
+VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) {
+  const int width = camera.width, height = camera.height;
   VideoAssembler vas;
   vas.width = width;
   vas.height = height;
   vas.lines.resize(static_cast<std::size_t>(height));
-  // Bucket each polygon's extents by scan line, keeping priority order within a line.
-  struct Entry {
-    std::uint32_t polygon;
-    Extent extent;
-  };
-  std::vector<std::vector<Entry>> buckets(static_cast<std::size_t>(height));
-  std::vector<Extent> rows;
-  for (std::uint32_t p = 0; p < view.polygons.size(); ++p) {
-    int y0 = 0;
-    polygon_extents(view.polygons[p], width, height, y0, rows);
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      if (rows[r].first < rows[r].last)
-        buckets[static_cast<std::size_t>(y0) + r].push_back({p, rows[r]});
+
+  // A view built by hand (tests) may have no units: then one unit per polygon.
+  View with_units;
+  const View* v = &view;
+  if (view.units.empty() && !view.polygons.empty()) {
+    with_units.polygons = view.polygons;
+    for (std::uint32_t p = 0; p < view.polygons.size(); ++p) with_units.units.push_back({p, 1, false});
+    v = &with_units;
   }
-  for (int y = 0; y < height; ++y) {
-    CoverageLine coverage(width);
-    std::vector<Span>& line = vas.lines[static_cast<std::size_t>(y)];
-    for (const Entry& e : buckets[static_cast<std::size_t>(y)]) {
-      const ProjectedPolygon& poly = view.polygons[e.polygon];
-      int x = coverage.find(e.extent.first);
-      while (x < e.extent.last) {
-        const int start = x;
-        while (x < e.extent.last && coverage.find(x) == x) coverage.cover(x++);
-        // Flat-shaded faces carry no gradient; curved faces (vertex tones) will.
-        line.push_back({start, x - start, poly.tone, 0.0f, e.polygon});
-        x = coverage.find(x);
-      }
-    }
-    std::sort(line.begin(), line.end(),
-              [](const Span& a, const Span& b) { return a.first < b.first; });
+  // Which unit each polygon belongs to; each polygon bucketed by the lines it touches,
+  // in priority order.
+  std::vector<std::uint32_t> unit_of(v->polygons.size(), 0);
+  for (std::uint32_t u = 0; u < v->units.size(); ++u)
+    for (std::uint32_t p = v->units[u].first; p < v->units[u].first + v->units[u].count; ++p)
+      unit_of[p] = u;
+
+  std::vector<Prepared> prepared;
+  prepared.reserve(v->polygons.size());
+  std::vector<std::vector<std::uint32_t>> buckets(static_cast<std::size_t>(height));
+  for (std::uint32_t p = 0; p < v->polygons.size(); ++p) {
+    prepared.push_back(prepare(v->polygons[p]));
+    const Prepared& pp = prepared.back();
+    const int y0 = antialias ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
+    const int y1 = antialias ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
+    for (int y = std::max(0, y0); y < std::min(height, y1); ++y) buckets[static_cast<std::size_t>(y)].push_back(p);
   }
+  LineScanner scanner(*v, camera, antialias, prepared);
+  for (int y = 0; y < height; ++y)
+    scanner.scan(y, buckets[static_cast<std::size_t>(y)], unit_of, vas.lines[static_cast<std::size_t>(y)]);
   return vas;
 }
 
+FaceIdImage visible_faces(const VideoAssembler& vas, const View& view) {
+  FaceIdImage out(vas.width, vas.height, no_face);
+  for (int y = 0; y < vas.height; ++y)
+    for (const Span& span : vas.lines[static_cast<std::size_t>(y)])
+      std::fill(out.row(y) + span.first, out.row(y) + span.first + span.count,
+                view.polygons[span.polygon].face);
+  return out;
+}
+
 ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& camera,
-                 const Conditions& conditions) {
+                 const Conditions& conditions, FogMode fog) {
   const float inf = std::numeric_limits<float>::infinity();
-  ToneFrame out{ToneImage(vas.width, vas.height, static_cast<float>(conditions.sky_tone)),
-                DepthImage(vas.width, vas.height, inf), FaceIdImage(vas.width, vas.height, no_face)};
-  const double fog_tone = conditions.fog.tone;
-  const double half = conditions.fog.half_distance;
-  for (int y = 0; y < vas.height; ++y) {
-    // Station point direction of the element centre: (1, sx, sy).
-    const double sy = (1.0 - (y + 0.5) * 2.0 / vas.height) * camera.tan_half_v;
+  const int w = vas.width, h = vas.height;
+  ToneFrame out{ToneImage(w, h, static_cast<float>(conditions.sky_tone)), DepthImage(w, h, inf),
+                FaceIdImage(w, h, no_face), Image<float>(w, h, 0.0f)};
+  const bool fogged = std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
+  // F = exp(−k·d) = 2^(−d / half_distance).
+  const float per_metre = fogged ? static_cast<float>(1.0 / conditions.fog.half_distance) : 0.0f;
+  const auto fog_tone = static_cast<float>(conditions.fog.tone);
+  const auto sky = static_cast<float>(conditions.sky_tone);
+  const auto near = static_cast<float>(camera.near);
+  const float dsx = static_cast<float>(2.0 * camera.tan_half_h / w);
+  std::vector<float> acc_tone(static_cast<std::size_t>(w)), acc_weight(static_cast<std::size_t>(w)),
+      best_weight(static_cast<std::size_t>(w));
+
+  for (int y = 0; y < h; ++y) {
+    const float sy = static_cast<float>((1.0 - (y + 0.5) * 2.0 / h) * camera.tan_half_v);
+    float* tone_row = out.tone.row(y);
+    float* depth_row = out.depth.row(y);
+    unsigned* face_row = out.face.row(y);
+    float* cover_row = out.coverage.row(y);
+    bool fragments = false;
     for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
       const ProjectedPolygon& poly = view.polygons[span.polygon];
-      for (int i = 0; i < span.count; ++i) {
-        const int x = span.first + i;
-        const double sx = ((x + 0.5) * 2.0 / vas.width - 1.0) * camera.tan_half_h;
-        // Depth along the boresight where the element's ray meets the face's plane.
-        const double denom = poly.normal.x + poly.normal.y * sx + poly.normal.z * sy;
-        double u = denom != 0.0 ? poly.offset / denom : camera.near;
-        if (!(u >= camera.near)) u = camera.near;  // edge-on or numerically behind: nearest
-        const double distance = u * std::sqrt(1.0 + sx * sx + sy * sy);
-        const double tone = span.tone + span.gradient * static_cast<float>(i);
-        const double fogged = fog_tone + (tone - fog_tone) * fog_factor(distance, half);
-        const std::size_t k = out.tone.index(x, y);
-        out.tone.pixels[k] = static_cast<float>(fogged);
-        out.depth.pixels[k] = static_cast<float>(distance);
-        out.face.pixels[k] = poly.face;
+      const auto nx = static_cast<float>(poly.normal.x), ny = static_cast<float>(poly.normal.y),
+                 nz = static_cast<float>(poly.normal.z), offset = static_cast<float>(poly.offset);
+      const float sx0 = static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
+      // Distance of element i of the span: u from the face's plane, times the ray's length.
+      auto distance = [&](int i) {
+        const float sx = sx0 + dsx * static_cast<float>(i);
+        const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
+        return u * std::sqrt(1.0f + sx * sx + sy * sy);
+      };
+      if (span.coverage < 1.0f) {
+        // An edge fragment: accumulate, resolved when the line is done.
+        const auto k = static_cast<std::size_t>(span.first);
+        const float d = distance(0);
+        const float f = exp2_nonpositive(-d * per_metre);
+        if (!fragments) {
+          std::fill(acc_tone.begin(), acc_tone.end(), 0.0f);
+          std::fill(acc_weight.begin(), acc_weight.end(), 0.0f);
+          std::fill(best_weight.begin(), best_weight.end(), 0.0f);
+          fragments = true;
+        }
+        acc_tone[k] += span.coverage * (fog_tone + (span.tone - fog_tone) * f);
+        acc_weight[k] += span.coverage;
+        if (span.coverage > best_weight[k]) {
+          best_weight[k] = span.coverage;
+          face_row[k] = poly.face;
+          depth_row[k] = d;
+        }
+        continue;
       }
+      float* __restrict t = tone_row + span.first;
+      float* __restrict dd = depth_row + span.first;
+      const int n = span.count;
+      if (fog == FogMode::per_span_linear && n > 1) {
+        const float d0 = distance(0), d1 = distance(n - 1);
+        const float f0 = exp2_nonpositive(-d0 * per_metre), f1 = exp2_nonpositive(-d1 * per_metre);
+        const float df = (f1 - f0) / static_cast<float>(n - 1);
+        for (int i = 0; i < n; ++i) {
+          const float tone = span.tone + span.gradient * static_cast<float>(i);
+          t[i] = fog_tone + (tone - fog_tone) * (f0 + df * static_cast<float>(i));
+          dd[i] = distance(i);
+        }
+      } else {
+        for (int i = 0; i < n; ++i) {
+          const float sx = sx0 + dsx * static_cast<float>(i);
+          const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
+          const float d = u * std::sqrt(1.0f + sx * sx + sy * sy);
+          const float tone = span.tone + span.gradient * static_cast<float>(i);
+          t[i] = fog_tone + (tone - fog_tone) * exp2_nonpositive(-d * per_metre);
+          dd[i] = d;
+        }
+      }
+      std::fill(face_row + span.first, face_row + span.first + n, poly.face);
+      std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
+    }
+    if (!fragments) continue;
+    for (int x = 0; x < w; ++x) {
+      const auto k = static_cast<std::size_t>(x);
+      if (acc_weight[k] <= 0.0f) continue;
+      const float covered = std::min(acc_weight[k], 1.0f);
+      tone_row[x] = acc_tone[k] + (1.0f - covered) * sky;
+      cover_row[x] = covered;
     }
   }
   return out;

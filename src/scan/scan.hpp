@@ -2,17 +2,35 @@
 /// Frame 3: from projected polygons in priority order to one scan line at a time.
 ///
 /// `assemble` builds the Video Assembler (VAS): for each scan line an ordered list of
-/// spans (first element, element count, tone, tonal gradient, face), written front to
-/// back so that an element already covered is never written again. Coverage is point
-/// sampled at pixel centres (x + 0.5, y + 0.5) under a top-left fill rule: a centre on
-/// a polygon's left or top edge is inside, on its right or bottom edge outside, so
-/// polygons sharing an edge cover each pixel along it exactly once.
+/// spans (first element, element count, tone, tonal gradient, polygon, coverage),
+/// written front to back so that an element already covered is never written again.
+/// Tones are interpolated down the polygon's edges from its corner tones and along the
+/// span by the gradient (the seed's curvature simulation; flat faces have gradient 0).
+///
+/// Two sampling modes:
+/// - point sampled: an element belongs to a polygon when its centre (x + 0.5, y + 0.5)
+///   does, under a top-left fill rule — a centre on a left or top edge is inside, on a
+///   right or bottom edge outside — so polygons sharing an edge cover every element
+///   along it exactly once. This is the mode the Embree cross-check compares.
+/// - anti-aliased: elements wholly inside a polygon are spans of coverage 1; elements
+///   on its edges get fragments (count 1) whose coverage is the exact area of the
+///   polygon inside the element, reduced by what nearer polygons already cover there
+///   as told by 8×8 sub-element sample masks (the A-buffer's rule): two faces sharing
+///   an edge have complementary masks and areas that sum to 1, so no background
+///   shows through the seam. An element's coverages never sum to more than 1; the
+///   rest is sky.
+///
+/// Priority units marked `by_depth` (clusters the priority list cannot order) are
+/// resolved by depth: among the unit's polygons each element goes to the nearest one
+/// at the element's centre, so spans split where the polygons' depths cross (the
+/// effect of Watkins' scan-line algorithm, at element resolution).
 ///
 /// `expand` turns the VAS into images, as the seed's video generation does: the tone
 /// listed for the first element, incremented by the gradient for each next element.
-/// It adds the per-pixel distance from the sensor (exact, from the face's plane) and
-/// fog:  tone → fog + (tone − fog) · exp(−k·d),  k = ln 2 / half_distance.
-/// Elements no face covers show the sky tone, depth infinity and face `no_face`.
+/// It adds each element's distance from the sensor (from the face's plane) and fog:
+/// tone → fog + (tone − fog) · exp(−k·d), k = ln 2 / half_distance — exact per element,
+/// or exact at span ends and linear in between. Elements no face covers show the sky
+/// tone, depth infinity and face `no_face`.
 #include <cstdint>
 #include <vector>
 
@@ -23,11 +41,12 @@
 namespace aeoss {
 
 struct Span {
-  int first = 0;         ///< first element
-  int count = 0;         ///< elements
-  float tone = 0.0f;     ///< tone of the first element
-  float gradient = 0.0f; ///< tone change per element
+  int first = 0;          ///< first element
+  int count = 0;          ///< elements
+  float tone = 0.0f;      ///< tone of the first element, before fog
+  float gradient = 0.0f;  ///< tone change per element
   std::uint32_t polygon = 0;  ///< index into View::polygons
+  float coverage = 1.0f;  ///< share of each element this span covers (< 1: an edge fragment)
 };
 
 struct VideoAssembler {
@@ -38,15 +57,22 @@ struct VideoAssembler {
 
 struct ToneFrame {
   ToneImage tone;
-  DepthImage depth;
-  FaceIdImage face;
+  DepthImage depth;      ///< distance of the (most-covering) face, metres
+  FaceIdImage face;      ///< the face covering the element's centre (point) or most of it (AA)
+  Image<float> coverage; ///< share of the element covered by faces (0 sky … 1)
 };
 
-VideoAssembler assemble(const View& view, int width, int height);
+VideoAssembler assemble(const View& view, const Camera& camera, bool antialias = false);
 ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& camera,
-                 const Conditions& conditions);
+                 const Conditions& conditions, FogMode fog = FogMode::exact);
+
+/// Face ids alone from a point-sampled VAS (no tones, no fog).
+FaceIdImage visible_faces(const VideoAssembler& vas, const View& view);
 
 /// The fog factor F = exp(−k·d) with k = ln 2 / half_distance (1: no fog).
 double fog_factor(double distance, double half_distance);
+
+/// Exact area of a convex screen polygon inside the element (x, y) — its unit square.
+double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y);
 
 }  // namespace aeoss

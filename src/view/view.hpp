@@ -1,52 +1,84 @@
 #pragma once
-/// Frame 2: from the environment, its face tones and a camera to clipped, projected
+/// Frame 2: from the environment, its tones and a camera to clipped, projected
 /// polygons in priority order (nearest first) — the seed's edge control words.
 ///
-/// Per face: cull it if its back is to the sensor; transform its corners into station
-/// point coordinates (u boresight, v right, w up; double precision); clip against the
-/// near plane u = near and the four window planes |v| <= u·tan_half_h,
-/// |w| <= u·tan_half_v (Sutherland–Hodgman, before any division, so corners behind the
-/// sensor or with infinite tangents never reach the projection; the cut edges are the
-/// seed's pseudo edges); drop it if nothing is left; project to pixel coordinates
+/// Per cluster: cull it whole if its bounds lie outside the view volume. Per object:
+/// drop it if its projected size (bounding-sphere diameter in elements) is below
+/// `ViewOptions::min_object_pixels` (terrain is never dropped). Per face: cull it if
+/// its back is to the sensor; transform its corners into station point coordinates
+/// (u boresight, v right, w up; double precision); clip against the near plane
+/// u = near and the four window planes |v| <= u·tan_half_h, |w| <= u·tan_half_v
+/// (Sutherland–Hodgman, before any division, so corners behind the sensor or with
+/// infinite tangents never reach the projection; the cut edges are the seed's pseudo
+/// edges; corner tones are interpolated along the cut edges); drop it if nothing is
+/// left; project to pixel coordinates
 ///     x = (v/u / tan_half_h + 1) · width / 2,   y = (1 − w/u / tan_half_v) · height / 2
 /// (pixel (0,0) top-left, centres at +0.5).
 ///
-/// Priority: objects by layer (solids, then decals, then terrain), then by distance
-/// from the sensor to the object's centroid; an object's front faces cannot overlap
-/// (convex solids), so their order within the object is free.
+/// Priority: objects by layer (solids, then decals, then terrain), within a layer by
+/// the environment's separating-plane tree over clusters (the side of each plane the
+/// sensor is on decides which subtree comes first), then by distance from the sensor
+/// to the cluster's centroid, then to the object's. A convex solid's front faces do
+/// not overlap, so their order within an object is free.
+///
+/// Where the list cannot be trusted — two solid clusters no plane separates (same
+/// leaf of the tree, or no tree) that overlap on screen and in depth, or a pair the
+/// compiler reported as interpenetrating — the run of the list from the first to the
+/// last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage resolves
+/// it by comparing depths along the spans.
 #include <cstdint>
 #include <vector>
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "illuminate/illuminate.hpp"
 
 namespace aeoss {
 
 struct ScreenVertex {
-  double x = 0.0;  ///< pixels, right
-  double y = 0.0;  ///< pixels, down
+  double x = 0.0;     ///< pixels, right
+  double y = 0.0;     ///< pixels, down
+  float tone = 0.0f;  ///< corner tone (equal to the face tone on flat faces)
 };
 
 struct ProjectedPolygon {
   std::vector<ScreenVertex> corners;  ///< convex, in order
   std::uint32_t face = 0;
   std::uint32_t object = 0;
-  float tone = 0.0f;
+  Layer layer = Layer::solid;
+  float tone = 0.0f;    ///< the face tone
+  bool smooth = false;  ///< corner tones differ: interpolate (curvature)
   /// The face's plane in station point coordinates: dot(normal, (u, v, w)) == offset.
   dvec3 normal{0.0};
   double offset = 0.0;
 };
 
+/// A run of the priority list that the scan stage draws as one unit.
+struct PriorityUnit {
+  std::uint32_t first = 0;  ///< first polygon
+  std::uint32_t count = 0;
+  bool by_depth = false;    ///< resolve its polygons by depth, not by list order
+};
+
 struct ViewStats {
-  int faces = 0;            ///< faces in the environment
-  int kept = 0;             ///< faces that reach the scan stage
-  int culled_back = 0;      ///< back to the sensor
-  int culled_outside = 0;   ///< nothing left after clipping to the view volume
+  int faces = 0;           ///< faces in the environment
+  int kept = 0;            ///< faces that reach the scan stage
+  int culled_back = 0;     ///< back to the sensor
+  int culled_outside = 0;  ///< nothing left after clipping to the view volume
+  int culled_cluster = 0;  ///< faces of clusters wholly outside the view volume
+  int dropped = 0;         ///< faces of objects below the projected-size threshold
+  int depth_units = 0;     ///< priority units resolved by depth
 };
 
 struct View {
   std::vector<ProjectedPolygon> polygons;  ///< priority order, nearest first
+  std::vector<PriorityUnit> units;         ///< covering `polygons` in order
   ViewStats stats;
+};
+
+struct ViewOptions {
+  double min_object_pixels = 0.0;  ///< 0: keep every object
+  bool resolve_depth = true;       ///< false: trust the priority list everywhere
 };
 
 /// Station point coordinates (u, v, w) of an ENU point.
@@ -54,6 +86,11 @@ dvec3 to_station(const Camera& camera, const dvec3& enu);
 /// Pixel position of a station point coordinate with u > 0.
 ScreenVertex project(const Camera& camera, const dvec3& station);
 
-View build_view(const Environment& env, const std::vector<float>& face_tones, const Camera& camera);
+View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
+                const ViewOptions& options = {});
+
+/// Flat tones only (one per face): for callers without curvature.
+View build_view(const Environment& env, const std::vector<float>& face_tones, const Camera& camera,
+                const ViewOptions& options = {});
 
 }  // namespace aeoss

@@ -16,9 +16,9 @@ TEST_CASE("Embree and the scan-line renderer agree on the tiny scene", "[raycast
   const RayCaster caster(env);
   for (int f = 1; f <= path.frame_count; ++f) {
     const FrameSpec spec = frame_spec(path, env, f);
-    const View view = build_view(env, face_tones(env, spec.conditions), spec.camera);
+    const View view = build_view(env, scene_tones(env, spec.conditions), spec.camera);
     const ToneFrame frame =
-        expand(assemble(view, spec.camera.width, spec.camera.height), view, spec.camera, spec.conditions);
+        expand(assemble(view, spec.camera, false), view, spec.camera, spec.conditions);
     const Visibility seen = caster.cast(spec.camera);
     CHECK(face_agreement(frame.face, seen.face) >= 0.99);
     // Where both see the same face, both measure the same distance.

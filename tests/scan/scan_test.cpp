@@ -43,7 +43,7 @@ TEST_CASE("polygons sharing an edge cover every pixel exactly once", "[scan][fil
   for (int i = 0; i < 11; ++i) {
     View view;
     view.polygons.push_back(screen_polygon({centre, ring[i], ring[(i + 1) % 11]}, 0, 10.0));
-    const VideoAssembler vas = assemble(view, w, h);
+    const VideoAssembler vas = assemble(view, test_camera(w, h));
     for (int y = 0; y < h; ++y)
       for (const Span& s : vas.lines[y])
         for (int x = s.first; x < s.first + s.count; ++x) ++count[y * w + x];
@@ -51,7 +51,7 @@ TEST_CASE("polygons sharing an edge cover every pixel exactly once", "[scan][fil
   // Drawn as one convex polygon, the ring gives the union; every pixel of it once.
   View whole;
   whole.polygons.push_back(screen_polygon(ring, 0, 10.0));
-  const VideoAssembler all = assemble(whole, w, h);
+  const VideoAssembler all = assemble(whole, test_camera(w, h));
   std::vector<int> inside(w * h, 0);
   for (int y = 0; y < h; ++y)
     for (const Span& s : all.lines[y])
@@ -69,7 +69,7 @@ TEST_CASE("the Video Assembler writes front to back and never twice", "[scan]") 
   View view;
   view.polygons.push_back(screen_polygon({{10, 10}, {30, 10}, {30, 30}, {10, 30}}, 1, 5.0));
   view.polygons.push_back(screen_polygon({{0, 0}, {40, 0}, {40, 40}, {0, 40}}, 2, 50.0));
-  const VideoAssembler vas = assemble(view, 40, 40);
+  const VideoAssembler vas = assemble(view, test_camera(40, 40));
   const auto& line = vas.lines[20];
   REQUIRE(line.size() == 3);  // far, near, far
   CHECK(line[0].first == 0);
@@ -92,7 +92,7 @@ TEST_CASE("fog at the half distance moves a tone halfway to the fog tone", "[sca
   view.polygons[0].tone = 200.0f;
   Conditions c;
   c.fog = {100.0, 1000.0};
-  const ToneFrame frame = expand(assemble(view, 21, 21), view, camera, c);
+  const ToneFrame frame = expand(assemble(view, camera), view, camera, c);
   CHECK(frame.depth.at(10, 10) == Approx(1000.0));
   CHECK(std::abs(frame.tone.at(10, 10) - 150.0) <= 0.5);
   // Off-axis elements are farther, so fogged more.
@@ -105,7 +105,7 @@ TEST_CASE("elements no face covers show the sky", "[scan]") {
   const View view;
   Conditions c;
   c.sky_tone = 42.0;
-  const ToneFrame frame = expand(assemble(view, 8, 8), view, camera, c);
+  const ToneFrame frame = expand(assemble(view, camera), view, camera, c);
   for (float t : frame.tone.pixels) CHECK(t == 42.0f);
   for (unsigned f : frame.face.pixels) CHECK(f == no_face);
 }

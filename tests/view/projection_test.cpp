@@ -51,7 +51,7 @@ TEST_CASE("a box at a known place covers the pixel rectangle the tangents predic
   const View view = build_view(s.env, face_tones(s.env, c), s.camera);
   CHECK(view.stats.kept == 1);          // only the south face is seen
   CHECK(view.stats.culled_back == 5);
-  const ToneFrame frame = expand(assemble(view, 200, 150), view, s.camera, c);
+  const ToneFrame frame = expand(assemble(view, s.camera), view, s.camera, c);
   int x0 = 1000, x1 = -1, y0 = 1000, y1 = -1;
   for (int y = 0; y < 150; ++y)
     for (int x = 0; x < 200; ++x)
@@ -72,5 +72,32 @@ TEST_CASE("faces behind the sensor are clipped away, not projected", "[view]") {
   s.camera.axes = dmat3(dvec3(0, -1, 0), dvec3(-1, 0, 0), dvec3(0, 0, 1));  // looking south
   const View view = build_view(s.env, std::vector<float>(s.env.faces.size(), 100.0f), s.camera);
   CHECK(view.polygons.empty());
+  CHECK(view.stats.culled_cluster == 6);  // culled by its bounds before any face is touched
+}
+
+TEST_CASE("a face reaching behind the sensor is clipped before division", "[view]") {
+  // Ground under and around a camera 10 m up looking north along the horizon: corners
+  // behind the sensor (u < 0) and on its eye plane (u = 0) must never be divided by.
+  Environment env;
+  env.objects.push_back({"ground", {}, Layer::terrain});
+  SolidBuilder out(env, 0, {}, "ground");
+  out.add_face({{-1000, 0, 0}, {1000, 0, 0}, {1000, 1000, 0}, {-1000, 1000, 0}}, FourTones{});
+  out.add_face({{-1000, -1000, 0}, {1000, -1000, 0}, {1000, 0, 0}, {-1000, 0, 0}}, FourTones{});
+  finish_object(env, 0);
+  Camera c;
+  c.position = {0.0, 0.0, 10.0};
+  c.axes = dmat3(dvec3(0, 1, 0), dvec3(1, 0, 0), dvec3(0, 0, 1));
+  c.tan_half_h = c.tan_half_v = 0.5;
+  c.width = c.height = 64;
+  c.near = 1.0;
+  const View view = build_view(env, std::vector<float>(2, 100.0f), c);
+  REQUIRE(view.polygons.size() == 1);  // the southern face lies wholly behind the near plane
   CHECK(view.stats.culled_outside == 1);
+  for (const ScreenVertex& v : view.polygons[0].corners) {
+    CHECK(std::isfinite(v.x));
+    CHECK(v.x >= -1e-9);
+    CHECK(v.x <= 64 + 1e-9);
+    CHECK(v.y >= 32 - 1e-9);  // ground is below the horizon (the image's middle row)
+    CHECK(v.y <= 64 + 1e-9);
+  }
 }

@@ -1,0 +1,189 @@
+// Anti-aliased coverage, Gouraud tones and the fog modes, against exact geometry.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "scan/scan.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+Camera camera(int w, int h) {
+  Camera c;
+  c.width = w;
+  c.height = h;
+  c.tan_half_h = c.tan_half_v = 0.5;
+  c.near = 0.1;
+  return c;
+}
+
+ProjectedPolygon polygon(std::vector<ScreenVertex> corners, std::uint32_t face, float tone = 100.0f) {
+  ProjectedPolygon p;
+  p.corners = std::move(corners);
+  p.face = face;
+  p.tone = tone;
+  p.normal = {-1.0, 0.0, 0.0};  // the plane u = 10 facing the sensor
+  p.offset = -10.0;
+  return p;
+}
+
+/// Coverage per element from the VAS: the sum of its spans' coverages.
+std::vector<double> coverage(const VideoAssembler& vas) {
+  std::vector<double> c(static_cast<std::size_t>(vas.width * vas.height), 0.0);
+  for (int y = 0; y < vas.height; ++y)
+    for (const Span& s : vas.lines[static_cast<std::size_t>(y)])
+      for (int x = s.first; x < s.first + s.count; ++x) c[static_cast<std::size_t>(y * vas.width + x)] += s.coverage;
+  return c;
+}
+
+/// Independent reference: the area of the half plane n·p <= d inside the unit square
+/// at (x, y), by integrating the covered length of 4096 thin horizontal strips exactly.
+double half_plane_area(double nx, double ny, double d, int x, int y) {
+  const int strips = 4096;
+  double area = 0.0;
+  for (int i = 0; i < strips; ++i) {
+    const double py = y + (i + 0.5) / strips;
+    double lo = x, hi = x + 1;
+    if (std::abs(nx) < 1e-15) {
+      if (ny * py > d) continue;
+    } else {
+      const double xc = (d - ny * py) / nx;  // n·p = d on this strip
+      if (nx > 0) hi = std::min(hi, xc);
+      else lo = std::max(lo, xc);
+    }
+    area += std::max(0.0, hi - lo) / strips;
+  }
+  return area;
+}
+
+}  // namespace
+
+TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[scan][aa]") {
+  const int w = 48, h = 48;
+  double total_error = 0.0;
+  int edge_pixels = 0;
+  for (int a = 0; a < 36; ++a) {
+    const double angle = a * 10.0 * degrees + 0.013;
+    const double nx = std::cos(angle), ny = std::sin(angle);
+    for (double offset : {0.0, 0.31, 0.5, 0.77}) {
+      // A big square clipped by the half plane n·(p − centre) <= offset, as one polygon.
+      const dvec2 centre(24.0 + offset, 23.6);
+      const double d = nx * centre.x + ny * centre.y;
+      std::vector<dvec2> poly = {{-100, -100}, {200, -100}, {200, 200}, {-100, 200}}, next;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const dvec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+        const double fp = nx * p.x + ny * p.y - d, fq = nx * q.x + ny * q.y - d;
+        if (fp <= 0) next.push_back(p);
+        if ((fp <= 0) != (fq <= 0)) next.push_back(p + (q - p) * (fp / (fp - fq)));
+      }
+      std::vector<ScreenVertex> corners;
+      for (const dvec2& p : next) corners.push_back({p.x, p.y, 0.0f});
+      View view;
+      view.polygons.push_back(polygon(corners, 0));
+      const std::vector<double> got = coverage(assemble(view, camera(w, h), true));
+      for (int y = 4; y < h - 4; ++y)
+        for (int x = 4; x < w - 4; ++x) {
+          const double exact = half_plane_area(nx, ny, d, x, y);
+          if (exact <= 0.0 || exact >= 1.0) continue;
+          total_error += std::abs(got[static_cast<std::size_t>(y * w + x)] - exact);
+          ++edge_pixels;
+        }
+    }
+  }
+  REQUIRE(edge_pixels > 1000);
+  CHECK(total_error / edge_pixels < 1.0 / 64);
+}
+
+TEST_CASE("anti-aliased faces sharing edges leave no seam", "[scan][aa][fill]") {
+  // A fan of 11 triangles: inside the fan every element is covered exactly once in all.
+  const int w = 64, h = 48;
+  const ScreenVertex centre{31.37, 23.81, 0.0f};
+  std::vector<ScreenVertex> ring;
+  for (int i = 0; i < 11; ++i) {
+    const double a = 2 * pi * i / 11 + 0.1;
+    ring.push_back({centre.x + 20.3 * std::cos(a), centre.y + 17.7 * std::sin(a), 0.0f});
+  }
+  View fan;
+  for (std::uint32_t i = 0; i < 11; ++i) fan.polygons.push_back(polygon({centre, ring[i], ring[(i + 1) % 11]}, i));
+  View whole;
+  whole.polygons.push_back(polygon(ring, 0));
+  const std::vector<double> parts = coverage(assemble(fan, camera(w, h), true));
+  const std::vector<double> union_ = coverage(assemble(whole, camera(w, h), true));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < parts.size(); ++i) worst = std::max(worst, std::abs(parts[i] - union_[i]));
+  CHECK(worst < 1e-5);
+  // Drawn over a background polygon, the fan's interior shows none of it.
+  fan.polygons.push_back(polygon({{0, 0}, {64, 0}, {64, 48}, {0, 48}}, 99, 0.0f));
+  Conditions c;
+  c.fog.half_distance = 0.0;  // no fog
+  const ToneFrame frame = expand(assemble(fan, camera(w, h), true), fan, camera(w, h), c);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (union_[static_cast<std::size_t>(y * w + x)] >= 1.0) REQUIRE(frame.tone.at(x, y) == Approx(100.0f));
+}
+
+TEST_CASE("Gouraud tones interpolate linearly across a triangle", "[scan][curvature]") {
+  // Tone = 2x + 3y + 10 at the corners: scan-line interpolation reproduces the plane.
+  auto tone = [](double x, double y) { return static_cast<float>(2 * x + 3 * y + 10); };
+  std::vector<ScreenVertex> corners = {{5.2, 3.7, 0}, {41.9, 9.3, 0}, {17.4, 38.8, 0}};
+  for (auto& c : corners) c.tone = tone(c.x, c.y);
+  View view;
+  view.polygons.push_back(polygon(corners, 0));
+  view.polygons[0].smooth = true;
+  Conditions c;
+  c.fog.half_distance = 0.0;
+  for (bool aa : {false, true}) {
+    const Camera cam = camera(48, 48);
+    const VideoAssembler vas = assemble(view, cam, aa);
+    const ToneFrame frame = expand(vas, view, cam, c);
+    int checked = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x)
+        if (frame.coverage.at(x, y) >= 1.0f) {
+          REQUIRE(frame.tone.at(x, y) == Approx(tone(x + 0.5, y + 0.5)).margin(1e-3));
+          ++checked;
+        }
+    CHECK(checked > 300);
+  }
+}
+
+TEST_CASE("per-span linear fog stays close to exact fog", "[scan][fog]") {
+  // A ground plane seen from 100 m up: distance varies strongly along and across spans.
+  Camera cam = camera(320, 240);
+  cam.near = 1.0;
+  View view;
+  ProjectedPolygon ground = polygon({{0, 120}, {320, 120}, {320, 240}, {0, 240}}, 0, 200.0f);
+  ground.normal = {0.0, 0.0, 1.0};  // w = −100: the plane 100 m below the sensor
+  ground.offset = -100.0;
+  view.polygons.push_back(ground);
+  Conditions c;
+  c.fog = {50.0, 300.0};
+  const VideoAssembler vas = assemble(view, cam, false);
+  const ToneFrame exact = expand(vas, view, cam, c, FogMode::exact);
+  const ToneFrame linear = expand(vas, view, cam, c, FogMode::per_span_linear);
+  // The linear mode against its definition, computed here in double: exact fog factors
+  // at each span's ends, linear in between. Its error against exact fog is measured.
+  double worst = 0.0;
+  for (int y = 121; y < 240; ++y) {
+    const double sy = (1.0 - (y + 0.5) * 2.0 / 240) * 0.5;
+    auto factor = [&](int x) {
+      const double sx = ((x + 0.5) * 2.0 / 320 - 1.0) * 0.5;
+      return std::exp(-std::log(2.0) * (100.0 / -sy * std::sqrt(1 + sx * sx + sy * sy)) / 300);
+    };
+    const double f0 = factor(0), f1 = factor(319);
+    for (int x = 0; x < 320; x += 29) {
+      const double f = f0 + (f1 - f0) * x / 319.0;
+      REQUIRE(linear.tone.at(x, y) == Approx(50 + 150 * f).margin(0.01));
+      worst = std::max(worst, static_cast<double>(std::abs(exact.tone.at(x, y) - linear.tone.at(x, y))));
+    }
+  }
+  // Exact fog against the formula, element by element.
+  for (int y = 121; y < 240; y += 17) {
+    const double sy = (1.0 - (y + 0.5) * 2.0 / 240) * 0.5;
+    const double sx = ((7 + 0.5) * 2.0 / 320 - 1.0) * 0.5;
+    const double d = 100.0 / -sy * std::sqrt(1 + sx * sx + sy * sy);
+    CHECK(exact.tone.at(7, y) == Approx(50 + 150 * std::exp(-std::log(2.0) * d / 300)).margin(0.01));
+  }
+  CHECK(worst > 1.0);  // on full-width spans of a ground plane the modes differ by tones
+  WARN("per-span linear fog, worst error on a 320x240 ground plane: " << worst << " tones");
+}
