@@ -246,11 +246,23 @@ class LineScanner {
         by_depth ? point_by_depth(y, out) : point_in_order(out);
       i = j;
     }
+    if (antialias_) close_seams(out);
     std::stable_sort(out.begin(), out.end(),
                      [](const Span& a, const Span& b) { return a.first < b.first; });
   }
 
  private:
+  /// Where the polygons' samples cover every sample of an element but their weights,
+  /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
+  /// partly), scales the element's fragments to sum to 1: no background shows through.
+  void close_seams(std::vector<Span>& out) const {
+    for (Span& span : out) {
+      if (!span.fragment) continue;
+      const auto k = static_cast<std::size_t>(span.first);
+      if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
+    }
+  }
+
   void point_in_order(std::vector<Span>& out) {
     for (const Row& row : rows_) {
       int x = coverage_.find(row.first);
@@ -320,21 +332,25 @@ class LineScanner {
                     : static_cast<float>(area);
       w = std::min(w, 1.0f - weight_[k]);
     }
+    // Only an element nothing covered before becomes part of a whole span; a share
+    // added to earlier fragments stays a fragment, so that they are blended.
+    const bool fresh = weight_[k] == 0.0f;
     if (whole) pending_[k] = none;
     mask_[k] |= samples;
     if (whole) weight_[k] = 1.0f;
     else weight_[k] += w;
     if (w <= 0.0f) return;
     const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
+    const bool span = fresh && whole;
     // Whole, previously empty elements next to each other form one span.
-    if (w == 1.0f && !out.empty()) {
+    if (span && !out.empty()) {
       Span& last = out.back();
-      if (last.coverage == 1.0f && last.polygon == row.polygon && last.first + last.count == x) {
+      if (!last.fragment && last.polygon == row.polygon && last.first + last.count == x) {
         ++last.count;
         return;
       }
     }
-    out.push_back({x, 1, w == 1.0f ? row.tone_at(x) : tone, row.gradient, row.polygon, w});
+    out.push_back({x, 1, span ? row.tone_at(x) : tone, row.gradient, row.polygon, w, !span});
   }
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
@@ -540,7 +556,7 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
         return u * std::sqrt(1.0f + sx * sx + sy * sy);
       };
-      if (span.coverage < 1.0f) {
+      if (span.fragment) {
         // An edge fragment: accumulate, resolved when the line is done.
         const auto k = static_cast<std::size_t>(span.first);
         const float d = distance(0);

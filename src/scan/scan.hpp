@@ -46,7 +46,10 @@ struct Span {
   float tone = 0.0f;      ///< tone of the first element, before fog
   float gradient = 0.0f;  ///< tone change per element
   std::uint32_t polygon = 0;  ///< index into View::polygons
-  float coverage = 1.0f;  ///< share of each element this span covers (< 1: an edge fragment)
+  float coverage = 1.0f;  ///< share of each element this span covers
+  /// An edge fragment (count 1): blended with the element's other fragments and the
+  /// sky; otherwise the span's elements are wholly its polygon's.
+  bool fragment = false;
 };
 
 struct VideoAssembler {

@@ -37,3 +37,31 @@ TEST_CASE("a house's roof and walls reverse order of brightness from day to nigh
   c.day_night = 0.0;
   CHECK(illuminated_tone(roof, roof_n, c) < illuminated_tone(walls, wall_n, c));
 }
+
+TEST_CASE("illumination is computed again only when its conditions change", "[illuminate]") {
+  Environment env;
+  env.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  Face f;
+  f.vertices = {0, 1, 2};
+  f.normal = {0, 0, 1};
+  f.vertex_normals = {glm::normalize(dvec3(-1, 0, 1)), glm::normalize(dvec3(1, 0, 1)), dvec3(0, 0, 1)};
+  f.tones = {200, 100, 50, 40};
+  env.faces.push_back(f);
+  ToneCache cache(env);
+  Conditions c;
+  c.illumination = glm::normalize(dvec3(1, 0, 1));
+  const auto first = cache.get(c, true);
+  c.fog = {10.0, 500.0};  // fog is not illumination
+  const auto second = cache.get(c, true);
+  CHECK(first == second);
+  CHECK(cache.computed() == 1);
+  c.day_night = 0.5;
+  const auto third = cache.get(c, true);
+  CHECK(cache.computed() == 2);
+  // Corner tones follow the vertex normals: the corner facing the light is brightest.
+  REQUIRE(third->corner_first[0] == 0);
+  CHECK(third->corner[1] > third->corner[2]);
+  CHECK(third->corner[2] > third->corner[0]);
+  CHECK(third->corner[1] == Approx(illuminated_tone(f.tones, f.vertex_normals[1], c)));
+  CHECK(cache.get(c, false)->corner.empty());  // curvature off: flat tones only
+}

@@ -101,3 +101,16 @@ TEST_CASE("a face reaching behind the sensor is clipped before division", "[view
     CHECK(v.y <= 64 + 1e-9);
   }
 }
+
+TEST_CASE("objects below the projected-size threshold are dropped and counted", "[view]") {
+  BoxScene s;  // the box spans 20 m; from 100 m that is 0.2 / 0.4 * 200 = 100 elements
+  ViewOptions o;
+  o.min_object_pixels = 90.0;
+  CHECK(build_view(s.env, std::vector<float>(6, 1.0f), s.camera, o).stats.kept == 1);
+  s.camera.position.y = -1105.0;  // ten times farther: about 10 elements
+  const View far = build_view(s.env, std::vector<float>(6, 1.0f), s.camera, o);
+  CHECK(far.stats.kept == 0);
+  CHECK(far.stats.dropped == 6);
+  o.min_object_pixels = 5.0;
+  CHECK(build_view(s.env, std::vector<float>(6, 1.0f), s.camera, o).stats.kept == 1);
+}
