@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
 #include "raycast/raycast.hpp"
@@ -88,4 +89,11 @@ BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark:
 BENCHMARK_CAPTURE(embree, 640, 640, 480)->Name("BM_embree/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(embree, 1920, 1920, 1080)->Name("BM_embree/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  aeoss::keep_freed_frame_buffers();  // as the aeoss command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

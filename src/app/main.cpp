@@ -5,9 +5,11 @@
 
 #include "app/render.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 int main(int argc, char** argv) {
   using aeoss::ExitCode;
+  aeoss::keep_freed_frame_buffers();
   CLI::App app{"aeoss: simulated FLIR and LLLTV sensor displays along a flight path"};
   app.require_subcommand(1);
   aeoss::RenderOptions render;

@@ -80,23 +80,25 @@ bool cross_section(const Prepared& p, double yy, bool closed, double& xl, float&
   return xl <= xr;
 }
 
-/// The 8 × 8 samples of element (x, y) inside the polygon.
+/// The 8 × 8 samples of element (x, y) inside the polygon. Each edge function is
+/// stepped from sample to sample with the same operations in both polygons that share
+/// the edge (only the final sign differs), so their masks are exact complements.
 std::uint64_t sample_mask(const Prepared& p, int x, int y) {
-  std::uint64_t mask = 0;
-  for (int j = 0; j < samples_per_side; ++j) {
-    const double sy = y + (j + 0.5) / samples_per_side;
-    for (int i = 0; i < samples_per_side; ++i) {
-      const double sx = x + (i + 0.5) / samples_per_side;
-      bool inside = true;
-      for (const Edge& e : p.edges) {
-        const double f = ((e.x1 - e.x0) * (sy - e.y0) - (e.y1 - e.y0) * (sx - e.x0)) * e.inside_sign;
-        if (f < 0.0 || (f == 0.0 && !e.tie_inside)) {
-          inside = false;
-          break;
-        }
+  std::uint64_t mask = all_samples;
+  constexpr double step = 1.0 / samples_per_side;
+  for (const Edge& e : p.edges) {
+    const double a = -(e.y1 - e.y0), b = e.x1 - e.x0;  // f(sx, sy) = a·(sx − x0) + b·(sy − y0)
+    const double fx = a * step;
+    std::uint64_t inside = 0;
+    for (int j = 0; j < samples_per_side; ++j) {
+      double f = a * (x + 0.5 * step - e.x0) + b * (y + (j + 0.5) * step - e.y0);
+      for (int i = 0; i < samples_per_side; ++i, f += fx) {
+        const double g = f * e.inside_sign;
+        if (g > 0.0 || (g == 0.0 && e.tie_inside)) inside |= std::uint64_t{1} << (j * samples_per_side + i);
       }
-      if (inside) mask |= std::uint64_t{1} << (j * samples_per_side + i);
     }
+    mask &= inside;
+    if (mask == 0) break;
   }
   return mask;
 }
@@ -357,6 +359,19 @@ class LineScanner {
     const ProjectedPolygon& poly = view_.polygons[row.polygon];
     for (int x = row.first; x < row.last; ++x) {
       if (x >= row.full_first && x < row.full_last) {
+        // Runs of elements wholly inside and not yet touched become one span.
+        if (weight_[static_cast<std::size_t>(x)] == 0.0f) {
+          const int start = x;
+          while (x < row.full_last && weight_[static_cast<std::size_t>(x)] == 0.0f) {
+            weight_[static_cast<std::size_t>(x)] = 1.0f;
+            pending_[static_cast<std::size_t>(x)] = none;
+            mask_[static_cast<std::size_t>(x)] = all_samples;
+            ++x;
+          }
+          out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f, false});
+          --x;
+          continue;
+        }
         add_fragment(row, x, y, 1.0, out);
       } else {
         const double area = element_coverage(poly.corners, x, y);
