@@ -1,8 +1,8 @@
-add_library(aeoss_app STATIC pipeline.cpp render.cpp)
+add_library(aeoss_app STATIC pipeline.cpp render.cpp compile.cpp)
 target_link_libraries(aeoss_app
   PUBLIC aeoss_scene aeoss_flight aeoss_illuminate aeoss_view aeoss_scan aeoss_sensor
          aeoss_raycast aeoss_output
-  PRIVATE CLI11::CLI11 fmt::fmt TBB::tbb)
+  PRIVATE CLI11::CLI11 fmt::fmt TBB::tbb nlohmann_json::nlohmann_json)
 
 add_executable(aeoss main.cpp)
 target_link_libraries(aeoss PRIVATE aeoss_app CLI11::CLI11 fmt::fmt)

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/compile.hpp"
 #include "app/render.hpp"
 #include "core/error.hpp"
 
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aeoss::RenderOptions render;
   aeoss::setup_render(app, render);
+  aeoss::CompileOptions compile;
+  aeoss::setup_compile(app, compile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,6 +22,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("render")) aeoss::run_render(render);
+    if (app.got_subcommand("compile")) aeoss::run_compile(compile);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);

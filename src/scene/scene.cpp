@@ -1,6 +1,12 @@
 #include "scene/scene.hpp"
 
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include <algorithm>
+#include <cmath>
+
 #include "scene/model_book.hpp"
+#include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
 
 namespace aeoss {
@@ -16,65 +22,176 @@ Geodetic read_origin(const TomlTable& t) {
   return g;
 }
 
-/// The flat ground: one square face at the origin's height, layer terrain.
-void add_flat_terrain(Environment& env, const TomlTable& terrain) {
-  const TomlTable size = terrain.table("size");
-  const double east = size.number("east", positive);
-  const double north = size.number("north", positive);
-  size.finish();
-  const FourTones tones = read_tones(terrain.table("tones"));
-  terrain.finish();
-
-  const auto id = static_cast<std::uint32_t>(env.objects.size());
-  env.objects.push_back({"terrain", terrain.location(), Layer::terrain});
-  SolidBuilder out(env, id, terrain.location(), "terrain");
-  const double e = east / 2, n = north / 2;
-  out.add_face({{-e, -n, 0.0}, {e, -n, 0.0}, {e, n, 0.0}, {-e, n, 0.0}}, tones);
-  finish_object(env, id);
+std::filesystem::path beside(const TomlTable& t, const std::string& name) {
+  const std::filesystem::path p(name);
+  return p.is_absolute() ? p : t.file().parent_path() / p;
 }
 
-void add_object(Environment& env, const TomlTable& object) {
+/// Reads a grid named by `key`, rethrowing a missing file at the key's location.
+Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
+  const std::filesystem::path file = beside(terrain, terrain.string(key));
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    terrain.fail(key, "cannot open grid file " + file.string());
+  return read_esri_grid(file);
+}
+
+void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
+  const FourTones tones = read_tones(terrain.table("tones"));
+  const auto id = static_cast<std::uint32_t>(env.objects.size());
+  if (!terrain.has("grid")) {
+    const TomlTable size = terrain.table("size");
+    const double east = size.number("east", positive);
+    const double north = size.number("north", positive);
+    size.finish();
+    terrain.finish();
+    SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
+    const double e = east / 2, n = north / 2;
+    out.add_face({{-e, -n, 0.0}, {e, -n, 0.0}, {e, n, 0.0}, {-e, n, 0.0}}, tones);
+    out.finish();
+    return;
+  }
+
+  Grid grid = read_grid_key(terrain, "grid");
+  const std::string heights = terrain.string_or("heights", "relative");
+  if (heights == "ellipsoidal") {
+    for (double& h : grid.field.heights) h -= env.origin.height;
+  } else if (heights != "relative") {
+    terrain.fail("heights", "must be \"relative\" or \"ellipsoidal\"");
+  }
+  const double tolerance = terrain.number_or("tolerance", 0.05, {0.0, 10.0});
+
+  TerrainTones tt;
+  tt.tones = tones;
+  const int cc = grid.field.columns - 1, cr = grid.field.rows - 1;
+  if (terrain.has("classes")) {
+    const Grid classes = read_grid_key(terrain, "classes");
+    const HeightField& c = classes.field;
+    if (c.columns != grid.field.columns || c.rows != grid.field.rows || c.west != grid.field.west ||
+        c.south != grid.field.south || c.spacing != grid.field.spacing)
+      terrain.fail("classes", "the class grid's header must match the height grid's");
+    tt.cell_class.resize(static_cast<std::size_t>(cc) * static_cast<std::size_t>(cr));
+    for (int j = 0; j < cr; ++j)
+      for (int i = 0; i < cc; ++i) {
+        const double v = c.heights[static_cast<std::size_t>(j) * c.columns + i];
+        if (v != std::floor(v) || std::abs(v) > 1e6)
+          terrain.fail("classes", "class values must be whole numbers");
+        tt.cell_class[static_cast<std::size_t>(j) * cc + i] = static_cast<int>(v);
+      }
+    const TomlTable class_tones = terrain.table("class_tones");
+    std::vector<int> present(tt.cell_class);
+    std::sort(present.begin(), present.end());
+    present.erase(std::unique(present.begin(), present.end()), present.end());
+    for (int v : present) {
+      const std::string key = std::to_string(v);
+      if (!class_tones.has(key)) continue;  // cells of unlisted classes take `tones`
+      tt.classes.push_back(v);
+      tt.class_tones.push_back(read_tones(class_tones.table(key)));
+    }
+    class_tones.finish();
+  }
+  if (const std::optional<TomlTable> steep = terrain.optional_table("steep")) {
+    tt.steep_slope = steep->number("slope", {0.0, 90.0, true});
+    tt.steep_tones = read_tones(steep->table("tones"));
+    steep->finish();
+  }
+  const std::optional<TomlTable> size = terrain.optional_table("size");
+  std::vector<TerrainFace> faces = terrain_faces(grid.field, tt, tolerance, size.has_value(), report.terrain);
+  if (size) {
+    const double east = size->number("east", positive);
+    const double north = size->number("north", positive);
+    size->finish();
+    std::string why;
+    if (!add_surround(grid.field, east, north, tones, faces, why)) terrain.fail("size", why);
+  }
+  terrain.finish();
+  report.has_grid = true;
+  SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
+  for (const TerrainFace& face : faces) out.add_face(face.corners, face.tones);
+  out.finish();
+  (void)id;
+  env.terrain = std::move(grid.field);
+}
+
+void add_object(Environment& env, CompileReport& report, const GeographicLib::LocalCartesian& enu,
+                const TomlTable& object) {
   const std::string model = object.string("model");
   const ModelPage* page = find_model(model);
   if (!page) object.fail("model", "unknown model \"" + model + "\"");
   const std::string name = object.string("name");
+  if (name.empty() || name.find('#') != std::string::npos)
+    object.fail("name", "must be a non-empty name without '#'");
   for (const Object& other : env.objects)
     if (other.name == name)
       object.fail("name", "object name \"" + name + "\" is already used at " + other.where.str());
 
   const TomlTable at = object.table("at");
   Placement place;
-  place.at = {at.number("east"), at.number("north"), 0.0};
+  if (at.has("lat") || at.has("lon")) {
+    const double lat = at.number("lat", {-90.0, 90.0});
+    const double lon = at.number("lon", {-180.0, 180.0});
+    double z = 0.0;
+    enu.Forward(lat, lon, env.origin.height, place.at.x, place.at.y, z);
+    if (std::hypot(place.at.x, place.at.y) > 200000.0)
+      at.fail("lat", "is more than 200 km from the scene's origin");
+  } else {
+    place.at.x = at.number("east");
+    place.at.y = at.number("north");
+  }
   at.finish();
   place.heading = object.number_or("heading", 0.0, {-360.0, 360.0});
+  const double height = object.number_or("height", 0.0, {-1000.0, 100000.0});
+  place.terrain = &env.terrain;
+  place.at.z = env.terrain.height_at(place.at.x, place.at.y) + height;
 
-  const auto id = static_cast<std::uint32_t>(env.objects.size());
-  env.objects.push_back({name, object.location(), page->layer});
-  SolidBuilder out(env, id, object.location(), object.path(""));
+  SolidBuilder out(env, name, page->layer, object.location(), object.path(""));
   page->build(object, place, out);
   object.finish();
-  finish_object(env, id);
+  if (env.faces.size() == env.objects.back().first_face && env.objects.back().face_count == 0)
+    out.fail("the model produced no faces");
+  out.finish();
+  report.notes.insert(report.notes.end(), out.notes().begin(), out.notes().end());
+  report.warnings.insert(report.warnings.end(), out.warnings().begin(), out.warnings().end());
 }
 
 }  // namespace
 
-Environment compile_scene(const TomlTable& root) {
-  Environment env;
+CompiledScene compile_scene_report(const TomlTable& root) {
+  CompiledScene result;
+  Environment& env = result.env;
+  CompileReport& report = result.report;
   const TomlTable scene = root.table("scene");
   env.name = scene.string("name");
   if (env.name.empty() || env.name.find_first_of("/\\") != std::string::npos)
     scene.fail("name", "must be a non-empty name without slashes");
   env.origin = read_origin(scene.table("origin"));
   scene.finish();
+  const GeographicLib::LocalCartesian enu(env.origin.lat, env.origin.lon, env.origin.height);
 
-  add_flat_terrain(env, root.table("terrain"));
-  for (const TomlTable& object : root.tables("object")) add_object(env, object);
+  add_terrain(env, report, root.table("terrain"));
+  const std::vector<TomlTable> objects = root.tables("object");
+  for (const TomlTable& object : objects) add_object(env, report, enu, object);
   root.finish();
-  return env;
+  report.scene_objects = static_cast<int>(objects.size());
+
+  build_priority(env);
+  report.priority_nodes = static_cast<int>(env.priority.size());
+  for (const PriorityNode& node : env.priority) (node.is_leaf() ? report.leaves : report.separating_planes) += 1;
+  for (const UnseparatedPair& pair : env.unseparated) {
+    const Object& a = env.objects[env.clusters[pair.a].objects.front()];
+    const Object& b = env.objects[env.clusters[pair.b].objects.front()];
+    report.warnings.push_back(a.where.str() + ": object \"" + a.name + "\" interpenetrates \"" + b.name +
+                              "\" (" + b.where.str() + "): no plane separates them; they render, ordered by distance");
+  }
+  return result;
 }
 
-Environment compile_scene(const std::filesystem::path& file) {
-  return compile_scene(read_toml_file(file));
+CompiledScene compile_scene_report(const std::filesystem::path& file) {
+  return compile_scene_report(read_toml_file(file));
 }
+
+Environment compile_scene(const TomlTable& root) { return compile_scene_report(root).env; }
+
+Environment compile_scene(const std::filesystem::path& file) { return compile_scene_report(file).env; }
 
 }  // namespace aeoss

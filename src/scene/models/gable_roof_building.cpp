@@ -1,0 +1,39 @@
+/// Model book page `gable_roof_building`: a rectangular building under a pitched roof
+/// whose ridge runs along the length.
+///
+///     size = { length = 14.0, width = 10.0, eave = 3.0, ridge = 6.0 }  # metres; ridge > eave
+///     tones.roof  = { ... }   # the two roof planes (default 230/160/40/35)
+///     tones.walls = { ... }   # four walls (the gable ends included) and floor (default 150/100/150/140)
+///
+/// `eave` is the wall height, `ridge` the height of the ridge line. Seven faces, one
+/// convex solid.
+#include "scene/shapes.hpp"
+
+namespace aeoss {
+
+ModelPage gable_roof_building_page() {
+  return {"gable_roof_building", "building with a gable (pitched) roof", Layer::solid,
+          [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
+            const TomlTable size = object.table("size");
+            const double length = size.number("length", positive);
+            const double width = size.number("width", positive);
+            const double eave = size.number("eave", positive);
+            const double ridge = size.number("ridge", positive);
+            if (ridge <= eave) size.fail("ridge", "must be higher than eave");
+            size.finish();
+            const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
+            const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
+            finish_tones(object);
+            const double x = length / 2, y = width / 2;
+            auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
+            out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
+            out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
+            out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
+            out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, 0, ridge), p(x, -y, eave)}, walls);
+            out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, 0, ridge), p(-x, y, eave)}, walls);
+            out.add_face({p(-x, -y, eave), p(x, -y, eave), p(x, 0, ridge), p(-x, 0, ridge)}, roof);
+            out.add_face({p(x, y, eave), p(-x, y, eave), p(-x, 0, ridge), p(x, 0, ridge)}, roof);
+          }};
+}
+
+}  // namespace aeoss

@@ -1,0 +1,33 @@
+#pragma once
+/// Priority information (the seed's PRIF): clusters and the tree of separating planes.
+///
+/// Every object is a cluster of its own. The tree is built over the clusters of the solid
+/// layer: a node's plane has every cluster of its subtree wholly on one side (within
+/// 1e-6 m), so that from any viewpoint the clusters on the viewer's side of the plane are
+/// nearer in priority than those on the other side. Candidate planes, tried in this order:
+/// an axis-aligned gap between the clusters' bounds (nearest the median), then the face
+/// planes of the clusters (convex objects: a face plane has its own object behind it).
+/// A set no candidate splits becomes a leaf; the view stage orders a leaf's clusters by
+/// centroid distance. Within a leaf, pairs that no plane separates and whose bounds
+/// overlap are the unseparated (interpenetrating) pairs.
+#include <string>
+#include <vector>
+
+#include "core/environment.hpp"
+
+namespace aeoss {
+
+/// Fills `env.clusters` (one per object), each object's `cluster`, `env.priority` and
+/// `env.unseparated`.
+void build_priority(Environment& env);
+
+/// Whether some plane (a face plane of either cluster, or an axis-aligned plane)
+/// separates the two clusters' vertices.
+bool separable(const Environment& env, std::uint32_t a, std::uint32_t b);
+
+/// The priority order (nearest first) of the tree's clusters from `eye`: at each node,
+/// the subtree on the eye's side of the plane first; a leaf's clusters by distance from
+/// `eye` to their centroids.
+std::vector<std::uint32_t> priority_order(const Environment& env, const dvec3& eye);
+
+}  // namespace aeoss

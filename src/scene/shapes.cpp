@@ -1,0 +1,207 @@
+#include "scene/shapes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aeoss {
+
+void add_box(SolidBuilder& out, const Placement& place, double length, double width, double base,
+             double top, const FourTones& top_tones, const FourTones& side_tones) {
+  const double x = length / 2, y = width / 2;
+  auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
+  // Local x forward, y left, z up is right-handed, so these windings face outward.
+  out.add_face({p(-x, -y, top), p(x, -y, top), p(x, y, top), p(-x, y, top)}, top_tones);
+  out.add_face({p(-x, -y, base), p(-x, y, base), p(x, y, base), p(x, -y, base)}, side_tones);
+  out.add_face({p(x, -y, base), p(x, y, base), p(x, y, top), p(x, -y, top)}, side_tones);
+  out.add_face({p(-x, y, base), p(-x, -y, base), p(-x, -y, top), p(-x, y, top)}, side_tones);
+  out.add_face({p(-x, -y, base), p(x, -y, base), p(x, -y, top), p(-x, -y, top)}, side_tones);
+  out.add_face({p(x, y, base), p(-x, y, base), p(-x, y, top), p(x, y, top)}, side_tones);
+}
+
+void add_block(SolidBuilder& out, const Placement& place, const dvec3& lo, const dvec3& hi,
+               const FourTones& top_tones, const FourTones& side_tones) {
+  add_prism(out, place, {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}}, lo.z, hi.z, top_tones,
+            side_tones);
+}
+
+double twice_signed_area(const std::vector<dvec2>& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const dvec2& u = p[i];
+    const dvec2& v = p[(i + 1) % p.size()];
+    a += u.x * v.y - v.x * u.y;
+  }
+  return a;
+}
+
+void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origin, const dvec3& e1,
+                   const dvec3& e2, std::vector<dvec2> outline, double near, double far,
+                   const FourTones& cap_tones, const FourTones& side_tones) {
+  if (twice_signed_area(outline) < 0.0) std::reverse(outline.begin(), outline.end());
+  const dvec3 e3 = glm::cross(e1, e2);
+  auto p = [&](const dvec2& q, double d) { return place.to_enu(origin + q.x * e1 + q.y * e2 + d * e3); };
+  const std::size_t n = outline.size();
+  std::vector<dvec3> cap;
+  for (const dvec2& q : outline) cap.push_back(p(q, far));
+  out.add_face(cap, cap_tones);
+  cap.clear();
+  for (std::size_t i = n; i-- > 0;) cap.push_back(p(outline[i], near));
+  out.add_face(cap, side_tones);
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2& a = outline[i];
+    const dvec2& b = outline[(i + 1) % n];
+    out.add_face({p(a, near), p(b, near), p(b, far), p(a, far)}, side_tones);
+  }
+}
+
+void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
+               double base, double top, const FourTones& top_tones, const FourTones& side_tones) {
+  add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 1, 0}, outline, base, top, top_tones, side_tones);
+}
+
+void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base, const dvec3& axis,
+                    const dvec3& across, const std::vector<ProfilePoint>& profile, int facets,
+                    double phase, const std::vector<FourTones>& band_tones, const FourTones& cap_tones) {
+  const dvec3 a = across, b = glm::cross(axis, across);
+  const std::size_t n = static_cast<std::size_t>(facets);
+  auto radial = [&](std::size_t j) {
+    const double t = phase + 2.0 * pi * static_cast<double>(j % n) / static_cast<double>(n);
+    return std::cos(t) * a + std::sin(t) * b;
+  };
+  auto point = [&](const ProfilePoint& q, std::size_t j) {
+    return place.to_enu(base + q.along * axis + q.radius * radial(j));
+  };
+  for (std::size_t i = 0; i + 1 < profile.size(); ++i) {
+    const ProfilePoint& p0 = profile[i];
+    const ProfilePoint& p1 = profile[i + 1];
+    // The facet's own normal in (radial, axial): perpendicular to the profile segment.
+    const dvec2 own = glm::normalize(dvec2(p1.along - p0.along, -(p1.radius - p0.radius)));
+    const dvec2 n0 = glm::length(p0.normal) > 0 ? glm::normalize(p0.normal) : own;
+    const dvec2 n1 = glm::length(p1.normal) > 0 ? glm::normalize(p1.normal) : own;
+    auto smooth = [&](const dvec2& m, std::size_t j) {
+      return place.direction(m.x * radial(j) + m.y * axis);
+    };
+    for (std::size_t j = 0; j < n; ++j) {
+      if (p1.radius == 0.0) {
+        out.add_face({point(p0, j), point(p0, j + 1), point(p1, j)}, band_tones[i],
+                     {smooth(n0, j), smooth(n0, j + 1), smooth(n1, j) + smooth(n1, j + 1)});
+      } else if (p0.radius == 0.0) {
+        out.add_face({point(p0, j), point(p1, j + 1), point(p1, j)}, band_tones[i],
+                     {smooth(n0, j) + smooth(n0, j + 1), smooth(n1, j + 1), smooth(n1, j)});
+      } else {
+        out.add_face({point(p0, j), point(p0, j + 1), point(p1, j + 1), point(p1, j)}, band_tones[i],
+                     {smooth(n0, j), smooth(n0, j + 1), smooth(n1, j + 1), smooth(n1, j)});
+      }
+    }
+  }
+  if (profile.front().radius > 0.0) {
+    std::vector<dvec3> cap;
+    for (std::size_t j = n; j-- > 0;) cap.push_back(point(profile.front(), j));
+    out.add_face(cap, cap_tones);
+  }
+  if (profile.back().radius > 0.0) {
+    std::vector<dvec3> cap;
+    for (std::size_t j = 0; j < n; ++j) cap.push_back(point(profile.back(), j));
+    out.add_face(cap, cap_tones);
+  }
+}
+
+namespace {
+
+double cross(const dvec2& o, const dvec2& a, const dvec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+bool inside_triangle(const dvec2& p, const dvec2& a, const dvec2& b, const dvec2& c) {
+  return cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0;
+}
+
+bool segments_cross(const dvec2& a, const dvec2& b, const dvec2& c, const dvec2& d) {
+  const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+bool is_convex(const std::vector<dvec2>& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (cross(p[i], p[(i + 1) % p.size()], p[(i + 2) % p.size()]) < -1e-12) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::vector<dvec2>> convex_pieces(std::vector<dvec2> polygon) {
+  const std::size_t n = polygon.size();
+  if (n < 3) return {};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      if (segments_cross(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return {};
+    }
+  if (twice_signed_area(polygon) < 0.0) std::reverse(polygon.begin(), polygon.end());
+  if (is_convex(polygon)) return {polygon};
+
+  // Ear clipping over indices into `polygon`.
+  std::vector<std::size_t> ring(n);
+  for (std::size_t i = 0; i < n; ++i) ring[i] = i;
+  std::vector<std::vector<std::size_t>> pieces;
+  while (ring.size() > 3) {
+    bool clipped = false;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const std::size_t ia = ring[(k + ring.size() - 1) % ring.size()], ib = ring[k],
+                        ic = ring[(k + 1) % ring.size()];
+      const dvec2 &a = polygon[ia], &b = polygon[ib], &c = polygon[ic];
+      if (cross(a, b, c) <= 1e-12) continue;
+      bool empty = true;
+      for (std::size_t q : ring)
+        if (q != ia && q != ib && q != ic && polygon[q] != a && polygon[q] != b && polygon[q] != c &&
+            inside_triangle(polygon[q], a, b, c)) {
+          empty = false;
+          break;
+        }
+      if (!empty) continue;
+      pieces.push_back({ia, ib, ic});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(k));
+      clipped = true;
+      break;
+    }
+    if (!clipped) return {};
+  }
+  pieces.push_back(ring);
+
+  // Hertel–Mehlhorn: merge two pieces across a shared diagonal while the union stays convex.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < pieces.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < pieces.size() && !merged; ++j) {
+        const auto& p = pieces[i];
+        const auto& q = pieces[j];
+        for (std::size_t a = 0; a < p.size() && !merged; ++a) {
+          const std::size_t u = p[a], v = p[(a + 1) % p.size()];
+          for (std::size_t b = 0; b < q.size(); ++b) {
+            if (q[b] != v || q[(b + 1) % q.size()] != u) continue;
+            // p runs u -> v, q runs v -> u: the union is p up to u, then q from u round to v.
+            std::vector<std::size_t> joined;
+            for (std::size_t k = 0; k < p.size(); ++k) joined.push_back(p[(a + 1 + k) % p.size()]);
+            joined.pop_back();  // u again comes from q
+            for (std::size_t k = 0; k + 1 < q.size(); ++k) joined.push_back(q[(b + 1 + k) % q.size()]);
+            std::vector<dvec2> pts;
+            for (std::size_t k : joined) pts.push_back(polygon[k]);
+            if (!is_convex(pts)) break;
+            pieces[i] = joined;
+            pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(j));
+            merged = true;
+            break;
+          }
+        }
+      }
+  }
+  std::vector<std::vector<dvec2>> out;
+  for (const auto& piece : pieces) {
+    std::vector<dvec2> pts;
+    for (std::size_t k : piece) pts.push_back(polygon[k]);
+    out.push_back(pts);
+  }
+  return out;
+}
+
+}  // namespace aeoss

@@ -1,0 +1,56 @@
+#pragma once
+/// Convex building blocks shared by the model book's pages, all in an object's local
+/// frame (x along the heading, y left, z up; metres) and wound outward.
+#include <vector>
+
+#include "scene/model_book.hpp"
+
+namespace aeoss {
+
+/// The box [-length/2, length/2] x [-width/2, width/2] x [base, top]: its top face in
+/// `top_tones`, its four sides and bottom in `side_tones`. Six faces.
+void add_box(SolidBuilder& out, const Placement& place, double length, double width, double base,
+             double top, const FourTones& top_tones, const FourTones& side_tones);
+
+/// The axis-aligned local box [lo, hi]: top in `top_tones`, the rest in `side_tones`.
+void add_block(SolidBuilder& out, const Placement& place, const dvec3& lo, const dvec3& hi,
+               const FourTones& top_tones, const FourTones& side_tones);
+
+/// A convex polygon (`outline`, 2D points in the plane spanned by `e1`, `e2` about
+/// `origin`, either winding) extruded along e1 x e2 from `near` to `far`: the cap at
+/// `far` in `cap_tones`, the other cap and the sides in `side_tones`.
+void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origin, const dvec3& e1,
+                   const dvec3& e2, std::vector<dvec2> outline, double near, double far,
+                   const FourTones& cap_tones, const FourTones& side_tones);
+
+/// A convex polygon in local (x, y) extruded upward from `base` to `top`.
+void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
+               double base, double top, const FourTones& top_tones, const FourTones& side_tones);
+
+/// One point of a surface of revolution's profile: `radius` from the axis at `along`
+/// metres along it. `normal` (radial, axial) is the smooth surface's normal there; zero
+/// means "use the facet's own slope" (a crease).
+struct ProfilePoint {
+  double radius = 0.0;
+  double along = 0.0;
+  dvec2 normal{0.0};
+};
+
+/// A convex surface of revolution: `facets` flat faces around `axis` (unit) from
+/// `base`, between consecutive profile points (`along` increasing, radius 0 only at
+/// the ends, where the surface closes on an apex; otherwise a flat cap closes it).
+/// Band i (between points i and i+1) takes `band_tones[i]`; caps take `cap_tones`.
+/// Side faces carry vertex normals (the curvature simulation). `phase` turns the facets
+/// about the axis, radians from `across` (a unit vector perpendicular to `axis`).
+void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base, const dvec3& axis,
+                    const dvec3& across, const std::vector<ProfilePoint>& profile, int facets,
+                    double phase, const std::vector<FourTones>& band_tones, const FourTones& cap_tones);
+
+/// Twice the signed area of a 2D polygon (positive: counter-clockwise).
+double twice_signed_area(const std::vector<dvec2>& polygon);
+/// Splits a simple polygon (either winding, no repeated corners) into convex pieces,
+/// counter-clockwise: ear clipping, then Hertel–Mehlhorn merging of the triangles.
+/// Returns an empty list when the polygon is not simple.
+std::vector<std::vector<dvec2>> convex_pieces(std::vector<dvec2> polygon);
+
+}  // namespace aeoss

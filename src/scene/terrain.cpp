@@ -1,0 +1,366 @@
+#include "scene/terrain.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+namespace aeoss {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+  double v = 0.0;
+  const char* end = s.data() + s.size();
+  const auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+Grid read_esri_grid(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError({file.string()}, "", "cannot open grid file");
+  std::map<std::string, double> header;
+  std::map<std::string, int> header_line;
+  std::string line;
+  int line_no = 0;
+  auto fail = [&](int at, const std::string& key, const std::string& what) -> void {
+    throw InputError({file.string(), at, 1}, key, what);
+  };
+  // Header lines: a key and a number; the first line that starts with a number ends it.
+  std::streampos data_start = in.tellg();
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream words(line);
+    std::string key, value, extra;
+    if (!(words >> key)) {
+      data_start = in.tellg();
+      continue;
+    }
+    if (parse_number(key)) {
+      --line_no;
+      break;
+    }
+    if (!(words >> value) || (words >> extra)) fail(line_no, lower(key), "expected a key and one number");
+    const std::string k = lower(key);
+    static const char* known[] = {"ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter",
+                                  "cellsize", "nodata_value"};
+    if (std::find(std::begin(known), std::end(known), k) == std::end(known))
+      fail(line_no, k, "unknown grid header key");
+    if (header.count(k)) fail(line_no, k, "repeated grid header key");
+    const auto v = parse_number(value);
+    if (!v) fail(line_no, k, "expected a number, found \"" + value + "\"");
+    header[k] = *v;
+    header_line[k] = line_no;
+    data_start = in.tellg();
+  }
+  const int header_end = line_no;
+  auto need = [&](const std::string& k) {
+    if (!header.count(k)) fail(header_end + 1, k, "grid header is missing " + k);
+    return header[k];
+  };
+  auto count = [&](const std::string& k) {
+    const double v = need(k);
+    if (v != std::floor(v) || v < 2 || v > 100000) fail(header_line[k], k, "must be a whole number from 2 to 100000");
+    return static_cast<int>(v);
+  };
+  const int columns = count("ncols"), rows = count("nrows");
+  const double cellsize = need("cellsize");
+  if (!(cellsize > 0)) fail(header_line["cellsize"], "cellsize", "must be greater than 0");
+  const bool x_centre = header.count("xllcenter"), y_centre = header.count("yllcenter");
+  if (x_centre == static_cast<bool>(header.count("xllcorner")))
+    fail(header_end + 1, "xllcorner", "grid header needs exactly one of xllcorner and xllcenter");
+  if (y_centre == static_cast<bool>(header.count("yllcorner")))
+    fail(header_end + 1, "yllcorner", "grid header needs exactly one of yllcorner and yllcenter");
+
+  Grid grid;
+  grid.file = file;
+  HeightField& f = grid.field;
+  f.columns = columns;
+  f.rows = rows;
+  f.spacing = cellsize;
+  f.west = x_centre ? header["xllcenter"] : header["xllcorner"] + cellsize / 2;
+  f.south = y_centre ? header["yllcenter"] : header["yllcorner"] + cellsize / 2;
+  f.heights.assign(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows), 0.0);
+  const bool has_nodata = header.count("nodata_value") > 0;
+  const double nodata = has_nodata ? header["nodata_value"] : 0.0;
+
+  in.clear();
+  in.seekg(data_start);
+  int row = 0;  // file order: northern row first
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream words(line);
+    std::string word;
+    std::vector<double> values;
+    int column = 0;
+    while (words >> word) {
+      ++column;
+      const auto v = parse_number(word);
+      if (!v) fail(line_no, "row " + std::to_string(row + 1), "expected a number, found \"" + word + "\"");
+      if (has_nodata && *v == nodata)
+        fail(line_no, "row " + std::to_string(row + 1),
+             "no-data height in column " + std::to_string(column) + ": the terrain needs every height");
+      values.push_back(*v);
+    }
+    if (values.empty()) continue;
+    if (row >= rows)
+      fail(line_no, "nrows", "more rows than nrows = " + std::to_string(rows));
+    if (static_cast<int>(values.size()) != columns)
+      fail(line_no, "row " + std::to_string(row + 1),
+           "expected " + std::to_string(columns) + " heights (ncols), found " + std::to_string(values.size()));
+    const std::size_t south_row = static_cast<std::size_t>(rows - 1 - row);
+    std::copy(values.begin(), values.end(), f.heights.begin() + static_cast<std::ptrdiff_t>(south_row * columns));
+    ++row;
+  }
+  if (row != rows)
+    fail(line_no, "nrows", "expected " + std::to_string(rows) + " rows (nrows), found " + std::to_string(row));
+  return grid;
+}
+
+namespace {
+
+struct Plane {  // z = a + b (x - x0) + c (y - y0), grid units for x, y
+  double a = 0, b = 0, c = 0, x0 = 0, y0 = 0;
+  [[nodiscard]] double at(double x, double y) const { return a + b * (x - x0) + c * (y - y0); }
+};
+
+}  // namespace
+
+double reference_height(const HeightField& f, double east, double north) {
+  const double gx = std::clamp((east - f.west) / f.spacing, 0.0, static_cast<double>(f.columns - 1));
+  const double gy = std::clamp((north - f.south) / f.spacing, 0.0, static_cast<double>(f.rows - 1));
+  const int i = std::min(static_cast<int>(gx), f.columns - 2), j = std::min(static_cast<int>(gy), f.rows - 2);
+  const double u = gx - i, v = gy - j;
+  auto h = [&](int x, int y) { return f.heights[static_cast<std::size_t>(y) * f.columns + x]; };
+  // Triangles (SW, SE, NE) below the diagonal (u >= v) and (SW, NE, NW) above it.
+  if (u >= v) return h(i, j) + u * (h(i + 1, j) - h(i, j)) + v * (h(i + 1, j + 1) - h(i + 1, j));
+  return h(i, j) + v * (h(i, j + 1) - h(i, j)) + u * (h(i + 1, j + 1) - h(i, j + 1));
+}
+
+std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones& tt, double tolerance,
+                                       bool pin_edge, TerrainStats& stats) {
+  if (!(tolerance >= 0)) throw std::invalid_argument("terrain tolerance must be >= 0");
+  const int C = f.columns, R = f.rows, cc = C - 1, cr = R - 1;
+  const auto cells = static_cast<std::size_t>(cc) * static_cast<std::size_t>(cr);
+  auto vid = [&](int i, int j) { return static_cast<std::size_t>(j) * C + i; };
+  auto cid = [&](int i, int j) { return static_cast<std::size_t>(j) * cc + i; };
+  auto h = [&](int i, int j) { return f.heights[vid(i, j)]; };
+  auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[cid(i, j)]; };
+
+  std::vector<int> region(cells, -1), owner(f.heights.size(), -1);
+  std::vector<Plane> planes;
+  auto fits = [&](const Plane& p, int i, int j) {
+    for (int dj = 0; dj <= 1; ++dj)
+      for (int di = 0; di <= 1; ++di) {
+        const int x = i + di, y = j + dj;
+        const bool edge = pin_edge && (x == 0 || y == 0 || x == C - 1 || y == R - 1);
+        if (std::abs(p.at(x, y) - h(x, y)) > (edge ? 1e-9 : tolerance)) return false;
+      }
+    return true;
+  };
+  auto free_for = [&](int r, int i, int j) {
+    for (int dj = 0; dj <= 1; ++dj)
+      for (int di = 0; di <= 1; ++di) {
+        const int o = owner[vid(i + di, j + dj)];
+        if (o >= 0 && o != r) return false;
+      }
+    return true;
+  };
+  std::vector<std::pair<int, int>> queue;
+  for (int j = 0; j < cr; ++j)
+    for (int i = 0; i < cc; ++i) {
+      if (region[cid(i, j)] >= 0 || !free_for(-2, i, j)) continue;
+      // Least-squares plane through the seed cell's corners, about its south-west corner.
+      const double h00 = h(i, j), h10 = h(i + 1, j), h01 = h(i, j + 1), h11 = h(i + 1, j + 1);
+      Plane p{(3 * h00 + h10 + h01 - h11) / 4, ((h10 - h00) + (h11 - h01)) / 2, ((h01 - h00) + (h11 - h10)) / 2,
+              static_cast<double>(i), static_cast<double>(j)};
+      if (!fits(p, i, j)) continue;
+      const int r = static_cast<int>(planes.size());
+      planes.push_back(p);
+      queue.assign(1, {i, j});
+      region[cid(i, j)] = r;
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const auto [ci, cj] = queue[q];
+        for (int dj = 0; dj <= 1; ++dj)
+          for (int di = 0; di <= 1; ++di) owner[vid(ci + di, cj + dj)] = r;
+        const int ni[] = {ci + 1, ci - 1, ci, ci}, nj[] = {cj, cj, cj + 1, cj - 1};
+        for (int k = 0; k < 4; ++k) {
+          const int x = ni[k], y = nj[k];
+          if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0) continue;
+          if (cls(x, y) != cls(ci, cj) || !free_for(r, x, y) || !fits(p, x, y)) continue;
+          region[cid(x, y)] = r;
+          queue.emplace_back(x, y);
+        }
+      }
+    }
+
+  // Final heights: on a region's plane for its vertices, the grid's own elsewhere.
+  std::vector<double> z(f.heights);
+  stats.largest_shift = 0.0;
+  for (int j = 0; j < R; ++j)
+    for (int i = 0; i < C; ++i)
+      if (const int o = owner[vid(i, j)]; o >= 0) {
+        z[vid(i, j)] = planes[static_cast<std::size_t>(o)].at(i, j);
+        stats.largest_shift = std::max(stats.largest_shift, std::abs(z[vid(i, j)] - h(i, j)));
+      }
+
+  // Rectangles within each region (greedy: east first, then north).
+  struct Rect {
+    int i0, j0, i1, j1;  // vertex index bounds
+  };
+  std::vector<Rect> rects;
+  std::vector<char> taken(cells, 0);
+  std::vector<char> used(f.heights.size(), 0);
+  for (int j = 0; j < cr; ++j)
+    for (int i = 0; i < cc; ++i) {
+      const int r = region[cid(i, j)];
+      if (r < 0) {
+        for (int dj = 0; dj <= 1; ++dj)
+          for (int di = 0; di <= 1; ++di) used[vid(i + di, j + dj)] = 1;
+        continue;
+      }
+      if (taken[cid(i, j)]) continue;
+      int i1 = i + 1;
+      while (i1 < cc && region[cid(i1, j)] == r && !taken[cid(i1, j)]) ++i1;
+      int j1 = j + 1;
+      for (bool grow = true; grow && j1 < cr;) {
+        for (int x = i; x < i1; ++x)
+          if (region[cid(x, j1)] != r || taken[cid(x, j1)]) grow = false;
+        if (grow) ++j1;
+      }
+      for (int y = j; y < j1; ++y)
+        for (int x = i; x < i1; ++x) taken[cid(x, y)] = 1;
+      rects.push_back({i, j, i1, j1});
+      used[vid(i, j)] = used[vid(i1, j)] = used[vid(i1, j1)] = used[vid(i, j1)] = 1;
+    }
+
+  auto point = [&](int i, int j) { return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]); };
+  const double steep_cos = std::cos(tt.steep_slope * degrees);
+  auto tones_for = [&](int cls_value, const std::vector<dvec3>& corners) {
+    const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
+    if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
+    for (std::size_t k = 0; k < tt.classes.size(); ++k)
+      if (tt.classes[k] == cls_value) return tt.class_tones[k];
+    return tt.tones;
+  };
+  std::vector<TerrainFace> faces;
+  for (const Rect& q : rects) {
+    std::vector<dvec3> c;
+    for (int i = q.i0; i < q.i1; ++i)
+      if (used[vid(i, q.j0)]) c.push_back(point(i, q.j0));
+    for (int j = q.j0; j < q.j1; ++j)
+      if (used[vid(q.i1, j)]) c.push_back(point(q.i1, j));
+    for (int i = q.i1; i > q.i0; --i)
+      if (used[vid(i, q.j1)]) c.push_back(point(i, q.j1));
+    for (int j = q.j1; j > q.j0; --j)
+      if (used[vid(q.i0, j)]) c.push_back(point(q.i0, j));
+    // The rectangle's own corners are the first of each side's run, so corners 0, 1, 2 of
+    // `c` are never collinear when taken as SW, (first used east of it), ... : use SW, SE, NE.
+    std::vector<dvec3> tri{point(q.i0, q.j0), point(q.i1, q.j0), point(q.i1, q.j1)};
+    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri)});
+  }
+  for (int j = 0; j < cr; ++j)
+    for (int i = 0; i < cc; ++i) {
+      if (region[cid(i, j)] >= 0) continue;
+      const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1), nw = point(i, j + 1);
+      const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
+      faces.push_back({lower, tones_for(cls(i, j), lower)});
+      faces.push_back({upper, tones_for(cls(i, j), upper)});
+    }
+  stats.cells = static_cast<int>(cells);
+  stats.unmerged_faces = static_cast<int>(2 * cells);
+  stats.faces = static_cast<int>(faces.size());
+  stats.regions = static_cast<int>(planes.size());
+  stats.tolerance = tolerance;
+  return faces;
+}
+
+bool add_surround(const HeightField& f, double east, double north, const FourTones& tones,
+                  std::vector<TerrainFace>& faces, std::string& why) {
+  const double gx0 = f.west, gy0 = f.south, gx1 = f.west + (f.columns - 1) * f.spacing,
+               gy1 = f.south + (f.rows - 1) * f.spacing;
+  const double E = east / 2, N = north / 2;
+  if (gx0 < -E || gx1 > E || gy0 < -N || gy1 > N) {
+    why = "the surround must contain the whole grid";
+    return false;
+  }
+  double lo = f.heights[0], hi = f.heights[0];
+  auto edge = [&](int i, int j) {
+    const double v = f.heights[static_cast<std::size_t>(j) * f.columns + i];
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (int i = 0; i < f.columns; ++i) edge(i, 0), edge(i, f.rows - 1);
+  for (int j = 0; j < f.rows; ++j) edge(0, j), edge(f.columns - 1, j);
+  if (hi - lo > 1e-6) {
+    why = "a flat surround needs the grid's edge level, but its heights range from " + std::to_string(lo) +
+          " to " + std::to_string(hi);
+    return false;
+  }
+  const double H = lo;
+  // Every corner of the grid's faces that lies on its edge, per side.
+  std::vector<dvec3> south, north_side, west, east_side;
+  for (const TerrainFace& face : faces)
+    for (const dvec3& p : face.corners) {
+      if (p.y == gy0) south.push_back(p);
+      if (p.y == gy1) north_side.push_back(p);
+      if (p.x == gx0) west.push_back(p);
+      if (p.x == gx1) east_side.push_back(p);
+    }
+  auto tidy = [](std::vector<dvec3>& v, auto less) {
+    std::sort(v.begin(), v.end(), less);
+    v.erase(std::unique(v.begin(), v.end(), [](const dvec3& a, const dvec3& b) { return a.x == b.x && a.y == b.y; }),
+            v.end());
+  };
+  tidy(south, [](const dvec3& a, const dvec3& b) { return a.x > b.x; });        // east to west
+  tidy(north_side, [](const dvec3& a, const dvec3& b) { return a.x < b.x; });   // west to east
+  tidy(west, [](const dvec3& a, const dvec3& b) { return a.y < b.y; });         // south to north
+  tidy(east_side, [](const dvec3& a, const dvec3& b) { return a.y > b.y; });    // north to south
+  auto emit = [&](std::vector<dvec3> c) {
+    // Drop repeated corners (a strip side that coincides with the grid's edge).
+    std::vector<dvec3> out;
+    for (const dvec3& p : c)
+      if (out.empty() || p.x != out.back().x || p.y != out.back().y) out.push_back(p);
+    while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+    if (out.size() >= 3) faces.push_back({out, tones});
+  };
+  if (gy0 > -N) {
+    std::vector<dvec3> c{{-E, -N, H}, {E, -N, H}, {E, gy0, H}};
+    c.insert(c.end(), south.begin(), south.end());
+    c.push_back({-E, gy0, H});
+    emit(c);
+  }
+  if (gy1 < N) {
+    std::vector<dvec3> c{{-E, gy1, H}};
+    c.insert(c.end(), north_side.begin(), north_side.end());
+    c.insert(c.end(), {{E, gy1, H}, {E, N, H}, {-E, N, H}});
+    emit(c);
+  }
+  if (gx0 > -E) {
+    std::vector<dvec3> c{{-E, gy0, H}};
+    c.insert(c.end(), west.begin(), west.end());
+    c.push_back({-E, gy1, H});
+    emit(c);
+  }
+  if (gx1 < E) {
+    std::vector<dvec3> c{{E, gy0, H}, {E, gy1, H}};
+    c.insert(c.end(), east_side.begin(), east_side.end());
+    emit(c);
+  }
+  return true;
+}
+
+}  // namespace aeoss

@@ -1,0 +1,77 @@
+#pragma once
+/// Terrain: ESRI ASCII height grids (`.asc`) and the ground's faces.
+///
+/// Grid file: a header of `ncols`, `nrows`, `xllcorner` or `xllcenter`, `yllcorner` or
+/// `yllcenter`, `cellsize` and optionally `nodata_value` (any case, any order), then
+/// `nrows` lines of `ncols` heights each, northern row first. The grid sits on the scene
+/// origin: x and y are metres east and north of it; with `..corner`, samples are at
+/// cell centres (corner + cellsize / 2). No-data heights are errors: the terrain needs
+/// every height. Errors name the grid file, the line and the header key or row.
+///
+/// Faces: the grid surface is the grid's cells, each split into two triangles along its
+/// south-west to north-east diagonal (the reference surface). Cells are merged: a region
+/// of cells of one class whose samples all lie within `tolerance` (vertically) of one
+/// plane becomes a few rectangles on that plane, with every corner of a neighbouring face
+/// on its edge kept, so no crack opens. Regions never share a vertex (a ring of unmerged
+/// cells lies between them), so each vertex moves at most `tolerance` and therefore no
+/// point of the surface moves by more than `tolerance`.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/environment.hpp"
+
+namespace aeoss {
+
+/// A grid read from a file. `heights[row * columns + column]`, row 0 southern.
+struct Grid {
+  HeightField field;
+  std::filesystem::path file;
+};
+
+/// Reads an ESRI ASCII grid. Throws `InputError` naming file and line.
+Grid read_esri_grid(const std::filesystem::path& file);
+
+/// What the merge did.
+struct TerrainStats {
+  int cells = 0;            ///< grid cells
+  int unmerged_faces = 0;   ///< faces without merging: two triangles per cell
+  int faces = 0;            ///< faces after merging (grid only, without the surround)
+  int regions = 0;          ///< planar regions found
+  double tolerance = 0.0;   ///< metres
+  double largest_shift = 0.0;  ///< metres, the largest vertex move
+};
+
+/// Per-cell input to the face builder.
+struct TerrainTones {
+  std::vector<int> cell_class;        ///< per cell (row-major, (columns-1) x (rows-1)); empty: all 0
+  std::vector<int> classes;           ///< class values that have tones
+  std::vector<FourTones> class_tones; ///< tones per entry of `classes`
+  FourTones tones;                    ///< cells of no listed class
+  double steep_slope = 90.0;          ///< degrees; faces steeper take `steep_tones`
+  FourTones steep_tones;
+};
+
+/// A corner polygon of the terrain surface, counter-clockwise from above, ENU metres.
+struct TerrainFace {
+  std::vector<dvec3> corners;
+  FourTones tones;
+};
+
+/// Merged faces of a height field. With `pin_edge`, vertices on the grid's edge keep their
+/// heights exactly (so that a flat surround meets them). Throws std::invalid_argument for
+/// tolerance < 0.
+std::vector<TerrainFace> terrain_faces(const HeightField& field, const TerrainTones& tones, double tolerance,
+                                       bool pin_edge, TerrainStats& stats);
+
+/// The reference surface's height (two triangles per cell), for tests and checks.
+double reference_height(const HeightField& field, double east, double north);
+
+/// The flat surround from the grid's edge out to the rectangle [-east/2, east/2] x
+/// [-north/2, north/2], at the grid's edge height, sharing every edge vertex of `faces`.
+/// Fails (returns false) when the grid's edge is not level or the rectangle does not
+/// contain the grid.
+bool add_surround(const HeightField& field, double east, double north, const FourTones& tones,
+                  std::vector<TerrainFace>& faces, std::string& why);
+
+}  // namespace aeoss
