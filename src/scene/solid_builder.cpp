@@ -11,6 +11,14 @@ SolidBuilder::SolidBuilder(Environment& env, std::string name, Layer layer, Sour
   open_object();
 }
 
+SolidBuilder::SolidBuilder(Environment& env, std::uint32_t object, SourceLocation where, std::string key)
+    : env_(env), name_(env.objects.at(object).name), layer_(env.objects[object].layer), where_(std::move(where)),
+      key_(std::move(key)) {
+  env_.objects[object].first_face = static_cast<std::uint32_t>(env_.faces.size());
+  env_.objects[object].face_count = 0;
+  parts_.push_back(object);
+}
+
 void SolidBuilder::fail(const std::string& what) const { throw InputError(where_, key_, what); }
 
 void SolidBuilder::warn(const std::string& what) {

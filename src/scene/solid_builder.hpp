@@ -21,6 +21,8 @@ class SolidBuilder {
   /// Faces added go to a new object `name` (layer `layer`) of `env`; errors name
   /// `where` and `key`.
   SolidBuilder(Environment& env, std::string name, Layer layer, SourceLocation where, std::string key);
+  /// Faces added go to the existing object `object` (its face range starts here).
+  SolidBuilder(Environment& env, std::uint32_t object, SourceLocation where, std::string key);
 
   /// Adds one face from its corners, counter-clockwise seen from outside (ENU metres),
   /// with optional unit normals of the smooth surface at each corner (curvature).
