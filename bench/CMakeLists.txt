@@ -7,3 +7,11 @@ if(BUILD_TESTING)
   # A smoke run, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()
+
+# The Object Compiler: compile time and peak memory of the city block.
+add_executable(scene_bench scene_bench.cpp)
+target_link_libraries(scene_bench PRIVATE aeoss_scene benchmark::benchmark aeoss_options)
+target_compile_definitions(scene_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BUILD_TESTING)
+  add_test(NAME bench.scene_smoke COMMAND scene_bench --benchmark_min_time=0.001 --benchmark_filter=missile)
+endif()

@@ -96,7 +96,7 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
     steep->finish();
   }
   const std::optional<TomlTable> size = terrain.optional_table("size");
-  std::vector<TerrainFace> faces = terrain_faces(grid.field, tt, tolerance, size.has_value(), report.terrain);
+  std::vector<TerrainFace> faces = terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {
     const double east = size->number("east", positive);
     const double north = size->number("north", positive);
@@ -144,11 +144,11 @@ void add_object(Environment& env, CompileReport& report, const GeographicLib::Lo
   place.terrain = &env.terrain;
   place.at.z = env.terrain.height_at(place.at.x, place.at.y) + height;
 
+  const std::size_t faces_before = env.faces.size();
   SolidBuilder out(env, name, page->layer, object.location(), object.path(""));
   page->build(object, place, out);
   object.finish();
-  if (env.faces.size() == env.objects.back().first_face && env.objects.back().face_count == 0)
-    out.fail("the model produced no faces");
+  if (env.faces.size() == faces_before) out.fail("the model produced no faces");
   out.finish();
   report.notes.insert(report.notes.end(), out.notes().begin(), out.notes().end());
   report.warnings.insert(report.warnings.end(), out.warnings().begin(), out.warnings().end());

@@ -18,8 +18,9 @@
 ///     heights   = "relative"          # grid values are metres above the origin's height
 ///                                     # ("relative", default) or ellipsoidal ("ellipsoidal")
 ///     tolerance = 0.05                # merge tolerance, metres, 0..10 (default 0.05)
-///     size      = { east = 30000.0, north = 30000.0 }  # optional flat surround at the grid's
-///                                     # (then level) edge height, out to this rectangle
+///     size      = { east = 30000.0, north = 30000.0 }  # optional surround out to this
+///                                     # rectangle: flat at a level edge's height, else sloping
+///                                     # to the edge's mean height (see terrain.hpp)
 ///     tones     = { ... }             # default tones of the ground
 ///     classes   = "classes.asc"       # optional class grid, same header; a cell takes the
 ///                                     # class of its south-west sample (ground texture)

@@ -171,39 +171,103 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       }
     return true;
   };
-  auto free_for = [&](int r, int i, int j) {
+  // owner[v]: the plane a vertex has been put on (-1: none). Regions of different classes
+  // may share a plane, and so share vertices; regions on different planes never do.
+  auto free_for = [&](int plane, int i, int j) {
     for (int dj = 0; dj <= 1; ++dj)
       for (int di = 0; di <= 1; ++di) {
         const int o = owner[vid(i + di, j + dj)];
-        if (o >= 0 && o != r) return false;
+        if (o >= 0 && o != plane) return false;
       }
     return true;
   };
-  std::vector<std::pair<int, int>> queue;
+  /// The one plane the cell's owned corners are on: -1 none owned, -2 several.
+  auto corner_plane = [&](int i, int j) {
+    int plane = -1;
+    for (int dj = 0; dj <= 1; ++dj)
+      for (int di = 0; di <= 1; ++di) {
+        const int o = owner[vid(i + di, j + dj)];
+        if (o < 0) continue;
+        if (plane >= 0 && o != plane) return -2;
+        plane = o;
+      }
+    return plane;
+  };
+  // Grows a region from a seed cell on plane p without committing it (stamps mark the
+  // trial's cells).
+  std::vector<int> stamp(cells, -1);
+  int trial = 0;
+  auto grow_region = [&](const Plane& p, int plane, int si, int sj, std::vector<std::pair<int, int>>& out) {
+    ++trial;
+    out.assign(1, {si, sj});
+    stamp[cid(si, sj)] = trial;
+    for (std::size_t q = 0; q < out.size(); ++q) {
+      const auto [ci, cj] = out[q];
+      const int ni[] = {ci + 1, ci - 1, ci, ci}, nj[] = {cj, cj, cj + 1, cj - 1};
+      for (int k = 0; k < 4; ++k) {
+        const int x = ni[k], y = nj[k];
+        if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0 || stamp[cid(x, y)] == trial) continue;
+        if (cls(x, y) != cls(si, sj) || !free_for(plane, x, y) || !fits(p, x, y)) continue;
+        stamp[cid(x, y)] = trial;
+        out.emplace_back(x, y);
+      }
+    }
+  };
+  // Least-squares plane through the corners of a set of cells, about (x0, y0).
+  auto fit = [&](const std::vector<std::pair<int, int>>& set, double x0, double y0) {
+    double sxx = 0, sxy = 0, syy = 0, sx = 0, sy = 0, n = 0, sz = 0, sxz = 0, syz = 0;
+    for (const auto& [ci, cj] : set)
+      for (int dj = 0; dj <= 1; ++dj)
+        for (int di = 0; di <= 1; ++di) {
+          const double x = ci + di - x0, y = cj + dj - y0, zz = h(ci + di, cj + dj);
+          sxx += x * x, sxy += x * y, syy += y * y, sx += x, sy += y, n += 1, sz += zz, sxz += x * zz, syz += y * zz;
+        }
+    // Solve [[n sx sy] [sx sxx sxy] [sy sxy syy]] (a b c) = (sz sxz syz) by Cramer's rule.
+    const dmat3 m(dvec3(n, sx, sy), dvec3(sx, sxx, sxy), dvec3(sy, sxy, syy));
+    const double det = glm::determinant(m);
+    Plane p{sz / n, 0.0, 0.0, x0, y0};
+    if (std::abs(det) > 1e-9) {
+      const dvec3 rhs(sz, sxz, syz);
+      dmat3 ma = m, mb = m, mc = m;
+      ma[0] = rhs, mb[1] = rhs, mc[2] = rhs;
+      p.a = glm::determinant(ma) / det, p.b = glm::determinant(mb) / det, p.c = glm::determinant(mc) / det;
+    }
+    return p;
+  };
+  std::vector<std::pair<int, int>> best, tried;
+  int regions = 0;
   for (int j = 0; j < cr; ++j)
     for (int i = 0; i < cc; ++i) {
-      if (region[cid(i, j)] >= 0 || !free_for(-2, i, j)) continue;
-      // Least-squares plane through the seed cell's corners, about its south-west corner.
-      const double h00 = h(i, j), h10 = h(i + 1, j), h01 = h(i, j + 1), h11 = h(i + 1, j + 1);
-      Plane p{(3 * h00 + h10 + h01 - h11) / 4, ((h10 - h00) + (h11 - h01)) / 2, ((h01 - h00) + (h11 - h10)) / 2,
-              static_cast<double>(i), static_cast<double>(j)};
-      if (!fits(p, i, j)) continue;
-      const int r = static_cast<int>(planes.size());
-      planes.push_back(p);
-      queue.assign(1, {i, j});
-      region[cid(i, j)] = r;
-      for (std::size_t q = 0; q < queue.size(); ++q) {
-        const auto [ci, cj] = queue[q];
-        for (int dj = 0; dj <= 1; ++dj)
-          for (int di = 0; di <= 1; ++di) owner[vid(ci + di, cj + dj)] = r;
-        const int ni[] = {ci + 1, ci - 1, ci, ci}, nj[] = {cj, cj, cj + 1, cj - 1};
-        for (int k = 0; k < 4; ++k) {
-          const int x = ni[k], y = nj[k];
-          if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0) continue;
-          if (cls(x, y) != cls(ci, cj) || !free_for(r, x, y) || !fits(p, x, y)) continue;
-          region[cid(x, y)] = r;
-          queue.emplace_back(x, y);
+      if (region[cid(i, j)] >= 0) continue;
+      const int shared = corner_plane(i, j);
+      if (shared == -2) continue;
+      int plane = shared;
+      if (shared >= 0) {
+        // Next to a region already placed: continue its plane if the cell fits it.
+        if (!fits(planes[static_cast<std::size_t>(shared)], i, j)) continue;
+        grow_region(planes[static_cast<std::size_t>(shared)], shared, i, j, best);
+      } else {
+        Plane p = fit({{i, j}}, i, j);
+        if (!fits(p, i, j)) continue;
+        plane = static_cast<int>(planes.size());
+        // Grow, refit the plane to everything grown, grow again: a plane from one cell
+        // carries that cell's rounding as a slope error over the whole region.
+        grow_region(p, plane, i, j, best);
+        for (int pass = 0; pass < 3 && best.size() > 1; ++pass) {
+          const Plane refit = fit(best, i, j);
+          if (!fits(refit, i, j)) break;
+          grow_region(refit, plane, i, j, tried);
+          if (tried.size() <= best.size()) break;
+          best.swap(tried);
+          p = refit;
         }
+        planes.push_back(p);
+      }
+      const int r = regions++;
+      for (const auto& [ci, cj] : best) {
+        region[cid(ci, cj)] = r;
+        for (int dj = 0; dj <= 1; ++dj)
+          for (int di = 0; di <= 1; ++di) owner[vid(ci + di, cj + dj)] = plane;
       }
     }
 
@@ -283,9 +347,21 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
   stats.cells = static_cast<int>(cells);
   stats.unmerged_faces = static_cast<int>(2 * cells);
   stats.faces = static_cast<int>(faces.size());
-  stats.regions = static_cast<int>(planes.size());
+  stats.regions = regions;
   stats.tolerance = tolerance;
   return faces;
+}
+
+bool level_edge(const HeightField& f) {
+  double lo = f.heights[0], hi = f.heights[0];
+  auto edge = [&](int i, int j) {
+    const double v = f.heights[static_cast<std::size_t>(j) * f.columns + i];
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (int i = 0; i < f.columns; ++i) edge(i, 0), edge(i, f.rows - 1);
+  for (int j = 0; j < f.rows; ++j) edge(0, j), edge(f.columns - 1, j);
+  return hi - lo <= 1e-6;
 }
 
 bool add_surround(const HeightField& f, double east, double north, const FourTones& tones,
@@ -305,12 +381,13 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
   };
   for (int i = 0; i < f.columns; ++i) edge(i, 0), edge(i, f.rows - 1);
   for (int j = 0; j < f.rows; ++j) edge(0, j), edge(f.columns - 1, j);
-  if (hi - lo > 1e-6) {
-    why = "a flat surround needs the grid's edge level, but its heights range from " + std::to_string(lo) +
-          " to " + std::to_string(hi);
-    return false;
-  }
-  const double H = lo;
+  const bool level = hi - lo <= 1e-6;
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < f.columns; ++i)
+    sum += f.heights[static_cast<std::size_t>(i)] +
+           f.heights[static_cast<std::size_t>(f.rows - 1) * f.columns + i], count += 2;
+  const double H = level ? lo : sum / count;  // a sloping grid's surround: level at the mean edge height
   // Every corner of the grid's faces that lies on its edge, per side.
   std::vector<dvec3> south, north_side, west, east_side;
   for (const TerrainFace& face : faces)
@@ -337,6 +414,39 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
     while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
     if (out.size() >= 3) faces.push_back({out, tones});
   };
+  if (!level) {
+    // Each edge segment joins the outer rectangle's side (level at H) by two triangles;
+    // each corner square by two more.
+    auto triangle = [&](dvec3 a, dvec3 b, dvec3 c) {
+      if (glm::cross(b - a, c - a).z < 0) std::swap(b, c);
+      faces.push_back({{a, b, c}, tones});
+    };
+    auto strip = [&](const std::vector<dvec3>& side, auto outward) {
+      for (std::size_t k = 0; k + 1 < side.size(); ++k) {
+        const dvec3 a = side[k], b = side[k + 1], oa = outward(a), ob = outward(b);
+        triangle(a, b, ob);
+        triangle(a, ob, oa);
+      }
+    };
+    if (gy0 > -N) strip(south, [&](const dvec3& p) { return dvec3(p.x, -N, H); });
+    if (gy1 < N) strip(north_side, [&](const dvec3& p) { return dvec3(p.x, N, H); });
+    if (gx0 > -E) strip(west, [&](const dvec3& p) { return dvec3(-E, p.y, H); });
+    if (gx1 < E) strip(east_side, [&](const dvec3& p) { return dvec3(E, p.y, H); });
+    auto corner = [&](double x, double y, double ox, double oy) {
+      dvec3 c(x, y, f.height_at(x, y));
+      for (const dvec3& p : y == gy0 ? south : north_side)
+        if (p.x == x) c = p;  // the grid face's own corner, as merged
+      if (x != ox && y != oy) {
+        triangle(c, {x, oy, H}, {ox, oy, H});
+        triangle(c, {ox, oy, H}, {ox, y, H});
+      }
+    };
+    corner(gx0, gy0, -E, -N);
+    corner(gx1, gy0, E, -N);
+    corner(gx1, gy1, E, N);
+    corner(gx0, gy1, -E, N);
+    return true;
+  }
   if (gy0 > -N) {
     std::vector<dvec3> c{{-E, -N, H}, {E, -N, H}, {E, gy0, H}};
     c.insert(c.end(), south.begin(), south.end());

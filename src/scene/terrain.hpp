@@ -67,10 +67,14 @@ std::vector<TerrainFace> terrain_faces(const HeightField& field, const TerrainTo
 /// The reference surface's height (two triangles per cell), for tests and checks.
 double reference_height(const HeightField& field, double east, double north);
 
-/// The flat surround from the grid's edge out to the rectangle [-east/2, east/2] x
-/// [-north/2, north/2], at the grid's edge height, sharing every edge vertex of `faces`.
-/// Fails (returns false) when the grid's edge is not level or the rectangle does not
-/// contain the grid.
+/// Whether every height on the grid's edge is the same (within 1e-6 m).
+bool level_edge(const HeightField& field);
+
+/// The surround from the grid's edge out to the rectangle [-east/2, east/2] x
+/// [-north/2, north/2], sharing every edge vertex of `faces`: when the grid's edge is
+/// level, four flat strips at its height; otherwise triangles from each edge segment to
+/// the rectangle's sides, level at the edge's mean height. Fails (returns false, `why`
+/// set) when the rectangle does not contain the grid.
 bool add_surround(const HeightField& field, double east, double north, const FourTones& tones,
                   std::vector<TerrainFace>& faces, std::string& why);
 
