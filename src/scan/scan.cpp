@@ -281,12 +281,17 @@ class LineScanner {
     int lo = camera_.width, hi = 0;
     for (const Row& r : rows_) lo = std::min(lo, r.first), hi = std::max(hi, r.last);
     best_.assign(static_cast<std::size_t>(hi - lo), Best{});
+    count_rows(lo, hi);
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const ProjectedPolygon& poly = view_.polygons[row.polygon];
       for (int x = coverage_.find(row.first); x < row.last; x = coverage_.find(x + 1)) {
-        const double u = depth_at(poly, camera_, x, y);
         Best& b = best_[static_cast<std::size_t>(x - lo)];
+        if (count_[static_cast<std::size_t>(x - lo)] == 1) {  // no other polygon of the unit here
+          b = {static_cast<int>(r), 0.0};
+          continue;
+        }
+        const double u = depth_at(poly, camera_, x, y);
         if (b.row < 0 || in_front(poly, u, view_.polygons[rows_[static_cast<std::size_t>(b.row)].polygon], b.u))
           b = {static_cast<int>(r), u};
       }
@@ -384,24 +389,43 @@ class LineScanner {
     for (const Row& row : rows_) aa_row(row, y, out);
   }
 
+  /// How many of the unit's rows touch each element of [lo, hi): elements touched by one
+  /// row need no depth comparison.
+  void count_rows(int lo, int hi) {
+    count_.assign(static_cast<std::size_t>(hi - lo) + 1, 0);
+    for (const Row& r : rows_) {
+      ++count_[static_cast<std::size_t>(r.first - lo)];
+      --count_[static_cast<std::size_t>(r.last - lo)];
+    }
+    for (std::size_t i = 1; i < count_.size(); ++i) count_[i] += count_[i - 1];
+  }
+
+  void aa_element(const Row& row, int x, int y, std::vector<Span>& out) {
+    if (x >= row.full_first && x < row.full_last) {
+      add_fragment(row, x, y, 1.0, out);
+    } else {
+      const double area = element_coverage(view_.polygons[row.polygon].corners, x, y);
+      if (area > 0.0) add_fragment(row, x, y, area, out);
+    }
+  }
+
   void aa_by_depth(int y, std::vector<Span>& out) {
+    int lo = camera_.width, hi = 0;
+    for (const Row& r : rows_) lo = std::min(lo, r.first), hi = std::max(hi, r.last);
+    count_rows(lo, hi);
     entries_.clear();
     for (std::size_t r = 0; r < rows_.size(); ++r)
-      for (int x = rows_[r].first; x < rows_[r].last; ++x)
-        entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
+      for (int x = rows_[r].first; x < rows_[r].last; ++x) {
+        if (count_[static_cast<std::size_t>(x - lo)] == 1)
+          aa_element(rows_[r], x, y, out);
+        else
+          entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
+      }
     std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
       if (a.x != b.x) return a.x < b.x;
       return in_front(view_.polygons[rows_[a.row].polygon], a.u, view_.polygons[rows_[b.row].polygon], b.u);
     });
-    for (const Entry& e : entries_) {
-      const Row& row = rows_[e.row];
-      if (e.x >= row.full_first && e.x < row.full_last) {
-        add_fragment(row, e.x, y, 1.0, out);
-      } else {
-        const double area = element_coverage(view_.polygons[row.polygon].corners, e.x, y);
-        if (area > 0.0) add_fragment(row, e.x, y, area, out);
-      }
-    }
+    for (const Entry& e : entries_) aa_element(rows_[e.row], e.x, y, out);
   }
 
   struct Best {
@@ -425,6 +449,7 @@ class LineScanner {
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
   std::vector<Row> rows_;
   std::vector<Best> best_;
+  std::vector<int> count_;
   std::vector<Entry> entries_;
 };
 

@@ -82,6 +82,7 @@ struct ViewCluster {
   std::vector<std::uint32_t> objects;
   dvec3 lo{0.0}, hi{0.0}, centroid{0.0};
   long rank = std::numeric_limits<long>::max();  ///< position in the tree's order
+  bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
   int leaf = -1;                                 ///< tree node that holds it
   double distance = 0.0;
   // Filled while drawing:
@@ -102,7 +103,16 @@ std::vector<ViewCluster> view_clusters(const Environment& env, const Camera& cam
       out.push_back({c, cl.layer, cl.objects, cl.bounds_min, cl.bounds_max, cl.centroid});
     }
   }
-  for (ViewCluster& c : out) c.distance = glm::length(c.centroid - camera.position);
+  for (ViewCluster& c : out) {
+    c.distance = glm::length(c.centroid - camera.position);
+    if (c.layer == Layer::solid && !env.terrain.empty()) {
+      // Terrain heights at the footprint's corners and centre against the base.
+      const double base = c.lo.z + 0.01;
+      for (const dvec2& p : {dvec2(c.lo.x, c.lo.y), dvec2(c.hi.x, c.lo.y), dvec2(c.lo.x, c.hi.y),
+                             dvec2(c.hi.x, c.hi.y), (dvec2(c.lo) + dvec2(c.hi)) / 2.0})
+        c.sunk = c.sunk || env.terrain.height_at(p.x, p.y) > base;
+    }
+  }
   return out;
 }
 
@@ -242,9 +252,14 @@ View build_view(const Environment& env, const SceneTones& tones, const Camera& c
         if (b.x0 > a.x1) break;
         if (b.y0 > a.y1 || a.y0 > b.y1) continue;
         const bool listed = unseparated.count({std::min(a.id, b.id), std::max(a.id, b.id)}) > 0;
+        const bool depths_overlap = a.u0 <= b.u1 && b.u0 <= a.u1;
         const bool unordered = a.layer == Layer::solid && b.layer == Layer::solid &&
-                               (!tree || a.leaf == b.leaf) && a.u0 <= b.u1 && b.u0 <= a.u1;
-        if (listed || unordered)
+                               (!tree || a.leaf == b.leaf) && depths_overlap;
+        // A solid sunk into the terrain (its base below the ground somewhere under it)
+        // is not wholly in front of the terrain: the layers do not order them.
+        const bool sunk = depths_overlap && ((a.sunk && b.layer == Layer::terrain) ||
+                                             (b.sunk && a.layer == Layer::terrain));
+        if (listed || unordered || sunk)
           runs.push_back({std::min(by_x[i], by_x[j]), std::max(by_x[i], by_x[j])});
       }
     }

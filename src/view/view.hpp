@@ -22,8 +22,9 @@
 /// not overlap, so their order within an object is free.
 ///
 /// Where the list cannot be trusted — two solid clusters no plane separates (same
-/// leaf of the tree, or no tree) that overlap on screen and in depth, or a pair the
-/// compiler reported as interpenetrating — the run of the list from the first to the
+/// leaf of the tree, or no tree) that overlap on screen and in depth, a pair the
+/// compiler reported as interpenetrating, or a solid sunk into the terrain (the
+/// terrain is higher than its base somewhere under it) and the terrain — the run of the list from the first to the
 /// last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage resolves
 /// it by comparing depths along the spans.
 #include <cstdint>
