@@ -60,6 +60,7 @@ struct SensorSettings {
 struct FrameSpec {
   int frame = 1;        ///< 1-based frame number in its sequence
   double time = 0.0;    ///< seconds from the sequence start
+  double flight_time = 0.0;  ///< the flight clock (time-lapse: faster than `time`), seconds
   Geodetic geodetic;    ///< camera position
   Camera camera;
   Attitude attitude;
