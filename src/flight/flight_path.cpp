@@ -283,8 +283,14 @@ FrameSpec Plan::frame(int frame) const {
   const FovKey& va = path_.fov[vi];
   const FovKey& vb = path_.fov[std::min(vi + 1, path_.fov.size() - 1)];
   auto tan_half = [](double deg) { return std::tan(deg * degrees / 2); };
-  cam.tan_half_h = std::exp(lerp(std::log(tan_half(va.horizontal)), std::log(tan_half(vb.horizontal)), vf));
-  cam.tan_half_v = std::exp(lerp(std::log(tan_half(va.vertical)), std::log(tan_half(vb.vertical)), vf));
+  // Geometric mix of the tangents: a steady zoom rate; exact at the keys.
+  auto zoom = [&](double a, double b) {
+    if (vf <= 0.0 || a == b) return tan_half(a);
+    if (vf >= 1.0) return tan_half(b);
+    return std::exp(lerp(std::log(tan_half(a)), std::log(tan_half(b)), vf));
+  };
+  cam.tan_half_h = zoom(va.horizontal, vb.horizontal);
+  cam.tan_half_v = zoom(va.vertical, vb.vertical);
   cam.width = path_.width;
   cam.height = path_.height;
   cam.near = path_.near;
