@@ -1,2 +1,8 @@
-aeoss_test(flight_test SOURCES flight_path_test.cpp LIBS aeoss_flight aeoss_scene ${GeographicLib_LIBRARIES})
+aeoss_test(flight_test
+  SOURCES flight_path_test.cpp geodesic_path_test.cpp attitude_test.cpp solar_position_test.cpp
+          track_test.cpp house_timelapse_test.cpp
+  LIBS aeoss_flight aeoss_scene aeoss_view aeoss_illuminate ${GeographicLib_LIBRARIES})
 target_include_directories(flight_test SYSTEM PRIVATE ${GeographicLib_INCLUDE_DIRS})
+
+# `aeoss path` against the manifests `aeoss render` writes.
+aeoss_test(path_verb_test SOURCES path_verb_test.cpp LIBS aeoss_app)

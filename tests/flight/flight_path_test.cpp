@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "../test_util.hpp"
+#include "flight_test_util.hpp"
 #include "scene/scene.hpp"
 
 using namespace aeoss;
@@ -58,7 +59,7 @@ TEST_CASE("waypoint positions match GeographicLib's ENU about the scene origin",
   CHECK(first.geodetic.lat == 30.4660);
 }
 
-TEST_CASE("frames interpolate linearly between waypoints and condition keys", "[flight]") {
+TEST_CASE("frames follow the geodesic between two waypoints and interpolate condition keys", "[flight]") {
   const FlightPath path = read_flight_path(tiny / "fly-in.toml");
   const Environment env = compile_scene(path.scene);
   const FrameSpec mid = frame_spec(path, env, 4);  // t = 1.0 s of 2.0
@@ -90,4 +91,51 @@ TEST_CASE("bad flight paths fail with file:line:column, key and reason", "[fligh
   CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }",
                    "look_at = { lat = 30.4660, lon = -86.5300, height = 300.0 }") ==
         "f.toml:10:11: camera.look_at: the look-at point is at the camera's position at frame 1");
+}
+
+TEST_CASE("more bad flight paths fail with their locations", "[flight][errors]") {
+  CHECK(error_with("duration = 2.0", "duration = 0.1") ==
+        "f.toml:5:12: sequence.duration: the sequence has no frames at this fps");
+  CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }",
+                   "look_at = { object = \"hangar\" }") ==
+        "f.toml:10:11: camera.look_at.object: the scene has no object \"hangar\" (it has: terrain, hall, shed, apron)");
+  CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }", "") ==
+        "f.toml:7:1: camera: no pointing: give camera.look_at, camera.along_velocity, [[attitude]] keys, "
+        "or a [track] with heading, pitch and roll");
+  CHECK(error_with("time = 2.0\nlat", "speed = 10.0\ntime = 2.0\nlat") ==
+        "f.toml:22:9: waypoint[2].speed: give time or speed, not both");
+  CHECK(error_with("height = 150.0", "height_above_terrain = 150.0\nheight = 150.0") ==
+        "f.toml:21:1: waypoint[2].height: give one of height (ellipsoidal) or height_above_terrain");
+  CHECK(error_with("fps = 3\n", "fps = 3\nstart = \"yesterday\"\n") ==
+        "f.toml:5:9: sequence.start: expected an ISO 8601 date and time such as \"2026-06-21T06:00:00Z\"");
+  CHECK(error_with("[sensor]", "[sun]\n\n[sensor]") ==
+        "f.toml:12:1: sun: needs sequence.start, the date and time of the flight clock's zero");
+  CHECK(error_with("day_night = 1.0", "day_night = 1.0\ninterpolation = \"cubic\"") ==
+        "f.toml:30:17: condition[1].interpolation: expected \"linear\" or \"smooth\", not \"cubic\"");
+  CHECK(error_with("[sensor]", "[track]\nfile = \"log.csv\"\n\n[sensor]") ==
+        "f.toml:12:1: track: give either [track] or [[waypoint]] entries, not both");
+}
+
+TEST_CASE("a path below the terrain is a warning naming the leg's waypoint", "[flight][errors]") {
+  std::string text = test::header(1.0, 20.0, "look_at = { lat = 30.0, lon = -86.0, height = 0.0 }");
+  text += test::waypoint(0, 29.99, -86.0, 120) + test::waypoint(10, 29.995, -86.0, 40) +
+          test::waypoint(20, 29.999, -86.0, 200);
+  const FlightPath path = test::path_from("below-terrain", text);
+  Environment env = test::environment_at(30.0, -86.0, 0.0);
+  CHECK(path_warnings(path, env).empty());  // flat ground at 0: always above
+  // A hill 80 m high between 1 km and 300 m south of the origin.
+  env.terrain = {-2000.0, -2000.0, 50.0, 81, 81, {}};
+  for (int r = 0; r < 81; ++r)
+    for (int c = 0; c < 81; ++c) {
+      const double north = -2000.0 + 50.0 * r;
+      env.terrain.heights.push_back(north > -1000.0 && north < -300.0 ? 80.0 : 0.0);
+    }
+  const auto warnings = path_warnings(path, env);
+  REQUIRE(warnings.size() == 1);
+  const std::string w = warnings[0];
+  INFO(w);
+  // The camera crosses into the hill on the first leg (waypoint 1 starts at line 18).
+  CHECK(w.find("path.toml:18:1: waypoint[1]: the camera is below the terrain in frames ") != std::string::npos);
+  // Frames are still formed: a warning, not an error.
+  CHECK(frame_specs(path, env).size() == 20);
 }
