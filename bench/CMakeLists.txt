@@ -7,3 +7,11 @@ if(BUILD_TESTING)
   # A smoke run, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()
+
+# The flight-path interpreter: 100 000 frames per iteration.
+add_executable(aeoss_flight_bench flight_bench.cpp)
+target_link_libraries(aeoss_flight_bench PRIVATE aeoss_flight aeoss_scene benchmark::benchmark aeoss_options)
+target_compile_definitions(aeoss_flight_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BUILD_TESTING)
+  add_test(NAME bench.flight_smoke COMMAND aeoss_flight_bench --benchmark_min_time=0.001)
+endif()
