@@ -15,6 +15,10 @@
 /// negative value, takes the full half). Before the first or after the last waypoint the
 /// position holds.
 ///
+/// The mix in Earth-centred coordinates needs the two blended points well within a
+/// hemisphere of each other: true of any flight whose legs are shorter than a few
+/// thousand kilometres.
+///
 /// Everything works on latitude and longitude as GeographicLib does, so legs across the
 /// antimeridian or over a pole need no special care; longitudes come back in [−180, 180).
 #include <memory>

@@ -234,6 +234,7 @@ Track read_kml_track(const std::filesystem::path& file) {
     throw InputError(kml.at(begin), "gx:angles",
                      fmt::format("{} <gx:angles> for {} <when> elements", angles.size(), whens.size()));
   track.has_attitude = !angles.empty();
+  if (whens.empty()) throw InputError(kml.at(begin), "gx:Track", "the track has no samples");
 
   for (std::size_t i = 0; i < whens.size(); ++i) {
     TrackPoint p;
@@ -284,8 +285,15 @@ Track read_track(const std::filesystem::path& file, const SourceLocation& where)
   throw InputError(where, "track.file", "expected a .csv or .kml file, not \"" + file.string() + "\"");
 }
 
-std::string track_kml(const std::string& name, const std::vector<TrackPoint>& points,
+std::string track_kml(const std::string& title, const std::vector<TrackPoint>& points,
                       double start_utc) {
+  std::string name;
+  for (char c : title) {
+    if (c == '&') name += "&amp;";
+    else if (c == '<') name += "&lt;";
+    else if (c == '>') name += "&gt;";
+    else name += c;
+  }
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out += "<kml xmlns=\"http://www.opengis.net/kml/2.2\" xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n";
