@@ -472,8 +472,10 @@ std::vector<std::string> path_warnings(const FlightPath& path, const Environment
     const std::string key = w.where.line > 0 && w.where.file == path.file.string()
                                 ? "waypoint[" + std::to_string(leg + 1) + "]"
                                 : "track sample " + std::to_string(leg + 1);
-    out.push_back(fmt::format("{}: {}: the camera is below the terrain in frames {}–{} (at most {:.1f} m below)",
-                              w.where.str(), key, first, last, lowest));
+    const std::string frames =
+        first == last ? fmt::format("frame {}", first) : fmt::format("frames {}–{}", first, last);
+    out.push_back(fmt::format("{}: {}: the camera is below the terrain in {} (at most {:.1f} m below)",
+                              w.where.str(), key, frames, lowest));
     first = 0;
   };
   for (int f = 1; f <= path.frame_count; ++f) {

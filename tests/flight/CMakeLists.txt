@@ -6,3 +6,6 @@ target_include_directories(flight_test SYSTEM PRIVATE ${GeographicLib_INCLUDE_DI
 
 # `aeoss path` against the manifests `aeoss render` writes.
 aeoss_test(path_verb_test SOURCES path_verb_test.cpp LIBS aeoss_app)
+
+add_test(NAME cli.path
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_cli_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
