@@ -12,7 +12,8 @@
 ///     seed       = 1                        # optional; noise seed
 ///     time_lapse = 1.0                      # optional; flight-clock seconds per sequence second
 ///     start      = "2026-06-21T00:00:00-05:00"  # optional; the flight clock's zero (ISO 8601,
-///                                           # quoted), needed by [sun], used by --kml
+///                                           # quoted), needed by [sun]; the KML track's times
+///                                           # (default 2000-01-01T00:00:00Z, or a KML track's first)
 ///     blend      = 2.0                      # optional; flight seconds either side of a
 ///                                           # waypoint over which the legs blend (default:
 ///                                           # half the shorter adjacent leg)
@@ -82,6 +83,12 @@
 /// spherical linear interpolation of quaternions; the field of view interpolates the
 /// logarithm of the half-angle tangents (a steady zoom rate); light directions by
 /// normalized linear mixing; everything else linearly in value.
+///
+/// Checks. Errors (InputError, `file:line:column: key: what`): times out of order or two
+/// keys at one time, latitude beyond ±90°, no frames, a look-at point at the camera, an
+/// unknown look-at object, pointing along the velocity of a camera that does not move,
+/// bad track files (flight/track.hpp). A camera below the terrain is only a warning
+/// (`path_warnings`).
 ///
 /// Sun. The solar position (flight/solar_position.hpp) at the scene origin at
 /// `start` plus the flight time gives the light direction (below the horizon at night),

@@ -139,3 +139,24 @@ TEST_CASE("a path below the terrain is a warning naming the leg's waypoint", "[f
   // Frames are still formed: a warning, not an error.
   CHECK(frame_specs(path, env).size() == 20);
 }
+
+TEST_CASE("a frame's specification does not depend on which other frames are formed", "[flight]") {
+  for (const char* name : {"oil-storage-orbit-dusk", "fog-roll-in", "letters-pass"}) {
+    const FlightPath path = read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
+    const Environment env = compile_scene(path.scene);
+    const auto all = frame_specs(path, env);
+    const auto some = frame_specs(path, env, {path.frame_count, 7, 1});
+    for (const FrameSpec& s : some) {
+      const FrameSpec& a = all[static_cast<std::size_t>(s.frame - 1)];
+      CHECK(s.camera.position == a.camera.position);
+      CHECK(s.camera.axes == a.camera.axes);
+      CHECK(s.camera.tan_half_h == a.camera.tan_half_h);
+      CHECK(s.conditions.illumination == a.conditions.illumination);
+      CHECK(s.conditions.day_night == a.conditions.day_night);
+      CHECK(s.conditions.fog.half_distance == a.conditions.fog.half_distance);
+      const FrameSpec one = frame_spec(path, env, s.frame);
+      CHECK(one.camera.position == a.camera.position);
+      CHECK(one.geodetic.lat == a.geodetic.lat);
+    }
+  }
+}
