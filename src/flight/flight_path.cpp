@@ -108,20 +108,16 @@ void read_waypoints(const TomlTable& root, FlightPath& path) {
       throw InputError(wp.where, w.path("height"), "give one of height (ellipsoidal) or height_above_terrain");
     if (w.has("height")) {
       wp.position.height = w.number("height", {-12000.0, 1.0e6});
-      w.number_or("height_above_terrain", 0.0);
     } else {
       wp.position.height = w.number("height_above_terrain", {-1000.0, 1.0e6});
       wp.above_terrain = true;
-      w.number_or("height", 0.0);
     }
     if (w.has("speed")) {
       const double speed = w.number("speed", positive);
       const Waypoint& prev = path.waypoints.back();
       wp.time = prev.time + geodesic_distance(prev.position, wp.position) / speed;
-      w.number_or("time", 0.0);
     } else {
       wp.time = w.number_or("time", 0.0, non_negative);
-      w.number_or("speed", 0.0);
     }
     w.finish();
     path.waypoints.push_back(wp);
@@ -341,8 +337,6 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
     std::string problem;
     if (!parse_utc_seconds(seq.string("start"), path.start_utc, problem)) seq.fail("start", problem);
     path.has_start = true;
-  } else {
-    seq.string_or("start", "");
   }
   const double blend = seq.number_or("blend", -1.0, non_negative);
   const bool blend_given = seq.has("blend");
