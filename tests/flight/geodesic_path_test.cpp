@@ -81,16 +81,22 @@ TEST_CASE("position and velocity are continuous at waypoints and blend edges", "
   const std::vector<double> times{0, 20, 30, 60, 75};
   const std::vector<double> heights{500, 900, 800, 300, 1500};
   const GeodesicPath path(times, pts, 4.0);
+  // The velocity jump as seen by one-sided difference quotients with step h: for a C1
+  // path it is O(h) (acceleration times h) and shrinks tenfold with h; a real jump stays.
+  auto velocity_jump = [&](double t, double h) {
+    const dvec3 p = ecef_at(path, heights, t);
+    const dvec3 before = (p - ecef_at(path, heights, t - h)) / h;
+    const dvec3 after = (ecef_at(path, heights, t + h) - p) / h;
+    return glm::length(after - before);
+  };
   const double h = 1e-4;
-  double worst_position = 0.0, worst_velocity = 0.0, largest_leg_jump = 0.0;
+  double worst_position = 0.0, worst_velocity = 0.0, worst_fine = 0.0, largest_leg_jump = 0.0;
   for (std::size_t i = 1; i + 1 < times.size(); ++i) {
     const double tau = path.blend_half_width(i);
     REQUIRE(tau == Approx(4.0));
     for (double t : {times[i] - tau, times[i], times[i] + tau}) {
-      const dvec3 p = ecef_at(path, heights, t);
-      const dvec3 before = (p - ecef_at(path, heights, t - h)) / h;
-      const dvec3 after = (ecef_at(path, heights, t + h) - p) / h;
-      worst_velocity = std::max(worst_velocity, glm::length(after - before));
+      worst_velocity = std::max(worst_velocity, velocity_jump(t, h));
+      worst_fine = std::max(worst_fine, velocity_jump(t, h / 10));
       worst_position = std::max(worst_position, glm::length(ecef_at(path, heights, t + 1e-9) -
                                                             ecef_at(path, heights, t - 1e-9)));
     }
@@ -105,8 +111,10 @@ TEST_CASE("position and velocity are continuous at waypoints and blend edges", "
                                             (p - ecef_at(sharp, heights, times[i] - h)) / h));
   }
   std::cout << "figure: at waypoints and blend edges, largest position jump " << worst_position * 1e3
-            << " mm, largest velocity jump " << worst_velocity << " m/s (difference quotients, h = "
-            << h << " s); without blending the velocity jumps by up to " << largest_leg_jump << " m/s\n";
+            << " mm (t ± 1 ns), velocity jump by difference quotients " << worst_velocity << " m/s (h = "
+            << h << " s), " << worst_fine << " m/s (h = " << h / 10
+            << " s); without blending the velocity jumps by up to " << largest_leg_jump << " m/s\n";
+  CHECK(worst_fine < 0.2 * worst_velocity);  // shrinks with h: no jump
   CHECK(largest_leg_jump > 50.0);  // the check below would catch an unblended corner
   CHECK(worst_position < 1e-5);
   CHECK(worst_velocity < 0.05);
