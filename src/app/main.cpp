@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "app/compile.hpp"
+#include "app/path.hpp"
 #include "app/render.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   aeoss::setup_render(app, render);
   aeoss::CompileOptions compile;
   aeoss::setup_compile(app, compile);
+  aeoss::PathOptions path;
+  aeoss::setup_path(app, path);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("render")) aeoss::run_render(render);
     if (app.got_subcommand("compile")) aeoss::run_compile(compile);
+    if (app.got_subcommand("path")) aeoss::run_path(path);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);
