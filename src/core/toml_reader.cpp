@@ -120,6 +120,16 @@ long long TomlTable::integer_or(std::string_view key, long long fallback, Range 
   return has(key) ? integer(key, range) : (get(key), fallback);
 }
 
+bool TomlTable::boolean(std::string_view key) const {
+  const toml::node& n = require(key);
+  if (!n.is_boolean()) fail(key, "expected true or false, found " + std::string(type_name(n)));
+  return *n.value<bool>();
+}
+
+bool TomlTable::boolean_or(std::string_view key, bool fallback) const {
+  return has(key) ? boolean(key) : (get(key), fallback);
+}
+
 std::string TomlTable::string(std::string_view key) const {
   const toml::node& n = require(key);
   if (!n.is_string()) fail(key, "expected a string, found " + std::string(type_name(n)));

@@ -47,6 +47,8 @@ class TomlTable {
   /// A required integer.
   long long integer(std::string_view key, Range range = {}) const;
   long long integer_or(std::string_view key, long long fallback, Range range = {}) const;
+  bool boolean(std::string_view key) const;
+  bool boolean_or(std::string_view key, bool fallback) const;
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
   std::vector<double> number_array(std::string_view key, Range range = {}) const;

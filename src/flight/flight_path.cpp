@@ -268,6 +268,7 @@ FrameSpec Plan::frame(int frame) const {
   spec.flight_time = spec.time * path_.time_lapse;
   spec.seed = path_.seed;
   spec.sensor = sensor_at(path_.sensor, spec.time);
+  spec.render = path_.render;
 
   spec.geodetic = position(spec.flight_time);
   Camera& cam = spec.camera;
@@ -315,6 +316,20 @@ FrameSpec Plan::frame(int frame) const {
 
 }  // namespace
 
+RenderSettings read_render_settings(const TomlTable& t) {
+  RenderSettings r;
+  r.antialias = t.boolean_or("antialias", r.antialias);
+  r.curvature = t.boolean_or("curvature", r.curvature);
+  r.resolve_depth = t.boolean_or("resolve_depth", r.resolve_depth);
+  const std::string fog = t.string_or("fog", "exact");
+  if (fog == "exact") r.fog = FogMode::exact;
+  else if (fog == "per_span_linear") r.fog = FogMode::per_span_linear;
+  else t.fail("fog", "unknown fog mode \"" + fog + "\" (known: exact, per_span_linear)");
+  r.min_object_pixels = t.number_or("min_object_pixels", r.min_object_pixels, {0.0, 1e6});
+  t.finish();
+  return r;
+}
+
 FlightPath read_flight_path(const std::filesystem::path& file) {
   const TomlTable root = read_toml_file(file);
   FlightPath path;
@@ -344,6 +359,7 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
 
   read_camera(root.table("camera"), path, root.has("fov"));
   path.sensor = read_sensor_schedule(root);
+  if (auto render = root.optional_table("render")) path.render = read_render_settings(*render);
 
   for (const TomlTable& k : root.tables("fov")) {
     FovKey key = read_fov(k);

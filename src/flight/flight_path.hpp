@@ -31,6 +31,14 @@
 ///     [sensor]                              # Frame 4: see flight/sensor_reader.hpp
 ///     preset = "flir"
 ///
+///     [render]                              # optional: Frames 2 and 3's speed/accuracy choices
+///     antialias = true                      # area-coverage edges; false: point samples
+///     fog = "exact"                         # or "per_span_linear"
+///     curvature = true                      # tones from vertex normals where faces have them
+///     min_object_pixels = 1.25              # drop smaller objects; default: a quarter of the
+///                                           # transfer function's width
+///     resolve_depth = true                  # depth-resolve what the priority list cannot order
+///
 ///     [[waypoint]]                          # one (a still camera) or more; or a [track]
 ///     time = 0.0                            # flight seconds; strictly increasing, or
 ///     speed = 120.0                         # ground speed (m/s) on the leg that ends here
@@ -99,6 +107,7 @@
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "core/toml_reader.hpp"
 #include "flight/geodesic_path.hpp"
 #include "flight/sensor_reader.hpp"
 
@@ -164,6 +173,7 @@ struct FlightPath {
   std::vector<FovKey> fov;  ///< one key for a fixed field of view
 
   SensorSchedule sensor;
+  RenderSettings render;
   std::vector<Waypoint> waypoints;
   GeodesicPath route;       ///< the horizontal motion through `waypoints`
 
@@ -175,6 +185,9 @@ struct FlightPath {
 
 /// Reads and checks a flight-path file (and its track file). Throws `InputError`.
 FlightPath read_flight_path(const std::filesystem::path& file);
+
+/// Reads a `[render]` table (see the schema above).
+RenderSettings read_render_settings(const TomlTable& table);
 
 /// The frame's specification (frame is 1-based). Depends on nothing but the path, the
 /// environment and the frame number, so any frame range gives the same frames. Throws

@@ -160,3 +160,25 @@ TEST_CASE("a frame's specification does not depend on which other frames are for
     }
   }
 }
+
+TEST_CASE("the [render] table sets Frames 2 and 3's choices, and checks them", "[flight][render]") {
+  const TomlTable root = read_toml_text(
+      "[render]\nantialias = false\nfog = \"per_span_linear\"\nmin_object_pixels = 2.5\n", "r.toml");
+  const RenderSettings r = read_render_settings(root.table("render"));
+  CHECK_FALSE(r.antialias);
+  CHECK(r.fog == FogMode::per_span_linear);
+  CHECK(r.min_object_pixels == 2.5);
+  CHECK(r.curvature);
+  auto error_of = [](const std::string& text) {
+    try {
+      read_render_settings(read_toml_text(text, "r.toml").table("render"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(error_of("[render]\nfog = \"thick\"\n") ==
+        "r.toml:2:7: render.fog: unknown fog mode \"thick\" (known: exact, per_span_linear)");
+  CHECK(error_of("[render]\nantialias = 1\n") == "r.toml:2:13: render.antialias: expected true or false, found an integer");
+  CHECK(error_of("[render]\nalias = true\n") == "r.toml:2:1: render.alias: unknown key");
+}
