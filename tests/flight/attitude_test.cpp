@@ -105,7 +105,8 @@ TEST_CASE("along the velocity: level heading of the ground track, depressed", "[
 }
 
 TEST_CASE("a look-at target lands on the image centre", "[flight][attitude]") {
-  for (const char* name : {"missile-complex-fly-in", "letters-pass", "oil-storage-orbit-dusk", "house-24h"}) {
+  for (const char* name : {"missile-complex-fly-in", "letters-pass", "oil-storage-orbit-dusk", "house-24h",
+                           "oil-storage-survey-log"}) {
     const FlightPath path = read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
     const Environment env = compile_scene(path.scene);
     dvec3 target;

@@ -33,7 +33,7 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
 
 TEST_CASE("aeoss path is consistent with the frames' manifests", "[app][path]") {
   for (const char* name : {"missile-complex-fly-in", "oil-storage-orbit-dusk", "letters-pass",
-                           "house-24h", "fog-roll-in"}) {
+                           "house-24h", "fog-roll-in", "oil-storage-survey-log"}) {
     INFO(name);
     const auto file = test::source_dir() / "flightpaths" / (std::string(name) + ".toml");
     const std::string frames = "1,2,60-240x45";
