@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/crosscheck.hpp"
 #include "app/render.hpp"
 #include "core/error.hpp"
 
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aeoss::RenderOptions render;
   aeoss::setup_render(app, render);
+  aeoss::CrosscheckOptions crosscheck;
+  aeoss::setup_crosscheck(app, crosscheck);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,6 +22,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("render")) aeoss::run_render(render);
+    if (app.got_subcommand("crosscheck")) aeoss::run_crosscheck(crosscheck);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);

@@ -11,6 +11,7 @@
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
+#include "raycast/compare.hpp"
 #include "raycast/raycast.hpp"
 #include "scene/scene.hpp"
 
@@ -79,8 +80,13 @@ RenderSummary run_render(const RenderOptions& o) {
       const auto t = clock::now();
       const Visibility seen = caster->cast(spec.camera);
       const double ms = std::chrono::duration<double, std::milli>(clock::now() - t).count();
-      summary.agreement[i] = face_agreement(frame.tones.face, seen.face);
-      record["crosscheck"] = {{"agreement", summary.agreement[i]}, {"embree_ms", ms}};
+      const Comparison c = compare_visibility(env, frame.tones.face, frame.tones.depth, seen);
+      summary.agreement[i] = c.agreement;
+      record["crosscheck"] = {{"agreement", c.agreement},
+                              {"edge_disagreement", c.edge_disagreement},
+                              {"interior_disagreement", c.interior_disagreement},
+                              {"coplanar", c.coplanar},
+                              {"embree_ms", ms}};
     }
     summary.files[i] = name;
     records[i] = std::move(record);

@@ -1,7 +1,10 @@
 #include "raycast/raycast.hpp"
 
 #include <embree3/rtcore.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,11 +12,47 @@
 
 namespace aeoss {
 
+namespace {
+
+constexpr int packet_size = 8;  // rtcIntersect8: 4 elements × 2 lines, or 8 sub-samples
+constexpr int tile_size = 16;   // elements per side of a tile handed to one task
+
+/// A camera prepared for casting: the ray origin relative to the anchor, and the
+/// station point axes. Directions are (1, sx, sy) in station point coordinates, so
+/// that a ray's t is its depth along the boresight.
+struct RayFrame {
+  vec3 origin;
+  dvec3 u, v, w;
+  const Camera* camera;
+
+  RayFrame(const Camera& c, const dvec3& anchor)
+      : origin(c.position - anchor), u(c.axes[0]), v(c.axes[1]), w(c.axes[2]), camera(&c) {}
+
+  /// ENU direction through pixel position (px, py) (pixels; centres at +0.5).
+  [[nodiscard]] dvec3 direction(double px, double py) const {
+    const double sx = (px * 2.0 / camera->width - 1.0) * camera->tan_half_h;
+    const double sy = (1.0 - py * 2.0 / camera->height) * camera->tan_half_v;
+    return u + sx * v + sy * w;
+  }
+};
+
+/// Up to 8 sample positions and what their rays see.
+struct Batch {
+  int count = 0;
+  double px[packet_size]{};
+  double py[packet_size]{};
+  unsigned face[packet_size]{};
+  float distance[packet_size]{};  ///< metres from the sensor; infinity: nothing hit
+};
+
+}  // namespace
+
 /// Owns the Embree device and scene; the environment's faces are copied in, so the
 /// caster does not depend on the Environment outliving it.
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  dvec3 anchor{0.0};
   std::vector<std::uint32_t> triangle_face;  ///< Embree primID -> face index
   std::vector<vec3> face_normal;             ///< outward normals, for back-face rejection
 
@@ -30,17 +69,88 @@ struct RayCaster::Impl {
     }
   }
 
+  void trace(const RayFrame& frame, Batch& b, RayMode mode) const {
+    const float inf = std::numeric_limits<float>::infinity();
+    const auto tnear = static_cast<float>(frame.camera->near);  // t is u: the near plane
+    double length[packet_size];
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    if (mode == RayMode::single) {
+      for (int i = 0; i < b.count; ++i) {
+        const dvec3 dir = frame.direction(b.px[i], b.py[i]);
+        length[i] = glm::length(dir);  // distance per unit of u
+        RTCRayHit rh{};
+        rh.ray.org_x = frame.origin.x;
+        rh.ray.org_y = frame.origin.y;
+        rh.ray.org_z = frame.origin.z;
+        rh.ray.dir_x = static_cast<float>(dir.x);
+        rh.ray.dir_y = static_cast<float>(dir.y);
+        rh.ray.dir_z = static_cast<float>(dir.z);
+        rh.ray.tnear = tnear;
+        rh.ray.tfar = inf;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &context, &rh);
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        b.face[i] = hit ? triangle_face[rh.hit.primID] : no_face;
+        b.distance[i] = hit ? static_cast<float>(rh.ray.tfar * length[i]) : inf;
+      }
+      return;
+    }
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) int valid[packet_size];
+    RTCRayHit8 rh{};
+    for (int i = 0; i < packet_size; ++i) {
+      valid[i] = i < b.count ? -1 : 0;
+      const dvec3 dir = i < b.count ? frame.direction(b.px[i], b.py[i]) : frame.u;
+      length[i] = glm::length(dir);
+      rh.ray.org_x[i] = frame.origin.x;
+      rh.ray.org_y[i] = frame.origin.y;
+      rh.ray.org_z[i] = frame.origin.z;
+      rh.ray.dir_x[i] = static_cast<float>(dir.x);
+      rh.ray.dir_y[i] = static_cast<float>(dir.y);
+      rh.ray.dir_z[i] = static_cast<float>(dir.z);
+      rh.ray.tnear[i] = tnear;
+      rh.ray.tfar[i] = inf;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, scene, &context, &rh);
+    for (int i = 0; i < b.count; ++i) {
+      const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+      b.face[i] = hit ? triangle_face[rh.hit.primID[i]] : no_face;
+      b.distance[i] = hit ? static_cast<float>(rh.ray.tfar[i] * length[i]) : inf;
+    }
+  }
+
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
 };
 
-RayCaster::RayCaster(const Environment& env) : impl_(std::make_unique<Impl>()) {
+dvec3 default_anchor(const Environment& env) {
+  bool any = false;
+  dvec3 lo(0.0), hi(0.0);
+  for (const Object& o : env.objects) {
+    if (o.layer == Layer::terrain || o.face_count == 0) continue;
+    lo = any ? glm::min(lo, o.bounds_min) : o.bounds_min;
+    hi = any ? glm::max(hi, o.bounds_max) : o.bounds_max;
+    any = true;
+  }
+  return any ? (lo + hi) * 0.5 : dvec3(0.0);
+}
+
+RayCaster::RayCaster(const Environment& env) : RayCaster(env, default_anchor(env)) {}
+
+RayCaster::RayCaster(const Environment& env, const dvec3& anchor) : impl_(std::make_unique<Impl>()) {
+  impl_->anchor = anchor;
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
   std::size_t triangles = 0;
   for (const Face& f : env.faces) triangles += f.vertices.size() - 2;
@@ -49,9 +159,10 @@ RayCaster::RayCaster(const Environment& env) : impl_(std::make_unique<Impl>()) {
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), env.vertices.size()));
   for (std::size_t i = 0; i < env.vertices.size(); ++i) {
-    vertices[3 * i + 0] = static_cast<float>(env.vertices[i].x);
-    vertices[3 * i + 1] = static_cast<float>(env.vertices[i].y);
-    vertices[3 * i + 2] = static_cast<float>(env.vertices[i].z);
+    const dvec3 p = env.vertices[i] - anchor;  // relative in double, then float
+    vertices[3 * i + 0] = static_cast<float>(p.x);
+    vertices[3 * i + 1] = static_cast<float>(p.y);
+    vertices[3 * i + 2] = static_cast<float>(p.z);
   }
   auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
@@ -78,34 +189,122 @@ RayCaster::RayCaster(const Environment& env) : impl_(std::make_unique<Impl>()) {
 
 RayCaster::~RayCaster() = default;
 
-Visibility RayCaster::cast(const Camera& camera) const {
+dvec3 RayCaster::anchor() const { return impl_->anchor; }
+
+Visibility RayCaster::cast(const Camera& camera, RayMode mode) const {
   Visibility out{FaceIdImage(camera.width, camera.height, no_face),
                  DepthImage(camera.width, camera.height, std::numeric_limits<float>::infinity())};
-  const dvec3 u = camera.axes[0], v = camera.axes[1], w = camera.axes[2];
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  for (int y = 0; y < camera.height; ++y) {
-    const double sy = (1.0 - (y + 0.5) * 2.0 / camera.height) * camera.tan_half_v;
-    for (int x = 0; x < camera.width; ++x) {
-      const double sx = ((x + 0.5) * 2.0 / camera.width - 1.0) * camera.tan_half_h;
-      const dvec3 dir = u + sx * v + sy * w;  // length: distance per unit of u
-      RTCRayHit rh{};
-      rh.ray.org_x = static_cast<float>(camera.position.x);
-      rh.ray.org_y = static_cast<float>(camera.position.y);
-      rh.ray.org_z = static_cast<float>(camera.position.z);
-      rh.ray.dir_x = static_cast<float>(dir.x);
-      rh.ray.dir_y = static_cast<float>(dir.y);
-      rh.ray.dir_z = static_cast<float>(dir.z);
-      rh.ray.tnear = static_cast<float>(camera.near);  // t is u: the near plane
-      rh.ray.tfar = std::numeric_limits<float>::infinity();
-      rh.ray.mask = 0xFFFFFFFFu;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(impl_->scene, &context, &rh);
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-      const std::size_t k = out.face.index(x, y);
-      out.face.pixels[k] = impl_->triangle_face[rh.hit.primID];
-      out.depth.pixels[k] = static_cast<float>(rh.ray.tfar * glm::length(dir));
+  const RayFrame frame(camera, impl_->anchor);
+  const tbb::blocked_range2d<int> tiles(0, camera.height, tile_size, 0, camera.width, tile_size);
+  tbb::parallel_for(tiles, [&](const tbb::blocked_range2d<int>& r) {
+    // Packets of 4 elements × 2 lines, in the tile's order.
+    for (int y0 = r.rows().begin(); y0 < r.rows().end(); y0 += 2) {
+      for (int x0 = r.cols().begin(); x0 < r.cols().end(); x0 += 4) {
+        Batch b;
+        int xs[packet_size], ys[packet_size];
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 4; ++dx) {
+            const int x = x0 + dx, y = y0 + dy;
+            if (x >= r.cols().end() || y >= r.rows().end()) continue;
+            xs[b.count] = x;
+            ys[b.count] = y;
+            b.px[b.count] = x + 0.5;
+            b.py[b.count] = y + 0.5;
+            ++b.count;
+          }
+        impl_->trace(frame, b, mode);
+        for (int i = 0; i < b.count; ++i) {
+          const std::size_t k = out.face.index(xs[i], ys[i]);
+          out.face.pixels[k] = b.face[i];
+          out.depth.pixels[k] = b.distance[i];
+        }
+      }
     }
+  });
+  return out;
+}
+
+std::span<const FaceShare> Coverage::at(int x, int y) const {
+  const auto k = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+  return {shares.data() + offsets[k], shares.data() + offsets[k + 1]};
+}
+
+double Coverage::fraction(int x, int y, std::uint32_t face) const {
+  for (const FaceShare& s : at(x, y))
+    if (s.face == face) return static_cast<double>(s.samples) / samples_per_element;
+  return 0.0;
+}
+
+Supersampled RayCaster::cast_supersampled(const Camera& camera, int n, const SampleTones* tones) const {
+  if (n < 1) throw std::invalid_argument("supersampling needs at least 1×1 rays per element");
+  const int w = camera.width, h = camera.height;
+  const int samples = n * n;
+  Supersampled out;
+  out.majority = FaceIdImage(w, h, no_face);
+  if (tones) out.tone = ToneImage(w, h, tones->sky_tone);
+  const double fog_k = tones && std::isfinite(tones->fog.half_distance) && tones->fog.half_distance > 0
+                           ? std::log(2.0) / tones->fog.half_distance
+                           : 0.0;
+  const RayFrame frame(camera, impl_->anchor);
+  // Shares per scan line, joined into one array once every line is done.
+  std::vector<std::vector<FaceShare>> line_shares(static_cast<std::size_t>(h));
+  std::vector<std::vector<std::uint32_t>> line_counts(static_cast<std::size_t>(h));
+  tbb::parallel_for(0, h, [&](int y) {
+    std::vector<unsigned> face(static_cast<std::size_t>(samples));
+    std::vector<float> distance(static_cast<std::size_t>(samples));
+    auto& shares = line_shares[static_cast<std::size_t>(y)];
+    auto& counts = line_counts[static_cast<std::size_t>(y)];
+    counts.reserve(static_cast<std::size_t>(w));
+    for (int x = 0; x < w; ++x) {
+      for (int s0 = 0; s0 < samples; s0 += packet_size) {
+        Batch b;
+        for (int s = s0; s < std::min(samples, s0 + packet_size); ++s, ++b.count) {
+          b.px[b.count] = x + (s % n + 0.5) / n;
+          b.py[b.count] = y + (s / n + 0.5) / n;
+        }
+        impl_->trace(frame, b, RayMode::packets);
+        for (int i = 0; i < b.count; ++i) {
+          face[static_cast<std::size_t>(s0 + i)] = b.face[i];
+          distance[static_cast<std::size_t>(s0 + i)] = b.distance[i];
+        }
+      }
+      if (tones) {
+        double sum = 0.0;
+        for (std::size_t s = 0; s < face.size(); ++s) {
+          if (face[s] == no_face) {
+            sum += tones->sky_tone;
+            continue;
+          }
+          const double tone = tones->face_tones[face[s]];
+          sum += tones->fog.tone + (tone - tones->fog.tone) * std::exp(-fog_k * distance[s]);
+        }
+        out.tone.at(x, y) = static_cast<float>(sum / samples);
+      }
+      std::vector<unsigned> sorted = face;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t first = shares.size();
+      for (std::size_t i = 0; i < sorted.size();) {
+        std::size_t j = i;
+        while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
+        shares.push_back({sorted[i], static_cast<std::uint32_t>(j - i)});
+        i = j;
+      }
+      std::stable_sort(shares.begin() + static_cast<std::ptrdiff_t>(first), shares.end(),
+                       [](const FaceShare& a, const FaceShare& b) { return a.samples > b.samples; });
+      out.majority.at(x, y) = shares[first].face;
+      counts.push_back(static_cast<std::uint32_t>(shares.size() - first));
+    }
+  });
+  Coverage& c = out.coverage;
+  c.width = w;
+  c.height = h;
+  c.samples_per_element = samples;
+  c.offsets.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) + 1);
+  c.offsets.push_back(0);
+  for (int y = 0; y < h; ++y) {
+    for (std::uint32_t k : line_counts[static_cast<std::size_t>(y)]) c.offsets.push_back(c.offsets.back() + k);
+    c.shares.insert(c.shares.end(), line_shares[static_cast<std::size_t>(y)].begin(),
+                    line_shares[static_cast<std::size_t>(y)].end());
   }
   return out;
 }

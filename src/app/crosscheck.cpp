@@ -1,0 +1,219 @@
+#include "app/crosscheck.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "app/pipeline.hpp"
+#include "flight/flight_path.hpp"
+#include "output/output.hpp"
+#include "output/rgb_image.hpp"
+#include "raycast/raycast.hpp"
+#include "scene/scene.hpp"
+
+namespace aeoss {
+
+namespace {
+
+constexpr std::size_t csv_pairs = 8;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+std::string csv_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+nlohmann::json pair_json(const ObjectPair& p, const Environment& env) {
+  return {{"scan_object", object_name(env, p.scan_object)},
+          {"ray_object", object_name(env, p.ray_object)},
+          {"interior_disagreement", p.interior()},
+          {"scan_line_wrong", p.scan_line_wrong},
+          {"ray_casting_wrong", p.ray_casting_wrong},
+          {"coplanar", p.coplanar},
+          {"edge_disagreement", p.edge}};
+}
+
+nlohmann::json figures_json(const Comparison& c) {
+  return {{"agreement", c.agreement},
+          {"edge_disagreement", c.edge_disagreement},
+          {"interior_disagreement", c.interior_disagreement},
+          {"scan_line_wrong", c.scan_line_wrong},
+          {"ray_casting_wrong", c.ray_casting_wrong},
+          {"coplanar", c.coplanar}};
+}
+
+std::string diff_file_name(int frame, int frame_count) {
+  const int digits = std::max(4, static_cast<int>(std::to_string(frame_count).size()));
+  return fmt::format("crosscheck_{:0{}d}.png", frame, digits);
+}
+
+}  // namespace
+
+void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
+  auto* cmd = app.add_subcommand(
+      "crosscheck", "compare scan-line visibility with Embree ray casting per frame: CSV and JSON");
+  cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
+  cmd->add_option("--out", o.out, "output folder; reports go to OUT/<sequence>/ (default: out)");
+  cmd->add_option("--frames", o.frames, "frames to check: 1-100, 1-100x5, 7,9,20-30 (default: all)");
+  cmd->add_option("--fail-below", o.fail_below,
+                  "fail (exit 1) if any frame's agreement is below this fraction")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--diff-images", o.diff_images, "write a false-colour difference PNG per frame");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+}
+
+std::string crosscheck_csv_header() {
+  return "frame,agreement,edge_disagreement,interior_disagreement,scan_ms,embree_ms,"
+         "scan_line_wrong,ray_casting_wrong,coplanar,pairs";
+}
+
+std::string crosscheck_csv_row(const FrameCheck& f, const Environment& env) {
+  const Comparison& c = f.comparison;
+  std::string pairs;
+  for (std::size_t i = 0; i < std::min(csv_pairs, c.pairs.size()); ++i) {
+    const ObjectPair& p = c.pairs[i];
+    if (i) pairs += ';';
+    pairs += fmt::format("{}>{}:{}:{}:{}", object_name(env, p.scan_object), object_name(env, p.ray_object),
+                         p.interior(), p.coplanar, p.edge);
+  }
+  return fmt::format("{},{:.6f},{},{},{:.3f},{:.3f},{},{},{},{}", f.frame, c.agreement,
+                     c.edge_disagreement, c.interior_disagreement, f.scan_ms, f.embree_ms,
+                     c.scan_line_wrong, c.ray_casting_wrong, c.coplanar, csv_quoted(pairs));
+}
+
+CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
+  using clock = std::chrono::steady_clock;
+  auto ms_since = [](clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(clock::now() - t).count();
+  };
+  // Read and check everything before anything is written.
+  const FlightPath path = read_flight_path(o.flightpath);
+  const Environment env = compile_scene(path.scene);
+  std::vector<int> selected;
+  try {
+    selected = parse_frame_selection(o.frames, path.frame_count);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({"--frames"}, o.frames, e.what());
+  }
+  std::vector<FrameSpec> specs;
+  for (int f : selected) specs.push_back(frame_spec(path, env, f));
+  const RayCaster caster(env);
+
+  CrosscheckSummary summary;
+  summary.directory = o.out / path.name;
+  std::error_code ec;
+  std::filesystem::create_directories(summary.directory, ec);
+  if (ec)
+    throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+
+  std::optional<tbb::global_control> limit;
+  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
+  summary.frames.resize(specs.size());
+  tbb::parallel_for(std::size_t{0}, specs.size(), [&](std::size_t i) {
+    const FrameSpec& spec = specs[i];
+    const RenderedFrame frame = render_frame(env, spec);
+    const auto t = clock::now();
+    const Visibility seen = caster.cast(spec.camera);
+    FrameCheck& check = summary.frames[i];
+    check.frame = spec.frame;
+    check.embree_ms = ms_since(t);
+    check.scan_ms = frame.times.view_ms + frame.times.scan_ms;
+    check.comparison = compare_visibility(env, frame.tones.face, frame.tones.depth, seen);
+    if (o.diff_images)
+      write_png_rgb8(summary.directory / diff_file_name(spec.frame, path.frame_count), spec.camera.width,
+                     spec.camera.height, false_colour(check.comparison, frame.tones.face));
+    check.comparison.classes = {};
+  });
+
+  std::vector<double> agreements, scan_ms, embree_ms;
+  nlohmann::json per_frame = nlohmann::json::array();
+  std::string csv = crosscheck_csv_header() + "\n";
+  int lowest_frame = 0;
+  for (const FrameCheck& f : summary.frames) {
+    accumulate(summary.total, f.comparison);
+    agreements.push_back(f.comparison.agreement);
+    scan_ms.push_back(f.scan_ms);
+    embree_ms.push_back(f.embree_ms);
+    if (lowest_frame == 0 || f.comparison.agreement < summary.lowest_agreement) {
+      summary.lowest_agreement = f.comparison.agreement;
+      lowest_frame = f.frame;
+    }
+    if (o.fail_below && f.comparison.agreement < *o.fail_below) summary.below.push_back(f.frame);
+    csv += crosscheck_csv_row(f, env) + "\n";
+    nlohmann::json record = figures_json(f.comparison);
+    record["frame"] = f.frame;
+    record["scan_ms"] = f.scan_ms;
+    record["embree_ms"] = f.embree_ms;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const ObjectPair& p : f.comparison.pairs) pairs.push_back(pair_json(p, env));
+    record["pairs"] = pairs;
+    per_frame.push_back(record);
+  }
+  std::size_t frames_with_interior = 0;
+  for (const FrameCheck& f : summary.frames) frames_with_interior += f.comparison.interior_disagreement > 0;
+
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const ObjectPair& p : summary.total.pairs) pairs.push_back(pair_json(p, env));
+  nlohmann::json report = {
+      {"sequence", path.name},
+      {"flightpath", o.flightpath.string()},
+      {"scene", env.name},
+      {"frames_checked", summary.frames.size()},
+      {"resolution", {path.width, path.height}},
+      {"totals", figures_json(summary.total)},
+      {"lowest_agreement", summary.lowest_agreement},
+      {"lowest_agreement_frame", lowest_frame},
+      {"median_agreement", median(agreements)},
+      {"frames_with_interior_disagreement", frames_with_interior},
+      {"median_scan_ms", median(scan_ms)},
+      {"median_embree_ms", median(embree_ms)},
+      {"pairs", pairs},
+      {"fail_below", o.fail_below ? nlohmann::json(*o.fail_below) : nlohmann::json(nullptr)},
+      {"passed", summary.below.empty()},
+      {"frames", per_frame}};
+  write_text_atomically(summary.directory / "crosscheck.csv", csv);
+  write_text_atomically(summary.directory / "crosscheck.json", report.dump(2) + "\n");
+
+  if (!o.quiet) {
+    fmt::print("crosscheck {}: {} frames, lowest agreement {:.6f} (frame {}), median {:.6f}\n", path.name,
+               summary.frames.size(), summary.lowest_agreement, lowest_frame, median(agreements));
+    fmt::print("  edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting wrong {}), "
+               "coplanar {}\n",
+               summary.total.edge_disagreement, summary.total.interior_disagreement,
+               summary.total.scan_line_wrong, summary.total.ray_casting_wrong, summary.total.coplanar);
+    for (std::size_t i = 0; i < std::min<std::size_t>(5, summary.total.pairs.size()); ++i) {
+      const ObjectPair& p = summary.total.pairs[i];
+      if (p.interior() + p.coplanar == 0) break;
+      fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n", object_name(env, p.scan_object),
+                 object_name(env, p.ray_object), p.interior(), p.coplanar);
+    }
+    fmt::print("  median scan-line {:.2f} ms, Embree {:.2f} ms per frame; {}\n", median(scan_ms),
+               median(embree_ms), (summary.directory / "crosscheck.csv").string());
+  }
+  if (!summary.below.empty()) {
+    std::string frames;
+    for (std::size_t i = 0; i < summary.below.size() && i < 10; ++i)
+      frames += (i ? "," : "") + std::to_string(summary.below[i]);
+    if (summary.below.size() > 10) frames += ",...";
+    throw CrosscheckFailed(fmt::format(
+        "crosscheck: {} of {} frames have agreement below --fail-below {} (lowest {:.6f}, frame {}); frames {}",
+        summary.below.size(), summary.frames.size(), *o.fail_below, summary.lowest_agreement, lowest_frame,
+        frames));
+  }
+  return summary;
+}
+
+}  // namespace aeoss

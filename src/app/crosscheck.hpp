@@ -1,0 +1,83 @@
+#pragma once
+/// `aeoss crosscheck FLIGHTPATH`: the scan-line renderer's visibility against Embree's,
+/// frame by frame, into `<out>/<sequence>/crosscheck.csv` and `crosscheck.json`.
+///
+/// Each selected frame is rendered by the pipeline (render_frame: its Frame 3 face-id
+/// and depth images) and cast by Embree, one ray per element centre; the two are
+/// compared by `compare_visibility` (raycast/compare.hpp, where the classes are
+/// defined). Figures use the names `agreement` (fraction of elements whose face ids
+/// agree), `edge_disagreement` and `interior_disagreement` (element counts).
+///
+/// crosscheck.csv, one row per frame in frame order, columns
+///     frame,agreement,edge_disagreement,interior_disagreement,scan_ms,embree_ms,
+///     scan_line_wrong,ray_casting_wrong,coplanar,pairs
+/// where `scan_ms` is Frames 2+3 (view and scan: the scan-line visibility), `embree_ms`
+/// the ray cast, and `pairs` the object pairs responsible, most interior disagreement
+/// first, as `scan-object>ray-object:interior:coplanar:edge` joined by `;` (at most
+/// eight; "sky" where nothing is seen). crosscheck.json holds the sequence's totals,
+/// lowest and median agreement, median times, every pair over the sequence, the
+/// `--fail-below` verdict and the same figures per frame. With `--diff-images`, a
+/// false-colour picture per frame, `crosscheck_0001.png` … (compare.hpp: false_colour).
+///
+/// Everything but the `*_ms` times is the same for any thread count and frame split.
+/// Frames are cross-checked concurrently, so the times are wall-clock under load; use
+/// `--threads 1` for times that compare the methods one against the other.
+///
+/// With `--fail-below FRACTION`, a frame whose agreement is below FRACTION makes the
+/// command fail (exit code 1, a message naming the frames) after the reports are written.
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/frame_spec.hpp"
+#include "raycast/compare.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace aeoss {
+
+struct CrosscheckOptions {
+  std::filesystem::path flightpath;
+  std::filesystem::path out = "out";
+  std::string frames = "all";
+  std::optional<double> fail_below;  ///< lowest acceptable agreement per frame, 0–1
+  bool diff_images = false;
+  int threads = 0;  ///< 0: all cores
+  bool quiet = false;
+};
+
+struct FrameCheck {
+  int frame = 0;
+  Comparison comparison;  ///< without the per-element classes
+  double scan_ms = 0.0;
+  double embree_ms = 0.0;
+};
+
+struct CrosscheckSummary {
+  std::filesystem::path directory;
+  std::vector<FrameCheck> frames;  ///< in frame order
+  Comparison total;                ///< summed over the frames
+  double lowest_agreement = 1.0;
+  std::vector<int> below;          ///< frames under --fail-below
+};
+
+/// Thrown, after the reports are written, when frames fall under `--fail-below`.
+class CrosscheckFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void setup_crosscheck(CLI::App& app, CrosscheckOptions& options);
+/// Throws InputError for bad input (before anything is written), OutputError when a
+/// report cannot be written, CrosscheckFailed under --fail-below.
+CrosscheckSummary run_crosscheck(const CrosscheckOptions& options);
+
+/// One CSV row for a frame (no trailing newline), and the header row.
+std::string crosscheck_csv_header();
+std::string crosscheck_csv_row(const FrameCheck& check, const Environment& env);
+
+}  // namespace aeoss

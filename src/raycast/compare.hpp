@@ -1,0 +1,105 @@
+#pragma once
+/// The comparison of two visibility answers for one frame: the scan-line renderer's
+/// face-id and depth images against Embree's, element by element.
+///
+/// Every element falls in exactly one class:
+/// - agree: the same face id (or both see sky);
+/// - edge: the ids differ and the element lies within one element of a projected edge
+///   in either result — its 3×3 neighbourhood (clipped at the image border) holds a
+///   face id different from its own in the scan-line image or in Embree's. These are
+///   expected from sub-pixel rounding of where an edge crosses an element centre and
+///   are counted as `edge_disagreement`, not judged;
+/// - otherwise the ids differ in an interior: a real visibility difference, judged by
+///   depth. With d_s and d_r the distances each method measures at the element centre
+///   (infinity for sky) and the tolerance t = depth_absolute + depth_relative·min(d_s, d_r):
+///   - d_r < d_s − t: ray casting found a nearer face; the scan-line's priority order is
+///     wrong (`scan_line_wrong`);
+///   - d_s < d_r − t: the scan-line drew a nearer face that the ray missed (a hole, a
+///     precision loss); ray casting is wrong (`ray_casting_wrong`);
+///   - |d_s − d_r| <= t: coplanar layers (a decal on a pad on the ground). Their stated
+///     priority decides (Layer: solid over decal over terrain). If the scan-line shows
+///     the lower-priority layer it is wrong (`scan_line_wrong`); otherwise — the
+///     scan-line follows the priority, or both faces are of the same layer and no
+///     priority is stated — the element is `coplanar`: the ray's pick among coplanar
+///     faces is the ray-casting failure the priority exists for, not a ray-casting win.
+/// `interior_disagreement` = scan_line_wrong + ray_casting_wrong; `coplanar` elements
+/// are counted apart from it. `agreement` is agreeing elements over all elements.
+///
+/// The object pairs responsible: every disagreeing element is charged to the pair
+/// (object the scan-line shows, object the ray shows), sky being its own "object".
+/// Everything here is a pure function of its inputs: the same images give the same
+/// comparison, whatever the threads.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/image.hpp"
+#include "raycast/raycast.hpp"
+
+namespace aeoss {
+
+/// Object index standing for the sky (no face seen).
+inline constexpr std::uint32_t sky_object = 0xFFFFFFFFu;
+
+enum class PixelClass : std::uint8_t {
+  agree = 0,
+  edge = 1,
+  scan_line_wrong = 2,
+  ray_casting_wrong = 3,
+  coplanar = 4,
+};
+
+struct CompareOptions {
+  double depth_absolute = 1e-3;  ///< metres
+  double depth_relative = 1e-4;  ///< of the nearer distance
+};
+
+/// Disagreeing elements charged to one pair of objects.
+struct ObjectPair {
+  std::uint32_t scan_object = sky_object;  ///< what the scan-line shows
+  std::uint32_t ray_object = sky_object;   ///< what the ray shows
+  std::size_t edge = 0;
+  std::size_t scan_line_wrong = 0;
+  std::size_t ray_casting_wrong = 0;
+  std::size_t coplanar = 0;
+  [[nodiscard]] std::size_t interior() const { return scan_line_wrong + ray_casting_wrong; }
+  [[nodiscard]] std::size_t total() const { return edge + interior() + coplanar; }
+};
+
+struct Comparison {
+  std::size_t pixels = 0;
+  std::size_t agreeing = 0;
+  double agreement = 0.0;  ///< agreeing / pixels (1 for an empty image)
+  std::size_t edge_disagreement = 0;
+  std::size_t interior_disagreement = 0;  ///< scan_line_wrong + ray_casting_wrong
+  std::size_t scan_line_wrong = 0;
+  std::size_t ray_casting_wrong = 0;
+  std::size_t coplanar = 0;
+  /// Ordered by interior count, then coplanar, then edge (all descending), then by
+  /// object indices.
+  std::vector<ObjectPair> pairs;
+  Image<PixelClass> classes;  ///< per element
+};
+
+/// Compares the scan-line result (face id and depth images) with the ray caster's.
+/// Both must have the same size. Throws std::invalid_argument otherwise.
+Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_face,
+                              const DepthImage& scan_depth, const Visibility& ray,
+                              const CompareOptions& options = {});
+
+/// The object's name, or "sky".
+std::string object_name(const Environment& env, std::uint32_t object);
+
+/// Adds `b`'s counts into `a` (pairs merged by object indices, order kept as above).
+void accumulate(Comparison& a, const Comparison& b);
+
+/// A false-colour picture of the classes, interleaved 8-bit RGB, row-major: agreeing
+/// elements in greys that tell the faces of `scan_face` apart (near black for sky),
+/// edge disagreement yellow, scan-line wrong red, ray casting wrong blue, coplanar
+/// green.
+std::vector<std::uint8_t> false_colour(const Comparison& comparison, const FaceIdImage& scan_face);
+
+}  // namespace aeoss
