@@ -51,7 +51,9 @@ nlohmann::json figures_json(const Comparison& c) {
           {"interior_disagreement", c.interior_disagreement},
           {"scan_line_wrong", c.scan_line_wrong},
           {"ray_casting_wrong", c.ray_casting_wrong},
-          {"coplanar", c.coplanar}};
+          {"coplanar", c.coplanar},
+          {"scan_line_holes", c.scan_line_holes},
+          {"ray_casting_holes", c.ray_casting_holes}};
 }
 
 std::string diff_file_name(int frame, int frame_count) {

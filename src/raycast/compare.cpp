@@ -20,6 +20,14 @@ bool near_edge(const FaceIdImage& img, int x, int y) {
   return false;
 }
 
+/// True if `face` occurs in the 3×3 neighbourhood of (x, y).
+bool seen_near(const FaceIdImage& img, int x, int y, unsigned face) {
+  for (int j = std::max(0, y - 1); j <= std::min(img.height - 1, y + 1); ++j)
+    for (int i = std::max(0, x - 1); i <= std::min(img.width - 1, x + 1); ++i)
+      if (img.at(i, j) == face) return true;
+  return false;
+}
+
 std::uint32_t object_of(const Environment& env, unsigned face) {
   return face == no_face ? sky_object : env.faces[face].object;
 }
@@ -63,13 +71,18 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
       pair.scan_object = os;
       pair.ray_object = orr;
       PixelClass c;
-      if (near_edge(scan_face, x, y) || near_edge(ray.face, x, y)) {
+      const double ds = scan_depth.at(x, y), dr = ray.depth.at(x, y);
+      const double nearer = std::min(ds, dr);
+      const double tolerance = options.depth_absolute + options.depth_relative * nearer;
+      // Coplanar layers make the ray's image speckled (each ray picks its own of two
+      // faces at one depth), so for them only the scan-line image's edges count.
+      const bool coplanar = std::abs(ds - dr) <= tolerance;
+      if (near_edge(scan_face, x, y) || (!coplanar && near_edge(ray.face, x, y))) {
         c = PixelClass::edge;
         ++pair.edge;
+        if (dr > ds + tolerance && !seen_near(scan_face, x, y, fr)) ++out.ray_casting_holes;
+        if (ds > dr + tolerance && !seen_near(ray.face, x, y, fs)) ++out.scan_line_holes;
       } else {
-        const double ds = scan_depth.at(x, y), dr = ray.depth.at(x, y);
-        const double nearer = std::min(ds, dr);
-        const double tolerance = options.depth_absolute + options.depth_relative * nearer;
         if (dr < ds - tolerance) {
           c = PixelClass::scan_line_wrong;
         } else if (ds < dr - tolerance) {
@@ -112,6 +125,8 @@ void accumulate(Comparison& a, const Comparison& b) {
   a.scan_line_wrong += b.scan_line_wrong;
   a.ray_casting_wrong += b.ray_casting_wrong;
   a.coplanar += b.coplanar;
+  a.scan_line_holes += b.scan_line_holes;
+  a.ray_casting_holes += b.ray_casting_holes;
   for (const ObjectPair& p : b.pairs) {
     auto it = std::find_if(a.pairs.begin(), a.pairs.end(), [&](const ObjectPair& q) {
       return q.scan_object == p.scan_object && q.ray_object == p.ray_object;

@@ -8,7 +8,10 @@
 ///   in either result — its 3×3 neighbourhood (clipped at the image border) holds a
 ///   face id different from its own in the scan-line image or in Embree's. These are
 ///   expected from sub-pixel rounding of where an edge crosses an element centre and
-///   are counted as `edge_disagreement`, not judged;
+///   are counted as `edge_disagreement`, not judged. One exception: where the two
+///   depths agree within the tolerance below (coplanar faces), only the scan-line
+///   image's edges count, because rays picking among coplanar faces speckle Embree's
+///   image with edges that are not edges of the scene;
 /// - otherwise the ids differ in an interior: a real visibility difference, judged by
 ///   depth. With d_s and d_r the distances each method measures at the element centre
 ///   (infinity for sky) and the tolerance t = depth_absolute + depth_relative·min(d_s, d_r):
@@ -24,6 +27,14 @@
 ///     faces is the ray-casting failure the priority exists for, not a ray-casting win.
 /// `interior_disagreement` = scan_line_wrong + ray_casting_wrong; `coplanar` elements
 /// are counted apart from it. `agreement` is agreeing elements over all elements.
+///
+/// Holes: an edge element where one method sees a face farther (beyond the tolerance)
+/// than the other's and that face appears nowhere in the other method's 3×3
+/// neighbourhood of the element is an isolated hole in the first method — a ray that
+/// slipped between faces sharing an edge or vertex, or a crack in the fill rule.
+/// Counted per method (`ray_casting_holes`, `scan_line_holes`), as a subset of
+/// `edge_disagreement`. (Sub-element detail one method samples and the other does not
+/// is no hole: the farther face, the background, is around it in both.)
 ///
 /// The object pairs responsible: every disagreeing element is charged to the pair
 /// (object the scan-line shows, object the ray shows), sky being its own "object".
@@ -78,6 +89,8 @@ struct Comparison {
   std::size_t scan_line_wrong = 0;
   std::size_t ray_casting_wrong = 0;
   std::size_t coplanar = 0;
+  std::size_t scan_line_holes = 0;
+  std::size_t ray_casting_holes = 0;
   /// Ordered by interior count, then coplanar, then edge (all descending), then by
   /// object indices.
   std::vector<ObjectPair> pairs;
