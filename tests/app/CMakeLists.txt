@@ -1,7 +1,12 @@
-aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
+aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp crosscheck_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.
 add_test(NAME cli.bad_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:aeoss>
                  ${PROJECT_SOURCE_DIR}/tests)
+
+# `aeoss crosscheck`: --fail-below and its exit codes.
+add_test(NAME cli.crosscheck
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_cli_test.sh $<TARGET_FILE:aeoss>
+                 ${PROJECT_SOURCE_DIR}/tests/cases)

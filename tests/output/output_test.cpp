@@ -1,4 +1,5 @@
 #include "output/output.hpp"
+#include "output/rgb_image.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
@@ -36,4 +37,22 @@ TEST_CASE("a PNG frame reads back with its values and leaves no temporary file",
 TEST_CASE("a frame that cannot be written is an output error", "[output][errors]") {
   DisplayImage d{Image<std::uint16_t>(2, 2), 8};
   CHECK_THROWS_AS(write_png8("/nonexistent-dir/frame_0001.png", d), OutputError);
+}
+
+TEST_CASE("an RGB PNG reads back with its values", "[output]") {
+  const auto dir = test::scratch_dir("output-rgb");
+  std::vector<std::uint8_t> rgb(4 * 2 * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 10);
+  write_png_rgb8(dir / "diff.png", 4, 2, rgb);
+  auto in = OIIO::ImageInput::open((dir / "diff.png").string());
+  REQUIRE(in);
+  CHECK(in->spec().width == 4);
+  CHECK(in->spec().height == 2);
+  CHECK(in->spec().nchannels == 3);
+  std::vector<std::uint8_t> px(rgb.size());
+  REQUIRE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()));
+  CHECK(px == rgb);
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);
+  CHECK_THROWS_AS(write_png_rgb8(dir / "bad.png", 4, 3, rgb), std::invalid_argument);
+  CHECK_THROWS_AS(write_png_rgb8(dir / "no-such-folder" / "x.png", 4, 2, rgb), OutputError);
 }
