@@ -95,7 +95,7 @@ TEST_CASE("crosscheck reports are the same for any thread count and frame split"
   for (std::size_t k = 1; k < ro.size(); ++k) CHECK(without_times(ro[k]) == without_times(ra[2 * k - 1]));
 }
 
-TEST_CASE("--fail-below fails after writing the reports", "[app][crosscheck]") {
+TEST_CASE("crosscheck under its --fail-below threshold fails after writing the reports", "[app][crosscheck]") {
   CrosscheckOptions o;
   o.flightpath = test::source_dir() / "tests/cases/pole-through-roof/flight.toml";
   o.out = test::scratch_dir("crosscheck-fail");
