@@ -1,13 +1,12 @@
-// Per-stage timings of one frame of the default fly-in at 640x480, and the same
-// frame's visibility through Embree (one ray per element), measured in one run so
-// that they can be compared as ratios. The frame is the fly-in's middle frame.
+// Per-stage timings of one frame of the default fly-in at 640x480, measured in one
+// run so that they can be compared as ratios. The frame is the fly-in's middle frame.
+// (Embree's visibility of the same frame: raycast_bench.cpp.)
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -64,18 +63,11 @@ void BM_sensor(benchmark::State& state) {
     benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, f.spec.seed, f.spec.frame));
 }
 
-void BM_embree(benchmark::State& state) {
-  const Fixture& f = fixture();
-  const RayCaster caster(f.env);
-  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(f.spec.camera));
-}
-
 }  // namespace
 
 BENCHMARK(BM_illuminate)->Name("BM_illuminate/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view)->Name("BM_view/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view_scan)->Name("BM_view_scan/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_embree)->Name("BM_embree/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
