@@ -11,6 +11,7 @@
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
+#include "illuminate/illuminate.hpp"
 #include "output/output.hpp"
 #include "output/rgb_image.hpp"
 #include "raycast/raycast.hpp"
@@ -74,6 +75,12 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--diff-images", o.diff_images, "write a false-colour difference PNG per frame");
   cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--flicker", o.flicker,
+                  "also measure flicker: scan-line, 1 ray and NxN rays per element")
+      ->check(CLI::Range(1, 16));
+  cmd->add_option("--flicker-reference", o.flicker_reference,
+                  "rays per element (RxR) of the flicker reference (default 12)")
+      ->check(CLI::Range(2, 32));
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -110,6 +117,9 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError({"--frames"}, o.frames, e.what());
   }
+  if (o.flicker > 0 && o.flicker_reference <= o.flicker)
+    throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),
+                     "must be more rays per element than --flicker " + std::to_string(o.flicker));
   std::vector<FrameSpec> specs;
   for (int f : selected) specs.push_back(frame_spec(path, env, f));
   const RayCaster caster(env);
@@ -139,6 +149,23 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
                      spec.camera.height, false_colour(check.comparison, frame.tones.face));
     check.comparison.classes = {};
   });
+
+  if (o.flicker > 0) {
+    // Frame after frame in order: each pair needs its predecessor.
+    FlickerMeter scan_line, ray, supersampled;
+    for (const FrameSpec& spec : specs) {
+      const RenderedFrame frame = render_frame(env, spec);
+      const SampleTones tones{face_tones(env, spec.conditions), static_cast<float>(spec.conditions.sky_tone),
+                              spec.conditions.fog};
+      const ToneImage reference = caster.cast_supersampled(spec.camera, o.flicker_reference, &tones).tone;
+      scan_line.add(frame.tones.tone, reference);
+      ray.add(caster.cast_supersampled(spec.camera, 1, &tones).tone, reference);
+      supersampled.add(caster.cast_supersampled(spec.camera, o.flicker, &tones).tone, reference);
+    }
+    summary.scan_line_flicker = scan_line.result();
+    summary.ray_flicker = ray.result();
+    summary.supersampled_flicker = supersampled.result();
+  }
 
   std::vector<double> agreements, scan_ms, embree_ms;
   nlohmann::json per_frame = nlohmann::json::array();
@@ -186,6 +213,20 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
       {"fail_below", o.fail_below ? nlohmann::json(*o.fail_below) : nlohmann::json(nullptr)},
       {"passed", summary.below.empty()},
       {"frames", per_frame}};
+  if (o.flicker > 0) {
+    auto flicker_json = [](const Flicker& f) {
+      return nlohmann::json{{"flicker", f.flicker},
+                            {"blink_fraction", f.blink_fraction},
+                            {"blinks", f.blinks},
+                            {"static_elements", f.static_elements},
+                            {"frame_pairs", f.frame_pairs}};
+    };
+    report["flicker"] = {{"supersample", o.flicker},
+                         {"reference", o.flicker_reference},
+                         {"scan_line", flicker_json(*summary.scan_line_flicker)},
+                         {"ray", flicker_json(*summary.ray_flicker)},
+                         {"supersampled", flicker_json(*summary.supersampled_flicker)}};
+  }
   write_text_atomically(summary.directory / "crosscheck.csv", csv);
   write_text_atomically(summary.directory / "crosscheck.json", report.dump(2) + "\n");
 
@@ -201,6 +242,13 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
       if (p.interior() + p.coplanar == 0) break;
       fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n", object_name(env, p.scan_object),
                  object_name(env, p.ray_object), p.interior(), p.coplanar);
+    }
+    if (o.flicker > 0) {
+      const Flicker &a = *summary.scan_line_flicker, &b = *summary.ray_flicker, &c = *summary.supersampled_flicker;
+      fmt::print("  flicker (tone levels, blink fraction) against {}x{} rays per element: scan-line {:.4f}, "
+                 "{:.6f}; 1 ray {:.4f}, {:.6f}; {}x{} rays {:.4f}, {:.6f}\n",
+                 o.flicker_reference, o.flicker_reference, a.flicker, a.blink_fraction, b.flicker,
+                 b.blink_fraction, o.flicker, o.flicker, c.flicker, c.blink_fraction);
     }
     fmt::print("  median scan-line {:.2f} ms, Embree {:.2f} ms per frame; {}\n", median(scan_ms),
                median(embree_ms), (summary.directory / "crosscheck.csv").string());

@@ -23,6 +23,13 @@
 /// Frames are cross-checked concurrently, so the times are wall-clock under load; use
 /// `--threads 1` for times that compare the methods one against the other.
 ///
+/// With `--flicker N`, also temporal stability over the selected frames in order
+/// (raycast/flicker.hpp; with `--frames 1-100x5` the pairs are 5 frames apart): of the
+/// scan-line tone image (Frame 3's output, before the sensor), of ray casting at 1 ray
+/// and at N×N rays per element, each against the ray-cast reference at R×R rays per
+/// element (`--flicker-reference R`, default 12, more than N). In the JSON as
+/// `flicker.{scan_line,ray,supersampled}.{flicker,blink_fraction,blinks,static_elements}`.
+///
 /// With `--fail-below FRACTION`, a frame whose agreement is below FRACTION makes the
 /// command fail (exit code 1, a message naming the frames) after the reports are written.
 #include <filesystem>
@@ -33,6 +40,7 @@
 
 #include "core/frame_spec.hpp"
 #include "raycast/compare.hpp"
+#include "raycast/flicker.hpp"
 
 namespace CLI {
 class App;
@@ -47,6 +55,8 @@ struct CrosscheckOptions {
   std::optional<double> fail_below;  ///< lowest acceptable agreement per frame, 0–1
   bool diff_images = false;
   int threads = 0;  ///< 0: all cores
+  int flicker = 0;  ///< N of the supersampled ray cast whose flicker is measured; 0: none
+  int flicker_reference = 12;  ///< N of the reference
   bool quiet = false;
 };
 
@@ -63,6 +73,8 @@ struct CrosscheckSummary {
   Comparison total;                ///< summed over the frames
   double lowest_agreement = 1.0;
   std::vector<int> below;          ///< frames under --fail-below
+  /// With --flicker: scan-line, ray casting at 1 and at N×N rays per element.
+  std::optional<Flicker> scan_line_flicker, ray_flicker, supersampled_flicker;
 };
 
 /// Thrown, after the reports are written, when frames fall under `--fail-below`.

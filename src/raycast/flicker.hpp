@@ -36,7 +36,25 @@ struct Flicker {
   std::size_t frame_pairs = 0;
 };
 
-/// Throws std::invalid_argument if the sequences differ in length or image size.
+/// Measures a sequence one frame at a time, keeping only the previous frame.
+class FlickerMeter {
+ public:
+  explicit FlickerMeter(FlickerOptions options = {}) : options_(options) {}
+  /// The next frame's method and reference images. Throws std::invalid_argument if
+  /// their size differs from each other's or from the previous frame's.
+  void add(const ToneImage& method, const ToneImage& reference);
+  [[nodiscard]] Flicker result() const;
+
+ private:
+  FlickerOptions options_;
+  ToneImage previous_method_, previous_reference_;
+  bool started_ = false;
+  double sum_ = 0.0;
+  Flicker counts_;
+};
+
+/// The whole sequence at once. Throws std::invalid_argument if the sequences differ in
+/// length or image size.
 Flicker measure_flicker(const std::vector<ToneImage>& method, const std::vector<ToneImage>& reference,
                         const FlickerOptions& options = {});
 

@@ -136,3 +136,28 @@ TEST_CASE("the shipped flight paths agree to 99.9 % with no interior disagreemen
   }
   CHECK(paths >= 1);
 }
+
+TEST_CASE("crosscheck --flicker measures the sub-element scaffolding", "[app][crosscheck][flicker]") {
+  CrosscheckOptions o;
+  o.flightpath = test::source_dir() / "tests/cases/subpixel-scaffolding/flight.toml";
+  o.out = test::scratch_dir("crosscheck-flicker");
+  o.frames = "1-10";
+  o.quiet = true;
+  o.flicker = 4;
+  o.flicker_reference = 4;
+  CHECK_THROWS_AS(run_crosscheck(o), InputError);
+  CHECK_FALSE(std::filesystem::exists(o.out / "subpixel-scaffolding"));
+  o.flicker_reference = 8;
+  const CrosscheckSummary s = run_crosscheck(o);
+  REQUIRE(s.ray_flicker);
+  CHECK(s.ray_flicker->frame_pairs == 9);
+  // Both point-sample the same element centres; 4×4 rays (a sample every quarter
+  // element, the poles' width) blink far less.
+  CHECK(s.scan_line_flicker->flicker == Approx(s.ray_flicker->flicker).margin(1e-3));
+  CHECK(s.ray_flicker->blinks > 0);
+  CHECK(s.supersampled_flicker->flicker < 0.5 * s.ray_flicker->flicker);
+  std::ifstream in(s.directory / "crosscheck.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  CHECK(j["flicker"]["ray"]["blinks"] == s.ray_flicker->blinks);
+  CHECK(j["flicker"]["supersample"] == 4);
+}
