@@ -59,8 +59,8 @@ void embree(benchmark::State& state, int width, int height, RayMode mode, int th
   const Camera c = sized(width, height).camera;
   const auto limit = limit_threads(threads);
   for (auto _ : state) benchmark::DoNotOptimize(fixture().caster->cast(c, mode));
-  state.counters["rays_per_s"] =
-      benchmark::Counter(static_cast<double>(width) * height, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(width) * height,
+                                                    benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void embree_supersampled(benchmark::State& state, int width, int height, int n) {
@@ -77,7 +77,8 @@ void render(benchmark::State& state, int width, int height, bool crosscheck) {
     const RenderedFrame frame = render_frame(f.env, spec);
     if (crosscheck) {
       const Visibility seen = f.caster->cast(spec.camera);
-      benchmark::DoNotOptimize(compare_visibility(f.env, frame.tones.face, frame.tones.depth, seen));
+      benchmark::DoNotOptimize(
+          compare_visibility(f.env, frame.tones.face, frame.tones.depth, seen));
     }
     benchmark::DoNotOptimize(frame);
   }
@@ -102,14 +103,19 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(name.c_str(), fn)->Unit(benchmark::kMillisecond)->UseRealTime();
     };
     const int width = w, height = h;
-    reg("BM_embree" + size, [=](benchmark::State& s) { embree(s, width, height, RayMode::packets, 0); });
-    reg("BM_embree_single" + size, [=](benchmark::State& s) { embree(s, width, height, RayMode::single, 0); });
-    reg("BM_embree_1thread" + size, [=](benchmark::State& s) { embree(s, width, height, RayMode::packets, 1); });
+    reg("BM_embree" + size,
+        [=](benchmark::State& s) { embree(s, width, height, RayMode::packets, 0); });
+    reg("BM_embree_single" + size,
+        [=](benchmark::State& s) { embree(s, width, height, RayMode::single, 0); });
+    reg("BM_embree_1thread" + size,
+        [=](benchmark::State& s) { embree(s, width, height, RayMode::packets, 1); });
     reg("BM_embree_single_1thread" + size,
         [=](benchmark::State& s) { embree(s, width, height, RayMode::single, 1); });
-    reg("BM_embree_4x4" + size, [=](benchmark::State& s) { embree_supersampled(s, width, height, 4); });
+    reg("BM_embree_4x4" + size,
+        [=](benchmark::State& s) { embree_supersampled(s, width, height, 4); });
     reg("BM_render" + size, [=](benchmark::State& s) { render(s, width, height, false); });
-    reg("BM_render_crosscheck" + size, [=](benchmark::State& s) { render(s, width, height, true); });
+    reg("BM_render_crosscheck" + size,
+        [=](benchmark::State& s) { render(s, width, height, true); });
     reg("BM_compare" + size, [=](benchmark::State& s) { compare(s, width, height); });
   }
   benchmark::Initialize(&argc, argv);

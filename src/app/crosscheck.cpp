@@ -1,13 +1,13 @@
 #include "app/crosscheck.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <nlohmann/json.hpp>
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
@@ -69,12 +69,14 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
       "crosscheck", "compare scan-line visibility with Embree ray casting per frame: CSV and JSON");
   cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
   cmd->add_option("--out", o.out, "output folder; reports go to OUT/<sequence>/ (default: out)");
-  cmd->add_option("--frames", o.frames, "frames to check: 1-100, 1-100x5, 7,9,20-30 (default: all)");
+  cmd->add_option("--frames", o.frames,
+                  "frames to check: 1-100, 1-100x5, 7,9,20-30 (default: all)");
   cmd->add_option("--fail-below", o.fail_below,
                   "fail (exit 1) if any frame's agreement is below this fraction")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--diff-images", o.diff_images, "write a false-colour difference PNG per frame");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--flicker", o.flicker,
                   "also measure flicker: scan-line, 1 ray and NxN rays per element")
       ->check(CLI::Range(1, 16));
@@ -95,8 +97,8 @@ std::string crosscheck_csv_row(const FrameCheck& f, const Environment& env) {
   for (std::size_t i = 0; i < std::min(csv_pairs, c.pairs.size()); ++i) {
     const ObjectPair& p = c.pairs[i];
     if (i) pairs += ';';
-    pairs += fmt::format("{}>{}:{}:{}:{}", object_name(env, p.scan_object), object_name(env, p.ray_object),
-                         p.interior(), p.coplanar, p.edge);
+    pairs += fmt::format("{}>{}:{}:{}:{}", object_name(env, p.scan_object),
+                         object_name(env, p.ray_object), p.interior(), p.coplanar, p.edge);
   }
   return fmt::format("{},{:.6f},{},{},{:.3f},{:.3f},{},{},{},{}", f.frame, c.agreement,
                      c.edge_disagreement, c.interior_disagreement, f.scan_ms, f.embree_ms,
@@ -129,7 +131,8 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   std::error_code ec;
   std::filesystem::create_directories(summary.directory, ec);
   if (ec)
-    throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+    throw OutputError(
+        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
@@ -145,8 +148,9 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     check.scan_ms = frame.times.view_ms + frame.times.scan_ms;
     check.comparison = compare_visibility(env, frame.tones.face, frame.tones.depth, seen);
     if (o.diff_images)
-      write_png_rgb8(summary.directory / diff_file_name(spec.frame, path.frame_count), spec.camera.width,
-                     spec.camera.height, false_colour(check.comparison, frame.tones.face));
+      write_png_rgb8(summary.directory / diff_file_name(spec.frame, path.frame_count),
+                     spec.camera.width, spec.camera.height,
+                     false_colour(check.comparison, frame.tones.face));
     check.comparison.classes = {};
   });
 
@@ -155,9 +159,10 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     FlickerMeter scan_line, ray, supersampled;
     for (const FrameSpec& spec : specs) {
       const RenderedFrame frame = render_frame(env, spec);
-      const SampleTones tones{face_tones(env, spec.conditions), static_cast<float>(spec.conditions.sky_tone),
-                              spec.conditions.fog};
-      const ToneImage reference = caster.cast_supersampled(spec.camera, o.flicker_reference, &tones).tone;
+      const SampleTones tones{face_tones(env, spec.conditions),
+                              static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+      const ToneImage reference =
+          caster.cast_supersampled(spec.camera, o.flicker_reference, &tones).tone;
       scan_line.add(frame.tones.tone, reference);
       ray.add(caster.cast_supersampled(spec.camera, 1, &tones).tone, reference);
       supersampled.add(caster.cast_supersampled(spec.camera, o.flicker, &tones).tone, reference);
@@ -192,7 +197,8 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     per_frame.push_back(record);
   }
   std::size_t frames_with_interior = 0;
-  for (const FrameCheck& f : summary.frames) frames_with_interior += f.comparison.interior_disagreement > 0;
+  for (const FrameCheck& f : summary.frames)
+    frames_with_interior += f.comparison.interior_disagreement > 0;
 
   nlohmann::json pairs = nlohmann::json::array();
   for (const ObjectPair& p : summary.total.pairs) pairs.push_back(pair_json(p, env));
@@ -231,24 +237,31 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   write_text_atomically(summary.directory / "crosscheck.json", report.dump(2) + "\n");
 
   if (!o.quiet) {
-    fmt::print("crosscheck {}: {} frames, lowest agreement {:.6f} (frame {}), median {:.6f}\n", path.name,
-               summary.frames.size(), summary.lowest_agreement, lowest_frame, median(agreements));
-    fmt::print("  edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting wrong {}), "
-               "coplanar {}\n",
-               summary.total.edge_disagreement, summary.total.interior_disagreement,
-               summary.total.scan_line_wrong, summary.total.ray_casting_wrong, summary.total.coplanar);
+    fmt::print("crosscheck {}: {} frames, lowest agreement {:.6f} (frame {}), median {:.6f}\n",
+               path.name, summary.frames.size(), summary.lowest_agreement, lowest_frame,
+               median(agreements));
+    fmt::print(
+        "  edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting wrong "
+        "{}), "
+        "coplanar {}\n",
+        summary.total.edge_disagreement, summary.total.interior_disagreement,
+        summary.total.scan_line_wrong, summary.total.ray_casting_wrong, summary.total.coplanar);
     for (std::size_t i = 0; i < std::min<std::size_t>(5, summary.total.pairs.size()); ++i) {
       const ObjectPair& p = summary.total.pairs[i];
       if (p.interior() + p.coplanar == 0) break;
-      fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n", object_name(env, p.scan_object),
-                 object_name(env, p.ray_object), p.interior(), p.coplanar);
+      fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n",
+                 object_name(env, p.scan_object), object_name(env, p.ray_object), p.interior(),
+                 p.coplanar);
     }
     if (o.flicker > 0) {
-      const Flicker &a = *summary.scan_line_flicker, &b = *summary.ray_flicker, &c = *summary.supersampled_flicker;
-      fmt::print("  flicker (tone levels, blink fraction) against {}x{} rays per element: scan-line {:.4f}, "
-                 "{:.6f}; 1 ray {:.4f}, {:.6f}; {}x{} rays {:.4f}, {:.6f}\n",
-                 o.flicker_reference, o.flicker_reference, a.flicker, a.blink_fraction, b.flicker,
-                 b.blink_fraction, o.flicker, o.flicker, c.flicker, c.blink_fraction);
+      const Flicker &a = *summary.scan_line_flicker, &b = *summary.ray_flicker,
+                    &c = *summary.supersampled_flicker;
+      fmt::print(
+          "  flicker (tone levels, blink fraction) against {}x{} rays per element: scan-line "
+          "{:.4f}, "
+          "{:.6f}; 1 ray {:.4f}, {:.6f}; {}x{} rays {:.4f}, {:.6f}\n",
+          o.flicker_reference, o.flicker_reference, a.flicker, a.blink_fraction, b.flicker,
+          b.blink_fraction, o.flicker, o.flicker, c.flicker, c.blink_fraction);
     }
     fmt::print("  median scan-line {:.2f} ms, Embree {:.2f} ms per frame; {}\n", median(scan_ms),
                median(embree_ms), (summary.directory / "crosscheck.csv").string());
@@ -258,10 +271,11 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     for (std::size_t i = 0; i < summary.below.size() && i < 10; ++i)
       frames += (i ? "," : "") + std::to_string(summary.below[i]);
     if (summary.below.size() > 10) frames += ",...";
-    throw CrosscheckFailed(fmt::format(
-        "crosscheck: {} of {} frames have agreement below --fail-below {} (lowest {:.6f}, frame {}); frames {}",
-        summary.below.size(), summary.frames.size(), *o.fail_below, summary.lowest_agreement, lowest_frame,
-        frames));
+    throw CrosscheckFailed(
+        fmt::format("crosscheck: {} of {} frames have agreement below --fail-below {} (lowest "
+                    "{:.6f}, frame {}); frames {}",
+                    summary.below.size(), summary.frames.size(), *o.fail_below,
+                    summary.lowest_agreement, lowest_frame, frames));
   }
   return summary;
 }

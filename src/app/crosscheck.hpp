@@ -72,7 +72,7 @@ struct CrosscheckSummary {
   std::vector<FrameCheck> frames;  ///< in frame order
   Comparison total;                ///< summed over the frames
   double lowest_agreement = 1.0;
-  std::vector<int> below;          ///< frames under --fail-below
+  std::vector<int> below;  ///< frames under --fail-below
   /// With --flicker: scan-line, ray casting at 1 and at N×N rays per element.
   std::optional<Flicker> scan_line_flicker, ray_flicker, supersampled_flicker;
 };

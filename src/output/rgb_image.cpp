@@ -25,7 +25,8 @@ void write_png_rgb8(const std::filesystem::path& file, int width, int height,
                                        file.extension().string());
   auto out = OIIO::ImageOutput::create(tmp.string());
   const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  bool ok = out && out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb.data());
+  bool ok =
+      out && out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb.data());
   if (out) ok = out->close() && ok;
   std::error_code ec;
   if (!ok) {

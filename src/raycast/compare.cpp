@@ -107,7 +107,8 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
     out.pairs.push_back(pair);
   }
   out.interior_disagreement = out.scan_line_wrong + out.ray_casting_wrong;
-  out.agreement = out.pixels ? static_cast<double>(out.agreeing) / static_cast<double>(out.pixels) : 1.0;
+  out.agreement =
+      out.pixels ? static_cast<double>(out.agreeing) / static_cast<double>(out.pixels) : 1.0;
   sort_pairs(out.pairs);
   return out;
 }
@@ -151,10 +152,18 @@ std::vector<std::uint8_t> false_colour(const Comparison& comparison, const FaceI
         c = {grey, grey, grey};
         break;
       }
-      case PixelClass::edge: c = {255, 220, 0}; break;
-      case PixelClass::scan_line_wrong: c = {255, 0, 0}; break;
-      case PixelClass::ray_casting_wrong: c = {40, 90, 255}; break;
-      case PixelClass::coplanar: c = {0, 220, 0}; break;
+      case PixelClass::edge:
+        c = {255, 220, 0};
+        break;
+      case PixelClass::scan_line_wrong:
+        c = {255, 0, 0};
+        break;
+      case PixelClass::ray_casting_wrong:
+        c = {40, 90, 255};
+        break;
+      case PixelClass::coplanar:
+        c = {0, 220, 0};
+        break;
     }
     std::copy(c.begin(), c.end(), rgb.begin() + static_cast<std::ptrdiff_t>(3 * i));
   }

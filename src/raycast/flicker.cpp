@@ -7,7 +7,8 @@ namespace aeoss {
 
 void FlickerMeter::add(const ToneImage& method, const ToneImage& reference) {
   if (method.width != reference.width || method.height != reference.height ||
-      (started_ && (method.width != previous_method_.width || method.height != previous_method_.height)))
+      (started_ &&
+       (method.width != previous_method_.width || method.height != previous_method_.height)))
     throw std::invalid_argument("measure_flicker: the images differ in size");
   if (started_) {
     ++counts_.frame_pairs;
@@ -34,8 +35,8 @@ Flicker FlickerMeter::result() const {
   return out;
 }
 
-Flicker measure_flicker(const std::vector<ToneImage>& method, const std::vector<ToneImage>& reference,
-                        const FlickerOptions& options) {
+Flicker measure_flicker(const std::vector<ToneImage>& method,
+                        const std::vector<ToneImage>& reference, const FlickerOptions& options) {
   if (method.size() != reference.size())
     throw std::invalid_argument("measure_flicker: the sequences differ in length");
   FlickerMeter meter(options);

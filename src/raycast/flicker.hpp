@@ -55,7 +55,8 @@ class FlickerMeter {
 
 /// The whole sequence at once. Throws std::invalid_argument if the sequences differ in
 /// length or image size.
-Flicker measure_flicker(const std::vector<ToneImage>& method, const std::vector<ToneImage>& reference,
+Flicker measure_flicker(const std::vector<ToneImage>& method,
+                        const std::vector<ToneImage>& reference,
                         const FlickerOptions& options = {});
 
 }  // namespace aeoss

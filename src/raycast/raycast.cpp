@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
@@ -144,7 +145,8 @@ dvec3 default_anchor(const Environment& env) {
 
 RayCaster::RayCaster(const Environment& env) : RayCaster(env, default_anchor(env)) {}
 
-RayCaster::RayCaster(const Environment& env, const dvec3& anchor) : impl_(std::make_unique<Impl>()) {
+RayCaster::RayCaster(const Environment& env, const dvec3& anchor)
+    : impl_(std::make_unique<Impl>()) {
   impl_->anchor = anchor;
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
@@ -196,36 +198,41 @@ Visibility RayCaster::cast(const Camera& camera, RayMode mode) const {
                  DepthImage(camera.width, camera.height, std::numeric_limits<float>::infinity())};
   const RayFrame frame(camera, impl_->anchor);
   const tbb::blocked_range2d<int> tiles(0, camera.height, tile_size, 0, camera.width, tile_size);
-  tbb::parallel_for(tiles, [&](const tbb::blocked_range2d<int>& r) {
-    // Packets of 4 elements × 2 lines, in the tile's order.
-    for (int y0 = r.rows().begin(); y0 < r.rows().end(); y0 += 2) {
-      for (int x0 = r.cols().begin(); x0 < r.cols().end(); x0 += 4) {
-        Batch b;
-        int xs[packet_size], ys[packet_size];
-        for (int dy = 0; dy < 2; ++dy)
-          for (int dx = 0; dx < 4; ++dx) {
-            const int x = x0 + dx, y = y0 + dy;
-            if (x >= r.cols().end() || y >= r.rows().end()) continue;
-            xs[b.count] = x;
-            ys[b.count] = y;
-            b.px[b.count] = x + 0.5;
-            b.py[b.count] = y + 0.5;
-            ++b.count;
+  tbb::parallel_for(
+      tiles,
+      [&](const tbb::blocked_range2d<int>& r) {
+        // Packets of 4 elements × 2 lines, in the tile's order.
+        for (int y0 = r.rows().begin(); y0 < r.rows().end(); y0 += 2) {
+          for (int x0 = r.cols().begin(); x0 < r.cols().end(); x0 += 4) {
+            Batch b;
+            int xs[packet_size], ys[packet_size];
+            for (int dy = 0; dy < 2; ++dy)
+              for (int dx = 0; dx < 4; ++dx) {
+                const int x = x0 + dx, y = y0 + dy;
+                if (x >= r.cols().end() || y >= r.rows().end()) continue;
+                xs[b.count] = x;
+                ys[b.count] = y;
+                b.px[b.count] = x + 0.5;
+                b.py[b.count] = y + 0.5;
+                ++b.count;
+              }
+            impl_->trace(frame, b, mode);
+            for (int i = 0; i < b.count; ++i) {
+              const std::size_t k = out.face.index(xs[i], ys[i]);
+              out.face.pixels[k] = b.face[i];
+              out.depth.pixels[k] = b.distance[i];
+            }
           }
-        impl_->trace(frame, b, mode);
-        for (int i = 0; i < b.count; ++i) {
-          const std::size_t k = out.face.index(xs[i], ys[i]);
-          out.face.pixels[k] = b.face[i];
-          out.depth.pixels[k] = b.distance[i];
         }
-      }
-    }
-  });
+      },
+      tbb::simple_partitioner());  // fixed tiles, so packets hold the same rays for any thread
+                                   // count
   return out;
 }
 
 std::span<const FaceShare> Coverage::at(int x, int y) const {
-  const auto k = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+  const auto k =
+      static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
   return {shares.data() + offsets[k], shares.data() + offsets[k + 1]};
 }
 
@@ -235,16 +242,18 @@ double Coverage::fraction(int x, int y, std::uint32_t face) const {
   return 0.0;
 }
 
-Supersampled RayCaster::cast_supersampled(const Camera& camera, int n, const SampleTones* tones) const {
+Supersampled RayCaster::cast_supersampled(const Camera& camera, int n,
+                                          const SampleTones* tones) const {
   if (n < 1) throw std::invalid_argument("supersampling needs at least 1×1 rays per element");
   const int w = camera.width, h = camera.height;
   const int samples = n * n;
   Supersampled out;
   out.majority = FaceIdImage(w, h, no_face);
   if (tones) out.tone = ToneImage(w, h, tones->sky_tone);
-  const double fog_k = tones && std::isfinite(tones->fog.half_distance) && tones->fog.half_distance > 0
-                           ? std::log(2.0) / tones->fog.half_distance
-                           : 0.0;
+  const double fog_k =
+      tones && std::isfinite(tones->fog.half_distance) && tones->fog.half_distance > 0
+          ? std::log(2.0) / tones->fog.half_distance
+          : 0.0;
   const RayFrame frame(camera, impl_->anchor);
   // Shares per scan line, joined into one array once every line is done.
   std::vector<std::vector<FaceShare>> line_shares(static_cast<std::size_t>(h));
@@ -289,8 +298,9 @@ Supersampled RayCaster::cast_supersampled(const Camera& camera, int n, const Sam
         shares.push_back({sorted[i], static_cast<std::uint32_t>(j - i)});
         i = j;
       }
-      std::stable_sort(shares.begin() + static_cast<std::ptrdiff_t>(first), shares.end(),
-                       [](const FaceShare& a, const FaceShare& b) { return a.samples > b.samples; });
+      std::stable_sort(
+          shares.begin() + static_cast<std::ptrdiff_t>(first), shares.end(),
+          [](const FaceShare& a, const FaceShare& b) { return a.samples > b.samples; });
       out.majority.at(x, y) = shares[first].face;
       counts.push_back(static_cast<std::uint32_t>(shares.size() - first));
     }
@@ -302,7 +312,8 @@ Supersampled RayCaster::cast_supersampled(const Camera& camera, int n, const Sam
   c.offsets.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) + 1);
   c.offsets.push_back(0);
   for (int y = 0; y < h; ++y) {
-    for (std::uint32_t k : line_counts[static_cast<std::size_t>(y)]) c.offsets.push_back(c.offsets.back() + k);
+    for (std::uint32_t k : line_counts[static_cast<std::size_t>(y)])
+      c.offsets.push_back(c.offsets.back() + k);
     c.shares.insert(c.shares.end(), line_shares[static_cast<std::size_t>(y)].begin(),
                     line_shares[static_cast<std::size_t>(y)].end());
   }

@@ -61,8 +61,8 @@ struct FaceShare {
 struct Coverage {
   int width = 0;
   int height = 0;
-  int samples_per_element = 1;          ///< N²
-  std::vector<std::uint32_t> offsets;   ///< width·height + 1 offsets into `shares`
+  int samples_per_element = 1;         ///< N²
+  std::vector<std::uint32_t> offsets;  ///< width·height + 1 offsets into `shares`
   std::vector<FaceShare> shares;
 
   [[nodiscard]] std::span<const FaceShare> at(int x, int y) const;

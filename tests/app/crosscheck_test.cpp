@@ -1,10 +1,10 @@
 #include "app/crosscheck.hpp"
 
 #include <OpenImageIO/imageio.h>
-#include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
 
+#include <catch2/catch.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "../test_util.hpp"
@@ -79,7 +79,8 @@ TEST_CASE("crosscheck writes a CSV row per frame and a JSON summary", "[app][cro
   CHECK(png->spec().nchannels == 3);
 }
 
-TEST_CASE("crosscheck reports are the same for any thread count and frame split", "[app][crosscheck][determinism]") {
+TEST_CASE("crosscheck reports are the same for any thread count and frame split",
+          "[app][crosscheck][determinism]") {
   CrosscheckOptions a = tiny_options("crosscheck-det-1");
   a.threads = 1;
   CrosscheckOptions b = tiny_options("crosscheck-det-2");
@@ -92,10 +93,12 @@ TEST_CASE("crosscheck reports are the same for any thread count and frame split"
   REQUIRE(ra.size() == rb.size());
   for (std::size_t i = 0; i < ra.size(); ++i) CHECK(without_times(ra[i]) == without_times(rb[i]));
   REQUIRE(ro.size() == 4);
-  for (std::size_t k = 1; k < ro.size(); ++k) CHECK(without_times(ro[k]) == without_times(ra[2 * k - 1]));
+  for (std::size_t k = 1; k < ro.size(); ++k)
+    CHECK(without_times(ro[k]) == without_times(ra[2 * k - 1]));
 }
 
-TEST_CASE("crosscheck under its --fail-below threshold fails after writing the reports", "[app][crosscheck]") {
+TEST_CASE("crosscheck under its --fail-below threshold fails after writing the reports",
+          "[app][crosscheck]") {
   CrosscheckOptions o;
   o.flightpath = test::source_dir() / "tests/cases/pole-through-roof/flight.toml";
   o.out = test::scratch_dir("crosscheck-fail");
@@ -117,11 +120,13 @@ TEST_CASE("crosscheck with a bad frame selection writes nothing", "[app][crossch
   CHECK_FALSE(std::filesystem::exists(o.out));
 }
 
-TEST_CASE("the shipped flight paths agree to 99.9 % with no interior disagreement", "[app][crosscheck][shipped]") {
+TEST_CASE("the shipped flight paths agree to 99.9 % with no interior disagreement",
+          "[app][crosscheck][shipped]") {
   // Every third frame of every shipped flight path (the whole sequences are checked by
   // `aeoss crosscheck flightpaths/<name>.toml --fail-below 0.999`).
   int paths = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() / "flightpaths")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(test::source_dir() / "flightpaths")) {
     if (entry.path().extension() != ".toml") continue;
     ++paths;
     CrosscheckOptions o;
@@ -137,7 +142,8 @@ TEST_CASE("the shipped flight paths agree to 99.9 % with no interior disagreemen
   CHECK(paths >= 1);
 }
 
-TEST_CASE("crosscheck --flicker measures the sub-element scaffolding", "[app][crosscheck][flicker]") {
+TEST_CASE("crosscheck --flicker measures the sub-element scaffolding",
+          "[app][crosscheck][flicker]") {
   CrosscheckOptions o;
   o.flightpath = test::source_dir() / "tests/cases/subpixel-scaffolding/flight.toml";
   o.out = test::scratch_dir("crosscheck-flicker");

@@ -14,11 +14,11 @@
 //   [flicker]                             # optional (sub-pixel cases): flicker.hpp
 //   supersample = 4                       #   N of the supersampled ray cast
 //   reference = 12                        #   N of the reference
-//   ray_blink_fraction = { min = 0.01 }   #   bounds on {scan_line,ray,supersampled}_{flicker,blink_fraction}
-//   [unanchored]                          # optional (far cases): the same casts with the
-//   agreement = { max = 0.99 }            #   Embree scene about the ENU origin
+//   ray_blink_fraction = { min = 0.01 }   #   bounds on
+//   {scan_line,ray,supersampled}_{flicker,blink_fraction} [unanchored]                          #
+//   optional (far cases): the same casts with the agreement = { max = 0.99 }            #   Embree
+//   scene about the ENU origin
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -38,10 +38,17 @@ using namespace aeoss;
 
 namespace {
 
-const std::vector<std::string> catalog = {
-    "pole-through-roof", "long-road-tall-building", "camera-inside-cluster", "coplanar-decals",
-    "subpixel-scaffolding", "shared-edges", "far-from-origin", "eye-plane", "edge-on",
-    "narrow-fov", "wide-fov"};
+const std::vector<std::string> catalog = {"pole-through-roof",
+                                          "long-road-tall-building",
+                                          "camera-inside-cluster",
+                                          "coplanar-decals",
+                                          "subpixel-scaffolding",
+                                          "shared-edges",
+                                          "far-from-origin",
+                                          "eye-plane",
+                                          "edge-on",
+                                          "narrow-fov",
+                                          "wide-fov"};
 
 bool has_nan(const Image<float>& img) {
   for (float v : img.pixels)
@@ -57,7 +64,8 @@ void check_bounds(const TomlTable& table, const std::map<std::string, double>& f
     if (!bound) continue;
     const double lo = bound->number_or("min", -INFINITY), hi = bound->number_or("max", INFINITY);
     bound->finish();
-    INFO(case_name << ": " << name << " = " << value << ", expected in [" << lo << ", " << hi << "]");
+    INFO(case_name << ": " << name << " = " << value << ", expected in [" << lo << ", " << hi
+                   << "]");
     CHECK(value >= lo);
     CHECK(value <= hi);
   }
@@ -76,7 +84,8 @@ std::map<std::string, double> figures_of(const Comparison& total, double lowest_
 }
 
 SampleTones sample_tones(const Environment& env, const FrameSpec& spec) {
-  return {face_tones(env, spec.conditions), static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+  return {face_tones(env, spec.conditions), static_cast<float>(spec.conditions.sky_tone),
+          spec.conditions.fog};
 }
 
 void check_case(const std::string& name) {
@@ -102,18 +111,20 @@ void check_case(const std::string& name) {
     scan_tones.push_back(frame.tones.tone);
   }
   const auto figures = figures_of(total, lowest);
-  std::printf("%-24s agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting wrong %zu) "
-              "coplanar %zu holes scan %zu ray %zu\n",
-              name.c_str(), lowest, total.edge_disagreement, total.interior_disagreement,
-              total.scan_line_wrong, total.ray_casting_wrong, total.coplanar, total.scan_line_holes,
-              total.ray_casting_holes);
+  std::printf(
+      "%-24s agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting wrong %zu) "
+      "coplanar %zu holes scan %zu ray %zu\n",
+      name.c_str(), lowest, total.edge_disagreement, total.interior_disagreement,
+      total.scan_line_wrong, total.ray_casting_wrong, total.coplanar, total.scan_line_holes,
+      total.ray_casting_holes);
 
   const TomlTable verdict = expected.table("verdict");
   (void)verdict.string("summary");
   const std::string wrong = verdict.string("wrong");
   INFO(name << ": verdict " << wrong);
   const bool scan_wrong = total.scan_line_wrong > 0 || total.scan_line_holes > 0;
-  const bool ray_wrong = total.ray_casting_wrong > 0 || total.coplanar > 0 || total.ray_casting_holes > 0;
+  const bool ray_wrong =
+      total.ray_casting_wrong > 0 || total.coplanar > 0 || total.ray_casting_holes > 0;
   const bool flickers = expected.has("flicker");
   if (wrong == "scan_line") {
     CHECK(scan_wrong);
@@ -153,14 +164,19 @@ void check_case(const std::string& name) {
     const Flicker fs = measure_flicker(scan_tones, reference);
     const Flicker f1 = measure_flicker(ray1, reference);
     const Flicker fn = measure_flicker(rayn, reference);
-    std::printf("%-24s flicker (tone levels) / blink fraction over %zu static elements: scan-line %.4f / %.5f, "
-                "ray 1x1 %.4f / %.5f, ray %dx%d %.4f / %.5f (reference %dx%d)\n",
-                name.c_str(), f1.static_elements, fs.flicker, fs.blink_fraction, f1.flicker,
-                f1.blink_fraction, n, n, fn.flicker, fn.blink_fraction, r, r);
+    std::printf(
+        "%-24s flicker (tone levels) / blink fraction over %zu static elements: scan-line %.4f / "
+        "%.5f, "
+        "ray 1x1 %.4f / %.5f, ray %dx%d %.4f / %.5f (reference %dx%d)\n",
+        name.c_str(), f1.static_elements, fs.flicker, fs.blink_fraction, f1.flicker,
+        f1.blink_fraction, n, n, fn.flicker, fn.blink_fraction, r, r);
     check_bounds(*flicker,
-                 {{"scan_line_flicker", fs.flicker}, {"scan_line_blink_fraction", fs.blink_fraction},
-                  {"ray_flicker", f1.flicker}, {"ray_blink_fraction", f1.blink_fraction},
-                  {"supersampled_flicker", fn.flicker}, {"supersampled_blink_fraction", fn.blink_fraction}},
+                 {{"scan_line_flicker", fs.flicker},
+                  {"scan_line_blink_fraction", fs.blink_fraction},
+                  {"ray_flicker", f1.flicker},
+                  {"ray_blink_fraction", f1.blink_fraction},
+                  {"supersampled_flicker", fn.flicker},
+                  {"supersampled_blink_fraction", fn.blink_fraction}},
                  name);
   }
 
@@ -171,14 +187,16 @@ void check_case(const std::string& name) {
     double raw_lowest = 1.0;
     for (const FrameSpec& spec : specs) {
       const RenderedFrame frame = render_frame(env, spec);
-      const Comparison c = compare_visibility(env, frame.tones.face, frame.tones.depth, raw.cast(spec.camera));
+      const Comparison c =
+          compare_visibility(env, frame.tones.face, frame.tones.depth, raw.cast(spec.camera));
       raw_lowest = std::min(raw_lowest, c.agreement);
       accumulate(raw_total, c);
     }
-    std::printf("%-24s unanchored: agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting "
-                "wrong %zu) coplanar %zu\n",
-                name.c_str(), raw_lowest, raw_total.edge_disagreement, raw_total.interior_disagreement,
-                raw_total.scan_line_wrong, raw_total.ray_casting_wrong, raw_total.coplanar);
+    std::printf(
+        "%-24s unanchored: agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting "
+        "wrong %zu) coplanar %zu\n",
+        name.c_str(), raw_lowest, raw_total.edge_disagreement, raw_total.interior_disagreement,
+        raw_total.scan_line_wrong, raw_total.ray_casting_wrong, raw_total.coplanar);
     check_bounds(*unanchored, figures_of(raw_total, raw_lowest), name + " (unanchored)");
   }
   expected.finish();
@@ -189,7 +207,8 @@ void check_case(const std::string& name) {
 TEST_CASE("every case folder with an expected verdict is in the catalog", "[catalog]") {
   std::set<std::string> found;
   for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() / "tests/cases"))
-    if (std::filesystem::exists(entry.path() / "expected.toml")) found.insert(entry.path().filename().string());
+    if (std::filesystem::exists(entry.path() / "expected.toml"))
+      found.insert(entry.path().filename().string());
   CHECK(found == std::set<std::string>(catalog.begin(), catalog.end()));
 }
 

@@ -13,7 +13,8 @@ Environment three_layers() {
   Environment env;
   env.faces.resize(3);
   for (std::uint32_t f = 0; f < 3; ++f) env.faces[f].object = f;
-  env.objects = {{"block", {}, Layer::solid, 0, 1}, {"pad", {}, Layer::decal, 1, 1},
+  env.objects = {{"block", {}, Layer::solid, 0, 1},
+                 {"pad", {}, Layer::decal, 1, 1},
                  {"ground", {}, Layer::terrain, 2, 1}};
   return env;
 }
@@ -27,7 +28,8 @@ struct Pair {
 /// 9×9 images: the scan-line sees `scan` at `scan_depth` everywhere, the ray the same
 /// except a 5×5 block in the middle where it sees `ray` at `ray_depth`.
 Pair block_case(unsigned scan, float scan_depth, unsigned ray, float ray_depth) {
-  Pair p{FaceIdImage(9, 9, scan), DepthImage(9, 9, scan_depth),
+  Pair p{FaceIdImage(9, 9, scan),
+         DepthImage(9, 9, scan_depth),
          {FaceIdImage(9, 9, scan), DepthImage(9, 9, scan_depth)}};
   for (int y = 2; y < 7; ++y)
     for (int x = 2; x < 7; ++x) {
@@ -99,7 +101,8 @@ TEST_CASE("coplanar layers are resolved by their stated priority", "[compare]") 
   CHECK(cb.coplanar == 0);
   // Beyond the tolerance (1 mm + 1e-4 of the distance = 0.101 m) depth decides.
   const Pair far = block_case(1, 1000.0f, 2, 1000.2f);
-  CHECK(compare_visibility(env, far.scan_face, far.scan_depth, far.ray).ray_casting_wrong == 9);  // 3×3 core
+  CHECK(compare_visibility(env, far.scan_face, far.scan_depth, far.ray).ray_casting_wrong ==
+        9);  // 3×3 core
   // Speckle in the ray's image does not make coplanar elements edges: a checkerboard
   // of pad and ground in the ray's answer over the scan-line's uniform pad.
   Pair speckle = block_case(1, 1000.0f, 1, 1000.0f);
@@ -150,7 +153,8 @@ TEST_CASE("comparisons accumulate and are deterministic", "[compare]") {
   const std::size_t centre = 3 * (4 * 9 + 4);
   CHECK(rgb[centre] == 255);
   CHECK(rgb[centre + 1] == 0);
-  CHECK_THROWS_AS(compare_visibility(env, FaceIdImage(3, 3), DepthImage(3, 3), p.ray), std::invalid_argument);
+  CHECK_THROWS_AS(compare_visibility(env, FaceIdImage(3, 3), DepthImage(3, 3), p.ray),
+                  std::invalid_argument);
 }
 
 TEST_CASE("flicker counts change where the content is static", "[flicker]") {
