@@ -24,10 +24,14 @@
 /// element goes through its centre (s = t = 0.5), a supersampled cast of N×N rays per
 /// element through the centres of an N×N grid of sub-elements. The ray's t runs along
 /// the boresight (u), so tnear is the camera's near distance, as the view stage clips.
-/// Rays go to Embree as coherent packets of 8 (4 elements × 2 lines) over 16×16 tiles
-/// shared among TBB's threads, or one by one (`RayMode::single`, the reference path
-/// for the benchmark); both give the same images. Every element's result depends only
-/// on its own rays, so the images are the same for any thread count.
+/// Rays go to Embree as coherent packets of 8 (4 elements × 2 lines) over tiles of at
+/// most 16×16 shared among TBB's threads, or one by one (`RayMode::single`, the
+/// reference path for the benchmark). The two paths' intersection tests round
+/// differently, so a ray passing within rounding of an edge may take the other face of
+/// it (a few elements in a sequence, always edge elements); and Embree's packet
+/// traversal depends on which rays share a packet. The tiles are therefore cut the
+/// same way whatever the threads (a simple partitioner down to a fixed grain), so each
+/// mode gives the same images for any thread count.
 ///
 /// Hits keep the nearest face; two faces at exactly the same distance (coplanar
 /// layers) are decided by Embree's traversal, which is why the comparison resolves

@@ -1,18 +1,18 @@
 #include "raycast/raycast.hpp"
 
-#include <catch2/catch.hpp>
-
-#include "../test_util.hpp"
-#include "flight/flight_path.hpp"
-#include "illuminate/illuminate.hpp"
-#include "core/toml_reader.hpp"
-#include "scan/scan.hpp"
-#include "scene/scene.hpp"
-
 #include <tbb/global_control.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
+
+#include "../test_util.hpp"
+#include "core/toml_reader.hpp"
+#include "flight/flight_path.hpp"
+#include "illuminate/illuminate.hpp"
+#include "raycast/compare.hpp"
+#include "scan/scan.hpp"
+#include "scene/scene.hpp"
 
 using namespace aeoss;
 
@@ -23,8 +23,8 @@ TEST_CASE("Embree and the scan-line renderer agree on the tiny scene", "[raycast
   for (int f = 1; f <= path.frame_count; ++f) {
     const FrameSpec spec = frame_spec(path, env, f);
     const View view = build_view(env, face_tones(env, spec.conditions), spec.camera);
-    const ToneFrame frame =
-        expand(assemble(view, spec.camera.width, spec.camera.height), view, spec.camera, spec.conditions);
+    const ToneFrame frame = expand(assemble(view, spec.camera.width, spec.camera.height), view,
+                                   spec.camera, spec.conditions);
     const Visibility seen = caster.cast(spec.camera);
     CHECK(face_agreement(frame.face, seen.face) >= 0.99);
     // Where both see the same face, both measure the same distance.
@@ -120,7 +120,8 @@ TEST_CASE("supersampled coverage and tone match the exact area", "[raycast]") {
   CHECK_THROWS_AS(caster.cast_supersampled(c, 0), std::invalid_argument);
 }
 
-TEST_CASE("packets and single rays give the same images, for any thread count", "[raycast]") {
+TEST_CASE("the cast is the same for any thread count; packets agree with single rays",
+          "[raycast]") {
   const FlightPath path = read_flight_path(test::source_dir() / "tests/cases/tiny/fly-in.toml");
   const Environment env = compile_scene(path.scene);
   const RayCaster caster(env);
@@ -130,8 +131,7 @@ TEST_CASE("packets and single rays give the same images, for any thread count", 
   spec.camera.height = 77;
   const Visibility packets = caster.cast(spec.camera, RayMode::packets);
   const Visibility single = caster.cast(spec.camera, RayMode::single);
-  CHECK(packets.face == single.face);
-  CHECK(packets.depth == single.depth);
+  CHECK(face_agreement(packets.face, single.face) >= 0.999);
   Visibility one_thread;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
@@ -189,4 +189,22 @@ tones.walls = { day_bright = 170, day_dark = 110, night_bright = 120, night_dark
   INFO("agreement anchored " << a << ", raw ENU floats " << b);
   CHECK(a >= 0.999);
   CHECK(b < a);
+}
+
+TEST_CASE("packets and single rays differ only where a ray grazes an edge", "[raycast]") {
+  // The two paths' intersection tests round differently, so a ray through a shared
+  // edge may take either face: at most a few elements per frame, never an interior.
+  const FlightPath path =
+      read_flight_path(test::source_dir() / "flightpaths/missile-complex-fly-in.toml");
+  const Environment env = compile_scene(path.scene);
+  const RayCaster caster(env);
+  for (int f = 1; f <= path.frame_count; f += 8) {
+    const FrameSpec spec = frame_spec(path, env, f);
+    const Visibility packets = caster.cast(spec.camera, RayMode::packets);
+    const Visibility single = caster.cast(spec.camera, RayMode::single);
+    const Comparison c = compare_visibility(env, packets.face, packets.depth, single);
+    INFO("frame " << f);
+    CHECK(c.edge_disagreement <= 3);
+    CHECK(c.interior_disagreement + c.coplanar == 0);
+  }
 }
