@@ -5,6 +5,7 @@
 
 #include "app/compile.hpp"
 #include "app/path.hpp"
+#include "app/crosscheck.hpp"
 #include "app/render.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   aeoss::setup_compile(app, compile);
   aeoss::PathOptions path;
   aeoss::setup_path(app, path);
+  aeoss::CrosscheckOptions crosscheck;
+  aeoss::setup_crosscheck(app, crosscheck);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,6 +32,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) aeoss::run_render(render);
     if (app.got_subcommand("compile")) aeoss::run_compile(compile);
     if (app.got_subcommand("path")) aeoss::run_path(path);
+    if (app.got_subcommand("crosscheck")) aeoss::run_crosscheck(crosscheck);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);

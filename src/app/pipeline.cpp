@@ -20,6 +20,7 @@ ViewOptions view_options(const FrameSpec& spec) {
                             ? spec.render.min_object_pixels
                             : std::max(spec.sensor.kernel_width, spec.sensor.kernel_height) / 4.0;
   o.resolve_depth = spec.render.resolve_depth;
+  o.priority_tree = spec.render.priority_tree;
   return o;
 }
 
@@ -43,10 +44,12 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
   const VideoAssembler vas = assemble(view, spec.camera, spec.render.antialias);
   out.tones = expand(vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
-  if (visibility && spec.render.antialias)
-    out.visible = visible_faces(assemble(view, spec.camera, false), view);
-  else
+  if (visibility && spec.render.antialias) {
+    point_visibility(assemble(view, spec.camera, false), view, spec.camera, out.visible, out.visible_depth);
+  } else {
     out.visible = out.tones.face;
+    out.visible_depth = out.tones.depth;
+  }
 
   t = clock::now();
   // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.

@@ -22,6 +22,7 @@ struct RenderedFrame {
   /// The face seen through each element's centre (point-sampled visibility), for the
   /// cross-check; in point-sampled renders the same as `tones.face`.
   FaceIdImage visible;
+  DepthImage visible_depth;  ///< distances of `visible`
   DisplayImage display;  ///< Frame 4's output
   ViewStats stats;
   StageTimes times;

@@ -72,6 +72,9 @@ struct RenderSettings {
   double min_object_pixels = -1.0;
   /// Clusters the priority list cannot order are resolved by depth along spans.
   bool resolve_depth = true;
+  /// Order solids by the separating-plane tree; false: by centroid distance alone (the
+  /// seed's simplest priority, kept for comparison).
+  bool priority_tree = true;
 };
 
 struct FrameSpec {

@@ -38,6 +38,7 @@
 ///     min_object_pixels = 1.25              # drop smaller objects; default: a quarter of the
 ///                                           # transfer function's width
 ///     resolve_depth = true                  # depth-resolve what the priority list cannot order
+///     priority_tree = true                  # false: order solids by centroid distance alone
 ///
 ///     [[waypoint]]                          # one (a still camera) or more; or a [track]
 ///     time = 0.0                            # flight seconds; strictly increasing, or

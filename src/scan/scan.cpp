@@ -553,13 +553,21 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
   return vas;
 }
 
-FaceIdImage visible_faces(const VideoAssembler& vas, const View& view) {
-  FaceIdImage out(vas.width, vas.height, no_face);
-  for (int y = 0; y < vas.height; ++y)
-    for (const Span& span : vas.lines[static_cast<std::size_t>(y)])
-      std::fill(out.row(y) + span.first, out.row(y) + span.first + span.count,
-                view.polygons[span.polygon].face);
-  return out;
+void point_visibility(const VideoAssembler& vas, const View& view, const Camera& camera,
+                      FaceIdImage& face, DepthImage& depth) {
+  face = FaceIdImage(vas.width, vas.height, no_face);
+  depth = DepthImage(vas.width, vas.height, std::numeric_limits<float>::infinity());
+  for (int y = 0; y < vas.height; ++y) {
+    const double sy = (1.0 - (y + 0.5) * 2.0 / vas.height) * camera.tan_half_v;
+    for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
+      const ProjectedPolygon& poly = view.polygons[span.polygon];
+      for (int x = span.first; x < span.first + span.count; ++x) {
+        const double sx = ((x + 0.5) * 2.0 / vas.width - 1.0) * camera.tan_half_h;
+        face.at(x, y) = poly.face;
+        depth.at(x, y) = static_cast<float>(depth_at(poly, camera, x, y) * std::sqrt(1.0 + sx * sx + sy * sy));
+      }
+    }
+  }
 }
 
 ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& camera,

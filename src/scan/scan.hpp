@@ -69,8 +69,9 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias =
 ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& camera,
                  const Conditions& conditions, FogMode fog = FogMode::exact);
 
-/// Face ids alone from a point-sampled VAS (no tones, no fog).
-FaceIdImage visible_faces(const VideoAssembler& vas, const View& view);
+/// Face ids and distances alone from a point-sampled VAS (no tones, no fog).
+void point_visibility(const VideoAssembler& vas, const View& view, const Camera& camera,
+                      FaceIdImage& face, DepthImage& depth);
 
 /// The fog factor F = exp(−k·d) with k = ln 2 / half_distance (1: no fog).
 double fog_factor(double distance, double half_distance);

@@ -147,7 +147,7 @@ View build_view(const Environment& env, const SceneTones& tones, const Camera& c
   view.stats.faces = static_cast<int>(env.faces.size());
 
   std::vector<ViewCluster> clusters = view_clusters(env, camera);
-  const bool tree = !env.priority.empty() && !env.clusters.empty();
+  const bool tree = options.priority_tree && !env.priority.empty() && !env.clusters.empty();
   if (tree) rank_by_tree(env, camera.position, clusters);
   std::vector<std::uint32_t> order(clusters.size());
   std::iota(order.begin(), order.end(), 0u);

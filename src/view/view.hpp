@@ -80,6 +80,7 @@ struct View {
 struct ViewOptions {
   double min_object_pixels = 0.0;  ///< 0: keep every object
   bool resolve_depth = true;       ///< false: trust the priority list everywhere
+  bool priority_tree = true;       ///< false: ignore the tree, order by centroid distance
 };
 
 /// Station point coordinates (u, v, w) of an ENU point.
