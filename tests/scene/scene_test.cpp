@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <map>
+#include <set>
 
 #include "../test_util.hpp"
 
@@ -115,5 +116,85 @@ TEST_CASE("every shipped scene compiles", "[scene]") {
     CHECK(env.objects.size() >= 2);
     ++scenes;
   }
-  CHECK(scenes >= 4);
+  CHECK(scenes >= 5);
+}
+
+namespace {
+
+bool has_object(const Environment& env, const std::string& name) {
+  for (const Object& o : env.objects)
+    if (o.name == name) return true;
+  return false;
+}
+
+const Object& object_named(const Environment& env, const std::string& name) {
+  for (const Object& o : env.objects)
+    if (o.name == name) return o;
+  FAIL("no object " << name);
+  return env.objects.front();
+}
+
+}  // namespace
+
+TEST_CASE("the shipped scenes keep their names and show what they are for", "[scene][shipped]") {
+  const auto terrain = test::source_dir() / "terrain";
+  {
+    const Environment env = compile_scene(terrain / "missile-complex/scene.toml");
+    for (const char* name : {"launch-pad", "service-tower", "blockhouse", "assembly-hall", "fuel-store-north",
+                             "fuel-store-south", "oxidizer-store", "control-center", "office-east", "office-west",
+                             "hangar", "generator-house", "guard-house", "water-tower-base", "apron-assembly",
+                             "apron-hangar", "road-south", "road-east-west", "helipad", "missile", "scaffolding",
+                             "entrance-sign"})
+      CHECK(has_object(env, name));
+    CHECK(!env.terrain.empty());
+    CHECK(env.terrain.height_at(0.0, 0.0) == 0.0);  // the complex stands on level ground at the origin
+    CHECK(object_named(env, "road-south").layer == Layer::decal);
+    CHECK(env.unseparated.empty());
+  }
+  {
+    const Environment env = compile_scene(terrain / "oil-storage/scene.toml");
+    for (int k = 1; k <= 6; ++k) {
+      const Object& tank = object_named(env, "tank-" + std::to_string(k));
+      std::set<float> wall_tones;
+      int curved = 0;
+      for (std::uint32_t f = tank.first_face; f < tank.first_face + tank.face_count; ++f) {
+        curved += !env.faces[f].vertex_normals.empty();
+        if (!env.faces[f].vertex_normals.empty()) wall_tones.insert(env.faces[f].tones.night_bright);
+      }
+      CHECK(curved == 48);            // 24 facets above and below the liquid line
+      CHECK(wall_tones.size() == 2);  // the liquid line shows
+    }
+    CHECK(has_object(env, "berm-north"));
+    CHECK(has_object(env, "pipe-main"));
+  }
+  {
+    const Environment env = compile_scene(terrain / "aeoss-letters/scene.toml");
+    for (const char* name : {"letter-A", "letter-E", "letter-O", "letter-S1", "letter-S2"}) {
+      CHECK(has_object(env, name));
+      CHECK(has_object(env, std::string(name) + "#2"));  // letters are built of convex parts
+    }
+  }
+  {
+    const Environment env = compile_scene(terrain / "house/scene.toml");
+    const Object& house = object_named(env, "house");
+    int roof = 0;
+    for (std::uint32_t f = house.first_face; f < house.first_face + house.face_count; ++f) {
+      const FourTones& t = env.faces[f].tones;
+      if (env.faces[f].normal.z > 0.1) {
+        ++roof;
+        CHECK(t.day_bright > 200.0f);   // hot by day
+        CHECK(t.night_bright < 50.0f);  // cold by night
+      } else {
+        CHECK(t.day_bright == t.night_bright);  // walls keep one temperature
+        CHECK(t.day_dark == t.night_dark);
+      }
+    }
+    CHECK(roof == 2);
+  }
+  {
+    const Environment env = compile_scene(terrain / "city-block/scene.toml");
+    CHECK(env.faces.size() >= 50000);
+    CHECK(!env.terrain.empty());
+    CHECK(env.unseparated.empty());
+  }
 }
