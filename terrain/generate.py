@@ -87,20 +87,36 @@ def city_block():
     ]
     blocks, pitch, street = 14, 100.0, 20.0
     start = -blocks * pitch / 2
-    # Streets: north-south and east-west, along the street centre lines.
+    # Streets: north-south ones the full length, east-west ones in pieces between them,
+    # so that no two street surfaces overlap (decals that overlap have no defined order).
+    span = blocks * pitch / 2
     for k in range(blocks + 1):
         c = start + k * pitch - street / 2
-        span = blocks * pitch / 2
-        for name, heading, x, y in (("street-ns", 0, c, 0.0), ("street-ew", 90, 0.0, c)):
+        out += [
+            "[[object]]",
+            'model = "road"',
+            f'name = "street-ns-{k}"',
+            f"at = {{ east = {c:.1f}, north = 0.0 }}",
+            "heading = 90",
+            f"points = [0.0, {-span - street:.1f}, 0.0, {span:.1f}]",
+            f"width = {street - 4:.1f}",
+            "step = 100.0",
+            f"tones.surface = {TONES['street']}",
+            "",
+        ]
+    for k in range(blocks + 1):
+        y = start + k * pitch - street / 2
+        for m in range(blocks):
+            x0 = start + m * pitch - street / 2 + (street - 4) / 2
+            x1 = start + (m + 1) * pitch - street / 2 - (street - 4) / 2
             out += [
                 "[[object]]",
                 'model = "road"',
-                f'name = "{name}-{k}"',
-                f"at = {{ east = {x:.1f}, north = {y:.1f} }}",
-                f"heading = {heading}",
-                f"points = [{-span:.1f}, 0.0, {span:.1f}, 0.0]",
+                f'name = "street-ew-{k}-{m}"',
+                f"at = {{ east = 0.0, north = {y:.1f} }}",
+                "heading = 90",
+                f"points = [{x0:.1f}, 0.0, {x1:.1f}, 0.0]",
                 f"width = {street - 4:.1f}",
-                "step = 100.0",
                 f"tones.surface = {TONES['street']}",
                 "",
             ]

@@ -227,6 +227,57 @@ void build_priority(Environment& env) {
   env.unseparated = std::move(b.unseparated);
 }
 
+namespace {
+
+/// Whether two convex polygons in plan (x, y) overlap by more than `margin` metres along
+/// every separating direction (2D separating-axis test over both polygons' edges).
+bool plan_overlap(const std::vector<dvec2>& a, const std::vector<dvec2>& b, double margin) {
+  for (const auto* poly : {&a, &b})
+    for (std::size_t i = 0; i < poly->size(); ++i) {
+      const dvec2 e = (*poly)[(i + 1) % poly->size()] - (*poly)[i];
+      const dvec2 n = glm::normalize(dvec2(-e.y, e.x));
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const dvec2& p : a) amin = std::min(amin, glm::dot(n, p)), amax = std::max(amax, glm::dot(n, p));
+      for (const dvec2& p : b) bmin = std::min(bmin, glm::dot(n, p)), bmax = std::max(bmax, glm::dot(n, p));
+      if (amax <= bmin + margin || bmax <= amin + margin) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_decals(const Environment& env) {
+  constexpr double margin = 0.05;
+  std::vector<std::uint32_t> decals;
+  for (std::uint32_t o = 0; o < env.objects.size(); ++o)
+    if (env.objects[o].layer == Layer::decal) decals.push_back(o);
+  auto tops = [&](std::uint32_t o) {
+    std::vector<std::vector<dvec2>> out;
+    const Object& obj = env.objects[o];
+    for (std::uint32_t f = obj.first_face; f < obj.first_face + obj.face_count; ++f) {
+      if (env.faces[f].normal.z < 0.5) continue;
+      std::vector<dvec2> p;
+      for (std::uint32_t v : env.faces[f].vertices) p.emplace_back(env.vertices[v].x, env.vertices[v].y);
+      out.push_back(std::move(p));
+    }
+    return out;
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::size_t i = 0; i < decals.size(); ++i)
+    for (std::size_t j = i + 1; j < decals.size(); ++j) {
+      const Object &a = env.objects[decals[i]], &b = env.objects[decals[j]];
+      if (a.where.line == b.where.line && a.where.file == b.where.file) continue;  // parts of one object
+      if (a.bounds_max.x <= b.bounds_min.x + margin || b.bounds_max.x <= a.bounds_min.x + margin ||
+          a.bounds_max.y <= b.bounds_min.y + margin || b.bounds_max.y <= a.bounds_min.y + margin)
+        continue;
+      bool overlap = false;
+      for (const auto& pa : tops(decals[i]))
+        for (const auto& pb : tops(decals[j])) overlap = overlap || plan_overlap(pa, pb, margin);
+      if (overlap) out.emplace_back(decals[i], decals[j]);
+    }
+  return out;
+}
+
 std::vector<std::uint32_t> priority_order(const Environment& env, const dvec3& eye) {
   std::vector<std::uint32_t> order;
   if (env.priority.empty()) return order;

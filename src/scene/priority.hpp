@@ -25,6 +25,10 @@ void build_priority(Environment& env);
 /// separates the two clusters' vertices.
 bool separable(const Environment& env, std::uint32_t a, std::uint32_t b);
 
+/// Pairs of decal objects (of different scene objects) whose upward faces overlap in plan
+/// by more than a few centimetres: the layer order does not say which is on top.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_decals(const Environment& env);
+
 /// The priority order (nearest first) of the tree's clusters from `eye`: at each node,
 /// the subtree on the eye's side of the plane first; a leaf's clusters by distance from
 /// `eye` to their centroids.

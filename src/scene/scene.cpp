@@ -183,6 +183,11 @@ CompiledScene compile_scene_report(const TomlTable& root) {
     report.warnings.push_back(a.where.str() + ": object \"" + a.name + "\" interpenetrates \"" + b.name +
                               "\" (" + b.where.str() + "): no plane separates them; they render, ordered by distance");
   }
+  for (const auto& [ia, ib] : overlapping_decals(env)) {
+    const Object &a = env.objects[ia], &b = env.objects[ib];
+    report.warnings.push_back(a.where.str() + ": decal \"" + a.name + "\" overlaps decal \"" + b.name + "\" (" +
+                              b.where.str() + "): which is on top depends on the view");
+  }
   return result;
 }
 

@@ -182,3 +182,19 @@ TEST_CASE("decals and terrain stay out of the tree: they are ordered by layer", 
   const std::vector<std::uint32_t> order = priority_order(env, {0.0, -50.0, 20.0});
   CHECK(order == std::vector<std::uint32_t>{2});
 }
+
+TEST_CASE("overlapping decals are warned about; touching ones are not", "[scene][priority]") {
+  const std::string roads = std::string(flat_ground) +
+                            "[[object]]\nmodel = \"road\"\nname = \"r1\"\nat = { east = 0.0, north = 0.0 }\nheading = 90.0\n"
+                            "points = [0.0, 0.0, 100.0, 0.0]\nwidth = 10.0\n"
+                            "[[object]]\nmodel = \"road\"\nname = \"r2\"\nat = { east = 0.0, north = 0.0 }\nheading = 90.0\n"
+                            "points = [100.0, 0.0, 200.0, 0.0]\nwidth = 10.0\n";
+  CHECK(compile_scene_report(read_toml_text(roads, "s.toml")).report.warnings.empty());
+  const std::string crossing = roads +
+                               "[[object]]\nmodel = \"road\"\nname = \"r3\"\nat = { east = 0.0, north = 0.0 }\nheading = 90.0\n"
+                               "points = [50.0, -50.0, 50.0, 50.0]\nwidth = 10.0\n";
+  const CompiledScene c = compile_scene_report(read_toml_text(crossing, "s.toml"));
+  REQUIRE(c.report.warnings.size() == 1);
+  CHECK(c.report.warnings[0] ==
+        "s.toml:8:1: decal \"r1\" overlaps decal \"r3\" (s.toml:22:1): which is on top depends on the view");
+}
