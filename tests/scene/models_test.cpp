@@ -2,6 +2,10 @@
 // its parameters, and the curvature normals of the curved models.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <iterator>
+
+#include "../test_util.hpp"
 #include "scene/model_book.hpp"
 #include "scene_checks.hpp"
 
@@ -254,4 +258,22 @@ TEST_CASE("model parameters out of range or missing name the key", "[scene][mode
   CHECK(error_of(head + "model = \"box_building\"\nsize = { length = 4.0, width = 4.0, height = 3.0 }\n"
                         "tones.glass = { day_bright = 1, day_dark = 1, night_bright = 1, night_dark = 1 }\n") ==
         "s.toml:13:7: object[1].tones.glass: unknown key");
+}
+
+TEST_CASE("docs/model-book.md has every page's header comment", "[scene][models][docs]") {
+  std::ifstream doc_file(source_dir() / "docs/model-book.md");
+  REQUIRE(doc_file);
+  const std::string doc((std::istreambuf_iterator<char>(doc_file)), std::istreambuf_iterator<char>());
+  for (const ModelPage& page : model_book()) {
+    const std::string name(page.name);
+    INFO(name);
+    CHECK(doc.find("## `" + name + "`") != std::string::npos);
+    std::ifstream src(source_dir() / "src/scene/models" / (name + ".cpp"));
+    REQUIRE(src);
+    std::string line;
+    while (std::getline(src, line) && line.rfind("///", 0) == 0) {
+      const std::string text = line.size() > 4 ? line.substr(4) : "";
+      if (!text.empty()) CHECK(doc.find(text) != std::string::npos);
+    }
+  }
 }
