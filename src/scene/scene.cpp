@@ -95,6 +95,12 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
     tt.steep_tones = read_tones(steep->table("tones"));
     steep->finish();
   }
+  for (const TomlTable& band : terrain.tables("bands")) {
+    const double above = band.number("above");
+    if (!tt.bands.empty() && above <= tt.bands.back().first) band.fail("above", "bands must rise in height");
+    tt.bands.emplace_back(above, read_tones(band.table("tones")));
+    band.finish();
+  }
   const std::optional<TomlTable> size = terrain.optional_table("size");
   std::vector<TerrainFace> faces = terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {

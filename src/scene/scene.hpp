@@ -26,6 +26,9 @@
 ///                                     # class of its south-west sample (ground texture)
 ///     class_tones = { 1 = { ... }, 2 = { ... } }  # tones per class value (others: `tones`)
 ///     steep     = { slope = 25.0, tones = { ... } }  # faces steeper than slope (degrees)
+///     bands     = [ { above = 4.0, tones = { ... } } ]  # faces whose centroid is higher than
+///                                     # `above` metres (ascending; the highest that applies)
+///                                     # Tone precedence: steep, a listed class, a band, `tones`.
 ///
 ///     [[object]]
 ///     model   = "box_building"        # a page of the model book (see model_book.hpp)

@@ -313,12 +313,20 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
 
   auto point = [&](int i, int j) { return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]); };
   const double steep_cos = std::cos(tt.steep_slope * degrees);
-  auto tones_for = [&](int cls_value, const std::vector<dvec3>& corners) {
+  auto tones_for = [&](int cls_value, const std::vector<dvec3>& corners, double centroid_height) {
     const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
     if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
     for (std::size_t k = 0; k < tt.classes.size(); ++k)
       if (tt.classes[k] == cls_value) return tt.class_tones[k];
-    return tt.tones;
+    const FourTones* band = &tt.tones;
+    for (const auto& [above, tones] : tt.bands)
+      if (centroid_height > above) band = &tones;
+    return *band;
+  };
+  auto mean_height = [](const std::vector<dvec3>& c) {
+    double sum = 0.0;
+    for (const dvec3& p : c) sum += p.z;
+    return sum / static_cast<double>(c.size());
   };
   std::vector<TerrainFace> faces;
   for (const Rect& q : rects) {
@@ -334,15 +342,16 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
     // The rectangle's own corners are the first of each side's run, so corners 0, 1, 2 of
     // `c` are never collinear when taken as SW, (first used east of it), ... : use SW, SE, NE.
     std::vector<dvec3> tri{point(q.i0, q.j0), point(q.i1, q.j0), point(q.i1, q.j1)};
-    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri)});
+    const double height = mean_height(c);
+    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri, height)});
   }
   for (int j = 0; j < cr; ++j)
     for (int i = 0; i < cc; ++i) {
       if (region[cid(i, j)] >= 0) continue;
       const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1), nw = point(i, j + 1);
       const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
-      faces.push_back({lower, tones_for(cls(i, j), lower)});
-      faces.push_back({upper, tones_for(cls(i, j), upper)});
+      faces.push_back({lower, tones_for(cls(i, j), lower, mean_height(lower))});
+      faces.push_back({upper, tones_for(cls(i, j), upper, mean_height(upper))});
     }
   stats.cells = static_cast<int>(cells);
   stats.unmerged_faces = static_cast<int>(2 * cells);

@@ -50,6 +50,10 @@ struct TerrainTones {
   FourTones tones;                    ///< cells of no listed class
   double steep_slope = 90.0;          ///< degrees; faces steeper take `steep_tones`
   FourTones steep_tones;
+  /// Height bands, ascending: a face whose centroid is higher than `first` metres (ENU
+  /// up) takes `second` (the highest band that applies). Precedence: steep, then a listed
+  /// class, then a height band, then `tones`.
+  std::vector<std::pair<double, FourTones>> bands;
 };
 
 /// A corner polygon of the terrain surface, counter-clockwise from above, ENU metres.

@@ -206,6 +206,33 @@ TEST_CASE("classes and slope give terrain faces their tones; a surround extends 
   CHECK(std::isfinite(compiled_height(env, 480.0, 0.0)));
 }
 
+TEST_CASE("height bands give higher faces their tones", "[scene][terrain]") {
+  const auto dir = scratch_dir("terrain-bands");
+  write_file(dir / "ground.asc", grid_text(11, 3, 0.0, 0.0, 10.0, [](double x, double) { return 0.001 * x * x; }));
+  const std::string bands =
+      "bands = [{ above = 3.0, tones = { day_bright = 30, day_dark = 30, night_bright = 30, night_dark = 30 } },\n"
+      "         { above = 7.0, tones = { day_bright = 70, day_dark = 70, night_bright = 70, night_dark = 70 } }]\n";
+  write_file(dir / "scene.toml", grid_scene("tolerance = 0.0\n" + bands));
+  const Environment env = compile_scene(dir / "scene.toml");
+  const Object& t = env.objects[0];
+  std::set<float> seen;
+  for (std::uint32_t f = t.first_face; f < t.first_face + t.face_count; ++f) {
+    const Face& face = env.faces[f];
+    double z = 0.0;
+    for (std::uint32_t v : face.vertices) z += env.vertices[v].z;
+    z /= static_cast<double>(face.vertices.size());
+    const float expected = z > 7.0 ? 70.0f : z > 3.0 ? 30.0f : 1.0f;
+    CHECK(face.tones.day_bright == expected);
+    seen.insert(face.tones.day_bright);
+  }
+  CHECK(seen.size() == 3);
+  const std::string falling =
+      "bands = [{ above = 3.0, tones = { day_bright = 3, day_dark = 3, night_bright = 3, night_dark = 3 } },\n"
+      "         { above = 2.0, tones = { day_bright = 3, day_dark = 3, night_bright = 3, night_dark = 3 } }]\n";
+  CHECK(error_of(grid_scene(falling), (dir / "scene.toml").string())
+            .find("terrain.bands[2].above: bands must rise in height") != std::string::npos);
+}
+
 TEST_CASE("bad grid files name the grid file and line", "[scene][terrain][errors]") {
   const auto dir = scratch_dir("terrain-bad");
   write_file(dir / "scene.toml", grid_scene(""));
