@@ -33,7 +33,9 @@ void compile(benchmark::State& state, const char* scene) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(compile, city_block, "city-block")->Name("BM_compile/city-block")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(compile, city_block, "city-block")
+    ->Name("BM_compile/city-block")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, missile_complex, "missile-complex")
     ->Name("BM_compile/missile-complex")
     ->Unit(benchmark::kMillisecond);

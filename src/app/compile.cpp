@@ -1,10 +1,10 @@
 #include "app/compile.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace aeoss {
 
@@ -30,44 +30,53 @@ std::string compile_summary(const CompiledScene& scene, bool json) {
   j["origin"] = {{"lat", env.origin.lat}, {"lon", env.origin.lon}, {"height", env.origin.height}};
   j["scene_objects"] = r.scene_objects;
   j["objects"] = env.objects.size();
-  j["objects_by_layer"] = {{"solid", by_layer[0]}, {"decal", by_layer[1]}, {"terrain", by_layer[2]}};
+  j["objects_by_layer"] = {
+      {"solid", by_layer[0]}, {"decal", by_layer[1]}, {"terrain", by_layer[2]}};
   j["faces"] = env.faces.size();
-  j["faces_by_layer"] = {{"solid", faces_by_layer[0]}, {"decal", faces_by_layer[1]}, {"terrain", faces_by_layer[2]}};
+  j["faces_by_layer"] = {
+      {"solid", faces_by_layer[0]}, {"decal", faces_by_layer[1]}, {"terrain", faces_by_layer[2]}};
   j["curved_faces"] = curved;
   j["vertices"] = env.vertices.size();
   j["clusters"] = env.clusters.size();
-  j["priority"] = {{"nodes", r.priority_nodes}, {"separating_planes", r.separating_planes},
-                   {"leaves", r.leaves}, {"unseparated_pairs", env.unseparated.size()}};
+  j["priority"] = {{"nodes", r.priority_nodes},
+                   {"separating_planes", r.separating_planes},
+                   {"leaves", r.leaves},
+                   {"unseparated_pairs", env.unseparated.size()}};
   if (r.has_grid) {
     const TerrainStats& t = r.terrain;
-    j["terrain"] = {{"cells", t.cells},
-                    {"unmerged_faces", t.unmerged_faces},
-                    {"faces", t.faces},
-                    {"regions", t.regions},
-                    {"reduction", t.faces > 0 ? static_cast<double>(t.unmerged_faces) / t.faces : 0.0},
-                    {"tolerance", t.tolerance},
-                    {"largest_shift", t.largest_shift}};
+    j["terrain"] = {
+        {"cells", t.cells},
+        {"unmerged_faces", t.unmerged_faces},
+        {"faces", t.faces},
+        {"regions", t.regions},
+        {"reduction", t.faces > 0 ? static_cast<double>(t.unmerged_faces) / t.faces : 0.0},
+        {"tolerance", t.tolerance},
+        {"largest_shift", t.largest_shift}};
   }
   j["notes"] = r.notes;
   j["warnings"] = r.warnings;
   if (json) return j.dump(2) + "\n";
 
-  std::string s = fmt::format("scene {} at lat {:.6f} lon {:.6f} height {:.1f} m\n", env.name, env.origin.lat,
-                              env.origin.lon, env.origin.height);
-  s += fmt::format("  objects   {} from {} scene entries ({} solid, {} decal, {} terrain)\n", env.objects.size(),
-                   r.scene_objects, by_layer[0], by_layer[1], by_layer[2]);
-  s += fmt::format("  faces     {} ({} solid, {} decal, {} terrain; {} with vertex normals)\n", env.faces.size(),
-                   faces_by_layer[0], faces_by_layer[1], faces_by_layer[2], curved);
+  std::string s = fmt::format("scene {} at lat {:.6f} lon {:.6f} height {:.1f} m\n", env.name,
+                              env.origin.lat, env.origin.lon, env.origin.height);
+  s += fmt::format("  objects   {} from {} scene entries ({} solid, {} decal, {} terrain)\n",
+                   env.objects.size(), r.scene_objects, by_layer[0], by_layer[1], by_layer[2]);
+  s += fmt::format("  faces     {} ({} solid, {} decal, {} terrain; {} with vertex normals)\n",
+                   env.faces.size(), faces_by_layer[0], faces_by_layer[1], faces_by_layer[2],
+                   curved);
   s += fmt::format("  vertices  {}\n", env.vertices.size());
-  s += fmt::format("  clusters  {}; priority tree {} nodes: {} separating planes, {} leaves; {} unseparated pairs\n",
-                   env.clusters.size(), r.priority_nodes, r.separating_planes, r.leaves, env.unseparated.size());
+  s += fmt::format(
+      "  clusters  {}; priority tree {} nodes: {} separating planes, {} leaves; {} unseparated "
+      "pairs\n",
+      env.clusters.size(), r.priority_nodes, r.separating_planes, r.leaves, env.unseparated.size());
   if (r.has_grid) {
     const TerrainStats& t = r.terrain;
-    s += fmt::format("  terrain   {} cells: {} faces instead of {} ({:.1f}x fewer) in {} planar regions; "
-                     "tolerance {} m, largest vertex shift {:.4f} m\n",
-                     t.cells, t.faces, t.unmerged_faces,
-                     t.faces > 0 ? static_cast<double>(t.unmerged_faces) / t.faces : 0.0, t.regions, t.tolerance,
-                     t.largest_shift);
+    s += fmt::format(
+        "  terrain   {} cells: {} faces instead of {} ({:.1f}x fewer) in {} planar regions; "
+        "tolerance {} m, largest vertex shift {:.4f} m\n",
+        t.cells, t.faces, t.unmerged_faces,
+        t.faces > 0 ? static_cast<double>(t.unmerged_faces) / t.faces : 0.0, t.regions, t.tolerance,
+        t.largest_shift);
   }
   for (const std::string& n : r.notes) s += "  changed: " + n + "\n";
   for (const std::string& w : r.warnings) s += "  warning: " + w + "\n";

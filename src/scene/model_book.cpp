@@ -74,7 +74,8 @@ FourTones read_tone_group(const TomlTable& object, std::string_view group) {
   return out;
 }
 
-FourTones read_tone_group_or(const TomlTable& object, std::string_view group, const FourTones& fallback) {
+FourTones read_tone_group_or(const TomlTable& object, std::string_view group,
+                             const FourTones& fallback) {
   const std::optional<TomlTable> tones = object.optional_table("tones");
   if (!tones || !tones->has(group)) return fallback;
   return read_tones(tones->table(group));

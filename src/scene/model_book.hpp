@@ -23,8 +23,8 @@ namespace aeoss {
 /// (width), z up; the local origin sits at `at` (on the terrain plus the object's
 /// `height`).
 struct Placement {
-  dvec3 at{0.0};        ///< ENU metres of the local origin
-  double heading = 0.0; ///< degrees clockwise from north
+  dvec3 at{0.0};                         ///< ENU metres of the local origin
+  double heading = 0.0;                  ///< degrees clockwise from north
   const HeightField* terrain = nullptr;  ///< for models that follow the ground (roads)
   /// ENU position of a point given in the object's local frame.
   [[nodiscard]] dvec3 to_enu(const dvec3& local) const;
@@ -52,7 +52,8 @@ FourTones read_tones(const TomlTable& table);
 /// Reads `tones.<group>` of an object (required).
 FourTones read_tone_group(const TomlTable& object, std::string_view group);
 /// Reads `tones.<group>` of an object, or `fallback` when it is absent.
-FourTones read_tone_group_or(const TomlTable& object, std::string_view group, const FourTones& fallback);
+FourTones read_tone_group_or(const TomlTable& object, std::string_view group,
+                             const FourTones& fallback);
 /// Checks that `tones` has no group other than those read.
 void finish_tones(const TomlTable& object);
 

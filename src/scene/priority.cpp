@@ -37,7 +37,8 @@ struct Builder {
 
   [[nodiscard]] Side classify(std::uint32_t c, const dvec3& n, double d) const {
     const Cluster& k = env.clusters[c];
-    const dvec3 centre = (k.bounds_min + k.bounds_max) * 0.5, half = (k.bounds_max - k.bounds_min) * 0.5;
+    const dvec3 centre = (k.bounds_min + k.bounds_max) * 0.5,
+                half = (k.bounds_max - k.bounds_min) * 0.5;
     const double s = glm::dot(n, centre) - d;
     const double r = std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
     if (s - r >= -eps && s + r <= eps) return {true, true};
@@ -57,15 +58,19 @@ struct Builder {
     int front = 0, back = 0;
     for (std::uint32_t c : set) {
       const Side s = classify(c, n, d);
-      if (s.front) ++front;
-      else if (s.back) ++back;
-      else return -1;
+      if (s.front)
+        ++front;
+      else if (s.back)
+        ++back;
+      else
+        return -1;
     }
     return std::min(front, back) > 0 ? std::min(front, back) : -1;
   }
 
   /// The most balanced axis-aligned gap between the clusters' bounds.
-  bool axis_gap(const std::vector<std::uint32_t>& set, dvec3& normal, double& offset, int& best) const {
+  bool axis_gap(const std::vector<std::uint32_t>& set, dvec3& normal, double& offset,
+                int& best) const {
     std::vector<std::uint32_t> sorted = set;
     bool found = false;
     for (int axis = 0; axis < 3; ++axis) {
@@ -90,7 +95,8 @@ struct Builder {
     return found;
   }
 
-  bool face_plane(const std::vector<std::uint32_t>& set, dvec3& normal, double& offset, int& best) const {
+  bool face_plane(const std::vector<std::uint32_t>& set, dvec3& normal, double& offset,
+                  int& best) const {
     // At most about 512 candidate planes, drawn evenly from the clusters' faces.
     std::size_t total = 0;
     for (std::uint32_t c : set)
@@ -174,8 +180,10 @@ bool separable(const Environment& env, std::uint32_t a, std::uint32_t b) {
     if (!(glm::length(n) > 1e-12)) return false;
     const dvec3 u = glm::normalize(n);
     double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
-    for (const dvec3& p : pa) amin = std::min(amin, glm::dot(u, p)), amax = std::max(amax, glm::dot(u, p));
-    for (const dvec3& p : pb) bmin = std::min(bmin, glm::dot(u, p)), bmax = std::max(bmax, glm::dot(u, p));
+    for (const dvec3& p : pa)
+      amin = std::min(amin, glm::dot(u, p)), amax = std::max(amax, glm::dot(u, p));
+    for (const dvec3& p : pb)
+      bmin = std::min(bmin, glm::dot(u, p)), bmax = std::max(bmax, glm::dot(u, p));
     return amax <= bmin + eps || bmax <= amin + eps;
   };
   std::vector<dvec3> normals{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -188,7 +196,8 @@ bool separable(const Environment& env, std::uint32_t a, std::uint32_t b) {
         normals.push_back(face.normal);
         auto& edges = c == a ? edges_a : edges_b;
         for (std::size_t i = 0; i < face.vertices.size(); ++i)
-          edges.push_back(env.vertices[face.vertices[(i + 1) % face.vertices.size()]] - env.vertices[face.vertices[i]]);
+          edges.push_back(env.vertices[face.vertices[(i + 1) % face.vertices.size()]] -
+                          env.vertices[face.vertices[i]]);
       }
     }
   for (const dvec3& n : normals)
@@ -237,8 +246,10 @@ bool plan_overlap(const std::vector<dvec2>& a, const std::vector<dvec2>& b, doub
       const dvec2 e = (*poly)[(i + 1) % poly->size()] - (*poly)[i];
       const dvec2 n = glm::normalize(dvec2(-e.y, e.x));
       double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const dvec2& p : a) amin = std::min(amin, glm::dot(n, p)), amax = std::max(amax, glm::dot(n, p));
-      for (const dvec2& p : b) bmin = std::min(bmin, glm::dot(n, p)), bmax = std::max(bmax, glm::dot(n, p));
+      for (const dvec2& p : a)
+        amin = std::min(amin, glm::dot(n, p)), amax = std::max(amax, glm::dot(n, p));
+      for (const dvec2& p : b)
+        bmin = std::min(bmin, glm::dot(n, p)), bmax = std::max(bmax, glm::dot(n, p));
       if (amax <= bmin + margin || bmax <= amin + margin) return false;
     }
   return true;
@@ -257,7 +268,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_decals(const En
     for (std::uint32_t f = obj.first_face; f < obj.first_face + obj.face_count; ++f) {
       if (env.faces[f].normal.z < 0.5) continue;
       std::vector<dvec2> p;
-      for (std::uint32_t v : env.faces[f].vertices) p.emplace_back(env.vertices[v].x, env.vertices[v].y);
+      for (std::uint32_t v : env.faces[f].vertices)
+        p.emplace_back(env.vertices[v].x, env.vertices[v].y);
       out.push_back(std::move(p));
     }
     return out;
@@ -266,7 +278,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_decals(const En
   for (std::size_t i = 0; i < decals.size(); ++i)
     for (std::size_t j = i + 1; j < decals.size(); ++j) {
       const Object &a = env.objects[decals[i]], &b = env.objects[decals[j]];
-      if (a.where.line == b.where.line && a.where.file == b.where.file) continue;  // parts of one object
+      if (a.where.line == b.where.line && a.where.file == b.where.file)
+        continue;  // parts of one object
       if (a.bounds_max.x <= b.bounds_min.x + margin || b.bounds_max.x <= a.bounds_min.x + margin ||
           a.bounds_max.y <= b.bounds_min.y + margin || b.bounds_max.y <= a.bounds_min.y + margin)
         continue;
@@ -286,7 +299,8 @@ std::vector<std::uint32_t> priority_order(const Environment& env, const dvec3& e
     if (node.is_leaf()) {
       std::vector<std::uint32_t> leaf = node.clusters;
       std::stable_sort(leaf.begin(), leaf.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return glm::length(env.clusters[a].centroid - eye) < glm::length(env.clusters[b].centroid - eye);
+        return glm::length(env.clusters[a].centroid - eye) <
+               glm::length(env.clusters[b].centroid - eye);
       });
       order.insert(order.end(), leaf.begin(), leaf.end());
       return;

@@ -1,7 +1,6 @@
 #include "scene/scene.hpp"
 
 #include <GeographicLib/LocalCartesian.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -97,12 +96,14 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   }
   for (const TomlTable& band : terrain.tables("bands")) {
     const double above = band.number("above");
-    if (!tt.bands.empty() && above <= tt.bands.back().first) band.fail("above", "bands must rise in height");
+    if (!tt.bands.empty() && above <= tt.bands.back().first)
+      band.fail("above", "bands must rise in height");
     tt.bands.emplace_back(above, read_tones(band.table("tones")));
     band.finish();
   }
   const std::optional<TomlTable> size = terrain.optional_table("size");
-  std::vector<TerrainFace> faces = terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
+  std::vector<TerrainFace> faces =
+      terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {
     const double east = size->number("east", positive);
     const double north = size->number("north", positive);
@@ -182,17 +183,20 @@ CompiledScene compile_scene_report(const TomlTable& root) {
 
   build_priority(env);
   report.priority_nodes = static_cast<int>(env.priority.size());
-  for (const PriorityNode& node : env.priority) (node.is_leaf() ? report.leaves : report.separating_planes) += 1;
+  for (const PriorityNode& node : env.priority)
+    (node.is_leaf() ? report.leaves : report.separating_planes) += 1;
   for (const UnseparatedPair& pair : env.unseparated) {
     const Object& a = env.objects[env.clusters[pair.a].objects.front()];
     const Object& b = env.objects[env.clusters[pair.b].objects.front()];
-    report.warnings.push_back(a.where.str() + ": object \"" + a.name + "\" interpenetrates \"" + b.name +
-                              "\" (" + b.where.str() + "): no plane separates them; they render, ordered by distance");
+    report.warnings.push_back(a.where.str() + ": object \"" + a.name + "\" interpenetrates \"" +
+                              b.name + "\" (" + b.where.str() +
+                              "): no plane separates them; they render, ordered by distance");
   }
   for (const auto& [ia, ib] : overlapping_decals(env)) {
     const Object &a = env.objects[ia], &b = env.objects[ib];
-    report.warnings.push_back(a.where.str() + ": decal \"" + a.name + "\" overlaps decal \"" + b.name + "\" (" +
-                              b.where.str() + "): which is on top depends on the view");
+    report.warnings.push_back(a.where.str() + ": decal \"" + a.name + "\" overlaps decal \"" +
+                              b.name + "\" (" + b.where.str() +
+                              "): which is on top depends on the view");
   }
   return result;
 }
@@ -203,6 +207,8 @@ CompiledScene compile_scene_report(const std::filesystem::path& file) {
 
 Environment compile_scene(const TomlTable& root) { return compile_scene_report(root).env; }
 
-Environment compile_scene(const std::filesystem::path& file) { return compile_scene_report(file).env; }
+Environment compile_scene(const std::filesystem::path& file) {
+  return compile_scene_report(file).env;
+}
 
 }  // namespace aeoss

@@ -58,9 +58,9 @@ namespace aeoss {
 
 /// What the compiler found and did, for `aeoss compile`.
 struct CompileReport {
-  int scene_objects = 0;       ///< [[object]] entries
+  int scene_objects = 0;  ///< [[object]] entries
   int priority_nodes = 0;
-  int separating_planes = 0;   ///< nodes with a plane
+  int separating_planes = 0;  ///< nodes with a plane
   int leaves = 0;
   bool has_grid = false;
   TerrainStats terrain;

@@ -20,8 +20,8 @@ void add_box(SolidBuilder& out, const Placement& place, double length, double wi
 
 void add_block(SolidBuilder& out, const Placement& place, const dvec3& lo, const dvec3& hi,
                const FourTones& top_tones, const FourTones& side_tones) {
-  add_prism(out, place, {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}}, lo.z, hi.z, top_tones,
-            side_tones);
+  add_prism(out, place, {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}}, lo.z, hi.z,
+            top_tones, side_tones);
 }
 
 double twice_signed_area(const std::vector<dvec2>& p) {
@@ -39,7 +39,9 @@ void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origi
                    const FourTones& cap_tones, const FourTones& side_tones) {
   if (twice_signed_area(outline) < 0.0) std::reverse(outline.begin(), outline.end());
   const dvec3 e3 = glm::cross(e1, e2);
-  auto p = [&](const dvec2& q, double d) { return place.to_enu(origin + q.x * e1 + q.y * e2 + d * e3); };
+  auto p = [&](const dvec2& q, double d) {
+    return place.to_enu(origin + q.x * e1 + q.y * e2 + d * e3);
+  };
   const std::size_t n = outline.size();
   std::vector<dvec3> cap;
   for (const dvec2& q : outline) cap.push_back(p(q, far));
@@ -56,12 +58,14 @@ void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origi
 
 void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
                double base, double top, const FourTones& top_tones, const FourTones& side_tones) {
-  add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 1, 0}, outline, base, top, top_tones, side_tones);
+  add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 1, 0}, outline, base, top, top_tones,
+                side_tones);
 }
 
 void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base, const dvec3& axis,
                     const dvec3& across, const std::vector<ProfilePoint>& profile, int facets,
-                    double phase, const std::vector<FourTones>& band_tones, const FourTones& cap_tones) {
+                    double phase, const std::vector<FourTones>& band_tones,
+                    const FourTones& cap_tones) {
   const dvec3 a = across, b = glm::cross(axis, across);
   const std::size_t n = static_cast<std::size_t>(facets);
   auto radial = [&](std::size_t j) {
@@ -89,7 +93,8 @@ void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base
         out.add_face({point(p0, j), point(p1, j + 1), point(p1, j)}, band_tones[i],
                      {smooth(n0, j) + smooth(n0, j + 1), smooth(n1, j + 1), smooth(n1, j)});
       } else {
-        out.add_face({point(p0, j), point(p0, j + 1), point(p1, j + 1), point(p1, j)}, band_tones[i],
+        out.add_face({point(p0, j), point(p0, j + 1), point(p1, j + 1), point(p1, j)},
+                     band_tones[i],
                      {smooth(n0, j), smooth(n0, j + 1), smooth(n1, j + 1), smooth(n1, j)});
       }
     }
@@ -135,7 +140,8 @@ std::vector<std::vector<dvec2>> convex_pieces(std::vector<dvec2> polygon) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;
-      if (segments_cross(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return {};
+      if (segments_cross(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n]))
+        return {};
     }
   if (twice_signed_area(polygon) < 0.0) std::reverse(polygon.begin(), polygon.end());
   if (is_convex(polygon)) return {polygon};
@@ -153,8 +159,8 @@ std::vector<std::vector<dvec2>> convex_pieces(std::vector<dvec2> polygon) {
       if (cross(a, b, c) <= 1e-12) continue;
       bool empty = true;
       for (std::size_t q : ring)
-        if (q != ia && q != ib && q != ic && polygon[q] != a && polygon[q] != b && polygon[q] != c &&
-            inside_triangle(polygon[q], a, b, c)) {
+        if (q != ia && q != ib && q != ic && polygon[q] != a && polygon[q] != b &&
+            polygon[q] != c && inside_triangle(polygon[q], a, b, c)) {
           empty = false;
           break;
         }
@@ -183,7 +189,8 @@ std::vector<std::vector<dvec2>> convex_pieces(std::vector<dvec2> polygon) {
             std::vector<std::size_t> joined;
             for (std::size_t k = 0; k < p.size(); ++k) joined.push_back(p[(a + 1 + k) % p.size()]);
             joined.pop_back();  // u again comes from q
-            for (std::size_t k = 0; k + 1 < q.size(); ++k) joined.push_back(q[(b + 1 + k) % q.size()]);
+            for (std::size_t k = 0; k + 1 < q.size(); ++k)
+              joined.push_back(q[(b + 1 + k) % q.size()]);
             std::vector<dvec2> pts;
             for (std::size_t k : joined) pts.push_back(polygon[k]);
             if (!is_convex(pts)) break;

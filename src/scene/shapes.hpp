@@ -44,7 +44,8 @@ struct ProfilePoint {
 /// about the axis, radians from `across` (a unit vector perpendicular to `axis`).
 void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base, const dvec3& axis,
                     const dvec3& across, const std::vector<ProfilePoint>& profile, int facets,
-                    double phase, const std::vector<FourTones>& band_tones, const FourTones& cap_tones);
+                    double phase, const std::vector<FourTones>& band_tones,
+                    const FourTones& cap_tones);
 
 /// Twice the signed area of a 2D polygon (positive: counter-clockwise).
 double twice_signed_area(const std::vector<dvec2>& polygon);

@@ -7,12 +7,20 @@ namespace aeoss {
 
 SolidBuilder::SolidBuilder(Environment& env, std::string name, Layer layer, SourceLocation where,
                            std::string key)
-    : env_(env), name_(std::move(name)), layer_(layer), where_(std::move(where)), key_(std::move(key)) {
+    : env_(env),
+      name_(std::move(name)),
+      layer_(layer),
+      where_(std::move(where)),
+      key_(std::move(key)) {
   open_object();
 }
 
-SolidBuilder::SolidBuilder(Environment& env, std::uint32_t object, SourceLocation where, std::string key)
-    : env_(env), name_(env.objects.at(object).name), layer_(env.objects[object].layer), where_(std::move(where)),
+SolidBuilder::SolidBuilder(Environment& env, std::uint32_t object, SourceLocation where,
+                           std::string key)
+    : env_(env),
+      name_(env.objects.at(object).name),
+      layer_(env.objects[object].layer),
+      where_(std::move(where)),
       key_(std::move(key)) {
   env_.objects[object].first_face = static_cast<std::uint32_t>(env_.faces.size());
   env_.objects[object].face_count = 0;

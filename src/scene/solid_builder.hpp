@@ -20,7 +20,8 @@ class SolidBuilder {
  public:
   /// Faces added go to a new object `name` (layer `layer`) of `env`; errors name
   /// `where` and `key`.
-  SolidBuilder(Environment& env, std::string name, Layer layer, SourceLocation where, std::string key);
+  SolidBuilder(Environment& env, std::string name, Layer layer, SourceLocation where,
+               std::string key);
   /// Faces added go to the existing object `object` (its face range starts here).
   SolidBuilder(Environment& env, std::uint32_t object, SourceLocation where, std::string key);
 

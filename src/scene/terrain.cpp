@@ -53,10 +53,11 @@ Grid read_esri_grid(const std::filesystem::path& file) {
       --line_no;
       break;
     }
-    if (!(words >> value) || (words >> extra)) fail(line_no, lower(key), "expected a key and one number");
+    if (!(words >> value) || (words >> extra))
+      fail(line_no, lower(key), "expected a key and one number");
     const std::string k = lower(key);
-    static const char* known[] = {"ncols", "nrows", "xllcorner", "xllcenter", "yllcorner", "yllcenter",
-                                  "cellsize", "nodata_value"};
+    static const char* known[] = {"ncols",     "nrows",     "xllcorner", "xllcenter",
+                                  "yllcorner", "yllcenter", "cellsize",  "nodata_value"};
     if (std::find(std::begin(known), std::end(known), k) == std::end(known))
       fail(line_no, k, "unknown grid header key");
     if (header.count(k)) fail(line_no, k, "repeated grid header key");
@@ -73,7 +74,8 @@ Grid read_esri_grid(const std::filesystem::path& file) {
   };
   auto count = [&](const std::string& k) {
     const double v = need(k);
-    if (v != std::floor(v) || v < 2 || v > 100000) fail(header_line[k], k, "must be a whole number from 2 to 100000");
+    if (v != std::floor(v) || v < 2 || v > 100000)
+      fail(header_line[k], k, "must be a whole number from 2 to 100000");
     return static_cast<int>(v);
   };
   const int columns = count("ncols"), rows = count("nrows");
@@ -109,24 +111,29 @@ Grid read_esri_grid(const std::filesystem::path& file) {
     while (words >> word) {
       ++column;
       const auto v = parse_number(word);
-      if (!v) fail(line_no, "row " + std::to_string(row + 1), "expected a number, found \"" + word + "\"");
+      if (!v)
+        fail(line_no, "row " + std::to_string(row + 1),
+             "expected a number, found \"" + word + "\"");
       if (has_nodata && *v == nodata)
         fail(line_no, "row " + std::to_string(row + 1),
-             "no-data height in column " + std::to_string(column) + ": the terrain needs every height");
+             "no-data height in column " + std::to_string(column) +
+                 ": the terrain needs every height");
       values.push_back(*v);
     }
     if (values.empty()) continue;
-    if (row >= rows)
-      fail(line_no, "nrows", "more rows than nrows = " + std::to_string(rows));
+    if (row >= rows) fail(line_no, "nrows", "more rows than nrows = " + std::to_string(rows));
     if (static_cast<int>(values.size()) != columns)
       fail(line_no, "row " + std::to_string(row + 1),
-           "expected " + std::to_string(columns) + " heights (ncols), found " + std::to_string(values.size()));
+           "expected " + std::to_string(columns) + " heights (ncols), found " +
+               std::to_string(values.size()));
     const std::size_t south_row = static_cast<std::size_t>(rows - 1 - row);
-    std::copy(values.begin(), values.end(), f.heights.begin() + static_cast<std::ptrdiff_t>(south_row * columns));
+    std::copy(values.begin(), values.end(),
+              f.heights.begin() + static_cast<std::ptrdiff_t>(south_row * columns));
     ++row;
   }
   if (row != rows)
-    fail(line_no, "nrows", "expected " + std::to_string(rows) + " rows (nrows), found " + std::to_string(row));
+    fail(line_no, "nrows",
+         "expected " + std::to_string(rows) + " rows (nrows), found " + std::to_string(row));
   return grid;
 }
 
@@ -140,9 +147,11 @@ struct Plane {  // z = a + b (x - x0) + c (y - y0), grid units for x, y
 }  // namespace
 
 double reference_height(const HeightField& f, double east, double north) {
-  const double gx = std::clamp((east - f.west) / f.spacing, 0.0, static_cast<double>(f.columns - 1));
+  const double gx =
+      std::clamp((east - f.west) / f.spacing, 0.0, static_cast<double>(f.columns - 1));
   const double gy = std::clamp((north - f.south) / f.spacing, 0.0, static_cast<double>(f.rows - 1));
-  const int i = std::min(static_cast<int>(gx), f.columns - 2), j = std::min(static_cast<int>(gy), f.rows - 2);
+  const int i = std::min(static_cast<int>(gx), f.columns - 2),
+            j = std::min(static_cast<int>(gy), f.rows - 2);
   const double u = gx - i, v = gy - j;
   auto h = [&](int x, int y) { return f.heights[static_cast<std::size_t>(y) * f.columns + x]; };
   // Triangles (SW, SE, NE) below the diagonal (u >= v) and (SW, NE, NW) above it.
@@ -150,8 +159,8 @@ double reference_height(const HeightField& f, double east, double north) {
   return h(i, j) + v * (h(i, j + 1) - h(i, j)) + u * (h(i + 1, j + 1) - h(i, j + 1));
 }
 
-std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones& tt, double tolerance,
-                                       bool pin_edge, TerrainStats& stats) {
+std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones& tt,
+                                       double tolerance, bool pin_edge, TerrainStats& stats) {
   if (!(tolerance >= 0)) throw std::invalid_argument("terrain tolerance must be >= 0");
   const int C = f.columns, R = f.rows, cc = C - 1, cr = R - 1;
   const auto cells = static_cast<std::size_t>(cc) * static_cast<std::size_t>(cr);
@@ -197,7 +206,8 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
   // trial's cells).
   std::vector<int> stamp(cells, -1);
   int trial = 0;
-  auto grow_region = [&](const Plane& p, int plane, int si, int sj, std::vector<std::pair<int, int>>& out) {
+  auto grow_region = [&](const Plane& p, int plane, int si, int sj,
+                         std::vector<std::pair<int, int>>& out) {
     ++trial;
     out.assign(1, {si, sj});
     stamp[cid(si, sj)] = trial;
@@ -206,7 +216,9 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       const int ni[] = {ci + 1, ci - 1, ci, ci}, nj[] = {cj, cj, cj + 1, cj - 1};
       for (int k = 0; k < 4; ++k) {
         const int x = ni[k], y = nj[k];
-        if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0 || stamp[cid(x, y)] == trial) continue;
+        if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0 ||
+            stamp[cid(x, y)] == trial)
+          continue;
         if (cls(x, y) != cls(si, sj) || !free_for(plane, x, y) || !fits(p, x, y)) continue;
         stamp[cid(x, y)] = trial;
         out.emplace_back(x, y);
@@ -220,7 +232,8 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
           const double x = ci + di - x0, y = cj + dj - y0, zz = h(ci + di, cj + dj);
-          sxx += x * x, sxy += x * y, syy += y * y, sx += x, sy += y, n += 1, sz += zz, sxz += x * zz, syz += y * zz;
+          sxx += x * x, sxy += x * y, syy += y * y, sx += x, sy += y, n += 1, sz += zz,
+              sxz += x * zz, syz += y * zz;
         }
     // Solve [[n sx sy] [sx sxx sxy] [sy sxy syy]] (a b c) = (sz sxz syz) by Cramer's rule.
     const dmat3 m(dvec3(n, sx, sy), dvec3(sx, sxx, sxy), dvec3(sy, sxy, syy));
@@ -230,7 +243,8 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       const dvec3 rhs(sz, sxz, syz);
       dmat3 ma = m, mb = m, mc = m;
       ma[0] = rhs, mb[1] = rhs, mc[2] = rhs;
-      p.a = glm::determinant(ma) / det, p.b = glm::determinant(mb) / det, p.c = glm::determinant(mc) / det;
+      p.a = glm::determinant(ma) / det, p.b = glm::determinant(mb) / det,
+      p.c = glm::determinant(mc) / det;
     }
     return p;
   };
@@ -311,7 +325,9 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       used[vid(i, j)] = used[vid(i1, j)] = used[vid(i1, j1)] = used[vid(i, j1)] = 1;
     }
 
-  auto point = [&](int i, int j) { return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]); };
+  auto point = [&](int i, int j) {
+    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]);
+  };
   const double steep_cos = std::cos(tt.steep_slope * degrees);
   auto tones_for = [&](int cls_value, const std::vector<dvec3>& corners, double centroid_height) {
     const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
@@ -348,7 +364,8 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
   for (int j = 0; j < cr; ++j)
     for (int i = 0; i < cc; ++i) {
       if (region[cid(i, j)] >= 0) continue;
-      const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1), nw = point(i, j + 1);
+      const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
+                  nw = point(i, j + 1);
       const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
       faces.push_back({lower, tones_for(cls(i, j), lower, mean_height(lower))});
       faces.push_back({upper, tones_for(cls(i, j), upper, mean_height(upper))});
@@ -395,8 +412,10 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
   int count = 0;
   for (int i = 0; i < f.columns; ++i)
     sum += f.heights[static_cast<std::size_t>(i)] +
-           f.heights[static_cast<std::size_t>(f.rows - 1) * f.columns + i], count += 2;
-  const double H = level ? lo : sum / count;  // a sloping grid's surround: level at the mean edge height
+           f.heights[static_cast<std::size_t>(f.rows - 1) * f.columns + i],
+        count += 2;
+  const double H =
+      level ? lo : sum / count;  // a sloping grid's surround: level at the mean edge height
   // Every corner of the grid's faces that lies on its edge, per side.
   std::vector<dvec3> south, north_side, west, east_side;
   for (const TerrainFace& face : faces)
@@ -408,19 +427,21 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
     }
   auto tidy = [](std::vector<dvec3>& v, auto less) {
     std::sort(v.begin(), v.end(), less);
-    v.erase(std::unique(v.begin(), v.end(), [](const dvec3& a, const dvec3& b) { return a.x == b.x && a.y == b.y; }),
+    v.erase(std::unique(v.begin(), v.end(),
+                        [](const dvec3& a, const dvec3& b) { return a.x == b.x && a.y == b.y; }),
             v.end());
   };
-  tidy(south, [](const dvec3& a, const dvec3& b) { return a.x > b.x; });        // east to west
-  tidy(north_side, [](const dvec3& a, const dvec3& b) { return a.x < b.x; });   // west to east
-  tidy(west, [](const dvec3& a, const dvec3& b) { return a.y < b.y; });         // south to north
-  tidy(east_side, [](const dvec3& a, const dvec3& b) { return a.y > b.y; });    // north to south
+  tidy(south, [](const dvec3& a, const dvec3& b) { return a.x > b.x; });       // east to west
+  tidy(north_side, [](const dvec3& a, const dvec3& b) { return a.x < b.x; });  // west to east
+  tidy(west, [](const dvec3& a, const dvec3& b) { return a.y < b.y; });        // south to north
+  tidy(east_side, [](const dvec3& a, const dvec3& b) { return a.y > b.y; });   // north to south
   auto emit = [&](std::vector<dvec3> c) {
     // Drop repeated corners (a strip side that coincides with the grid's edge).
     std::vector<dvec3> out;
     for (const dvec3& p : c)
       if (out.empty() || p.x != out.back().x || p.y != out.back().y) out.push_back(p);
-    while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+    while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y)
+      out.pop_back();
     if (out.size() >= 3) faces.push_back({out, tones});
   };
   if (!level) {

@@ -34,21 +34,21 @@ Grid read_esri_grid(const std::filesystem::path& file);
 
 /// What the merge did.
 struct TerrainStats {
-  int cells = 0;            ///< grid cells
-  int unmerged_faces = 0;   ///< faces without merging: two triangles per cell
-  int faces = 0;            ///< faces after merging (grid only, without the surround)
-  int regions = 0;          ///< planar regions found
-  double tolerance = 0.0;   ///< metres
+  int cells = 0;               ///< grid cells
+  int unmerged_faces = 0;      ///< faces without merging: two triangles per cell
+  int faces = 0;               ///< faces after merging (grid only, without the surround)
+  int regions = 0;             ///< planar regions found
+  double tolerance = 0.0;      ///< metres
   double largest_shift = 0.0;  ///< metres, the largest vertex move
 };
 
 /// Per-cell input to the face builder.
 struct TerrainTones {
-  std::vector<int> cell_class;        ///< per cell (row-major, (columns-1) x (rows-1)); empty: all 0
-  std::vector<int> classes;           ///< class values that have tones
-  std::vector<FourTones> class_tones; ///< tones per entry of `classes`
-  FourTones tones;                    ///< cells of no listed class
-  double steep_slope = 90.0;          ///< degrees; faces steeper take `steep_tones`
+  std::vector<int> cell_class;  ///< per cell (row-major, (columns-1) x (rows-1)); empty: all 0
+  std::vector<int> classes;     ///< class values that have tones
+  std::vector<FourTones> class_tones;  ///< tones per entry of `classes`
+  FourTones tones;                     ///< cells of no listed class
+  double steep_slope = 90.0;           ///< degrees; faces steeper take `steep_tones`
   FourTones steep_tones;
   /// Height bands, ascending: a face whose centroid is higher than `first` metres (ENU
   /// up) takes `second` (the highest band that applies). Precedence: steep, then a listed
@@ -65,8 +65,8 @@ struct TerrainFace {
 /// Merged faces of a height field. With `pin_edge`, vertices on the grid's edge keep their
 /// heights exactly (so that a flat surround meets them). Throws std::invalid_argument for
 /// tolerance < 0.
-std::vector<TerrainFace> terrain_faces(const HeightField& field, const TerrainTones& tones, double tolerance,
-                                       bool pin_edge, TerrainStats& stats);
+std::vector<TerrainFace> terrain_faces(const HeightField& field, const TerrainTones& tones,
+                                       double tolerance, bool pin_edge, TerrainStats& stats);
 
 /// The reference surface's height (two triangles per cell), for tests and checks.
 double reference_height(const HeightField& field, double east, double north);

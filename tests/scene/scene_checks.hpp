@@ -2,7 +2,6 @@
 // Geometry checks shared by the scene tests, written from the face lists alone (not from
 // the compiler's own bookkeeping).
 #include <catch2/catch.hpp>
-
 #include <fstream>
 #include <map>
 #include <set>
@@ -38,7 +37,8 @@ inline std::string error_of(const std::string& text, const std::string& file = "
 inline std::vector<std::uint32_t> parts_of(const Environment& env, const std::string& name) {
   std::vector<std::uint32_t> out;
   for (std::uint32_t o = 0; o < env.objects.size(); ++o)
-    if (env.objects[o].name == name || env.objects[o].name.rfind(name + "#", 0) == 0) out.push_back(o);
+    if (env.objects[o].name == name || env.objects[o].name.rfind(name + "#", 0) == 0)
+      out.push_back(o);
   return out;
 }
 
@@ -81,10 +81,12 @@ inline bool convex_outward(const Environment& env, std::uint32_t object) {
 }
 
 /// Bounds over several parts.
-inline std::pair<dvec3, dvec3> bounds_of(const Environment& env, const std::vector<std::uint32_t>& parts) {
+inline std::pair<dvec3, dvec3> bounds_of(const Environment& env,
+                                         const std::vector<std::uint32_t>& parts) {
   dvec3 lo(1e300), hi(-1e300);
   for (std::uint32_t o : parts)
-    for (std::uint32_t f = env.objects[o].first_face; f < env.objects[o].first_face + env.objects[o].face_count; ++f)
+    for (std::uint32_t f = env.objects[o].first_face;
+         f < env.objects[o].first_face + env.objects[o].face_count; ++f)
       for (std::uint32_t v : env.faces[f].vertices) {
         lo = glm::min(lo, env.vertices[v]);
         hi = glm::max(hi, env.vertices[v]);

@@ -30,7 +30,9 @@ tones.roof  = { day_bright = 200, day_dark = 100, night_bright = 50, night_dark 
 tones.walls = { day_bright = 150, day_dark = 90, night_bright = 160, night_dark = 150 }
 )";
 
-Environment compile_text(const std::string& text) { return compile_scene(read_toml_text(text, "s.toml")); }
+Environment compile_text(const std::string& text) {
+  return compile_scene(read_toml_text(text, "s.toml"));
+}
 
 std::string error_of(const std::string& text) {
   try {
@@ -98,12 +100,13 @@ TEST_CASE("bad scenes fail with file:line:column, key and reason", "[scene][erro
   CHECK(error_of(unknown) == "s.toml:17:1: object[1].colour: unknown key");
   std::string lat = ground;
   lat.replace(lat.find("lat = 30.0"), 10, "lat = 95.0");
-  CHECK(error_of(lat) == "s.toml:4:18: scene.origin.lat: value 95 is out of range: must be between -90 and 90");
+  CHECK(error_of(lat) ==
+        "s.toml:4:18: scene.origin.lat: value 95 is out of range: must be between -90 and 90");
   std::string missing = ground;
   missing.replace(missing.find("name = \"t\"\n"), 11, "");
   CHECK(error_of(missing) == "s.toml:2:1: scene.name: required key is missing");
-  CHECK(error_of(std::string(ground) + box + box).find("object[2].name: object name \"b\" is already used") !=
-        std::string::npos);
+  CHECK(error_of(std::string(ground) + box + box)
+            .find("object[2].name: object name \"b\" is already used") != std::string::npos);
 }
 
 TEST_CASE("every shipped scene compiles", "[scene]") {
@@ -140,14 +143,17 @@ TEST_CASE("the shipped scenes keep their names and show what they are for", "[sc
   const auto terrain = test::source_dir() / "terrain";
   {
     const Environment env = compile_scene(terrain / "missile-complex/scene.toml");
-    for (const char* name : {"launch-pad", "service-tower", "blockhouse", "assembly-hall", "fuel-store-north",
-                             "fuel-store-south", "oxidizer-store", "control-center", "office-east", "office-west",
-                             "hangar", "generator-house", "guard-house", "water-tower-base", "apron-assembly",
-                             "apron-hangar", "road-south", "road-east-west", "helipad", "missile", "scaffolding",
-                             "entrance-sign"})
+    for (const char* name :
+         {"launch-pad",       "service-tower",    "blockhouse",     "assembly-hall",
+          "fuel-store-north", "fuel-store-south", "oxidizer-store", "control-center",
+          "office-east",      "office-west",      "hangar",         "generator-house",
+          "guard-house",      "water-tower-base", "apron-assembly", "apron-hangar",
+          "road-south",       "road-east-west",   "helipad",        "missile",
+          "scaffolding",      "entrance-sign"})
       CHECK(has_object(env, name));
     CHECK(!env.terrain.empty());
-    CHECK(env.terrain.height_at(0.0, 0.0) == 0.0);  // the complex stands on level ground at the origin
+    CHECK(env.terrain.height_at(0.0, 0.0) ==
+          0.0);  // the complex stands on level ground at the origin
     CHECK(object_named(env, "road-south").layer == Layer::decal);
     CHECK(env.unseparated.empty());
   }
@@ -159,7 +165,8 @@ TEST_CASE("the shipped scenes keep their names and show what they are for", "[sc
       int curved = 0;
       for (std::uint32_t f = tank.first_face; f < tank.first_face + tank.face_count; ++f) {
         curved += !env.faces[f].vertex_normals.empty();
-        if (!env.faces[f].vertex_normals.empty()) wall_tones.insert(env.faces[f].tones.night_bright);
+        if (!env.faces[f].vertex_normals.empty())
+          wall_tones.insert(env.faces[f].tones.night_bright);
       }
       CHECK(curved == 48);            // 24 facets above and below the liquid line
       CHECK(wall_tones.size() == 2);  // the liquid line shows

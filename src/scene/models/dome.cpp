@@ -1,6 +1,6 @@
 /// Model book page `dome`: a hemispherical dome, optionally on a cylindrical drum.
 ///
-///     size   = { diameter = 20.0, drum = 4.0 }  # metres; drum (wall height under the dome) >= 0, default 0
+///     size   = { diameter = 20.0, drum = 4.0 }  # metres; drum: wall under the dome, default 0
 ///     facets = 16          # faces around, 6..256 (default 16)
 ///     rings  = 6           # bands from the springing line to the crown, 2..64 (default 6)
 ///     tones.dome = { ... } # the dome (default 220/150/50/40)
@@ -39,8 +39,8 @@ ModelPage dome_page() {
               profile.push_back({radius, drum + r * std::sin(a), {std::cos(a), std::sin(a)}});
               if (k < rings) bands.push_back(dome);
             }
-            add_revolution(out, place, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, profile, facets, 0.0, bands,
-                           drum_tones);
+            add_revolution(out, place, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, profile, facets, 0.0,
+                           bands, drum_tones);
           }};
 }
 

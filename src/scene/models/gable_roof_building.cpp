@@ -3,7 +3,7 @@
 ///
 ///     size = { length = 14.0, width = 10.0, eave = 3.0, ridge = 6.0 }  # metres; ridge > eave
 ///     tones.roof  = { ... }   # the two roof planes (default 230/160/40/35)
-///     tones.walls = { ... }   # four walls (the gable ends included) and floor (default 150/100/150/140)
+///     tones.walls = { ... }   # walls, gable ends and floor (default 150/100/150/140)
 ///
 /// `eave` is the wall height, `ridge` the height of the ridge line. Seven faces, one
 /// convex solid.
@@ -29,8 +29,11 @@ ModelPage gable_roof_building_page() {
             out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
             out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
             out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
-            out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, 0, ridge), p(x, -y, eave)}, walls);
-            out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, 0, ridge), p(-x, y, eave)}, walls);
+            out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, 0, ridge), p(x, -y, eave)},
+                         walls);
+            out.add_face(
+                {p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, 0, ridge), p(-x, y, eave)},
+                walls);
             out.add_face({p(-x, -y, eave), p(x, -y, eave), p(x, 0, ridge), p(-x, 0, ridge)}, roof);
             out.add_face({p(x, y, eave), p(-x, y, eave), p(-x, 0, ridge), p(x, 0, ridge)}, roof);
           }};

@@ -2,7 +2,7 @@
 /// four roof planes slope down to the eaves).
 ///
 ///     size = { length = 40.0, width = 20.0, eave = 6.0, ridge = 10.0 }  # metres; ridge > eave
-///     ridge_length = 20.0     # metres, optional, 0 <= ridge_length < length; default length - width
+///     ridge_length = 20.0     # metres, 0 <= ridge_length < length; default length - width
 ///     tones.roof  = { ... }   # the four roof planes (default 230/160/40/35)
 ///     tones.walls = { ... }   # four walls and floor (default 150/100/150/140)
 ///
@@ -13,38 +13,39 @@
 namespace aeoss {
 
 ModelPage hip_roof_building_page() {
-  return {"hip_roof_building", "building with a hip roof", Layer::solid,
-          [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
-            const TomlTable size = object.table("size");
-            const double length = size.number("length", positive);
-            const double width = size.number("width", positive);
-            const double eave = size.number("eave", positive);
-            const double ridge = size.number("ridge", positive);
-            if (ridge <= eave) size.fail("ridge", "must be higher than eave");
-            size.finish();
-            const double ridge_length =
-                object.number_or("ridge_length", std::max(length - width, 0.0), {0.0, length});
-            if (ridge_length >= length) object.fail("ridge_length", "must be shorter than length");
-            const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
-            const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
-            finish_tones(object);
-            const double x = length / 2, y = width / 2, r = ridge_length / 2;
-            auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
-            out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
-            out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
-            out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
-            out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, -y, eave)}, walls);
-            out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, y, eave)}, walls);
-            if (r > 0.0) {
-              out.add_face({p(-x, -y, eave), p(x, -y, eave), p(r, 0, ridge), p(-r, 0, ridge)}, roof);
-              out.add_face({p(x, y, eave), p(-x, y, eave), p(-r, 0, ridge), p(r, 0, ridge)}, roof);
-            } else {
-              out.add_face({p(-x, -y, eave), p(x, -y, eave), p(0, 0, ridge)}, roof);
-              out.add_face({p(x, y, eave), p(-x, y, eave), p(0, 0, ridge)}, roof);
-            }
-            out.add_face({p(x, -y, eave), p(x, y, eave), p(r, 0, ridge)}, roof);
-            out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
-          }};
+  return {
+      "hip_roof_building", "building with a hip roof", Layer::solid,
+      [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
+        const TomlTable size = object.table("size");
+        const double length = size.number("length", positive);
+        const double width = size.number("width", positive);
+        const double eave = size.number("eave", positive);
+        const double ridge = size.number("ridge", positive);
+        if (ridge <= eave) size.fail("ridge", "must be higher than eave");
+        size.finish();
+        const double ridge_length =
+            object.number_or("ridge_length", std::max(length - width, 0.0), {0.0, length});
+        if (ridge_length >= length) object.fail("ridge_length", "must be shorter than length");
+        const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
+        const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
+        finish_tones(object);
+        const double x = length / 2, y = width / 2, r = ridge_length / 2;
+        auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
+        out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
+        out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
+        out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
+        out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, -y, eave)}, walls);
+        out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, y, eave)}, walls);
+        if (r > 0.0) {
+          out.add_face({p(-x, -y, eave), p(x, -y, eave), p(r, 0, ridge), p(-r, 0, ridge)}, roof);
+          out.add_face({p(x, y, eave), p(-x, y, eave), p(-r, 0, ridge), p(r, 0, ridge)}, roof);
+        } else {
+          out.add_face({p(-x, -y, eave), p(x, -y, eave), p(0, 0, ridge)}, roof);
+          out.add_face({p(x, y, eave), p(-x, y, eave), p(0, 0, ridge)}, roof);
+        }
+        out.add_face({p(x, -y, eave), p(x, y, eave), p(r, 0, ridge)}, roof);
+        out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
+      }};
 }
 
 }  // namespace aeoss

@@ -30,7 +30,8 @@ std::vector<Outline> letter_pieces(char c, double h, double w, double t, int seg
     return Outline{{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
   };
   // An elliptical ring's segments between angles a0 and a1 (radians, counter-clockwise).
-  auto arc = [&](dvec2 centre, double rx, double ry, double a0, double a1, std::vector<Outline>& out) {
+  auto arc = [&](dvec2 centre, double rx, double ry, double a0, double a1,
+                 std::vector<Outline>& out) {
     const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) / (2 * pi) * segments)));
     for (int k = 0; k < n; ++k) {
       const double s0 = a0 + (a1 - a0) * k / n, s1 = a0 + (a1 - a0) * (k + 1) / n;
@@ -49,7 +50,9 @@ std::vector<Outline> letter_pieces(char c, double h, double w, double t, int seg
       const double d = h * tx / (w / 2);
       out.push_back({{u0, w0}, {u0 + tx, w0}, {0.0, w1 - d}, {0.0, w1}});
       out.push_back({{u1 - tx, w0}, {u1, w0}, {0.0, w1}, {0.0, w1 - d}});
-      auto inner = [&](double y) { return (u0 + tx) * (1 - (y - w0) / (h - d)); };  // left inner edge
+      auto inner = [&](double y) {
+        return (u0 + tx) * (1 - (y - w0) / (h - d));
+      };  // left inner edge
       const double b0 = w0 + 0.3 * h, b1 = std::min(b0 + t, w1 - d - 0.1 * h);
       out.push_back({{inner(b0), b0}, {-inner(b0), b0}, {-inner(b1), b1}, {inner(b1), b1}});
       break;
@@ -106,7 +109,8 @@ ModelPage letter_page() {
             const double width = size.number("width", positive);
             const double thickness = size.number("thickness", positive);
             size.finish();
-            const double stroke = object.number_or("stroke", 0.2 * std::min(height, width), positive);
+            const double stroke =
+                object.number_or("stroke", 0.2 * std::min(height, width), positive);
             if (stroke >= 0.4 * std::min(height, width))
               object.fail("stroke", "must be less than 0.4 of the smaller of height and width");
             const int segments = static_cast<int>(object.integer_or("segments", 16, {8, 128}));

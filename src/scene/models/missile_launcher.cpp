@@ -38,9 +38,10 @@ ModelPage missile_launcher_page() {
             const dvec2 a(std::cos(elevation), std::sin(elevation)), n(-a.y, a.x);
             const dvec2 pivot(-0.3 * length, base_height);
             const double rail = 0.8 * length, thick = 0.3 * diameter;
-            const std::vector<dvec2> beam{pivot, pivot + rail * a, pivot + rail * a + thick * n, pivot + thick * n};
-            add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 0, 1}, beam, -0.4 * diameter, 0.4 * diameter,
-                          launcher, launcher);
+            const std::vector<dvec2> beam{pivot, pivot + rail * a, pivot + rail * a + thick * n,
+                                          pivot + thick * n};
+            add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 0, 1}, beam, -0.4 * diameter,
+                          0.4 * diameter, launcher, launcher);
             out.begin_part();
             const double r = diameter / 2;
             const double inradius = r * std::cos(pi / facets);
@@ -48,10 +49,12 @@ ModelPage missile_launcher_page() {
             const dvec3 axis(a.x, 0.0, a.y), down(-n.x, 0.0, -n.y);
             const double nose = 0.2 * length;
             // The body is smooth round its axis; the nose meets it at a crease (zero normals).
-            std::vector<ProfilePoint> profile{{r, 0.0, {1, 0}}, {r, length - nose, {0, 0}}, {0.0, length, {0, 0}}};
-            // phase -pi/facets centres a facet on `down`, so the body's flat underside faces the rail.
-            add_revolution(out, place, dvec3(start.x, 0.0, start.y), axis, down, profile, facets, -pi / facets,
-                           {missile, missile}, missile);
+            std::vector<ProfilePoint> profile{
+                {r, 0.0, {1, 0}}, {r, length - nose, {0, 0}}, {0.0, length, {0, 0}}};
+            // phase -pi/facets centres a facet on `down`, so the body's flat underside faces the
+            // rail.
+            add_revolution(out, place, dvec3(start.x, 0.0, start.y), axis, down, profile, facets,
+                           -pi / facets, {missile, missile}, missile);
           }};
 }
 

@@ -30,12 +30,15 @@ ModelPage prism_page() {
             for (std::size_t i = 0; i < xy.size(); i += 2) outline.emplace_back(xy[i], xy[i + 1]);
             for (std::size_t i = 0; i < outline.size(); ++i)
               if (glm::length(outline[i] - outline[(i + 1) % outline.size()]) < 1e-9)
-                object.fail("outline", "corner " + std::to_string(i + 1) + " repeats the next corner");
-            if (std::abs(twice_signed_area(outline)) < 1e-9) object.fail("outline", "the outline has no area");
+                object.fail("outline",
+                            "corner " + std::to_string(i + 1) + " repeats the next corner");
+            if (std::abs(twice_signed_area(outline)) < 1e-9)
+              object.fail("outline", "the outline has no area");
             const auto pieces = convex_pieces(outline);
             if (pieces.empty()) object.fail("outline", "the outline crosses itself");
             if (pieces.size() > 1)
-              out.note("non-convex outline split into " + std::to_string(pieces.size()) + " convex parts");
+              out.note("non-convex outline split into " + std::to_string(pieces.size()) +
+                       " convex parts");
             for (const auto& piece : pieces) {
               add_prism(out, place, piece, base, base + height, top, sides);
               out.begin_part();

@@ -18,8 +18,8 @@
 namespace aeoss {
 
 ModelPage road_page() {
-  return {"road", "road surface along a polyline, following the terrain (decal layer)", Layer::decal,
-          [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
+  return {"road", "road surface along a polyline, following the terrain (decal layer)",
+          Layer::decal, [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
             const std::vector<double> xy = object.number_array("points");
             if (xy.size() < 4 || xy.size() % 2 != 0)
               object.fail("points", "needs x, y pairs of at least two points");
@@ -31,12 +31,15 @@ ModelPage road_page() {
             std::vector<dvec2> p;
             for (std::size_t i = 0; i < xy.size(); i += 2) p.emplace_back(xy[i], xy[i + 1]);
             for (std::size_t i = 0; i + 1 < p.size(); ++i)
-              if (glm::length(p[i + 1] - p[i]) < 1e-6) object.fail("points", "two consecutive points coincide");
+              if (glm::length(p[i + 1] - p[i]) < 1e-6)
+                object.fail("points", "two consecutive points coincide");
             // Left offsets at every point: mitred at bends, at most twice the half width.
             std::vector<dvec2> left(p.size());
             for (std::size_t i = 0; i < p.size(); ++i) {
-              const dvec2 in = glm::normalize(p[std::max<std::size_t>(i, 1)] - p[std::max<std::size_t>(i, 1) - 1]);
-              const dvec2 on = glm::normalize(p[std::min(i + 1, p.size() - 1)] - p[std::min(i + 1, p.size() - 1) - 1]);
+              const dvec2 in = glm::normalize(p[std::max<std::size_t>(i, 1)] -
+                                              p[std::max<std::size_t>(i, 1) - 1]);
+              const dvec2 on = glm::normalize(p[std::min(i + 1, p.size() - 1)] -
+                                              p[std::min(i + 1, p.size() - 1) - 1]);
               const dvec2 nin(-in.y, in.x), non(-on.y, on.x);
               dvec2 m = glm::normalize(nin + non);
               const double c = glm::dot(m, non);
@@ -53,7 +56,8 @@ ModelPage road_page() {
               const double length = glm::length(p[i + 1] - p[i]);
               const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;
               for (int k = 0; k < pieces; ++k) {
-                const double t0 = static_cast<double>(k) / pieces, t1 = static_cast<double>(k + 1) / pieces;
+                const double t0 = static_cast<double>(k) / pieces,
+                             t1 = static_cast<double>(k + 1) / pieces;
                 auto at = [&](double t, double side) {
                   const dvec2 centre = p[i] + t * (p[i + 1] - p[i]);
                   const dvec2 off = (1 - t) * left[i] + t * left[i + 1];

@@ -29,8 +29,8 @@ ModelPage sign_page() {
             finish_tones(object);
             const double y = width / 2 - post;  // post centres, inset from the board's ends
             for (double side : {-1.0, 1.0}) {
-              add_block(out, place, {-post / 2, side * y - post / 2, 0.0}, {post / 2, side * y + post / 2, clearance},
-                        posts, posts);
+              add_block(out, place, {-post / 2, side * y - post / 2, 0.0},
+                        {post / 2, side * y + post / 2, clearance}, posts, posts);
               out.begin_part();
             }
             add_block(out, place, {-thickness / 2, -width / 2, clearance},

@@ -38,7 +38,8 @@ ModelPage tank_page() {
             }
             profile.push_back({r, height, radial});
             bands.push_back(fill >= 1.0 ? liquid : wall);
-            add_revolution(out, place, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, profile, facets, 0.0, bands, roof);
+            add_revolution(out, place, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, profile, facets, 0.0,
+                           bands, roof);
           }};
 }
 
