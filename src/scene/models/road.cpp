@@ -1,6 +1,7 @@
 /// Model book page `road`: a road surface along a polyline, following the terrain.
 ///
-///     points = [0.0, 0.0,  120.0, 0.0,  200.0, 60.0]   # x, y pairs, local metres (>= 2 points)
+///     points = [0.0, 0.0,  120.0, 0.0,  200.0, 60.0]   # x, y pairs, local metres (>= 2 points);
+///                          # with heading = 90 they are metres east and north of `at`
 ///     width  = 8.0         # metres (default 8)
 ///     lift   = 0.1         # metres above the terrain surface, 0.02..1 (default 0.1)
 ///     step   = 10.0        # longest piece along the road on a terrain grid, metres (default 10)
