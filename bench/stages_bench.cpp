@@ -4,10 +4,14 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <optional>
+
+#include <tbb/global_control.h>
 
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
+#include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -76,6 +80,21 @@ BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)->Name("BM_view_scan/miss
 BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)->Name("BM_view_scan_point/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)->Name("BM_view_scan_point/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+
+/// The same frame's visibility through Embree, one ray per element centre, packets on
+/// one thread: the reference the scan-line renderer's speed is compared with in this run.
+void embree_1thread(benchmark::State& state, int width, int height) {
+  const Fixture& f = fixture();
+  const RayCaster caster(f.env);
+  Camera c = f.spec.camera;
+  c.width = width;
+  c.height = height;
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(c, RayMode::packets));
+}
+
+BENCHMARK_CAPTURE(embree_1thread, 640, 640, 480)->Name("BM_embree_1thread/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_1thread, 1920, 1920, 1080)->Name("BM_embree_1thread/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   aeoss::keep_freed_frame_buffers();  // as the aeoss command does
