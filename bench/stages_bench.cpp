@@ -61,7 +61,7 @@ void BM_sensor(benchmark::State& state) {
   const View view = build_view(f.env, face_tones(f.env, f.spec.conditions), c);
   const ToneFrame frame = expand(assemble(view, c.width, c.height), view, c, f.spec.conditions);
   for (auto _ : state)
-    benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, f.spec.seed, f.spec.frame));
+    benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, sensor_frame(f.spec)));
 }
 
 void BM_embree(benchmark::State& state) {

@@ -3,7 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/compare.hpp"
 #include "app/render.hpp"
+#include "app/sensor_verb.hpp"
+#include "app/video.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +15,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aeoss::RenderOptions render;
   aeoss::setup_render(app, render);
+  aeoss::SensorOptions sensor;
+  aeoss::setup_sensor(app, sensor);
+  aeoss::VideoOptions video;
+  aeoss::setup_video(app, video);
+  aeoss::CompareOptions compare;
+  aeoss::setup_compare(app, compare);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -19,6 +28,12 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("render")) aeoss::run_render(render);
+    if (app.got_subcommand("sensor")) aeoss::run_sensor(sensor);
+    if (app.got_subcommand("video")) aeoss::run_video(video);
+    if (app.got_subcommand("compare")) aeoss::run_compare(compare);
+  } catch (const aeoss::UsageError& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return static_cast<int>(ExitCode::usage);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);

@@ -15,7 +15,8 @@ double since_ms(std::chrono::steady_clock::time_point start) {
 }
 }  // namespace
 
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
+                           const std::optional<ToneRange>& auto_range) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
@@ -37,7 +38,9 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
 
   t = clock::now();
   // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.
-  out.display = run_frame4(out.tones.tone, spec.sensor, spec.seed, spec.frame);
+  SensorFrame sensor = sensor_frame(spec);
+  sensor.auto_range = auto_range;
+  out.display = run_frame4(out.tones.tone, spec.sensor, sensor);
   out.times.sensor_ms = since_ms(t);
   return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// One frame through the whole pipeline, stage by stage, and the frame selections a
 /// command line gives.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,11 @@ struct RenderedFrame {
   StageTimes times;
 };
 
-/// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame.
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec);
+/// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame. `auto_range` is the
+/// smoothed tone range for automatic gain (see sensor/auto_gain.hpp); without it a
+/// frame with automatic gain uses its own range.
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
+                           const std::optional<ToneRange>& auto_range = std::nullopt);
 
 /// Parses a frame selection in the render-farm syntax: `1-100`, `1-100x5` (every 5th),
 /// `7,9,20-30`, or `all`; frames beyond `frame_count` are an error. Returns sorted,

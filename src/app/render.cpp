@@ -8,9 +8,11 @@
 #include <chrono>
 #include <memory>
 
+#include "app/batch.hpp"
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
+#include "output/tape.hpp"
 #include "raycast/raycast.hpp"
 #include "scene/scene.hpp"
 
@@ -23,14 +25,45 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--frames", o.frames, "frames to render: 1-100, 1-100x5, 7,9,20-30 (default: all)");
   cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)");
+  cmd->add_option("--preset", o.preset, "sensor preset replacing the flight path's: visual, flir, llltv");
+  cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
+  cmd->add_option("--format", o.format, "frame format: png, png16, tiff, exr (default: png)");
+  cmd->add_flag("--tape", o.tape, "also write each frame before Frame 4 as OpenEXR into tape/");
+  cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
+  cmd->add_flag("--count-frames", o.count_frames, "print the number of frames selected and write nothing");
   cmd->add_flag("--crosscheck", o.crosscheck, "cast one Embree ray per element and report face-id agreement");
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// Frames 1–3 of the frames automatic gain needs, reduced to their tone histograms.
+std::map<int, ToneHistogram> tone_histograms(const FlightPath& path, const Environment& env,
+                                             const std::vector<int>& frames) {
+  std::vector<ToneHistogram> h(frames.size());
+  tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t i) {
+    FrameSpec spec = frame_spec(path, env, frames[i]);
+    sensor_preset("visual", spec.sensor);  // Frame 4 plays no part in the tones
+    h[i] = tone_histogram(render_frame(env, spec).tones.tone);
+  });
+  std::map<int, ToneHistogram> out;
+  for (std::size_t i = 0; i < frames.size(); ++i) out.emplace(frames[i], h[i]);
+  return out;
+}
+
+}  // namespace
 
 RenderSummary run_render(const RenderOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   // Read and check everything before anything is written.
+  const std::optional<ImageFormat> format = parse_image_format(o.format);
+  if (!format) throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
+  const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
   std::vector<int> selected;
@@ -39,34 +72,60 @@ RenderSummary run_render(const RenderOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError({"--frames"}, o.frames, e.what());
   }
+  if (o.count_frames) {
+    fmt::print("{}\n", selected.size());
+    return {o.out / path.name, {}, {}, {}};
+  }
   std::vector<FrameSpec> specs;
   for (int f : selected) {
     specs.push_back(frame_spec(path, env, f));
     if (o.seed) specs.back().seed = *o.seed;
+    specs.back().sensor = choice.settings_for(specs.back().sensor, specs.back(), o.flightpath.string());
+  }
+
+  RenderSummary summary;
+  summary.directory = o.out / path.name;
+  const std::size_t n = specs.size();
+  summary.files.resize(n);
+  summary.agreement.assign(o.crosscheck ? n : 0, 0.0);
+  std::vector<nlohmann::json> records(n);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < n; ++i) {
+    summary.files[i] = frame_file_name(specs[i].frame, path.frame_count, *format);
+    records[i] = frame_record(specs[i], summary.files[i]);
+    const bool done = o.resume &&
+                      frame_is_valid(summary.directory / summary.files[i], specs[i].camera.width,
+                                     specs[i].camera.height, frame_description(records[i])) &&
+                      (!o.tape || std::filesystem::exists(summary.directory / "tape" /
+                                                          tape_file_name(specs[i].frame, path.frame_count)));
+    if (!done) todo.push_back(i);
   }
   std::unique_ptr<RayCaster> caster;
   if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
 
-  RenderSummary summary;
-  summary.directory = o.out / path.name;
   std::error_code ec;
-  std::filesystem::create_directories(summary.directory, ec);
-  if (ec)
-    throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  std::filesystem::create_directories(summary.directory / (o.tape ? "tape" : ""), ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
 
-  const std::size_t n = specs.size();
-  summary.files.resize(n);
-  summary.agreement.assign(caster ? n : 0, 0.0);
-  std::vector<nlohmann::json> records(n);
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+  std::vector<FrameSpec> pending;
+  for (std::size_t i : todo) pending.push_back(specs[i]);
+  const std::map<int, ToneHistogram> histograms = tone_histograms(path, env, auto_gain_frames(pending));
+
+  Progress progress(todo.size(), o.quiet);
+  tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t t) {
+    const std::size_t i = todo[t];
     const FrameSpec& spec = specs[i];
-    const RenderedFrame frame = render_frame(env, spec);
-    const std::string name = frame_file_name(spec.frame, path.frame_count);
-    write_png8(summary.directory / name, frame.display);
-    nlohmann::json record = frame_record(spec, name);
+    const RenderedFrame frame = render_frame(env, spec, auto_gain_range(spec, histograms));
+    nlohmann::json& record = records[i];
+    const auto written = clock::now();
+    write_frame(summary.directory / summary.files[i], frame.display, *format, frame_description(record));
+    if (o.tape)
+      write_tape_frame(summary.directory / "tape" / tape_file_name(spec.frame, path.frame_count),
+                       {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone, frame.tones.depth,
+                        frame.tones.face});
     record["faces"] = {{"total", frame.stats.faces},
                        {"kept", frame.stats.kept},
                        {"culled_back", frame.stats.culled_back},
@@ -74,38 +133,44 @@ RenderSummary run_render(const RenderOptions& o) {
     record["timings_ms"] = {{"illuminate", frame.times.illuminate_ms},
                             {"view", frame.times.view_ms},
                             {"scan", frame.times.scan_ms},
-                            {"sensor", frame.times.sensor_ms}};
+                            {"sensor", frame.times.sensor_ms},
+                            {"write", ms_since(written)}};
     if (caster) {
-      const auto t = clock::now();
+      const auto t0 = clock::now();
       const Visibility seen = caster->cast(spec.camera);
-      const double ms = std::chrono::duration<double, std::milli>(clock::now() - t).count();
+      const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
       summary.agreement[i] = face_agreement(frame.tones.face, seen.face);
       record["crosscheck"] = {{"agreement", summary.agreement[i]}, {"embree_ms", ms}};
     }
-    summary.files[i] = name;
-    records[i] = std::move(record);
+    progress.frame_done();
   });
+  progress.finish();
 
-  nlohmann::json manifest = {{"sequence", path.name},
-                             {"flightpath", o.flightpath.string()},
-                             {"scene", env.name},
-                             {"fps", path.fps},
-                             {"frame_count", path.frame_count},
-                             {"pattern", frame_file_pattern(path.frame_count)},
-                             {"frames", records}};
-  write_text_atomically(summary.directory / "manifest.json", manifest.dump(2) + "\n");
+  std::map<int, nlohmann::json> fresh;
+  for (std::size_t i : todo) {
+    fresh.emplace(specs[i].frame, records[i]);
+    summary.rendered.push_back(specs[i].frame);
+  }
+  write_manifest(summary.directory,
+                 {{"sequence", path.name},
+                  {"flightpath", o.flightpath.string()},
+                  {"scene", env.name},
+                  {"fps", path.fps},
+                  {"tape", o.tape}},
+                 path.frame_count, *format, fresh);
 
   if (!o.quiet) {
     if (caster) {
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i : todo)
         fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", specs[i].frame, summary.agreement[i]);
       double worst = 1.0;
-      for (double a : summary.agreement) worst = std::min(worst, a);
-      fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, n);
+      for (std::size_t i : todo) worst = std::min(worst, summary.agreement[i]);
+      fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, todo.size());
     }
     const double seconds = std::chrono::duration<double>(clock::now() - started).count();
-    fmt::print("rendered {} frames of {} in {:.1f} s: {}/{}\n", n, path.name, seconds,
-               summary.directory.string(), frame_file_pattern(path.frame_count));
+    fmt::print("rendered {} frames of {} in {:.1f} s{}: {}/{}\n", todo.size(), path.name, seconds,
+               n > todo.size() ? fmt::format(" ({} already done)", n - todo.size()) : "",
+               summary.directory.string(), frame_file_pattern(path.frame_count, *format));
   }
   return summary;
 }

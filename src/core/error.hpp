@@ -4,7 +4,8 @@
 /// Every error a user can cause by what they wrote is an `InputError`: it carries the
 /// source location (file, line, column; line and column 0 when unknown), the key or
 /// grid line it concerns, and what is wrong, and formats as
-/// `file:line:column: key: what is wrong`. Write failures are `OutputError`.
+/// `file:line:column: key: what is wrong`. Write failures are `OutputError`; a bad
+/// command line found after parsing is a `UsageError`.
 /// The command line maps each class to its own exit code (see `ExitCode`).
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,13 @@ class InputError : public std::runtime_error {
 };
 
 class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A command line that parses but asks for something impossible (an unknown preset or
+/// format, a frame selection beyond the sequence).
+class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

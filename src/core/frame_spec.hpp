@@ -43,18 +43,58 @@ struct Conditions {
   double sky_tone = 0.0;             ///< tone where no face is seen
 };
 
-/// Frame 4 settings. The transfer function is an odd-sized kernel of explicit weights
-/// (normalized by their sum when applied).
+/// Frame 4 settings (see `src/sensor/sensor.hpp` for what each does and in which order).
+/// Plain values: a flight path keys them over time, the command line overrides them, the
+/// manifest and the tape record them. Nothing here depends on geometry; the one setting
+/// given as an angle (a Gaussian's size) is turned into elements by Frame 4 from the
+/// element size it is handed explicitly.
+enum class KernelKind {
+  weights,   ///< explicit weights, any odd width × height
+  gaussian,  ///< two-dimensional Gaussian from its angular size of significant return
+  uniform,   ///< equal weights over an odd width × height
+};
+
+struct TransferFunction {
+  KernelKind kind = KernelKind::weights;
+  int width = 1;                      ///< elements (weights, uniform)
+  int height = 1;                     ///< elements (weights, uniform)
+  std::vector<double> weights{1.0};   ///< row-major, width * height (weights); normalized by their sum
+  double gaussian_width_arcmin = 0.0;   ///< horizontal size of significant return (gaussian)
+  double gaussian_height_arcmin = 0.0;  ///< vertical size of significant return (gaussian)
+  bool operator==(const TransferFunction&) const = default;
+};
+
+enum class NoiseModel {
+  additive,          ///< the same deviation everywhere (FLIR)
+  signal_dependent,  ///< deviation grows as the square root of the signal (LLLTV's photon noise)
+};
+enum class NoiseShape { gaussian, uniform };
+enum class Polarity { white_hot, black_hot };
+
+/// Automatic gain: the display range follows the scene's tone range (between two
+/// percentiles), averaged over a window of the frame and the frames before it.
+struct AutoGain {
+  bool enabled = false;
+  int window = 15;             ///< frames averaged (this one and window − 1 before it)
+  double low_percent = 2.0;    ///< percentile mapped to black
+  double high_percent = 98.0;  ///< percentile mapped to white
+  bool operator==(const AutoGain&) const = default;
+};
+
 struct SensorSettings {
-  std::string preset;                 ///< name the settings started from
-  int kernel_width = 1;
-  int kernel_height = 1;
-  std::vector<double> kernel{1.0};    ///< row-major weights, kernel_width * kernel_height
-  std::vector<double> line_gains{1.0};  ///< sensitivity pattern, one gain per line, repeating
-  double noise_percent = 0.0;         ///< Gaussian noise, standard deviation in % of full scale
-  double gain = 1.0;                  ///< display = gain * signal + brightness
+  std::string preset;                     ///< name the settings started from
+  TransferFunction transfer;
+  std::vector<double> line_gains{1.0};    ///< sensitivity pattern, one gain per scan line, repeating
+  std::vector<double> column_gains{1.0};  ///< optional pattern along the columns, repeating
+  double noise_percent = 0.0;             ///< standard deviation in % of full scale (255)
+  NoiseModel noise_model = NoiseModel::additive;
+  NoiseShape noise_shape = NoiseShape::gaussian;
+  double gain = 1.0;                      ///< display = gain * signal + brightness
   double brightness = 0.0;
-  int bits = 8;                       ///< display quantization
+  AutoGain auto_gain;
+  Polarity polarity = Polarity::white_hot;
+  int bits = 8;                           ///< display quantization
+  bool operator==(const SensorSettings&) const = default;
 };
 
 struct FrameSpec {

@@ -130,6 +130,13 @@ std::string TomlTable::string_or(std::string_view key, std::string fallback) con
   return has(key) ? string(key) : (get(key), fallback);
 }
 
+bool TomlTable::boolean_or(std::string_view key, bool fallback) const {
+  if (!has(key)) return (get(key), fallback);
+  const toml::node& n = require(key);
+  if (!n.is_boolean()) fail(key, "expected true or false, found " + std::string(type_name(n)));
+  return *n.value<bool>();
+}
+
 std::vector<double> TomlTable::number_array(std::string_view key, Range range) const {
   const toml::node& n = require(key);
   const toml::array* arr = n.as_array();

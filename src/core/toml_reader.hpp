@@ -49,6 +49,7 @@ class TomlTable {
   long long integer_or(std::string_view key, long long fallback, Range range = {}) const;
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
+  bool boolean_or(std::string_view key, bool fallback) const;
   std::vector<double> number_array(std::string_view key, Range range = {}) const;
   bool has(std::string_view key) const;
 

@@ -3,9 +3,12 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include <atomic>
 #include <fstream>
 #include <system_error>
 #include <unistd.h>
+
+#include "output/atomic_file.hpp"
 
 namespace aeoss {
 
@@ -13,70 +16,262 @@ namespace {
 
 int digits(int frame_count) { return std::max(4, static_cast<int>(std::to_string(frame_count).size())); }
 
-/// A temporary name beside `file` that keeps its extension (OpenImageIO picks the
-/// format from it) and is unique to this process and thread.
-std::filesystem::path temporary_beside(const std::filesystem::path& file) {
-  static std::atomic<unsigned> counter{0};
-  return file.parent_path() / fmt::format(".{}.{}-{}.tmp{}", file.stem().string(), getpid(),
-                                          counter++, file.extension().string());
-}
+using json = nlohmann::json;
 
-void commit(const std::filesystem::path& tmp, const std::filesystem::path& file) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw OutputError(fmt::format("{}: cannot write: {}", file.string(), ec.message()));
-  }
+template <class Enum>
+Enum enum_from(const json& j, std::initializer_list<Enum> choices) {
+  const std::string text = j.get<std::string>();
+  for (Enum c : choices)
+    if (text == to_string(c)) return c;
+  throw std::invalid_argument("unknown value \"" + text + "\"");
 }
 
 }  // namespace
 
-std::string frame_file_name(int frame, int frame_count) {
-  return fmt::format("frame_{:0{}d}.png", frame, digits(frame_count));
+std::optional<ImageFormat> parse_image_format(std::string_view name) {
+  for (ImageFormat f : {ImageFormat::png8, ImageFormat::png16, ImageFormat::tiff, ImageFormat::exr})
+    if (name == to_string(f)) return f;
+  return std::nullopt;
 }
 
-std::string frame_file_pattern(int frame_count) {
-  return fmt::format("frame_%0{}d.png", digits(frame_count));
+std::string_view to_string(ImageFormat f) {
+  switch (f) {
+    case ImageFormat::png8: return "png";
+    case ImageFormat::png16: return "png16";
+    case ImageFormat::tiff: return "tiff";
+    case ImageFormat::exr: return "exr";
+  }
+  return "?";
+}
+
+std::string_view extension(ImageFormat f) {
+  switch (f) {
+    case ImageFormat::png8:
+    case ImageFormat::png16: return ".png";
+    case ImageFormat::tiff: return ".tif";
+    case ImageFormat::exr: return ".exr";
+  }
+  return "";
+}
+
+std::string frame_file_name(int frame, int frame_count, ImageFormat format) {
+  return fmt::format("frame_{:0{}d}{}", frame, digits(frame_count), extension(format));
+}
+
+std::string frame_file_pattern(int frame_count, ImageFormat format) {
+  return fmt::format("frame_%0{}d{}", digits(frame_count), extension(format));
+}
+
+void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
+                 const std::string& description) {
+  const int w = image.levels.width, h = image.levels.height;
+  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  std::vector<std::uint8_t> u8;
+  std::vector<std::uint16_t> u16;
+  std::vector<float> f32;
+  const void* data = nullptr;
+  switch (format) {
+    case ImageFormat::png8:
+      u8.resize(image.levels.size());
+      for (std::size_t i = 0; i < u8.size(); ++i) u8[i] = image.display8(i);
+      data = u8.data();
+      break;
+    case ImageFormat::png16:
+    case ImageFormat::tiff:
+      type = OIIO::TypeDesc::UINT16;
+      u16.resize(image.levels.size());
+      for (std::size_t i = 0; i < u16.size(); ++i) u16[i] = image.display16(i);
+      data = u16.data();
+      break;
+    case ImageFormat::exr: {
+      type = OIIO::TypeDesc::FLOAT;
+      f32.resize(image.levels.size());
+      const auto top = static_cast<float>((1u << image.bits) - 1u);
+      for (std::size_t i = 0; i < f32.size(); ++i) f32[i] = static_cast<float>(image.levels.pixels[i]) / top;
+      data = f32.data();
+      break;
+    }
+  }
+  OIIO::ImageSpec spec(w, h, 1, type);
+  spec.channelnames = {"Y"};
+  if (!description.empty()) spec.attribute("ImageDescription", description);
+  if (format == ImageFormat::tiff) spec.attribute("compression", "zip");
+  if (format == ImageFormat::exr) spec.attribute("compression", "zip");
+  write_atomically(file, [&](const std::filesystem::path& tmp) {
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    bool ok = out && out->open(tmp.string(), spec) && out->write_image(type, data);
+    if (out) ok = out->close() && ok;
+    if (!ok) return out ? out->geterror() : OIIO::geterror();
+    return std::string();
+  });
 }
 
 void write_png8(const std::filesystem::path& file, const DisplayImage& image) {
-  const std::filesystem::path tmp = temporary_beside(file);
-  std::vector<std::uint8_t> bytes(image.levels.size());
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = image.display8(i);
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  const OIIO::ImageSpec spec(image.levels.width, image.levels.height, 1, OIIO::TypeDesc::UINT8);
-  bool ok = out && out->open(tmp.string(), spec) &&
-            out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
-  if (out) ok = out->close() && ok;
-  if (!ok) {
-    const std::string why = out ? out->geterror() : OIIO::geterror();
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw OutputError(fmt::format("{}: cannot write: {}", file.string(), why));
-  }
-  commit(tmp, file);
+  write_frame(file, image, ImageFormat::png8);
 }
 
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = temporary_beside(file);
-  {
+  write_atomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw OutputError(fmt::format("{}: cannot write", file.string()));
-    }
-  }
-  commit(tmp, file);
+    return out ? std::string() : std::string("write failed (disk full?)");
+  });
 }
 
-nlohmann::json frame_record(const FrameSpec& s, const std::string& file) {
+std::string read_description(const std::filesystem::path& file) {
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) {
+    (void)OIIO::geterror();
+    return {};
+  }
+  return in->spec().get_string_attribute("ImageDescription");
+}
+
+bool frame_is_valid(const std::filesystem::path& file, int width, int height, const std::string& description) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return false;
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) {
+    (void)OIIO::geterror();
+    return false;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != width || spec.height != height || spec.nchannels != 1) return false;
+  if (spec.get_string_attribute("ImageDescription") != description) return false;
+  // Decode every pixel: a truncated or corrupt file fails here.
+  std::vector<float> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  const bool ok = in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, pixels.data());
+  if (!ok) (void)in->geterror();
+  return ok;
+}
+
+Image<float> read_grey(const std::filesystem::path& file) {
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) throw InputError({file.string()}, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Image<float> image(spec.width, spec.height);
+  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+    throw InputError({file.string()}, "", "cannot decode image: " + in->geterror());
+  // Integer formats read as 0–1; an EXR display frame is stored as 0–1 too.
+  for (float& v : image.pixels) v *= 255.0f;
+  return image;
+}
+
+json sensor_json(const SensorSettings& z) {
+  const TransferFunction& t = z.transfer;
+  json kernel = {{"kind", to_string(t.kind)}};
+  if (t.kind == KernelKind::gaussian)
+    kernel["gaussian_arcmin"] = {t.gaussian_width_arcmin, t.gaussian_height_arcmin};
+  else
+    kernel.update({{"width", t.width}, {"height", t.height}});
+  if (t.kind == KernelKind::weights) kernel["weights"] = t.weights;
+  return {{"preset", z.preset},
+          {"kernel", kernel},
+          {"sensitivity", z.line_gains},
+          {"column_sensitivity", z.column_gains},
+          {"noise_percent", z.noise_percent},
+          {"noise_model", to_string(z.noise_model)},
+          {"noise_shape", to_string(z.noise_shape)},
+          {"gain", z.gain},
+          {"brightness", z.brightness},
+          {"auto_gain",
+           {{"enabled", z.auto_gain.enabled},
+            {"window", z.auto_gain.window},
+            {"percentiles", {z.auto_gain.low_percent, z.auto_gain.high_percent}}}},
+          {"polarity", to_string(z.polarity)},
+          {"bits", z.bits}};
+}
+
+SensorSettings sensor_from_json(const json& j) {
+  SensorSettings z;
+  z.preset = j.at("preset").get<std::string>();
+  const json& k = j.at("kernel");
+  z.transfer.kind = enum_from(k.at("kind"), {KernelKind::weights, KernelKind::gaussian, KernelKind::uniform});
+  if (z.transfer.kind == KernelKind::gaussian) {
+    z.transfer.gaussian_width_arcmin = k.at("gaussian_arcmin").at(0).get<double>();
+    z.transfer.gaussian_height_arcmin = k.at("gaussian_arcmin").at(1).get<double>();
+  } else {
+    z.transfer.width = k.at("width").get<int>();
+    z.transfer.height = k.at("height").get<int>();
+  }
+  if (z.transfer.kind == KernelKind::weights) z.transfer.weights = k.at("weights").get<std::vector<double>>();
+  z.line_gains = j.at("sensitivity").get<std::vector<double>>();
+  z.column_gains = j.at("column_sensitivity").get<std::vector<double>>();
+  z.noise_percent = j.at("noise_percent").get<double>();
+  z.noise_model = enum_from(j.at("noise_model"), {NoiseModel::additive, NoiseModel::signal_dependent});
+  z.noise_shape = enum_from(j.at("noise_shape"), {NoiseShape::gaussian, NoiseShape::uniform});
+  z.gain = j.at("gain").get<double>();
+  z.brightness = j.at("brightness").get<double>();
+  const json& a = j.at("auto_gain");
+  z.auto_gain.enabled = a.at("enabled").get<bool>();
+  z.auto_gain.window = a.at("window").get<int>();
+  z.auto_gain.low_percent = a.at("percentiles").at(0).get<double>();
+  z.auto_gain.high_percent = a.at("percentiles").at(1).get<double>();
+  z.polarity = enum_from(j.at("polarity"), {Polarity::white_hot, Polarity::black_hot});
+  z.bits = j.at("bits").get<int>();
+  return z;
+}
+
+json frame_spec_json(const FrameSpec& s) {
   const Camera& c = s.camera;
   const Conditions& k = s.conditions;
-  const SensorSettings& z = s.sensor;
+  json axes = json::array();
+  for (int col = 0; col < 3; ++col)
+    for (int row = 0; row < 3; ++row) axes.push_back(c.axes[col][row]);
+  return {{"frame", s.frame},
+          {"time", s.time},
+          {"geodetic", {s.geodetic.lat, s.geodetic.lon, s.geodetic.height}},
+          {"camera",
+           {{"position", {c.position.x, c.position.y, c.position.z}},
+            {"axes", axes},
+            {"tan_half", {c.tan_half_h, c.tan_half_v}},
+            {"resolution", {c.width, c.height}},
+            {"near", c.near}}},
+          {"attitude", {s.attitude.heading, s.attitude.pitch, s.attitude.roll}},
+          {"conditions",
+           {{"day_night", k.day_night},
+            {"illumination", {k.illumination.x, k.illumination.y, k.illumination.z}},
+            {"illumination_strength", k.illumination_strength},
+            {"fog", {k.fog.tone, k.fog.half_distance}},
+            {"sky", k.sky_tone}}},
+          {"sensor", sensor_json(s.sensor)},
+          {"seed", s.seed}};
+}
+
+FrameSpec frame_spec_from_json(const json& j) {
+  FrameSpec s;
+  s.frame = j.at("frame").get<int>();
+  s.time = j.at("time").get<double>();
+  const json& g = j.at("geodetic");
+  s.geodetic = {g.at(0).get<double>(), g.at(1).get<double>(), g.at(2).get<double>()};
+  const json& c = j.at("camera");
+  for (int i = 0; i < 3; ++i) s.camera.position[i] = c.at("position").at(static_cast<std::size_t>(i)).get<double>();
+  for (int col = 0; col < 3; ++col)
+    for (int row = 0; row < 3; ++row)
+      s.camera.axes[col][row] = c.at("axes").at(static_cast<std::size_t>(col * 3 + row)).get<double>();
+  s.camera.tan_half_h = c.at("tan_half").at(0).get<double>();
+  s.camera.tan_half_v = c.at("tan_half").at(1).get<double>();
+  s.camera.width = c.at("resolution").at(0).get<int>();
+  s.camera.height = c.at("resolution").at(1).get<int>();
+  s.camera.near = c.at("near").get<double>();
+  const json& a = j.at("attitude");
+  s.attitude = {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};
+  const json& k = j.at("conditions");
+  s.conditions.day_night = k.at("day_night").get<double>();
+  for (int i = 0; i < 3; ++i)
+    s.conditions.illumination[i] = k.at("illumination").at(static_cast<std::size_t>(i)).get<double>();
+  s.conditions.illumination_strength = k.at("illumination_strength").get<double>();
+  s.conditions.fog = {k.at("fog").at(0).get<double>(), k.at("fog").at(1).get<double>()};
+  s.conditions.sky_tone = k.at("sky").get<double>();
+  s.sensor = sensor_from_json(j.at("sensor"));
+  s.seed = j.at("seed").get<std::uint64_t>();
+  return s;
+}
+
+json frame_record(const FrameSpec& s, const std::string& file) {
+  const Camera& c = s.camera;
+  const Conditions& k = s.conditions;
   return {
       {"frame", s.frame},
       {"file", file},
@@ -100,14 +295,7 @@ nlohmann::json frame_record(const FrameSpec& s, const std::string& file) {
         {"illumination_strength", k.illumination_strength},
         {"fog", {{"tone", k.fog.tone}, {"half_distance", k.fog.half_distance}}},
         {"sky", k.sky_tone}}},
-      {"sensor",
-       {{"preset", z.preset},
-        {"kernel", {{"width", z.kernel_width}, {"height", z.kernel_height}, {"weights", z.kernel}}},
-        {"sensitivity", z.line_gains},
-        {"noise_percent", z.noise_percent},
-        {"gain", z.gain},
-        {"brightness", z.brightness},
-        {"bits", z.bits}}},
+      {"sensor", sensor_json(s.sensor)},
       {"seed", s.seed},
   };
 }

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <string>
 
-#include "core/random.hpp"
+#include "sensor/noise.hpp"
 
 namespace aeoss {
 
@@ -14,90 +12,96 @@ std::uint8_t DisplayImage::display8(std::size_t i) const {
   return static_cast<std::uint8_t>((levels.pixels[i] * 255u + top / 2) / top);
 }
 
-std::string validate(const SensorSettings& s) {
-  if (s.kernel_width < 1 || s.kernel_height < 1 || s.kernel_width % 2 == 0 ||
-      s.kernel_height % 2 == 0)
-    return "the transfer-function kernel must have odd width and height";
-  if (s.kernel.size() != static_cast<std::size_t>(s.kernel_width * s.kernel_height))
-    return "the kernel has " + std::to_string(s.kernel.size()) + " weights, expected " +
-           std::to_string(s.kernel_width * s.kernel_height);
-  if (!(std::accumulate(s.kernel.begin(), s.kernel.end(), 0.0) > 0.0))
-    return "the kernel's weights must have a positive sum";
-  if (s.line_gains.empty()) return "the sensitivity pattern needs at least one gain";
-  for (double g : s.line_gains)
-    if (!(g >= 0.0) || !std::isfinite(g)) return "sensitivity gains must be at least 0";
-  if (!(s.noise_percent >= 0.0) || !std::isfinite(s.noise_percent))
-    return "noise must be at least 0 %";
-  if (!std::isfinite(s.gain) || !std::isfinite(s.brightness))
-    return "gain and brightness must be finite";
+std::uint16_t DisplayImage::display16(std::size_t i) const {
+  const unsigned top = (1u << bits) - 1u;
+  return static_cast<std::uint16_t>((levels.pixels[i] * 65535u + top / 2) / top);
+}
+
+ElementSize element_size(const Camera& c) {
+  constexpr double arcmin_per_radian = 180.0 * 60.0 / 3.141592653589793;
+  return {2.0 * std::atan(c.tan_half_h) * arcmin_per_radian / c.width,
+          2.0 * std::atan(c.tan_half_v) * arcmin_per_radian / c.height};
+}
+
+SensorFrame sensor_frame(const FrameSpec& spec) {
+  return {element_size(spec.camera), spec.seed, spec.frame, std::nullopt};
+}
+
+namespace {
+bool gains_ok(const std::vector<double>& gains) {
+  if (gains.empty()) return false;
+  return std::all_of(gains.begin(), gains.end(), [](double g) { return g >= 0.0 && std::isfinite(g); });
+}
+}  // namespace
+
+std::string validate(const SensorSettings& s, ElementSize element) {
+  if (std::string problem = validate(s.transfer, element); !problem.empty()) return problem;
+  if (!gains_ok(s.line_gains)) return "sensitivity gains must be at least 0 (and at least one)";
+  if (!gains_ok(s.column_gains)) return "column sensitivity gains must be at least 0 (and at least one)";
+  if (!(s.noise_percent >= 0.0) || !std::isfinite(s.noise_percent)) return "noise must be at least 0 %";
+  if (!std::isfinite(s.gain) || !std::isfinite(s.brightness)) return "gain and brightness must be finite";
+  if (s.auto_gain.window < 1) return "the automatic-gain window must be at least 1 frame";
+  if (!(s.auto_gain.low_percent >= 0.0 && s.auto_gain.low_percent < s.auto_gain.high_percent &&
+        s.auto_gain.high_percent <= 100.0))
+    return "automatic-gain percentiles must satisfy 0 <= low < high <= 100";
   if (s.bits < 1 || s.bits > 16) return "bits must be between 1 and 16";
   return {};
 }
 
-ToneImage apply_transfer_function(const ToneImage& in, int kw, int kh,
-                                  const std::vector<double>& weights) {
-  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
-  std::vector<float> w(weights.size());
-  std::transform(weights.begin(), weights.end(), w.begin(),
-                 [sum](double x) { return static_cast<float>(x / sum); });
-  const int rx = kw / 2, ry = kh / 2;
-  ToneImage out(in.width, in.height);
-  // Rows padded by repeating the border element, so the inner loop has no branches.
-  std::vector<float> padded(static_cast<std::size_t>(in.width + 2 * rx));
-  std::vector<float> acc(static_cast<std::size_t>(in.width));
-  for (int y = 0; y < in.height; ++y) {
-    std::fill(acc.begin(), acc.end(), 0.0f);
-    for (int j = 0; j < kh; ++j) {
-      const int sy = std::clamp(y + j - ry, 0, in.height - 1);
-      const float* src = in.row(sy);
-      std::copy(src, src + in.width, padded.begin() + rx);
-      std::fill(padded.begin(), padded.begin() + rx, src[0]);
-      std::fill(padded.end() - rx, padded.end(), src[in.width - 1]);
-      for (int i = 0; i < kw; ++i) {
-        const float wi = w[static_cast<std::size_t>(j * kw + i)];
-        if (wi == 0.0f) continue;
-        const float* p = padded.data() + i;
-        for (int x = 0; x < in.width; ++x) acc[static_cast<std::size_t>(x)] += wi * p[x];
-      }
-    }
-    std::copy(acc.begin(), acc.end(), out.row(y));
-  }
-  return out;
-}
-
-void apply_sensitivity_pattern(ToneImage& image, const std::vector<double>& gains) {
+void apply_sensitivity_pattern(ToneImage& image, const std::vector<double>& line_gains,
+                               const std::vector<double>& column_gains) {
+  const bool columns = !(column_gains.size() == 1 && column_gains[0] == 1.0);
+  std::vector<float> across(static_cast<std::size_t>(image.width), 1.0f);
+  if (columns)
+    for (std::size_t x = 0; x < across.size(); ++x)
+      across[x] = static_cast<float>(column_gains[x % column_gains.size()]);
   for (int y = 0; y < image.height; ++y) {
-    const auto g = static_cast<float>(gains[static_cast<std::size_t>(y) % gains.size()]);
+    const auto g = static_cast<float>(line_gains[static_cast<std::size_t>(y) % line_gains.size()]);
     float* row = image.row(y);
-    for (int x = 0; x < image.width; ++x) row[x] *= g;
+    if (columns)
+      for (int x = 0; x < image.width; ++x) row[x] *= g * across[static_cast<std::size_t>(x)];
+    else if (g != 1.0f)
+      for (int x = 0; x < image.width; ++x) row[x] *= g;
   }
 }
 
-void add_noise(ToneImage& image, double noise_percent, std::uint64_t seed, int frame) {
-  if (noise_percent <= 0.0) return;
-  const double sigma = noise_percent / 100.0 * 255.0;
-  for (std::size_t i = 0; i < image.size(); ++i)
-    image.pixels[i] += static_cast<float>(
-        sigma * random_normal(seed, static_cast<std::uint64_t>(frame), i));
-}
-
-DisplayImage quantize(const ToneImage& image, double gain, double brightness, int bits) {
+DisplayImage quantize(const ToneImage& image, double gain, double brightness, int bits, Polarity polarity) {
   DisplayImage out{Image<std::uint16_t>(image.width, image.height), bits};
-  const double levels = std::ldexp(1.0, bits);
+  // In float: the levels are at most 16 bits, far inside float's 24-bit precision.
+  const auto g = static_cast<float>(gain), b = static_cast<float>(brightness);
+  const auto scale = static_cast<float>(std::ldexp(1.0, bits) / 255.0);
+  const auto top = static_cast<float>(std::ldexp(1.0, bits) - 1.0);
+  const bool black_hot = polarity == Polarity::black_hot;
+  const float* in = image.pixels.data();
+  std::uint16_t* levels = out.levels.pixels.data();
   for (std::size_t i = 0; i < image.size(); ++i) {
-    const double v = std::clamp(gain * image.pixels[i] + brightness, 0.0, 255.0);
-    const double level = std::min(std::floor(v / 256.0 * levels), levels - 1.0);
-    out.levels.pixels[i] = static_cast<std::uint16_t>(level);
+    const float v = std::clamp(g * in[i] + b, 0.0f, 255.0f);
+    const float level = std::min(std::floor(v * scale), top);
+    levels[i] = static_cast<std::uint16_t>(black_hot ? top - level : level);
   }
   return out;
 }
 
-DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, std::uint64_t seed,
-                        int frame) {
-  ToneImage signal = apply_transfer_function(tones, s.kernel_width, s.kernel_height, s.kernel);
-  apply_sensitivity_pattern(signal, s.line_gains);
-  add_noise(signal, s.noise_percent, seed, frame);
-  return quantize(signal, s.gain, s.brightness, s.bits);
+DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const SensorFrame& f) {
+  double gain = s.gain, brightness = s.brightness;
+  if (s.auto_gain.enabled) {
+    ToneRange range;
+    if (f.auto_range) {
+      range = *f.auto_range;
+    } else {
+      const ToneHistogram h = tone_histogram(tones);
+      range = window_range({&h}, s.auto_gain.low_percent, s.auto_gain.high_percent);
+    }
+    double g = 1.0, b = 0.0;
+    gain_for_range(range, g, b);
+    // The user's gain and brightness act on the automatically mapped signal.
+    gain = s.gain * g;
+    brightness = s.gain * b + s.brightness;
+  }
+  ToneImage signal = convolve(tones, make_kernel(s.transfer, f.element));
+  apply_sensitivity_pattern(signal, s.line_gains, s.column_gains);
+  add_noise(signal, s.noise_percent, s.noise_model, s.noise_shape, f.seed, f.frame);
+  return quantize(signal, gain, brightness, s.bits, s.polarity);
 }
 
 const std::vector<double>& seed_5x5_weights() {
@@ -118,25 +122,37 @@ const std::vector<double>& seed_sensitivity_pattern() {
 
 bool sensor_preset(std::string_view name, SensorSettings& out) {
   SensorSettings s;
-  s.preset = std::string(name);
   if (name == "visual") {
     // defaults: 1×1 kernel, no pattern, no noise, unit gain
   } else if (name == "flir") {
-    s.kernel_width = s.kernel_height = 5;
-    s.kernel = seed_5x5_weights();
+    s.transfer = {KernelKind::weights, 5, 5, seed_5x5_weights(), 0.0, 0.0};
     s.line_gains = seed_sensitivity_pattern();
     s.noise_percent = 25.0;
-  } else if (name == "llltv") {
-    s.kernel_width = s.kernel_height = 5;
-    s.kernel = seed_5x5_weights();
+  } else if (name == "llltv" || name == "lllltv") {
+    s.transfer = {KernelKind::weights, 5, 5, seed_5x5_weights(), 0.0, 0.0};
     s.noise_percent = 10.0;
+    s.noise_model = NoiseModel::signal_dependent;
+    name = "llltv";
   } else {
     return false;
   }
+  s.preset = std::string(name);
   out = s;
   return true;
 }
 
 std::vector<std::string_view> sensor_preset_names() { return {"visual", "flir", "llltv"}; }
+
+std::string_view to_string(KernelKind k) {
+  switch (k) {
+    case KernelKind::weights: return "weights";
+    case KernelKind::gaussian: return "gaussian";
+    case KernelKind::uniform: return "uniform";
+  }
+  return "?";
+}
+std::string_view to_string(NoiseModel m) { return m == NoiseModel::additive ? "additive" : "signal-dependent"; }
+std::string_view to_string(NoiseShape s) { return s == NoiseShape::gaussian ? "gaussian" : "uniform"; }
+std::string_view to_string(Polarity p) { return p == Polarity::white_hot ? "white-hot" : "black-hot"; }
 
 }  // namespace aeoss

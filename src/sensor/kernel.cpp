@@ -1,0 +1,225 @@
+#include "sensor/kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace aeoss {
+
+namespace {
+
+/// The image extended by `rx` columns and `ry` lines of repeated border elements, so
+/// that the inner loops have no branches.
+struct Padded {
+  int width = 0;
+  std::vector<float> pixels;
+  const float* row(int y) const { return pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width); }
+};
+
+Padded pad(const ToneImage& in, int rx, int ry) {
+  Padded p;
+  p.width = in.width + 2 * rx;
+  const int height = in.height + 2 * ry;
+  p.pixels.resize(static_cast<std::size_t>(p.width) * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    const float* src = in.row(std::clamp(y - ry, 0, in.height - 1));
+    float* dst = p.pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(p.width);
+    std::fill(dst, dst + rx, src[0]);
+    std::copy(src, src + in.width, dst + rx);
+    std::fill(dst + rx + in.width, dst + p.width, src[in.width - 1]);
+  }
+  return p;
+}
+
+/// Sums kernel taps over `n` (≤ 32) consecutive outputs; a fixed-size accumulator the
+/// compiler keeps in vector registers. Taps are added in the same order for every
+/// element, so the result does not depend on the block an element falls in.
+template <int N>
+void direct_block(const Padded& p, const Kernel& k, int y, int x0, float* out) {
+  float acc[N] = {};
+  for (int j = 0; j < k.height; ++j) {
+    const float* src = p.row(y + j) + x0;
+    const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
+    for (int i = 0; i < k.width; ++i) {
+      const float wi = w[i];
+      for (int t = 0; t < N; ++t) acc[t] += wi * src[i + t];
+    }
+  }
+  std::copy(acc, acc + N, out + x0);
+}
+
+void direct_tail(const Padded& p, const Kernel& k, int y, int x0, int x1, float* out) {
+  for (int x = x0; x < x1; ++x) {
+    float acc = 0.0f;
+    for (int j = 0; j < k.height; ++j) {
+      const float* src = p.row(y + j) + x;
+      const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
+      for (int i = 0; i < k.width; ++i) acc += w[i] * src[i];
+    }
+    out[x] = acc;
+  }
+}
+
+bool odd_side(int n) { return n >= 1 && n <= max_kernel_side && n % 2 == 1; }
+
+std::vector<float> gaussian_factor(int support, double size_arcmin, double element_arcmin) {
+  const double sigma = size_arcmin / 4.0;  // the size of significant return spans ±2σ
+  const int r = support / 2;
+  std::vector<double> w(static_cast<std::size_t>(support));
+  for (int i = -r; i <= r; ++i) {
+    const double a = i * element_arcmin / sigma;
+    w[static_cast<std::size_t>(i + r)] = std::exp(-0.5 * a * a);
+  }
+  const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+  std::vector<float> f(w.size());
+  std::transform(w.begin(), w.end(), f.begin(), [sum](double v) { return static_cast<float>(v / sum); });
+  return f;
+}
+
+Kernel outer_product(std::vector<float> column, std::vector<float> row) {
+  Kernel k;
+  k.width = static_cast<int>(row.size());
+  k.height = static_cast<int>(column.size());
+  k.weights.resize(row.size() * column.size());
+  for (std::size_t j = 0; j < column.size(); ++j)
+    for (std::size_t i = 0; i < row.size(); ++i) k.weights[j * row.size() + i] = column[j] * row[i];
+  k.row = std::move(row);
+  k.column = std::move(column);
+  return k;
+}
+
+}  // namespace
+
+int gaussian_support(double size_arcmin, double element_arcmin) {
+  // A hair below an integer ratio still counts as that integer (0.375′ × 8 = 3′ exactly).
+  const int n = std::max(1, static_cast<int>(std::ceil(size_arcmin / element_arcmin - 1e-9)));
+  return n % 2 == 1 ? n : n + 1;
+}
+
+std::string validate(const TransferFunction& t, ElementSize e) {
+  switch (t.kind) {
+    case KernelKind::weights: {
+      if (!odd_side(t.width) || !odd_side(t.height))
+        return "the transfer-function kernel must have odd width and height (1 to " +
+               std::to_string(max_kernel_side) + ")";
+      if (t.weights.size() != static_cast<std::size_t>(t.width * t.height))
+        return "the kernel has " + std::to_string(t.weights.size()) + " weights, expected " +
+               std::to_string(t.width * t.height);
+      for (double w : t.weights)
+        if (!std::isfinite(w)) return "the kernel's weights must be finite";
+      if (!(std::accumulate(t.weights.begin(), t.weights.end(), 0.0) > 0.0))
+        return "the kernel's weights must have a positive sum";
+      return {};
+    }
+    case KernelKind::uniform:
+      if (!odd_side(t.width) || !odd_side(t.height))
+        return "a uniform kernel must have odd width and height (1 to " + std::to_string(max_kernel_side) + ")";
+      return {};
+    case KernelKind::gaussian: {
+      if (!(t.gaussian_width_arcmin > 0.0) || !(t.gaussian_height_arcmin > 0.0) ||
+          !std::isfinite(t.gaussian_width_arcmin) || !std::isfinite(t.gaussian_height_arcmin))
+        return "a Gaussian's size of significant return must be positive arcminutes";
+      if (e.horizontal_arcmin > 0.0 && e.vertical_arcmin > 0.0 &&
+          (gaussian_support(t.gaussian_width_arcmin, e.horizontal_arcmin) > max_kernel_side ||
+           gaussian_support(t.gaussian_height_arcmin, e.vertical_arcmin) > max_kernel_side))
+        return "the Gaussian covers more than " + std::to_string(max_kernel_side) +
+               " elements at this field of view and resolution";
+      return {};
+    }
+  }
+  return "unknown kernel kind";
+}
+
+Kernel kernel_from_weights(int width, int height, const std::vector<double>& weights) {
+  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
+  // Separable when every weight is column[j] * row[i], taken through the largest weight.
+  std::size_t peak = 0;
+  for (std::size_t n = 0; n < weights.size(); ++n)
+    if (std::abs(weights[n]) > std::abs(weights[peak])) peak = n;
+  const auto w = static_cast<std::size_t>(width);
+  const std::size_t pr = peak / w, pc = peak % w;
+  std::vector<double> col(static_cast<std::size_t>(height)), row(w);
+  for (std::size_t j = 0; j < col.size(); ++j) col[j] = weights[j * w + pc];
+  for (std::size_t i = 0; i < w; ++i) row[i] = weights[pr * w + i] / weights[peak];
+  bool separable = width > 1 && height > 1;
+  const double tolerance = 1e-12 * std::abs(weights[peak]);
+  for (std::size_t j = 0; separable && j < col.size(); ++j)
+    for (std::size_t i = 0; i < w; ++i)
+      if (std::abs(weights[j * w + i] - col[j] * row[i]) > tolerance) separable = false;
+  const double col_sum = std::accumulate(col.begin(), col.end(), 0.0);
+  const double row_sum = std::accumulate(row.begin(), row.end(), 0.0);
+  if (separable && col_sum != 0.0 && row_sum != 0.0) {
+    std::vector<float> c(col.size()), r(row.size());
+    std::transform(col.begin(), col.end(), c.begin(), [&](double v) { return static_cast<float>(v / col_sum); });
+    std::transform(row.begin(), row.end(), r.begin(), [&](double v) { return static_cast<float>(v / row_sum); });
+    return outer_product(std::move(c), std::move(r));
+  }
+  Kernel k;
+  k.width = width;
+  k.height = height;
+  k.weights.resize(weights.size());
+  std::transform(weights.begin(), weights.end(), k.weights.begin(),
+                 [sum](double v) { return static_cast<float>(v / sum); });
+  return k;
+}
+
+Kernel make_kernel(const TransferFunction& t, ElementSize e) {
+  switch (t.kind) {
+    case KernelKind::weights:
+      return kernel_from_weights(t.width, t.height, t.weights);
+    case KernelKind::uniform:
+      return outer_product(std::vector<float>(static_cast<std::size_t>(t.height), 1.0f / static_cast<float>(t.height)),
+                           std::vector<float>(static_cast<std::size_t>(t.width), 1.0f / static_cast<float>(t.width)));
+    case KernelKind::gaussian: {
+      const int w = gaussian_support(t.gaussian_width_arcmin, e.horizontal_arcmin);
+      const int h = gaussian_support(t.gaussian_height_arcmin, e.vertical_arcmin);
+      return outer_product(gaussian_factor(h, t.gaussian_height_arcmin, e.vertical_arcmin),
+                           gaussian_factor(w, t.gaussian_width_arcmin, e.horizontal_arcmin));
+    }
+  }
+  return {};
+}
+
+ToneImage convolve_direct(const ToneImage& in, const Kernel& k) {
+  ToneImage out(in.width, in.height);
+  if (k.width == 1 && k.height == 1) {
+    for (std::size_t i = 0; i < in.size(); ++i) out.pixels[i] = k.weights[0] * in.pixels[i];
+    return out;
+  }
+  const Padded p = pad(in, k.width / 2, k.height / 2);
+  constexpr int block = 32;
+  for (int y = 0; y < in.height; ++y) {
+    float* dst = out.row(y);
+    int x = 0;
+    for (; x + block <= in.width; x += block) direct_block<block>(p, k, y, x, dst);
+    direct_tail(p, k, y, x, in.width, dst);
+  }
+  return out;
+}
+
+ToneImage convolve(const ToneImage& in, const Kernel& k) {
+  if (!k.separable()) return convolve_direct(in, k);
+  const int rx = k.width / 2, ry = k.height / 2;
+  const Padded p = pad(in, rx, ry);
+  ToneImage out(in.width, in.height);
+  std::vector<float> line(static_cast<std::size_t>(p.width));
+  for (int y = 0; y < in.height; ++y) {
+    // Down the columns first, over the padded width, then along the line.
+    std::fill(line.begin(), line.end(), 0.0f);
+    for (int j = 0; j < k.height; ++j) {
+      const float cj = k.column[static_cast<std::size_t>(j)];
+      const float* src = p.row(y + j);
+      for (int x = 0; x < p.width; ++x) line[static_cast<std::size_t>(x)] += cj * src[x];
+    }
+    float* dst = out.row(y);
+    std::fill(dst, dst + in.width, 0.0f);
+    for (int i = 0; i < k.width; ++i) {
+      const float ri = k.row[static_cast<std::size_t>(i)];
+      const float* src = line.data() + i;
+      for (int x = 0; x < in.width; ++x) dst[x] += ri * src[x];
+    }
+  }
+  return out;
+}
+
+}  // namespace aeoss

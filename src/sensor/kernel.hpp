@@ -1,0 +1,61 @@
+#pragma once
+/// Frame 4's transfer function: every element becomes the weighted sum of the tones
+/// around it. A kernel comes from one of three descriptions (`TransferFunction`):
+///
+///  - explicit weights, any odd width × height (the seed's "array, and the weight of
+///    each member");
+///  - a two-dimensional Gaussian from its angular size of significant return. The
+///    element size is handed in explicitly (Frame 4 never sees the camera): 4° × 3°
+///    over 640 × 480 is 0.375′ per element. The support along an axis is the smallest
+///    odd number of elements covering the size (2.5′ → 6.67 → 7 elements, 1.85′ →
+///    4.93 → 5), and the size spans ±2σ (the return there has fallen to e⁻² ≈ 13.5 %
+///    of its peak), so σ = size / 4. Weights are sampled at element centres;
+///  - uniform weights over an odd width × height.
+///
+/// Weights are normalized by their sum, so a flat field is preserved. Image edges
+/// are extended by repeating the border element. A kernel that is an outer product
+/// of a column and a row (Gaussian, uniform, and any explicit weights that happen to
+/// be) runs as two one-dimensional passes, the separable fast path.
+#include <string>
+#include <vector>
+
+#include "core/frame_spec.hpp"
+#include "core/image.hpp"
+
+namespace aeoss {
+
+/// The angular size of one display element, arcminutes.
+struct ElementSize {
+  double horizontal_arcmin = 0.0;
+  double vertical_arcmin = 0.0;
+};
+
+/// The largest kernel side accepted, elements.
+inline constexpr int max_kernel_side = 99;
+
+struct Kernel {
+  int width = 1;
+  int height = 1;
+  std::vector<float> weights{1.0f};  ///< normalized, row-major
+  std::vector<float> row;            ///< separable factors (normalized): weight(i, j) = column[j] * row[i];
+  std::vector<float> column;         ///< both empty when the kernel is not separable
+  [[nodiscard]] bool separable() const { return !row.empty(); }
+};
+
+/// Elements a Gaussian of `size_arcmin` covers: the smallest odd count ≥ size / element.
+int gaussian_support(double size_arcmin, double element_arcmin);
+
+/// What is wrong with a transfer function for this element size, or an empty string.
+std::string validate(const TransferFunction& transfer, ElementSize element);
+
+/// The kernel of a valid transfer function (see `validate`).
+Kernel make_kernel(const TransferFunction& transfer, ElementSize element);
+/// A kernel of explicit weights (positive sum), its separable factors found when they exist.
+Kernel kernel_from_weights(int width, int height, const std::vector<double>& weights);
+
+/// The transfer function applied to an image; the separable path when the kernel allows.
+ToneImage convolve(const ToneImage& in, const Kernel& kernel);
+/// The same, always by the full two-dimensional sum (the reference for the fast path).
+ToneImage convolve_direct(const ToneImage& in, const Kernel& kernel);
+
+}  // namespace aeoss
