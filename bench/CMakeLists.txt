@@ -1,9 +1,15 @@
 # Google Benchmark binaries, named BM_<stage>/<scene>/<width>x<height>. Run with
 #   build/bench/aeoss_bench --benchmark_format=json --benchmark_out=out/bench.json
+#   build/bench/sensor_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 add_executable(aeoss_bench stages_bench.cpp)
 target_link_libraries(aeoss_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options)
 target_compile_definitions(aeoss_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Frame 4 against OpenCV's filter2D on the same kernel; frames written per second per format.
+add_executable(sensor_bench sensor_bench.cpp)
+target_link_libraries(sensor_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options OpenCV::core_imgproc)
+target_compile_definitions(sensor_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
-  # A smoke run, so the benchmarks cannot rot; timings are not checked here.
+  # Smoke runs, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
+  add_test(NAME bench.sensor_smoke COMMAND sensor_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()

@@ -1,44 +1,26 @@
 #include "sensor/kernel.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace aeoss {
 
 namespace {
 
-/// The image extended by `rx` columns and `ry` lines of repeated border elements, so
-/// that the inner loops have no branches.
-struct Padded {
-  int width = 0;
-  std::vector<float> pixels;
-  const float* row(int y) const { return pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width); }
-};
-
-Padded pad(const ToneImage& in, int rx, int ry) {
-  Padded p;
-  p.width = in.width + 2 * rx;
-  const int height = in.height + 2 * ry;
-  p.pixels.resize(static_cast<std::size_t>(p.width) * static_cast<std::size_t>(height));
-  for (int y = 0; y < height; ++y) {
-    const float* src = in.row(std::clamp(y - ry, 0, in.height - 1));
-    float* dst = p.pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(p.width);
-    std::fill(dst, dst + rx, src[0]);
-    std::copy(src, src + in.width, dst + rx);
-    std::fill(dst + rx + in.width, dst + p.width, src[in.width - 1]);
-  }
-  return p;
-}
-
-/// Sums kernel taps over `n` (≤ 32) consecutive outputs; a fixed-size accumulator the
-/// compiler keeps in vector registers. Taps are added in the same order for every
-/// element, so the result does not depend on the block an element falls in.
+/// Sums kernel taps over N consecutive outputs from the kernel's padded input lines
+/// (`rows[j]` is line y − ry + j, already extended at both ends); a fixed-size
+/// accumulator the compiler keeps in vector registers. Taps are added in the same
+/// order for every element, so the result does not depend on the block an element
+/// falls in or on the instruction set.
 template <int N>
-void direct_block(const Padded& p, const Kernel& k, int y, int x0, float* out) {
+[[gnu::always_inline]] inline void direct_block(const float* const* rows, const Kernel& k, int x0, float* out) {
   float acc[N] = {};
   for (int j = 0; j < k.height; ++j) {
-    const float* src = p.row(y + j) + x0;
+    const float* src = rows[j] + x0;
     const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
     for (int i = 0; i < k.width; ++i) {
       const float wi = w[i];
@@ -48,15 +30,65 @@ void direct_block(const Padded& p, const Kernel& k, int y, int x0, float* out) {
   std::copy(acc, acc + N, out + x0);
 }
 
-void direct_tail(const Padded& p, const Kernel& k, int y, int x0, int x1, float* out) {
+[[gnu::always_inline]] inline void direct_tail(const float* const* rows, const Kernel& k, int x0, int x1, float* out) {
   for (int x = x0; x < x1; ++x) {
     float acc = 0.0f;
     for (int j = 0; j < k.height; ++j) {
-      const float* src = p.row(y + j) + x;
+      const float* src = rows[j] + x;
       const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
       for (int i = 0; i < k.width; ++i) acc += w[i] * src[i];
     }
     out[x] = acc;
+  }
+}
+
+void direct_line(const float* const* rows, const Kernel& k, int width, float* out) {
+  constexpr int block = 32;
+  int x = 0;
+  for (; x + block <= width; x += block) direct_block<block>(rows, k, x, out);
+  direct_tail(rows, k, x, width, out);
+}
+
+/// The same with AVX2: 32 outputs at a time in four registers, the same operations.
+__attribute__((target("avx2")))
+void direct_line_avx2(const float* const* rows, const Kernel& k, int width, float* out) {
+  int x = 0;
+  for (; x + 32 <= width; x += 32) {
+    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    for (int j = 0; j < k.height; ++j) {
+      const float* src = rows[j] + x;
+      const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
+      for (int i = 0; i < k.width; ++i) {
+        const __m256 wi = _mm256_set1_ps(w[i]);
+        a0 = _mm256_add_ps(a0, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i)));
+        a1 = _mm256_add_ps(a1, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 8)));
+        a2 = _mm256_add_ps(a2, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 16)));
+        a3 = _mm256_add_ps(a3, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 24)));
+      }
+    }
+    _mm256_storeu_ps(out + x, a0);
+    _mm256_storeu_ps(out + x + 8, a1);
+    _mm256_storeu_ps(out + x + 16, a2);
+    _mm256_storeu_ps(out + x + 24, a3);
+  }
+  direct_tail(rows, k, x, width, out);
+}
+
+/// The separable pass: down the columns over the padded width, then along the line.
+__attribute__((target_clones("avx2", "default")))
+void separable_line(const float* const* rows, const Kernel& k, int width, float* column_sums, float* out) {
+  const int padded = width + 2 * (k.width / 2);
+  std::fill(column_sums, column_sums + padded, 0.0f);
+  for (int j = 0; j < k.height; ++j) {
+    const float cj = k.column[static_cast<std::size_t>(j)];
+    const float* src = rows[j];
+    for (int x = 0; x < padded; ++x) column_sums[x] += cj * src[x];
+  }
+  std::fill(out, out + width, 0.0f);
+  for (int i = 0; i < k.width; ++i) {
+    const float ri = k.row[static_cast<std::size_t>(i)];
+    const float* src = column_sums + i;
+    for (int x = 0; x < width; ++x) out[x] += ri * src[x];
   }
 }
 
@@ -180,45 +212,50 @@ Kernel make_kernel(const TransferFunction& t, ElementSize e) {
   return {};
 }
 
+LineConvolver::LineConvolver(const ToneImage& in, const Kernel& k, bool allow_separable)
+    : in_(in), k_(k), separable_(allow_separable && k.separable()),
+      padded_width_(in.width + 2 * (k.width / 2)),
+      ring_(static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)),
+      held_(static_cast<std::size_t>(k.height), std::numeric_limits<int>::min()),
+      rows_(static_cast<std::size_t>(k.height)),
+      column_sums_(separable_ ? static_cast<std::size_t>(padded_width_) : 0) {}
+
+void LineConvolver::line(int y, float* out) {
+  const int rx = k_.width / 2, ry = k_.height / 2;
+  // Input line y − ry + j, extended at both ends, from a ring of kernel-height lines.
+  for (int j = 0; j < k_.height; ++j) {
+    const int wanted = y - ry + j;
+    const auto slot = static_cast<std::size_t>(((wanted % k_.height) + k_.height) % k_.height);
+    float* dst = ring_.data() + slot * static_cast<std::size_t>(padded_width_);
+    if (held_[slot] != wanted) {
+      const float* src = in_.row(std::clamp(wanted, 0, in_.height - 1));
+      std::fill(dst, dst + rx, src[0]);
+      std::copy(src, src + in_.width, dst + rx);
+      std::fill(dst + rx + in_.width, dst + padded_width_, src[in_.width - 1]);
+      held_[slot] = wanted;
+    }
+    rows_[static_cast<std::size_t>(j)] = dst;
+  }
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (separable_)
+    separable_line(rows_.data(), k_, in_.width, column_sums_.data(), out);
+  else if (avx2)
+    direct_line_avx2(rows_.data(), k_, in_.width, out);
+  else
+    direct_line(rows_.data(), k_, in_.width, out);
+}
+
 ToneImage convolve_direct(const ToneImage& in, const Kernel& k) {
   ToneImage out(in.width, in.height);
-  if (k.width == 1 && k.height == 1) {
-    for (std::size_t i = 0; i < in.size(); ++i) out.pixels[i] = k.weights[0] * in.pixels[i];
-    return out;
-  }
-  const Padded p = pad(in, k.width / 2, k.height / 2);
-  constexpr int block = 32;
-  for (int y = 0; y < in.height; ++y) {
-    float* dst = out.row(y);
-    int x = 0;
-    for (; x + block <= in.width; x += block) direct_block<block>(p, k, y, x, dst);
-    direct_tail(p, k, y, x, in.width, dst);
-  }
+  LineConvolver c(in, k, false);
+  for (int y = 0; y < in.height; ++y) c.line(y, out.row(y));
   return out;
 }
 
 ToneImage convolve(const ToneImage& in, const Kernel& k) {
-  if (!k.separable()) return convolve_direct(in, k);
-  const int rx = k.width / 2, ry = k.height / 2;
-  const Padded p = pad(in, rx, ry);
   ToneImage out(in.width, in.height);
-  std::vector<float> line(static_cast<std::size_t>(p.width));
-  for (int y = 0; y < in.height; ++y) {
-    // Down the columns first, over the padded width, then along the line.
-    std::fill(line.begin(), line.end(), 0.0f);
-    for (int j = 0; j < k.height; ++j) {
-      const float cj = k.column[static_cast<std::size_t>(j)];
-      const float* src = p.row(y + j);
-      for (int x = 0; x < p.width; ++x) line[static_cast<std::size_t>(x)] += cj * src[x];
-    }
-    float* dst = out.row(y);
-    std::fill(dst, dst + in.width, 0.0f);
-    for (int i = 0; i < k.width; ++i) {
-      const float ri = k.row[static_cast<std::size_t>(i)];
-      const float* src = line.data() + i;
-      for (int x = 0; x < in.width; ++x) dst[x] += ri * src[x];
-    }
-  }
+  LineConvolver c(in, k);
+  for (int y = 0; y < in.height; ++y) c.line(y, out.row(y));
   return out;
 }
 

@@ -53,6 +53,25 @@ Kernel make_kernel(const TransferFunction& transfer, ElementSize element);
 /// A kernel of explicit weights (positive sum), its separable factors found when they exist.
 Kernel kernel_from_weights(int width, int height, const std::vector<double>& weights);
 
+/// The transfer function one output line at a time, keeping only kernel-height input
+/// lines (extended at the ends) in a ring: no image-sized scratch, so Frame 4 can run
+/// line by line. `line` may be called for any y, fastest in increasing order.
+class LineConvolver {
+ public:
+  LineConvolver(const ToneImage& in, const Kernel& kernel, bool allow_separable = true);
+  void line(int y, float* out);
+
+ private:
+  const ToneImage& in_;
+  const Kernel& k_;
+  bool separable_;
+  int padded_width_;
+  std::vector<float> ring_;
+  std::vector<int> held_;  ///< which input line (unclamped) each ring slot holds
+  std::vector<const float*> rows_;
+  std::vector<float> column_sums_;
+};
+
 /// The transfer function applied to an image; the separable path when the kernel allows.
 ToneImage convolve(const ToneImage& in, const Kernel& kernel);
 /// The same, always by the full two-dimensional sum (the reference for the fast path).

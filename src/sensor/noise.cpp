@@ -1,8 +1,11 @@
 #include "sensor/noise.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "core/random.hpp"
 
@@ -11,13 +14,20 @@ namespace aeoss {
 namespace {
 
 constexpr int intervals = 4096;
-constexpr int exact_intervals = 8;  // on each side, where the quantile bends too fast to interpolate
 
 struct QuantileTable {
-  std::array<float, intervals + 1> knots{};  // Φ⁻¹(k / 4096); the two ends are never used
+  std::array<float, intervals> start{};  // Φ⁻¹(k / 4096)
+  std::array<float, intervals> step{};   // Φ⁻¹((k + 1) / 4096) − Φ⁻¹(k / 4096)
   QuantileTable() {
-    for (int k = 1; k < intervals; ++k) knots[static_cast<std::size_t>(k)] =
-        static_cast<float>(normal_quantile(static_cast<double>(k) / intervals));
+    std::array<double, intervals + 1> q{};
+    for (int k = 1; k < intervals; ++k) q[static_cast<std::size_t>(k)] = normal_quantile(static_cast<double>(k) / intervals);
+    // The outermost intervals are replaced by the exact quantile; any finite value will do here.
+    q[0] = q[1];
+    q[intervals] = q[intervals - 1];
+    for (std::size_t k = 0; k < intervals; ++k) {
+      start[k] = static_cast<float>(q[k]);
+      step[k] = static_cast<float>(q[k + 1] - q[k]);
+    }
   }
 };
 
@@ -26,13 +36,87 @@ const QuantileTable& table() {
   return t;
 }
 
-float gaussian(std::uint32_t bits, const QuantileTable& t) {
-  const std::uint32_t k = bits >> 20;  // which of the 4096 intervals
-  if (k < exact_intervals || k >= intervals - exact_intervals)
-    return static_cast<float>(normal_quantile((static_cast<double>(bits) + 0.5) * 0x1.0p-32));
-  const float f = static_cast<float>(bits & 0xFFFFFu) * 0x1.0p-20f;
-  const float a = t.knots[k], b = t.knots[k + 1];
-  return a + f * (b - a);
+constexpr std::uint32_t lowbias32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+std::uint64_t frame_key(std::uint64_t seed, int frame) {
+  return random_bits(seed, static_cast<std::uint64_t>(frame), 0x6E6F697365ull /* "noise" */);
+}
+
+// Element-wise loops over one scan line, compiled for AVX2 as well as the baseline;
+// the same operations in the same order either way, so the values are identical on
+// every machine (no fused multiply-add: the build is ISO C++, -ffp-contract=off).
+__attribute__((target_clones("avx2", "default")))
+void line_bits(std::uint32_t k0, std::uint32_t k1, std::uint32_t first, int count, std::uint32_t* bits) {
+  for (int x = 0; x < count; ++x) bits[x] = lowbias32(lowbias32(first + static_cast<std::uint32_t>(x) + k0) ^ k1);
+}
+
+void line_gaussian_scalar(const std::uint32_t* bits, int count, const float* start, const float* step, float* out) {
+  for (int x = 0; x < count; ++x) {
+    const std::uint32_t k = bits[x] >> 20;
+    const float f = static_cast<float>(static_cast<std::int32_t>(bits[x] & 0xFFFFFu)) * 0x1.0p-20f;
+    out[x] = start[k] + f * step[k];
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void line_uniform(const std::uint32_t* bits, int count, float* out) {
+  for (int x = 0; x < count; ++x) {
+    const float u = (static_cast<float>(static_cast<std::int32_t>(bits[x] >> 8)) + 0.5f) * 0x1.0p-24f;
+    out[x] = (2.0f * u - 1.0f) * 1.7320508f;  // ±√3: unit variance
+  }
+}
+
+[[gnu::always_inline]] inline float exact_tail(std::uint32_t bits) {
+  return static_cast<float>(normal_quantile((static_cast<double>(bits) + 0.5) * 0x1.0p-32));
+}
+
+__attribute__((target("avx2"))) inline __m256i lowbias32_avx2(__m256i x) {
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(0x7feb352d));
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 15));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(0x846ca68bu)));
+  return _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+}
+
+/// Bits, and values of either shape, for a line in one pass with AVX2: the same
+/// integer hash and the same float operations as the scalar path, so the same values.
+__attribute__((target("avx2")))
+int noise_line_avx2(std::uint32_t k0, std::uint32_t k1, std::uint32_t first, int count, NoiseShape shape,
+                    const float* start, const float* step, float* out) {
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i key0 = _mm256_set1_epi32(static_cast<int>(k0)), key1 = _mm256_set1_epi32(static_cast<int>(k1));
+  const __m256i mask = _mm256_set1_epi32(0xFFFFF), last = _mm256_set1_epi32(intervals - 1);
+  int x = 0;
+  for (; x + 8 <= count; x += 8) {
+    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
+    const __m256i b = lowbias32_avx2(_mm256_xor_si256(lowbias32_avx2(_mm256_add_epi32(index, key0)), key1));
+    if (shape == NoiseShape::uniform) {
+      const __m256 u = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(b, 8)), _mm256_set1_ps(0.5f)),
+                                     _mm256_set1_ps(0x1.0p-24f));
+      _mm256_storeu_ps(out + x, _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), u), _mm256_set1_ps(1.0f)),
+                                              _mm256_set1_ps(1.7320508f)));
+      continue;
+    }
+    const __m256i k = _mm256_srli_epi32(b, 20);
+    const __m256 f = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(b, mask)), _mm256_set1_ps(0x1.0p-20f));
+    const __m256 s0 = _mm256_i32gather_ps(start, k, 4), d = _mm256_i32gather_ps(step, k, 4);
+    _mm256_storeu_ps(out + x, _mm256_add_ps(s0, _mm256_mul_ps(f, d)));
+    const __m256i tail = _mm256_or_si256(_mm256_cmpeq_epi32(k, _mm256_setzero_si256()), _mm256_cmpeq_epi32(k, last));
+    if (const int m = _mm256_movemask_ps(_mm256_castsi256_ps(tail))) {
+      alignas(32) std::uint32_t lane_bits[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lane_bits), b);
+      for (int l = 0; l < 8; ++l)
+        if (m & (1 << l)) out[x + l] = exact_tail(lane_bits[l]);
+    }
+  }
+  return x;  // the elements done; the caller finishes the rest
 }
 
 }  // namespace
@@ -64,34 +148,46 @@ double normal_quantile(double p) {
   return x - u / (1.0 + x * u / 2.0);
 }
 
-float unit_noise(std::uint32_t bits, NoiseShape shape) {
-  if (shape == NoiseShape::uniform)
-    return (static_cast<float>(bits) * 0x1.0p-32f * 2.0f - 1.0f) * 1.7320508f;  // ±√3: unit variance
-  return gaussian(bits, table());
+std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index) {
+  const std::uint64_t key = frame_key(seed, frame);
+  return lowbias32(lowbias32(static_cast<std::uint32_t>(index) + static_cast<std::uint32_t>(key)) ^
+                   static_cast<std::uint32_t>(key >> 32));
 }
 
-std::uint64_t noise_bits(std::uint64_t seed, int frame, std::uint64_t pair) {
-  const std::uint64_t key = random_bits(seed, static_cast<std::uint64_t>(frame), 0x6E6F697365ull /* "noise" */);
-  return mix64(key + pair * 0x9E3779B97F4A7C15ull);  // SplitMix64's sequence from the frame's key
+void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape, float* out) {
+  const std::uint64_t key = frame_key(seed, frame);
+  const auto k0 = static_cast<std::uint32_t>(key), k1 = static_cast<std::uint32_t>(key >> 32);
+  const QuantileTable& t = table();
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  int done = 0;
+  if (avx2) done = noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first), count, shape, t.start.data(), t.step.data(), out);
+  const int rest = count - done;
+  if (rest == 0) return;
+  thread_local std::vector<std::uint32_t> bits;
+  bits.resize(static_cast<std::size_t>(rest));
+  line_bits(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(done), rest, bits.data());
+  out += done;
+  if (shape == NoiseShape::uniform) return line_uniform(bits.data(), rest, out);
+  line_gaussian_scalar(bits.data(), rest, t.start.data(), t.step.data(), out);
+  for (int x = 0; x < rest; ++x) {  // the outermost intervals, one element in 2048
+    const std::uint32_t k = bits[static_cast<std::size_t>(x)] >> 20;
+    if (k == 0 || k == intervals - 1) out[x] = exact_tail(bits[static_cast<std::size_t>(x)]);
+  }
 }
 
 void add_noise(ToneImage& image, double noise_percent, NoiseModel model, NoiseShape shape,
                std::uint64_t seed, int frame) {
   if (noise_percent <= 0.0) return;
   const auto sigma = static_cast<float>(noise_percent / 100.0 * 255.0);
-  const QuantileTable& t = table();
-  const std::uint64_t key = random_bits(seed, static_cast<std::uint64_t>(frame), 0x6E6F697365ull);
-  float* px = image.pixels.data();
-  const std::size_t n = image.size();
-  for (std::size_t i = 0; i < n; i += 2) {
-    const std::uint64_t bits = mix64(key + (i / 2) * 0x9E3779B97F4A7C15ull);
-    const std::size_t count = std::min<std::size_t>(2, n - i);
-    for (std::size_t h = 0; h < count; ++h) {
-      const auto u = static_cast<std::uint32_t>(h == 0 ? bits : bits >> 32);
-      const float z = shape == NoiseShape::uniform ? unit_noise(u, shape) : gaussian(u, t);
-      float& v = px[i + h];
-      const float s = model == NoiseModel::additive ? sigma : sigma * std::sqrt(std::max(v, 0.0f) / 255.0f);
-      v += s * z;
+  std::vector<float> z(static_cast<std::size_t>(image.width));
+  for (int y = 0; y < image.height; ++y) {
+    unit_noise(seed, frame, image.index(0, y), image.width, shape, z.data());
+    float* row = image.row(y);
+    for (int x = 0; x < image.width; ++x) {
+      if (model == NoiseModel::additive)
+        row[x] += sigma * z[static_cast<std::size_t>(x)];
+      else
+        row[x] += sigma * std::sqrt(std::max(row[x], 0.0f) / 255.0f) * z[static_cast<std::size_t>(x)];
     }
   }
 }

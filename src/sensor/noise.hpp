@@ -8,12 +8,14 @@
 /// σ·√(signal / 255), the stated deviation at full white and none at black.
 ///
 /// The generator is counter-based: the value at element i of a frame is a pure
-/// function of (seed, frame, i), so it does not depend on threads or frame order.
-/// One SplitMix64 output (keyed by seed and frame, counted by element pair) gives two
-/// 32-bit uniforms, one per element of the pair. Gaussian values come from the
-/// inverse normal distribution: a 4096-interval table with linear interpolation in
-/// the centre (error below 10⁻³ σ), the exact quantile in the outer 8 intervals on
-/// each side (beyond ±2.9 σ), so the tails are not cut off short of ±6.2 σ.
+/// function of (seed, frame, i), so it does not depend on threads or frame order. The
+/// frame's 64-bit key comes from core/random.hpp's `random_bits(seed, frame, …)`; the
+/// element's 32 bits are two rounds of a 32-bit integer hash (Wellons' "lowbias32")
+/// keyed by the two halves of that key — cheap enough to vectorize. Gaussian values
+/// come from the inverse normal distribution: a 4096-interval table with linear
+/// interpolation (error below 10⁻² σ in the second-outermost intervals, far less
+/// inside), and the exact quantile in the outermost interval on each side (beyond
+/// ±3.35 σ), so the tails reach ±6.2 σ.
 #include <cstdint>
 
 #include "core/frame_spec.hpp"
@@ -25,11 +27,10 @@ namespace aeoss {
 /// refined by one Halley step on erfc: about 1e-15 relative).
 double normal_quantile(double p);
 
-/// A zero-mean, unit-variance value of the shape from 32 uniform bits.
-float unit_noise(std::uint32_t bits, NoiseShape shape);
-
-/// The two 32-bit uniforms of elements 2·pair and 2·pair + 1 of a frame.
-std::uint64_t noise_bits(std::uint64_t seed, int frame, std::uint64_t pair);
+/// The 32 random bits of element `index` of a frame.
+std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index);
+/// Zero-mean, unit-variance values of the shape for elements first … first + count − 1.
+void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape, float* out);
 
 void add_noise(ToneImage& image, double noise_percent, NoiseModel model, NoiseShape shape,
                std::uint64_t seed, int frame);

@@ -70,17 +70,58 @@ DisplayImage quantize(const ToneImage& image, double gain, double brightness, in
   // In float: the levels are at most 16 bits, far inside float's 24-bit precision.
   const auto g = static_cast<float>(gain), b = static_cast<float>(brightness);
   const auto scale = static_cast<float>(std::ldexp(1.0, bits) / 255.0);
-  const auto top = static_cast<float>(std::ldexp(1.0, bits) - 1.0);
+  const std::int32_t top = (1 << bits) - 1;
   const bool black_hot = polarity == Polarity::black_hot;
   const float* in = image.pixels.data();
   std::uint16_t* levels = out.levels.pixels.data();
   for (std::size_t i = 0; i < image.size(); ++i) {
-    const float v = std::clamp(g * in[i] + b, 0.0f, 255.0f);
-    const float level = std::min(std::floor(v * scale), top);
+    const float v = std::min(std::max(g * in[i] + b, 0.0f), 255.0f);
+    const std::int32_t level = std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
     levels[i] = static_cast<std::uint16_t>(black_hot ? top - level : level);
   }
   return out;
 }
+
+namespace {
+
+/// Steps 2–6 on one scan line, fused: the same operations, in the same order, as
+/// `apply_sensitivity_pattern`, `add_noise` and `quantize` one after the other. One
+/// branch-free loop per combination of options, so that each vectorizes.
+template <bool Noise, bool SignalDependent, bool BlackHot>
+[[gnu::always_inline]] inline void display_loop(const float* signal, const float* gains, const float* z, int count,
+                                                float sigma, float g, float b, float scale, std::int32_t top,
+                                                std::uint16_t* out) {
+  for (int x = 0; x < count; ++x) {
+    float v = signal[x] * gains[x];
+    if constexpr (Noise) {
+      if constexpr (SignalDependent)
+        v += sigma * std::sqrt(std::max(v, 0.0f) / 255.0f) * z[x];
+      else
+        v += sigma * z[x];
+    }
+    v = std::min(std::max(g * v + b, 0.0f), 255.0f);
+    std::int32_t level = std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
+    if constexpr (BlackHot) level = top - level;
+    out[x] = static_cast<std::uint16_t>(level);
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void display_line(const float* signal, const float* gains, const float* z, int count, float sigma,
+                  bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
+                  std::uint16_t* out) {
+  const int mode = (z ? 4 : 0) + (signal_dependent ? 2 : 0) + (black_hot ? 1 : 0);
+  switch (mode) {
+    case 0: case 2: return display_loop<false, false, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 1: case 3: return display_loop<false, false, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 4: return display_loop<true, false, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 5: return display_loop<true, false, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 6: return display_loop<true, true, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    default: return display_loop<true, true, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
+  }
+}
+
+}  // namespace
 
 DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const SensorFrame& f) {
   double gain = s.gain, brightness = s.brightness;
@@ -98,10 +139,27 @@ DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const S
     gain = s.gain * g;
     brightness = s.gain * b + s.brightness;
   }
-  ToneImage signal = convolve(tones, make_kernel(s.transfer, f.element));
-  apply_sensitivity_pattern(signal, s.line_gains, s.column_gains);
-  add_noise(signal, s.noise_percent, s.noise_model, s.noise_shape, f.seed, f.frame);
-  return quantize(signal, gain, brightness, s.bits, s.polarity);
+  const Kernel kernel = make_kernel(s.transfer, f.element);
+  LineConvolver convolver(tones, kernel);
+  DisplayImage out{Image<std::uint16_t>(tones.width, tones.height), s.bits};
+  const bool columns = !(s.column_gains.size() == 1 && s.column_gains[0] == 1.0);
+  const auto w = static_cast<std::size_t>(tones.width);
+  std::vector<float> across(w, 1.0f), gains(w), signal(w), z(s.noise_percent > 0.0 ? w : 0);
+  if (columns)
+    for (std::size_t x = 0; x < w; ++x) across[x] = static_cast<float>(s.column_gains[x % s.column_gains.size()]);
+  const auto sigma = static_cast<float>(s.noise_percent / 100.0 * 255.0);
+  const auto scale = static_cast<float>(std::ldexp(1.0, s.bits) / 255.0);
+  const std::int32_t top = (1 << s.bits) - 1;
+  for (int y = 0; y < tones.height; ++y) {
+    const auto g = static_cast<float>(s.line_gains[static_cast<std::size_t>(y) % s.line_gains.size()]);
+    for (std::size_t x = 0; x < w; ++x) gains[x] = columns ? g * across[x] : g;
+    convolver.line(y, signal.data());
+    if (!z.empty()) unit_noise(f.seed, f.frame, tones.index(0, y), tones.width, s.noise_shape, z.data());
+    display_line(signal.data(), gains.data(), z.empty() ? nullptr : z.data(), tones.width, sigma,
+                 s.noise_model == NoiseModel::signal_dependent, static_cast<float>(gain),
+                 static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot, out.levels.row(y));
+  }
+  return out;
 }
 
 const std::vector<double>& seed_5x5_weights() {

@@ -260,3 +260,33 @@ TEST_CASE("presets and bad settings", "[sensor][errors]") {
   CHECK(validate(s).empty());
   CHECK(validate(s, {0.375, 0.375}) == "the Gaussian covers more than 99 elements at this field of view and resolution");
 }
+
+TEST_CASE("noise values do not depend on the instruction set or the line split", "[sensor][noise]") {
+  // 8 at a time with AVX2 where the machine has it, one at a time on the scalar path.
+  for (NoiseShape shape : {NoiseShape::gaussian, NoiseShape::uniform}) {
+    std::vector<float> line(10007);
+    unit_noise(3, 7, 5, static_cast<int>(line.size()), shape, line.data());
+    int tails = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      float one = 0.0f;
+      unit_noise(3, 7, 5 + i, 1, shape, &one);
+      CHECK(one == line[i]);
+      if (std::abs(one) > 3.35f) ++tails;
+    }
+    if (shape == NoiseShape::gaussian) CHECK(tails > 0);  // the exact outermost intervals were exercised
+  }
+}
+
+TEST_CASE("the full sum does not depend on where a line is split into blocks", "[sensor]") {
+  // Columns 0–31 of the wide image go through 32-wide blocks; in the narrow image the
+  // same columns (shifted by 1) fall in the tail path.
+  ToneImage wide(64, 9), narrow(31, 9);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 64; ++x) wide.at(x, y) = static_cast<float>((x * 29 + y * 53) % 251);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 31; ++x) narrow.at(x, y) = wide.at(x + 10, y);
+  const Kernel k = kernel_from_weights(5, 5, seed_5x5_weights());
+  const ToneImage a = convolve_direct(wide, k), b = convolve_direct(narrow, k);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 2; x < 29; ++x) CHECK(b.at(x, y) == a.at(x + 10, y));
+}
