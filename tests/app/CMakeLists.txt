@@ -1,4 +1,4 @@
-aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
+aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp batch_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.

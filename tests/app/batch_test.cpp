@@ -1,0 +1,253 @@
+#include <OpenImageIO/imageio.h>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../test_util.hpp"
+#include "app/compare.hpp"
+#include "app/pipeline.hpp"
+#include "app/render.hpp"
+#include "app/sensor_verb.hpp"
+#include "app/video.hpp"
+#include "core/error.hpp"
+#include "flight/flight_path.hpp"
+#include "output/output.hpp"
+#include "output/tape.hpp"
+#include "scene/scene.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+std::filesystem::path tiny() { return test::source_dir() / "tests/cases/tiny/fly-in.toml"; }
+
+std::string bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+RenderOptions render_options(const std::string& scratch) {
+  RenderOptions o;
+  o.flightpath = tiny();
+  o.out = test::scratch_dir(scratch);
+  o.quiet = true;
+  return o;
+}
+
+void same_frames(const std::filesystem::path& a, const std::filesystem::path& b, const std::vector<int>& frames,
+                 const std::string& ext = ".png") {
+  for (int f : frames) {
+    const std::string name = "frame_000" + std::to_string(f) + ext;
+    INFO(name);
+    REQUIRE(std::filesystem::exists(a / name));
+    CHECK(bytes(a / name) == bytes(b / name));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the tape holds Frame 3's tones, depth, face ids and the exact frame specification", "[app][tape]") {
+  RenderOptions o = render_options("tape");
+  o.tape = true;
+  const auto dir = run_render(o).directory;
+  const FlightPath path = read_flight_path(tiny());
+  const Environment env = compile_scene(path.scene);
+  for (int f : {1, 4, 6}) {
+    const FrameSpec spec = frame_spec(path, env, f);
+    const RenderedFrame frame = render_frame(env, spec);
+    const TapeFrame t = read_tape_frame(dir / "tape" / tape_file_name(f, 6));
+    CHECK(frame_spec_json(t.spec) == frame_spec_json(spec));
+    CHECK(t.spec.camera.axes == spec.camera.axes);
+    CHECK(t.sequence.name == "fly-in");
+    CHECK(t.sequence.frame_count == 6);
+    CHECK(t.sequence.fps == 3.0);
+    CHECK(t.tone == frame.tones.tone);
+    CHECK(t.depth == frame.tones.depth);
+    CHECK(t.face == frame.tones.face);
+  }
+  auto in = OIIO::ImageInput::open((dir / "tape/frame_0002.exr").string());
+  REQUIRE(in);
+  CHECK(in->spec().channelformat(2) == OIIO::TypeDesc::UINT);
+  CHECK(in->spec().get_float_attribute("aeoss:time") == Approx(1.0 / 3.0));
+  CHECK(in->spec().get_float_attribute("aeoss:lat") == Approx(30.4663).margin(1e-3));
+}
+
+TEST_CASE("Frame 4 from the tape gives the same bytes as rendering from scratch", "[app][tape]") {
+  RenderOptions o = render_options("tape-src");
+  o.tape = true;
+  const auto taped = run_render(o).directory;
+
+  struct Case {
+    std::optional<std::string> preset;
+    std::vector<std::string> sets;
+    std::string frames;
+  };
+  const std::vector<Case> cases = {
+      {"visual", {}, "all"},
+      {std::nullopt, {"noise=30", "polarity=black-hot", "bits=5"}, "all"},
+      {"llltv", {"kernel.gaussian=[40, 30]", "column_sensitivity=[100, 80]"}, "all"},
+      {std::nullopt, {"auto_gain=true", "auto_gain_window=3"}, "4-6"},  // windows reach frames not re-run
+  };
+  int n = 0;
+  std::filesystem::path visual;
+  for (const Case& c : cases) {
+    ++n;
+    SensorOptions s;
+    s.tape = taped;
+    s.out = test::scratch_dir("tape-sensor-" + std::to_string(n));
+    s.quiet = true;
+    s.preset = c.preset;
+    s.sets = c.sets;
+    s.frames = c.frames;
+    const SensorSummary from_tape = run_sensor(s);
+    RenderOptions r = render_options("tape-scratch-" + std::to_string(n));
+    r.preset = c.preset;
+    r.sets = c.sets;
+    r.frames = c.frames;
+    const RenderSummary scratch = run_render(r);
+    INFO("case " << n);
+    CHECK(from_tape.rendered == scratch.rendered);
+    same_frames(from_tape.directory, scratch.directory, scratch.rendered);
+    if (n == 1) {
+      CHECK(from_tape.directory.filename() == "fly-in-visual");
+      visual = from_tape.directory;
+    }
+  }
+  // The settings really changed the frames.
+  CHECK(bytes(taped / "frame_0003.png") != bytes(visual / "frame_0003.png"));
+  SensorOptions bad;
+  bad.tape = taped;
+  bad.out = test::scratch_dir("tape-bad");
+  bad.preset = "radar";
+  CHECK_THROWS_AS(run_sensor(bad), UsageError);
+}
+
+TEST_CASE("every format is deterministic, decodes, and embeds the frame's record", "[app][output]") {
+  std::filesystem::path png_dir;
+  for (const std::string format : {"png", "png16", "tiff", "exr"}) {
+    RenderOptions a = render_options("fmt-a-" + format), b = render_options("fmt-b-" + format);
+    a.format = b.format = format;
+    a.threads = 1;
+    b.threads = 2;
+    b.frames = "2-6x2";
+    const auto da = run_render(a).directory, db = run_render(b).directory;
+    const std::string ext = std::string(extension(*parse_image_format(format)));
+    same_frames(da, db, {2, 4, 6}, ext);
+    const auto file = da / ("frame_0003" + ext);
+    const auto record = nlohmann::json::parse(read_description(file));
+    CHECK(record["frame"] == 3);
+    CHECK(record["sensor"]["preset"] == "flir");
+    CHECK(record["camera"]["resolution"] == nlohmann::json({160, 120}));
+    const Image<float> grey = read_grey(file);
+    CHECK(grey.width == 160);
+    if (format == "png") png_dir = da;
+    const Image<float> png = read_grey(png_dir / "frame_0003.png");
+    if (format != "png") {
+      // The same levels at any bit depth: 16-bit and float frames round to the 8-bit ones.
+      double worst = 0.0;
+      for (std::size_t i = 0; i < grey.size(); ++i) worst = std::max(worst, std::abs(double(grey.pixels[i]) - png.pixels[i]));
+      CHECK(worst <= 0.51);
+    }
+  }
+  RenderOptions bad = render_options("fmt-bad");
+  bad.format = "jpeg";
+  CHECK_THROWS_AS(run_render(bad), UsageError);
+}
+
+TEST_CASE("--resume renders only what is missing or invalid, and gives the same bytes", "[app][resume]") {
+  const auto whole = run_render(render_options("resume-whole")).directory;
+  RenderOptions o = render_options("resume");
+  const auto dir = run_render(o).directory;
+  // What a killed run leaves: a frame cut short, one never written, one from other
+  // settings, and a stray temporary file.
+  std::filesystem::resize_file(dir / "frame_0003.png", 100);
+  std::filesystem::remove(dir / "frame_0005.png");
+  {
+    RenderOptions other = o;
+    other.sets = {"noise=50"};
+    other.frames = "6";
+    run_render(other);
+  }
+  std::ofstream(dir / ".frame_0002.999-0.tmp.png") << "partial";
+  o.resume = true;
+  const RenderSummary resumed = run_render(o);
+  CHECK(resumed.rendered == std::vector<int>{3, 5, 6});
+  same_frames(whole, dir, {1, 2, 3, 4, 5, 6});
+  std::ifstream in(dir / "manifest.json");
+  const auto m = nlohmann::json::parse(in);
+  REQUIRE(m["frames"].size() == 6);
+  CHECK(m["frames"][3]["frame"] == 4);
+  // A second resume finds nothing to do.
+  CHECK(run_render(o).rendered.empty());
+}
+
+TEST_CASE("a frame that cannot be written stops the run with an output error and no partial frame", "[app][errors]") {
+  RenderOptions o = render_options("unwritable");
+  std::filesystem::create_directories(o.out / "fly-in" / "frame_0004.png");  // a folder where a frame goes
+  try {
+    run_render(o);
+    FAIL("no error");
+  } catch (const OutputError& e) {
+    CHECK(std::string(e.what()).find("frame_0004.png: cannot write") != std::string::npos);
+  }
+  for (const auto& e : std::filesystem::directory_iterator(o.out / "fly-in"))
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(o.out / "fly-in" / "manifest.json"));
+}
+
+TEST_CASE("compare: identical, and known differences", "[app][compare]") {
+  const auto dir = test::scratch_dir("compare");
+  DisplayImage a{Image<std::uint16_t>(32, 32, 100), 8}, b = a;
+  for (int i = 0; i < 32; ++i) b.levels.at(i, 5) = 110;  // one line of 32 off by 10
+  write_frame(dir / "a.png", a, ImageFormat::png8);
+  write_frame(dir / "b.png", b, ImageFormat::png8);
+  CompareOptions o{dir / "a.png", dir / "a.png", 8.0, true};
+  const CompareSummary same = run_compare(o);
+  CHECK(same.overall.rmse == 0.0);
+  CHECK(std::isinf(same.overall.psnr));
+  CHECK(same.overall.ssim == Approx(1.0));
+  o.b = dir / "b.png";
+  const CompareSummary d = run_compare(o);
+  CHECK(d.overall.rmse == Approx(std::sqrt(100.0 / 32.0)));
+  CHECK(d.overall.psnr == Approx(10.0 * std::log10(255.0 * 255.0 * 32.0 / 100.0)));
+  CHECK(d.overall.max_difference == Approx(10.0));
+  CHECK(d.overall.share_over_threshold == Approx(1.0 / 32.0));
+  CHECK(d.overall.ssim < 1.0);
+  CHECK(d.overall.ssim > 0.5);
+  o.b = dir / "missing.png";
+  CHECK_THROWS_AS(run_compare(o), InputError);
+}
+
+TEST_CASE("video: an MP4 ffmpeg can read, and a clear error without ffmpeg", "[app][video]") {
+  const auto dir = run_render(render_options("video")).directory;
+  VideoOptions v;
+  v.sequence = dir;
+  v.quiet = true;
+  v.ffmpeg = "/nonexistent/ffmpeg";
+  try {
+    run_video(v);
+    FAIL("no error");
+  } catch (const OutputError& e) {
+    CHECK(std::string(e.what()).find("ffmpeg not found") != std::string::npos);
+  }
+  CHECK_FALSE(std::filesystem::exists(dir / "fly-in.mp4"));
+  if (find_program("ffmpeg").empty()) return;  // the rest needs ffmpeg installed
+  v.ffmpeg = "ffmpeg";
+  v.ffv1 = true;
+  const auto files = run_video(v);
+  REQUIRE(files.size() == 2);
+  for (const auto& f : files) {
+    REQUIRE(std::filesystem::exists(f));
+    CHECK(std::filesystem::file_size(f) > 1000);
+  }
+  // ffmpeg decodes all six frames back.
+  const std::string probe = "ffmpeg -v error -i " + files[0].string() + " -f null - 2>&1 && ffmpeg -v error -i " +
+                            files[1].string() + " -map 0:v -f framemd5 - 2>/dev/null | grep -c '^0,'";
+  FILE* p = popen(probe.c_str(), "r");
+  REQUIRE(p);
+  char buf[64] = {};
+  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+  pclose(p);
+  REQUIRE(got);
+  CHECK(std::atoi(buf) == 6);
+}
