@@ -5,3 +5,7 @@ aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp batch_test.cpp L
 add_test(NAME cli.bad_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:aeoss>
                  ${PROJECT_SOURCE_DIR}/tests)
+
+# The Slurm job-array script: its chunk commands, run locally, match a single run.
+add_test(NAME cli.slurm_chunks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
