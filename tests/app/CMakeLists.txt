@@ -9,3 +9,7 @@ add_test(NAME cli.bad_inputs
 # The Slurm job-array script: its chunk commands, run locally, match a single run.
 add_test(NAME cli.slurm_chunks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# A killed render, resumed, gives the uninterrupted run's bytes.
+add_test(NAME cli.resume_after_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})

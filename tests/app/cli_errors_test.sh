@@ -41,5 +41,25 @@ check missing-file 3 "aeoss: bad/no-such-file.toml: cannot open file" -- render 
 check bad-frames 3 "aeoss: --frames: 9-12: frame 9 is beyond the sequence's 6 frames" -- \
   render ../cases/tiny/fly-in.toml --frames 9-12
 check usage 2 "" -- render
+check unknown-preset 2 'aeoss: --preset: unknown sensor preset "radar" (known: visual, flir, llltv)' -- \
+  render ../cases/tiny/fly-in.toml --preset radar
+check unknown-format 2 'aeoss: --format: "jpeg" is not one of png, png16, tiff, exr' -- \
+  render ../cases/tiny/fly-in.toml --format jpeg
+check bad-set 3 "aeoss: --set 1:1:9: noise: value -5 is out of range: must be at least 0" -- \
+  render ../cases/tiny/fly-in.toml --set noise=-5
+check bad-set-bits 3 "aeoss: --set 1:1:8: bits: value 17 is out of range: must be between 1 and 16" -- \
+  render ../cases/tiny/fly-in.toml --set bits=17
+check bad-set-kernel 3 "aeoss: --set 1:1:17: kernel.width: kernel width must be odd" -- \
+  render ../cases/tiny/fly-in.toml --set 'kernel={width=4,height=1,weights=[1,1,1,1]}'
+check no-tape 3 "" -- sensor bad/no-such-tape
+
+# A write failure: exit code 4 and a message naming the path.
+"$aeoss" render ../cases/tiny/fly-in.toml --out /proc/aeoss-cannot-write --quiet 2>"$scratch/stderr"
+got=$?
+if [ "$got" -eq 4 ] && grep -q "/proc/aeoss-cannot-write/fly-in: cannot create" "$scratch/stderr"; then
+  echo "ok   unwritable"
+else
+  echo "FAIL unwritable: exit code $got, $(cat "$scratch/stderr")"; failures=$((failures + 1))
+fi
 
 [ "$failures" -eq 0 ] && echo "all bad inputs rejected" || { echo "$failures failed"; exit 1; }
