@@ -14,6 +14,7 @@
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
 #include "scene/scene.hpp"
+#include "sensor/noise.hpp"
 #include "sensor/sensor.hpp"
 
 namespace {
@@ -64,6 +65,17 @@ void BM_sensor_transfer(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(convolve(f.frame.tones.tone, k));
 }
 
+void BM_sensor_noise(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const ToneImage& tone = f.frame.tones.tone;
+  std::vector<float> line(static_cast<std::size_t>(tone.width));
+  for (auto _ : state)
+    for (int y = 0; y < tone.height; ++y) {
+      unit_noise(f.spec.seed, f.spec.frame, tone.index(0, y), tone.width, NoiseShape::gaussian, line.data());
+      benchmark::DoNotOptimize(line.data());
+    }
+}
+
 void BM_output_write(benchmark::State& state, ImageFormat format) {
   const Fixture& f = fixture();
   const auto dir = std::filesystem::temp_directory_path() / ("aeoss-bench-" + std::to_string(getpid()));
@@ -80,6 +92,7 @@ void BM_output_write(benchmark::State& state, ImageFormat format) {
 BENCHMARK(BM_sensor_frame4)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor_filter2d)->Name("BM_sensor_filter2d/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor_transfer)->Name("BM_sensor_transfer/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_sensor_noise)->Name("BM_sensor_noise/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, png, ImageFormat::png8)->Name("BM_output_png/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, png16, ImageFormat::png16)->Name("BM_output_png16/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, tiff, ImageFormat::tiff)->Name("BM_output_tiff/missile-complex/640x480")->Unit(benchmark::kMillisecond);

@@ -12,10 +12,11 @@ namespace aeoss {
 namespace {
 
 /// Sums kernel taps over N consecutive outputs from the kernel's padded input lines
-/// (`rows[j]` is line y − ry + j, already extended at both ends); a fixed-size
-/// accumulator the compiler keeps in vector registers. Taps are added in the same
-/// order for every element, so the result does not depend on the block an element
-/// falls in or on the instruction set.
+/// (`rows[j]` is line y − ry + j, already extended at both ends). Each tap is one
+/// fused multiply-add, taps in the same order for every element, so the result does
+/// not depend on the block an element falls in or on the instruction set (std::fma is
+/// exactly rounded whether the machine has FMA or not; this portable path runs only
+/// where AVX2 and FMA are missing).
 template <int N>
 [[gnu::always_inline]] inline void direct_block(const float* const* rows, const Kernel& k, int x0, float* out) {
   float acc[N] = {};
@@ -24,7 +25,7 @@ template <int N>
     const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
     for (int i = 0; i < k.width; ++i) {
       const float wi = w[i];
-      for (int t = 0; t < N; ++t) acc[t] += wi * src[i + t];
+      for (int t = 0; t < N; ++t) acc[t] = std::fma(wi, src[i + t], acc[t]);
     }
   }
   std::copy(acc, acc + N, out + x0);
@@ -36,7 +37,7 @@ template <int N>
     for (int j = 0; j < k.height; ++j) {
       const float* src = rows[j] + x;
       const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
-      for (int i = 0; i < k.width; ++i) acc += w[i] * src[i];
+      for (int i = 0; i < k.width; ++i) acc = std::fma(w[i], src[i], acc);
     }
     out[x] = acc;
   }
@@ -49,8 +50,9 @@ void direct_line(const float* const* rows, const Kernel& k, int width, float* ou
   direct_tail(rows, k, x, width, out);
 }
 
-/// The same with AVX2: 32 outputs at a time in four registers, the same operations.
-__attribute__((target("avx2")))
+/// The same with AVX2 and FMA: 32 outputs at a time in four registers, the same
+/// fused multiply-adds (exactly rounded, so identical to std::fma on any machine).
+__attribute__((target("avx2,fma")))
 void direct_line_avx2(const float* const* rows, const Kernel& k, int width, float* out) {
   int x = 0;
   for (; x + 32 <= width; x += 32) {
@@ -60,10 +62,10 @@ void direct_line_avx2(const float* const* rows, const Kernel& k, int width, floa
       const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
       for (int i = 0; i < k.width; ++i) {
         const __m256 wi = _mm256_set1_ps(w[i]);
-        a0 = _mm256_add_ps(a0, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i)));
-        a1 = _mm256_add_ps(a1, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 8)));
-        a2 = _mm256_add_ps(a2, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 16)));
-        a3 = _mm256_add_ps(a3, _mm256_mul_ps(wi, _mm256_loadu_ps(src + i + 24)));
+        a0 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i), a0);
+        a1 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 8), a1);
+        a2 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 16), a2);
+        a3 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 24), a3);
       }
     }
     _mm256_storeu_ps(out + x, a0);
@@ -236,7 +238,7 @@ void LineConvolver::line(int y, float* out) {
     }
     rows_[static_cast<std::size_t>(j)] = dst;
   }
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   if (separable_)
     separable_line(rows_.data(), k_, in_.width, column_sums_.data(), out);
   else if (avx2)

@@ -154,7 +154,7 @@ TEST_CASE("every format is deterministic, decodes, and embeds the frame's record
   CHECK_THROWS_AS(run_render(bad), UsageError);
 }
 
-TEST_CASE("--resume renders only what is missing or invalid, and gives the same bytes", "[app][resume]") {
+TEST_CASE("resume renders only what is missing or invalid, and gives the same bytes", "[app][resume]") {
   const auto whole = run_render(render_options("resume-whole")).directory;
   RenderOptions o = render_options("resume");
   const auto dir = run_render(o).directory;
