@@ -251,3 +251,18 @@ TEST_CASE("video: an MP4 ffmpeg can read, and a clear error without ffmpeg", "[a
   REQUIRE(got);
   CHECK(std::atoi(buf) == 6);
 }
+
+TEST_CASE("automatic gain is the same for any split of the frame range", "[app][determinism][auto_gain]") {
+  RenderOptions whole = render_options("auto-whole"), part = render_options("auto-part");
+  whole.sets = part.sets = {"auto_gain=true", "auto_gain_window=4"};
+  whole.threads = 2;
+  part.threads = 1;
+  part.frames = "5,2";
+  const auto a = run_render(whole).directory, b = run_render(part).directory;
+  same_frames(a, b, {2, 5});
+  // The gain follows the scene: the frames differ from fixed-gain ones.
+  const auto fixed = run_render(render_options("auto-fixed")).directory;
+  CHECK(bytes(a / "frame_0005.png") != bytes(fixed / "frame_0005.png"));
+  std::ifstream in(a / "manifest.json");
+  CHECK(nlohmann::json::parse(in)["frames"][4]["sensor"]["auto_gain"]["window"] == 4);
+}
