@@ -4,11 +4,11 @@
 // noise, the eight-detector pattern) within 1.5x of that one filter. Both run on one
 // thread (cv::setNumThreads(1)): the renderer parallelizes over frames, not within one.
 #include <benchmark/benchmark.h>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
+#include <unistd.h>
 
 #include <filesystem>
-#include <unistd.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
@@ -71,14 +71,16 @@ void BM_sensor_noise(benchmark::State& state) {
   std::vector<float> line(static_cast<std::size_t>(tone.width));
   for (auto _ : state)
     for (int y = 0; y < tone.height; ++y) {
-      unit_noise(f.spec.seed, f.spec.frame, tone.index(0, y), tone.width, NoiseShape::gaussian, line.data());
+      unit_noise(f.spec.seed, f.spec.frame, tone.index(0, y), tone.width, NoiseShape::gaussian,
+                 line.data());
       benchmark::DoNotOptimize(line.data());
     }
 }
 
 void BM_output_write(benchmark::State& state, ImageFormat format) {
   const Fixture& f = fixture();
-  const auto dir = std::filesystem::temp_directory_path() / ("aeoss-bench-" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("aeoss-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / frame_file_name(1, 1, format);
   const std::string description = frame_record(f.spec, file.filename().string()).dump();
@@ -89,12 +91,28 @@ void BM_output_write(benchmark::State& state, ImageFormat format) {
 
 }  // namespace
 
-BENCHMARK(BM_sensor_frame4)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_sensor_filter2d)->Name("BM_sensor_filter2d/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_sensor_transfer)->Name("BM_sensor_transfer/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_sensor_noise)->Name("BM_sensor_noise/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_output_write, png, ImageFormat::png8)->Name("BM_output_png/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_output_write, png16, ImageFormat::png16)->Name("BM_output_png16/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_output_write, tiff, ImageFormat::tiff)->Name("BM_output_tiff/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_output_write, exr, ImageFormat::exr)->Name("BM_output_exr/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_sensor_frame4)
+    ->Name("BM_sensor/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_sensor_filter2d)
+    ->Name("BM_sensor_filter2d/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_sensor_transfer)
+    ->Name("BM_sensor_transfer/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_sensor_noise)
+    ->Name("BM_sensor_noise/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_output_write, png, ImageFormat::png8)
+    ->Name("BM_output_png/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_output_write, png16, ImageFormat::png16)
+    ->Name("BM_output_png16/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_output_write, tiff, ImageFormat::tiff)
+    ->Name("BM_output_tiff/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_output_write, exr, ImageFormat::exr)
+    ->Name("BM_output_exr/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

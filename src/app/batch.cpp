@@ -10,14 +10,16 @@
 
 namespace aeoss {
 
-SensorChoice::SensorChoice(const std::optional<std::string>& name, const std::vector<std::string>& sets)
+SensorChoice::SensorChoice(const std::optional<std::string>& name,
+                           const std::vector<std::string>& sets)
     : overrides(sets) {
   if (name) {
     SensorSettings s;
     if (!sensor_preset(*name, s)) {
       std::string names;
       for (auto n : sensor_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-      throw UsageError(fmt::format("--preset: unknown sensor preset \"{}\" (known: {})", *name, names));
+      throw UsageError(
+          fmt::format("--preset: unknown sensor preset \"{}\" (known: {})", *name, names));
     }
     preset = s;
   }
@@ -35,22 +37,28 @@ std::vector<int> auto_gain_frames(const std::vector<FrameSpec>& specs) {
   std::set<int> frames;
   for (const FrameSpec& s : specs)
     if (s.sensor.auto_gain.enabled)
-      for (int f = window_start(s.frame, s.sensor.auto_gain.window); f <= s.frame; ++f) frames.insert(f);
+      for (int f = window_start(s.frame, s.sensor.auto_gain.window); f <= s.frame; ++f)
+        frames.insert(f);
   return {frames.begin(), frames.end()};
 }
 
-std::optional<ToneRange> auto_gain_range(const FrameSpec& spec, const std::map<int, ToneHistogram>& histograms) {
+std::optional<ToneRange> auto_gain_range(const FrameSpec& spec,
+                                         const std::map<int, ToneHistogram>& histograms) {
   const AutoGain& a = spec.sensor.auto_gain;
   if (!a.enabled) return std::nullopt;
   std::vector<const ToneHistogram*> window;
-  for (int f = window_start(spec.frame, a.window); f <= spec.frame; ++f) window.push_back(&histograms.at(f));
+  for (int f = window_start(spec.frame, a.window); f <= spec.frame; ++f)
+    window.push_back(&histograms.at(f));
   return window_range(window, a.low_percent, a.high_percent);
 }
 
 std::string frame_description(const nlohmann::json& record) { return record.dump(); }
 
 Progress::Progress(std::size_t total, bool quiet)
-    : total_(total), show_(!quiet && isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : total_(total),
+      show_(!quiet && isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void Progress::frame_done() {
   const std::lock_guard lock(mutex_);
@@ -63,7 +71,8 @@ void Progress::frame_done() {
   const double rate = seconds > 0.0 ? static_cast<double>(done_) / seconds : 0.0;
   const double left = rate > 0.0 ? static_cast<double>(total_ - done_) / rate : 0.0;
   const auto l = static_cast<long>(left + 0.5);
-  fmt::print(stderr, "\r{:>6}/{} frames  {:6.1f} frames/s  {}:{:02d} left ", done_, total_, rate, l / 60, l % 60);
+  fmt::print(stderr, "\r{:>6}/{} frames  {:6.1f} frames/s  {}:{:02d} left ", done_, total_, rate,
+             l / 60, l % 60);
   std::fflush(stderr);
 }
 
@@ -72,8 +81,8 @@ void Progress::finish() {
   if (show_ && done_ > 0) fmt::print(stderr, "\n");
 }
 
-void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count, ImageFormat format,
-                    const std::map<int, nlohmann::json>& fresh) {
+void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
+                    ImageFormat format, const std::map<int, nlohmann::json>& fresh) {
   nlohmann::json frames = nlohmann::json::array();
   for (int f = 1; f <= frame_count; ++f) {
     if (auto it = fresh.find(f); it != fresh.end()) {

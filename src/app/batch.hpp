@@ -6,11 +6,10 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/frame_spec.hpp"
 #include "flight/sensor_reader.hpp"
@@ -37,7 +36,8 @@ struct SensorChoice {
 std::vector<int> auto_gain_frames(const std::vector<FrameSpec>& specs);
 /// The smoothed range for a frame with automatic gain, from the histograms of its
 /// window; nullopt when the frame has none.
-std::optional<ToneRange> auto_gain_range(const FrameSpec& spec, const std::map<int, ToneHistogram>& histograms);
+std::optional<ToneRange> auto_gain_range(const FrameSpec& spec,
+                                         const std::map<int, ToneHistogram>& histograms);
 
 /// The description embedded in a frame file: its manifest record from `frame_record`
 /// (nothing Frames 1–3 computed, so a frame from the tape embeds the same).
@@ -62,7 +62,7 @@ class Progress {
 /// sequence present in the folder, in frame order — `fresh` records for frames
 /// written by this run, the embedded record of every other frame file found (from an
 /// earlier run or another chunk of a split range).
-void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count, ImageFormat format,
-                    const std::map<int, nlohmann::json>& fresh);
+void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
+                    ImageFormat format, const std::map<int, nlohmann::json>& fresh);
 
 }  // namespace aeoss

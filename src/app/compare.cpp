@@ -1,11 +1,11 @@
 #include "app/compare.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "core/error.hpp"
@@ -14,10 +14,12 @@
 namespace aeoss {
 
 void setup_compare(CLI::App& app, CompareOptions& o) {
-  auto* cmd = app.add_subcommand("compare", "how discernible two frames or sequences are (RMSE, PSNR, SSIM, ...)");
+  auto* cmd = app.add_subcommand(
+      "compare", "how discernible two frames or sequences are (RMSE, PSNR, SSIM, ...)");
   cmd->add_option("a", o.a, "frame file or sequence folder")->required();
   cmd->add_option("b", o.b, "frame file or sequence folder")->required();
-  cmd->add_option("--threshold", o.threshold, "grey levels (of 255) a pixel must differ by to count (default 8)")
+  cmd->add_option("--threshold", o.threshold,
+                  "grey levels (of 255) a pixel must differ by to count (default 8)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", o.json, "print JSON");
 }
@@ -28,7 +30,8 @@ std::vector<std::string> frame_files(const std::filesystem::path& dir) {
   const std::regex name(R"(frame_\d+\.(png|tif|tiff|exr))");
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (std::regex_match(e.path().filename().string(), name)) names.push_back(e.path().filename().string());
+    if (std::regex_match(e.path().filename().string(), name))
+      names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -43,8 +46,8 @@ nlohmann::json to_json(const ImageDifference& d) {
 
 std::string line(const ImageDifference& d) {
   return fmt::format("rmse {:7.3f}  psnr {:>7}  ssim {:.5f}  max {:5.1f}  over {:.5f}", d.rmse,
-                     std::isfinite(d.psnr) ? fmt::format("{:.2f}", d.psnr) : "inf", d.ssim, d.max_difference,
-                     d.share_over_threshold);
+                     std::isfinite(d.psnr) ? fmt::format("{:.2f}", d.psnr) : "inf", d.ssim,
+                     d.max_difference, d.share_over_threshold);
 }
 
 }  // namespace
@@ -56,9 +59,11 @@ CompareSummary run_compare(const CompareOptions& o) {
   const bool sequences = std::filesystem::is_directory(o.a) && std::filesystem::is_directory(o.b);
   if (sequences) {
     const auto names = frame_files(o.a);
-    if (names.empty()) throw InputError({o.a.string()}, "", "no frame files (frame_NNNN.png|tif|exr)");
+    if (names.empty())
+      throw InputError({o.a.string()}, "", "no frame files (frame_NNNN.png|tif|exr)");
     for (const auto& n : names) {
-      if (!std::filesystem::exists(o.b / n)) throw InputError({(o.b / n).string()}, "", "frame missing from the second sequence");
+      if (!std::filesystem::exists(o.b / n))
+        throw InputError({(o.b / n).string()}, "", "frame missing from the second sequence");
       pairs.emplace_back(o.a / n, o.b / n);
     }
   } else if (std::filesystem::is_directory(o.a) || std::filesystem::is_directory(o.b)) {
@@ -86,17 +91,22 @@ CompareSummary run_compare(const CompareOptions& o) {
   s.overall.rmse /= n;
   s.overall.share_over_threshold /= n;
   if (o.json) {
-    nlohmann::json j = {{"a", o.a.string()}, {"b", o.b.string()}, {"threshold", o.threshold}, {"summary", to_json(s.overall)}};
+    nlohmann::json j = {{"a", o.a.string()},
+                        {"b", o.b.string()},
+                        {"threshold", o.threshold},
+                        {"summary", to_json(s.overall)}};
     if (sequences) {
       j["frames"] = nlohmann::json::array();
-      for (const auto& f : s.frames) j["frames"].push_back({{"file", f.name}, {"difference", to_json(f.difference)}});
+      for (const auto& f : s.frames)
+        j["frames"].push_back({{"file", f.name}, {"difference", to_json(f.difference)}});
     }
     fmt::print("{}\n", j.dump(2));
   } else {
     if (sequences)
       for (const auto& f : s.frames) fmt::print("{}  {}\n", f.name, line(f.difference));
-    fmt::print("{}{}  (threshold {} levels)\n", sequences ? fmt::format("{} frames: ", s.frames.size()) : "",
-               line(s.overall), o.threshold);
+    fmt::print("{}{}  (threshold {} levels)\n",
+               sequences ? fmt::format("{} frames: ", s.frames.size()) : "", line(s.overall),
+               o.threshold);
   }
   return s;
 }

@@ -1,10 +1,10 @@
 #include "app/render.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <memory>
 
@@ -19,19 +19,25 @@
 namespace aeoss {
 
 void setup_render(CLI::App& app, RenderOptions& o) {
-  auto* cmd = app.add_subcommand("render", "render every frame of a flight path into OUT/<sequence>/");
+  auto* cmd =
+      app.add_subcommand("render", "render every frame of a flight path into OUT/<sequence>/");
   cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
   cmd->add_option("--out", o.out, "output folder (default: out)");
-  cmd->add_option("--frames", o.frames, "frames to render: 1-100, 1-100x5, 7,9,20-30 (default: all)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", o.frames,
+                  "frames to render: 1-100, 1-100x5, 7,9,20-30 (default: all)");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)");
-  cmd->add_option("--preset", o.preset, "sensor preset replacing the flight path's: visual, flir, llltv");
+  cmd->add_option("--preset", o.preset,
+                  "sensor preset replacing the flight path's: visual, flir, llltv");
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
   cmd->add_option("--format", o.format, "frame format: png, png16, tiff, exr (default: png)");
   cmd->add_flag("--tape", o.tape, "also write each frame before Frame 4 as OpenEXR into tape/");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
-  cmd->add_flag("--count-frames", o.count_frames, "print the number of frames selected and write nothing");
-  cmd->add_flag("--crosscheck", o.crosscheck, "cast one Embree ray per element and report face-id agreement");
+  cmd->add_flag("--count-frames", o.count_frames,
+                "print the number of frames selected and write nothing");
+  cmd->add_flag("--crosscheck", o.crosscheck,
+                "cast one Embree ray per element and report face-id agreement");
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -62,7 +68,8 @@ RenderSummary run_render(const RenderOptions& o) {
   const auto started = clock::now();
   // Read and check everything before anything is written.
   const std::optional<ImageFormat> format = parse_image_format(o.format);
-  if (!format) throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
+  if (!format)
+    throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
   const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
@@ -80,7 +87,8 @@ RenderSummary run_render(const RenderOptions& o) {
   for (int f : selected) {
     specs.push_back(frame_spec(path, env, f));
     if (o.seed) specs.back().seed = *o.seed;
-    specs.back().sensor = choice.settings_for(specs.back().sensor, specs.back(), o.flightpath.string());
+    specs.back().sensor =
+        choice.settings_for(specs.back().sensor, specs.back(), o.flightpath.string());
   }
 
   RenderSummary summary;
@@ -93,11 +101,12 @@ RenderSummary run_render(const RenderOptions& o) {
   for (std::size_t i = 0; i < n; ++i) {
     summary.files[i] = frame_file_name(specs[i].frame, path.frame_count, *format);
     records[i] = frame_record(specs[i], summary.files[i]);
-    const bool done = o.resume &&
-                      frame_is_valid(summary.directory / summary.files[i], specs[i].camera.width,
-                                     specs[i].camera.height, frame_description(records[i])) &&
-                      (!o.tape || std::filesystem::exists(summary.directory / "tape" /
-                                                          tape_file_name(specs[i].frame, path.frame_count)));
+    const bool done =
+        o.resume &&
+        frame_is_valid(summary.directory / summary.files[i], specs[i].camera.width,
+                       specs[i].camera.height, frame_description(records[i])) &&
+        (!o.tape || std::filesystem::exists(summary.directory / "tape" /
+                                            tape_file_name(specs[i].frame, path.frame_count)));
     if (!done) todo.push_back(i);
   }
   std::unique_ptr<RayCaster> caster;
@@ -105,14 +114,17 @@ RenderSummary run_render(const RenderOptions& o) {
 
   std::error_code ec;
   std::filesystem::create_directories(summary.directory / (o.tape ? "tape" : ""), ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  if (ec)
+    throw OutputError(
+        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
   std::vector<FrameSpec> pending;
   for (std::size_t i : todo) pending.push_back(specs[i]);
-  const std::map<int, ToneHistogram> histograms = tone_histograms(path, env, auto_gain_frames(pending));
+  const std::map<int, ToneHistogram> histograms =
+      tone_histograms(path, env, auto_gain_frames(pending));
 
   Progress progress(todo.size(), o.quiet);
   tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t t) {
@@ -121,10 +133,14 @@ RenderSummary run_render(const RenderOptions& o) {
     const RenderedFrame frame = render_frame(env, spec, auto_gain_range(spec, histograms));
     nlohmann::json& record = records[i];
     const auto written = clock::now();
-    write_frame(summary.directory / summary.files[i], frame.display, *format, frame_description(record));
+    write_frame(summary.directory / summary.files[i], frame.display, *format,
+                frame_description(record));
     if (o.tape)
       write_tape_frame(summary.directory / "tape" / tape_file_name(spec.frame, path.frame_count),
-                       {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone, frame.tones.depth,
+                       {spec,
+                        {path.name, path.frame_count, path.fps},
+                        frame.tones.tone,
+                        frame.tones.depth,
                         frame.tones.face});
     record["faces"] = {{"total", frame.stats.faces},
                        {"kept", frame.stats.kept},
@@ -162,7 +178,8 @@ RenderSummary run_render(const RenderOptions& o) {
   if (!o.quiet) {
     if (caster) {
       for (std::size_t i : todo)
-        fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", specs[i].frame, summary.agreement[i]);
+        fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", specs[i].frame,
+                   summary.agreement[i]);
       double worst = 1.0;
       for (std::size_t i : todo) worst = std::min(worst, summary.agreement[i]);
       fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, todo.size());

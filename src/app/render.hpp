@@ -53,9 +53,9 @@ struct RenderOptions {
 
 struct RenderSummary {
   std::filesystem::path directory;
-  std::vector<std::string> files;   ///< every selected frame's file name
-  std::vector<int> rendered;        ///< frames rendered by this run (not skipped by --resume)
-  std::vector<double> agreement;    ///< per selected frame, when cross-checked (skipped: 0)
+  std::vector<std::string> files;  ///< every selected frame's file name
+  std::vector<int> rendered;       ///< frames rendered by this run (not skipped by --resume)
+  std::vector<double> agreement;   ///< per selected frame, when cross-checked (skipped: 0)
 };
 
 void setup_render(CLI::App& app, RenderOptions& options);

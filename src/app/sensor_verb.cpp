@@ -1,10 +1,10 @@
 #include "app/sensor_verb.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <map>
 #include <regex>
@@ -18,13 +18,19 @@
 namespace aeoss {
 
 void setup_sensor(CLI::App& app, SensorOptions& o) {
-  auto* cmd = app.add_subcommand("sensor", "re-run Frame 4 only, on a tape, with other sensor settings");
-  cmd->add_option("tape", o.tape, "tape folder (OUT/<sequence>/tape, or OUT/<sequence>)")->required();
+  auto* cmd =
+      app.add_subcommand("sensor", "re-run Frame 4 only, on a tape, with other sensor settings");
+  cmd->add_option("tape", o.tape, "tape folder (OUT/<sequence>/tape, or OUT/<sequence>)")
+      ->required();
   cmd->add_option("--out", o.out, "output folder (default: out)");
-  cmd->add_option("--name", o.name, "sequence name to write (default: <sequence>-<preset> or <sequence>-sensor)");
-  cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: every frame on the tape)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--preset", o.preset, "sensor preset replacing the recorded settings: visual, flir, llltv");
+  cmd->add_option("--name", o.name,
+                  "sequence name to write (default: <sequence>-<preset> or <sequence>-sensor)");
+  cmd->add_option("--frames", o.frames,
+                  "frames: 1-100, 1-100x5, 7,9,20-30 (default: every frame on the tape)");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--preset", o.preset,
+                  "sensor preset replacing the recorded settings: visual, flir, llltv");
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
   cmd->add_option("--format", o.format, "frame format: png, png16, tiff, exr (default: png)");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
@@ -34,13 +40,15 @@ void setup_sensor(CLI::App& app, SensorOptions& o) {
 SensorSummary run_sensor(const SensorOptions& o) {
   const auto started = std::chrono::steady_clock::now();
   const std::optional<ImageFormat> format = parse_image_format(o.format);
-  if (!format) throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
+  if (!format)
+    throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
   const SensorChoice choice(o.preset, o.sets);
 
   // The tape's frames, by number, from their headers.
   std::filesystem::path dir = o.tape;
   if (std::filesystem::is_directory(dir / "tape")) dir /= "tape";
-  if (!std::filesystem::is_directory(dir)) throw InputError({o.tape.string()}, "", "no such tape folder");
+  if (!std::filesystem::is_directory(dir))
+    throw InputError({o.tape.string()}, "", "no such tape folder");
   std::map<int, std::filesystem::path> files;
   const std::regex name(R"(frame_(\d+)\.exr)");
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -48,7 +56,8 @@ SensorSummary run_sensor(const SensorOptions& o) {
     const std::string file = e.path().filename().string();
     if (std::regex_match(file, m, name)) files.emplace(std::stoi(m[1].str()), e.path());
   }
-  if (files.empty()) throw InputError({dir.string()}, "", "no tape frames (frame_NNNN.exr) in this folder");
+  if (files.empty())
+    throw InputError({dir.string()}, "", "no tape frames (frame_NNNN.exr) in this folder");
   const TapeFrame first = read_tape_frame(files.begin()->second, false);
   const TapeSequence sequence = first.sequence;
 
@@ -62,19 +71,24 @@ SensorSummary run_sensor(const SensorOptions& o) {
       throw InputError({"--frames"}, o.frames, e.what());
     }
     for (int f : selected)
-      if (!files.count(f)) throw InputError({"--frames"}, o.frames, fmt::format("frame {} is not on the tape {}", f, dir.string()));
+      if (!files.count(f))
+        throw InputError({"--frames"}, o.frames,
+                         fmt::format("frame {} is not on the tape {}", f, dir.string()));
   }
   std::vector<FrameSpec> specs;
   for (int f : selected) {
     specs.push_back(read_tape_frame(files.at(f), false).spec);
-    specs.back().sensor = choice.settings_for(specs.back().sensor, specs.back(), files.at(f).string());
+    specs.back().sensor =
+        choice.settings_for(specs.back().sensor, specs.back(), files.at(f).string());
   }
   for (int f : auto_gain_frames(specs))
     if (!files.count(f))
-      throw InputError({dir.string()}, "auto_gain", fmt::format("automatic gain needs frame {} on the tape", f));
+      throw InputError({dir.string()}, "auto_gain",
+                       fmt::format("automatic gain needs frame {} on the tape", f));
 
   SensorSummary summary;
-  summary.directory = o.out / o.name.value_or(sequence.name + "-" + (o.preset ? choice.preset->preset : "sensor"));
+  summary.directory =
+      o.out / o.name.value_or(sequence.name + "-" + (o.preset ? choice.preset->preset : "sensor"));
   const std::size_t n = specs.size();
   summary.files.resize(n);
   std::vector<nlohmann::json> records(n);
@@ -88,7 +102,9 @@ SensorSummary run_sensor(const SensorOptions& o) {
   }
   std::error_code ec;
   std::filesystem::create_directories(summary.directory, ec);
-  if (ec) throw OutputError(fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  if (ec)
+    throw OutputError(
+        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
@@ -111,8 +127,10 @@ SensorSummary run_sensor(const SensorOptions& o) {
     SensorFrame sensor = sensor_frame(spec);
     sensor.auto_range = auto_gain_range(spec, histograms);
     const DisplayImage display = run_frame4(frame.tone, spec.sensor, sensor);
-    const double sensor_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    write_frame(summary.directory / summary.files[i], display, *format, frame_description(records[i]));
+    const double sensor_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    write_frame(summary.directory / summary.files[i], display, *format,
+                frame_description(records[i]));
     records[i]["timings_ms"] = {{"sensor", sensor_ms}};
     progress.frame_done();
   });
@@ -123,12 +141,14 @@ SensorSummary run_sensor(const SensorOptions& o) {
     fresh.emplace(specs[i].frame, records[i]);
     summary.rendered.push_back(specs[i].frame);
   }
-  write_manifest(summary.directory, {{"sequence", summary.directory.filename().string()},
-                                     {"tape", dir.string()},
-                                     {"fps", sequence.fps}},
+  write_manifest(summary.directory,
+                 {{"sequence", summary.directory.filename().string()},
+                  {"tape", dir.string()},
+                  {"fps", sequence.fps}},
                  sequence.frame_count, *format, fresh);
   if (!o.quiet) {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     fmt::print("sensor: {} frames from the tape in {:.1f} s: {}/{}\n", todo.size(), seconds,
                summary.directory.string(), frame_file_pattern(sequence.frame_count, *format));
   }

@@ -1,13 +1,13 @@
 #include "app/video.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 
@@ -15,7 +15,8 @@ namespace aeoss {
 
 void setup_video(CLI::App& app, VideoOptions& o) {
   auto* cmd = app.add_subcommand("video", "assemble a sequence's frames into a video with ffmpeg");
-  cmd->add_option("sequence", o.sequence, "sequence folder (OUT/<sequence>, with manifest.json)")->required();
+  cmd->add_option("sequence", o.sequence, "sequence folder (OUT/<sequence>, with manifest.json)")
+      ->required();
   cmd->add_option("--output", o.output, "MP4 file (default: <sequence folder>/<sequence>.mp4)");
   cmd->add_flag("--ffv1", o.ffv1, "also write a lossless FFV1 video (.mkv)");
   cmd->add_option("--ffmpeg", o.ffmpeg, "ffmpeg program (default: ffmpeg on PATH)");
@@ -29,7 +30,8 @@ std::filesystem::path find_program(const std::string& name) {
   std::size_t start = 0;
   while (start <= dirs.size()) {
     const std::size_t colon = std::min(dirs.find(':', start), dirs.size());
-    const std::filesystem::path candidate = std::filesystem::path(dirs.substr(start, colon - start)) / name;
+    const std::filesystem::path candidate =
+        std::filesystem::path(dirs.substr(start, colon - start)) / name;
     if (colon > start && access(candidate.c_str(), X_OK) == 0) return candidate;
     start = colon + 1;
   }
@@ -66,50 +68,68 @@ std::vector<std::filesystem::path> run_video(const VideoOptions& o) {
   if (!in) throw InputError({manifest_file.string()}, "", "cannot open the sequence's manifest");
   const auto m = nlohmann::json::parse(in, nullptr, false);
   if (m.is_discarded() || !m.contains("fps") || !m.contains("pattern") || !m.contains("frames"))
-    throw InputError({manifest_file.string()}, "", "not a sequence manifest (needs fps, pattern, frames)");
+    throw InputError({manifest_file.string()}, "",
+                     "not a sequence manifest (needs fps, pattern, frames)");
   const double fps = m["fps"].get<double>();
   const std::string pattern = m["pattern"].get<std::string>();
   const std::string name = m.value("sequence", o.sequence.filename().string());
   std::vector<int> frames;
   for (const auto& f : m["frames"]) frames.push_back(f["frame"].get<int>());
-  if (frames.empty()) throw InputError({manifest_file.string()}, "frames", "the sequence has no frames");
+  if (frames.empty())
+    throw InputError({manifest_file.string()}, "frames", "the sequence has no frames");
   for (std::size_t i = 1; i < frames.size(); ++i)
     if (frames[i] != frames[i - 1] + 1)
-      throw InputError({manifest_file.string()}, "frames",
-                       fmt::format("frames are not contiguous (frame {} follows {}); render the missing ones first",
-                                   frames[i], frames[i - 1]));
+      throw InputError(
+          {manifest_file.string()}, "frames",
+          fmt::format(
+              "frames are not contiguous (frame {} follows {}); render the missing ones first",
+              frames[i], frames[i - 1]));
   const std::filesystem::path ffmpeg = find_program(o.ffmpeg);
   if (ffmpeg.empty())
-    throw OutputError(fmt::format("{}: ffmpeg not found (install it, e.g. apt-get install ffmpeg, or pass --ffmpeg PATH)",
-                                  o.ffmpeg));
+    throw OutputError(fmt::format(
+        "{}: ffmpeg not found (install it, e.g. apt-get install ffmpeg, or pass --ffmpeg PATH)",
+        o.ffmpeg));
 
   struct Job {
     std::filesystem::path file;
     std::vector<std::string> codec;
   };
-  std::vector<Job> jobs{{o.output.empty() ? o.sequence / (name + ".mp4") : o.output,
-                         {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "16", "-movflags", "+faststart"}}};
+  std::vector<Job> jobs{
+      {o.output.empty() ? o.sequence / (name + ".mp4") : o.output,
+       {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "16", "-movflags", "+faststart"}}};
   if (o.ffv1) {
     auto mkv = jobs[0].file;
     jobs.push_back({mkv.replace_extension(".mkv"), {"-c:v", "ffv1", "-level", "3"}});
   }
   std::vector<std::filesystem::path> written;
   for (const Job& job : jobs) {
-    const auto tmp = job.file.parent_path() / ("." + job.file.stem().string() + ".tmp" + job.file.extension().string());
-    std::vector<std::string> args{ffmpeg.string(), "-y", "-loglevel", "error", "-framerate", fmt::format("{}", fps),
-                                  "-start_number", std::to_string(frames.front()), "-i", (o.sequence / pattern).string(),
-                                  "-frames:v", std::to_string(frames.size())};
+    const auto tmp = job.file.parent_path() /
+                     ("." + job.file.stem().string() + ".tmp" + job.file.extension().string());
+    std::vector<std::string> args{ffmpeg.string(),
+                                  "-y",
+                                  "-loglevel",
+                                  "error",
+                                  "-framerate",
+                                  fmt::format("{}", fps),
+                                  "-start_number",
+                                  std::to_string(frames.front()),
+                                  "-i",
+                                  (o.sequence / pattern).string(),
+                                  "-frames:v",
+                                  std::to_string(frames.size())};
     args.insert(args.end(), job.codec.begin(), job.codec.end());
     args.push_back(tmp.string());
     const int status = run_program(args, o.quiet);
     std::error_code ec;
     if (status != 0) {
       std::filesystem::remove(tmp, ec);
-      throw OutputError(fmt::format("{}: ffmpeg failed (exit status {})", job.file.string(), status));
+      throw OutputError(
+          fmt::format("{}: ffmpeg failed (exit status {})", job.file.string(), status));
     }
     std::filesystem::rename(tmp, job.file, ec);
     if (ec) throw OutputError(fmt::format("{}: cannot write: {}", job.file.string(), ec.message()));
-    if (!o.quiet) fmt::print("video: {} ({} frames at {} fps)\n", job.file.string(), frames.size(), fps);
+    if (!o.quiet)
+      fmt::print("video: {} ({} frames at {} fps)\n", job.file.string(), frames.size(), fps);
     written.push_back(job.file);
   }
   return written;

@@ -29,7 +29,10 @@ Enum read_choice(const TomlTable& t, std::string_view key, Enum fallback,
 
 void read_kernel(const TomlTable& k, TransferFunction& tf) {
   const int forms = int{k.has("weights")} + int{k.has("gaussian")} + int{k.has("uniform")};
-  if (forms != 1) k.fail("", "a kernel is one of { width, height, weights }, { gaussian = [across, down] } or { uniform = [width, height] }");
+  if (forms != 1)
+    k.fail("",
+           "a kernel is one of { width, height, weights }, { gaussian = [across, down] } or { "
+           "uniform = [width, height] }");
   constexpr Range side{1.0, static_cast<double>(max_kernel_side)};
   TransferFunction t;
   if (k.has("weights")) {
@@ -40,15 +43,18 @@ void read_kernel(const TomlTable& k, TransferFunction& tf) {
     if (t.height % 2 == 0) k.fail("height", "kernel height must be odd");
     t.weights = k.number_array("weights");
     if (t.weights.size() != static_cast<std::size_t>(t.width * t.height))
-      k.fail("weights", "has " + std::to_string(t.weights.size()) + " weights, expected width × height = " +
-                            std::to_string(t.width * t.height));
+      k.fail("weights",
+             "has " + std::to_string(t.weights.size()) +
+                 " weights, expected width × height = " + std::to_string(t.width * t.height));
     double sum = 0.0;
     for (double w : t.weights) sum += w;
-    if (!(sum > 0.0)) k.fail("weights", "the weights must have a positive sum (they are normalized by it)");
+    if (!(sum > 0.0))
+      k.fail("weights", "the weights must have a positive sum (they are normalized by it)");
   } else if (k.has("gaussian")) {
     t.kind = KernelKind::gaussian;
     const std::vector<double> size = k.number_array("gaussian", positive);
-    if (size.size() != 2) k.fail("gaussian", "expected [across, down] arcminutes of significant return");
+    if (size.size() != 2)
+      k.fail("gaussian", "expected [across, down] arcminutes of significant return");
     t.gaussian_width_arcmin = size[0];
     t.gaussian_height_arcmin = size[1];
   } else {
@@ -56,7 +62,8 @@ void read_kernel(const TomlTable& k, TransferFunction& tf) {
     const std::vector<double> size = k.number_array("uniform", side);
     if (size.size() != 2) k.fail("uniform", "expected [width, height] in elements");
     for (double v : size)
-      if (v != std::floor(v) || static_cast<int>(v) % 2 == 0) k.fail("uniform", "width and height must be odd integers");
+      if (v != std::floor(v) || static_cast<int>(v) % 2 == 0)
+        k.fail("uniform", "width and height must be odd integers");
     t.width = static_cast<int>(size[0]);
     t.height = static_cast<int>(size[1]);
   }
@@ -84,15 +91,19 @@ void apply_sensor_table(const TomlTable& t, SensorSettings& s) {
   if (t.has("sensitivity")) s.line_gains = read_gains(t, "sensitivity");
   if (t.has("column_sensitivity")) s.column_gains = read_gains(t, "column_sensitivity");
   s.noise_percent = t.number_or("noise", s.noise_percent, non_negative);
-  s.noise_model = read_choice(t, "noise_model", s.noise_model, {NoiseModel::additive, NoiseModel::signal_dependent});
-  s.noise_shape = read_choice(t, "noise_shape", s.noise_shape, {NoiseShape::gaussian, NoiseShape::uniform});
+  s.noise_model = read_choice(t, "noise_model", s.noise_model,
+                              {NoiseModel::additive, NoiseModel::signal_dependent});
+  s.noise_shape =
+      read_choice(t, "noise_shape", s.noise_shape, {NoiseShape::gaussian, NoiseShape::uniform});
   s.gain = t.number_or("gain", s.gain);
   s.brightness = t.number_or("brightness", s.brightness);
   s.auto_gain.enabled = t.boolean_or("auto_gain", s.auto_gain.enabled);
-  s.auto_gain.window = static_cast<int>(t.integer_or("auto_gain_window", s.auto_gain.window, {1.0, 100000.0}));
+  s.auto_gain.window =
+      static_cast<int>(t.integer_or("auto_gain_window", s.auto_gain.window, {1.0, 100000.0}));
   if (t.has("auto_gain_percentiles")) {
     const std::vector<double> p = t.number_array("auto_gain_percentiles", {0.0, 100.0});
-    if (p.size() != 2 || !(p[0] < p[1])) t.fail("auto_gain_percentiles", "expected [low, high] with low < high");
+    if (p.size() != 2 || !(p[0] < p[1]))
+      t.fail("auto_gain_percentiles", "expected [low, high] with low < high");
     s.auto_gain.low_percent = p[0];
     s.auto_gain.high_percent = p[1];
   }
@@ -104,7 +115,8 @@ namespace {
 SensorSettings read_base(const TomlTable& t) {
   SensorSettings s;
   const std::string preset = t.string("preset");
-  if (!sensor_preset(preset, s)) t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + known_presets() + ")");
+  if (!sensor_preset(preset, s))
+    t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + known_presets() + ")");
   apply_sensor_table(t, s);
   check(t, s);
   return s;
@@ -124,8 +136,10 @@ SensorSchedule read_sensor_schedule(const TomlTable& root) {
   double last = 0.0;
   for (const TomlTable& k : t.tables("key")) {
     SensorKey key{k.number("time", positive), *before};
-    if (key.time <= last) k.fail("time", "key times must increase (and be after 0, the table's own time)");
-    if (k.has("preset")) k.fail("preset", "a key changes settings; the preset is chosen once, in [sensor]");
+    if (key.time <= last)
+      k.fail("time", "key times must increase (and be after 0, the table's own time)");
+    if (k.has("preset"))
+      k.fail("preset", "a key changes settings; the preset is chosen once, in [sensor]");
     apply_sensor_table(k, key.settings);
     check(k, key.settings);
     k.finish();
@@ -154,8 +168,10 @@ SensorSettings sensor_at(const SensorSchedule& schedule, double time) {
   s.auto_gain.low_percent = lerp(a.auto_gain.low_percent, b.auto_gain.low_percent, f);
   s.auto_gain.high_percent = lerp(a.auto_gain.high_percent, b.auto_gain.high_percent, f);
   if (a.transfer.kind == KernelKind::gaussian && b.transfer.kind == KernelKind::gaussian) {
-    s.transfer.gaussian_width_arcmin = lerp(a.transfer.gaussian_width_arcmin, b.transfer.gaussian_width_arcmin, f);
-    s.transfer.gaussian_height_arcmin = lerp(a.transfer.gaussian_height_arcmin, b.transfer.gaussian_height_arcmin, f);
+    s.transfer.gaussian_width_arcmin =
+        lerp(a.transfer.gaussian_width_arcmin, b.transfer.gaussian_width_arcmin, f);
+    s.transfer.gaussian_height_arcmin =
+        lerp(a.transfer.gaussian_height_arcmin, b.transfer.gaussian_height_arcmin, f);
   }
   return s;
 }

@@ -46,8 +46,8 @@ struct SensorKey {
 
 /// Frame 4's settings over a sequence's time.
 struct SensorSchedule {
-  SensorSettings base;           ///< the preset with the table's overrides, at time 0
-  std::vector<SensorKey> keys;   ///< later keys, times increasing
+  SensorSettings base;          ///< the preset with the table's overrides, at time 0
+  std::vector<SensorKey> keys;  ///< later keys, times increasing
 };
 
 /// Reads and validates a `[sensor]`-style table without keys; throws `InputError`

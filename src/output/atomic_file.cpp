@@ -1,10 +1,10 @@
 #include "output/atomic_file.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <system_error>
-#include <unistd.h>
 
 #include "core/error.hpp"
 
@@ -15,8 +15,8 @@ namespace {
 /// `ffmpeg -i frame_%04d.png` never picks it up.
 std::filesystem::path temporary_beside(const std::filesystem::path& file) {
   static std::atomic<unsigned> counter{0};
-  return file.parent_path() / fmt::format(".{}.{}-{}.tmp{}", file.stem().string(), getpid(), counter++,
-                                          file.extension().string());
+  return file.parent_path() / fmt::format(".{}.{}-{}.tmp{}", file.stem().string(), getpid(),
+                                          counter++, file.extension().string());
 }
 }  // namespace
 

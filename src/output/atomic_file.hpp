@@ -10,7 +10,8 @@
 
 namespace aeoss {
 
-void write_atomically(const std::filesystem::path& file,
-                      const std::function<std::string(const std::filesystem::path& temporary)>& write);
+void write_atomically(
+    const std::filesystem::path& file,
+    const std::function<std::string(const std::filesystem::path& temporary)>& write);
 
 }  // namespace aeoss

@@ -2,11 +2,11 @@
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <fstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "output/atomic_file.hpp"
 
@@ -14,7 +14,9 @@ namespace aeoss {
 
 namespace {
 
-int digits(int frame_count) { return std::max(4, static_cast<int>(std::to_string(frame_count).size())); }
+int digits(int frame_count) {
+  return std::max(4, static_cast<int>(std::to_string(frame_count).size()));
+}
 
 using json = nlohmann::json;
 
@@ -36,10 +38,14 @@ std::optional<ImageFormat> parse_image_format(std::string_view name) {
 
 std::string_view to_string(ImageFormat f) {
   switch (f) {
-    case ImageFormat::png8: return "png";
-    case ImageFormat::png16: return "png16";
-    case ImageFormat::tiff: return "tiff";
-    case ImageFormat::exr: return "exr";
+    case ImageFormat::png8:
+      return "png";
+    case ImageFormat::png16:
+      return "png16";
+    case ImageFormat::tiff:
+      return "tiff";
+    case ImageFormat::exr:
+      return "exr";
   }
   return "?";
 }
@@ -47,9 +53,12 @@ std::string_view to_string(ImageFormat f) {
 std::string_view extension(ImageFormat f) {
   switch (f) {
     case ImageFormat::png8:
-    case ImageFormat::png16: return ".png";
-    case ImageFormat::tiff: return ".tif";
-    case ImageFormat::exr: return ".exr";
+    case ImageFormat::png16:
+      return ".png";
+    case ImageFormat::tiff:
+      return ".tif";
+    case ImageFormat::exr:
+      return ".exr";
   }
   return "";
 }
@@ -87,7 +96,8 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
       type = OIIO::TypeDesc::FLOAT;
       f32.resize(image.levels.size());
       const auto top = static_cast<float>((1u << image.bits) - 1u);
-      for (std::size_t i = 0; i < f32.size(); ++i) f32[i] = static_cast<float>(image.levels.pixels[i]) / top;
+      for (std::size_t i = 0; i < f32.size(); ++i)
+        f32[i] = static_cast<float>(image.levels.pixels[i]) / top;
       data = f32.data();
       break;
     }
@@ -128,7 +138,8 @@ std::string read_description(const std::filesystem::path& file) {
   return in->spec().get_string_attribute("ImageDescription");
 }
 
-bool frame_is_valid(const std::filesystem::path& file, int width, int height, const std::string& description) {
+bool frame_is_valid(const std::filesystem::path& file, int width, int height,
+                    const std::string& description) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return false;
   auto in = OIIO::ImageInput::open(file.string());
@@ -187,7 +198,8 @@ SensorSettings sensor_from_json(const json& j) {
   SensorSettings z;
   z.preset = j.at("preset").get<std::string>();
   const json& k = j.at("kernel");
-  z.transfer.kind = enum_from(k.at("kind"), {KernelKind::weights, KernelKind::gaussian, KernelKind::uniform});
+  z.transfer.kind =
+      enum_from(k.at("kind"), {KernelKind::weights, KernelKind::gaussian, KernelKind::uniform});
   if (z.transfer.kind == KernelKind::gaussian) {
     z.transfer.gaussian_width_arcmin = k.at("gaussian_arcmin").at(0).get<double>();
     z.transfer.gaussian_height_arcmin = k.at("gaussian_arcmin").at(1).get<double>();
@@ -195,11 +207,13 @@ SensorSettings sensor_from_json(const json& j) {
     z.transfer.width = k.at("width").get<int>();
     z.transfer.height = k.at("height").get<int>();
   }
-  if (z.transfer.kind == KernelKind::weights) z.transfer.weights = k.at("weights").get<std::vector<double>>();
+  if (z.transfer.kind == KernelKind::weights)
+    z.transfer.weights = k.at("weights").get<std::vector<double>>();
   z.line_gains = j.at("sensitivity").get<std::vector<double>>();
   z.column_gains = j.at("column_sensitivity").get<std::vector<double>>();
   z.noise_percent = j.at("noise_percent").get<double>();
-  z.noise_model = enum_from(j.at("noise_model"), {NoiseModel::additive, NoiseModel::signal_dependent});
+  z.noise_model =
+      enum_from(j.at("noise_model"), {NoiseModel::additive, NoiseModel::signal_dependent});
   z.noise_shape = enum_from(j.at("noise_shape"), {NoiseShape::gaussian, NoiseShape::uniform});
   z.gain = j.at("gain").get<double>();
   z.brightness = j.at("brightness").get<double>();
@@ -246,10 +260,12 @@ FrameSpec frame_spec_from_json(const json& j) {
   const json& g = j.at("geodetic");
   s.geodetic = {g.at(0).get<double>(), g.at(1).get<double>(), g.at(2).get<double>()};
   const json& c = j.at("camera");
-  for (int i = 0; i < 3; ++i) s.camera.position[i] = c.at("position").at(static_cast<std::size_t>(i)).get<double>();
+  for (int i = 0; i < 3; ++i)
+    s.camera.position[i] = c.at("position").at(static_cast<std::size_t>(i)).get<double>();
   for (int col = 0; col < 3; ++col)
     for (int row = 0; row < 3; ++row)
-      s.camera.axes[col][row] = c.at("axes").at(static_cast<std::size_t>(col * 3 + row)).get<double>();
+      s.camera.axes[col][row] =
+          c.at("axes").at(static_cast<std::size_t>(col * 3 + row)).get<double>();
   s.camera.tan_half_h = c.at("tan_half").at(0).get<double>();
   s.camera.tan_half_v = c.at("tan_half").at(1).get<double>();
   s.camera.width = c.at("resolution").at(0).get<int>();
@@ -260,7 +276,8 @@ FrameSpec frame_spec_from_json(const json& j) {
   const json& k = j.at("conditions");
   s.conditions.day_night = k.at("day_night").get<double>();
   for (int i = 0; i < 3; ++i)
-    s.conditions.illumination[i] = k.at("illumination").at(static_cast<std::size_t>(i)).get<double>();
+    s.conditions.illumination[i] =
+        k.at("illumination").at(static_cast<std::size_t>(i)).get<double>();
   s.conditions.illumination_strength = k.at("illumination_strength").get<double>();
   s.conditions.fog = {k.at("fog").at(0).get<double>(), k.at("fog").at(1).get<double>()};
   s.conditions.sky_tone = k.at("sky").get<double>();

@@ -11,12 +11,11 @@
 /// as JSON in the image's `ImageDescription`; the record holds nothing that changes
 /// from run to run (no timings), so the bytes are the same for any run.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/frame_spec.hpp"
 #include "sensor/sensor.hpp"
@@ -48,7 +47,8 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
 /// True when `file` decodes completely as a width × height single-channel image whose
 /// embedded description equals `description` (so a frame from other settings, a
 /// truncated file or a different size is not valid).
-bool frame_is_valid(const std::filesystem::path& file, int width, int height, const std::string& description);
+bool frame_is_valid(const std::filesystem::path& file, int width, int height,
+                    const std::string& description);
 /// The embedded description of an image file (empty when it has none or cannot be read).
 std::string read_description(const std::filesystem::path& file);
 

@@ -20,8 +20,10 @@ void write_tape_frame(const std::filesystem::path& file, const TapeFrame& f) {
   spec.z_channel = 1;
   spec.attribute("compression", "zip");
   spec.attribute("aeoss:frame", frame_spec_json(f.spec).dump());
-  spec.attribute("aeoss:sequence",
-                 nlohmann::json{{"name", f.sequence.name}, {"frame_count", f.sequence.frame_count}, {"fps", f.sequence.fps}}.dump());
+  spec.attribute("aeoss:sequence", nlohmann::json{{"name", f.sequence.name},
+                                                  {"frame_count", f.sequence.frame_count},
+                                                  {"fps", f.sequence.fps}}
+                                       .dump());
   spec.attribute("aeoss:time", static_cast<float>(f.spec.time));
   spec.attribute("aeoss:lat", static_cast<float>(f.spec.geodetic.lat));
   spec.attribute("aeoss:lon", static_cast<float>(f.spec.geodetic.lon));
@@ -30,7 +32,8 @@ void write_tape_frame(const std::filesystem::path& file, const TapeFrame& f) {
   spec.attribute("aeoss:pitch", static_cast<float>(f.spec.attitude.pitch));
   spec.attribute("aeoss:roll", static_cast<float>(f.spec.attitude.roll));
   spec.attribute("aeoss:day_night", static_cast<float>(f.spec.conditions.day_night));
-  spec.attribute("aeoss:fog_half_distance", static_cast<float>(f.spec.conditions.fog.half_distance));
+  spec.attribute("aeoss:fog_half_distance",
+                 static_cast<float>(f.spec.conditions.fog.half_distance));
   // Interleaved in each channel's own type: float Y, float Z, uint32 id.
   struct Pixel {
     float y, z;
@@ -38,10 +41,12 @@ void write_tape_frame(const std::filesystem::path& file, const TapeFrame& f) {
   };
   static_assert(sizeof(Pixel) == 12);
   std::vector<Pixel> pixels(f.tone.size());
-  for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = {f.tone.pixels[i], f.depth.pixels[i], f.face.pixels[i]};
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+    pixels[i] = {f.tone.pixels[i], f.depth.pixels[i], f.face.pixels[i]};
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     auto out = OIIO::ImageOutput::create(tmp.string());
-    bool ok = out && out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::UNKNOWN, pixels.data());
+    bool ok = out && out->open(tmp.string(), spec) &&
+              out->write_image(OIIO::TypeDesc::UNKNOWN, pixels.data());
     if (out) ok = out->close() && ok;
     if (!ok) return out ? out->geterror() : OIIO::geterror();
     return std::string();
@@ -53,15 +58,19 @@ TapeFrame read_tape_frame(const std::filesystem::path& file, bool images) {
   auto in = OIIO::ImageInput::open(file.string());
   if (!in) fail("cannot read tape frame: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels != 3 || spec.channelnames[0] != "Y" || spec.channelnames[1] != "Z" || spec.channelnames[2] != "id")
+  if (spec.nchannels != 3 || spec.channelnames[0] != "Y" || spec.channelnames[1] != "Z" ||
+      spec.channelnames[2] != "id")
     fail("not a tape frame: expected channels Y, Z, id");
   TapeFrame f;
   try {
     f.spec = frame_spec_from_json(nlohmann::json::parse(spec.get_string_attribute("aeoss:frame")));
     const auto seq = nlohmann::json::parse(spec.get_string_attribute("aeoss:sequence"));
-    f.sequence = {seq.at("name").get<std::string>(), seq.at("frame_count").get<int>(), seq.at("fps").get<double>()};
+    f.sequence = {seq.at("name").get<std::string>(), seq.at("frame_count").get<int>(),
+                  seq.at("fps").get<double>()};
   } catch (const std::exception& e) {
-    fail(std::string("not a tape frame: its aeoss:frame and aeoss:sequence attributes do not read: ") + e.what());
+    fail(std::string(
+             "not a tape frame: its aeoss:frame and aeoss:sequence attributes do not read: ") +
+         e.what());
   }
   if (spec.width != f.spec.camera.width || spec.height != f.spec.camera.height)
     fail("the tape frame's size does not match its camera");

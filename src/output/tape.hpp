@@ -17,9 +17,8 @@
 /// Tones are stored as the float they are, so Frame 4 from the tape gives the same
 /// bytes as Frame 4 straight after Frame 3.
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/frame_spec.hpp"
 #include "core/image.hpp"

@@ -37,6 +37,8 @@ ToneRange window_range(const std::vector<const ToneHistogram*>& window, double l
 /// is widened to one, so a flat scene is not amplified without bound).
 void gain_for_range(const ToneRange& range, double& gain, double& brightness);
 /// The first frame of frame n's window.
-inline int window_start(int frame, int window) { return frame - window + 1 < 1 ? 1 : frame - window + 1; }
+inline int window_start(int frame, int window) {
+  return frame - window + 1 < 1 ? 1 : frame - window + 1;
+}
 
 }  // namespace aeoss

@@ -18,7 +18,8 @@ namespace {
 /// exactly rounded whether the machine has FMA or not; this portable path runs only
 /// where AVX2 and FMA are missing).
 template <int N>
-[[gnu::always_inline]] inline void direct_block(const float* const* rows, const Kernel& k, int x0, float* out) {
+[[gnu::always_inline]] inline void direct_block(const float* const* rows, const Kernel& k, int x0,
+                                                float* out) {
   float acc[N] = {};
   for (int j = 0; j < k.height; ++j) {
     const float* src = rows[j] + x0;
@@ -31,7 +32,8 @@ template <int N>
   std::copy(acc, acc + N, out + x0);
 }
 
-[[gnu::always_inline]] inline void direct_tail(const float* const* rows, const Kernel& k, int x0, int x1, float* out) {
+[[gnu::always_inline]] inline void direct_tail(const float* const* rows, const Kernel& k, int x0,
+                                               int x1, float* out) {
   for (int x = x0; x < x1; ++x) {
     float acc = 0.0f;
     for (int j = 0; j < k.height; ++j) {
@@ -52,8 +54,8 @@ void direct_line(const float* const* rows, const Kernel& k, int width, float* ou
 
 /// The same with AVX2 and FMA: 32 outputs at a time in four registers, the same
 /// fused multiply-adds (exactly rounded, so identical to std::fma on any machine).
-__attribute__((target("avx2,fma")))
-void direct_line_avx2(const float* const* rows, const Kernel& k, int width, float* out) {
+__attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows, const Kernel& k,
+                                                          int width, float* out) {
   int x = 0;
   for (; x + 32 <= width; x += 32) {
     __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
@@ -77,8 +79,10 @@ void direct_line_avx2(const float* const* rows, const Kernel& k, int width, floa
 }
 
 /// The separable pass: down the columns over the padded width, then along the line.
-__attribute__((target_clones("avx2", "default")))
-void separable_line(const float* const* rows, const Kernel& k, int width, float* column_sums, float* out) {
+__attribute__((target_clones("avx2", "default"))) void separable_line(const float* const* rows,
+                                                                      const Kernel& k, int width,
+                                                                      float* column_sums,
+                                                                      float* out) {
   const int padded = width + 2 * (k.width / 2);
   std::fill(column_sums, column_sums + padded, 0.0f);
   for (int j = 0; j < k.height; ++j) {
@@ -106,7 +110,8 @@ std::vector<float> gaussian_factor(int support, double size_arcmin, double eleme
   }
   const double sum = std::accumulate(w.begin(), w.end(), 0.0);
   std::vector<float> f(w.size());
-  std::transform(w.begin(), w.end(), f.begin(), [sum](double v) { return static_cast<float>(v / sum); });
+  std::transform(w.begin(), w.end(), f.begin(),
+                 [sum](double v) { return static_cast<float>(v / sum); });
   return f;
 }
 
@@ -147,7 +152,8 @@ std::string validate(const TransferFunction& t, ElementSize e) {
     }
     case KernelKind::uniform:
       if (!odd_side(t.width) || !odd_side(t.height))
-        return "a uniform kernel must have odd width and height (1 to " + std::to_string(max_kernel_side) + ")";
+        return "a uniform kernel must have odd width and height (1 to " +
+               std::to_string(max_kernel_side) + ")";
       return {};
     case KernelKind::gaussian: {
       if (!(t.gaussian_width_arcmin > 0.0) || !(t.gaussian_height_arcmin > 0.0) ||
@@ -184,8 +190,10 @@ Kernel kernel_from_weights(int width, int height, const std::vector<double>& wei
   const double row_sum = std::accumulate(row.begin(), row.end(), 0.0);
   if (separable && col_sum != 0.0 && row_sum != 0.0) {
     std::vector<float> c(col.size()), r(row.size());
-    std::transform(col.begin(), col.end(), c.begin(), [&](double v) { return static_cast<float>(v / col_sum); });
-    std::transform(row.begin(), row.end(), r.begin(), [&](double v) { return static_cast<float>(v / row_sum); });
+    std::transform(col.begin(), col.end(), c.begin(),
+                   [&](double v) { return static_cast<float>(v / col_sum); });
+    std::transform(row.begin(), row.end(), r.begin(),
+                   [&](double v) { return static_cast<float>(v / row_sum); });
     return outer_product(std::move(c), std::move(r));
   }
   Kernel k;
@@ -202,8 +210,10 @@ Kernel make_kernel(const TransferFunction& t, ElementSize e) {
     case KernelKind::weights:
       return kernel_from_weights(t.width, t.height, t.weights);
     case KernelKind::uniform:
-      return outer_product(std::vector<float>(static_cast<std::size_t>(t.height), 1.0f / static_cast<float>(t.height)),
-                           std::vector<float>(static_cast<std::size_t>(t.width), 1.0f / static_cast<float>(t.width)));
+      return outer_product(std::vector<float>(static_cast<std::size_t>(t.height),
+                                              1.0f / static_cast<float>(t.height)),
+                           std::vector<float>(static_cast<std::size_t>(t.width),
+                                              1.0f / static_cast<float>(t.width)));
     case KernelKind::gaussian: {
       const int w = gaussian_support(t.gaussian_width_arcmin, e.horizontal_arcmin);
       const int h = gaussian_support(t.gaussian_height_arcmin, e.vertical_arcmin);
@@ -215,7 +225,9 @@ Kernel make_kernel(const TransferFunction& t, ElementSize e) {
 }
 
 LineConvolver::LineConvolver(const ToneImage& in, const Kernel& k, bool allow_separable)
-    : in_(in), k_(k), separable_(allow_separable && k.separable()),
+    : in_(in),
+      k_(k),
+      separable_(allow_separable && k.separable()),
       padded_width_(in.width + 2 * (k.width / 2)),
       ring_(static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)),
       held_(static_cast<std::size_t>(k.height), std::numeric_limits<int>::min()),

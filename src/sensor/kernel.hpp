@@ -37,8 +37,8 @@ struct Kernel {
   int width = 1;
   int height = 1;
   std::vector<float> weights{1.0f};  ///< normalized, row-major
-  std::vector<float> row;            ///< separable factors (normalized): weight(i, j) = column[j] * row[i];
-  std::vector<float> column;         ///< both empty when the kernel is not separable
+  std::vector<float> row;  ///< separable factors (normalized): weight(i, j) = column[j] * row[i];
+  std::vector<float> column;  ///< both empty when the kernel is not separable
   [[nodiscard]] bool separable() const { return !row.empty(); }
 };
 

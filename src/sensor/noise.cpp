@@ -20,7 +20,8 @@ struct QuantileTable {
   std::array<float, intervals> step{};   // Φ⁻¹((k + 1) / 4096) − Φ⁻¹(k / 4096)
   QuantileTable() {
     std::array<double, intervals + 1> q{};
-    for (int k = 1; k < intervals; ++k) q[static_cast<std::size_t>(k)] = normal_quantile(static_cast<double>(k) / intervals);
+    for (int k = 1; k < intervals; ++k)
+      q[static_cast<std::size_t>(k)] = normal_quantile(static_cast<double>(k) / intervals);
     // The outermost intervals are replaced by the exact quantile; any finite value will do here.
     q[0] = q[1];
     q[intervals] = q[intervals - 1];
@@ -52,12 +53,15 @@ std::uint64_t frame_key(std::uint64_t seed, int frame) {
 // Element-wise loops over one scan line, compiled for AVX2 as well as the baseline;
 // the same operations in the same order either way, so the values are identical on
 // every machine (no fused multiply-add: the build is ISO C++, -ffp-contract=off).
-__attribute__((target_clones("avx2", "default")))
-void line_bits(std::uint32_t k0, std::uint32_t k1, std::uint32_t first, int count, std::uint32_t* bits) {
-  for (int x = 0; x < count; ++x) bits[x] = lowbias32(lowbias32(first + static_cast<std::uint32_t>(x) + k0) ^ k1);
+__attribute__((target_clones("avx2", "default"))) void line_bits(std::uint32_t k0, std::uint32_t k1,
+                                                                 std::uint32_t first, int count,
+                                                                 std::uint32_t* bits) {
+  for (int x = 0; x < count; ++x)
+    bits[x] = lowbias32(lowbias32(first + static_cast<std::uint32_t>(x) + k0) ^ k1);
 }
 
-void line_gaussian_scalar(const std::uint32_t* bits, int count, const float* start, const float* step, float* out) {
+void line_gaussian_scalar(const std::uint32_t* bits, int count, const float* start,
+                          const float* step, float* out) {
   for (int x = 0; x < count; ++x) {
     const std::uint32_t k = bits[x] >> 20;
     const float f = static_cast<float>(static_cast<std::int32_t>(bits[x] & 0xFFFFFu)) * 0x1.0p-20f;
@@ -65,10 +69,11 @@ void line_gaussian_scalar(const std::uint32_t* bits, int count, const float* sta
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
-void line_uniform(const std::uint32_t* bits, int count, float* out) {
+__attribute__((target_clones("avx2", "default"))) void line_uniform(const std::uint32_t* bits,
+                                                                    int count, float* out) {
   for (int x = 0; x < count; ++x) {
-    const float u = (static_cast<float>(static_cast<std::int32_t>(bits[x] >> 8)) + 0.5f) * 0x1.0p-24f;
+    const float u =
+        (static_cast<float>(static_cast<std::int32_t>(bits[x] >> 8)) + 0.5f) * 0x1.0p-24f;
     out[x] = (2.0f * u - 1.0f) * 1.7320508f;  // ±√3: unit variance
   }
 }
@@ -87,28 +92,36 @@ __attribute__((target("avx2"))) inline __m256i lowbias32_avx2(__m256i x) {
 
 /// Bits, and values of either shape, for a line in one pass with AVX2: the same
 /// integer hash and the same float operations as the scalar path, so the same values.
-__attribute__((target("avx2")))
-int noise_line_avx2(std::uint32_t k0, std::uint32_t k1, std::uint32_t first, int count, NoiseShape shape,
-                    const float* start, const float* step, float* out) {
+__attribute__((target("avx2"))) int noise_line_avx2(std::uint32_t k0, std::uint32_t k1,
+                                                    std::uint32_t first, int count,
+                                                    NoiseShape shape, const float* start,
+                                                    const float* step, float* out) {
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i key0 = _mm256_set1_epi32(static_cast<int>(k0)), key1 = _mm256_set1_epi32(static_cast<int>(k1));
+  const __m256i key0 = _mm256_set1_epi32(static_cast<int>(k0)),
+                key1 = _mm256_set1_epi32(static_cast<int>(k1));
   const __m256i mask = _mm256_set1_epi32(0xFFFFF), last = _mm256_set1_epi32(intervals - 1);
   int x = 0;
   for (; x + 8 <= count; x += 8) {
-    const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
-    const __m256i b = lowbias32_avx2(_mm256_xor_si256(lowbias32_avx2(_mm256_add_epi32(index, key0)), key1));
+    const __m256i index = _mm256_add_epi32(
+        _mm256_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
+    const __m256i b =
+        lowbias32_avx2(_mm256_xor_si256(lowbias32_avx2(_mm256_add_epi32(index, key0)), key1));
     if (shape == NoiseShape::uniform) {
-      const __m256 u = _mm256_mul_ps(_mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(b, 8)), _mm256_set1_ps(0.5f)),
-                                     _mm256_set1_ps(0x1.0p-24f));
-      _mm256_storeu_ps(out + x, _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), u), _mm256_set1_ps(1.0f)),
+      const __m256 u = _mm256_mul_ps(
+          _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(b, 8)), _mm256_set1_ps(0.5f)),
+          _mm256_set1_ps(0x1.0p-24f));
+      _mm256_storeu_ps(out + x, _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), u),
+                                                            _mm256_set1_ps(1.0f)),
                                               _mm256_set1_ps(1.7320508f)));
       continue;
     }
     const __m256i k = _mm256_srli_epi32(b, 20);
-    const __m256 f = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(b, mask)), _mm256_set1_ps(0x1.0p-20f));
+    const __m256 f =
+        _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(b, mask)), _mm256_set1_ps(0x1.0p-20f));
     const __m256 s0 = _mm256_i32gather_ps(start, k, 4), d = _mm256_i32gather_ps(step, k, 4);
     _mm256_storeu_ps(out + x, _mm256_add_ps(s0, _mm256_mul_ps(f, d)));
-    const __m256i tail = _mm256_or_si256(_mm256_cmpeq_epi32(k, _mm256_setzero_si256()), _mm256_cmpeq_epi32(k, last));
+    const __m256i tail =
+        _mm256_or_si256(_mm256_cmpeq_epi32(k, _mm256_setzero_si256()), _mm256_cmpeq_epi32(k, last));
     if (const int m = _mm256_movemask_ps(_mm256_castsi256_ps(tail))) {
       alignas(32) std::uint32_t lane_bits[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(lane_bits), b);
@@ -122,14 +135,17 @@ int noise_line_avx2(std::uint32_t k0, std::uint32_t k1, std::uint32_t first, int
 }  // namespace
 
 double normal_quantile(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01,  -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                                 3.754408661907416e+00};
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
   constexpr double low = 0.02425;
   double x = 0.0;
   if (p < low || p > 1.0 - low) {
@@ -154,18 +170,22 @@ std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index) {
                    static_cast<std::uint32_t>(key >> 32));
 }
 
-void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape, float* out) {
+void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape,
+                float* out) {
   const std::uint64_t key = frame_key(seed, frame);
   const auto k0 = static_cast<std::uint32_t>(key), k1 = static_cast<std::uint32_t>(key >> 32);
   const QuantileTable& t = table();
   static const bool avx2 = __builtin_cpu_supports("avx2");
   int done = 0;
-  if (avx2) done = noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first), count, shape, t.start.data(), t.step.data(), out);
+  if (avx2)
+    done = noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first), count, shape, t.start.data(),
+                           t.step.data(), out);
   const int rest = count - done;
   if (rest == 0) return;
   thread_local std::vector<std::uint32_t> bits;
   bits.resize(static_cast<std::size_t>(rest));
-  line_bits(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(done), rest, bits.data());
+  line_bits(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(done), rest,
+            bits.data());
   out += done;
   if (shape == NoiseShape::uniform) return line_uniform(bits.data(), rest, out);
   line_gaussian_scalar(bits.data(), rest, t.start.data(), t.step.data(), out);
@@ -187,7 +207,8 @@ void add_noise(ToneImage& image, double noise_percent, NoiseModel model, NoiseSh
       if (model == NoiseModel::additive)
         row[x] += sigma * z[static_cast<std::size_t>(x)];
       else
-        row[x] += sigma * std::sqrt(std::max(row[x], 0.0f) / 255.0f) * z[static_cast<std::size_t>(x)];
+        row[x] +=
+            sigma * std::sqrt(std::max(row[x], 0.0f) / 255.0f) * z[static_cast<std::size_t>(x)];
     }
   }
 }

@@ -30,7 +30,8 @@ double normal_quantile(double p);
 /// The 32 random bits of element `index` of a frame.
 std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index);
 /// Zero-mean, unit-variance values of the shape for elements first … first + count − 1.
-void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape, float* out);
+void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape,
+                float* out);
 
 void add_noise(ToneImage& image, double noise_percent, NoiseModel model, NoiseShape shape,
                std::uint64_t seed, int frame);

@@ -30,16 +30,20 @@ SensorFrame sensor_frame(const FrameSpec& spec) {
 namespace {
 bool gains_ok(const std::vector<double>& gains) {
   if (gains.empty()) return false;
-  return std::all_of(gains.begin(), gains.end(), [](double g) { return g >= 0.0 && std::isfinite(g); });
+  return std::all_of(gains.begin(), gains.end(),
+                     [](double g) { return g >= 0.0 && std::isfinite(g); });
 }
 }  // namespace
 
 std::string validate(const SensorSettings& s, ElementSize element) {
   if (std::string problem = validate(s.transfer, element); !problem.empty()) return problem;
   if (!gains_ok(s.line_gains)) return "sensitivity gains must be at least 0 (and at least one)";
-  if (!gains_ok(s.column_gains)) return "column sensitivity gains must be at least 0 (and at least one)";
-  if (!(s.noise_percent >= 0.0) || !std::isfinite(s.noise_percent)) return "noise must be at least 0 %";
-  if (!std::isfinite(s.gain) || !std::isfinite(s.brightness)) return "gain and brightness must be finite";
+  if (!gains_ok(s.column_gains))
+    return "column sensitivity gains must be at least 0 (and at least one)";
+  if (!(s.noise_percent >= 0.0) || !std::isfinite(s.noise_percent))
+    return "noise must be at least 0 %";
+  if (!std::isfinite(s.gain) || !std::isfinite(s.brightness))
+    return "gain and brightness must be finite";
   if (s.auto_gain.window < 1) return "the automatic-gain window must be at least 1 frame";
   if (!(s.auto_gain.low_percent >= 0.0 && s.auto_gain.low_percent < s.auto_gain.high_percent &&
         s.auto_gain.high_percent <= 100.0))
@@ -65,7 +69,8 @@ void apply_sensitivity_pattern(ToneImage& image, const std::vector<double>& line
   }
 }
 
-DisplayImage quantize(const ToneImage& image, double gain, double brightness, int bits, Polarity polarity) {
+DisplayImage quantize(const ToneImage& image, double gain, double brightness, int bits,
+                      Polarity polarity) {
   DisplayImage out{Image<std::uint16_t>(image.width, image.height), bits};
   // In float: the levels are at most 16 bits, far inside float's 24-bit precision.
   const auto g = static_cast<float>(gain), b = static_cast<float>(brightness);
@@ -76,7 +81,8 @@ DisplayImage quantize(const ToneImage& image, double gain, double brightness, in
   std::uint16_t* levels = out.levels.pixels.data();
   for (std::size_t i = 0; i < image.size(); ++i) {
     const float v = std::min(std::max(g * in[i] + b, 0.0f), 255.0f);
-    const std::int32_t level = std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
+    const std::int32_t level =
+        std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
     levels[i] = static_cast<std::uint16_t>(black_hot ? top - level : level);
   }
   return out;
@@ -88,8 +94,9 @@ namespace {
 /// `apply_sensitivity_pattern`, `add_noise` and `quantize` one after the other. One
 /// branch-free loop per combination of options, so that each vectorizes.
 template <bool Noise, bool SignalDependent, bool BlackHot>
-[[gnu::always_inline]] inline void display_loop(const float* signal, const float* gains, const float* z, int count,
-                                                float sigma, float g, float b, float scale, std::int32_t top,
+[[gnu::always_inline]] inline void display_loop(const float* signal, const float* gains,
+                                                const float* z, int count, float sigma, float g,
+                                                float b, float scale, std::int32_t top,
                                                 std::uint16_t* out) {
   for (int x = 0; x < count; ++x) {
     float v = signal[x] * gains[x];
@@ -100,24 +107,36 @@ template <bool Noise, bool SignalDependent, bool BlackHot>
         v += sigma * z[x];
     }
     v = std::min(std::max(g * v + b, 0.0f), 255.0f);
-    std::int32_t level = std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
+    std::int32_t level =
+        std::min(static_cast<std::int32_t>(v * scale), top);  // v ≥ 0: truncation is floor
     if constexpr (BlackHot) level = top - level;
     out[x] = static_cast<std::uint16_t>(level);
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
-void display_line(const float* signal, const float* gains, const float* z, int count, float sigma,
-                  bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
-                  std::uint16_t* out) {
+__attribute__((target_clones("avx2", "default"))) void display_line(
+    const float* signal, const float* gains, const float* z, int count, float sigma,
+    bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
+    std::uint16_t* out) {
   const int mode = (z ? 4 : 0) + (signal_dependent ? 2 : 0) + (black_hot ? 1 : 0);
   switch (mode) {
-    case 0: case 2: return display_loop<false, false, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
-    case 1: case 3: return display_loop<false, false, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
-    case 4: return display_loop<true, false, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
-    case 5: return display_loop<true, false, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
-    case 6: return display_loop<true, true, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
-    default: return display_loop<true, true, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 0:
+    case 2:
+      return display_loop<false, false, false>(signal, gains, z, count, sigma, g, b, scale, top,
+                                               out);
+    case 1:
+    case 3:
+      return display_loop<false, false, true>(signal, gains, z, count, sigma, g, b, scale, top,
+                                              out);
+    case 4:
+      return display_loop<true, false, false>(signal, gains, z, count, sigma, g, b, scale, top,
+                                              out);
+    case 5:
+      return display_loop<true, false, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    case 6:
+      return display_loop<true, true, false>(signal, gains, z, count, sigma, g, b, scale, top, out);
+    default:
+      return display_loop<true, true, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
   }
 }
 
@@ -146,18 +165,22 @@ DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const S
   const auto w = static_cast<std::size_t>(tones.width);
   std::vector<float> across(w, 1.0f), gains(w), signal(w), z(s.noise_percent > 0.0 ? w : 0);
   if (columns)
-    for (std::size_t x = 0; x < w; ++x) across[x] = static_cast<float>(s.column_gains[x % s.column_gains.size()]);
+    for (std::size_t x = 0; x < w; ++x)
+      across[x] = static_cast<float>(s.column_gains[x % s.column_gains.size()]);
   const auto sigma = static_cast<float>(s.noise_percent / 100.0 * 255.0);
   const auto scale = static_cast<float>(std::ldexp(1.0, s.bits) / 255.0);
   const std::int32_t top = (1 << s.bits) - 1;
   for (int y = 0; y < tones.height; ++y) {
-    const auto g = static_cast<float>(s.line_gains[static_cast<std::size_t>(y) % s.line_gains.size()]);
+    const auto g =
+        static_cast<float>(s.line_gains[static_cast<std::size_t>(y) % s.line_gains.size()]);
     for (std::size_t x = 0; x < w; ++x) gains[x] = columns ? g * across[x] : g;
     convolver.line(y, signal.data());
-    if (!z.empty()) unit_noise(f.seed, f.frame, tones.index(0, y), tones.width, s.noise_shape, z.data());
+    if (!z.empty())
+      unit_noise(f.seed, f.frame, tones.index(0, y), tones.width, s.noise_shape, z.data());
     display_line(signal.data(), gains.data(), z.empty() ? nullptr : z.data(), tones.width, sigma,
                  s.noise_model == NoiseModel::signal_dependent, static_cast<float>(gain),
-                 static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot, out.levels.row(y));
+                 static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot,
+                 out.levels.row(y));
   }
   return out;
 }
@@ -203,14 +226,23 @@ std::vector<std::string_view> sensor_preset_names() { return {"visual", "flir", 
 
 std::string_view to_string(KernelKind k) {
   switch (k) {
-    case KernelKind::weights: return "weights";
-    case KernelKind::gaussian: return "gaussian";
-    case KernelKind::uniform: return "uniform";
+    case KernelKind::weights:
+      return "weights";
+    case KernelKind::gaussian:
+      return "gaussian";
+    case KernelKind::uniform:
+      return "uniform";
   }
   return "?";
 }
-std::string_view to_string(NoiseModel m) { return m == NoiseModel::additive ? "additive" : "signal-dependent"; }
-std::string_view to_string(NoiseShape s) { return s == NoiseShape::gaussian ? "gaussian" : "uniform"; }
-std::string_view to_string(Polarity p) { return p == Polarity::white_hot ? "white-hot" : "black-hot"; }
+std::string_view to_string(NoiseModel m) {
+  return m == NoiseModel::additive ? "additive" : "signal-dependent";
+}
+std::string_view to_string(NoiseShape s) {
+  return s == NoiseShape::gaussian ? "gaussian" : "uniform";
+}
+std::string_view to_string(Polarity p) {
+  return p == Polarity::white_hot ? "white-hot" : "black-hot";
+}
 
 }  // namespace aeoss

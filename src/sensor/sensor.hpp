@@ -47,9 +47,9 @@ struct DisplayImage {
 
 /// What Frame 4 needs of one frame besides its tones and settings.
 struct SensorFrame {
-  ElementSize element;        ///< angular size of one element (for a Gaussian in arcminutes)
-  std::uint64_t seed = 1;     ///< noise seed
-  int frame = 1;              ///< noise key, 1-based
+  ElementSize element;     ///< angular size of one element (for a Gaussian in arcminutes)
+  std::uint64_t seed = 1;  ///< noise seed
+  int frame = 1;           ///< noise key, 1-based
   /// The smoothed tone range for automatic gain; when absent, this frame's own range.
   std::optional<ToneRange> auto_range;
 };
@@ -71,7 +71,8 @@ DisplayImage quantize(const ToneImage& image, double gain, double brightness, in
                       Polarity polarity = Polarity::white_hot);
 
 /// All of Frame 4 with one frame's settings.
-DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& settings, const SensorFrame& frame);
+DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& settings,
+                        const SensorFrame& frame);
 
 /// The seed's 5×5 transfer-function weights (its figure 7); they sum to 100.
 const std::vector<double>& seed_5x5_weights();

@@ -1,4 +1,5 @@
 #include <OpenImageIO/imageio.h>
+
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -34,8 +35,8 @@ RenderOptions render_options(const std::string& scratch) {
   return o;
 }
 
-void same_frames(const std::filesystem::path& a, const std::filesystem::path& b, const std::vector<int>& frames,
-                 const std::string& ext = ".png") {
+void same_frames(const std::filesystem::path& a, const std::filesystem::path& b,
+                 const std::vector<int>& frames, const std::string& ext = ".png") {
   for (int f : frames) {
     const std::string name = "frame_000" + std::to_string(f) + ext;
     INFO(name);
@@ -46,7 +47,8 @@ void same_frames(const std::filesystem::path& a, const std::filesystem::path& b,
 
 }  // namespace
 
-TEST_CASE("the tape holds Frame 3's tones, depth, face ids and the exact frame specification", "[app][tape]") {
+TEST_CASE("the tape holds Frame 3's tones, depth, face ids and the exact frame specification",
+          "[app][tape]") {
   RenderOptions o = render_options("tape");
   o.tape = true;
   const auto dir = run_render(o).directory;
@@ -86,7 +88,9 @@ TEST_CASE("Frame 4 from the tape gives the same bytes as rendering from scratch"
       {"visual", {}, "all"},
       {std::nullopt, {"noise=30", "polarity=black-hot", "bits=5"}, "all"},
       {"llltv", {"kernel.gaussian=[40, 30]", "column_sensitivity=[100, 80]"}, "all"},
-      {std::nullopt, {"auto_gain=true", "auto_gain_window=3"}, "4-6"},  // windows reach frames not re-run
+      {std::nullopt,
+       {"auto_gain=true", "auto_gain_window=3"},
+       "4-6"},  // windows reach frames not re-run
   };
   int n = 0;
   std::filesystem::path visual;
@@ -122,7 +126,8 @@ TEST_CASE("Frame 4 from the tape gives the same bytes as rendering from scratch"
   CHECK_THROWS_AS(run_sensor(bad), UsageError);
 }
 
-TEST_CASE("every format is deterministic, decodes, and embeds the frame's record", "[app][output]") {
+TEST_CASE("every format is deterministic, decodes, and embeds the frame's record",
+          "[app][output]") {
   std::filesystem::path png_dir;
   for (const std::string format : {"png", "png16", "tiff", "exr"}) {
     RenderOptions a = render_options("fmt-a-" + format), b = render_options("fmt-b-" + format);
@@ -145,7 +150,8 @@ TEST_CASE("every format is deterministic, decodes, and embeds the frame's record
     if (format != "png") {
       // The same levels at any bit depth: 16-bit and float frames round to the 8-bit ones.
       double worst = 0.0;
-      for (std::size_t i = 0; i < grey.size(); ++i) worst = std::max(worst, std::abs(double(grey.pixels[i]) - png.pixels[i]));
+      for (std::size_t i = 0; i < grey.size(); ++i)
+        worst = std::max(worst, std::abs(double(grey.pixels[i]) - png.pixels[i]));
       CHECK(worst <= 0.51);
     }
   }
@@ -154,7 +160,8 @@ TEST_CASE("every format is deterministic, decodes, and embeds the frame's record
   CHECK_THROWS_AS(run_render(bad), UsageError);
 }
 
-TEST_CASE("resume renders only what is missing or invalid, and gives the same bytes", "[app][resume]") {
+TEST_CASE("resume renders only what is missing or invalid, and gives the same bytes",
+          "[app][resume]") {
   const auto whole = run_render(render_options("resume-whole")).directory;
   RenderOptions o = render_options("resume");
   const auto dir = run_render(o).directory;
@@ -181,9 +188,11 @@ TEST_CASE("resume renders only what is missing or invalid, and gives the same by
   CHECK(run_render(o).rendered.empty());
 }
 
-TEST_CASE("a frame that cannot be written stops the run with an output error and no partial frame", "[app][errors]") {
+TEST_CASE("a frame that cannot be written stops the run with an output error and no partial frame",
+          "[app][errors]") {
   RenderOptions o = render_options("unwritable");
-  std::filesystem::create_directories(o.out / "fly-in" / "frame_0004.png");  // a folder where a frame goes
+  std::filesystem::create_directories(o.out / "fly-in" /
+                                      "frame_0004.png");  // a folder where a frame goes
   try {
     run_render(o);
     FAIL("no error");
@@ -241,8 +250,9 @@ TEST_CASE("video: an MP4 ffmpeg can read, and a clear error without ffmpeg", "[a
     CHECK(std::filesystem::file_size(f) > 1000);
   }
   // ffmpeg decodes all six frames back.
-  const std::string probe = "ffmpeg -v error -i " + files[0].string() + " -f null - 2>&1 && ffmpeg -v error -i " +
-                            files[1].string() + " -map 0:v -f framemd5 - 2>/dev/null | grep -c '^0,'";
+  const std::string probe = "ffmpeg -v error -i " + files[0].string() +
+                            " -f null - 2>&1 && ffmpeg -v error -i " + files[1].string() +
+                            " -map 0:v -f framemd5 - 2>/dev/null | grep -c '^0,'";
   FILE* p = popen(probe.c_str(), "r");
   REQUIRE(p);
   char buf[64] = {};
@@ -252,7 +262,8 @@ TEST_CASE("video: an MP4 ffmpeg can read, and a clear error without ffmpeg", "[a
   CHECK(std::atoi(buf) == 6);
 }
 
-TEST_CASE("automatic gain is the same for any split of the frame range", "[app][determinism][auto_gain]") {
+TEST_CASE("automatic gain is the same for any split of the frame range",
+          "[app][determinism][auto_gain]") {
   RenderOptions whole = render_options("auto-whole"), part = render_options("auto-part");
   whole.sets = part.sets = {"auto_gain=true", "auto_gain_window=4"};
   whole.threads = 2;

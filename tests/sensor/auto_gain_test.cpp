@@ -10,7 +10,8 @@ namespace {
 /// An image whose tones are spread evenly over [low, high).
 ToneImage spread(float low, float high, int n = 10000) {
   ToneImage image(n, 1);
-  for (int i = 0; i < n; ++i) image.at(i, 0) = low + (high - low) * (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
+  for (int i = 0; i < n; ++i)
+    image.at(i, 0) = low + (high - low) * (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
   return image;
 }
 }  // namespace
@@ -40,18 +41,22 @@ TEST_CASE("automatic gain puts the scene's range onto black and white", "[sensor
   CHECK(d.levels.pixels[5000] == Approx(127.5).margin(1.5));
 }
 
-TEST_CASE("the smoothed gain moves linearly over its window and does not pump", "[sensor][auto_gain]") {
+TEST_CASE("the smoothed gain moves linearly over its window and does not pump",
+          "[sensor][auto_gain]") {
   // Frames 1-10 dim, 11-20 bright: a window of 5 ramps the range over five frames.
   std::vector<ToneHistogram> frames;
-  for (int f = 1; f <= 20; ++f) frames.push_back(tone_histogram(f <= 10 ? spread(40, 80) : spread(140, 180)));
+  for (int f = 1; f <= 20; ++f)
+    frames.push_back(tone_histogram(f <= 10 ? spread(40, 80) : spread(140, 180)));
   auto range_at = [&](int frame, int window) {
     std::vector<const ToneHistogram*> w;
-    for (int f = window_start(frame, window); f <= frame; ++f) w.push_back(&frames[static_cast<std::size_t>(f - 1)]);
+    for (int f = window_start(frame, window); f <= frame; ++f)
+      w.push_back(&frames[static_cast<std::size_t>(f - 1)]);
     return window_range(w, 0.0, 100.0);
   };
   CHECK(window_start(3, 5) == 1);
   CHECK(range_at(10, 5).low == Approx(40.0).margin(0.3));
-  for (int k = 1; k <= 5; ++k) CHECK(range_at(10 + k, 5).low == Approx(40.0 + 100.0 * k / 5).margin(0.3));
+  for (int k = 1; k <= 5; ++k)
+    CHECK(range_at(10 + k, 5).low == Approx(40.0 + 100.0 * k / 5).margin(0.3));
   CHECK(range_at(20, 5).low == Approx(140.0).margin(0.3));
 
   // A small hot object (1 % of the view) entering and leaving moves the 2–98 % range by

@@ -7,7 +7,9 @@
 using namespace aeoss;
 
 namespace {
-SensorSchedule schedule(const std::string& text) { return read_sensor_schedule(read_toml_text(text, "fp.toml")); }
+SensorSchedule schedule(const std::string& text) {
+  return read_sensor_schedule(read_toml_text(text, "fp.toml"));
+}
 std::string error_of(const std::string& text) {
   try {
     schedule(text);
@@ -45,7 +47,8 @@ bits = 6
   CHECK(b.polarity == Polarity::black_hot);
   CHECK(b.bits == 6);
   CHECK(schedule("[sensor]\npreset = \"lllltv\"\n").base.preset == "llltv");
-  const SensorSettings u = schedule("[sensor]\npreset = \"flir\"\nkernel = { uniform = [5, 3] }\n").base;
+  const SensorSettings u =
+      schedule("[sensor]\npreset = \"flir\"\nkernel = { uniform = [5, 3] }\n").base;
   CHECK(u.transfer.kind == KernelKind::uniform);
   CHECK(u.transfer.width == 5);
   CHECK(u.transfer.height == 3);
@@ -84,27 +87,36 @@ polarity = "black-hot"
 }
 
 TEST_CASE("bad sensor settings are rejected with their location", "[sensor][reader][errors]") {
-  CHECK(error_of("[sensor]\npreset = \"radar\"\n") ==
-        "fp.toml:2:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
-  CHECK(error_of("[sensor]\npreset = \"flir\"\nkernel = { width = 4, height = 5, weights = [1] }\n") ==
+  CHECK(
+      error_of("[sensor]\npreset = \"radar\"\n") ==
+      "fp.toml:2:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
+  CHECK(error_of(
+            "[sensor]\npreset = \"flir\"\nkernel = { width = 4, height = 5, weights = [1] }\n") ==
         "fp.toml:3:20: sensor.kernel.width: kernel width must be odd");
-  CHECK(error_of("[sensor]\npreset = \"flir\"\nkernel = { width = 3, height = 1, weights = [0, 0, 0] }\n") ==
-        "fp.toml:3:45: sensor.kernel.weights: the weights must have a positive sum (they are normalized by it)");
+  CHECK(error_of("[sensor]\npreset = \"flir\"\nkernel = { width = 3, height = 1, weights = [0, 0, "
+                 "0] }\n") ==
+        "fp.toml:3:45: sensor.kernel.weights: the weights must have a positive sum (they are "
+        "normalized by it)");
   CHECK(error_of("[sensor]\npreset = \"flir\"\nnoise = -1\n") ==
         "fp.toml:3:9: sensor.noise: value -1 is out of range: must be at least 0");
-  CHECK(error_of("[sensor]\npreset = \"flir\"\nbits = 17\n").find("fp.toml:3:8: sensor.bits: value 17 is out of range") == 0);
+  CHECK(error_of("[sensor]\npreset = \"flir\"\nbits = 17\n")
+            .find("fp.toml:3:8: sensor.bits: value 17 is out of range") == 0);
   CHECK(error_of("[sensor]\npreset = \"flir\"\nbits = 0\n").find("fp.toml:3:8: sensor.bits:") == 0);
   CHECK(error_of("[sensor]\npreset = \"flir\"\npolarity = \"green-hot\"\n") ==
         "fp.toml:3:12: sensor.polarity: \"green-hot\" is not one of white-hot, black-hot");
-  CHECK(error_of("[sensor]\npreset = \"flir\"\nnoize = 3\n") == "fp.toml:3:1: sensor.noize: unknown key");
-  CHECK(error_of("[sensor]\npreset = \"flir\"\n[[sensor.key]]\ntime = 1\n[[sensor.key]]\ntime = 1\n")
-            .find("sensor.key[2].time: key times must increase") != std::string::npos);
+  CHECK(error_of("[sensor]\npreset = \"flir\"\nnoize = 3\n") ==
+        "fp.toml:3:1: sensor.noize: unknown key");
+  CHECK(
+      error_of("[sensor]\npreset = \"flir\"\n[[sensor.key]]\ntime = 1\n[[sensor.key]]\ntime = 1\n")
+          .find("sensor.key[2].time: key times must increase") != std::string::npos);
 }
 
-TEST_CASE("command-line sensor overrides (--set): TOML values, bare words, located errors", "[sensor][reader]") {
+TEST_CASE("command-line sensor overrides (--set): TOML values, bare words, located errors",
+          "[sensor][reader]") {
   SensorSettings flir;
   REQUIRE(sensor_preset("flir", flir));
-  const SensorOverrides o({"noise=40", "polarity=black-hot", "kernel.uniform=[3,3]", "auto_gain=true"});
+  const SensorOverrides o(
+      {"noise=40", "polarity=black-hot", "kernel.uniform=[3,3]", "auto_gain=true"});
   const SensorSettings s = o.apply(flir);
   CHECK(s.noise_percent == 40.0);
   CHECK(s.polarity == Polarity::black_hot);

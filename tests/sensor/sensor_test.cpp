@@ -36,7 +36,8 @@ TEST_CASE("the seed's 5x5 weights sum to 100 and are symmetric", "[sensor][seed]
     for (int x = 0; x < 5; ++x) CHECK(w[y * 5 + x] == w[(4 - y) * 5 + (4 - x)]);
 }
 
-TEST_CASE("the seed's Gaussian: 0.375' per element, 2.5' x 1.85' covers 7 x 5 elements", "[sensor][seed]") {
+TEST_CASE("the seed's Gaussian: 0.375' per element, 2.5' x 1.85' covers 7 x 5 elements",
+          "[sensor][seed]") {
   const ElementSize e = element_size(seed_camera());
   CHECK(e.horizontal_arcmin == Approx(0.375).epsilon(1e-12));  // 4° × 60 / 640
   CHECK(e.vertical_arcmin == Approx(0.375).epsilon(1e-12));    // 3° × 60 / 480
@@ -50,11 +51,14 @@ TEST_CASE("the seed's Gaussian: 0.375' per element, 2.5' x 1.85' covers 7 x 5 el
   CHECK(std::accumulate(k.weights.begin(), k.weights.end(), 0.0) == Approx(1.0).epsilon(1e-6));
   // σ = size / 4: along the line the outermost element (3 × 0.375′ off) has
   // exp(−½ (1.125 / 0.625)²) of the centre's weight.
-  CHECK(k.weights[2 * 7 + 6] / k.weights[2 * 7 + 3] == Approx(std::exp(-0.5 * 1.8 * 1.8)).epsilon(1e-5));
+  CHECK(k.weights[2 * 7 + 6] / k.weights[2 * 7 + 3] ==
+        Approx(std::exp(-0.5 * 1.8 * 1.8)).epsilon(1e-5));
   CHECK(k.weights[0 * 7 + 3] / k.weights[2 * 7 + 3] ==
         Approx(std::exp(-0.5 * std::pow(2 * 0.375 / (1.85 / 4), 2))).epsilon(1e-5));
   for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 7; ++i) CHECK(k.weights[static_cast<std::size_t>(j * 7 + i)] == k.weights[static_cast<std::size_t>((4 - j) * 7 + (6 - i))]);
+    for (int i = 0; i < 7; ++i)
+      CHECK(k.weights[static_cast<std::size_t>(j * 7 + i)] ==
+            k.weights[static_cast<std::size_t>((4 - j) * 7 + (6 - i))]);
 }
 
 TEST_CASE("normalized kernels preserve a flat field, edges included", "[sensor]") {
@@ -76,7 +80,8 @@ TEST_CASE("the transfer function spreads a point by its weights", "[sensor]") {
   const ToneImage out = convolve(point, kernel_from_weights(5, 5, seed_5x5_weights()));
   const auto& w = seed_5x5_weights();
   for (int j = -2; j <= 2; ++j)
-    for (int i = -2; i <= 2; ++i) CHECK(out.at(5 + i, 5 + j) == Approx(w[(2 - j) * 5 + (2 - i)]).epsilon(1e-5));
+    for (int i = -2; i <= 2; ++i)
+      CHECK(out.at(5 + i, 5 + j) == Approx(w[(2 - j) * 5 + (2 - i)]).epsilon(1e-5));
   CHECK(out.at(0, 0) == 0.0f);
 }
 
@@ -94,7 +99,8 @@ TEST_CASE("the separable fast path matches the full sum", "[sensor]") {
     for (int x = 0; x < 64; ++x) image.at(x, y) = static_cast<float>((x * 37 + y * 91) % 256);
   for (const Kernel& kk : {k, make_kernel(gaussian(2.5, 1.85), {0.375, 0.375})}) {
     const ToneImage fast = convolve(image, kk), full = convolve_direct(image, kk);
-    for (std::size_t i = 0; i < fast.size(); ++i) CHECK(fast.pixels[i] == Approx(full.pixels[i]).margin(1e-3));
+    for (std::size_t i = 0; i < fast.size(); ++i)
+      CHECK(fast.pixels[i] == Approx(full.pixels[i]).margin(1e-3));
   }
 }
 
@@ -107,10 +113,12 @@ TEST_CASE("the sensitivity pattern on a flat field: lines, and columns", "[senso
   ToneImage both(6, 4, 100.0f);
   apply_sensitivity_pattern(both, {1.0, 0.5}, {1.0, 0.9, 0.8});
   for (int y = 0; y < 4; ++y)
-    for (int x = 0; x < 6; ++x) CHECK(both.at(x, y) == Approx(100.0 * (y % 2 ? 0.5 : 1.0) * (1.0 - 0.1 * (x % 3))));
+    for (int x = 0; x < 6; ++x)
+      CHECK(both.at(x, y) == Approx(100.0 * (y % 2 ? 0.5 : 1.0) * (1.0 - 0.1 * (x % 3))));
 }
 
-TEST_CASE("quantization keeps 2^bits levels, clips to black and white, and inverts for black-hot", "[sensor]") {
+TEST_CASE("quantization keeps 2^bits levels, clips to black and white, and inverts for black-hot",
+          "[sensor]") {
   ToneImage ramp(256, 1);
   for (int x = 0; x < 256; ++x) ramp.at(x, 0) = static_cast<float>(x) + 0.5f;
   ToneImage fine(65536, 1);
@@ -135,7 +143,8 @@ TEST_CASE("quantization keeps 2^bits levels, clips to black and white, and inver
   CHECK(quantize(ramp, 1.0, -100.0, 8).levels.at(50, 0) == 0);
   const DisplayImage b = quantize(ramp, 1.0, 0.0, 8, Polarity::black_hot);
   const DisplayImage w = quantize(ramp, 1.0, 0.0, 8);
-  for (int x = 0; x < 256; ++x) CHECK(b.levels.at(x, 0) == 255 - w.levels.at(x, 0));  // the white-hot levels mirrored
+  for (int x = 0; x < 256; ++x)
+    CHECK(b.levels.at(x, 0) == 255 - w.levels.at(x, 0));  // the white-hot levels mirrored
 }
 
 TEST_CASE("the normal quantile is exact to many digits", "[sensor][noise]") {
@@ -162,7 +171,8 @@ double chi_square(const std::vector<double>& values, int bins, Edge edge) {
 }
 }  // namespace
 
-TEST_CASE("noise has its distribution: mean, deviation and a chi-square on the histogram", "[sensor][noise]") {
+TEST_CASE("noise has its distribution: mean, deviation and a chi-square on the histogram",
+          "[sensor][noise]") {
   constexpr int bins = 20;
   constexpr double critical = 43.82;  // chi-square, 19 degrees of freedom, p = 0.001
   for (NoiseShape shape : {NoiseShape::gaussian, NoiseShape::uniform}) {
@@ -180,11 +190,13 @@ TEST_CASE("noise has its distribution: mean, deviation and a chi-square on the h
     }
     const double n = static_cast<double>(z.size());
     const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-    CHECK(std::abs(mean) < 4.0 / std::sqrt(n));    // four standard errors
+    CHECK(std::abs(mean) < 4.0 / std::sqrt(n));  // four standard errors
     CHECK(std::abs(sd - 1.0) < 4.0 / std::sqrt(2 * n));
-    const double chi = shape == NoiseShape::gaussian
-                           ? chi_square(z, bins, [](int k) { return normal_quantile((k + 1.0) / bins); })
-                           : chi_square(z, bins, [](int k) { return std::sqrt(3.0) * (2.0 * (k + 1.0) / bins - 1.0); });
+    const double chi =
+        shape == NoiseShape::gaussian
+            ? chi_square(z, bins, [](int k) { return normal_quantile((k + 1.0) / bins); })
+            : chi_square(z, bins,
+                         [](int k) { return std::sqrt(3.0) * (2.0 * (k + 1.0) / bins - 1.0); });
     CHECK(chi < critical);
     if (shape == NoiseShape::uniform)
       for (double v : z) CHECK(std::abs(v) <= std::sqrt(3.0) + 1e-5);
@@ -201,7 +213,8 @@ TEST_CASE("signal-dependent noise grows as the square root of the signal", "[sen
     return std::sqrt(s2 / n - (s / n) * (s / n));
   };
   CHECK(deviation(255.0f) == Approx(25.5).epsilon(0.02));
-  CHECK(deviation(63.75f) == Approx(12.75).epsilon(0.02));  // a quarter of the signal: half the deviation
+  CHECK(deviation(63.75f) ==
+        Approx(12.75).epsilon(0.02));  // a quarter of the signal: half the deviation
   CHECK(deviation(0.0f) == 0.0);
 }
 
@@ -220,7 +233,8 @@ TEST_CASE("Frame 4 is its steps in the seed's order", "[sensor]") {
   ToneImage signal = convolve(tones, make_kernel(s.transfer, f.element));
   apply_sensitivity_pattern(signal, s.line_gains, s.column_gains);
   add_noise(signal, s.noise_percent, s.noise_model, s.noise_shape, 11, 4);
-  CHECK(run_frame4(tones, s, f).levels == quantize(signal, 1.5, -20.0, 6, Polarity::black_hot).levels);
+  CHECK(run_frame4(tones, s, f).levels ==
+        quantize(signal, 1.5, -20.0, 6, Polarity::black_hot).levels);
 }
 
 TEST_CASE("presets and bad settings", "[sensor][errors]") {
@@ -258,10 +272,12 @@ TEST_CASE("presets and bad settings", "[sensor][errors]") {
   s.noise_percent = 0;
   s.transfer = gaussian(60.0, 1.0);
   CHECK(validate(s).empty());
-  CHECK(validate(s, {0.375, 0.375}) == "the Gaussian covers more than 99 elements at this field of view and resolution");
+  CHECK(validate(s, {0.375, 0.375}) ==
+        "the Gaussian covers more than 99 elements at this field of view and resolution");
 }
 
-TEST_CASE("noise values do not depend on the instruction set or the line split", "[sensor][noise]") {
+TEST_CASE("noise values do not depend on the instruction set or the line split",
+          "[sensor][noise]") {
   // 8 at a time with AVX2 where the machine has it, one at a time on the scalar path.
   for (NoiseShape shape : {NoiseShape::gaussian, NoiseShape::uniform}) {
     std::vector<float> line(10007);
@@ -273,7 +289,8 @@ TEST_CASE("noise values do not depend on the instruction set or the line split",
       CHECK(one == line[i]);
       if (std::abs(one) > 3.35f) ++tails;
     }
-    if (shape == NoiseShape::gaussian) CHECK(tails > 0);  // the exact outermost intervals were exercised
+    if (shape == NoiseShape::gaussian)
+      CHECK(tails > 0);  // the exact outermost intervals were exercised
   }
 }
 
