@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <regex>
 
 #include "core/error.hpp"
 #include "output/output.hpp"
@@ -27,10 +26,9 @@ void setup_compare(CLI::App& app, CompareOptions& o) {
 namespace {
 
 std::vector<std::string> frame_files(const std::filesystem::path& dir) {
-  const std::regex name(R"(frame_\d+\.(png|tif|tiff|exr))");
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (std::regex_match(e.path().filename().string(), name))
+    if (frame_number_of(e.path().filename().string()))
       names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;

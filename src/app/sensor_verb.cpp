@@ -7,7 +7,6 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <map>
-#include <regex>
 
 #include "app/batch.hpp"
 #include "app/pipeline.hpp"
@@ -50,12 +49,9 @@ SensorSummary run_sensor(const SensorOptions& o) {
   if (!std::filesystem::is_directory(dir))
     throw InputError({o.tape.string()}, "", "no such tape folder");
   std::map<int, std::filesystem::path> files;
-  const std::regex name(R"(frame_(\d+)\.exr)");
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    std::smatch m;
-    const std::string file = e.path().filename().string();
-    if (std::regex_match(file, m, name)) files.emplace(std::stoi(m[1].str()), e.path());
-  }
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (const auto f = frame_number_of(e.path().filename().string(), ".exr"))
+      files.emplace(*f, e.path());
   if (files.empty())
     throw InputError({dir.string()}, "", "no tape frames (frame_NNNN.exr) in this folder");
   const TapeFrame first = read_tape_frame(files.begin()->second, false);

@@ -71,6 +71,22 @@ std::string frame_file_pattern(int frame_count, ImageFormat format) {
   return fmt::format("frame_%0{}d{}", digits(frame_count), extension(format));
 }
 
+std::optional<int> frame_number_of(const std::string& name, std::string_view only) {
+  constexpr std::string_view prefix = "frame_";
+  const auto dot = name.rfind('.');
+  if (name.rfind(prefix, 0) != 0 || dot == std::string::npos || dot <= prefix.size())
+    return std::nullopt;
+  const std::string_view ext = std::string_view(name).substr(dot);
+  if (only.empty() ? (ext != ".png" && ext != ".tif" && ext != ".exr") : ext != only)
+    return std::nullopt;
+  int frame = 0;
+  for (std::size_t i = prefix.size(); i < dot; ++i) {
+    if (name[i] < '0' || name[i] > '9' || frame > 100000000) return std::nullopt;
+    frame = frame * 10 + (name[i] - '0');
+  }
+  return frame;
+}
+
 void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
                  const std::string& description) {
   const int w = image.levels.width, h = image.levels.height;

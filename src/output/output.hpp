@@ -36,6 +36,10 @@ std::string frame_file_name(int frame, int frame_count, ImageFormat format = Ima
 /// The printf-style pattern of the same names (`frame_%04d.png`).
 std::string frame_file_pattern(int frame_count, ImageFormat format = ImageFormat::png8);
 
+/// The frame number of a file name `frame_<digits><extension>` (`.png`, `.tif`, `.exr`),
+/// or nullopt for any other name; `only` restricts the extension.
+std::optional<int> frame_number_of(const std::string& file_name, std::string_view only = {});
+
 /// Writes a display frame with `description` embedded (`ImageDescription`).
 void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
                  const std::string& description = {});

@@ -1,6 +1,7 @@
 #include "output/output.hpp"
 
 #include <OpenImageIO/imageio.h>
+
 #include <catch2/catch.hpp>
 
 #include "../test_util.hpp"
@@ -18,7 +19,8 @@ TEST_CASE("frame names are 1-based, zero-padded and match their pattern", "[outp
 TEST_CASE("a PNG frame reads back with its values and leaves no temporary file", "[output]") {
   const auto dir = test::scratch_dir("output-png");
   DisplayImage d{Image<std::uint16_t>(5, 3), 8};
-  for (std::size_t i = 0; i < d.levels.size(); ++i) d.levels.pixels[i] = static_cast<std::uint16_t>(i * 17);
+  for (std::size_t i = 0; i < d.levels.size(); ++i)
+    d.levels.pixels[i] = static_cast<std::uint16_t>(i * 17);
   write_png8(dir / "frame_0001.png", d);
   auto in = OIIO::ImageInput::open((dir / "frame_0001.png").string());
   REQUIRE(in);
@@ -36,4 +38,16 @@ TEST_CASE("a PNG frame reads back with its values and leaves no temporary file",
 TEST_CASE("a frame that cannot be written is an output error", "[output][errors]") {
   DisplayImage d{Image<std::uint16_t>(2, 2), 8};
   CHECK_THROWS_AS(write_png8("/nonexistent-dir/frame_0001.png", d), OutputError);
+}
+
+TEST_CASE("frame numbers are read back from frame file names", "[output]") {
+  CHECK(frame_number_of("frame_0042.png") == 42);
+  CHECK(frame_number_of("frame_123456.exr") == 123456);
+  CHECK(frame_number_of("frame_0007.tif") == 7);
+  CHECK(frame_number_of("frame_0007.exr", ".exr") == 7);
+  CHECK_FALSE(frame_number_of("frame_0007.png", ".exr"));
+  CHECK_FALSE(frame_number_of(".frame_0001.12-0.tmp.png"));
+  CHECK_FALSE(frame_number_of("frame_.png"));
+  CHECK_FALSE(frame_number_of("frame_12a.png"));
+  CHECK_FALSE(frame_number_of("manifest.json"));
 }
