@@ -85,7 +85,8 @@ void BM_output_write(benchmark::State& state, ImageFormat format) {
   const auto file = dir / frame_file_name(1, 1, format);
   const std::string description = frame_record(f.spec, file.filename().string()).dump();
   for (auto _ : state) write_frame(file, f.frame.display, format, description);
-  state.SetItemsProcessed(state.iterations());  // frames per second
+  state.SetItemsProcessed(
+      state.iterations());  // frames per second, wall clock (encoders may use threads)
   std::filesystem::remove_all(dir);
 }
 
@@ -105,14 +106,18 @@ BENCHMARK(BM_sensor_noise)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, png, ImageFormat::png8)
     ->Name("BM_output_png/missile-complex/640x480")
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, png16, ImageFormat::png16)
     ->Name("BM_output_png16/missile-complex/640x480")
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, tiff, ImageFormat::tiff)
     ->Name("BM_output_tiff/missile-complex/640x480")
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_output_write, exr, ImageFormat::exr)
     ->Name("BM_output_exr/missile-complex/640x480")
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
