@@ -11,7 +11,8 @@
 /// function of (seed, frame, i), so it does not depend on threads or frame order. The
 /// frame's 64-bit key comes from core/random.hpp's `random_bits(seed, frame, …)`; the
 /// element's 32 bits are two rounds of a 32-bit integer hash (Wellons' "lowbias32")
-/// keyed by the two halves of that key — cheap enough to vectorize. Gaussian values
+/// keyed by the two halves of that key — cheap enough to vectorize (i counts up to
+/// 2³², far beyond any frame). Gaussian values
 /// come from the inverse normal distribution: a 4096-interval table with linear
 /// interpolation (error below 10⁻² σ in the second-outermost intervals, far less
 /// inside), and the exact quantile in the outermost interval on each side (beyond

@@ -307,3 +307,15 @@ TEST_CASE("the full sum does not depend on where a line is split into blocks", "
   for (int y = 0; y < 9; ++y)
     for (int x = 2; x < 29; ++x) CHECK(b.at(x, y) == a.at(x + 10, y));
 }
+
+TEST_CASE("uniform noise is its element's 32 bits, scaled", "[sensor][noise]") {
+  std::vector<float> line(40);
+  unit_noise(8, 2, 1000, 40, NoiseShape::uniform, line.data());
+  for (std::uint64_t i = 0; i < 40; ++i) {
+    const std::uint32_t bits = noise_bits(8, 2, 1000 + i);
+    const float u = (static_cast<float>(bits >> 8) + 0.5f) * 0x1.0p-24f;
+    CHECK(line[i] == (2.0f * u - 1.0f) * 1.7320508f);
+  }
+  CHECK(noise_bits(8, 2, 5) != noise_bits(8, 3, 5));
+  CHECK(noise_bits(8, 2, 5) != noise_bits(9, 2, 5));
+}
