@@ -18,6 +18,12 @@
 
 using namespace aeoss;
 
+// For the sanitizer build: OpenImageIO 2.4 keeps a copy of a reader's last error in
+// storage it never frees, and the resume tests decode truncated frames on purpose.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:OpenImageIO_v2_4::ImageInput::geterror\n";
+}
+
 namespace {
 
 std::filesystem::path tiny() { return test::source_dir() / "tests/cases/tiny/fly-in.toml"; }
