@@ -1,5 +1,6 @@
 # Google Benchmark binaries, named BM_<stage>/<scene>/<width>x<height>. Run with
 #   build/bench/aeoss_bench --benchmark_format=json --benchmark_out=out/bench.json
+#   build/bench/sensor_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 add_executable(aeoss_bench stages_bench.cpp)
 target_link_libraries(aeoss_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options)
 target_compile_definitions(aeoss_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -7,8 +8,12 @@ target_compile_definitions(aeoss_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURC
 add_executable(aeoss_raycast_bench raycast_bench.cpp)
 target_link_libraries(aeoss_raycast_bench PRIVATE aeoss_app benchmark::benchmark TBB::tbb aeoss_options)
 target_compile_definitions(aeoss_raycast_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Frame 4 against OpenCV's filter2D on the same kernel; frames written per second per format.
+add_executable(sensor_bench sensor_bench.cpp)
+target_link_libraries(sensor_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options OpenCV::core_imgproc)
+target_compile_definitions(sensor_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
-  # A smoke run, so the benchmarks cannot rot; timings are not checked here.
+  # Smoke runs, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
   add_test(NAME bench.raycast_smoke
            COMMAND aeoss_raycast_bench --benchmark_min_time=0.001 --benchmark_filter=640x480)
@@ -28,4 +33,5 @@ target_link_libraries(aeoss_flight_bench PRIVATE aeoss_flight aeoss_scene benchm
 target_compile_definitions(aeoss_flight_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
   add_test(NAME bench.flight_smoke COMMAND aeoss_flight_bench --benchmark_min_time=0.001)
+  add_test(NAME bench.sensor_smoke COMMAND sensor_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()

@@ -16,16 +16,17 @@ double since_ms(std::chrono::steady_clock::time_point start) {
 
 ViewOptions view_options(const FrameSpec& spec) {
   ViewOptions o;
-  o.min_object_pixels = spec.render.min_object_pixels >= 0.0
-                            ? spec.render.min_object_pixels
-                            : std::max(spec.sensor.kernel_width, spec.sensor.kernel_height) / 4.0;
+  const TransferFunction& t = spec.sensor.transfer;
+  const double kernel_width = t.kind == KernelKind::gaussian ? 1.0 : std::max(t.width, t.height);
+  o.min_object_pixels =
+      spec.render.min_object_pixels >= 0.0 ? spec.render.min_object_pixels : kernel_width / 4.0;
   o.resolve_depth = spec.render.resolve_depth;
   o.priority_tree = spec.render.priority_tree;
   return o;
 }
 
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& cache,
-                           bool visibility) {
+                           bool visibility, const std::optional<ToneRange>& auto_range) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
@@ -53,14 +54,17 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
 
   t = clock::now();
   // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.
-  out.display = run_frame4(out.tones.tone, spec.sensor, spec.seed, spec.frame);
+  SensorFrame sensor = sensor_frame(spec);
+  sensor.auto_range = auto_range;
+  out.display = run_frame4(out.tones.tone, spec.sensor, sensor);
   out.times.sensor_ms = since_ms(t);
   return out;
 }
 
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
+                           const std::optional<ToneRange>& auto_range) {
   ToneCache cache(env);
-  return render_frame(env, spec, cache);
+  return render_frame(env, spec, cache, false, auto_range);
 }
 
 std::vector<int> parse_frame_selection(const std::string& text, int frame_count) {

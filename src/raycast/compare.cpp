@@ -50,7 +50,7 @@ void add_counts(ObjectPair& to, const ObjectPair& from) {
 
 Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_face,
                               const DepthImage& scan_depth, const Visibility& ray,
-                              const CompareOptions& options) {
+                              const VisibilityCompareOptions& options) {
   const int w = scan_face.width, h = scan_face.height;
   if (ray.face.width != w || ray.face.height != h || scan_depth.width != w ||
       scan_depth.height != h || ray.depth.width != w || ray.depth.height != h)

@@ -63,7 +63,7 @@ enum class PixelClass : std::uint8_t {
   coplanar = 4,
 };
 
-struct CompareOptions {
+struct VisibilityCompareOptions {
   double depth_absolute = 1e-3;  ///< metres
   double depth_relative = 1e-4;  ///< of the nearer distance
 };
@@ -101,7 +101,7 @@ struct Comparison {
 /// Both must have the same size. Throws std::invalid_argument otherwise.
 Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_face,
                               const DepthImage& scan_depth, const Visibility& ray,
-                              const CompareOptions& options = {});
+                              const VisibilityCompareOptions& options = {});
 
 /// The object's name, or "sky".
 std::string object_name(const Environment& env, std::uint32_t object);

@@ -1,4 +1,5 @@
-aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp crosscheck_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
+aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp crosscheck_test.cpp
+           batch_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.
@@ -10,3 +11,11 @@ add_test(NAME cli.bad_inputs
 add_test(NAME cli.crosscheck
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck_cli_test.sh $<TARGET_FILE:aeoss>
                  ${PROJECT_SOURCE_DIR}/tests/cases)
+
+# The Slurm job-array script: its chunk commands, run locally, match a single run.
+add_test(NAME cli.slurm_chunks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# A killed render, resumed, gives the uninterrupted run's bytes.
+add_test(NAME cli.resume_after_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
