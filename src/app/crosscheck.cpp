@@ -122,8 +122,7 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   if (o.flicker > 0 && o.flicker_reference <= o.flicker)
     throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),
                      "must be more rays per element than --flicker " + std::to_string(o.flicker));
-  std::vector<FrameSpec> specs;
-  for (int f : selected) specs.push_back(frame_spec(path, env, f));
+  const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
   const RayCaster caster(env);
 
   CrosscheckSummary summary;

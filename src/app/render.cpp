@@ -84,13 +84,13 @@ RenderSummary run_render(const RenderOptions& o) {
     fmt::print("{}\n", selected.size());
     return {o.out / path.name, {}, {}, {}};
   }
-  std::vector<FrameSpec> specs;
-  for (int f : selected) {
-    specs.push_back(frame_spec(path, env, f));
-    if (o.seed) specs.back().seed = *o.seed;
-    specs.back().sensor =
-        choice.settings_for(specs.back().sensor, specs.back(), o.flightpath.string());
+  std::vector<FrameSpec> specs = frame_specs(path, env, selected);
+  for (FrameSpec& spec : specs) {
+    if (o.seed) spec.seed = *o.seed;
+    spec.sensor = choice.settings_for(spec.sensor, spec, o.flightpath.string());
   }
+  if (!o.quiet)
+    for (const std::string& warning : path_warnings(path, env)) fmt::print(stderr, "aeoss: warning: {}\n", warning);
 
   RenderSummary summary;
   summary.directory = o.out / path.name;
