@@ -65,7 +65,7 @@ void BM_sensor(benchmark::State& state) {
   const View view = build_view(f.env, scene_tones(f.env, f.spec.conditions), c);
   const ToneFrame frame = expand(assemble(view, c, true), view, c, f.spec.conditions);
   for (auto _ : state)
-    benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, f.spec.seed, f.spec.frame));
+    benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, sensor_frame(f.spec)));
 }
 
 void embree(benchmark::State& state, int width, int height) {

@@ -5,7 +5,10 @@
 
 #include "app/compile.hpp"
 #include "app/path.hpp"
+#include "app/compare.hpp"
 #include "app/render.hpp"
+#include "app/sensor_verb.hpp"
+#include "app/video.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
 
@@ -20,6 +23,12 @@ int main(int argc, char** argv) {
   aeoss::setup_compile(app, compile);
   aeoss::PathOptions path;
   aeoss::setup_path(app, path);
+  aeoss::SensorOptions sensor;
+  aeoss::setup_sensor(app, sensor);
+  aeoss::VideoOptions video;
+  aeoss::setup_video(app, video);
+  aeoss::CompareOptions compare;
+  aeoss::setup_compare(app, compare);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,6 +38,12 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) aeoss::run_render(render);
     if (app.got_subcommand("compile")) aeoss::run_compile(compile);
     if (app.got_subcommand("path")) aeoss::run_path(path);
+    if (app.got_subcommand("sensor")) aeoss::run_sensor(sensor);
+    if (app.got_subcommand("video")) aeoss::run_video(video);
+    if (app.got_subcommand("compare")) aeoss::run_compare(compare);
+  } catch (const aeoss::UsageError& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return static_cast<int>(ExitCode::usage);
   } catch (const aeoss::InputError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::input);

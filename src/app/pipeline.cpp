@@ -12,19 +12,27 @@ namespace {
 double since_ms(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
+/// The transfer function's larger side, elements (a Gaussian's support at this camera's element size).
+int transfer_side(const FrameSpec& spec) {
+  const TransferFunction& t = spec.sensor.transfer;
+  if (t.kind != KernelKind::gaussian) return std::max(t.width, t.height);
+  const ElementSize e = element_size(spec.camera);
+  return std::max(gaussian_support(t.gaussian_width_arcmin, e.horizontal_arcmin),
+                  gaussian_support(t.gaussian_height_arcmin, e.vertical_arcmin));
+}
+
 }  // namespace
 
 ViewOptions view_options(const FrameSpec& spec) {
   ViewOptions o;
-  o.min_object_pixels = spec.render.min_object_pixels >= 0.0
-                            ? spec.render.min_object_pixels
-                            : std::max(spec.sensor.kernel_width, spec.sensor.kernel_height) / 4.0;
+  o.min_object_pixels = spec.render.min_object_pixels >= 0.0 ? spec.render.min_object_pixels
+                                                             : transfer_side(spec) / 4.0;
   o.resolve_depth = spec.render.resolve_depth;
   return o;
 }
 
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& cache,
-                           bool visibility) {
+                           bool visibility, const std::optional<ToneRange>& auto_range) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
@@ -50,14 +58,17 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
 
   t = clock::now();
   // Frame 4: transfer function, sensitivity pattern, noise, gain/brightness, bits.
-  out.display = run_frame4(out.tones.tone, spec.sensor, spec.seed, spec.frame);
+  SensorFrame sensor = sensor_frame(spec);
+  sensor.auto_range = auto_range;
+  out.display = run_frame4(out.tones.tone, spec.sensor, sensor);
   out.times.sensor_ms = since_ms(t);
   return out;
 }
 
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec) {
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
+                           const std::optional<ToneRange>& auto_range) {
   ToneCache cache(env);
-  return render_frame(env, spec, cache);
+  return render_frame(env, spec, cache, false, auto_range);
 }
 
 std::vector<int> parse_frame_selection(const std::string& text, int frame_count) {

@@ -1,6 +1,7 @@
 #pragma once
 /// One frame through the whole pipeline, stage by stage, and the frame selections a
 /// command line gives.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,13 @@ struct RenderedFrame {
 /// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame. `tones` caches the
 /// illumination across frames (computed again only when its conditions change);
 /// `visibility` asks for point-sampled face ids when the render is anti-aliased.
+/// `auto_range` is the smoothed tone range for automatic gain (see
+/// sensor/auto_gain.hpp); without it a frame with automatic gain uses its own range.
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& tones,
-                           bool visibility = false);
-RenderedFrame render_frame(const Environment& env, const FrameSpec& spec);
+                           bool visibility = false,
+                           const std::optional<ToneRange>& auto_range = std::nullopt);
+RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
+                           const std::optional<ToneRange>& auto_range = std::nullopt);
 
 /// The view options a frame's settings ask for: the projected-size threshold defaults
 /// to a quarter of the transfer function's width (a detail that small is blurred away).

@@ -1,7 +1,16 @@
-aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp LIBS aeoss_app OpenImageIO::OpenImageIO)
+aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp batch_test.cpp
+           LIBS aeoss_app OpenImageIO::OpenImageIO)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.
 add_test(NAME cli.bad_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:aeoss>
                  ${PROJECT_SOURCE_DIR}/tests)
+
+# The Slurm job-array script: its chunk commands, run locally, match a single run.
+add_test(NAME cli.slurm_chunks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# A killed render, resumed, gives the uninterrupted run's bytes.
+add_test(NAME cli.resume_after_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
