@@ -8,6 +8,10 @@ target_compile_definitions(aeoss_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURC
 add_executable(sensor_bench sensor_bench.cpp)
 target_link_libraries(sensor_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options OpenCV::core_imgproc)
 target_compile_definitions(sensor_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Embree primary visibility, packets against single rays, the cross-check's overhead.
+add_executable(aeoss_raycast_bench raycast_bench.cpp)
+target_link_libraries(aeoss_raycast_bench PRIVATE aeoss_app benchmark::benchmark TBB::tbb aeoss_options)
+target_compile_definitions(aeoss_raycast_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
   # Smoke runs, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
@@ -28,4 +32,6 @@ target_link_libraries(aeoss_flight_bench PRIVATE aeoss_flight aeoss_scene benchm
 target_compile_definitions(aeoss_flight_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
   add_test(NAME bench.flight_smoke COMMAND aeoss_flight_bench --benchmark_min_time=0.001)
+  add_test(NAME bench.raycast_smoke
+           COMMAND aeoss_raycast_bench --benchmark_min_time=0.001 --benchmark_filter=640x480)
 endif()

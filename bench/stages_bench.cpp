@@ -1,6 +1,6 @@
-// Per-stage timings of one frame of the default fly-in at 640x480, and the same
-// frame's visibility through Embree (one ray per element), measured in one run so
-// that they can be compared as ratios. The frame is the fly-in's middle frame.
+// Per-stage timings of one frame of the default fly-in at 640x480, measured in one
+// run so that they can be compared as ratios. The frame is the fly-in's middle frame.
+// (Embree's visibility of the same frame: raycast_bench.cpp.)
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -8,7 +8,6 @@
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -68,15 +67,6 @@ void BM_sensor(benchmark::State& state) {
     benchmark::DoNotOptimize(run_frame4(frame.tone, f.spec.sensor, sensor_frame(f.spec)));
 }
 
-void embree(benchmark::State& state, int width, int height) {
-  const Fixture& f = fixture();
-  const RayCaster caster(f.env);
-  Camera c = f.spec.camera;
-  c.width = width;
-  c.height = height;
-  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(c));
-}
-
 }  // namespace
 
 BENCHMARK(BM_illuminate)->Name("BM_illuminate/missile-complex/640x480")->Unit(benchmark::kMillisecond);
@@ -86,8 +76,6 @@ BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)->Name("BM_view_scan/miss
 BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)->Name("BM_view_scan_point/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)->Name("BM_view_scan_point/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(embree, 640, 640, 480)->Name("BM_embree/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(embree, 1920, 1920, 1080)->Name("BM_embree/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   aeoss::keep_freed_frame_buffers();  // as the aeoss command does

@@ -6,6 +6,7 @@
 #include "app/compile.hpp"
 #include "app/path.hpp"
 #include "app/compare.hpp"
+#include "app/crosscheck.hpp"
 #include "app/render.hpp"
 #include "app/sensor_verb.hpp"
 #include "app/video.hpp"
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   aeoss::setup_video(app, video);
   aeoss::CompareOptions compare;
   aeoss::setup_compare(app, compare);
+  aeoss::CrosscheckOptions crosscheck;
+  aeoss::setup_crosscheck(app, crosscheck);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("render")) aeoss::run_render(render);
+    if (app.got_subcommand("crosscheck")) aeoss::run_crosscheck(crosscheck);
     if (app.got_subcommand("compile")) aeoss::run_compile(compile);
     if (app.got_subcommand("path")) aeoss::run_path(path);
     if (app.got_subcommand("sensor")) aeoss::run_sensor(sensor);

@@ -13,6 +13,7 @@
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
 #include "output/tape.hpp"
+#include "raycast/compare.hpp"
 #include "raycast/raycast.hpp"
 #include "scene/scene.hpp"
 
@@ -141,8 +142,13 @@ RenderSummary run_render(const RenderOptions& o) {
       const auto t0 = clock::now();
       const Visibility seen = caster->cast(spec.camera);
       const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-      summary.agreement[i] = face_agreement(frame.visible, seen.face);
-      record["crosscheck"] = {{"agreement", summary.agreement[i]}, {"embree_ms", ms}};
+      const Comparison c = compare_visibility(env, frame.visible, frame.tones.depth, seen);
+      summary.agreement[i] = c.agreement;
+      record["crosscheck"] = {{"agreement", c.agreement},
+                              {"edge_disagreement", c.edge_disagreement},
+                              {"interior_disagreement", c.interior_disagreement},
+                              {"coplanar", c.coplanar},
+                              {"embree_ms", ms}};
     }
     progress.frame_done();
   });
