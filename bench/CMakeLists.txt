@@ -35,3 +35,10 @@ if(BUILD_TESTING)
   add_test(NAME bench.raycast_smoke
            COMMAND aeoss_raycast_bench --benchmark_min_time=0.001 --benchmark_filter=640x480)
 endif()
+
+# The speed-against-accuracy study: every variant timed and measured in one process
+# (scripts/study.sh runs it in full and writes docs/performance.md; tests/study runs it
+# reduced).
+add_executable(aeoss_study study.cpp)
+target_link_libraries(aeoss_study PRIVATE aeoss_app aeoss_options OpenCV::core_imgproc TBB::tbb)
+target_compile_definitions(aeoss_study PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

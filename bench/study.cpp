@@ -1,0 +1,647 @@
+// aeoss_study: the speed-against-accuracy study. Every choice that trades one for the
+// other is timed and its error measured in this one process, on the same machine, in
+// the same run, so that ratios between variants are meaningful. Writes
+// OUT/results.json; scripts/study_charts.py turns it into charts and docs/performance.md.
+//
+//   aeoss_study [--out DIR] [--quick] [--repetitions N]
+//
+// Sections (the keys of results.json):
+//  - visibility: scan-line point-sampled and anti-aliased, Embree at 1, 4 and 16 rays
+//    per element, each against Embree at 16×16 rays per element (the tone reference:
+//    the mean of the sub-samples' fogged face tones). Curvature is off here, so that the
+//    reference and the renderer shade faces alike and only visibility and edges differ.
+//  - transfer: Frame 4's transfer functions (none, the seed's 5×5, uniform 5×5, the
+//    Gaussian from its angular size, separable and direct) and the peers OpenCV
+//    filter2D / sepFilter2D and OpenImageIO convolve: time of the filter alone on one
+//    thread; discernibility of whole Frame 4 outputs (compare metrics) against the
+//    seed's 5×5, beside the yardstick of two noise draws of the same frame.
+//  - culling: the projected-size threshold swept over the fly-in, frame by frame: faces
+//    kept, Frames 2+3 time, error against the full model before and after the transfer
+//    function.
+//  - fog: exact per element against per-span linear; curvature: a tank of few facets
+//    with vertex normals against many flat facets, against a 256-facet smooth tank.
+//  - scaling: Frames 2+3 time against faces (generated city blocks) and the whole
+//    pipeline against pixels, on 1 and 2 threads (frames rendered concurrently, as the
+//    renderer parallelizes: over frames).
+//
+// Times are medians of `--repetitions` runs, milliseconds, one frame on one thread
+// unless a section says otherwise. --quick is the reduced form the test suite runs:
+// small images, few frames, one repetition, and checks of what must hold whatever
+// the machine (exit code 1 when one fails).
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/pipeline.hpp"
+#include "flight/flight_path.hpp"
+#include "illuminate/illuminate.hpp"
+#include "output/compare.hpp"
+#include "output/oiio_convolve.hpp"
+#include "raycast/raycast.hpp"
+#include "scan/scan.hpp"
+#include "scene/models/box.hpp"
+#include "scene/priority.hpp"
+#include "scene/scene.hpp"
+#include "scene/solid_builder.hpp"
+#include "sensor/kernel.hpp"
+#include "sensor/sensor.hpp"
+#include "view/view.hpp"
+
+namespace {
+
+using namespace aeoss;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+struct StudyOptions {
+  fs::path out = "out/study";
+  bool quick = false;
+  int repetitions = 3;
+};
+
+int repetitions = 3;
+std::vector<std::string> failures;
+
+void check(bool ok, const std::string& what) {
+  if (!ok) {
+    failures.push_back(what);
+    fmt::print(stderr, "aeoss_study: check failed: {}\n", what);
+  }
+}
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Median wall time of `fn` over the study's repetitions, milliseconds.
+double median_ms(const std::function<void()>& fn, int reps = -1) {
+  std::vector<double> t;
+  for (int i = 0; i < (reps > 0 ? reps : repetitions); ++i) {
+    const double start = now_ms();
+    fn();
+    t.push_back(now_ms() - start);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+json difference_json(const ImageDifference& d) {
+  return {{"rmse", d.rmse},
+          {"psnr", std::isfinite(d.psnr) ? json(d.psnr) : json(nullptr)},
+          {"ssim", d.ssim},
+          {"max_difference", d.max_difference},
+          {"share_over_threshold", d.share_over_threshold}};
+}
+
+/// Tone-level differences above 8 of 255 count as visible in `share_over_threshold`.
+constexpr double visible_difference = 8.0;
+
+ImageDifference differ(const ToneImage& a, const ToneImage& b) {
+  return compare_images(a, b, visible_difference);
+}
+
+ToneImage display_tones(const DisplayImage& d) {
+  ToneImage t(d.levels.width, d.levels.height);
+  for (std::size_t i = 0; i < t.size(); ++i) t.pixels[i] = d.display8(i);
+  return t;
+}
+
+FrameSpec with_resolution(FrameSpec spec, int width, int height) {
+  // The horizontal field of view is kept; the vertical follows the aspect ratio.
+  spec.camera.tan_half_v = spec.camera.tan_half_h * height / width;
+  spec.camera.width = width;
+  spec.camera.height = height;
+  return spec;
+}
+
+/// Frames 2+3 with explicit choices; the tone image and what the view stage kept.
+struct ScanResult {
+  ToneFrame tones;
+  ViewStats stats;
+};
+
+ScanResult scan(const Environment& env, const SceneTones& tones, const FrameSpec& spec, bool antialias,
+                double min_object_pixels = 0.0, FogMode fog = FogMode::exact) {
+  ViewOptions vo;
+  vo.min_object_pixels = min_object_pixels;
+  vo.resolve_depth = spec.render.resolve_depth;
+  const View view = build_view(env, tones, spec.camera, vo);
+  const VideoAssembler vas = assemble(view, spec.camera, antialias);
+  return {expand(vas, view, spec.camera, spec.conditions, fog), view.stats};
+}
+
+struct Sequence {
+  FlightPath path;
+  Environment env;
+};
+
+Sequence load(const std::string& flightpath) {
+  FlightPath path = read_flight_path(fs::path(AEOSS_SOURCE_DIR) / "flightpaths" / flightpath);
+  Environment env = compile_scene(path.scene);
+  return {std::move(path), std::move(env)};
+}
+
+// ---------------------------------------------------------------------------------
+// 1. Visibility and edges.
+
+json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Sequence& oil) {
+  fmt::print("visibility ...\n");
+  std::fflush(stdout);
+  const int reference_n = o.quick ? 8 : 16;
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  json frames = json::array();
+  struct Pick {
+    const Sequence* seq;
+    int frame;
+  };
+  std::vector<Pick> picks;
+  if (o.quick) {
+    picks = {{&fly_in, fly_in.path.frame_count}};
+  } else {
+    picks = {{&fly_in, 1}, {&fly_in, (fly_in.path.frame_count + 1) / 2}, {&fly_in, fly_in.path.frame_count},
+             {&oil, 1}};
+  }
+  for (const Pick& p : picks) {
+    FrameSpec spec = with_resolution(frame_spec(p.seq->path, p.seq->env, p.frame), w, h);
+    const Environment& env = p.seq->env;
+    const SceneTones tones = scene_tones(env, spec.conditions, false);
+    const SampleTones sample{tones.face, static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+    const RayCaster caster(env);
+    const ToneImage reference = caster.cast_supersampled(spec.camera, reference_n, &sample).tone;
+
+    json variants = json::array();
+    auto add = [&](const std::string& name, const std::string& family, double rays, double ms,
+                   const ToneImage& image) {
+      variants.push_back({{"name", name},
+                          {"family", family},
+                          {"rays_per_element", rays},
+                          {"ms", ms},
+                          {"error", difference_json(differ(image, reference))}});
+    };
+    {
+      // Timed on one thread: the renderer draws a frame on one thread.
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      for (bool aa : {false, true}) {
+        ScanResult r;
+        const double ms = median_ms([&] { r = scan(env, tones, spec, aa); });
+        add(aa ? "scan-line anti-aliased" : "scan-line point-sampled", "scan-line", 0, ms, r.tones.tone);
+      }
+      for (int n : {1, 2, 4}) {
+        Supersampled s;
+        const double ms = median_ms([&] { s = caster.cast_supersampled(spec.camera, n, &sample); });
+        add(fmt::format("Embree {} ray{}", n * n, n > 1 ? "s" : ""), "Embree", n * n, ms, s.tone);
+      }
+    }
+    const double point_rmse = variants[0]["error"]["rmse"], aa_rmse = variants[1]["error"]["rmse"];
+    const double ray1 = variants[2]["error"]["rmse"], ray16 = variants[4]["error"]["rmse"];
+    check(aa_rmse < point_rmse, fmt::format("visibility {} frame {}: anti-aliased RMSE {:.3f} below point-sampled {:.3f}",
+                                            p.seq->path.name, p.frame, aa_rmse, point_rmse));
+    check(ray16 < ray1, fmt::format("visibility {} frame {}: 16 rays RMSE {:.3f} below 1 ray {:.3f}", p.seq->path.name,
+                                    p.frame, ray16, ray1));
+    frames.push_back({{"sequence", p.seq->path.name},
+                      {"frame", p.frame},
+                      {"width", w},
+                      {"height", h},
+                      {"reference_rays_per_element", reference_n * reference_n},
+                      {"variants", variants}});
+  }
+  return frames;
+}
+
+// ---------------------------------------------------------------------------------
+// 2. Transfer functions and their peers.
+
+json transfer_study(const StudyOptions& o, const Sequence& fly_in) {
+  fmt::print("transfer ...\n");
+  std::fflush(stdout);
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  // The fly-in's own sensor: the seed's FLIR settings with its 8 % noise.
+  const FrameSpec spec =
+      with_resolution(frame_spec(fly_in.path, fly_in.env, (fly_in.path.frame_count + 1) / 2), w, h);
+  ToneCache cache(fly_in.env);
+  const ToneImage tone = render_frame(fly_in.env, spec, cache).tones.tone;
+  const SensorFrame sframe = sensor_frame(spec);
+  const ElementSize element = sframe.element;
+
+  // The Gaussian whose support is the seed's 5 elements: 5 element widths of arc.
+  TransferFunction gaussian{KernelKind::gaussian, 1, 1, {1.0}, 5 * element.horizontal_arcmin * 0.999,
+                            5 * element.vertical_arcmin * 0.999};
+  const TransferFunction seed{KernelKind::weights, 5, 5, seed_5x5_weights(), 0.0, 0.0};
+  const TransferFunction uniform{KernelKind::uniform, 5, 5, {1.0}, 0.0, 0.0};
+  const TransferFunction none{KernelKind::weights, 1, 1, {1.0}, 0.0, 0.0};
+  const Kernel k_seed = make_kernel(seed, element), k_uniform = make_kernel(uniform, element),
+               k_gauss = make_kernel(gaussian, element), k_none = make_kernel(none, element);
+  check(k_gauss.width == 5 && k_gauss.height == 5, fmt::format("Gaussian support {}x{} is 5x5", k_gauss.width, k_gauss.height));
+
+  // Frame 4 outputs with each transfer function: with the FLIR noise and without it.
+  auto frame4 = [&](const TransferFunction& t, double noise, std::uint64_t seed_value) {
+    SensorSettings s = spec.sensor;
+    s.transfer = t;
+    s.noise_percent = noise;
+    SensorFrame f = sframe;
+    f.seed = seed_value;
+    return display_tones(run_frame4(tone, s, f));
+  };
+  const double noise = spec.sensor.noise_percent;
+  const ToneImage seed_noisy = frame4(seed, noise, spec.seed), seed_clean = frame4(seed, 0.0, spec.seed);
+  const ToneImage gauss_noisy = frame4(gaussian, noise, spec.seed), gauss_clean = frame4(gaussian, 0.0, spec.seed);
+  const ToneImage other_draw = frame4(seed, noise, spec.seed + 1);
+
+  cv::setNumThreads(1);
+  const cv::Mat src(tone.height, tone.width, CV_32F, const_cast<float*>(tone.pixels.data()));
+  auto to_tone = [](const cv::Mat& m) {
+    ToneImage t(m.cols, m.rows);
+    for (int y = 0; y < m.rows; ++y) std::copy_n(m.ptr<float>(y), m.cols, t.row(y));
+    return t;
+  };
+  json variants = json::array();
+  auto add = [&](const std::string& name, const std::string& family, const std::optional<TransferFunction>& t,
+                 const Kernel& k, const std::function<ToneImage()>& filter) {
+    ToneImage filtered;
+    double ms = 0.0;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      ms = median_ms([&] { filtered = filter(); }, std::max(repetitions, 5));
+    }
+    json v = {{"name", name}, {"family", family}, {"kernel", fmt::format("{}x{}", k.width, k.height)}, {"ms", ms}};
+    // A peer must compute what Frame 4 computes with the same kernel.
+    const ImageDifference same = differ(filtered, convolve_direct(tone, k));
+    v["difference_from_frame4_filter"] = same.max_difference;
+    check(same.max_difference < 0.01, fmt::format("{}: differs from Frame 4's own filter by {}", name, same.max_difference));
+    if (t) {
+      v["versus_seed_5x5"] = difference_json(differ(frame4(*t, noise, spec.seed), seed_noisy));
+      v["versus_seed_5x5_noise_free"] = difference_json(differ(frame4(*t, 0.0, spec.seed), seed_clean));
+      v["versus_gaussian"] = difference_json(differ(frame4(*t, noise, spec.seed), gauss_noisy));
+      v["versus_gaussian_noise_free"] = difference_json(differ(frame4(*t, 0.0, spec.seed), gauss_clean));
+    }
+    variants.push_back(v);
+  };
+  add("none", "aeoss", none, k_none, [&] { return convolve(tone, k_none); });
+  add("seed 5x5 weights", "aeoss", seed, k_seed, [&] { return convolve(tone, k_seed); });
+  add("uniform 5x5 separable", "aeoss", uniform, k_uniform, [&] { return convolve(tone, k_uniform); });
+  add("uniform 5x5 direct", "aeoss", uniform, k_uniform, [&] { return convolve_direct(tone, k_uniform); });
+  add("Gaussian 5x5 separable", "aeoss", gaussian, k_gauss, [&] { return convolve(tone, k_gauss); });
+  add("Gaussian 5x5 direct", "aeoss", gaussian, k_gauss, [&] { return convolve_direct(tone, k_gauss); });
+  {
+    TransferFunction wide = gaussian;
+    wide.gaussian_width_arcmin = wide.gaussian_height_arcmin = 9 * element.horizontal_arcmin * 0.999;
+    const Kernel k = make_kernel(wide, element);
+    add(fmt::format("Gaussian {}x{} separable", k.width, k.height), "aeoss", wide, k, [&] { return convolve(tone, k); });
+  }
+  add("OpenCV filter2D seed 5x5", "OpenCV", std::nullopt, k_seed, [&] {
+    const cv::Mat kernel(k_seed.height, k_seed.width, CV_32F, const_cast<float*>(k_seed.weights.data()));
+    cv::Mat dst;
+    cv::filter2D(src, dst, CV_32F, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+    return to_tone(dst);
+  });
+  add("OpenCV sepFilter2D Gaussian 5x5", "OpenCV", std::nullopt, k_gauss, [&] {
+    const cv::Mat row(1, k_gauss.width, CV_32F, const_cast<float*>(k_gauss.row.data()));
+    const cv::Mat column(k_gauss.height, 1, CV_32F, const_cast<float*>(k_gauss.column.data()));
+    cv::Mat dst;
+    cv::sepFilter2D(src, dst, CV_32F, row, column, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+    return to_tone(dst);
+  });
+  add("OpenImageIO convolve seed 5x5", "OpenImageIO", std::nullopt, k_seed,
+      [&] { return oiio_convolve(tone, k_seed, 1); });
+
+  const ImageDifference yardstick = differ(other_draw, seed_noisy);
+  double uniform_vs_gauss = 0.0;
+  for (const json& v : variants)
+    if (v["name"] == "uniform 5x5 separable") uniform_vs_gauss = v["versus_gaussian"]["rmse"];
+  check(yardstick.rmse > 0.0, "two noise draws differ");
+  return {{"sequence", fly_in.path.name},
+          {"frame", spec.frame},
+          {"width", w},
+          {"height", h},
+          {"noise_percent", noise},
+          {"element_arcmin", {element.horizontal_arcmin, element.vertical_arcmin}},
+          {"noise_yardstick", difference_json(yardstick)},
+          {"uniform_versus_gaussian_rmse", uniform_vs_gauss},
+          {"variants", variants}};
+}
+
+// ---------------------------------------------------------------------------------
+// 3. Model detail: the projected-size threshold over the fly-in.
+
+json culling_study(const StudyOptions& o, const Sequence& fly_in) {
+  fmt::print("culling ...\n");
+  std::fflush(stdout);
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  const int step = o.quick ? 80 : 6;
+  const std::vector<double> thresholds = o.quick ? std::vector<double>{0.0, 1.25, 4.0}
+                                                 : std::vector<double>{0.0, 0.5, 1.0, 1.25, 2.0, 4.0, 8.0};
+  ToneCache cache(fly_in.env);
+  FrameSpec probe = frame_spec(fly_in.path, fly_in.env, 1);
+  sensor_preset("flir", probe.sensor);
+  const Kernel k_seed = make_kernel(probe.sensor.transfer, element_size(probe.camera));
+  json rows = json::array();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (int f = 1; f <= fly_in.path.frame_count; f += step) {
+    const FrameSpec spec = with_resolution(frame_spec(fly_in.path, fly_in.env, f), w, h);
+    const auto tones = cache.get(spec.conditions, spec.render.curvature);
+    const ScanResult full = scan(fly_in.env, *tones, spec, true, 0.0);
+    const ToneImage full_filtered = convolve(full.tones.tone, k_seed);
+    json row = {{"frame", f}, {"range_m", glm::length(spec.camera.position)}, {"variants", json::array()}};
+    for (double t : thresholds) {
+      ScanResult r;
+      const double ms = median_ms([&] { r = scan(fly_in.env, *tones, spec, true, t); });
+      row["variants"].push_back({{"threshold_px", t},
+                                 {"ms", ms},
+                                 {"faces_kept", r.stats.kept},
+                                 {"faces_dropped", r.stats.dropped},
+                                 {"rmse", differ(r.tones.tone, full.tones.tone).rmse},
+                                 {"rmse_after_transfer", differ(convolve(r.tones.tone, k_seed), full_filtered).rmse}});
+    }
+    check(row["variants"].front()["rmse"] == 0.0, fmt::format("culling frame {}: threshold 0 is the full model", f));
+    check(row["variants"].back()["faces_kept"] <= row["variants"].front()["faces_kept"],
+          fmt::format("culling frame {}: a higher threshold keeps no more faces", f));
+    rows.push_back(row);
+  }
+  return {{"sequence", fly_in.path.name}, {"width", w}, {"height", h}, {"thresholds_px", thresholds}, {"frames", rows}};
+}
+
+// ---------------------------------------------------------------------------------
+// 4. Fog per element against per-span linear; curvature against facets.
+
+json fog_study(const StudyOptions& o, const Sequence& fly_in) {
+  fmt::print("fog ...\n");
+  std::fflush(stdout);
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  const int step = o.quick ? 200 : 30;
+  ToneCache cache(fly_in.env);
+  json rows = json::array();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (int f = 1; f <= fly_in.path.frame_count; f += step) {
+    const FrameSpec spec = with_resolution(frame_spec(fly_in.path, fly_in.env, f), w, h);
+    const auto tones = cache.get(spec.conditions, spec.render.curvature);
+    ScanResult exact, linear;
+    const double exact_ms = median_ms([&] { exact = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::exact); });
+    const double linear_ms =
+        median_ms([&] { linear = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::per_span_linear); });
+    const ImageDifference d = differ(linear.tones.tone, exact.tones.tone);
+    rows.push_back({{"frame", f},
+                    {"half_distance_m", spec.conditions.fog.half_distance},
+                    {"exact_ms", exact_ms},
+                    {"per_span_linear_ms", linear_ms},
+                    {"error", difference_json(d)}});
+  }
+  return {{"sequence", fly_in.path.name}, {"width", w}, {"height", h}, {"frames", rows}};
+}
+
+/// Flat ground and one storage tank of the oil-storage area's size (30 m across, 14 m
+/// high) with `facets` wall faces carrying vertex normals.
+Environment tank_scene(int facets) {
+  Environment env;
+  env.objects.push_back({"ground", {}, Layer::terrain});
+  {
+    SolidBuilder out(env, 0, {}, "ground");
+    out.add_face({dvec3(-400, -400, 0), dvec3(400, -400, 0), dvec3(400, 400, 0), dvec3(-400, 400, 0)},
+                 FourTones{120, 90, 70, 60});
+    finish_object(env, 0);
+  }
+  env.objects.push_back({"tank", {}, Layer::solid});
+  {
+    SolidBuilder out(env, 1, {}, "tank");
+    const dvec2 radial(1.0, 0.0);
+    add_revolution(out, Placement{}, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, {{15.0, 0.0, radial}, {15.0, 14.0, radial}},
+                   facets, 0.0, {FourTones{200, 60, 100, 90}}, FourTones{210, 150, 60, 50});
+    finish_object(env, 1);
+  }
+  return env;
+}
+
+json curvature_study(const StudyOptions& o) {
+  fmt::print("curvature ...\n");
+  std::fflush(stdout);
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  FrameSpec spec;
+  spec.camera.position = dvec3(-60.0, -110.0, 35.0);
+  const dvec3 at(0.0, 0.0, 7.0);
+  const dvec3 u = glm::normalize(at - spec.camera.position);
+  const dvec3 v = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
+  spec.camera.axes = dmat3(u, v, glm::cross(v, u));
+  spec.camera.tan_half_h = std::tan(20.0 * degrees / 2);
+  spec.camera.width = w;
+  spec.camera.height = h;
+  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
+  spec.camera.near = 0.5;
+  // Light from the south-east, low, so the wall's shading runs round the tank.
+  spec.conditions.illumination = glm::normalize(dvec3(0.6, -0.5, 0.4));
+  spec.conditions.fog = {150.0, 1e9};
+  spec.conditions.sky_tone = 150.0;
+
+  const Environment reference_env = tank_scene(256);
+  const ToneImage reference =
+      scan(reference_env, scene_tones(reference_env, spec.conditions, true), spec, true).tones.tone;
+  json rows = json::array();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<int> facet_counts = o.quick ? std::vector<int>{8, 64} : std::vector<int>{6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 256};
+  for (int facets : facet_counts) {
+    const Environment env = tank_scene(facets);
+    for (bool curvature : {true, false}) {
+      const SceneTones tones = scene_tones(env, spec.conditions, curvature);
+      ScanResult r;
+      const double ms = median_ms([&] { r = scan(env, tones, spec, true); });
+      rows.push_back({{"facets", facets},
+                      {"curvature", curvature},
+                      {"faces", env.faces.size()},
+                      {"ms", ms},
+                      {"error", difference_json(differ(r.tones.tone, reference))}});
+    }
+  }
+  // With vertex normals the shading is the smooth cylinder's: fewer facets for the same error.
+  check(rows[0]["error"]["rmse"] < rows[1]["error"]["rmse"],
+        "curvature: vertex normals bring a coarse tank nearer the smooth reference than flat facets");
+  return {{"width", w}, {"height", h}, {"reference", "256 facets with vertex normals"}, {"variants", rows}};
+}
+
+// ---------------------------------------------------------------------------------
+// 5. Scaling.
+
+/// A generated city: an n × n grid of box buildings 20 m square on 30 m centres with
+/// heights 8–38 m (a fixed pattern), on one ground face, with the priority tree the
+/// Object Compiler builds. 6 n² + 1 faces.
+Environment city_blocks(int n) {
+  Environment env;
+  env.objects.push_back({"ground", {}, Layer::terrain});
+  const double half = n * 15.0 + 100.0;
+  {
+    SolidBuilder out(env, 0, {}, "ground");
+    out.add_face({dvec3(-half, -half, 0), dvec3(half, -half, 0), dvec3(half, half, 0), dvec3(-half, half, 0)},
+                 FourTones{120, 90, 70, 60});
+    finish_object(env, 0);
+  }
+  const FourTones roof{230, 150, 40, 35}, walls{140, 100, 160, 150};
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto id = static_cast<std::uint32_t>(env.objects.size());
+      env.objects.push_back({fmt::format("b{}_{}", i, j), {}, Layer::solid});
+      SolidBuilder out(env, id, {}, "building");
+      const double top = 8.0 + ((i * 7 + j * 13) % 11) * 3.0;
+      add_box(out, Placement{dvec3((i - n / 2.0) * 30.0, (j - n / 2.0) * 30.0, 0.0), 0.0}, 20, 20, 0, top, roof, walls);
+      finish_object(env, id);
+    }
+  build_priority(env);
+  return env;
+}
+
+/// Cameras over the city, looking down at 35° across it from its south-west corner,
+/// slightly apart so that concurrent frames are different frames.
+FrameSpec city_view(int n, int frame, int w, int h) {
+  FrameSpec spec;
+  const double extent = n * 30.0;
+  spec.camera.position = dvec3(-0.6 * extent - 100.0 + frame, -0.6 * extent - 100.0, 0.55 * extent + 60.0);
+  const dvec3 u = glm::normalize(dvec3(0.0, 0.0, 0.0) - spec.camera.position);
+  const dvec3 v = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
+  spec.camera.axes = dmat3(u, v, glm::cross(v, u));
+  spec.camera.tan_half_h = std::tan(50.0 * degrees / 2);
+  spec.camera.width = w;
+  spec.camera.height = h;
+  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
+  spec.camera.near = 1.0;
+  spec.conditions.illumination = glm::normalize(dvec3(0.5, -0.4, 0.7));
+  spec.conditions.fog = {170.0, 20000.0};
+  spec.conditions.sky_tone = 170.0;
+  sensor_preset("flir", spec.sensor);
+  return spec;
+}
+
+/// Milliseconds per frame of `render(i)` over `frames` frames run concurrently on `threads`.
+double per_frame_ms(int threads, int frames, const std::function<void(int)>& render) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  return median_ms([&] { tbb::parallel_for(0, frames, [&](int i) { render(i); }); }) / frames;
+}
+
+json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
+  fmt::print("scaling ...\n");
+  std::fflush(stdout);
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const std::vector<int> thread_counts = cores >= 2 ? std::vector<int>{1, 2} : std::vector<int>{1};
+  json faces = json::array();
+  const std::vector<int> sides = o.quick ? std::vector<int>{13, 41} : std::vector<int>{13, 23, 41, 71, 129, 224, 409};
+  for (int n : sides) {
+    const double build_start = now_ms();
+    const Environment env = city_blocks(n);
+    const double build_ms = now_ms() - build_start;
+    fmt::print("  city {}x{}: {} faces, built in {:.0f} ms\n", n, n, env.faces.size(), build_ms);
+    const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+    const SceneTones tones = scene_tones(env, city_view(n, 0, w, h).conditions, true);
+    json row = {{"faces", env.faces.size()}, {"build_ms", build_ms}, {"width", w}, {"height", h}};
+    ViewStats stats;
+    for (int threads : thread_counts) {
+      const int frames = 2;
+      row[fmt::format("scan_ms_{}_threads", threads)] = per_frame_ms(threads, frames, [&](int i) {
+        const ScanResult r = scan(env, tones, city_view(n, i, w, h), true);
+        if (i == 0) stats = r.stats;
+      });
+    }
+    row["faces_kept"] = stats.kept;
+    {
+      const RayCaster caster(env);
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      row["embree_ms_1_thread"] = median_ms([&] { (void)caster.cast(city_view(n, 0, w, h).camera); });
+    }
+    faces.push_back(row);
+  }
+
+  json pixels = json::array();
+  using Size = std::pair<int, int>;
+  const std::vector<Size> sizes = o.quick ? std::vector<Size>{{160, 120}, {320, 240}}
+                                          : std::vector<Size>{{320, 240}, {640, 480}, {1280, 720}, {1920, 1080},
+                                                              {2560, 1440}, {3840, 2160}};
+  ToneCache cache(fly_in.env);
+  const int middle = (fly_in.path.frame_count + 1) / 2;
+  for (const auto& [w, h] : sizes) {
+    json row = {{"width", w}, {"height", h}, {"pixels", w * h}};
+    for (int threads : thread_counts) {
+      const int frames = 2;
+      row[fmt::format("frame_ms_{}_threads", threads)] = per_frame_ms(threads, frames, [&](int i) {
+        FrameSpec spec = with_resolution(frame_spec(fly_in.path, fly_in.env, middle + i), w, h);
+        sensor_preset("flir", spec.sensor);
+        (void)render_frame(fly_in.env, spec, cache);
+      });
+    }
+    pixels.push_back(row);
+  }
+  const double small = faces.front()["scan_ms_1_threads"], large = faces.back()["scan_ms_1_threads"];
+  check(large > small, "scaling: more faces take longer");
+  return {{"faces", faces}, {"pixels", pixels}, {"threads", thread_counts}, {"cores", cores}};
+}
+
+std::string machine_name() {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  return "unknown";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  StudyOptions o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") {
+      o.quick = true;
+    } else if (a == "--out" && i + 1 < argc) {
+      o.out = argv[++i];
+    } else if (a == "--repetitions" && i + 1 < argc) {
+      o.repetitions = std::max(1, std::atoi(argv[++i]));
+    } else {
+      fmt::print(stderr, "usage: aeoss_study [--out DIR] [--quick] [--repetitions N]\n");
+      return 2;
+    }
+  }
+  repetitions = o.quick ? 1 : o.repetitions;
+  const double start = now_ms();
+  const std::time_t t = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+
+  const Sequence fly_in = load("missile-complex-fly-in.toml");
+  const Sequence oil = load("oil-storage-orbit-dusk.toml");
+  json results = {{"machine", {{"cpu", machine_name()}, {"cores", std::thread::hardware_concurrency()}}},
+                  {"date", date},
+                  {"quick", o.quick},
+                  {"repetitions", repetitions}};
+  auto lap = [&] { fmt::print("  ({:.0f} s)\n", (now_ms() - start) / 1000.0); };
+  results["visibility"] = visibility_study(o, fly_in, oil);
+  lap();
+  results["transfer"] = transfer_study(o, fly_in);
+  lap();
+  results["culling"] = culling_study(o, fly_in);
+  lap();
+  results["fog"] = fog_study(o, fly_in);
+  lap();
+  results["curvature"] = curvature_study(o);
+  lap();
+  results["scaling"] = scaling_study(o, fly_in);
+  lap();
+  results["seconds"] = (now_ms() - start) / 1000.0;
+  results["failed_checks"] = failures;
+
+  fs::create_directories(o.out);
+  std::ofstream(o.out / "results.json") << results.dump(2) << "\n";
+  fmt::print("wrote {} in {:.0f} s\n", (o.out / "results.json").string(), (now_ms() - start) / 1000.0);
+  return failures.empty() ? 0 : 1;
+}

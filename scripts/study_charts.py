@@ -1,0 +1,389 @@
+"""Charts and docs/performance.md from the speed-against-accuracy study's results.json.
+
+    /usr/bin/python3 scripts/study_charts.py --results out/study/results.json \
+        --charts docs/performance --doc docs/performance.md [--check]
+
+Debian's python3-matplotlib (hence /usr/bin/python3, not whatever python3 is on PATH).
+Every chart has labelled axes with units, and the machine and date of the run in its
+footer. --check fails (exit 1) if a chart or a section of the page is missing.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+DPI = 80
+
+
+def footer(fig, r):
+    m = r["machine"]
+    fig.text(0.01, 0.01, f"{m['cpu']}, {m['cores']} cores · {r['date']} · medians of {r['repetitions']}",
+             fontsize=7, color="0.35")
+
+
+def save(fig, r, charts, name):
+    footer(fig, r)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    path = os.path.join(charts, name)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def fit_slope(xs, ys):
+    """Least-squares slope of log y against log x."""
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    n = len(lx)
+    mx, my = sum(lx) / n, sum(ly) / n
+    sxx = sum((a - mx) ** 2 for a in lx)
+    if sxx == 0:
+        return float("nan")
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sxx
+
+
+def visibility_chart(r, charts):
+    frames = r["visibility"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    markers = {"scan-line": "o", "Embree": "s"}
+    names = [v["name"] for v in frames[0]["variants"]]
+    for i, name in enumerate(names):
+        xs = [f["variants"][i]["ms"] for f in frames]
+        ys = [f["variants"][i]["error"]["rmse"] for f in frames]
+        fam = frames[0]["variants"][i]["family"]
+        ax.scatter(xs, ys, marker=markers.get(fam, "x"), label=name, s=36)
+    ax.set_xscale("log")
+    ax.set_xlabel("time per frame, one thread (ms, log scale)")
+    ax.set_ylabel("tone RMSE against 16×16-ray reference (0–255 scale)")
+    f0 = frames[0]
+    ax.set_title(f"Visibility and edges: {len(frames)} frames at {f0['width']}×{f0['height']}")
+    ax.legend(fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    return save(fig, r, charts, "visibility.png")
+
+
+def transfer_chart(r, charts):
+    t = r["transfer"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    vs = t["variants"]
+    names = [v["name"] for v in vs]
+    colours = {"aeoss": "tab:blue", "OpenCV": "tab:orange", "OpenImageIO": "tab:green"}
+    a1.barh(names, [v["ms"] for v in vs], color=[colours[v["family"]] for v in vs])
+    a1.set_xscale("log")
+    a1.set_xlabel("filter time per frame, one thread (ms, log scale)")
+    a1.set_title(f"Transfer function time, {t['width']}×{t['height']}")
+    a1.invert_yaxis()
+    a1.tick_params(axis="y", labelsize=8)
+    own = [v for v in vs if "versus_seed_5x5" in v and v["name"] != "seed 5x5 weights"]
+    floor = 0.01  # log axis: identical images (RMSE 0) are drawn at the floor
+    a2.scatter([v["ms"] for v in own], [max(v["versus_seed_5x5"]["rmse"], floor) for v in own],
+               label="with the fly-in's noise")
+    a2.scatter([v["ms"] for v in own], [max(v["versus_seed_5x5_noise_free"]["rmse"], floor) for v in own],
+               marker="x", label="noise-free")
+    for v in own:
+        a2.annotate(v["name"].replace(" separable", " sep.").replace(" direct", " dir."),
+                    (v["ms"], max(v["versus_seed_5x5_noise_free"]["rmse"], floor)), fontsize=6,
+                    xytext=(3, -8), textcoords="offset points")
+    y = t["noise_yardstick"]["rmse"]
+    a2.axhline(y, color="red", linestyle="--", linewidth=1, label="two noise draws of one frame")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("filter time per frame, one thread (ms, log scale)")
+    a2.set_ylabel("display RMSE against the seed's 5×5\n(0–255 scale, log)")
+    a2.set_title("Discernibility (whole Frame 4 output)")
+    a2.legend(fontsize=7)
+    a2.grid(True, which="both", alpha=0.3)
+    return save(fig, r, charts, "transfer.png")
+
+
+def culling_chart(r, charts):
+    c = r["culling"]
+    frames = [f["frame"] for f in c["frames"]]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    for i, t in enumerate(c["thresholds_px"]):
+        rows = [f["variants"][i] for f in c["frames"]]
+        label = f"threshold {t:g} px"
+        axes[0].plot(frames, [v["faces_kept"] for v in rows], label=label)
+        axes[1].plot(frames, [v["ms"] for v in rows], label=label)
+        axes[2].plot(frames, [v["rmse_after_transfer"] for v in rows], label=label)
+    axes[0].set_ylabel("faces kept")
+    axes[1].set_ylabel("Frames 2+3 time (ms)")
+    axes[2].set_ylabel("RMSE vs full model\nafter 5×5 transfer (0–255)")
+    axes[2].set_xlabel("frame of the fly-in (range closes from 6 km to 1.2 km)")
+    axes[0].set_title(f"Projected-size culling over the fly-in, {c['width']}×{c['height']}")
+    axes[0].legend(fontsize=7, ncol=2)
+    for a in axes:
+        a.grid(True, alpha=0.3)
+    return save(fig, r, charts, "culling.png")
+
+
+def detail_chart(r, charts):
+    cv = r["curvature"]["variants"]
+    fg = r["fog"]["frames"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for curv, label in ((True, "vertex normals (curvature)"), (False, "flat facets")):
+        rows = [v for v in cv if v["curvature"] == curv]
+        a1.plot([v["faces"] for v in rows], [v["error"]["rmse"] for v in rows], marker="o", label=label)
+    a1.set_xscale("log")
+    a1.set_xlabel("faces in the tank model (log scale)")
+    a1.set_ylabel("tone RMSE vs 256 smooth facets (0–255)")
+    a1.set_title("Curvature against facets: one storage tank")
+    a1.legend(fontsize=8)
+    a1.grid(True, which="both", alpha=0.3)
+    xs = [f["frame"] for f in fg]
+    a2.plot(xs, [f["exact_ms"] for f in fg], marker="o", label="exact per element (ms)")
+    a2.plot(xs, [f["per_span_linear_ms"] for f in fg], marker="s", label="per-span linear (ms)")
+    a2.set_xlabel("frame of the fly-in")
+    a2.set_ylabel("Frames 2+3 time (ms)")
+    a3 = a2.twinx()
+    a3.plot(xs, [f["error"]["max_difference"] for f in fg], color="red", linestyle="--", label="max difference")
+    a3.set_ylabel("largest tone difference, linear vs exact (0–255)", color="red")
+    a2.set_title("Fog: exact against per-span linear")
+    a2.legend(fontsize=8, loc="upper left")
+    a2.grid(True, alpha=0.3)
+    return save(fig, r, charts, "detail.png")
+
+
+def scaling_chart(r, charts):
+    s = r["scaling"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    slopes = {}
+    for th in s["threads"]:
+        key = f"scan_ms_{th}_threads"
+        xs = [f["faces"] for f in s["faces"]]
+        ys = [f[key] for f in s["faces"]]
+        k = fit_slope(xs, ys)
+        slopes[f"faces_{th}"] = k
+        a1.plot(xs, ys, marker="o", label=f"scan-line, {th} thread{'s' if th > 1 else ''} (slope {k:.2f})")
+    xs = [f["faces"] for f in s["faces"]]
+    ys = [f["embree_ms_1_thread"] for f in s["faces"]]
+    k = fit_slope(xs, ys)
+    slopes["faces_embree"] = k
+    a1.plot(xs, ys, marker="s", linestyle=":", label=f"Embree 1 ray, 1 thread (slope {k:.2f})")
+    a1.set_xscale("log")
+    a1.set_yscale("log")
+    a1.set_xlabel("faces in the generated city (log scale)")
+    a1.set_ylabel("time per frame (ms, log scale)")
+    a1.set_title(f"Against faces, {s['faces'][0]['width']}×{s['faces'][0]['height']}")
+    a1.legend(fontsize=7)
+    a1.grid(True, which="both", alpha=0.3)
+    for th in s["threads"]:
+        key = f"frame_ms_{th}_threads"
+        xs = [p["pixels"] for p in s["pixels"]]
+        ys = [p[key] for p in s["pixels"]]
+        k = fit_slope(xs, ys)
+        slopes[f"pixels_{th}"] = k
+        a2.plot(xs, ys, marker="o", label=f"whole pipeline, {th} thread{'s' if th > 1 else ''} (slope {k:.2f})")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("pixels per frame (log scale)")
+    a2.set_ylabel("time per frame (ms, log scale)")
+    a2.set_title("Against pixels: fly-in middle frame")
+    a2.legend(fontsize=7)
+    a2.grid(True, which="both", alpha=0.3)
+    return save(fig, r, charts, "scaling.png"), slopes
+
+
+def fmt_ms(x):
+    return f"{x:.1f}" if x >= 1 else f"{x:.2f}"
+
+
+def page(r, charts_rel, slopes):
+    m = r["machine"]
+    L = []
+    L.append("# Speed against accuracy\n")
+    L.append("Generated by `bash scripts/study.sh` (the driver `bench/study.cpp`, the charts "
+             "`scripts/study_charts.py`); do not edit by hand. Every figure below was measured in one run "
+             f"on one machine: **{m['cpu']}, {m['cores']} cores, {r['date']}**; times are medians of "
+             f"{r['repetitions']} repetitions, milliseconds per frame on one thread unless stated. "
+             "The machine was shared (other builds running), so absolute times are noisy; ratios within a "
+             "section were measured back to back.\n")
+
+    # Findings first: computed from the data.
+    vis = r["visibility"]
+    def mean_variant(i, key):
+        return sum(f["variants"][i][key] if key == "ms" else f["variants"][i]["error"]["rmse"] for f in vis) / len(vis)
+    names = [v["name"] for v in vis[0]["variants"]]
+    vrow = {n: (mean_variant(i, "ms"), mean_variant(i, "rmse")) for i, n in enumerate(names)}
+    t = r["transfer"]
+    tv = {v["name"]: v for v in t["variants"]}
+    c = r["culling"]
+    cv = r["curvature"]["variants"]
+
+    aa = vrow["scan-line anti-aliased"]
+    e16 = vrow.get("Embree 16 rays")
+    e1 = vrow.get("Embree 1 ray")
+    pt = vrow["scan-line point-sampled"]
+    L.append("## The three most important findings\n")
+    L.append(f"1. **Anti-aliased scan-line is the best trade.** Against the 16×16-ray reference the anti-aliased "
+             f"scan-line renderer has a mean tone RMSE of {aa[1]:.2f} in {fmt_ms(aa[0])} ms per frame; Embree "
+             f"needs 16 rays per element ({fmt_ms(e16[0])} ms, {e16[0] / aa[0]:.0f}× the time) for an RMSE of "
+             f"{e16[1]:.2f}. Point sampling (scan-line {pt[1]:.2f}, Embree 1 ray {e1[1]:.2f}) is "
+             f"{pt[1] / aa[1]:.1f}× the anti-aliased error.")
+    uni = tv["uniform 5x5 separable"]
+    seed = tv["seed 5x5 weights"]
+    gs = tv["Gaussian 5x5 separable"]
+    ys = t["noise_yardstick"]["rmse"]
+    agree = uni["versus_gaussian"]["rmse"] < ys
+    L.append(f"2. **Uniform against Gaussian: {'indistinguishable, as the seed found' if agree else 'distinguishable, unlike the seed'}.** "
+             f"With the fly-in's sensor noise, uniform 5×5 differs from the Gaussian 5×5 by an RMSE of "
+             f"{uni['versus_gaussian']['rmse']:.2f} (noise-free {uni['versus_gaussian_noise_free']['rmse']:.2f}, "
+             f"SSIM {uni['versus_gaussian_noise_free']['ssim']:.4f}), against {ys:.2f} between two noise draws of the "
+             f"same frame. The separable uniform filter takes {fmt_ms(uni['ms'])} ms against {fmt_ms(seed['ms'])} ms "
+             f"for the seed's (non-separable) 5×5 weights and {fmt_ms(tv['OpenCV filter2D seed 5x5']['ms'])} ms for "
+             f"OpenCV filter2D on them.")
+    # Culling at the default threshold (1.25 px = a quarter of the 5-element transfer function).
+    idx = c["thresholds_px"].index(1.25) if 1.25 in c["thresholds_px"] else len(c["thresholds_px"]) // 2
+    rows = [f["variants"][idx] for f in c["frames"]]
+    full = [f["variants"][0] for f in c["frames"]]
+    kept = sum(v["faces_kept"] for v in rows) / sum(v["faces_kept"] for v in full)
+    tm = sum(v["ms"] for v in rows) / sum(v["ms"] for v in full)
+    worst = max(v["rmse_after_transfer"] for v in rows)
+    jumps = [abs(b["rmse_after_transfer"] - a["rmse_after_transfer"]) for a, b in zip(rows, rows[1:])]
+    L.append(f"3. **Culling below {c['thresholds_px'][idx]:g} projected pixels** (the default) keeps "
+             f"{kept * 100:.0f} % of the faces over the fly-in for {tm * 100:.0f} % of the Frames 2+3 time, with a "
+             f"worst per-frame RMSE after the transfer function of {worst:.2f} and a largest frame-to-frame change "
+             f"of that error of {max(jumps) if jumps else 0:.2f} tone levels (no pop).\n")
+
+    L.append("## 1. Visibility and edges\n")
+    L.append(f"![visibility]({charts_rel}/visibility.png)\n")
+    L.append("Error: tone RMSE (0–255) of the pre-sensor tone image against Embree at "
+             f"{vis[0]['reference_rays_per_element']} rays per element (the mean of the sub-samples' fogged face "
+             "tones); curvature off so both shade faces alike. `>8` is the share of pixels off by more than 8 "
+             "tone levels.\n")
+    L.append("| frame | variant | ms | RMSE | PSNR dB | >8 |")
+    L.append("|---|---|---:|---:|---:|---:|")
+    for f in vis:
+        for v in f["variants"]:
+            e = v["error"]
+            L.append(f"| {f['sequence']} {f['frame']} | {v['name']} | {fmt_ms(v['ms'])} | {e['rmse']:.2f} | "
+                     f"{e['psnr'] if e['psnr'] is None else round(e['psnr'], 1)} | {e['share_over_threshold']:.4f} |")
+    L.append("")
+
+    L.append("## 2. Transfer function\n")
+    L.append(f"![transfer]({charts_rel}/transfer.png)\n")
+    L.append(f"On the fly-in's frame {t['frame']} at {t['width']}×{t['height']} (element "
+             f"{t['element_arcmin'][0]:.3f}′). Time: the filter alone on one thread. Discernibility: whole Frame 4 "
+             f"(FLIR preset, {t['noise_percent']:g} % noise, the same noise draw) with each transfer function, against "
+             f"the seed's 5×5 and the Gaussian; the yardstick is two noise draws of the seed's 5×5 frame: RMSE "
+             f"{ys:.2f}, SSIM {t['noise_yardstick']['ssim']:.4f}. Peers (OpenCV, OpenImageIO) compute the same "
+             "image as Frame 4's filter (largest difference in the last column).\n")
+    L.append("| variant | kernel | ms | RMSE vs seed 5×5 | noise-free | RMSE vs Gaussian | noise-free SSIM vs Gaussian | max diff from Frame 4 filter |")
+    L.append("|---|---|---:|---:|---:|---:|---:|---:|")
+    for v in t["variants"]:
+        if "versus_seed_5x5" in v:
+            L.append(f"| {v['name']} | {v['kernel']} | {fmt_ms(v['ms'])} | {v['versus_seed_5x5']['rmse']:.2f} | "
+                     f"{v['versus_seed_5x5_noise_free']['rmse']:.2f} | {v['versus_gaussian']['rmse']:.2f} | "
+                     f"{v['versus_gaussian_noise_free']['ssim']:.4f} | {v['difference_from_frame4_filter']:.1e} |")
+        else:
+            L.append(f"| {v['name']} | {v['kernel']} | {fmt_ms(v['ms'])} | | | | | {v['difference_from_frame4_filter']:.1e} |")
+    L.append("")
+
+    L.append("## 3. Model detail: culling by projected size\n")
+    L.append(f"![culling]({charts_rel}/culling.png)\n")
+    L.append("Objects whose bounding sphere projects smaller than the threshold are dropped. Error: tone RMSE "
+             "against the full model (threshold 0), before and after the seed's 5×5 transfer function; "
+             "figures summed (faces, time) or worst (error) over the sampled frames.\n")
+    L.append("| threshold px | faces kept (sum) | Frames 2+3 ms (sum) | worst RMSE | worst RMSE after transfer | largest frame-to-frame change |")
+    L.append("|---:|---:|---:|---:|---:|---:|")
+    for i, th in enumerate(c["thresholds_px"]):
+        rows = [f["variants"][i] for f in c["frames"]]
+        jumps = [abs(b["rmse_after_transfer"] - a["rmse_after_transfer"]) for a, b in zip(rows, rows[1:])]
+        L.append(f"| {th:g} | {sum(v['faces_kept'] for v in rows)} | {sum(v['ms'] for v in rows):.0f} | "
+                 f"{max(v['rmse'] for v in rows):.2f} | {max(v['rmse_after_transfer'] for v in rows):.2f} | "
+                 f"{max(jumps) if jumps else 0:.2f} |")
+    L.append("")
+
+    L.append("## 4. Fog and curvature\n")
+    L.append(f"![detail]({charts_rel}/detail.png)\n")
+    L.append("| fog: frame | half distance m | exact ms | per-span linear ms | RMSE | max difference |")
+    L.append("|---:|---:|---:|---:|---:|---:|")
+    for f in r["fog"]["frames"]:
+        L.append(f"| {f['frame']} | {f['half_distance_m']:.0f} | {fmt_ms(f['exact_ms'])} | "
+                 f"{fmt_ms(f['per_span_linear_ms'])} | {f['error']['rmse']:.4f} | {f['error']['max_difference']:.3f} |")
+    L.append("")
+    L.append("A storage tank (30 m × 14 m) seen from 130 m, against 256 facets with vertex normals:\n")
+    L.append("| facets | faces | curvature | ms | RMSE | >8 |")
+    L.append("|---:|---:|---|---:|---:|---:|")
+    for v in cv:
+        L.append(f"| {v['facets']} | {v['faces']} | {'vertex normals' if v['curvature'] else 'flat'} | "
+                 f"{fmt_ms(v['ms'])} | {v['error']['rmse']:.2f} | {v['error']['share_over_threshold']:.4f} |")
+    flat = [v for v in cv if not v["curvature"]]
+    smooth = [v for v in cv if v["curvature"]]
+    for s_ in smooth:
+        better = [f_ for f_ in flat if f_["error"]["rmse"] <= s_["error"]["rmse"]]
+        if better:
+            L.append(f"\n{s_['facets']} facets with vertex normals (RMSE {s_['error']['rmse']:.2f}) look as close to "
+                     f"the smooth tank as {better[0]['facets']} flat facets ({better[0]['faces']} faces against "
+                     f"{s_['faces']}).")
+            break
+    L.append("")
+
+    s = r["scaling"]
+    L.append("## 5. Scaling\n")
+    L.append(f"![scaling]({charts_rel}/scaling.png)\n")
+    L.append("Against faces: generated city blocks (a grid of box buildings with the Object Compiler's priority "
+             "tree), Frames 2+3 per frame; 2 threads render two frames at once (the renderer parallelizes over "
+             "frames), so the 2-thread figure is wall time per frame of throughput. Against pixels: the whole "
+             "pipeline (illumination to Frame 4, FLIR preset) on the fly-in's middle frames. Fitted log-log "
+             "slopes: " + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in slopes.items()) + ".\n")
+    th = s["threads"]
+    L.append("| faces | kept | " + " | ".join(f"scan-line ms, {x} thr" for x in th) + " | Embree 1 ray ms | build ms |")
+    L.append("|---:|---:|" + "---:|" * len(th) + "---:|---:|")
+    for f in s["faces"]:
+        L.append(f"| {f['faces']} | {f['faces_kept']} | " + " | ".join(fmt_ms(f[f'scan_ms_{x}_threads']) for x in th)
+                 + f" | {fmt_ms(f['embree_ms_1_thread'])} | {f['build_ms']:.0f} |")
+    L.append("")
+    L.append("| pixels | " + " | ".join(f"frame ms, {x} thr" for x in th) + " |")
+    L.append("|---|" + "---:|" * len(th))
+    for p in s["pixels"]:
+        L.append(f"| {p['width']}×{p['height']} | " + " | ".join(fmt_ms(p[f'frame_ms_{x}_threads']) for x in th) + " |")
+    L.append("")
+    if r.get("failed_checks"):
+        L.append("**Checks that failed in this run:** " + "; ".join(r["failed_checks"]) + "\n")
+    L.append(f"The whole study took {r['seconds']:.0f} s.\n")
+    return "\n".join(L)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--charts", required=True, help="folder for the PNG charts")
+    ap.add_argument("--doc", required=True, help="the Markdown page to write")
+    ap.add_argument("--check", action="store_true")
+    a = ap.parse_args()
+    with open(a.results) as f:
+        r = json.load(f)
+    os.makedirs(a.charts, exist_ok=True)
+    written = [visibility_chart(r, a.charts), transfer_chart(r, a.charts), culling_chart(r, a.charts),
+               detail_chart(r, a.charts)]
+    path, slopes = scaling_chart(r, a.charts)
+    written.append(path)
+    rel = os.path.relpath(a.charts, os.path.dirname(os.path.abspath(a.doc)))
+    text = page(r, rel, slopes)
+    with open(a.doc, "w") as f:
+        f.write(text)
+    if a.check:
+        missing = [p for p in written if not os.path.getsize(p)]
+        for section in ("three most important findings", "Visibility", "Transfer function", "culling",
+                        "Fog and curvature", "Scaling"):
+            if section not in text:
+                missing.append(section)
+        for p in written:
+            if os.path.basename(p) not in text:
+                missing.append("link to " + p)
+        if missing:
+            print("study_charts: missing: " + ", ".join(missing), file=sys.stderr)
+            return 1
+    print(f"wrote {len(written)} charts into {a.charts} and {a.doc}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
