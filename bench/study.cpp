@@ -72,10 +72,10 @@ namespace fs = std::filesystem;
 struct StudyOptions {
   fs::path out = "out/study";
   bool quick = false;
-  int repetitions = 3;
+  int repetitions = 5;
 };
 
-int repetitions = 3;
+int repetitions = 5;
 std::vector<std::string> failures;
 
 void check(bool ok, const std::string& what) {
@@ -202,14 +202,30 @@ json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Seque
         const double ms = median_ms([&] { r = scan(env, tones, spec, aa); });
         add(aa ? "scan-line anti-aliased" : "scan-line point-sampled", "scan-line", 0, ms, r.tones.tone);
       }
+      {
+        // One ray per element through the packet path: face and distance, shaded and
+        // fogged here as the supersampled reference shades its sub-samples.
+        ToneImage shaded;
+        const double ms = median_ms([&] {
+          const Visibility seen = caster.cast(spec.camera);
+          shaded = ToneImage(seen.face.width, seen.face.height, sample.sky_tone);
+          for (std::size_t i = 0; i < shaded.size(); ++i) {
+            const unsigned f = seen.face.pixels[i];
+            if (f == no_face) continue;
+            const double fog = fog_factor(seen.depth.pixels[i], sample.fog.half_distance);
+            shaded.pixels[i] = static_cast<float>(sample.fog.tone + (sample.face_tones[f] - sample.fog.tone) * fog);
+          }
+        });
+        add("Embree 1 ray, packets", "Embree", 1, ms, shaded);
+      }
       for (int n : {1, 2, 4}) {
         Supersampled s;
         const double ms = median_ms([&] { s = caster.cast_supersampled(spec.camera, n, &sample); });
-        add(fmt::format("Embree {} ray{}", n * n, n > 1 ? "s" : ""), "Embree", n * n, ms, s.tone);
+        add(fmt::format("Embree {} ray{}, supersampled cast", n * n, n > 1 ? "s" : ""), "Embree", n * n, ms, s.tone);
       }
     }
     const double point_rmse = variants[0]["error"]["rmse"], aa_rmse = variants[1]["error"]["rmse"];
-    const double ray1 = variants[2]["error"]["rmse"], ray16 = variants[4]["error"]["rmse"];
+    const double ray1 = variants[3]["error"]["rmse"], ray16 = variants[5]["error"]["rmse"];
     check(aa_rmse < point_rmse, fmt::format("visibility {} frame {}: anti-aliased RMSE {:.3f} below point-sampled {:.3f}",
                                             p.seq->path.name, p.frame, aa_rmse, point_rmse));
     check(ray16 < ray1, fmt::format("visibility {} frame {}: 16 rays RMSE {:.3f} below 1 ray {:.3f}", p.seq->path.name,
@@ -343,7 +359,7 @@ json culling_study(const StudyOptions& o, const Sequence& fly_in) {
   fmt::print("culling ...\n");
   std::fflush(stdout);
   const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
-  const int step = o.quick ? 80 : 6;
+  const int step = o.quick ? 80 : 4;
   const std::vector<double> thresholds = o.quick ? std::vector<double>{0.0, 1.25, 4.0}
                                                  : std::vector<double>{0.0, 0.5, 1.0, 1.25, 2.0, 4.0, 8.0};
   ToneCache cache(fly_in.env);

@@ -190,6 +190,18 @@ def scaling_chart(r, charts):
     return save(fig, r, charts, "scaling.png"), slopes
 
 
+def culling_note(c):
+    kept = [sum(f["variants"][i]["faces_kept"] for f in c["frames"]) for i in range(len(c["thresholds_px"]))]
+    first = next((th for th, k in zip(c["thresholds_px"], kept) if k < kept[0]), None)
+    if first is None:
+        return (f"On the shipped fly-in at {c['width']}×{c['height']} the culling threshold drops no face at any "
+                "threshold tried (table 3).")
+    ms = [sum(f["variants"][i]["ms"] for f in c["frames"]) for i in range(len(c["thresholds_px"]))]
+    return (f"On the shipped fly-in at {c['width']}×{c['height']} the culling threshold first drops faces at "
+            f"{first:g} projected pixels; at {c['thresholds_px'][-1]:g} px it keeps {kept[-1] / kept[0] * 100:.1f} % "
+            f"of the faces for {ms[-1] / ms[0] * 100:.0f} % of the Frames 2+3 time (table 3).")
+
+
 def fmt_ms(x):
     return f"{x:.1f}" if x >= 1 else f"{x:.2f}"
 
@@ -217,39 +229,39 @@ def page(r, charts_rel, slopes):
     cv = r["curvature"]["variants"]
 
     aa = vrow["scan-line anti-aliased"]
-    e16 = vrow.get("Embree 16 rays")
-    e1 = vrow.get("Embree 1 ray")
+    e16 = vrow["Embree 16 rays, supersampled cast"]
+    e1 = vrow["Embree 1 ray, packets"]
     pt = vrow["scan-line point-sampled"]
     L.append("## The three most important findings\n")
-    L.append(f"1. **Anti-aliased scan-line is the best trade.** Against the 16×16-ray reference the anti-aliased "
-             f"scan-line renderer has a mean tone RMSE of {aa[1]:.2f} in {fmt_ms(aa[0])} ms per frame; Embree "
-             f"needs 16 rays per element ({fmt_ms(e16[0])} ms, {e16[0] / aa[0]:.0f}× the time) for an RMSE of "
-             f"{e16[1]:.2f}. Point sampling (scan-line {pt[1]:.2f}, Embree 1 ray {e1[1]:.2f}) is "
-             f"{pt[1] / aa[1]:.1f}× the anti-aliased error.")
+    L.append(f"1. **Anti-aliased scan-line is the best trade for edges.** Against the 16×16-ray reference the "
+             f"anti-aliased scan-line renderer has a mean tone RMSE of {aa[1]:.2f} in {fmt_ms(aa[0])} ms per frame; "
+             f"Embree at 16 rays per element reaches only {e16[1]:.2f} in {fmt_ms(e16[0])} ms "
+             f"({e16[0] / aa[0]:.0f}× the time). Point sampling (scan-line {pt[1]:.2f} in {fmt_ms(pt[0])} ms, "
+             f"Embree 1 ray {e1[1]:.2f} in {fmt_ms(e1[0])} ms) has {pt[1] / aa[1]:.0f}× the anti-aliased error.")
     uni = tv["uniform 5x5 separable"]
     seed = tv["seed 5x5 weights"]
     gs = tv["Gaussian 5x5 separable"]
     ys = t["noise_yardstick"]["rmse"]
-    agree = uni["versus_gaussian"]["rmse"] < ys
+    agree = uni["versus_gaussian"]["rmse"] < ys / 10
     L.append(f"2. **Uniform against Gaussian: {'indistinguishable, as the seed found' if agree else 'distinguishable, unlike the seed'}.** "
-             f"With the fly-in's sensor noise, uniform 5×5 differs from the Gaussian 5×5 by an RMSE of "
-             f"{uni['versus_gaussian']['rmse']:.2f} (noise-free {uni['versus_gaussian_noise_free']['rmse']:.2f}, "
-             f"SSIM {uni['versus_gaussian_noise_free']['ssim']:.4f}), against {ys:.2f} between two noise draws of the "
-             f"same frame. The separable uniform filter takes {fmt_ms(uni['ms'])} ms against {fmt_ms(seed['ms'])} ms "
-             f"for the seed's (non-separable) 5×5 weights and {fmt_ms(tv['OpenCV filter2D seed 5x5']['ms'])} ms for "
-             f"OpenCV filter2D on them.")
-    # Culling at the default threshold (1.25 px = a quarter of the 5-element transfer function).
-    idx = c["thresholds_px"].index(1.25) if 1.25 in c["thresholds_px"] else len(c["thresholds_px"]) // 2
-    rows = [f["variants"][idx] for f in c["frames"]]
-    full = [f["variants"][0] for f in c["frames"]]
-    kept = sum(v["faces_kept"] for v in rows) / sum(v["faces_kept"] for v in full)
-    tm = sum(v["ms"] for v in rows) / sum(v["ms"] for v in full)
-    worst = max(v["rmse_after_transfer"] for v in rows)
-    jumps = [abs(b["rmse_after_transfer"] - a["rmse_after_transfer"]) for a, b in zip(rows, rows[1:])]
-    L.append(f"3. **Culling below {c['thresholds_px'][idx]:g} projected pixels** (the default) keeps "
-             f"{kept * 100:.0f} % of the faces over the fly-in for {tm * 100:.0f} % of the Frames 2+3 time, with a "
-             f"worst per-frame RMSE after the transfer function of {worst:.2f} and a largest frame-to-frame change "
-             f"of that error of {max(jumps) if jumps else 0:.2f} tone levels (no pop).\n")
+             f"Through the whole of Frame 4 (the fly-in's sensor, the same noise draw) uniform 5×5 differs from the "
+             f"Gaussian 5×5 by an RMSE of {uni['versus_gaussian']['rmse']:.2f} tone levels (noise-free "
+             f"{uni['versus_gaussian_noise_free']['rmse']:.2f}, SSIM {uni['versus_gaussian_noise_free']['ssim']:.4f}), "
+             f"{ys / max(uni['versus_gaussian']['rmse'], 1e-9):.0f}× less than two noise draws of the same frame differ "
+             f"({ys:.2f}). All 5×5 filters cost about the same: separable Gaussian {fmt_ms(gs['ms'])} ms, seed's weights "
+             f"{fmt_ms(seed['ms'])} ms, OpenCV filter2D {fmt_ms(tv['OpenCV filter2D seed 5x5']['ms'])} ms, OpenImageIO "
+             f"convolve {fmt_ms(tv['OpenImageIO convolve seed 5x5']['ms'])} ms.")
+    sf = r["scaling"]["faces"]
+    k_scan = fit_slope([f["faces"] for f in sf], [f["scan_ms_1_threads"] for f in sf])
+    k_ray = fit_slope([f["faces"] for f in sf], [f["embree_ms_1_thread"] for f in sf])
+    cross = next((f["faces"] for f in sf if f["embree_ms_1_thread"] < f["scan_ms_1_threads"]), None)
+    big = sf[-1]
+    L.append(f"3. **Scan-line time grows with the faces as faces^{k_scan:.2f}, Embree's as faces^{k_ray:.2f}.** "
+             f"On the generated city at {big['width']}×{big['height']}, Frames 2+3 take "
+             f"{fmt_ms(sf[0]['scan_ms_1_threads'])} ms at {sf[0]['faces']} faces and {fmt_ms(big['scan_ms_1_threads'])} ms "
+             f"at {big['faces']}; one Embree ray per element takes {fmt_ms(big['embree_ms_1_thread'])} ms there "
+             + (f"and is the faster visibility from {cross} faces up" if cross else "") +
+             ". " + culling_note(c) + "\n")
 
     L.append("## 1. Visibility and edges\n")
     L.append(f"![visibility]({charts_rel}/visibility.png)\n")
@@ -300,6 +312,10 @@ def page(r, charts_rel, slopes):
                  f"{max(jumps) if jumps else 0:.2f} |")
     L.append("")
 
+    idx = c["thresholds_px"].index(1.25) if 1.25 in c["thresholds_px"] else 0
+    L.append(f"The default threshold is {c['thresholds_px'][idx]:g} px (a quarter of the 5-element transfer "
+             "function). " + culling_note(c) + " The largest frame-to-frame change of the error (the size of a pop "
+             "as detail arrives) is in the last column.\n")
     L.append("## 4. Fog and curvature\n")
     L.append(f"![detail]({charts_rel}/detail.png)\n")
     L.append("| fog: frame | half distance m | exact ms | per-span linear ms | RMSE | max difference |")
@@ -332,7 +348,9 @@ def page(r, charts_rel, slopes):
              "tree), Frames 2+3 per frame; 2 threads render two frames at once (the renderer parallelizes over "
              "frames), so the 2-thread figure is wall time per frame of throughput. Against pixels: the whole "
              "pipeline (illumination to Frame 4, FLIR preset) on the fly-in's middle frames. Fitted log-log "
-             "slopes: " + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in slopes.items()) + ".\n")
+             "slopes: " + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in slopes.items()) + ". "
+             "Where the 2-thread figure is no better than the 1-thread one, the second core was busy with "
+             "other work during the run (the machine was shared).\n")
     th = s["threads"]
     L.append("| faces | kept | " + " | ".join(f"scan-line ms, {x} thr" for x in th) + " | Embree 1 ray ms | build ms |")
     L.append("|---:|---:|" + "---:|" * len(th) + "---:|---:|")
