@@ -3,10 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "app/compile.hpp"
-#include "app/path.hpp"
 #include "app/compare.hpp"
+#include "app/compile.hpp"
 #include "app/crosscheck.hpp"
+#include "app/path.hpp"
 #include "app/render.hpp"
 #include "app/sensor_verb.hpp"
 #include "app/video.hpp"

@@ -11,12 +11,11 @@
 /// as JSON in the image's `ImageDescription`; the record holds nothing that changes
 /// from run to run (no timings), so the bytes are the same for any run.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/frame_spec.hpp"
 #include "sensor/sensor.hpp"
@@ -37,6 +36,10 @@ std::string frame_file_name(int frame, int frame_count, ImageFormat format = Ima
 /// The printf-style pattern of the same names (`frame_%04d.png`).
 std::string frame_file_pattern(int frame_count, ImageFormat format = ImageFormat::png8);
 
+/// The frame number of a file name `frame_<digits><extension>` (`.png`, `.tif`, `.exr`),
+/// or nullopt for any other name; `only` restricts the extension.
+std::optional<int> frame_number_of(const std::string& file_name, std::string_view only = {});
+
 /// Writes a display frame with `description` embedded (`ImageDescription`).
 void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
                  const std::string& description = {});
@@ -48,7 +51,8 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
 /// True when `file` decodes completely as a width × height single-channel image whose
 /// embedded description equals `description` (so a frame from other settings, a
 /// truncated file or a different size is not valid).
-bool frame_is_valid(const std::filesystem::path& file, int width, int height, const std::string& description);
+bool frame_is_valid(const std::filesystem::path& file, int width, int height,
+                    const std::string& description);
 /// The embedded description of an image file (empty when it has none or cannot be read).
 std::string read_description(const std::filesystem::path& file);
 
