@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The speed-against-accuracy study, from scratch: builds the release tree, runs the
-# study driver (every variant timed and measured in one process; about 10 minutes on
-# two cores), and turns out/study/results.json into the charts under docs/performance/
+# study driver (every variant timed and measured in one process; about 4 minutes on
+# two shared cores), and turns out/study/results.json into the charts under docs/performance/
 # and docs/performance.md.
 #   bash scripts/study.sh [--repetitions N]
 set -euo pipefail
