@@ -19,6 +19,13 @@ if(BUILD_TESTING)
            COMMAND aeoss_raycast_bench --benchmark_min_time=0.001 --benchmark_filter=640x480)
 endif()
 
+# The speed-against-accuracy study: every variant timed and measured in one process
+# (scripts/study.sh runs it in full and writes docs/performance.md; tests/study runs it
+# reduced).
+add_executable(aeoss_study study.cpp)
+target_link_libraries(aeoss_study PRIVATE aeoss_app aeoss_options OpenCV::core_imgproc TBB::tbb)
+target_compile_definitions(aeoss_study PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The Object Compiler: compile time and peak memory of the city block.
 add_executable(scene_bench scene_bench.cpp)
 target_link_libraries(scene_bench PRIVATE aeoss_scene benchmark::benchmark aeoss_options)
