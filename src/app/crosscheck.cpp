@@ -113,12 +113,7 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   // Read and check everything before anything is written.
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
-  std::vector<int> selected;
-  try {
-    selected = parse_frame_selection(o.frames, path.frame_count);
-  } catch (const std::invalid_argument& e) {
-    throw InputError({"--frames"}, o.frames, e.what());
-  }
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   if (o.flicker > 0 && o.flicker_reference <= o.flicker)
     throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),
                      "must be more rays per element than --flicker " + std::to_string(o.flicker));

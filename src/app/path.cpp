@@ -47,12 +47,7 @@ std::string csv_text(const std::vector<FrameSpec>& specs) {
 PathOutput path_output(const PathOptions& o) {
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
-  std::vector<int> selected;
-  try {
-    selected = parse_frame_selection(o.frames, path.frame_count);
-  } catch (const std::invalid_argument& e) {
-    throw InputError({"--frames"}, o.frames, e.what());
-  }
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
 
   PathOutput out;

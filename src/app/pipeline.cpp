@@ -117,4 +117,12 @@ std::vector<int> parse_frame_selection(const std::string& text, int frame_count)
   return {frames.begin(), frames.end()};
 }
 
+std::vector<int> select_frames(const std::string& option, int frame_count) {
+  try {
+    return parse_frame_selection(option, frame_count);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({"--frames"}, option, e.what());
+  }
+}
+
 }  // namespace aeoss

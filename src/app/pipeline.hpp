@@ -49,4 +49,8 @@ ViewOptions view_options(const FrameSpec& spec);
 /// distinct 1-based frame numbers. Throws std::invalid_argument with the reason.
 std::vector<int> parse_frame_selection(const std::string& text, int frame_count);
 
+/// The frames a `--frames` option selects; a bad selection is an `InputError` naming
+/// the option, so that every verb reports it the same way.
+std::vector<int> select_frames(const std::string& option, int frame_count);
+
 }  // namespace aeoss

@@ -74,12 +74,7 @@ RenderSummary run_render(const RenderOptions& o) {
   const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
-  std::vector<int> selected;
-  try {
-    selected = parse_frame_selection(o.frames, path.frame_count);
-  } catch (const std::invalid_argument& e) {
-    throw InputError({"--frames"}, o.frames, e.what());
-  }
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   if (o.count_frames) {
     fmt::print("{}\n", selected.size());
     return {o.out / path.name, {}, {}, {}};

@@ -61,11 +61,7 @@ SensorSummary run_sensor(const SensorOptions& o) {
   if (o.frames == "all") {
     for (const auto& [f, p] : files) selected.push_back(f);
   } else {
-    try {
-      selected = parse_frame_selection(o.frames, sequence.frame_count);
-    } catch (const std::invalid_argument& e) {
-      throw InputError({"--frames"}, o.frames, e.what());
-    }
+    selected = select_frames(o.frames, sequence.frame_count);
     for (int f : selected)
       if (!files.count(f))
         throw InputError({"--frames"}, o.frames,
