@@ -122,11 +122,7 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
 
   CrosscheckSummary summary;
   summary.directory = o.out / path.name;
-  std::error_code ec;
-  std::filesystem::create_directories(summary.directory, ec);
-  if (ec)
-    throw OutputError(
-        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  create_output_folder(summary.directory);
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);

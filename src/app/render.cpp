@@ -108,11 +108,8 @@ RenderSummary run_render(const RenderOptions& o) {
   std::unique_ptr<RayCaster> caster;
   if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
 
-  std::error_code ec;
-  std::filesystem::create_directories(summary.directory / (o.tape ? "tape" : ""), ec);
-  if (ec)
-    throw OutputError(
-        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  create_output_folder(summary.directory);
+  if (o.tape) create_output_folder(summary.directory / "tape");
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);

@@ -92,11 +92,7 @@ SensorSummary run_sensor(const SensorOptions& o) {
                                      specs[i].camera.height, frame_description(records[i]))))
       todo.push_back(i);
   }
-  std::error_code ec;
-  std::filesystem::create_directories(summary.directory, ec);
-  if (ec)
-    throw OutputError(
-        fmt::format("{}: cannot create: {}", summary.directory.string(), ec.message()));
+  create_output_folder(summary.directory);
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 

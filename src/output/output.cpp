@@ -136,6 +136,12 @@ void write_png8(const std::filesystem::path& file, const DisplayImage& image) {
   write_frame(file, image, ImageFormat::png8);
 }
 
+void create_output_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot create: {}", folder.string(), ec.message()));
+}
+
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);

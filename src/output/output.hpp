@@ -47,6 +47,8 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
 void write_png8(const std::filesystem::path& file, const DisplayImage& image);
 /// Writes text (the manifest, reports) atomically.
 void write_text_atomically(const std::filesystem::path& file, const std::string& text);
+/// Creates an output folder (and its parents); failure is an `OutputError` naming it.
+void create_output_folder(const std::filesystem::path& folder);
 
 /// True when `file` decodes completely as a width × height single-channel image whose
 /// embedded description equals `description` (so a frame from other settings, a
