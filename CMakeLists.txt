@@ -40,7 +40,11 @@ add_library(aeoss_options INTERFACE)
 target_link_libraries(aeoss_options INTERFACE aeoss_warnings)
 # Neither changes a computed value (no fast-math reassociation): they only drop errno
 # and floating-point trap semantics, which lets the per-element loops vectorize.
-target_compile_options(aeoss_options INTERFACE -fno-math-errno -fno-trapping-math)
+# No contraction of a * b + c into a fused multiply-add either (GCC contracts by default
+# in C++): a loop compiled for AVX-512 or AVX2+FMA computes the same values as its
+# baseline copy, so output does not depend on the machine's instruction set.
+target_compile_options(aeoss_options INTERFACE -fno-math-errno -fno-trapping-math
+                                               -ffp-contract=off)
 if(AEOSS_SANITIZE)
   target_compile_options(aeoss_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)

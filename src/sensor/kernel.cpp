@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -11,71 +12,189 @@ namespace aeoss {
 
 namespace {
 
-/// Sums kernel taps over N consecutive outputs from the kernel's padded input lines
-/// (`rows[j]` is line y − ry + j, already extended at both ends). Each tap is one
-/// fused multiply-add, taps in the same order for every element, so the result does
-/// not depend on the block an element falls in or on the instruction set (std::fma is
-/// exactly rounded whether the machine has FMA or not; this portable path runs only
-/// where AVX2 and FMA are missing).
-template <int N>
-[[gnu::always_inline]] inline void direct_block(const float* const* rows, const Kernel& k, int x0,
-                                                float* out) {
-  float acc[N] = {};
-  for (int j = 0; j < k.height; ++j) {
-    const float* src = rows[j] + x0;
-    const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
-    for (int i = 0; i < k.width; ++i) {
-      const float wi = w[i];
-      for (int t = 0; t < N; ++t) acc[t] = std::fma(wi, src[i + t], acc[t]);
-    }
-  }
-  std::copy(acc, acc + N, out + x0);
+// The full two-dimensional sum (`FullSum` in kernel.hpp) runs in two stages, the same
+// on every path:
+//   1. per distinct kernel column c, down the folded input lines:
+//      col_c[m] = Σ_j w[j][c] · line_j[m], j ascending, each tap one fused multiply-add
+//      starting from zero, where line_j = rows[j] + rows[height − 1 − j] when the kernel
+//      is symmetric top to bottom (the middle line alone), and rows[j] otherwise;
+//   2. along the line: out[x] = Σ_i col_{c(i)}[x + i], i ascending, where c(i) is the
+//      distinct column of kernel column i (c(i) = c(width − 1 − i) when the kernel is
+//      symmetric left to right).
+// The seed's 5 × 5 weights are symmetric both ways: 9 multiply-adds and 6 additions per
+// element instead of 25 multiply-adds. Stage 1 reads every input element once per group
+// of up to eight columns and keeps the sums in registers. std::fma is exactly rounded
+// whether the machine has FMA or not, so the portable path (for machines without AVX2
+// and FMA, and for the ends of lines) gives the same values as the vector paths.
+
+[[gnu::always_inline]] inline float folded(const float* const* rows, const FullSum& f, int j,
+                                           int m) {
+  return f.fold && j != f.height - 1 - j ? rows[j][m] + rows[f.height - 1 - j][m] : rows[j][m];
 }
 
-[[gnu::always_inline]] inline void direct_tail(const float* const* rows, const Kernel& k, int x0,
-                                               int x1, float* out) {
-  for (int x = x0; x < x1; ++x) {
-    float acc = 0.0f;
-    for (int j = 0; j < k.height; ++j) {
-      const float* src = rows[j] + x;
-      const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
-      for (int i = 0; i < k.width; ++i) acc = std::fma(w[i], src[i], acc);
+void columns_portable(const float* const* rows, const FullSum& f, int c0, int c1, int m0, int m1,
+                      float* cols, std::size_t stride) {
+  for (int c = c0; c < c1; ++c) {
+    float* col = cols + static_cast<std::size_t>(c) * stride;
+    for (int m = m0; m < m1; ++m) {
+      float acc = 0.0f;
+      for (int j = 0; j < f.lines; ++j)
+        acc = std::fma(f.weights[static_cast<std::size_t>(j * f.columns + c)], folded(rows, f, j, m),
+                       acc);
+      col[m] = acc;
     }
+  }
+}
+
+void sum_columns_portable(const float* cols, std::size_t stride, const FullSum& f, int x0, int x1,
+                          float* out) {
+  for (int x = x0; x < x1; ++x) {
+    float acc = cols[static_cast<std::size_t>(f.column_of[0]) * stride + x];
+    for (int i = 1; i < f.width; ++i)
+      acc += cols[static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + x + i];
     out[x] = acc;
   }
 }
 
-void direct_line(const float* const* rows, const Kernel& k, int width, float* out) {
-  constexpr int block = 32;
-  int x = 0;
-  for (; x + block <= width; x += block) direct_block<block>(rows, k, x, out);
-  direct_tail(rows, k, x, width, out);
+/// The column sums beyond the ends of the line: the image's border elements repeat, so
+/// the sums over them repeat too.
+void extend_columns(float* cols, std::size_t stride, const FullSum& f, int width) {
+  const int r = f.width / 2;
+  for (int c = 0; c < f.columns; ++c) {
+    float* col = cols + static_cast<std::size_t>(c) * stride;
+    std::fill(col, col + r, col[r]);
+    std::fill(col + r + width, col + 2 * r + width, col[r + width - 1]);
+  }
 }
 
-/// The same with AVX2 and FMA: 32 outputs at a time in four registers, the same
-/// fused multiply-adds (exactly rounded, so identical to std::fma on any machine).
-__attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows, const Kernel& k,
-                                                          int width, float* out) {
-  int x = 0;
-  for (; x + 32 <= width; x += 32) {
-    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    for (int j = 0; j < k.height; ++j) {
-      const float* src = rows[j] + x;
-      const float* w = k.weights.data() + static_cast<std::size_t>(j * k.width);
-      for (int i = 0; i < k.width; ++i) {
-        const __m256 wi = _mm256_set1_ps(w[i]);
-        a0 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i), a0);
-        a1 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 8), a1);
-        a2 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 16), a2);
-        a3 = _mm256_fmadd_ps(wi, _mm256_loadu_ps(src + i + 24), a3);
-      }
+void direct_line(const float* const* rows, const FullSum& f, int width, float* cols,
+                 std::size_t stride, float* out) {
+  columns_portable(rows, f, 0, f.columns, 0, width, cols + f.width / 2, stride);
+  extend_columns(cols, stride, f, width);
+  sum_columns_portable(cols, stride, f, 0, width, out);
+}
+
+// GCC 12 warns inside its own AVX-512 intrinsics (their undefined pass-through operand).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+/// Stage 1 for distinct columns c0 … c0 + N − 1, 16 elements at a time (the last
+/// elements of a line under a mask: the same operations on fewer lanes).
+template <int N>
+__attribute__((target("avx512f"))) void columns_avx512(const float* const* rows, const FullSum& f,
+                                                       int c0, int count, float* cols,
+                                                       std::size_t stride) {
+  const int lines = f.lines, height = f.height, columns = f.columns;
+  const bool fold = f.fold;
+  const float* const weights = f.weights.data() + c0;
+  for (int m = 0; m < count; m += 16) {
+    const auto lanes = static_cast<__mmask16>(count - m >= 16 ? 0xFFFF : (1u << (count - m)) - 1u);
+    __m512 a[N];
+#pragma GCC unroll 8
+    for (int c = 0; c < N; ++c) a[c] = _mm512_setzero_ps();
+    for (int j = 0; j < lines; ++j) {
+      __m512 p = _mm512_maskz_loadu_ps(lanes, rows[j] + m);
+      if (fold && j != height - 1 - j)
+        p = _mm512_add_ps(p, _mm512_maskz_loadu_ps(lanes, rows[height - 1 - j] + m));
+      const float* w = weights + static_cast<std::size_t>(j * columns);
+#pragma GCC unroll 8
+      for (int c = 0; c < N; ++c) a[c] = _mm512_fmadd_ps(_mm512_set1_ps(w[c]), p, a[c]);
     }
-    _mm256_storeu_ps(out + x, a0);
-    _mm256_storeu_ps(out + x + 8, a1);
-    _mm256_storeu_ps(out + x + 16, a2);
-    _mm256_storeu_ps(out + x + 24, a3);
+#pragma GCC unroll 8
+    for (int c = 0; c < N; ++c)
+      _mm512_mask_storeu_ps(cols + static_cast<std::size_t>(c0 + c) * stride + m, lanes, a[c]);
   }
-  direct_tail(rows, k, x, width, out);
+}
+
+__attribute__((target("avx512f"))) void direct_line_avx512(const float* const* rows,
+                                                           const FullSum& f, int width, float* cols,
+                                                           std::size_t stride, float* out) {
+  float* const inside = cols + f.width / 2;
+  for (int c0 = 0; c0 < f.columns; c0 += 8) {
+    switch (std::min(8, f.columns - c0)) {
+      case 1: columns_avx512<1>(rows, f, c0, width, inside, stride); break;
+      case 2: columns_avx512<2>(rows, f, c0, width, inside, stride); break;
+      case 3: columns_avx512<3>(rows, f, c0, width, inside, stride); break;
+      case 4: columns_avx512<4>(rows, f, c0, width, inside, stride); break;
+      case 5: columns_avx512<5>(rows, f, c0, width, inside, stride); break;
+      case 6: columns_avx512<6>(rows, f, c0, width, inside, stride); break;
+      case 7: columns_avx512<7>(rows, f, c0, width, inside, stride); break;
+      default: columns_avx512<8>(rows, f, c0, width, inside, stride); break;
+    }
+  }
+  extend_columns(cols, stride, f, width);
+  std::array<const float*, max_kernel_side> tap{};
+  for (int i = 0; i < f.width; ++i)
+    tap[static_cast<std::size_t>(i)] =
+        cols + static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + i;
+  const int taps = f.width;
+  int x = 0;
+  for (; x + 16 <= width; x += 16) {
+    __m512 acc = _mm512_loadu_ps(tap[0] + x);
+    for (int i = 1; i < taps; ++i) acc = _mm512_add_ps(acc, _mm512_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
+    _mm512_storeu_ps(out + x, acc);
+  }
+  sum_columns_portable(cols, stride, f, x, width, out);
+}
+#pragma GCC diagnostic pop
+
+/// Stage 1 with AVX2 and FMA, 8 elements at a time (the last under a mask).
+template <int N>
+__attribute__((target("avx2,fma"))) void columns_avx2(const float* const* rows, const FullSum& f,
+                                                      int c0, int count, float* cols,
+                                                      std::size_t stride) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const int lines = f.lines, height = f.height, columns = f.columns;
+  const bool fold = f.fold;
+  const float* const weights = f.weights.data() + c0;
+  for (int m = 0; m < count; m += 8) {
+    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(count - m), lane);
+    __m256 a[N];
+#pragma GCC unroll 8
+    for (int c = 0; c < N; ++c) a[c] = _mm256_setzero_ps();
+    for (int j = 0; j < lines; ++j) {
+      __m256 p = _mm256_maskload_ps(rows[j] + m, lanes);
+      if (fold && j != height - 1 - j)
+        p = _mm256_add_ps(p, _mm256_maskload_ps(rows[height - 1 - j] + m, lanes));
+      const float* w = weights + static_cast<std::size_t>(j * columns);
+#pragma GCC unroll 8
+      for (int c = 0; c < N; ++c) a[c] = _mm256_fmadd_ps(_mm256_set1_ps(w[c]), p, a[c]);
+    }
+#pragma GCC unroll 8
+    for (int c = 0; c < N; ++c)
+      _mm256_maskstore_ps(cols + static_cast<std::size_t>(c0 + c) * stride + m, lanes, a[c]);
+  }
+}
+
+__attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows,
+                                                          const FullSum& f, int width, float* cols,
+                                                          std::size_t stride, float* out) {
+  float* const inside = cols + f.width / 2;
+  for (int c0 = 0; c0 < f.columns; c0 += 8) {
+    switch (std::min(8, f.columns - c0)) {
+      case 1: columns_avx2<1>(rows, f, c0, width, inside, stride); break;
+      case 2: columns_avx2<2>(rows, f, c0, width, inside, stride); break;
+      case 3: columns_avx2<3>(rows, f, c0, width, inside, stride); break;
+      case 4: columns_avx2<4>(rows, f, c0, width, inside, stride); break;
+      case 5: columns_avx2<5>(rows, f, c0, width, inside, stride); break;
+      case 6: columns_avx2<6>(rows, f, c0, width, inside, stride); break;
+      case 7: columns_avx2<7>(rows, f, c0, width, inside, stride); break;
+      default: columns_avx2<8>(rows, f, c0, width, inside, stride); break;
+    }
+  }
+  extend_columns(cols, stride, f, width);
+  std::array<const float*, max_kernel_side> tap{};
+  for (int i = 0; i < f.width; ++i)
+    tap[static_cast<std::size_t>(i)] =
+        cols + static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + i;
+  const int taps = f.width;
+  int x = 0;
+  for (; x + 8 <= width; x += 8) {
+    __m256 acc = _mm256_loadu_ps(tap[0] + x);
+    for (int i = 1; i < taps; ++i) acc = _mm256_add_ps(acc, _mm256_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
+    _mm256_storeu_ps(out + x, acc);
+  }
+  sum_columns_portable(cols, stride, f, x, width, out);
 }
 
 /// The separable pass: down the columns over the padded width, then along the line.
@@ -224,18 +343,57 @@ Kernel make_kernel(const TransferFunction& t, ElementSize e) {
   return {};
 }
 
+FullSum full_sum(const Kernel& k) {
+  FullSum f;
+  f.width = k.width;
+  f.height = k.height;
+  auto w = [&](int i, int j) { return k.weights[static_cast<std::size_t>(j * k.width + i)]; };
+  f.fold = true;
+  for (int j = 0; j < k.height && f.fold; ++j)
+    for (int i = 0; i < k.width; ++i)
+      if (w(i, j) != w(i, k.height - 1 - j)) f.fold = false;
+  bool mirror = true;
+  for (int j = 0; j < k.height && mirror; ++j)
+    for (int i = 0; i < k.width; ++i)
+      if (w(i, j) != w(k.width - 1 - i, j)) mirror = false;
+  f.lines = f.fold ? k.height / 2 + 1 : k.height;
+  f.columns = mirror ? k.width / 2 + 1 : k.width;
+  for (int i = 0; i < k.width; ++i) f.column_of.push_back(mirror ? std::min(i, k.width - 1 - i) : i);
+  for (int j = 0; j < f.lines; ++j)
+    for (int c = 0; c < f.columns; ++c) f.weights.push_back(w(c, j));
+  return f;
+}
+
 LineConvolver::LineConvolver(const ToneImage& in, const Kernel& k, bool allow_separable)
     : in_(in),
       k_(k),
       separable_(allow_separable && k.separable()),
+      full_(separable_ ? FullSum{} : full_sum(k)),
       padded_width_(in.width + 2 * (k.width / 2)),
-      ring_(static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)),
+      ring_(separable_ ? static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)
+                       : 0),
       held_(static_cast<std::size_t>(k.height), std::numeric_limits<int>::min()),
       rows_(static_cast<std::size_t>(k.height)),
-      column_sums_(separable_ ? static_cast<std::size_t>(padded_width_) : 0) {}
+      column_sums_(separable_ ? static_cast<std::size_t>(padded_width_)
+                              : static_cast<std::size_t>(full_.columns) * column_stride()) {}
 
 void LineConvolver::line(int y, float* out) {
   const int rx = k_.width / 2, ry = k_.height / 2;
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (!separable_) {
+    // The full sum reads the image's lines in place; it extends them at the ends itself.
+    for (int j = 0; j < k_.height; ++j)
+      rows_[static_cast<std::size_t>(j)] = in_.row(std::clamp(y - ry + j, 0, in_.height - 1));
+    const std::size_t stride = column_stride();
+    if (avx512)
+      direct_line_avx512(rows_.data(), full_, in_.width, column_sums_.data(), stride, out);
+    else if (avx2)
+      direct_line_avx2(rows_.data(), full_, in_.width, column_sums_.data(), stride, out);
+    else
+      direct_line(rows_.data(), full_, in_.width, column_sums_.data(), stride, out);
+    return;
+  }
   // Input line y − ry + j, extended at both ends, from a ring of kernel-height lines.
   for (int j = 0; j < k_.height; ++j) {
     const int wanted = y - ry + j;
@@ -250,13 +408,7 @@ void LineConvolver::line(int y, float* out) {
     }
     rows_[static_cast<std::size_t>(j)] = dst;
   }
-  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (separable_)
-    separable_line(rows_.data(), k_, in_.width, column_sums_.data(), out);
-  else if (avx2)
-    direct_line_avx2(rows_.data(), k_, in_.width, out);
-  else
-    direct_line(rows_.data(), k_, in_.width, out);
+  separable_line(rows_.data(), k_, in_.width, column_sums_.data(), out);
 }
 
 ToneImage convolve_direct(const ToneImage& in, const Kernel& k) {

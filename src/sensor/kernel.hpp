@@ -53,6 +53,22 @@ Kernel make_kernel(const TransferFunction& transfer, ElementSize element);
 /// A kernel of explicit weights (positive sum), its separable factors found when they exist.
 Kernel kernel_from_weights(int width, int height, const std::vector<double>& weights);
 
+/// A kernel that is not separable, as the full sum runs it: folded top to bottom when its
+/// weights are symmetric that way (input lines j and height − 1 − j are added before
+/// they are weighted), and with mirrored columns sharing their sums when symmetric left
+/// to right. Exact equality of weights decides; the folding changes the order of
+/// additions, not the weights.
+struct FullSum {
+  int width = 1;    ///< the kernel's
+  int height = 1;
+  bool fold = false;
+  int lines = 1;    ///< input lines weighted after folding
+  int columns = 1;  ///< distinct columns
+  std::vector<float> weights;  ///< lines × columns, row-major
+  std::vector<int> column_of;  ///< the distinct column of each kernel column
+};
+FullSum full_sum(const Kernel& kernel);
+
 /// The transfer function one output line at a time, keeping only kernel-height input
 /// lines (extended at the ends) in a ring: no image-sized scratch, so Frame 4 can run
 /// line by line. `line` may be called for any y, fastest in increasing order.
@@ -65,11 +81,17 @@ class LineConvolver {
   const ToneImage& in_;
   const Kernel& k_;
   bool separable_;
+  FullSum full_;
   int padded_width_;
   std::vector<float> ring_;
   std::vector<int> held_;  ///< which input line (unclamped) each ring slot holds
   std::vector<const float*> rows_;
-  std::vector<float> column_sums_;
+  std::vector<float> column_sums_;  ///< the separable pass's sums, or the full sum's columns
+  /// Elements between the full sum's column lines: the padded width, rounded up to whole
+  /// cache lines.
+  [[nodiscard]] std::size_t column_stride() const {
+    return (static_cast<std::size_t>(padded_width_) + 15) / 16 * 16;
+  }
 };
 
 /// The transfer function applied to an image; the separable path when the kernel allows.

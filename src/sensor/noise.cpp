@@ -18,6 +18,7 @@ constexpr int intervals = 4096;
 struct QuantileTable {
   std::array<float, intervals> start{};  // Φ⁻¹(k / 4096)
   std::array<float, intervals> step{};   // Φ⁻¹((k + 1) / 4096) − Φ⁻¹(k / 4096)
+  alignas(64) std::array<float, 2 * intervals> pairs{};  // start and step side by side
   QuantileTable() {
     std::array<double, intervals + 1> q{};
     for (int k = 1; k < intervals; ++k)
@@ -28,6 +29,8 @@ struct QuantileTable {
     for (std::size_t k = 0; k < intervals; ++k) {
       start[k] = static_cast<float>(q[k]);
       step[k] = static_cast<float>(q[k + 1] - q[k]);
+      pairs[2 * k] = start[k];
+      pairs[2 * k + 1] = step[k];
     }
   }
 };
@@ -52,7 +55,7 @@ std::uint64_t frame_key(std::uint64_t seed, int frame) {
 
 // Element-wise loops over one scan line, compiled for AVX2 as well as the baseline;
 // the same operations in the same order either way, so the values are identical on
-// every machine (no fused multiply-add: the build is ISO C++, -ffp-contract=off).
+// every machine (no fused multiply-add: the build has -ffp-contract=off).
 __attribute__((target_clones("avx2", "default"))) void line_bits(std::uint32_t k0, std::uint32_t k1,
                                                                  std::uint32_t first, int count,
                                                                  std::uint32_t* bits) {
@@ -132,6 +135,66 @@ __attribute__((target("avx2"))) int noise_line_avx2(std::uint32_t k0, std::uint3
   return x;  // the elements done; the caller finishes the rest
 }
 
+// GCC 12 warns inside its own AVX-512 intrinsics (their undefined pass-through operand).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) inline __m512i lowbias32_avx512(__m512i x) {
+  x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
+  x = _mm512_mullo_epi32(x, _mm512_set1_epi32(0x7feb352d));
+  x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 15));
+  x = _mm512_mullo_epi32(x, _mm512_set1_epi32(static_cast<int>(0x846ca68bu)));
+  return _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
+}
+
+/// The same with AVX-512, 16 elements at a time.
+__attribute__((target("avx512f"))) int noise_line_avx512(std::uint32_t k0, std::uint32_t k1,
+                                                         std::uint32_t first, int count,
+                                                         NoiseShape shape, const float* pairs,
+                                                         float* out) {
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
+  const __m512i key0 = _mm512_set1_epi32(static_cast<int>(k0)),
+                key1 = _mm512_set1_epi32(static_cast<int>(k1));
+  const __m512i mask = _mm512_set1_epi32(0xFFFFF), last = _mm512_set1_epi32(intervals - 1);
+  int x = 0;
+  for (; x + 16 <= count; x += 16) {
+    const __m512i index = _mm512_add_epi32(
+        _mm512_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
+    const __m512i b =
+        lowbias32_avx512(_mm512_xor_si512(lowbias32_avx512(_mm512_add_epi32(index, key0)), key1));
+    if (shape == NoiseShape::uniform) {
+      const __m512 u = _mm512_mul_ps(
+          _mm512_add_ps(_mm512_cvtepi32_ps(_mm512_srli_epi32(b, 8)), _mm512_set1_ps(0.5f)),
+          _mm512_set1_ps(0x1.0p-24f));
+      _mm512_storeu_ps(out + x, _mm512_mul_ps(_mm512_sub_ps(_mm512_mul_ps(_mm512_set1_ps(2.0f), u),
+                                                            _mm512_set1_ps(1.0f)),
+                                              _mm512_set1_ps(1.7320508f)));
+      continue;
+    }
+    const __m512i k = _mm512_srli_epi32(b, 20);
+    const __m512 f =
+        _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(b, mask)), _mm512_set1_ps(0x1.0p-20f));
+    // One 64-bit gather per eight elements fetches both start and step.
+    const __m512 lo = _mm512_castsi512_ps(
+        _mm512_i32gather_epi64(_mm512_castsi512_si256(k), pairs, 8));
+    const __m512 hi = _mm512_castsi512_ps(
+        _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(k, 1), pairs, 8));
+    const __m512 s0 = _mm512_permutex2var_ps(lo, even, hi), d = _mm512_permutex2var_ps(lo, odd, hi);
+    _mm512_storeu_ps(out + x, _mm512_add_ps(s0, _mm512_mul_ps(f, d)));
+    const __mmask16 tail = _mm512_cmpeq_epi32_mask(k, _mm512_setzero_si512()) |
+                           _mm512_cmpeq_epi32_mask(k, last);
+    if (tail) {
+      alignas(64) std::uint32_t lane_bits[16];
+      _mm512_store_si512(lane_bits, b);
+      for (int l = 0; l < 16; ++l)
+        if (tail & (1 << l)) out[x + l] = exact_tail(lane_bits[l]);
+    }
+  }
+  return x;  // the elements done; the caller finishes the rest
+}
+#pragma GCC diagnostic pop
+
 }  // namespace
 
 double normal_quantile(double p) {
@@ -176,10 +239,14 @@ void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, N
   const auto k0 = static_cast<std::uint32_t>(key), k1 = static_cast<std::uint32_t>(key >> 32);
   const QuantileTable& t = table();
   static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
   int done = 0;
+  if (avx512)
+    done = noise_line_avx512(k0, k1, static_cast<std::uint32_t>(first), count, shape,
+                             t.pairs.data(), out);
   if (avx2)
-    done = noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first), count, shape, t.start.data(),
-                           t.step.data(), out);
+    done += noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first + done), count - done, shape,
+                            t.start.data(), t.step.data(), out + done);
   const int rest = count - done;
   if (rest == 0) return;
   thread_local std::vector<std::uint32_t> bits;
