@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -13,30 +14,55 @@ namespace aeoss {
 
 namespace {
 
-constexpr int intervals = 4096;
+// Gaussian values come from the element's 32 bits b through the inverse distribution,
+// evaluated by octaves of the smaller tail probability: q = min(p, 1 − p) with
+// p = (b + ½) / 2³², and q = m · 2⁻ᵉ, 1 ≤ m < 2, for e = 2 … 33 (32 octaves). In each
+// octave Φ⁻¹(q) is a cubic in s = m − 1.5, interpolated at the four Chebyshev nodes
+// (largest error 2.3·10⁻⁴ σ, in the octave next to the median; the tails reach
+// ±6.3 σ). With t = b or its complement, whichever is below 2³¹, q = (2t + 1) / 2³³:
+// the float of the odd integer 2t + 1 carries q's mantissa m, and its exponent E
+// (127 … 158) names the octave, so the evaluation is integer operations, one
+// conversion, a 32-entry lookup of four coefficients by E mod 32 (one register-pair
+// permute each with AVX-512) and three fused multiply-adds: no table in memory, no
+// gathers, no branch for the tails. The sign is p's side of ½.
+constexpr int octaves = 32;
 
-struct QuantileTable {
-  std::array<float, intervals> start{};  // Φ⁻¹(k / 4096)
-  std::array<float, intervals> step{};   // Φ⁻¹((k + 1) / 4096) − Φ⁻¹(k / 4096)
-  alignas(64) std::array<float, 2 * intervals> pairs{};  // start and step side by side
-  QuantileTable() {
-    std::array<double, intervals + 1> q{};
-    for (int k = 1; k < intervals; ++k)
-      q[static_cast<std::size_t>(k)] = normal_quantile(static_cast<double>(k) / intervals);
-    // The outermost intervals are replaced by the exact quantile; any finite value will do here.
-    q[0] = q[1];
-    q[intervals] = q[intervals - 1];
-    for (std::size_t k = 0; k < intervals; ++k) {
-      start[k] = static_cast<float>(q[k]);
-      step[k] = static_cast<float>(q[k + 1] - q[k]);
-      pairs[2 * k] = start[k];
-      pairs[2 * k + 1] = step[k];
+struct OctaveCubics {
+  // Φ⁻¹(q) = ((c3 · s + c2) · s + c1) · s + c0 for q in [2^-(k+2), 2^-(k+1)), the octave
+  // k = 158 − E, stored at E mod 32.
+  alignas(64) std::array<float, octaves> c0{}, c1{}, c2{}, c3{};
+  OctaveCubics() {
+    constexpr double pi = 3.141592653589793;
+    for (int k = 0; k < octaves; ++k) {
+      const double scale = std::ldexp(1.0, -(k + 2));
+      // Newton's divided differences at the Chebyshev nodes of s in [−½, ½] …
+      std::array<double, 4> node{}, d{};
+      for (std::size_t n = 0; n < 4; ++n) {
+        node[n] = 0.5 * std::cos(pi * (static_cast<double>(n) + 0.5) / 4.0);
+        d[n] = normal_quantile((1.5 + node[n]) * scale);
+      }
+      for (std::size_t level = 1; level < 4; ++level)
+        for (std::size_t n = 3; n >= level; --n)
+          d[n] = (d[n] - d[n - 1]) / (node[n] - node[n - level]);
+      // … expanded into powers of s (a[i] is the coefficient of sⁱ), innermost first:
+      // d0 + (s − x0)(d1 + (s − x1)(d2 + (s − x2) d3)).
+      std::array<double, 4> a{d[3], 0.0, 0.0, 0.0};
+      for (int n = 2; n >= 0; --n) {
+        const double x = node[static_cast<std::size_t>(n)];
+        for (std::size_t i = 3; i >= 1; --i) a[i] = a[i - 1] - x * a[i];
+        a[0] = -x * a[0] + d[static_cast<std::size_t>(n)];
+      }
+      const auto i = static_cast<std::size_t>((158 - k) & 31);
+      c0[i] = static_cast<float>(a[0]);
+      c1[i] = static_cast<float>(a[1]);
+      c2[i] = static_cast<float>(a[2]);
+      c3[i] = static_cast<float>(a[3]);
     }
   }
 };
 
-const QuantileTable& table() {
-  static const QuantileTable t;
+const OctaveCubics& cubics() {
+  static const OctaveCubics t;
   return t;
 }
 
@@ -53,91 +79,35 @@ std::uint64_t frame_key(std::uint64_t seed, int frame) {
   return random_bits(seed, static_cast<std::uint64_t>(frame), 0x6E6F697365ull /* "noise" */);
 }
 
-// Element-wise loops over one scan line, compiled for AVX2 as well as the baseline;
-// the same operations in the same order either way, so the values are identical on
-// every machine (no fused multiply-add: the build has -ffp-contract=off).
-__attribute__((target_clones("avx2", "default"))) void line_bits(std::uint32_t k0, std::uint32_t k1,
-                                                                 std::uint32_t first, int count,
-                                                                 std::uint32_t* bits) {
-  for (int x = 0; x < count; ++x)
-    bits[x] = lowbias32(lowbias32(first + static_cast<std::uint32_t>(x) + k0) ^ k1);
+constexpr std::uint32_t element_bits(std::uint32_t k0, std::uint32_t k1, std::uint32_t index) {
+  return lowbias32(lowbias32(index + k0) ^ k1);
 }
 
-void line_gaussian_scalar(const std::uint32_t* bits, int count, const float* start,
-                          const float* step, float* out) {
-  for (int x = 0; x < count; ++x) {
-    const std::uint32_t k = bits[x] >> 20;
-    const float f = static_cast<float>(static_cast<std::int32_t>(bits[x] & 0xFFFFFu)) * 0x1.0p-20f;
-    out[x] = start[k] + f * step[k];
-  }
+constexpr float uniform_value(std::uint32_t bits) {
+  const float u = (static_cast<float>(static_cast<std::int32_t>(bits >> 8)) + 0.5f) * 0x1.0p-24f;
+  return (2.0f * u - 1.0f) * 1.7320508f;  // ±√3: unit variance
 }
 
-__attribute__((target_clones("avx2", "default"))) void line_uniform(const std::uint32_t* bits,
-                                                                    int count, float* out) {
-  for (int x = 0; x < count; ++x) {
-    const float u =
-        (static_cast<float>(static_cast<std::int32_t>(bits[x] >> 8)) + 0.5f) * 0x1.0p-24f;
-    out[x] = (2.0f * u - 1.0f) * 1.7320508f;  // ±√3: unit variance
-  }
-}
+// The largest float below 2³²: 2t + 1 rounds up to 2³² (q = ½) only for the two middle
+// values of b, which are kept in the octave below ½.
+constexpr float below_2_32 = 4294967040.0f;
 
-[[gnu::always_inline]] inline float exact_tail(std::uint32_t bits) {
-  return static_cast<float>(normal_quantile((static_cast<double>(bits) + 0.5) * 0x1.0p-32));
-}
-
-__attribute__((target("avx2"))) inline __m256i lowbias32_avx2(__m256i x) {
-  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
-  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(0x7feb352d));
-  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 15));
-  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(0x846ca68bu)));
-  return _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
-}
-
-/// Bits, and values of either shape, for a line in one pass with AVX2: the same
-/// integer hash and the same float operations as the scalar path, so the same values.
-__attribute__((target("avx2"))) int noise_line_avx2(std::uint32_t k0, std::uint32_t k1,
-                                                    std::uint32_t first, int count,
-                                                    NoiseShape shape, const float* start,
-                                                    const float* step, float* out) {
-  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i key0 = _mm256_set1_epi32(static_cast<int>(k0)),
-                key1 = _mm256_set1_epi32(static_cast<int>(k1));
-  const __m256i mask = _mm256_set1_epi32(0xFFFFF), last = _mm256_set1_epi32(intervals - 1);
-  int x = 0;
-  for (; x + 8 <= count; x += 8) {
-    const __m256i index = _mm256_add_epi32(
-        _mm256_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
-    const __m256i b =
-        lowbias32_avx2(_mm256_xor_si256(lowbias32_avx2(_mm256_add_epi32(index, key0)), key1));
-    if (shape == NoiseShape::uniform) {
-      const __m256 u = _mm256_mul_ps(
-          _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(b, 8)), _mm256_set1_ps(0.5f)),
-          _mm256_set1_ps(0x1.0p-24f));
-      _mm256_storeu_ps(out + x, _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), u),
-                                                            _mm256_set1_ps(1.0f)),
-                                              _mm256_set1_ps(1.7320508f)));
-      continue;
-    }
-    const __m256i k = _mm256_srli_epi32(b, 20);
-    const __m256 f =
-        _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_and_si256(b, mask)), _mm256_set1_ps(0x1.0p-20f));
-    const __m256 s0 = _mm256_i32gather_ps(start, k, 4), d = _mm256_i32gather_ps(step, k, 4);
-    _mm256_storeu_ps(out + x, _mm256_add_ps(s0, _mm256_mul_ps(f, d)));
-    const __m256i tail =
-        _mm256_or_si256(_mm256_cmpeq_epi32(k, _mm256_setzero_si256()), _mm256_cmpeq_epi32(k, last));
-    if (const int m = _mm256_movemask_ps(_mm256_castsi256_ps(tail))) {
-      alignas(32) std::uint32_t lane_bits[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(lane_bits), b);
-      for (int l = 0; l < 8; ++l)
-        if (m & (1 << l)) out[x + l] = exact_tail(lane_bits[l]);
-    }
-  }
-  return x;  // the elements done; the caller finishes the rest
+/// The Gaussian value of one element's bits; the vector paths compute exactly this.
+float gaussian_value(std::uint32_t bits, const OctaveCubics& t) {
+  const bool upper = bits >> 31;
+  const std::uint32_t tail = upper ? ~bits : bits;  // below 2³¹: q = (2 · tail + 1) / 2³³
+  const float odd = std::min(static_cast<float>(2u * tail + 1u), below_2_32);
+  const auto qb = std::bit_cast<std::uint32_t>(odd);
+  const auto k = static_cast<std::size_t>((qb >> 23) & 31u);  // the octave's place
+  const float s = std::bit_cast<float>((qb & 0x7FFFFFu) | 0x3F800000u) - 1.5f;
+  const float y = std::fma(std::fma(std::fma(t.c3[k], s, t.c2[k]), s, t.c1[k]), s, t.c0[k]);
+  return upper ? -y : y;
 }
 
 // GCC 12 warns inside its own AVX-512 intrinsics (their undefined pass-through operand).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 __attribute__((target("avx512f"))) inline __m512i lowbias32_avx512(__m512i x) {
   x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
   x = _mm512_mullo_epi32(x, _mm512_set1_epi32(0x7feb352d));
@@ -146,17 +116,20 @@ __attribute__((target("avx512f"))) inline __m512i lowbias32_avx512(__m512i x) {
   return _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
 }
 
-/// The same with AVX-512, 16 elements at a time.
+/// Values for a line, 16 elements at a time with AVX-512: the same integer hash and the
+/// same float operations as `uniform_value` and `gaussian_value`.
 __attribute__((target("avx512f"))) int noise_line_avx512(std::uint32_t k0, std::uint32_t k1,
                                                          std::uint32_t first, int count,
-                                                         NoiseShape shape, const float* pairs,
+                                                         NoiseShape shape, const OctaveCubics& t,
                                                          float* out) {
   const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
-  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
   const __m512i key0 = _mm512_set1_epi32(static_cast<int>(k0)),
                 key1 = _mm512_set1_epi32(static_cast<int>(k1));
-  const __m512i mask = _mm512_set1_epi32(0xFFFFF), last = _mm512_set1_epi32(intervals - 1);
+  // The coefficients of all 32 octaves, two registers each.
+  const __m512 c0a = _mm512_load_ps(t.c0.data()), c0b = _mm512_load_ps(t.c0.data() + 16);
+  const __m512 c1a = _mm512_load_ps(t.c1.data()), c1b = _mm512_load_ps(t.c1.data() + 16);
+  const __m512 c2a = _mm512_load_ps(t.c2.data()), c2b = _mm512_load_ps(t.c2.data() + 16);
+  const __m512 c3a = _mm512_load_ps(t.c3.data()), c3b = _mm512_load_ps(t.c3.data() + 16);
   int x = 0;
   for (; x + 16 <= count; x += 16) {
     const __m512i index = _mm512_add_epi32(
@@ -172,28 +145,83 @@ __attribute__((target("avx512f"))) int noise_line_avx512(std::uint32_t k0, std::
                                               _mm512_set1_ps(1.7320508f)));
       continue;
     }
-    const __m512i k = _mm512_srli_epi32(b, 20);
-    const __m512 f =
-        _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_and_si512(b, mask)), _mm512_set1_ps(0x1.0p-20f));
-    // One 64-bit gather per eight elements fetches both start and step.
-    const __m512 lo = _mm512_castsi512_ps(
-        _mm512_i32gather_epi64(_mm512_castsi512_si256(k), pairs, 8));
-    const __m512 hi = _mm512_castsi512_ps(
-        _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(k, 1), pairs, 8));
-    const __m512 s0 = _mm512_permutex2var_ps(lo, even, hi), d = _mm512_permutex2var_ps(lo, odd, hi);
-    _mm512_storeu_ps(out + x, _mm512_add_ps(s0, _mm512_mul_ps(f, d)));
-    const __mmask16 tail = _mm512_cmpeq_epi32_mask(k, _mm512_setzero_si512()) |
-                           _mm512_cmpeq_epi32_mask(k, last);
-    if (tail) {
-      alignas(64) std::uint32_t lane_bits[16];
-      _mm512_store_si512(lane_bits, b);
-      for (int l = 0; l < 16; ++l)
-        if (tail & (1 << l)) out[x + l] = exact_tail(lane_bits[l]);
-    }
+    const __mmask16 upper = _mm512_cmplt_epi32_mask(b, _mm512_setzero_si512());  // b ≥ 2³¹
+    const __m512i tail = _mm512_mask_xor_epi32(b, upper, b, _mm512_set1_epi32(-1));
+    const __m512 odd = _mm512_min_ps(
+        _mm512_cvtepu32_ps(_mm512_add_epi32(_mm512_add_epi32(tail, tail), _mm512_set1_epi32(1))),
+        _mm512_set1_ps(below_2_32));
+    const __m512i qb = _mm512_castps_si512(odd);
+    const __m512i k = _mm512_srli_epi32(qb, 23);  // the permutes read its low five bits
+    const __m512 s = _mm512_sub_ps(
+        _mm512_castsi512_ps(_mm512_or_si512(_mm512_and_si512(qb, _mm512_set1_epi32(0x7FFFFF)),
+                                            _mm512_set1_epi32(0x3F800000))),
+        _mm512_set1_ps(1.5f));
+    __m512 y = _mm512_permutex2var_ps(c3a, k, c3b);
+    y = _mm512_fmadd_ps(y, s, _mm512_permutex2var_ps(c2a, k, c2b));
+    y = _mm512_fmadd_ps(y, s, _mm512_permutex2var_ps(c1a, k, c1b));
+    y = _mm512_fmadd_ps(y, s, _mm512_permutex2var_ps(c0a, k, c0b));
+    const __m512i sign = _mm512_set1_epi32(static_cast<int>(0x80000000u));
+    _mm512_storeu_ps(out + x, _mm512_castsi512_ps(_mm512_mask_xor_epi32(
+                                  _mm512_castps_si512(y), upper, _mm512_castps_si512(y), sign)));
   }
   return x;  // the elements done; the caller finishes the rest
 }
 #pragma GCC diagnostic pop
+
+__attribute__((target("avx2"))) inline __m256i lowbias32_avx2(__m256i x) {
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(0x7feb352d));
+  x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 15));
+  x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(0x846ca68bu)));
+  return _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+}
+
+/// The same with AVX2 and FMA, 8 elements at a time; the coefficients are gathered.
+/// AVX2 has no unsigned conversion: the two 16-bit halves convert exactly and their
+/// sum rounds once, as the single conversion does.
+__attribute__((target("avx2,fma"))) int noise_line_avx2(std::uint32_t k0, std::uint32_t k1,
+                                                        std::uint32_t first, int count,
+                                                        NoiseShape shape, const OctaveCubics& t,
+                                                        float* out) {
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i key0 = _mm256_set1_epi32(static_cast<int>(k0)),
+                key1 = _mm256_set1_epi32(static_cast<int>(k1));
+  int x = 0;
+  for (; x + 8 <= count; x += 8) {
+    const __m256i index = _mm256_add_epi32(
+        _mm256_set1_epi32(static_cast<int>(first + static_cast<std::uint32_t>(x))), lanes);
+    const __m256i b =
+        lowbias32_avx2(_mm256_xor_si256(lowbias32_avx2(_mm256_add_epi32(index, key0)), key1));
+    if (shape == NoiseShape::uniform) {
+      const __m256 u = _mm256_mul_ps(
+          _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(b, 8)), _mm256_set1_ps(0.5f)),
+          _mm256_set1_ps(0x1.0p-24f));
+      _mm256_storeu_ps(out + x, _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), u),
+                                                            _mm256_set1_ps(1.0f)),
+                                              _mm256_set1_ps(1.7320508f)));
+      continue;
+    }
+    const __m256i upper = _mm256_srai_epi32(b, 31);  // all ones where b ≥ 2³¹
+    const __m256i tail = _mm256_xor_si256(b, upper);
+    const __m256i odd = _mm256_add_epi32(_mm256_add_epi32(tail, tail), _mm256_set1_epi32(1));
+    const __m256 whole = _mm256_add_ps(
+        _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(odd, 16)), _mm256_set1_ps(65536.0f)),
+        _mm256_cvtepi32_ps(_mm256_and_si256(odd, _mm256_set1_epi32(0xFFFF))));
+    const __m256i qb = _mm256_castps_si256(_mm256_min_ps(whole, _mm256_set1_ps(below_2_32)));
+    const __m256i k = _mm256_and_si256(_mm256_srli_epi32(qb, 23), _mm256_set1_epi32(31));
+    const __m256 s = _mm256_sub_ps(
+        _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(qb, _mm256_set1_epi32(0x7FFFFF)),
+                                            _mm256_set1_epi32(0x3F800000))),
+        _mm256_set1_ps(1.5f));
+    __m256 y = _mm256_i32gather_ps(t.c3.data(), k, 4);
+    y = _mm256_fmadd_ps(y, s, _mm256_i32gather_ps(t.c2.data(), k, 4));
+    y = _mm256_fmadd_ps(y, s, _mm256_i32gather_ps(t.c1.data(), k, 4));
+    y = _mm256_fmadd_ps(y, s, _mm256_i32gather_ps(t.c0.data(), k, 4));
+    const __m256i sign = _mm256_and_si256(upper, _mm256_set1_epi32(static_cast<int>(0x80000000u)));
+    _mm256_storeu_ps(out + x, _mm256_castsi256_ps(_mm256_xor_si256(_mm256_castps_si256(y), sign)));
+  }
+  return x;  // the elements done; the caller finishes the rest
+}
 
 }  // namespace
 
@@ -229,36 +257,29 @@ double normal_quantile(double p) {
 
 std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index) {
   const std::uint64_t key = frame_key(seed, frame);
-  return lowbias32(lowbias32(static_cast<std::uint32_t>(index) + static_cast<std::uint32_t>(key)) ^
-                   static_cast<std::uint32_t>(key >> 32));
+  return element_bits(static_cast<std::uint32_t>(key), static_cast<std::uint32_t>(key >> 32),
+                      static_cast<std::uint32_t>(index));
 }
+
+float gaussian_noise_value(std::uint32_t bits) { return gaussian_value(bits, cubics()); }
 
 void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape,
                 float* out) {
   const std::uint64_t key = frame_key(seed, frame);
   const auto k0 = static_cast<std::uint32_t>(key), k1 = static_cast<std::uint32_t>(key >> 32);
-  const QuantileTable& t = table();
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const OctaveCubics& t = cubics();
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  int done = 0;
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  int x = 0;
   if (avx512)
-    done = noise_line_avx512(k0, k1, static_cast<std::uint32_t>(first), count, shape,
-                             t.pairs.data(), out);
+    x = noise_line_avx512(k0, k1, static_cast<std::uint32_t>(first), count, shape, t, out);
   if (avx2)
-    done += noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first + done), count - done, shape,
-                            t.start.data(), t.step.data(), out + done);
-  const int rest = count - done;
-  if (rest == 0) return;
-  thread_local std::vector<std::uint32_t> bits;
-  bits.resize(static_cast<std::size_t>(rest));
-  line_bits(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(done), rest,
-            bits.data());
-  out += done;
-  if (shape == NoiseShape::uniform) return line_uniform(bits.data(), rest, out);
-  line_gaussian_scalar(bits.data(), rest, t.start.data(), t.step.data(), out);
-  for (int x = 0; x < rest; ++x) {  // the outermost intervals, one element in 2048
-    const std::uint32_t k = bits[static_cast<std::size_t>(x)] >> 20;
-    if (k == 0 || k == intervals - 1) out[x] = exact_tail(bits[static_cast<std::size_t>(x)]);
+    x += noise_line_avx2(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(x),
+                         count - x, shape, t, out + x);
+  for (; x < count; ++x) {
+    const std::uint32_t bits =
+        element_bits(k0, k1, static_cast<std::uint32_t>(first) + static_cast<std::uint32_t>(x));
+    out[x] = shape == NoiseShape::uniform ? uniform_value(bits) : gaussian_value(bits, t);
   }
 }
 

@@ -12,11 +12,10 @@
 /// frame's 64-bit key comes from core/random.hpp's `random_bits(seed, frame, …)`; the
 /// element's 32 bits are two rounds of a 32-bit integer hash (Wellons' "lowbias32")
 /// keyed by the two halves of that key — cheap enough to vectorize (i counts up to
-/// 2³², far beyond any frame). Gaussian values
-/// come from the inverse normal distribution: a 4096-interval table with linear
-/// interpolation (error below 10⁻² σ in the second-outermost intervals, far less
-/// inside), and the exact quantile in the outermost interval on each side (beyond
-/// ±3.35 σ), so the tails reach ±6.2 σ.
+/// 2³², far beyond any frame). Gaussian values come from the inverse normal
+/// distribution, a cubic per octave of the tail probability (see noise.cpp): within
+/// 2.3·10⁻⁴ σ of the exact quantile everywhere, tails reaching ±6.3 σ. The AVX-512,
+/// AVX2 and portable paths compute the same values.
 #include <cstdint>
 
 #include "core/frame_spec.hpp"
@@ -30,6 +29,8 @@ double normal_quantile(double p);
 
 /// The 32 random bits of element `index` of a frame.
 std::uint32_t noise_bits(std::uint64_t seed, int frame, std::uint64_t index);
+/// The Gaussian value of an element's bits: Φ⁻¹((bits + ½) / 2³²) to 2.3·10⁻⁴.
+float gaussian_noise_value(std::uint32_t bits);
 /// Zero-mean, unit-variance values of the shape for elements first … first + count − 1.
 void unit_noise(std::uint64_t seed, int frame, std::uint64_t first, int count, NoiseShape shape,
                 float* out);

@@ -114,10 +114,11 @@ template <bool Noise, bool SignalDependent, bool BlackHot>
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void display_line(
-    const float* signal, const float* gains, const float* z, int count, float sigma,
-    bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
-    std::uint16_t* out) {
+[[gnu::always_inline]] inline void display_modes(const float* signal, const float* gains,
+                                                 const float* z, int count, float sigma,
+                                                 bool signal_dependent, float g, float b,
+                                                 float scale, std::int32_t top, bool black_hot,
+                                                 std::uint16_t* out) {
   const int mode = (z ? 4 : 0) + (signal_dependent ? 2 : 0) + (black_hot ? 1 : 0);
   switch (mode) {
     case 0:
@@ -138,6 +139,22 @@ __attribute__((target_clones("avx2", "default"))) void display_line(
     default:
       return display_loop<true, true, true>(signal, gains, z, count, sigma, g, b, scale, top, out);
   }
+}
+
+
+__attribute__((target_clones("avx2", "default"))) void display_line(
+    const float* signal, const float* gains, const float* z, int count, float sigma,
+    bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
+    std::uint16_t* out) {
+  display_modes(signal, gains, z, count, sigma, signal_dependent, g, b, scale, top, black_hot, out);
+}
+
+/// The same for AVX-512, in 512-bit vectors (GCC otherwise keeps to 256 bits).
+__attribute__((target("avx512f,avx512bw,prefer-vector-width=512"))) void display_line_avx512(
+    const float* signal, const float* gains, const float* z, int count, float sigma,
+    bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
+    std::uint16_t* out) {
+  display_modes(signal, gains, z, count, sigma, signal_dependent, g, b, scale, top, black_hot, out);
 }
 
 }  // namespace
@@ -177,7 +194,10 @@ DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const S
     convolver.line(y, signal.data());
     if (!z.empty())
       unit_noise(f.seed, f.frame, tones.index(0, y), tones.width, s.noise_shape, z.data());
-    display_line(signal.data(), gains.data(), z.empty() ? nullptr : z.data(), tones.width, sigma,
+    static const bool avx512 =
+        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+    (avx512 ? display_line_avx512 : display_line)(
+        signal.data(), gains.data(), z.empty() ? nullptr : z.data(), tones.width, sigma,
                  s.noise_model == NoiseModel::signal_dependent, static_cast<float>(gain),
                  static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot,
                  out.levels.row(y));

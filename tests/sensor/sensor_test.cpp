@@ -278,9 +278,10 @@ TEST_CASE("presets and bad settings", "[sensor][errors]") {
 
 TEST_CASE("noise values do not depend on the instruction set or the line split",
           "[sensor][noise]") {
-  // 8 at a time with AVX2 where the machine has it, one at a time on the scalar path.
+  // 16 at a time with AVX-512, then 8 with AVX2, where the machine has them (10 015 =
+  // 625 · 16 + 8 + 7), against one at a time on the portable path.
   for (NoiseShape shape : {NoiseShape::gaussian, NoiseShape::uniform}) {
-    std::vector<float> line(10007);
+    std::vector<float> line(10015);
     unit_noise(3, 7, 5, static_cast<int>(line.size()), shape, line.data());
     int tails = 0;
     for (std::size_t i = 0; i < line.size(); ++i) {
@@ -290,7 +291,7 @@ TEST_CASE("noise values do not depend on the instruction set or the line split",
       if (std::abs(one) > 3.35f) ++tails;
     }
     if (shape == NoiseShape::gaussian)
-      CHECK(tails > 0);  // the exact outermost intervals were exercised
+      CHECK(tails > 0);  // octaves far out in the tails were exercised
   }
 }
 
@@ -306,6 +307,31 @@ TEST_CASE("the full sum does not depend on where a line is split into blocks", "
   const ToneImage a = convolve_direct(wide, k), b = convolve_direct(narrow, k);
   for (int y = 0; y < 9; ++y)
     for (int x = 2; x < 29; ++x) CHECK(b.at(x, y) == a.at(x + 10, y));
+}
+
+TEST_CASE("Gaussian noise is the normal quantile of its element's 32 bits", "[sensor][noise]") {
+  // Against the exact quantile (Acklam refined by Halley, ~1e-15) at the extremes, at
+  // the median, and at 200 000 bit patterns spread over all 32 octaves of either tail.
+  auto exact = [](std::uint32_t bits) {
+    return normal_quantile((static_cast<double>(bits) + 0.5) * 0x1.0p-32);
+  };
+  double worst = 0.0;
+  auto check = [&](std::uint32_t bits) {
+    const double error = std::abs(gaussian_noise_value(bits) - exact(bits));
+    worst = std::max(worst, error);
+  };
+  for (std::uint32_t bits : {0u, 1u, 2u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFEu, 0xFFFFFFFFu})
+    check(bits);
+  std::uint32_t x = 12345;
+  for (int n = 0; n < 200000; ++n) {
+    x = x * 1664525u + 1013904223u;
+    check(x >> (n % 32));                // small values: far into the lower tail
+    check(~(x >> (n % 32)));             // and the upper
+  }
+  CHECK(worst < 2.5e-4);
+  CHECK(gaussian_noise_value(0) == Approx(-6.3).margin(0.05));
+  CHECK(gaussian_noise_value(0xFFFFFFFFu) == -gaussian_noise_value(0));
+  CHECK(gaussian_noise_value(0x80000000u) == -gaussian_noise_value(0x7FFFFFFFu));
 }
 
 TEST_CASE("uniform noise is its element's 32 bits, scaled", "[sensor][noise]") {
