@@ -79,30 +79,56 @@ void direct_line(const float* const* rows, const FullSum& f, int width, float* c
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 /// Stage 1 for distinct columns c0 … c0 + N − 1, 16 elements at a time (the last
-/// elements of a line under a mask: the same operations on fewer lanes).
-template <int N>
+/// elements of a line under a mask: the same operations on fewer lanes). With the
+/// folded line count known at compile time (L > 0: kernels up to 7 high when folded,
+/// 4 when not), the weights stay in registers across the line.
+template <int N, int L>
 __attribute__((target("avx512f"))) void columns_avx512(const float* const* rows, const FullSum& f,
                                                        int c0, int count, float* cols,
                                                        std::size_t stride) {
-  const int lines = f.lines, height = f.height, columns = f.columns;
+  const int lines = L > 0 ? L : f.lines, height = f.height, columns = f.columns;
   const bool fold = f.fold;
   const float* const weights = f.weights.data() + c0;
+  __m512 held[L > 0 ? L : 1][N];
+  if constexpr (L > 0)
+    for (int j = 0; j < L; ++j)
+      for (int c = 0; c < N; ++c)
+        held[j][c] = _mm512_set1_ps(weights[static_cast<std::size_t>(j * columns + c)]);
   for (int m = 0; m < count; m += 16) {
     const auto lanes = static_cast<__mmask16>(count - m >= 16 ? 0xFFFF : (1u << (count - m)) - 1u);
     __m512 a[N];
 #pragma GCC unroll 8
     for (int c = 0; c < N; ++c) a[c] = _mm512_setzero_ps();
+#pragma GCC unroll 4
     for (int j = 0; j < lines; ++j) {
       __m512 p = _mm512_maskz_loadu_ps(lanes, rows[j] + m);
       if (fold && j != height - 1 - j)
         p = _mm512_add_ps(p, _mm512_maskz_loadu_ps(lanes, rows[height - 1 - j] + m));
-      const float* w = weights + static_cast<std::size_t>(j * columns);
+      if constexpr (L > 0) {
 #pragma GCC unroll 8
-      for (int c = 0; c < N; ++c) a[c] = _mm512_fmadd_ps(_mm512_set1_ps(w[c]), p, a[c]);
+        for (int c = 0; c < N; ++c) a[c] = _mm512_fmadd_ps(held[j][c], p, a[c]);
+      } else {
+        const float* w = weights + static_cast<std::size_t>(j * columns);
+#pragma GCC unroll 8
+        for (int c = 0; c < N; ++c) a[c] = _mm512_fmadd_ps(_mm512_set1_ps(w[c]), p, a[c]);
+      }
     }
 #pragma GCC unroll 8
     for (int c = 0; c < N; ++c)
       _mm512_mask_storeu_ps(cols + static_cast<std::size_t>(c0 + c) * stride + m, lanes, a[c]);
+  }
+}
+
+template <int N>
+__attribute__((target("avx512f"))) void columns_avx512(const float* const* rows, const FullSum& f,
+                                                       int c0, int count, float* cols,
+                                                       std::size_t stride) {
+  switch (N <= 4 ? f.lines : 0) {
+    case 1: return columns_avx512<N, 1>(rows, f, c0, count, cols, stride);
+    case 2: return columns_avx512<N, 2>(rows, f, c0, count, cols, stride);
+    case 3: return columns_avx512<N, 3>(rows, f, c0, count, cols, stride);
+    case 4: return columns_avx512<N, 4>(rows, f, c0, count, cols, stride);
+    default: return columns_avx512<N, 0>(rows, f, c0, count, cols, stride);
   }
 }
 
