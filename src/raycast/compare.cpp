@@ -59,6 +59,7 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
   out.pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.classes = Image<PixelClass>(w, h, PixelClass::agree);
   std::map<std::pair<std::uint32_t, std::uint32_t>, ObjectPair> pairs;
+  const double parallel_cosine = std::cos(glm::radians(options.coplanar_degrees));
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const unsigned fs = scan_face.at(x, y), fr = ray.face.at(x, y);
@@ -75,8 +76,10 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
       const double nearer = std::min(ds, dr);
       const double tolerance = options.depth_absolute + options.depth_relative * nearer;
       // Coplanar layers make the ray's image speckled (each ray picks its own of two
-      // faces at one depth), so for them only the scan-line image's edges count.
-      const bool coplanar = std::abs(ds - dr) <= tolerance;
+      // faces at one depth), so for them only the scan-line image's edges count. Equal
+      // depths on faces that are not parallel are their line of intersection instead.
+      const bool coplanar = std::abs(ds - dr) <= tolerance && fs != no_face && fr != no_face &&
+                            glm::dot(env.faces[fs].normal, env.faces[fr].normal) >= parallel_cosine;
       if (near_edge(scan_face, x, y) || (!coplanar && near_edge(ray.face, x, y))) {
         c = PixelClass::edge;
         ++pair.edge;

@@ -9,9 +9,12 @@
 ///   face id different from its own in the scan-line image or in Embree's. These are
 ///   expected from sub-pixel rounding of where an edge crosses an element centre and
 ///   are counted as `edge_disagreement`, not judged. One exception: where the two
-///   depths agree within the tolerance below (coplanar faces), only the scan-line
-///   image's edges count, because rays picking among coplanar faces speckle Embree's
-///   image with edges that are not edges of the scene;
+///   depths agree within the tolerance below and the two faces are parallel (normals
+///   within `coplanar_degrees`: coplanar layers), only the scan-line image's edges
+///   count, because rays picking among coplanar faces speckle Embree's image with edges
+///   that are not edges of the scene. Faces that are not parallel meet at equal depth
+///   only along the line where they intersect (a wall running into the ground), which
+///   is an edge of the scene like any other;
 /// - otherwise the ids differ in an interior: a real visibility difference, judged by
 ///   depth. With d_s and d_r the distances each method measures at the element centre
 ///   (infinity for sky) and the tolerance t = depth_absolute + depth_relative·min(d_s, d_r):
@@ -66,6 +69,8 @@ enum class PixelClass : std::uint8_t {
 struct VisibilityCompareOptions {
   double depth_absolute = 1e-3;  ///< metres
   double depth_relative = 1e-4;  ///< of the nearer distance
+  /// Largest angle between the normals of two faces that count as coplanar layers.
+  double coplanar_degrees = 10.0;
 };
 
 /// Disagreeing elements charged to one pair of objects.

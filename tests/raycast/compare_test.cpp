@@ -8,11 +8,14 @@ using namespace aeoss;
 
 namespace {
 
-/// Three objects of one face each: a solid (face 0), a decal (face 1), the terrain (face 2).
+/// Three objects of one face each: a solid's wall facing south (face 0), a level decal
+/// (face 1), level terrain (face 2).
 Environment three_layers() {
   Environment env;
   env.faces.resize(3);
   for (std::uint32_t f = 0; f < 3; ++f) env.faces[f].object = f;
+  env.faces[0].normal = {0.0, -1.0, 0.0};
+  env.faces[1].normal = env.faces[2].normal = {0.0, 0.0, 1.0};
   env.objects = {{"block", {}, Layer::solid, 0, 1},
                  {"pad", {}, Layer::decal, 1, 1},
                  {"ground", {}, Layer::terrain, 2, 1}};
@@ -112,6 +115,38 @@ TEST_CASE("coplanar layers are resolved by their stated priority", "[compare]") 
   const Comparison cs = compare_visibility(env, speckle.scan_face, speckle.scan_depth, speckle.ray);
   CHECK(cs.coplanar == 40);
   CHECK(cs.edge_disagreement == 0);
+}
+
+TEST_CASE("equal depths on faces that intersect are their edge, not coplanar layers", "[compare]") {
+  const Environment env = three_layers();
+  // The scan-line shows the wall everywhere at 100 m (its base drawn over the ground);
+  // the ray sees the ground from row 4 down: at 100 m on row 4, where the wall runs into
+  // the ground, and nearer below it.
+  Pair p{FaceIdImage(9, 9, 0),
+         DepthImage(9, 9, 100.0f),
+         {FaceIdImage(9, 9, 0), DepthImage(9, 9, 100.0f)}};
+  for (int y = 4; y < 9; ++y)
+    for (int x = 0; x < 9; ++x) {
+      p.ray.face.at(x, y) = 2;
+      p.ray.depth.at(x, y) = 100.0f - 2.0f * static_cast<float>(y - 4);
+    }
+  const Comparison c = compare_visibility(env, p.scan_face, p.scan_depth, p.ray);
+  CHECK(c.coplanar == 0);
+  CHECK(c.edge_disagreement == 9);  // the line of intersection, an edge in the ray's image
+  CHECK(c.scan_line_wrong == 4 * 9);
+  CHECK(c.classes.at(4, 4) == PixelClass::edge);
+  // The same picture with a level pad for the wall, seen by both methods above row 4, is
+  // coplanar layers on row 4.
+  Pair layers = p;
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 9; ++x) {
+      layers.scan_face.at(x, y) = 1;
+      if (y < 4) layers.ray.face.at(x, y) = 1;
+    }
+  const Comparison l = compare_visibility(env, layers.scan_face, layers.scan_depth, layers.ray);
+  CHECK(l.coplanar == 9);
+  CHECK(l.edge_disagreement == 0);
+  CHECK(l.scan_line_wrong == 4 * 9);
 }
 
 TEST_CASE("an isolated ray through a surface is a hole", "[compare]") {
