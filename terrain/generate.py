@@ -3,6 +3,7 @@
 
   missile-complex/ground.asc, missile-complex/classes.asc   heights and ground classes
   city-block/ground.asc, city-block/scene.toml               the street grid for scale
+  ../tests/cases/sunk-building/ground.asc                    the catalog's hillside
 
 Run from the repository's top folder: /usr/bin/python3 terrain/generate.py
 """
@@ -161,6 +162,17 @@ def city_block():
     (HERE / "city-block/scene.toml").write_text("\n".join(out))
 
 
+def sunk_building():
+    # A hillside 400 m square on a 10 m grid: level at the south and north edges, rising
+    # 60 m to the north in between (a smoothstep, 22.5 % at its steepest, under the
+    # building at the origin), so that the merge keeps many faces where it curves.
+    def height(x, y):
+        return round(60.0 * smoothstep((y + 200.0) / 400.0), 2)
+
+    write_grid(HERE.parent / "tests/cases/sunk-building/ground.asc", 41, 41, -200, -200, 10, height)
+
+
 if __name__ == "__main__":
     missile_complex()
     city_block()
+    sunk_building()

@@ -11,18 +11,20 @@
 //   [expect]                              # bounds { min = , max = } on figures:
 //   agreement = { min = 0.99 }            #   the lowest per-frame agreement;
 //   interior_disagreement = { max = 0 }   #   counts summed over the frames
-//   [simpler_priority]                    # optional: the same, rendered without depth
-//   priority_tree = false                 #   resolution, and with or without the tree
-//   wrong = "scan_line"                   #   (centroid distance alone): the failure the
-//   where = { ... }                       #   renderer's full priority removes, measured
-//   expect = { ... }                      #   before and after
+//   [simpler_priority]                    # optional: the same, rendered with a simpler
+//   priority_tree = false                 #   priority: with or without the separating-
+//   resolve_depth = false                 #   plane tree (false: centroid distance alone),
+//   wrong = "scan_line"                   #   and without depth resolution (optional, the
+//   where = { ... }                       #   default; true keeps it): the failure the
+//   expect = { ... }                      #   renderer's full priority removes, measured
+//                                         #   before and after
 //   [flicker]                             # optional (sub-pixel cases): flicker.hpp
 //   supersample = 4                       #   N of the supersampled ray cast
 //   reference = 12                        #   N of the reference
-//   ray_blink_fraction = { min = 0.01 }   #   bounds on
-//   {scan_line,ray,supersampled}_{flicker,blink_fraction} [unanchored]                          #
-//   optional (far cases): the same casts with the agreement = { max = 0.99 }            #   Embree
-//   scene about the ENU origin
+//   ray_blink_fraction = { min = 0.01 }   #   bounds on {scan_line,ray,supersampled}_
+//                                         #   {flicker,blink_fraction}
+//   [unanchored]                          # optional (far cases): the same casts with the
+//   agreement = { max = 0.99 }            #   Embree scene about the ENU origin
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +46,8 @@ using namespace aeoss;
 namespace {
 
 const std::vector<std::string> catalog = {"pole-through-roof",
+                                          "sunk-building",
+                                          "three-beams",
                                           "long-road-tall-building",
                                           "camera-inside-cluster",
                                           "coplanar-decals",
@@ -184,8 +188,10 @@ void check_case(const std::string& name) {
   // failure the case is built for, which the renderer's full priority removes.
   if (const auto before = expected.optional_table("simpler_priority")) {
     const bool tree = before->boolean("priority_tree");
-    const Measured b = measure(env, specs, caster, false, tree);
-    const std::string label = name + (tree ? " (tree, no depth)" : " (centroids only)");
+    const bool depth = before->boolean_or("resolve_depth", false);
+    const Measured b = measure(env, specs, caster, depth, tree);
+    const std::string label =
+        name + (tree ? " (tree" : " (centroids") + (depth ? ", depth)" : ", no depth)");
     print_figures(label, b);
     check_verdict(*before, b, env, label, flickers);
     check_bounds(before->table("expect"), figures_of(b.total, b.lowest), label);
@@ -259,6 +265,8 @@ TEST_CASE("every case folder with an expected verdict is in the catalog", "[cata
   TEST_CASE("catalog: " name, "[catalog]") { check_case(name); }
 
 CATALOG_CASE("pole-through-roof")
+CATALOG_CASE("sunk-building")
+CATALOG_CASE("three-beams")
 CATALOG_CASE("long-road-tall-building")
 CATALOG_CASE("camera-inside-cluster")
 CATALOG_CASE("coplanar-decals")
