@@ -25,6 +25,7 @@
 //                                         #   {flicker,blink_fraction}
 //   [unanchored]                          # optional (far cases): the same casts with the
 //   agreement = { max = 0.99 }            #   Embree scene about the ENU origin
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +40,9 @@
 #include "raycast/compare.hpp"
 #include "raycast/flicker.hpp"
 #include "raycast/raycast.hpp"
+#include "scan/scan.hpp"
 #include "scene/scene.hpp"
+#include "view/view.hpp"
 
 using namespace aeoss;
 
@@ -259,6 +262,59 @@ TEST_CASE("every case folder with an expected verdict is in the catalog", "[cata
     if (std::filesystem::exists(entry.path() / "expected.toml"))
       found.insert(entry.path().filename().string());
   CHECK(found == std::set<std::string>(catalog.begin(), catalog.end()));
+}
+
+TEST_CASE("three-beams: no order of the whole beams is right", "[catalog]") {
+  // The priority list with the beams in each of the six orders (then the terrain), drawn
+  // as it stands: every order puts some beam over one that lies on top of it.
+  const FlightPath path =
+      read_flight_path(test::source_dir() / "tests/cases/three-beams/flight.toml");
+  const Environment env = compile_scene(path.scene);
+  const RayCaster caster(env);
+  std::vector<std::uint32_t> beams;
+  for (std::uint32_t o = 0; o < env.objects.size(); ++o)
+    if (env.objects[o].layer == Layer::solid) beams.push_back(o);
+  REQUIRE(beams.size() == 3);
+  std::vector<Comparison> totals(6);
+  for (const FrameSpec& spec : frame_specs(path, env)) {
+    ViewOptions options;
+    options.resolve_depth = false;
+    const View listed = build_view(env, face_tones(env, spec.conditions), spec.camera, options);
+    const Visibility seen = caster.cast(spec.camera);
+    std::vector<std::uint32_t> order = beams;
+    for (Comparison& total : totals) {
+      View view;
+      for (std::size_t k = 0; k <= order.size(); ++k) {  // the beams in `order`, then the rest
+        PriorityUnit unit{static_cast<std::uint32_t>(view.polygons.size()), 0, false};
+        for (const ProjectedPolygon& p : listed.polygons) {
+          const bool in_place = k < order.size()
+                                    ? p.object == order[k]
+                                    : std::count(beams.begin(), beams.end(), p.object) == 0;
+          if (!in_place) continue;
+          view.polygons.push_back(p);
+          ++unit.count;
+        }
+        view.units.push_back(unit);
+      }
+      REQUIRE(view.polygons.size() == listed.polygons.size());
+      FaceIdImage face;
+      DepthImage depth;
+      point_visibility(assemble(view, spec.camera, false), view, spec.camera, face, depth);
+      accumulate(total, compare_visibility(env, face, depth, seen));
+      std::next_permutation(order.begin(), order.end());
+    }
+  }
+  std::vector<std::uint32_t> order = beams;
+  for (const Comparison& total : totals) {
+    std::printf("three-beams in the order %s, %s, %s: interior %zu (scan-line wrong %zu)\n",
+                env.objects[order[0]].name.c_str(), env.objects[order[1]].name.c_str(),
+                env.objects[order[2]].name.c_str(), total.interior_disagreement,
+                total.scan_line_wrong);
+    INFO(env.objects[order[0]].name << " first, " << env.objects[order[1]].name << " second");
+    CHECK(total.scan_line_wrong >= 20);  // measured: 32 to 278 over the 3 frames
+    CHECK(total.ray_casting_wrong == 0);
+    std::next_permutation(order.begin(), order.end());
+  }
 }
 
 #define CATALOG_CASE(name) \
