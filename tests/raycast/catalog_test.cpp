@@ -11,18 +11,21 @@
 //   [expect]                              # bounds { min = , max = } on figures:
 //   agreement = { min = 0.99 }            #   the lowest per-frame agreement;
 //   interior_disagreement = { max = 0 }   #   counts summed over the frames
-//   [simpler_priority]                    # optional: the same, rendered without depth
-//   priority_tree = false                 #   resolution, and with or without the tree
-//   wrong = "scan_line"                   #   (centroid distance alone): the failure the
-//   where = { ... }                       #   renderer's full priority removes, measured
-//   expect = { ... }                      #   before and after
+//   [simpler_priority]                    # optional: the same, rendered with a simpler
+//   priority_tree = false                 #   priority: with or without the separating-
+//   resolve_depth = false                 #   plane tree (false: centroid distance alone),
+//   wrong = "scan_line"                   #   and without depth resolution (optional, the
+//   where = { ... }                       #   default; true keeps it): the failure the
+//   expect = { ... }                      #   renderer's full priority removes, measured
+//                                         #   before and after
 //   [flicker]                             # optional (sub-pixel cases): flicker.hpp
 //   supersample = 4                       #   N of the supersampled ray cast
 //   reference = 12                        #   N of the reference
-//   ray_blink_fraction = { min = 0.01 }   #   bounds on
-//   {scan_line,ray,supersampled}_{flicker,blink_fraction} [unanchored]                          #
-//   optional (far cases): the same casts with the agreement = { max = 0.99 }            #   Embree
-//   scene about the ENU origin
+//   ray_blink_fraction = { min = 0.01 }   #   bounds on {scan_line,ray,supersampled}_
+//                                         #   {flicker,blink_fraction}
+//   [unanchored]                          # optional (far cases): the same casts with the
+//   agreement = { max = 0.99 }            #   Embree scene about the ENU origin
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -37,13 +40,17 @@
 #include "raycast/compare.hpp"
 #include "raycast/flicker.hpp"
 #include "raycast/raycast.hpp"
+#include "scan/scan.hpp"
 #include "scene/scene.hpp"
+#include "view/view.hpp"
 
 using namespace aeoss;
 
 namespace {
 
 const std::vector<std::string> catalog = {"pole-through-roof",
+                                          "sunk-building",
+                                          "three-beams",
                                           "long-road-tall-building",
                                           "camera-inside-cluster",
                                           "coplanar-decals",
@@ -184,8 +191,10 @@ void check_case(const std::string& name) {
   // failure the case is built for, which the renderer's full priority removes.
   if (const auto before = expected.optional_table("simpler_priority")) {
     const bool tree = before->boolean("priority_tree");
-    const Measured b = measure(env, specs, caster, false, tree);
-    const std::string label = name + (tree ? " (tree, no depth)" : " (centroids only)");
+    const bool depth = before->boolean_or("resolve_depth", false);
+    const Measured b = measure(env, specs, caster, depth, tree);
+    const std::string label =
+        name + (tree ? " (tree" : " (centroids") + (depth ? ", depth)" : ", no depth)");
     print_figures(label, b);
     check_verdict(*before, b, env, label, flickers);
     check_bounds(before->table("expect"), figures_of(b.total, b.lowest), label);
@@ -255,10 +264,65 @@ TEST_CASE("every case folder with an expected verdict is in the catalog", "[cata
   CHECK(found == std::set<std::string>(catalog.begin(), catalog.end()));
 }
 
+TEST_CASE("three-beams: no order of the whole beams is right", "[catalog]") {
+  // The priority list with the beams in each of the six orders (then the terrain), drawn
+  // as it stands: every order puts some beam over one that lies on top of it.
+  const FlightPath path =
+      read_flight_path(test::source_dir() / "tests/cases/three-beams/flight.toml");
+  const Environment env = compile_scene(path.scene);
+  const RayCaster caster(env);
+  std::vector<std::uint32_t> beams;
+  for (std::uint32_t o = 0; o < env.objects.size(); ++o)
+    if (env.objects[o].layer == Layer::solid) beams.push_back(o);
+  REQUIRE(beams.size() == 3);
+  std::vector<Comparison> totals(6);
+  for (const FrameSpec& spec : frame_specs(path, env)) {
+    ViewOptions options;
+    options.resolve_depth = false;
+    const View listed = build_view(env, face_tones(env, spec.conditions), spec.camera, options);
+    const Visibility seen = caster.cast(spec.camera);
+    std::vector<std::uint32_t> order = beams;
+    for (Comparison& total : totals) {
+      View view;
+      for (std::size_t k = 0; k <= order.size(); ++k) {  // the beams in `order`, then the rest
+        PriorityUnit unit{static_cast<std::uint32_t>(view.polygons.size()), 0, false};
+        for (const ProjectedPolygon& p : listed.polygons) {
+          const bool in_place = k < order.size()
+                                    ? p.object == order[k]
+                                    : std::count(beams.begin(), beams.end(), p.object) == 0;
+          if (!in_place) continue;
+          view.polygons.push_back(p);
+          ++unit.count;
+        }
+        view.units.push_back(unit);
+      }
+      REQUIRE(view.polygons.size() == listed.polygons.size());
+      FaceIdImage face;
+      DepthImage depth;
+      point_visibility(assemble(view, spec.camera, false), view, spec.camera, face, depth);
+      accumulate(total, compare_visibility(env, face, depth, seen));
+      std::next_permutation(order.begin(), order.end());
+    }
+  }
+  std::vector<std::uint32_t> order = beams;
+  for (const Comparison& total : totals) {
+    std::printf("three-beams in the order %s, %s, %s: interior %zu (scan-line wrong %zu)\n",
+                env.objects[order[0]].name.c_str(), env.objects[order[1]].name.c_str(),
+                env.objects[order[2]].name.c_str(), total.interior_disagreement,
+                total.scan_line_wrong);
+    INFO(env.objects[order[0]].name << " first, " << env.objects[order[1]].name << " second");
+    CHECK(total.scan_line_wrong >= 20);  // measured: 32 to 278 over the 3 frames
+    CHECK(total.ray_casting_wrong == 0);
+    std::next_permutation(order.begin(), order.end());
+  }
+}
+
 #define CATALOG_CASE(name) \
   TEST_CASE("catalog: " name, "[catalog]") { check_case(name); }
 
 CATALOG_CASE("pole-through-roof")
+CATALOG_CASE("sunk-building")
+CATALOG_CASE("three-beams")
 CATALOG_CASE("long-road-tall-building")
 CATALOG_CASE("camera-inside-cluster")
 CATALOG_CASE("coplanar-decals")
