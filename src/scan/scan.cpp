@@ -162,28 +162,47 @@ bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& r
   return row.first < row.last;
 }
 
-/// "Next uncovered element" per scan line: a path-compressed forest over elements, so
-/// that front-to-back writing touches each element once.
+/// Which elements of a scan line are covered, one bit each, so that front-to-back
+/// writing finds a row's uncovered runs a word at a time and touches each element once.
 class CoverageLine {
  public:
-  explicit CoverageLine(int width) : next_(static_cast<std::size_t>(width) + 1) { reset(); }
-  void reset() {
-    for (std::size_t i = 0; i < next_.size(); ++i) next_[i] = static_cast<int>(i);
+  explicit CoverageLine(int width)
+      : width_(width), words_(static_cast<std::size_t>(width) / 64 + 1, 0) {}
+  void reset() { std::fill(words_.begin(), words_.end(), std::uint64_t{0}); }
+  /// The first uncovered element at or after x (the width when there is none).
+  [[nodiscard]] int next_free(int x) const {
+    if (x >= width_) return width_;
+    auto k = static_cast<std::size_t>(x) / 64;
+    std::uint64_t free = ~words_[k] & (all_bits << (x % 64));
+    while (free == 0) free = ~words_[++k];  // the last word's bits past the width stay free
+    return std::min(width_, static_cast<int>(k * 64) + std::countr_zero(free));
   }
-  int find(int x) {
-    int root = x;
-    while (next_[static_cast<std::size_t>(root)] != root) root = next_[static_cast<std::size_t>(root)];
-    while (next_[static_cast<std::size_t>(x)] != root) {
-      const int up = next_[static_cast<std::size_t>(x)];
-      next_[static_cast<std::size_t>(x)] = root;
-      x = up;
+  /// The first covered element in [x, limit), or limit.
+  [[nodiscard]] int next_covered(int x, int limit) const {
+    if (x >= limit) return limit;
+    auto k = static_cast<std::size_t>(x) / 64;
+    std::uint64_t covered = words_[k] & (all_bits << (x % 64));
+    while (covered == 0) {
+      if (static_cast<int>((k + 1) * 64) >= limit) return limit;
+      covered = words_[++k];
     }
-    return root;
+    return std::min(limit, static_cast<int>(k * 64) + std::countr_zero(covered));
   }
-  void cover(int x) { next_[static_cast<std::size_t>(x)] = x + 1; }
+  /// Marks [first, last) covered.
+  void cover(int first, int last) {
+    for (int x = first; x < last;) {
+      const auto k = static_cast<std::size_t>(x) / 64;
+      const int end = std::min(last, static_cast<int>(k * 64) + 64);
+      const int bits = end - x;
+      words_[k] |= (bits == 64 ? all_bits : ((std::uint64_t{1} << bits) - 1)) << (x % 64);
+      x = end;
+    }
+  }
 
  private:
-  std::vector<int> next_;
+  static constexpr std::uint64_t all_bits = ~std::uint64_t{0};
+  int width_;
+  std::vector<std::uint64_t> words_;
 };
 
 /// Depth along the boresight where element (x, y)'s centre ray meets the polygon's plane.
@@ -218,7 +237,8 @@ class LineScanner {
         pending_(static_cast<std::size_t>(camera.width), none) {}
 
   void scan(int y, const std::vector<std::uint32_t>& bucket,
-            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& out) {
+            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& line) {
+    std::vector<Span>& out = spans_;
     out.clear();
     if (antialias_) {
       std::fill(mask_.begin(), mask_.end(), 0);
@@ -249,8 +269,15 @@ class LineScanner {
       i = j;
     }
     if (antialias_) close_seams(out);
-    std::stable_sort(out.begin(), out.end(),
-                     [](const Span& a, const Span& b) { return a.first < b.first; });
+    // Ascending elements, in the order written where they tie (an element's fragments,
+    // front to back): a sort on (first, position) needs no scratch allocation.
+    order_.clear();
+    for (std::size_t s = 0; s < out.size(); ++s)
+      order_.push_back(static_cast<std::uint64_t>(out[s].first) << 32 | s);
+    std::sort(order_.begin(), order_.end());
+    line.clear();
+    line.reserve(out.size());
+    for (const std::uint64_t key : order_) line.push_back(out[key & 0xFFFFFFFFu]);
   }
 
  private:
@@ -267,12 +294,11 @@ class LineScanner {
 
   void point_in_order(std::vector<Span>& out) {
     for (const Row& row : rows_) {
-      int x = coverage_.find(row.first);
-      while (x < row.last) {
-        const int start = x;
-        while (x < row.last && coverage_.find(x) == x) coverage_.cover(x++);
-        out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
-        x = coverage_.find(x);
+      for (int x = coverage_.next_free(row.first); x < row.last;) {
+        const int end = coverage_.next_covered(x, row.last);
+        coverage_.cover(x, end);
+        out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f});
+        x = coverage_.next_free(end);
       }
     }
   }
@@ -285,7 +311,7 @@ class LineScanner {
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const ProjectedPolygon& poly = view_.polygons[row.polygon];
-      for (int x = coverage_.find(row.first); x < row.last; x = coverage_.find(x + 1)) {
+      for (int x = coverage_.next_free(row.first); x < row.last; x = coverage_.next_free(x + 1)) {
         Best& b = best_[static_cast<std::size_t>(x - lo)];
         if (count_[static_cast<std::size_t>(x - lo)] == 1) {  // no other polygon of the unit here
           b = {static_cast<int>(r), 0.0};
@@ -304,7 +330,8 @@ class LineScanner {
         continue;
       }
       const int start = x;
-      while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) coverage_.cover(x++);
+      while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) ++x;
+      coverage_.cover(start, x);
       const Row& row = rows_[static_cast<std::size_t>(r)];
       out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
     }
@@ -448,6 +475,8 @@ class LineScanner {
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
   std::vector<Row> rows_;
+  std::vector<Span> spans_;            ///< the line's spans in the order written
+  std::vector<std::uint64_t> order_;  ///< (first element, position in spans_)
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
