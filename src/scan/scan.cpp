@@ -542,6 +542,47 @@ inline float exp2_nonpositive(float x) {
   return p * scale;
 }
 
+/// What an element's distance and fogged tone along one span depend on.
+struct SpanFog {
+  float nx, ny, nz, offset;  ///< the face's plane in station point coordinates
+  float sx0, dsx, sy;        ///< tangents of the first element's ray; step per element
+  float near;
+  float tone, gradient;      ///< before fog
+  float fog_tone, per_metre; ///< F = 2^(−d · per_metre)
+};
+
+/// Distance of element i of the span: u from the face's plane, times the ray's length.
+inline float span_distance(const SpanFog& s, int i) {
+  const float sx = s.sx0 + s.dsx * static_cast<float>(i);
+  const float u = std::max(s.offset / (s.nx + s.ny * sx + s.nz * s.sy), s.near);
+  return u * std::sqrt(1.0f + sx * sx + s.sy * s.sy);
+}
+
+// The clones compute the same values: every operation is an exactly rounded IEEE one
+// and the module is built with -ffp-contract=off (no fused multiply-adds).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void exact_fog_span(
+    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+  for (int i = 0; i < n; ++i) {
+    const float d = span_distance(s, i);
+    const float t = s.tone + s.gradient * static_cast<float>(i);
+    tone[i] = s.fog_tone + (t - s.fog_tone) * exp2_nonpositive(-d * s.per_metre);
+    depth[i] = d;
+  }
+}
+
+/// Fog exact at the span's ends, linear in between.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void linear_fog_span(
+    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+  const float f0 = exp2_nonpositive(-span_distance(s, 0) * s.per_metre);
+  const float f1 = exp2_nonpositive(-span_distance(s, n - 1) * s.per_metre);
+  const float df = (f1 - f0) / static_cast<float>(n - 1);
+  for (int i = 0; i < n; ++i) {
+    const float t = s.tone + s.gradient * static_cast<float>(i);
+    tone[i] = s.fog_tone + (t - s.fog_tone) * (f0 + df * static_cast<float>(i));
+    depth[i] = span_distance(s, i);
+  }
+}
+
 }  // namespace
 
 VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) {
@@ -624,19 +665,22 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     bool fragments = false;
     for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
       const ProjectedPolygon& poly = view.polygons[span.polygon];
-      const auto nx = static_cast<float>(poly.normal.x), ny = static_cast<float>(poly.normal.y),
-                 nz = static_cast<float>(poly.normal.z), offset = static_cast<float>(poly.offset);
-      const float sx0 = static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
-      // Distance of element i of the span: u from the face's plane, times the ray's length.
-      auto distance = [&](int i) {
-        const float sx = sx0 + dsx * static_cast<float>(i);
-        const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
-        return u * std::sqrt(1.0f + sx * sx + sy * sy);
-      };
+      const SpanFog sf{static_cast<float>(poly.normal.x),
+                       static_cast<float>(poly.normal.y),
+                       static_cast<float>(poly.normal.z),
+                       static_cast<float>(poly.offset),
+                       static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h),
+                       dsx,
+                       sy,
+                       near,
+                       span.tone,
+                       span.gradient,
+                       fog_tone,
+                       per_metre};
       if (span.fragment) {
         // An edge fragment: accumulate, resolved when the line is done.
         const auto k = static_cast<std::size_t>(span.first);
-        const float d = distance(0);
+        const float d = span_distance(sf, 0);
         const float f = exp2_nonpositive(-d * per_metre);
         if (!fragments) {
           std::fill(acc_tone.begin(), acc_tone.end(), 0.0f);
@@ -653,28 +697,11 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         }
         continue;
       }
-      float* __restrict t = tone_row + span.first;
-      float* __restrict dd = depth_row + span.first;
       const int n = span.count;
-      if (fog == FogMode::per_span_linear && n > 1) {
-        const float d0 = distance(0), d1 = distance(n - 1);
-        const float f0 = exp2_nonpositive(-d0 * per_metre), f1 = exp2_nonpositive(-d1 * per_metre);
-        const float df = (f1 - f0) / static_cast<float>(n - 1);
-        for (int i = 0; i < n; ++i) {
-          const float tone = span.tone + span.gradient * static_cast<float>(i);
-          t[i] = fog_tone + (tone - fog_tone) * (f0 + df * static_cast<float>(i));
-          dd[i] = distance(i);
-        }
-      } else {
-        for (int i = 0; i < n; ++i) {
-          const float sx = sx0 + dsx * static_cast<float>(i);
-          const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
-          const float d = u * std::sqrt(1.0f + sx * sx + sy * sy);
-          const float tone = span.tone + span.gradient * static_cast<float>(i);
-          t[i] = fog_tone + (tone - fog_tone) * exp2_nonpositive(-d * per_metre);
-          dd[i] = d;
-        }
-      }
+      if (fog == FogMode::per_span_linear && n > 1)
+        linear_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
+      else
+        exact_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
       std::fill(face_row + span.first, face_row + span.first + n, poly.face);
       std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
     }
