@@ -241,9 +241,8 @@ class LineScanner {
     std::vector<Span>& out = spans_;
     out.clear();
     if (antialias_) {
-      std::fill(mask_.begin(), mask_.end(), 0);
+      // An element's mask and pending polygon are set when it is first touched.
       std::fill(weight_.begin(), weight_.end(), 0.0f);
-      std::fill(pending_.begin(), pending_.end(), none);
     } else {
       coverage_.reset();
     }
@@ -343,6 +342,7 @@ class LineScanner {
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
     const auto k = static_cast<std::size_t>(x);
     if (weight_[k] >= 1.0f) return;
+    if (weight_[k] == 0.0f) mask_[k] = 0, pending_[k] = none;  // first touched on this line
     const bool whole = area >= 1.0;
     std::uint64_t samples = all_samples;
     float w;
@@ -394,12 +394,9 @@ class LineScanner {
         // Runs of elements wholly inside and not yet touched become one span.
         if (weight_[static_cast<std::size_t>(x)] == 0.0f) {
           const int start = x;
-          while (x < row.full_last && weight_[static_cast<std::size_t>(x)] == 0.0f) {
-            weight_[static_cast<std::size_t>(x)] = 1.0f;
-            pending_[static_cast<std::size_t>(x)] = none;
-            mask_[static_cast<std::size_t>(x)] = all_samples;
-            ++x;
-          }
+          // (Whole elements are never read again but for their weight.)
+          while (x < row.full_last && weight_[static_cast<std::size_t>(x)] == 0.0f)
+            weight_[static_cast<std::size_t>(x++)] = 1.0f;
           out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f, false});
           --x;
           continue;
@@ -653,8 +650,6 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
   const auto sky = static_cast<float>(conditions.sky_tone);
   const auto near = static_cast<float>(camera.near);
   const float dsx = static_cast<float>(2.0 * camera.tan_half_h / w);
-  std::vector<float> acc_tone(static_cast<std::size_t>(w)), acc_weight(static_cast<std::size_t>(w)),
-      best_weight(static_cast<std::size_t>(w));
 
   for (int y = 0; y < h; ++y) {
     const float sy = static_cast<float>((1.0 - (y + 0.5) * 2.0 / h) * camera.tan_half_v);
@@ -662,56 +657,57 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     float* depth_row = out.depth.row(y);
     unsigned* face_row = out.face.row(y);
     float* cover_row = out.coverage.row(y);
-    bool fragments = false;
-    for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
+    const std::vector<Span>& spans = vas.lines[static_cast<std::size_t>(y)];
+    auto span_fog = [&](const Span& span) {
       const ProjectedPolygon& poly = view.polygons[span.polygon];
-      const SpanFog sf{static_cast<float>(poly.normal.x),
-                       static_cast<float>(poly.normal.y),
-                       static_cast<float>(poly.normal.z),
-                       static_cast<float>(poly.offset),
-                       static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h),
-                       dsx,
-                       sy,
-                       near,
-                       span.tone,
-                       span.gradient,
-                       fog_tone,
-                       per_metre};
+      return SpanFog{static_cast<float>(poly.normal.x),
+                     static_cast<float>(poly.normal.y),
+                     static_cast<float>(poly.normal.z),
+                     static_cast<float>(poly.offset),
+                     static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h),
+                     dsx,
+                     sy,
+                     near,
+                     span.tone,
+                     span.gradient,
+                     fog_tone,
+                     per_metre};
+    };
+    for (std::size_t s = 0; s < spans.size();) {
+      const Span& span = spans[s];
       if (span.fragment) {
-        // An edge fragment: accumulate, resolved when the line is done.
-        const auto k = static_cast<std::size_t>(span.first);
-        const float d = span_distance(sf, 0);
-        const float f = exp2_nonpositive(-d * per_metre);
-        if (!fragments) {
-          std::fill(acc_tone.begin(), acc_tone.end(), 0.0f);
-          std::fill(acc_weight.begin(), acc_weight.end(), 0.0f);
-          std::fill(best_weight.begin(), best_weight.end(), 0.0f);
-          fragments = true;
+        // An edge element's fragments (adjacent: the line is in element order), blended
+        // front to back and with the sky for what they leave uncovered.
+        const int x = span.first;
+        float tone = 0.0f, weight = 0.0f, best = 0.0f;
+        for (; s < spans.size() && spans[s].fragment && spans[s].first == x; ++s) {
+          const Span& fragment = spans[s];
+          const float d = span_distance(span_fog(fragment), 0);
+          const float f = exp2_nonpositive(-d * per_metre);
+          tone += fragment.coverage * (fog_tone + (fragment.tone - fog_tone) * f);
+          weight += fragment.coverage;
+          if (fragment.coverage > best) {
+            best = fragment.coverage;
+            face_row[x] = view.polygons[fragment.polygon].face;
+            depth_row[x] = d;
+          }
         }
-        acc_tone[k] += span.coverage * (fog_tone + (span.tone - fog_tone) * f);
-        acc_weight[k] += span.coverage;
-        if (span.coverage > best_weight[k]) {
-          best_weight[k] = span.coverage;
-          face_row[k] = poly.face;
-          depth_row[k] = d;
+        if (weight > 0.0f) {
+          const float covered = std::min(weight, 1.0f);
+          tone_row[x] = tone + (1.0f - covered) * sky;
+          cover_row[x] = covered;
         }
         continue;
       }
+      const SpanFog sf = span_fog(span);
       const int n = span.count;
       if (fog == FogMode::per_span_linear && n > 1)
         linear_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
       else
         exact_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
-      std::fill(face_row + span.first, face_row + span.first + n, poly.face);
+      std::fill(face_row + span.first, face_row + span.first + n, view.polygons[span.polygon].face);
       std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
-    }
-    if (!fragments) continue;
-    for (int x = 0; x < w; ++x) {
-      const auto k = static_cast<std::size_t>(x);
-      if (acc_weight[k] <= 0.0f) continue;
-      const float covered = std::min(acc_weight[k], 1.0f);
-      tone_row[x] = acc_tone[k] + (1.0f - covered) * sky;
-      cover_row[x] = covered;
+      ++s;
     }
   }
   return out;
