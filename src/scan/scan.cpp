@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <immintrin.h>
 #include <limits>
 
 namespace aeoss {
@@ -80,10 +81,11 @@ bool cross_section(const Prepared& p, double yy, bool closed, double& xl, float&
   return xl <= xr;
 }
 
-/// The 8 × 8 samples of element (x, y) inside the polygon. Each edge function is
-/// stepped from sample to sample with the same operations in both polygons that share
-/// the edge (only the final sign differs), so their masks are exact complements.
-std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+/// The 8 × 8 samples of element (x, y) inside the polygon, bit j·8 + i for sample
+/// (i, j). Each edge function is stepped from sample to sample with the same operations
+/// in both polygons that share the edge (only the final sign differs), so their masks
+/// are exact complements.
+std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
   std::uint64_t mask = all_samples;
   constexpr double step = 1.0 / samples_per_side;
   for (const Edge& e : p.edges) {
@@ -101,6 +103,52 @@ std::uint64_t sample_mask(const Prepared& p, int x, int y) {
     if (mask == 0) break;
   }
   return mask;
+}
+
+/// Transposes an 8 × 8 bit matrix held one row per byte (bit c of byte r ↔ bit r of byte c).
+constexpr std::uint64_t transpose_bits(std::uint64_t m) {
+  std::uint64_t t = (m ^ (m >> 7)) & 0x00AA00AA00AA00AAull;
+  m ^= t ^ (t << 7);
+  t = (m ^ (m >> 14)) & 0x0000CCCC0000CCCCull;
+  m ^= t ^ (t << 14);
+  t = (m ^ (m >> 28)) & 0x00000000F0F0F0F0ull;
+  m ^= t ^ (t << 28);
+  return m;
+}
+
+/// The same with AVX-512: the eight rows' edge functions in one register, stepped
+/// along the columns with the same additions (the same values, bit for bit; the module
+/// is built with -ffp-contract=off).
+__attribute__((target("avx512f"))) std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y) {
+  constexpr double step = 1.0 / samples_per_side;
+  static_assert(samples_per_side == 8, "one register holds a column of samples");
+  // Lane j: (j + 0.5) · step, exact.
+  const __m512d row_offsets = _mm512_set_pd(7.5 * step, 6.5 * step, 5.5 * step, 4.5 * step, 3.5 * step,
+                                            2.5 * step, 1.5 * step, 0.5 * step);
+  const __m512d zero = _mm512_setzero_pd();
+  std::uint64_t mask = all_samples;
+  for (const Edge& e : p.edges) {
+    const double a = -(e.y1 - e.y0), b = e.x1 - e.x0;
+    const __m512d sy = _mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(y), row_offsets), _mm512_set1_pd(e.y0));
+    __m512d f = _mm512_add_pd(_mm512_set1_pd(a * (x + 0.5 * step - e.x0)),
+                              _mm512_mul_pd(_mm512_set1_pd(b), sy));
+    const __m512d fx = _mm512_set1_pd(a * step), sign = _mm512_set1_pd(e.inside_sign);
+    std::uint64_t columns = 0;  // byte i: column i, bit j: row j
+    for (int i = 0; i < samples_per_side; ++i, f = _mm512_add_pd(f, fx)) {
+      const __m512d g = _mm512_mul_pd(f, sign);
+      __mmask8 in = _mm512_cmp_pd_mask(g, zero, _CMP_GT_OQ);
+      if (e.tie_inside) in = static_cast<__mmask8>(in | _mm512_cmp_pd_mask(g, zero, _CMP_EQ_OQ));
+      columns |= static_cast<std::uint64_t>(in) << (samples_per_side * i);
+    }
+    mask &= transpose_bits(columns);
+    if (mask == 0) break;
+  }
+  return mask;
+}
+
+std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
 }
 
 /// One polygon on one scan line.
@@ -480,6 +528,13 @@ class LineScanner {
 };
 
 }  // namespace
+
+std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y, bool portable) {
+  ProjectedPolygon poly;
+  poly.corners = corners;
+  const Prepared p = prepare(poly);
+  return portable ? sample_mask_portable(p, x, y) : sample_mask(p, x, y);
+}
 
 double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) {
   // Clip to the element's square (Sutherland–Hodgman), then the shoelace area. A

@@ -79,4 +79,11 @@ double fog_factor(double distance, double half_distance);
 /// Exact area of a convex screen polygon inside the element (x, y) — its unit square.
 double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y);
 
+/// The anti-aliased mode's 8 × 8 sub-element samples of element (x, y) inside a convex
+/// screen polygon: bit j·8 + i for the sample at (x + (i + ½)/8, y + (j + ½)/8), a sample
+/// on an edge inside under the top-left rule. `portable`: without instruction-set
+/// extensions (AVX-512 is used where the machine has it; both give the same bits).
+std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y,
+                              bool portable = false);
+
 }  // namespace aeoss
