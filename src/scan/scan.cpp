@@ -40,7 +40,10 @@ Prepared prepare(const ProjectedPolygon& poly) {
   const auto& c = poly.corners;
   const std::size_t n = c.size();
   double area = 0.0;
-  for (std::size_t i = 0; i < n; ++i) area += c[i].x * c[(i + 1) % n].y - c[(i + 1) % n].x * c[i].y;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = i + 1 < n ? i + 1 : 0;
+    area += c[i].x * c[j].y - c[j].x * c[i].y;
+  }
   const double orientation = area >= 0.0 ? 1.0 : -1.0;
   // Flat faces carry their face tone at every corner: gradient 0.
   auto tone = [&](const ScreenVertex& v) { return poly.smooth ? v.tone : poly.tone; };
@@ -48,7 +51,7 @@ Prepared prepare(const ProjectedPolygon& poly) {
   p.tmin = p.tmax = tone(c[0]);
   for (std::size_t i = 0; i < n; ++i) {
     const ScreenVertex& a = c[i];
-    const ScreenVertex& b = c[(i + 1) % n];
+    const ScreenVertex& b = c[i + 1 < n ? i + 1 : 0];
     p.ymin = std::min(p.ymin, a.y), p.ymax = std::max(p.ymax, a.y);
     p.tmin = std::min(p.tmin, tone(a)), p.tmax = std::max(p.tmax, tone(a));
     if (a.x == b.x && a.y == b.y) continue;
@@ -538,10 +541,11 @@ std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, i
 
 double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) {
   // Clip to the element's square (Sutherland–Hodgman), then the shoelace area. A
-  // convex n-gon clipped by four lines has at most n + 4 corners.
+  // convex n-gon clipped by four lines has at most n + 4 corners; each pass's input is
+  // closed by a copy of its first corner (one slot more), so no index wraps.
   constexpr std::size_t capacity = 64;
   if (corners.size() + 4 > capacity) return 0.0;
-  dvec2 buffer[2][capacity];
+  dvec2 buffer[2][capacity + 1];
   std::size_t n = corners.size();
   for (std::size_t i = 0; i < n; ++i) buffer[0][i] = {corners[i].x, corners[i].y};
   const double bounds[4] = {static_cast<double>(x), static_cast<double>(x + 1), static_cast<double>(y),
@@ -551,27 +555,27 @@ double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) 
     const int axis = side / 2;
     const bool keep_above = side % 2 == 0;
     const double limit = bounds[side];
-    const dvec2* in = buffer[from];
+    dvec2* in = buffer[from];
     dvec2* out = buffer[1 - from];
+    in[n] = in[0];
     std::size_t m = 0;
+    bool ia = keep_above ? in[0][axis] >= limit : in[0][axis] <= limit;
     for (std::size_t i = 0; i < n; ++i) {
       const dvec2& a = in[i];
-      const dvec2& b = in[(i + 1) % n];
-      const bool ia = keep_above ? a[axis] >= limit : a[axis] <= limit;
+      const dvec2& b = in[i + 1];
       const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
       if (ia) out[m++] = a;
       if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
+      ia = ib;
     }
     n = m;
     from = 1 - from;
   }
+  if (n < 3) return 0.0;
+  dvec2* poly = buffer[from];
+  poly[n] = poly[0];
   double area = 0.0;
-  const dvec2* poly = buffer[from];
-  for (std::size_t i = 0; n >= 3 && i < n; ++i) {
-    const dvec2& a = poly[i];
-    const dvec2& b = poly[(i + 1) % n];
-    area += a.x * b.y - b.x * a.y;
-  }
+  for (std::size_t i = 0; i < n; ++i) area += poly[i].x * poly[i + 1].y - poly[i + 1].x * poly[i].y;
   return std::min(1.0, std::abs(area) / 2.0);
 }
 
