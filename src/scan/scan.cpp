@@ -239,6 +239,10 @@ class CoverageLine {
     }
     return std::min(limit, static_cast<int>(k * 64) + std::countr_zero(covered));
   }
+  [[nodiscard]] bool covered(int x) const {
+    return (words_[static_cast<std::size_t>(x) / 64] >> (x % 64)) & 1u;
+  }
+  void cover(int x) { words_[static_cast<std::size_t>(x) / 64] |= std::uint64_t{1} << (x % 64); }
   /// Marks [first, last) covered.
   void cover(int first, int last) {
     for (int x = first; x < last;) {
@@ -283,6 +287,8 @@ class LineScanner {
         antialias_(antialias),
         prepared_(prepared),
         coverage_(camera.width),
+        touched_(camera.width),
+        whole_(camera.width),
         mask_(static_cast<std::size_t>(camera.width)),
         weight_(static_cast<std::size_t>(camera.width)),
         pending_(static_cast<std::size_t>(camera.width), none) {}
@@ -292,8 +298,9 @@ class LineScanner {
     std::vector<Span>& out = spans_;
     out.clear();
     if (antialias_) {
-      // An element's mask and pending polygon are set when it is first touched.
-      std::fill(weight_.begin(), weight_.end(), 0.0f);
+      // An element's weight, mask and pending polygon are set when it is first touched.
+      touched_.reset();
+      whole_.reset();
     } else {
       coverage_.reset();
     }
@@ -392,8 +399,9 @@ class LineScanner {
   /// are computed then: the first partial polygon of an element is kept pending.
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
     const auto k = static_cast<std::size_t>(x);
-    if (weight_[k] >= 1.0f) return;
-    if (weight_[k] == 0.0f) mask_[k] = 0, pending_[k] = none;  // first touched on this line
+    if (whole_.covered(x)) return;
+    if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none;
+    else if (weight_[k] >= 1.0f) return;
     const bool whole = area >= 1.0;
     std::uint64_t samples = all_samples;
     float w;
@@ -422,8 +430,9 @@ class LineScanner {
     const bool fresh = weight_[k] == 0.0f;
     if (whole) pending_[k] = none;
     mask_[k] |= samples;
-    if (whole) weight_[k] = 1.0f;
+    if (whole) weight_[k] = 1.0f, whole_.cover(x);
     else weight_[k] += w;
+    if (weight_[k] > 0.0f) touched_.cover(x);  // (a share rounding to 0 leaves it untouched)
     if (w <= 0.0f) return;
     const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
     const bool span = fresh && whole;
@@ -440,24 +449,29 @@ class LineScanner {
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
     const ProjectedPolygon& poly = view_.polygons[row.polygon];
-    for (int x = row.first; x < row.last; ++x) {
-      if (x >= row.full_first && x < row.full_last) {
-        // Runs of elements wholly inside and not yet touched become one span.
-        if (weight_[static_cast<std::size_t>(x)] == 0.0f) {
-          const int start = x;
-          // (Whole elements are never read again but for their weight.)
-          while (x < row.full_last && weight_[static_cast<std::size_t>(x)] == 0.0f)
-            weight_[static_cast<std::size_t>(x++)] = 1.0f;
-          out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f, false});
-          --x;
-          continue;
-        }
+    auto partial = [&](int x) {
+      const double area = element_coverage(poly.corners, x, y);
+      if (area > 0.0) add_fragment(row, x, y, area, out);
+    };
+    const int full_last = std::min(row.last, row.full_last);
+    const int full_first = std::min(std::max(row.first, row.full_first), full_last);
+    int x = row.first;
+    for (; x < full_first; ++x) partial(x);
+    while (x < full_last) {
+      // Elements wholly inside: runs not yet touched become one span; elements other
+      // polygons cover wholly are skipped; the rest get a whole fragment.
+      const int untouched = touched_.next_free(x);
+      for (x = whole_.next_free(x); x < std::min(untouched, full_last); x = whole_.next_free(x + 1))
         add_fragment(row, x, y, 1.0, out);
-      } else {
-        const double area = element_coverage(poly.corners, x, y);
-        if (area > 0.0) add_fragment(row, x, y, area, out);
-      }
+      x = untouched;
+      if (x >= full_last) break;
+      const int end = touched_.next_covered(x, full_last);
+      touched_.cover(x, end);
+      whole_.cover(x, end);
+      out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f, false});
+      x = end;
     }
+    for (x = full_last; x < row.last; ++x) partial(x);
   }
 
   void aa_in_order(int y, std::vector<Span>& out) {
@@ -518,6 +532,8 @@ class LineScanner {
   bool antialias_;
   const std::vector<Prepared>& prepared_;
   CoverageLine coverage_;
+  CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
+  CoverageLine whole_;    ///< AA: elements wholly covered
   std::vector<std::uint64_t> mask_;
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
