@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -55,7 +56,7 @@ void clip(const std::vector<ClipVertex>& in, ClipPlane plane, const Camera& c,
   const std::size_t n = in.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ClipVertex& a = in[i];
-    const ClipVertex& b = in[(i + 1) % n];
+    const ClipVertex& b = in[i + 1 < n ? i + 1 : 0];
     const double da = plane(a.p, c), db = plane(b.p, c);
     if (da >= 0) out.push_back(a);
     if ((da >= 0) != (db >= 0)) out.push_back(cut(a, da, b, db));
@@ -199,8 +200,18 @@ View build_view(const Environment& env, const SceneTones& tones, const Camera& c
           poly.push_back({to_station(camera, env.vertices[face.vertices[k]]),
                           corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k]
                                       : tones.face[f]});
-        for (ClipPlane plane : clip_planes) {
-          clip(poly, plane, camera, scratch);
+        // Planes that keep every corner leave the polygon as it is; at the first plane
+        // that does not, a polygon wholly outside it is culled without clipping.
+        std::size_t first_cut = std::size(clip_planes);
+        bool outside = false;
+        for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes); ++k) {
+          std::size_t kept = 0;
+          for (const ClipVertex& v : poly) kept += clip_planes[k](v.p, camera) >= 0;
+          if (kept < poly.size()) first_cut = k, outside = kept == 0;
+        }
+        if (outside) poly.clear();
+        for (std::size_t k = first_cut; k < std::size(clip_planes) && !outside; ++k) {
+          clip(poly, clip_planes[k], camera, scratch);
           std::swap(poly, scratch);
           if (poly.size() < 3) break;
         }
