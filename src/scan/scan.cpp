@@ -6,6 +6,7 @@
 #include <cstring>
 #include <immintrin.h>
 #include <limits>
+#include <span>
 
 namespace aeoss {
 
@@ -293,7 +294,7 @@ class LineScanner {
         weight_(static_cast<std::size_t>(camera.width)),
         pending_(static_cast<std::size_t>(camera.width), none) {}
 
-  void scan(int y, const std::vector<std::uint32_t>& bucket,
+  void scan(int y, std::span<const std::uint32_t> bucket,
             const std::vector<std::uint32_t>& unit_of, std::vector<Span>& line) {
     std::vector<Span>& out = spans_;
     out.clear();
@@ -681,17 +682,28 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
 
   std::vector<Prepared> prepared;
   prepared.reserve(v->polygons.size());
-  std::vector<std::vector<std::uint32_t>> buckets(static_cast<std::size_t>(height));
+  // Lines [y0, y1) of each polygon, then the buckets in one array (line by line).
+  std::vector<std::pair<int, int>> lines(v->polygons.size());
+  std::vector<std::size_t> bucket_start(static_cast<std::size_t>(height) + 1, 0);
   for (std::uint32_t p = 0; p < v->polygons.size(); ++p) {
     prepared.push_back(prepare(v->polygons[p]));
     const Prepared& pp = prepared.back();
     const int y0 = antialias ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
     const int y1 = antialias ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
-    for (int y = std::max(0, y0); y < std::min(height, y1); ++y) buckets[static_cast<std::size_t>(y)].push_back(p);
+    lines[p] = {std::max(0, y0), std::min(height, y1)};
+    for (int y = lines[p].first; y < lines[p].second; ++y) ++bucket_start[static_cast<std::size_t>(y) + 1];
   }
+  for (std::size_t y = 1; y < bucket_start.size(); ++y) bucket_start[y] += bucket_start[y - 1];
+  std::vector<std::uint32_t> buckets(bucket_start.back());
+  std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
+  for (std::uint32_t p = 0; p < v->polygons.size(); ++p)  // priority order within each line
+    for (int y = lines[p].first; y < lines[p].second; ++y) buckets[fill[static_cast<std::size_t>(y)]++] = p;
   LineScanner scanner(*v, camera, antialias, prepared);
-  for (int y = 0; y < height; ++y)
-    scanner.scan(y, buckets[static_cast<std::size_t>(y)], unit_of, vas.lines[static_cast<std::size_t>(y)]);
+  for (int y = 0; y < height; ++y) {
+    const auto k = static_cast<std::size_t>(y);
+    scanner.scan(y, std::span<const std::uint32_t>(buckets.data() + bucket_start[k], bucket_start[k + 1] - bucket_start[k]),
+                 unit_of, vas.lines[k]);
+  }
   return vas;
 }
 
