@@ -155,6 +155,58 @@ std::uint64_t sample_mask(const Prepared& p, int x, int y) {
   return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
 }
 
+/// Exact area of a convex polygon inside an element by Sutherland–Hodgman clipping to
+/// its square, then the shoelace formula: first to the element's line (y <= py <= y + 1),
+/// then to its column. A line's elements share the first two passes. A convex n-gon
+/// clipped by four lines has at most n + 4 corners; each pass's input is closed by a
+/// copy of its first corner (one slot more), so no index wraps.
+constexpr std::size_t clip_capacity = 64;
+struct ClipBuffer {
+  dvec2 band[clip_capacity + 1];  ///< the polygon clipped to the line
+  dvec2 work[2][clip_capacity + 1];
+};
+
+/// One pass: keeps the side of the line `axis` = limit at or above it (keep_above) or
+/// at or below it. `in` holds n corners and one free slot.
+std::size_t clip_pass(dvec2* in, std::size_t n, int axis, bool keep_above, double limit, dvec2* out) {
+  in[n] = in[0];
+  std::size_t m = 0;
+  bool ia = keep_above ? in[0][axis] >= limit : in[0][axis] <= limit;
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2& a = in[i];
+    const dvec2& b = in[i + 1];
+    const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
+    if (ia) out[m++] = a;
+    if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
+    ia = ib;
+  }
+  return m;
+}
+
+/// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
+/// 3: nothing of it on the line).
+std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBuffer& buffer) {
+  std::size_t n = corners.size();
+  if (n + 4 > clip_capacity) return 0;
+  dvec2* in = buffer.work[0];
+  for (std::size_t i = 0; i < n; ++i) in[i] = {corners[i].x, corners[i].y};
+  if (n >= 3) n = clip_pass(in, n, 1, true, static_cast<double>(y), buffer.work[1]);
+  if (n >= 3) n = clip_pass(buffer.work[1], n, 1, false, static_cast<double>(y + 1), buffer.band);
+  return n >= 3 ? n : 0;
+}
+
+/// Area of the band polygon (n corners) inside element x of its line.
+double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
+  if (n >= 3) n = clip_pass(buffer.band, n, 0, true, static_cast<double>(x), buffer.work[0]);
+  if (n >= 3) n = clip_pass(buffer.work[0], n, 0, false, static_cast<double>(x + 1), buffer.work[1]);
+  if (n < 3) return 0.0;
+  dvec2* poly = buffer.work[1];
+  poly[n] = poly[0];
+  double area = 0.0;
+  for (std::size_t i = 0; i < n; ++i) area += poly[i].x * poly[i + 1].y - poly[i + 1].x * poly[i].y;
+  return std::min(1.0, std::abs(area) / 2.0);
+}
+
 /// One polygon on one scan line.
 struct Row {
   std::uint32_t polygon = 0;
@@ -449,9 +501,12 @@ class LineScanner {
   }
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
-    const ProjectedPolygon& poly = view_.polygons[row.polygon];
+    // The polygon clipped to the line once, when the row has elements partly inside.
+    std::size_t band = 0;
+    bool clipped = false;
     auto partial = [&](int x) {
-      const double area = element_coverage(poly.corners, x, y);
+      if (!clipped) band = clip_to_band(view_.polygons[row.polygon].corners, y, clip_), clipped = true;
+      const double area = band_coverage(clip_, band, x);
       if (area > 0.0) add_fragment(row, x, y, area, out);
     };
     const int full_last = std::min(row.last, row.full_last);
@@ -533,6 +588,7 @@ class LineScanner {
   bool antialias_;
   const std::vector<Prepared>& prepared_;
   CoverageLine coverage_;
+  ClipBuffer clip_;
   CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
   CoverageLine whole_;    ///< AA: elements wholly covered
   std::vector<std::uint64_t> mask_;
@@ -557,43 +613,8 @@ std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, i
 }
 
 double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) {
-  // Clip to the element's square (Sutherland–Hodgman), then the shoelace area. A
-  // convex n-gon clipped by four lines has at most n + 4 corners; each pass's input is
-  // closed by a copy of its first corner (one slot more), so no index wraps.
-  constexpr std::size_t capacity = 64;
-  if (corners.size() + 4 > capacity) return 0.0;
-  dvec2 buffer[2][capacity + 1];
-  std::size_t n = corners.size();
-  for (std::size_t i = 0; i < n; ++i) buffer[0][i] = {corners[i].x, corners[i].y};
-  const double bounds[4] = {static_cast<double>(x), static_cast<double>(x + 1), static_cast<double>(y),
-                            static_cast<double>(y + 1)};
-  int from = 0;
-  for (int side = 0; side < 4 && n >= 3; ++side) {
-    const int axis = side / 2;
-    const bool keep_above = side % 2 == 0;
-    const double limit = bounds[side];
-    dvec2* in = buffer[from];
-    dvec2* out = buffer[1 - from];
-    in[n] = in[0];
-    std::size_t m = 0;
-    bool ia = keep_above ? in[0][axis] >= limit : in[0][axis] <= limit;
-    for (std::size_t i = 0; i < n; ++i) {
-      const dvec2& a = in[i];
-      const dvec2& b = in[i + 1];
-      const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
-      if (ia) out[m++] = a;
-      if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
-      ia = ib;
-    }
-    n = m;
-    from = 1 - from;
-  }
-  if (n < 3) return 0.0;
-  dvec2* poly = buffer[from];
-  poly[n] = poly[0];
-  double area = 0.0;
-  for (std::size_t i = 0; i < n; ++i) area += poly[i].x * poly[i + 1].y - poly[i + 1].x * poly[i].y;
-  return std::min(1.0, std::abs(area) / 2.0);
+  ClipBuffer band;
+  return band_coverage(band, clip_to_band(corners, y, band), x);
 }
 
 namespace {
