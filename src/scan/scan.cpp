@@ -344,7 +344,10 @@ class LineScanner {
         whole_(camera.width),
         mask_(static_cast<std::size_t>(camera.width)),
         weight_(static_cast<std::size_t>(camera.width)),
-        pending_(static_cast<std::size_t>(camera.width), none) {}
+        pending_(static_cast<std::size_t>(camera.width), none),
+        starts_(camera.width),
+        head_(static_cast<std::size_t>(camera.width)),
+        tail_(static_cast<std::size_t>(camera.width)) {}
 
   void scan(int y, std::span<const std::uint32_t> bucket,
             const std::vector<std::uint32_t>& unit_of, std::vector<Span>& line) {
@@ -380,14 +383,23 @@ class LineScanner {
     }
     if (antialias_) close_seams(out);
     // Ascending elements, in the order written where they tie (an element's fragments,
-    // front to back): a sort on (first, position) needs no scratch allocation.
-    order_.clear();
-    for (std::size_t s = 0; s < out.size(); ++s)
-      order_.push_back(static_cast<std::uint64_t>(out[s].first) << 32 | s);
-    std::sort(order_.begin(), order_.end());
+    // front to back): the spans starting at each element are chained in the order
+    // written, and the elements with spans are visited through a bitset.
+    starts_.reset();
+    next_.resize(out.size());
+    for (std::uint32_t k = 0; k < out.size(); ++k) {
+      const int x = out[k].first;
+      const auto e = static_cast<std::size_t>(x);
+      next_[k] = none;
+      if (starts_.covered(x)) next_[tail_[e]] = k;
+      else starts_.cover(x), head_[e] = k;
+      tail_[e] = k;
+    }
     line.clear();
     line.reserve(out.size());
-    for (const std::uint64_t key : order_) line.push_back(out[key & 0xFFFFFFFFu]);
+    for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
+         x = starts_.next_covered(x + 1, camera_.width))
+      for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k]) line.push_back(out[k]);
   }
 
  private:
@@ -597,7 +609,9 @@ class LineScanner {
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
   std::vector<Row> rows_;
   std::vector<Span> spans_;            ///< the line's spans in the order written
-  std::vector<std::uint64_t> order_;  ///< (first element, position in spans_)
+  CoverageLine starts_;                ///< elements where spans start
+  std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span in spans_
+  std::vector<std::uint32_t> next_;    ///< per span in spans_: the next starting at its element
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
