@@ -763,8 +763,9 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
                  const Conditions& conditions, FogMode fog) {
   const float inf = std::numeric_limits<float>::infinity();
   const int w = vas.width, h = vas.height;
-  ToneFrame out{ToneImage(w, h, static_cast<float>(conditions.sky_tone)), DepthImage(w, h, inf),
-                FaceIdImage(w, h, no_face), Image<float>(w, h, 0.0f)};
+  // Every element is written once below (sky where no span is), so the images start
+  // zeroed, which costs less than filling them with the sky.
+  ToneFrame out{ToneImage(w, h), DepthImage(w, h), FaceIdImage(w, h), Image<float>(w, h)};
   const bool fogged = std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
   // F = exp(−k·d) = 2^(−d / half_distance).
   const float per_metre = fogged ? static_cast<float>(1.0 / conditions.fog.half_distance) : 0.0f;
@@ -795,8 +796,17 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
                      fog_tone,
                      per_metre};
     };
+    int written = 0;  // elements [0, written) of the line are set
+    auto sky_until = [&](int end) {
+      if (end <= written) return;
+      std::fill(tone_row + written, tone_row + end, sky);
+      std::fill(depth_row + written, depth_row + end, inf);
+      std::fill(face_row + written, face_row + end, no_face);
+      written = end;  // coverage stays 0
+    };
     for (std::size_t s = 0; s < spans.size();) {
       const Span& span = spans[s];
+      sky_until(span.first);
       if (span.fragment) {
         // An edge element's fragments (adjacent: the line is in element order), blended
         // front to back and with the sky for what they leave uncovered.
@@ -818,7 +828,10 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
           const float covered = std::min(weight, 1.0f);
           tone_row[x] = tone + (1.0f - covered) * sky;
           cover_row[x] = covered;
+        } else {
+          tone_row[x] = sky, depth_row[x] = inf, face_row[x] = no_face;
         }
+        written = std::max(written, x + 1);
         continue;
       }
       const SpanFog sf = span_fog(span);
@@ -829,8 +842,10 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         exact_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
       std::fill(face_row + span.first, face_row + span.first + n, view.polygons[span.polygon].face);
       std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
+      written = std::max(written, span.first + n);
       ++s;
     }
+    sky_until(w);
   }
   return out;
 }
