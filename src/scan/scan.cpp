@@ -163,6 +163,7 @@ std::uint64_t sample_mask(const Prepared& p, int x, int y) {
 constexpr std::size_t clip_capacity = 64;
 struct ClipBuffer {
   dvec2 band[clip_capacity + 1];  ///< the polygon clipped to the line
+  double band_x0 = 0.0, band_x1 = 0.0;  ///< its extent
   dvec2 work[2][clip_capacity + 1];
 };
 
@@ -192,15 +193,24 @@ std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBu
   for (std::size_t i = 0; i < n; ++i) in[i] = {corners[i].x, corners[i].y};
   if (n >= 3) n = clip_pass(in, n, 1, true, static_cast<double>(y), buffer.work[1]);
   if (n >= 3) n = clip_pass(buffer.work[1], n, 1, false, static_cast<double>(y + 1), buffer.band);
-  return n >= 3 ? n : 0;
+  if (n < 3) return 0;
+  buffer.band_x0 = buffer.band_x1 = buffer.band[0].x;
+  for (std::size_t i = 1; i < n; ++i)
+    buffer.band_x0 = std::min(buffer.band_x0, buffer.band[i].x), buffer.band_x1 = std::max(buffer.band_x1, buffer.band[i].x);
+  return n;
 }
 
 /// Area of the band polygon (n corners) inside element x of its line.
 double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
-  if (n >= 3) n = clip_pass(buffer.band, n, 0, true, static_cast<double>(x), buffer.work[0]);
-  if (n >= 3) n = clip_pass(buffer.work[0], n, 0, false, static_cast<double>(x + 1), buffer.work[1]);
+  // A pass whose line has every corner on its kept side returns the corners as they
+  // are, so it is skipped.
+  dvec2* poly = buffer.band;
+  if (n >= 3 && buffer.band_x0 < x) n = clip_pass(poly, n, 0, true, static_cast<double>(x), buffer.work[0]), poly = buffer.work[0];
+  if (n >= 3 && buffer.band_x1 > x + 1) {
+    dvec2* out = poly == buffer.work[0] ? buffer.work[1] : buffer.work[0];
+    n = clip_pass(poly, n, 0, false, static_cast<double>(x + 1), out), poly = out;
+  }
   if (n < 3) return 0.0;
-  dvec2* poly = buffer.work[1];
   poly[n] = poly[0];
   double area = 0.0;
   for (std::size_t i = 0; i < n; ++i) area += poly[i].x * poly[i + 1].y - poly[i + 1].x * poly[i].y;
