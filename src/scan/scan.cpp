@@ -217,6 +217,18 @@ double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
   return std::min(1.0, std::abs(area) / 2.0);
 }
 
+/// Whether the two polygons share an edge (the same endpoints) and lie on its two
+/// sides: then no sample is in both masks (the edge's test is the same in both, its
+/// sign and tie rule opposite).
+bool opposite_sides(const Prepared& a, const Prepared& b) {
+  for (const Edge& e : a.edges)
+    for (const Edge& f : b.edges)
+      if (e.x0 == f.x0 && e.y0 == f.y0 && e.x1 == f.x1 && e.y1 == f.y1 && e.inside_sign != f.inside_sign &&
+          e.tie_inside != f.tie_inside)
+        return true;
+  return false;
+}
+
 /// One polygon on one scan line.
 struct Row {
   std::uint32_t polygon = 0;
@@ -352,6 +364,7 @@ class LineScanner {
         coverage_(camera.width),
         touched_(camera.width),
         whole_(camera.width),
+        deferred_(camera.width),
         mask_(static_cast<std::size_t>(camera.width)),
         weight_(static_cast<std::size_t>(camera.width)),
         pending_(static_cast<std::size_t>(camera.width), none),
@@ -367,6 +380,7 @@ class LineScanner {
       // An element's weight, mask and pending polygon are set when it is first touched.
       touched_.reset();
       whole_.reset();
+      deferred_.reset();
     } else {
       coverage_.reset();
     }
@@ -391,7 +405,7 @@ class LineScanner {
         by_depth ? point_by_depth(y, out) : point_in_order(out);
       i = j;
     }
-    if (antialias_) close_seams(out);
+    if (antialias_) close_seams(out, y);
     // Ascending elements, in the order written where they tie (an element's fragments,
     // front to back): the spans starting at each element are chained in the order
     // written, and the elements with spans are visited through a bitset.
@@ -416,10 +430,14 @@ class LineScanner {
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
-  void close_seams(std::vector<Span>& out) const {
+  void close_seams(std::vector<Span>& out, int y) {
     for (Span& span : out) {
       if (!span.fragment) continue;
       const auto k = static_cast<std::size_t>(span.first);
+      if (pending_[k] != none && deferred_.covered(span.first) && weight_[k] < 1.0f) {
+        mask_[k] |= sample_mask(prepared_[pending_[k]], span.first, y);
+        pending_[k] = none;
+      }
       if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
     }
   }
@@ -487,9 +505,15 @@ class LineScanner {
       pending_[k] = row.polygon;
       samples = 0;
     } else {
+      // A pending polygon on the other side of an edge this one shares holds none of
+      // its samples: its mask can wait (close_seams draws it if it is still needed).
       if (pending_[k] != none) {
-        mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
-        pending_[k] = none;
+        if (opposite_sides(prepared_[pending_[k]], prepared_[row.polygon])) {
+          deferred_.cover(x);
+        } else {
+          mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
+          pending_[k] = none;
+        }
       }
       samples = sample_mask(prepared_[row.polygon], x, y);
       const int drawn = std::popcount(samples);
@@ -613,6 +637,7 @@ class LineScanner {
   ClipBuffer clip_;
   CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
   CoverageLine whole_;    ///< AA: elements wholly covered
+  CoverageLine deferred_; ///< AA: elements whose pending polygon's mask was put off
   std::vector<std::uint64_t> mask_;
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
