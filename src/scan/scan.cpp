@@ -4,7 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <immintrin.h>
 #include <limits>
+#include <span>
 
 namespace aeoss {
 
@@ -39,7 +41,10 @@ Prepared prepare(const ProjectedPolygon& poly) {
   const auto& c = poly.corners;
   const std::size_t n = c.size();
   double area = 0.0;
-  for (std::size_t i = 0; i < n; ++i) area += c[i].x * c[(i + 1) % n].y - c[(i + 1) % n].x * c[i].y;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = i + 1 < n ? i + 1 : 0;
+    area += c[i].x * c[j].y - c[j].x * c[i].y;
+  }
   const double orientation = area >= 0.0 ? 1.0 : -1.0;
   // Flat faces carry their face tone at every corner: gradient 0.
   auto tone = [&](const ScreenVertex& v) { return poly.smooth ? v.tone : poly.tone; };
@@ -47,7 +52,7 @@ Prepared prepare(const ProjectedPolygon& poly) {
   p.tmin = p.tmax = tone(c[0]);
   for (std::size_t i = 0; i < n; ++i) {
     const ScreenVertex& a = c[i];
-    const ScreenVertex& b = c[(i + 1) % n];
+    const ScreenVertex& b = c[i + 1 < n ? i + 1 : 0];
     p.ymin = std::min(p.ymin, a.y), p.ymax = std::max(p.ymax, a.y);
     p.tmin = std::min(p.tmin, tone(a)), p.tmax = std::max(p.tmax, tone(a));
     if (a.x == b.x && a.y == b.y) continue;
@@ -80,10 +85,11 @@ bool cross_section(const Prepared& p, double yy, bool closed, double& xl, float&
   return xl <= xr;
 }
 
-/// The 8 × 8 samples of element (x, y) inside the polygon. Each edge function is
-/// stepped from sample to sample with the same operations in both polygons that share
-/// the edge (only the final sign differs), so their masks are exact complements.
-std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+/// The 8 × 8 samples of element (x, y) inside the polygon, bit j·8 + i for sample
+/// (i, j). Each edge function is stepped from sample to sample with the same operations
+/// in both polygons that share the edge (only the final sign differs), so their masks
+/// are exact complements.
+std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
   std::uint64_t mask = all_samples;
   constexpr double step = 1.0 / samples_per_side;
   for (const Edge& e : p.edges) {
@@ -101,6 +107,126 @@ std::uint64_t sample_mask(const Prepared& p, int x, int y) {
     if (mask == 0) break;
   }
   return mask;
+}
+
+/// Transposes an 8 × 8 bit matrix held one row per byte (bit c of byte r ↔ bit r of byte c).
+constexpr std::uint64_t transpose_bits(std::uint64_t m) {
+  std::uint64_t t = (m ^ (m >> 7)) & 0x00AA00AA00AA00AAull;
+  m ^= t ^ (t << 7);
+  t = (m ^ (m >> 14)) & 0x0000CCCC0000CCCCull;
+  m ^= t ^ (t << 14);
+  t = (m ^ (m >> 28)) & 0x00000000F0F0F0F0ull;
+  m ^= t ^ (t << 28);
+  return m;
+}
+
+/// The same with AVX-512: the eight rows' edge functions in one register, stepped
+/// along the columns with the same additions (the same values, bit for bit; the module
+/// is built with -ffp-contract=off).
+__attribute__((target("avx512f"))) std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y) {
+  constexpr double step = 1.0 / samples_per_side;
+  static_assert(samples_per_side == 8, "one register holds a column of samples");
+  // Lane j: (j + 0.5) · step, exact.
+  const __m512d row_offsets = _mm512_set_pd(7.5 * step, 6.5 * step, 5.5 * step, 4.5 * step, 3.5 * step,
+                                            2.5 * step, 1.5 * step, 0.5 * step);
+  const __m512d zero = _mm512_setzero_pd();
+  std::uint64_t mask = all_samples;
+  for (const Edge& e : p.edges) {
+    const double a = -(e.y1 - e.y0), b = e.x1 - e.x0;
+    const __m512d sy = _mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(y), row_offsets), _mm512_set1_pd(e.y0));
+    __m512d f = _mm512_add_pd(_mm512_set1_pd(a * (x + 0.5 * step - e.x0)),
+                              _mm512_mul_pd(_mm512_set1_pd(b), sy));
+    const __m512d fx = _mm512_set1_pd(a * step), sign = _mm512_set1_pd(e.inside_sign);
+    std::uint64_t columns = 0;  // byte i: column i, bit j: row j
+    for (int i = 0; i < samples_per_side; ++i, f = _mm512_add_pd(f, fx)) {
+      const __m512d g = _mm512_mul_pd(f, sign);
+      __mmask8 in = _mm512_cmp_pd_mask(g, zero, _CMP_GT_OQ);
+      if (e.tie_inside) in = static_cast<__mmask8>(in | _mm512_cmp_pd_mask(g, zero, _CMP_EQ_OQ));
+      columns |= static_cast<std::uint64_t>(in) << (samples_per_side * i);
+    }
+    mask &= transpose_bits(columns);
+    if (mask == 0) break;
+  }
+  return mask;
+}
+
+std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
+}
+
+/// Exact area of a convex polygon inside an element by Sutherland–Hodgman clipping to
+/// its square, then the shoelace formula: first to the element's line (y <= py <= y + 1),
+/// then to its column. A line's elements share the first two passes. A convex n-gon
+/// clipped by four lines has at most n + 4 corners; each pass's input is closed by a
+/// copy of its first corner (one slot more), so no index wraps.
+constexpr std::size_t clip_capacity = 64;
+struct ClipBuffer {
+  dvec2 band[clip_capacity + 1];  ///< the polygon clipped to the line
+  double band_x0 = 0.0, band_x1 = 0.0;  ///< its extent
+  dvec2 work[2][clip_capacity + 1];
+};
+
+/// One pass: keeps the side of the line `axis` = limit at or above it (keep_above) or
+/// at or below it. `in` holds n corners and one free slot.
+std::size_t clip_pass(dvec2* in, std::size_t n, int axis, bool keep_above, double limit, dvec2* out) {
+  in[n] = in[0];
+  std::size_t m = 0;
+  bool ia = keep_above ? in[0][axis] >= limit : in[0][axis] <= limit;
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2& a = in[i];
+    const dvec2& b = in[i + 1];
+    const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
+    if (ia) out[m++] = a;
+    if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
+    ia = ib;
+  }
+  return m;
+}
+
+/// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
+/// 3: nothing of it on the line).
+std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBuffer& buffer) {
+  std::size_t n = corners.size();
+  if (n + 4 > clip_capacity) return 0;
+  dvec2* in = buffer.work[0];
+  for (std::size_t i = 0; i < n; ++i) in[i] = {corners[i].x, corners[i].y};
+  if (n >= 3) n = clip_pass(in, n, 1, true, static_cast<double>(y), buffer.work[1]);
+  if (n >= 3) n = clip_pass(buffer.work[1], n, 1, false, static_cast<double>(y + 1), buffer.band);
+  if (n < 3) return 0;
+  buffer.band_x0 = buffer.band_x1 = buffer.band[0].x;
+  for (std::size_t i = 1; i < n; ++i)
+    buffer.band_x0 = std::min(buffer.band_x0, buffer.band[i].x), buffer.band_x1 = std::max(buffer.band_x1, buffer.band[i].x);
+  return n;
+}
+
+/// Area of the band polygon (n corners) inside element x of its line.
+double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
+  // A pass whose line has every corner on its kept side returns the corners as they
+  // are, so it is skipped.
+  dvec2* poly = buffer.band;
+  if (n >= 3 && buffer.band_x0 < x) n = clip_pass(poly, n, 0, true, static_cast<double>(x), buffer.work[0]), poly = buffer.work[0];
+  if (n >= 3 && buffer.band_x1 > x + 1) {
+    dvec2* out = poly == buffer.work[0] ? buffer.work[1] : buffer.work[0];
+    n = clip_pass(poly, n, 0, false, static_cast<double>(x + 1), out), poly = out;
+  }
+  if (n < 3) return 0.0;
+  poly[n] = poly[0];
+  double area = 0.0;
+  for (std::size_t i = 0; i < n; ++i) area += poly[i].x * poly[i + 1].y - poly[i + 1].x * poly[i].y;
+  return std::min(1.0, std::abs(area) / 2.0);
+}
+
+/// Whether the two polygons share an edge (the same endpoints) and lie on its two
+/// sides: then no sample is in both masks (the edge's test is the same in both, its
+/// sign and tie rule opposite).
+bool opposite_sides(const Prepared& a, const Prepared& b) {
+  for (const Edge& e : a.edges)
+    for (const Edge& f : b.edges)
+      if (e.x0 == f.x0 && e.y0 == f.y0 && e.x1 == f.x1 && e.y1 == f.y1 && e.inside_sign != f.inside_sign &&
+          e.tie_inside != f.tie_inside)
+        return true;
+  return false;
 }
 
 /// One polygon on one scan line.
@@ -162,28 +288,51 @@ bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& r
   return row.first < row.last;
 }
 
-/// "Next uncovered element" per scan line: a path-compressed forest over elements, so
-/// that front-to-back writing touches each element once.
+/// Which elements of a scan line are covered, one bit each, so that front-to-back
+/// writing finds a row's uncovered runs a word at a time and touches each element once.
 class CoverageLine {
  public:
-  explicit CoverageLine(int width) : next_(static_cast<std::size_t>(width) + 1) { reset(); }
-  void reset() {
-    for (std::size_t i = 0; i < next_.size(); ++i) next_[i] = static_cast<int>(i);
+  explicit CoverageLine(int width)
+      : width_(width), words_(static_cast<std::size_t>(width) / 64 + 1, 0) {}
+  void reset() { std::fill(words_.begin(), words_.end(), std::uint64_t{0}); }
+  /// The first uncovered element at or after x (the width when there is none).
+  [[nodiscard]] int next_free(int x) const {
+    if (x >= width_) return width_;
+    auto k = static_cast<std::size_t>(x) / 64;
+    std::uint64_t free = ~words_[k] & (all_bits << (x % 64));
+    while (free == 0) free = ~words_[++k];  // the last word's bits past the width stay free
+    return std::min(width_, static_cast<int>(k * 64) + std::countr_zero(free));
   }
-  int find(int x) {
-    int root = x;
-    while (next_[static_cast<std::size_t>(root)] != root) root = next_[static_cast<std::size_t>(root)];
-    while (next_[static_cast<std::size_t>(x)] != root) {
-      const int up = next_[static_cast<std::size_t>(x)];
-      next_[static_cast<std::size_t>(x)] = root;
-      x = up;
+  /// The first covered element in [x, limit), or limit.
+  [[nodiscard]] int next_covered(int x, int limit) const {
+    if (x >= limit) return limit;
+    auto k = static_cast<std::size_t>(x) / 64;
+    std::uint64_t covered = words_[k] & (all_bits << (x % 64));
+    while (covered == 0) {
+      if (static_cast<int>((k + 1) * 64) >= limit) return limit;
+      covered = words_[++k];
     }
-    return root;
+    return std::min(limit, static_cast<int>(k * 64) + std::countr_zero(covered));
   }
-  void cover(int x) { next_[static_cast<std::size_t>(x)] = x + 1; }
+  [[nodiscard]] bool covered(int x) const {
+    return (words_[static_cast<std::size_t>(x) / 64] >> (x % 64)) & 1u;
+  }
+  void cover(int x) { words_[static_cast<std::size_t>(x) / 64] |= std::uint64_t{1} << (x % 64); }
+  /// Marks [first, last) covered.
+  void cover(int first, int last) {
+    for (int x = first; x < last;) {
+      const auto k = static_cast<std::size_t>(x) / 64;
+      const int end = std::min(last, static_cast<int>(k * 64) + 64);
+      const int bits = end - x;
+      words_[k] |= (bits == 64 ? all_bits : ((std::uint64_t{1} << bits) - 1)) << (x % 64);
+      x = end;
+    }
+  }
 
  private:
-  std::vector<int> next_;
+  static constexpr std::uint64_t all_bits = ~std::uint64_t{0};
+  int width_;
+  std::vector<std::uint64_t> words_;
 };
 
 /// Depth along the boresight where element (x, y)'s centre ray meets the polygon's plane.
@@ -213,17 +362,25 @@ class LineScanner {
         antialias_(antialias),
         prepared_(prepared),
         coverage_(camera.width),
+        touched_(camera.width),
+        whole_(camera.width),
+        deferred_(camera.width),
         mask_(static_cast<std::size_t>(camera.width)),
         weight_(static_cast<std::size_t>(camera.width)),
-        pending_(static_cast<std::size_t>(camera.width), none) {}
+        pending_(static_cast<std::size_t>(camera.width), none),
+        starts_(camera.width),
+        head_(static_cast<std::size_t>(camera.width)),
+        tail_(static_cast<std::size_t>(camera.width)) {}
 
-  void scan(int y, const std::vector<std::uint32_t>& bucket,
-            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& out) {
+  void scan(int y, std::span<const std::uint32_t> bucket,
+            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& line) {
+    std::vector<Span>& out = spans_;
     out.clear();
     if (antialias_) {
-      std::fill(mask_.begin(), mask_.end(), 0);
-      std::fill(weight_.begin(), weight_.end(), 0.0f);
-      std::fill(pending_.begin(), pending_.end(), none);
+      // An element's weight, mask and pending polygon are set when it is first touched.
+      touched_.reset();
+      whole_.reset();
+      deferred_.reset();
     } else {
       coverage_.reset();
     }
@@ -248,31 +405,50 @@ class LineScanner {
         by_depth ? point_by_depth(y, out) : point_in_order(out);
       i = j;
     }
-    if (antialias_) close_seams(out);
-    std::stable_sort(out.begin(), out.end(),
-                     [](const Span& a, const Span& b) { return a.first < b.first; });
+    if (antialias_) close_seams(out, y);
+    // Ascending elements, in the order written where they tie (an element's fragments,
+    // front to back): the spans starting at each element are chained in the order
+    // written, and the elements with spans are visited through a bitset.
+    starts_.reset();
+    next_.resize(out.size());
+    for (std::uint32_t k = 0; k < out.size(); ++k) {
+      const int x = out[k].first;
+      const auto e = static_cast<std::size_t>(x);
+      next_[k] = none;
+      if (starts_.covered(x)) next_[tail_[e]] = k;
+      else starts_.cover(x), head_[e] = k;
+      tail_[e] = k;
+    }
+    line.clear();
+    line.reserve(out.size());
+    for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
+         x = starts_.next_covered(x + 1, camera_.width))
+      for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k]) line.push_back(out[k]);
   }
 
  private:
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
-  void close_seams(std::vector<Span>& out) const {
+  void close_seams(std::vector<Span>& out, int y) {
     for (Span& span : out) {
       if (!span.fragment) continue;
       const auto k = static_cast<std::size_t>(span.first);
+      if (pending_[k] != none && deferred_.covered(span.first) && weight_[k] < 1.0f) {
+        mask_[k] |= sample_mask(prepared_[pending_[k]], span.first, y);
+        pending_[k] = none;
+      }
       if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
     }
   }
 
   void point_in_order(std::vector<Span>& out) {
     for (const Row& row : rows_) {
-      int x = coverage_.find(row.first);
-      while (x < row.last) {
-        const int start = x;
-        while (x < row.last && coverage_.find(x) == x) coverage_.cover(x++);
-        out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
-        x = coverage_.find(x);
+      for (int x = coverage_.next_free(row.first); x < row.last;) {
+        const int end = coverage_.next_covered(x, row.last);
+        coverage_.cover(x, end);
+        out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f});
+        x = coverage_.next_free(end);
       }
     }
   }
@@ -285,7 +461,7 @@ class LineScanner {
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const ProjectedPolygon& poly = view_.polygons[row.polygon];
-      for (int x = coverage_.find(row.first); x < row.last; x = coverage_.find(x + 1)) {
+      for (int x = coverage_.next_free(row.first); x < row.last; x = coverage_.next_free(x + 1)) {
         Best& b = best_[static_cast<std::size_t>(x - lo)];
         if (count_[static_cast<std::size_t>(x - lo)] == 1) {  // no other polygon of the unit here
           b = {static_cast<int>(r), 0.0};
@@ -304,7 +480,8 @@ class LineScanner {
         continue;
       }
       const int start = x;
-      while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) coverage_.cover(x++);
+      while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) ++x;
+      coverage_.cover(start, x);
       const Row& row = rows_[static_cast<std::size_t>(r)];
       out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
     }
@@ -315,7 +492,9 @@ class LineScanner {
   /// are computed then: the first partial polygon of an element is kept pending.
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
     const auto k = static_cast<std::size_t>(x);
-    if (weight_[k] >= 1.0f) return;
+    if (whole_.covered(x)) return;
+    if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none;
+    else if (weight_[k] >= 1.0f) return;
     const bool whole = area >= 1.0;
     std::uint64_t samples = all_samples;
     float w;
@@ -326,9 +505,15 @@ class LineScanner {
       pending_[k] = row.polygon;
       samples = 0;
     } else {
+      // A pending polygon on the other side of an edge this one shares holds none of
+      // its samples: its mask can wait (close_seams draws it if it is still needed).
       if (pending_[k] != none) {
-        mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
-        pending_[k] = none;
+        if (opposite_sides(prepared_[pending_[k]], prepared_[row.polygon])) {
+          deferred_.cover(x);
+        } else {
+          mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
+          pending_[k] = none;
+        }
       }
       samples = sample_mask(prepared_[row.polygon], x, y);
       const int drawn = std::popcount(samples);
@@ -344,8 +529,9 @@ class LineScanner {
     const bool fresh = weight_[k] == 0.0f;
     if (whole) pending_[k] = none;
     mask_[k] |= samples;
-    if (whole) weight_[k] = 1.0f;
+    if (whole) weight_[k] = 1.0f, whole_.cover(x);
     else weight_[k] += w;
+    if (weight_[k] > 0.0f) touched_.cover(x);  // (a share rounding to 0 leaves it untouched)
     if (w <= 0.0f) return;
     const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
     const bool span = fresh && whole;
@@ -361,28 +547,33 @@ class LineScanner {
   }
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
-    const ProjectedPolygon& poly = view_.polygons[row.polygon];
-    for (int x = row.first; x < row.last; ++x) {
-      if (x >= row.full_first && x < row.full_last) {
-        // Runs of elements wholly inside and not yet touched become one span.
-        if (weight_[static_cast<std::size_t>(x)] == 0.0f) {
-          const int start = x;
-          while (x < row.full_last && weight_[static_cast<std::size_t>(x)] == 0.0f) {
-            weight_[static_cast<std::size_t>(x)] = 1.0f;
-            pending_[static_cast<std::size_t>(x)] = none;
-            mask_[static_cast<std::size_t>(x)] = all_samples;
-            ++x;
-          }
-          out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f, false});
-          --x;
-          continue;
-        }
+    // The polygon clipped to the line once, when the row has elements partly inside.
+    std::size_t band = 0;
+    bool clipped = false;
+    auto partial = [&](int x) {
+      if (!clipped) band = clip_to_band(view_.polygons[row.polygon].corners, y, clip_), clipped = true;
+      const double area = band_coverage(clip_, band, x);
+      if (area > 0.0) add_fragment(row, x, y, area, out);
+    };
+    const int full_last = std::min(row.last, row.full_last);
+    const int full_first = std::min(std::max(row.first, row.full_first), full_last);
+    int x = row.first;
+    for (; x < full_first; ++x) partial(x);
+    while (x < full_last) {
+      // Elements wholly inside: runs not yet touched become one span; elements other
+      // polygons cover wholly are skipped; the rest get a whole fragment.
+      const int untouched = touched_.next_free(x);
+      for (x = whole_.next_free(x); x < std::min(untouched, full_last); x = whole_.next_free(x + 1))
         add_fragment(row, x, y, 1.0, out);
-      } else {
-        const double area = element_coverage(poly.corners, x, y);
-        if (area > 0.0) add_fragment(row, x, y, area, out);
-      }
+      x = untouched;
+      if (x >= full_last) break;
+      const int end = touched_.next_covered(x, full_last);
+      touched_.cover(x, end);
+      whole_.cover(x, end);
+      out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f, false});
+      x = end;
     }
+    for (x = full_last; x < row.last; ++x) partial(x);
   }
 
   void aa_in_order(int y, std::vector<Span>& out) {
@@ -443,11 +634,19 @@ class LineScanner {
   bool antialias_;
   const std::vector<Prepared>& prepared_;
   CoverageLine coverage_;
+  ClipBuffer clip_;
+  CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
+  CoverageLine whole_;    ///< AA: elements wholly covered
+  CoverageLine deferred_; ///< AA: elements whose pending polygon's mask was put off
   std::vector<std::uint64_t> mask_;
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
   std::vector<Row> rows_;
+  std::vector<Span> spans_;            ///< the line's spans in the order written
+  CoverageLine starts_;                ///< elements where spans start
+  std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span in spans_
+  std::vector<std::uint32_t> next_;    ///< per span in spans_: the next starting at its element
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
@@ -455,43 +654,16 @@ class LineScanner {
 
 }  // namespace
 
+std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y, bool portable) {
+  ProjectedPolygon poly;
+  poly.corners = corners;
+  const Prepared p = prepare(poly);
+  return portable ? sample_mask_portable(p, x, y) : sample_mask(p, x, y);
+}
+
 double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) {
-  // Clip to the element's square (Sutherland–Hodgman), then the shoelace area. A
-  // convex n-gon clipped by four lines has at most n + 4 corners.
-  constexpr std::size_t capacity = 64;
-  if (corners.size() + 4 > capacity) return 0.0;
-  dvec2 buffer[2][capacity];
-  std::size_t n = corners.size();
-  for (std::size_t i = 0; i < n; ++i) buffer[0][i] = {corners[i].x, corners[i].y};
-  const double bounds[4] = {static_cast<double>(x), static_cast<double>(x + 1), static_cast<double>(y),
-                            static_cast<double>(y + 1)};
-  int from = 0;
-  for (int side = 0; side < 4 && n >= 3; ++side) {
-    const int axis = side / 2;
-    const bool keep_above = side % 2 == 0;
-    const double limit = bounds[side];
-    const dvec2* in = buffer[from];
-    dvec2* out = buffer[1 - from];
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const dvec2& a = in[i];
-      const dvec2& b = in[(i + 1) % n];
-      const bool ia = keep_above ? a[axis] >= limit : a[axis] <= limit;
-      const bool ib = keep_above ? b[axis] >= limit : b[axis] <= limit;
-      if (ia) out[m++] = a;
-      if (ia != ib) out[m++] = a + (b - a) * ((limit - a[axis]) / (b[axis] - a[axis]));
-    }
-    n = m;
-    from = 1 - from;
-  }
-  double area = 0.0;
-  const dvec2* poly = buffer[from];
-  for (std::size_t i = 0; n >= 3 && i < n; ++i) {
-    const dvec2& a = poly[i];
-    const dvec2& b = poly[(i + 1) % n];
-    area += a.x * b.y - b.x * a.y;
-  }
-  return std::min(1.0, std::abs(area) / 2.0);
+  ClipBuffer band;
+  return band_coverage(band, clip_to_band(corners, y, band), x);
 }
 
 namespace {
@@ -511,6 +683,47 @@ inline float exp2_nonpositive(float x) {
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
   return p * scale;
+}
+
+/// What an element's distance and fogged tone along one span depend on.
+struct SpanFog {
+  float nx, ny, nz, offset;  ///< the face's plane in station point coordinates
+  float sx0, dsx, sy;        ///< tangents of the first element's ray; step per element
+  float near;
+  float tone, gradient;      ///< before fog
+  float fog_tone, per_metre; ///< F = 2^(−d · per_metre)
+};
+
+/// Distance of element i of the span: u from the face's plane, times the ray's length.
+inline float span_distance(const SpanFog& s, int i) {
+  const float sx = s.sx0 + s.dsx * static_cast<float>(i);
+  const float u = std::max(s.offset / (s.nx + s.ny * sx + s.nz * s.sy), s.near);
+  return u * std::sqrt(1.0f + sx * sx + s.sy * s.sy);
+}
+
+// The clones compute the same values: every operation is an exactly rounded IEEE one
+// and the module is built with -ffp-contract=off (no fused multiply-adds).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void exact_fog_span(
+    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+  for (int i = 0; i < n; ++i) {
+    const float d = span_distance(s, i);
+    const float t = s.tone + s.gradient * static_cast<float>(i);
+    tone[i] = s.fog_tone + (t - s.fog_tone) * exp2_nonpositive(-d * s.per_metre);
+    depth[i] = d;
+  }
+}
+
+/// Fog exact at the span's ends, linear in between.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void linear_fog_span(
+    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+  const float f0 = exp2_nonpositive(-span_distance(s, 0) * s.per_metre);
+  const float f1 = exp2_nonpositive(-span_distance(s, n - 1) * s.per_metre);
+  const float df = (f1 - f0) / static_cast<float>(n - 1);
+  for (int i = 0; i < n; ++i) {
+    const float t = s.tone + s.gradient * static_cast<float>(i);
+    tone[i] = s.fog_tone + (t - s.fog_tone) * (f0 + df * static_cast<float>(i));
+    depth[i] = span_distance(s, i);
+  }
 }
 
 }  // namespace
@@ -539,17 +752,28 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
 
   std::vector<Prepared> prepared;
   prepared.reserve(v->polygons.size());
-  std::vector<std::vector<std::uint32_t>> buckets(static_cast<std::size_t>(height));
+  // Lines [y0, y1) of each polygon, then the buckets in one array (line by line).
+  std::vector<std::pair<int, int>> lines(v->polygons.size());
+  std::vector<std::size_t> bucket_start(static_cast<std::size_t>(height) + 1, 0);
   for (std::uint32_t p = 0; p < v->polygons.size(); ++p) {
     prepared.push_back(prepare(v->polygons[p]));
     const Prepared& pp = prepared.back();
     const int y0 = antialias ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
     const int y1 = antialias ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
-    for (int y = std::max(0, y0); y < std::min(height, y1); ++y) buckets[static_cast<std::size_t>(y)].push_back(p);
+    lines[p] = {std::max(0, y0), std::min(height, y1)};
+    for (int y = lines[p].first; y < lines[p].second; ++y) ++bucket_start[static_cast<std::size_t>(y) + 1];
   }
+  for (std::size_t y = 1; y < bucket_start.size(); ++y) bucket_start[y] += bucket_start[y - 1];
+  std::vector<std::uint32_t> buckets(bucket_start.back());
+  std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
+  for (std::uint32_t p = 0; p < v->polygons.size(); ++p)  // priority order within each line
+    for (int y = lines[p].first; y < lines[p].second; ++y) buckets[fill[static_cast<std::size_t>(y)]++] = p;
   LineScanner scanner(*v, camera, antialias, prepared);
-  for (int y = 0; y < height; ++y)
-    scanner.scan(y, buckets[static_cast<std::size_t>(y)], unit_of, vas.lines[static_cast<std::size_t>(y)]);
+  for (int y = 0; y < height; ++y) {
+    const auto k = static_cast<std::size_t>(y);
+    scanner.scan(y, std::span<const std::uint32_t>(buckets.data() + bucket_start[k], bucket_start[k + 1] - bucket_start[k]),
+                 unit_of, vas.lines[k]);
+  }
   return vas;
 }
 
@@ -574,8 +798,9 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
                  const Conditions& conditions, FogMode fog) {
   const float inf = std::numeric_limits<float>::infinity();
   const int w = vas.width, h = vas.height;
-  ToneFrame out{ToneImage(w, h, static_cast<float>(conditions.sky_tone)), DepthImage(w, h, inf),
-                FaceIdImage(w, h, no_face), Image<float>(w, h, 0.0f)};
+  // Every element is written once below (sky where no span is), so the images start
+  // zeroed, which costs less than filling them with the sky.
+  ToneFrame out{ToneImage(w, h), DepthImage(w, h), FaceIdImage(w, h), Image<float>(w, h)};
   const bool fogged = std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
   // F = exp(−k·d) = 2^(−d / half_distance).
   const float per_metre = fogged ? static_cast<float>(1.0 / conditions.fog.half_distance) : 0.0f;
@@ -583,8 +808,6 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
   const auto sky = static_cast<float>(conditions.sky_tone);
   const auto near = static_cast<float>(camera.near);
   const float dsx = static_cast<float>(2.0 * camera.tan_half_h / w);
-  std::vector<float> acc_tone(static_cast<std::size_t>(w)), acc_weight(static_cast<std::size_t>(w)),
-      best_weight(static_cast<std::size_t>(w));
 
   for (int y = 0; y < h; ++y) {
     const float sy = static_cast<float>((1.0 - (y + 0.5) * 2.0 / h) * camera.tan_half_v);
@@ -592,71 +815,72 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     float* depth_row = out.depth.row(y);
     unsigned* face_row = out.face.row(y);
     float* cover_row = out.coverage.row(y);
-    bool fragments = false;
-    for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
+    const std::vector<Span>& spans = vas.lines[static_cast<std::size_t>(y)];
+    auto span_fog = [&](const Span& span) {
       const ProjectedPolygon& poly = view.polygons[span.polygon];
-      const auto nx = static_cast<float>(poly.normal.x), ny = static_cast<float>(poly.normal.y),
-                 nz = static_cast<float>(poly.normal.z), offset = static_cast<float>(poly.offset);
-      const float sx0 = static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
-      // Distance of element i of the span: u from the face's plane, times the ray's length.
-      auto distance = [&](int i) {
-        const float sx = sx0 + dsx * static_cast<float>(i);
-        const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
-        return u * std::sqrt(1.0f + sx * sx + sy * sy);
-      };
+      return SpanFog{static_cast<float>(poly.normal.x),
+                     static_cast<float>(poly.normal.y),
+                     static_cast<float>(poly.normal.z),
+                     static_cast<float>(poly.offset),
+                     static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h),
+                     dsx,
+                     sy,
+                     near,
+                     span.tone,
+                     span.gradient,
+                     fog_tone,
+                     per_metre};
+    };
+    int written = 0;  // elements [0, written) of the line are set
+    auto sky_until = [&](int end) {
+      if (end <= written) return;
+      std::fill(tone_row + written, tone_row + end, sky);
+      std::fill(depth_row + written, depth_row + end, inf);
+      std::fill(face_row + written, face_row + end, no_face);
+      written = end;  // coverage stays 0
+    };
+    for (std::size_t s = 0; s < spans.size();) {
+      const Span& span = spans[s];
+      sky_until(span.first);
       if (span.fragment) {
-        // An edge fragment: accumulate, resolved when the line is done.
-        const auto k = static_cast<std::size_t>(span.first);
-        const float d = distance(0);
-        const float f = exp2_nonpositive(-d * per_metre);
-        if (!fragments) {
-          std::fill(acc_tone.begin(), acc_tone.end(), 0.0f);
-          std::fill(acc_weight.begin(), acc_weight.end(), 0.0f);
-          std::fill(best_weight.begin(), best_weight.end(), 0.0f);
-          fragments = true;
+        // An edge element's fragments (adjacent: the line is in element order), blended
+        // front to back and with the sky for what they leave uncovered.
+        const int x = span.first;
+        float tone = 0.0f, weight = 0.0f, best = 0.0f;
+        for (; s < spans.size() && spans[s].fragment && spans[s].first == x; ++s) {
+          const Span& fragment = spans[s];
+          const float d = span_distance(span_fog(fragment), 0);
+          const float f = exp2_nonpositive(-d * per_metre);
+          tone += fragment.coverage * (fog_tone + (fragment.tone - fog_tone) * f);
+          weight += fragment.coverage;
+          if (fragment.coverage > best) {
+            best = fragment.coverage;
+            face_row[x] = view.polygons[fragment.polygon].face;
+            depth_row[x] = d;
+          }
         }
-        acc_tone[k] += span.coverage * (fog_tone + (span.tone - fog_tone) * f);
-        acc_weight[k] += span.coverage;
-        if (span.coverage > best_weight[k]) {
-          best_weight[k] = span.coverage;
-          face_row[k] = poly.face;
-          depth_row[k] = d;
+        if (weight > 0.0f) {
+          const float covered = std::min(weight, 1.0f);
+          tone_row[x] = tone + (1.0f - covered) * sky;
+          cover_row[x] = covered;
+        } else {
+          tone_row[x] = sky, depth_row[x] = inf, face_row[x] = no_face;
         }
+        written = std::max(written, x + 1);
         continue;
       }
-      float* __restrict t = tone_row + span.first;
-      float* __restrict dd = depth_row + span.first;
+      const SpanFog sf = span_fog(span);
       const int n = span.count;
-      if (fog == FogMode::per_span_linear && n > 1) {
-        const float d0 = distance(0), d1 = distance(n - 1);
-        const float f0 = exp2_nonpositive(-d0 * per_metre), f1 = exp2_nonpositive(-d1 * per_metre);
-        const float df = (f1 - f0) / static_cast<float>(n - 1);
-        for (int i = 0; i < n; ++i) {
-          const float tone = span.tone + span.gradient * static_cast<float>(i);
-          t[i] = fog_tone + (tone - fog_tone) * (f0 + df * static_cast<float>(i));
-          dd[i] = distance(i);
-        }
-      } else {
-        for (int i = 0; i < n; ++i) {
-          const float sx = sx0 + dsx * static_cast<float>(i);
-          const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
-          const float d = u * std::sqrt(1.0f + sx * sx + sy * sy);
-          const float tone = span.tone + span.gradient * static_cast<float>(i);
-          t[i] = fog_tone + (tone - fog_tone) * exp2_nonpositive(-d * per_metre);
-          dd[i] = d;
-        }
-      }
-      std::fill(face_row + span.first, face_row + span.first + n, poly.face);
+      if (fog == FogMode::per_span_linear && n > 1)
+        linear_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
+      else
+        exact_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
+      std::fill(face_row + span.first, face_row + span.first + n, view.polygons[span.polygon].face);
       std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
+      written = std::max(written, span.first + n);
+      ++s;
     }
-    if (!fragments) continue;
-    for (int x = 0; x < w; ++x) {
-      const auto k = static_cast<std::size_t>(x);
-      if (acc_weight[k] <= 0.0f) continue;
-      const float covered = std::min(acc_weight[k], 1.0f);
-      tone_row[x] = acc_tone[k] + (1.0f - covered) * sky;
-      cover_row[x] = covered;
-    }
+    sky_until(w);
   }
   return out;
 }
