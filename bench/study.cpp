@@ -595,8 +595,8 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
     }
     pixels.push_back(row);
   }
-  const double small = faces.front()["scan_ms_1_threads"], large = faces.back()["scan_ms_1_threads"];
-  check(large > small, "scaling: more faces take longer");
+  // Times are reported, not asserted: on a shared machine no ordering of two timings
+  // is guaranteed, and performance is judged from the charts and the benchmarks.
   return {{"faces", faces}, {"pixels", pixels}, {"threads", thread_counts}, {"cores", cores}};
 }
 

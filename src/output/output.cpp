@@ -121,6 +121,9 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
   OIIO::ImageSpec spec(w, h, 1, type);
   spec.channelnames = {"Y"};
   if (!description.empty()) spec.attribute("ImageDescription", description);
+  // OpenImageIO stamps TIFF and EXR files with the wall-clock time unless DateTime is
+  // given; an empty one keeps a file a function of its frame alone (deterministic).
+  spec.attribute("DateTime", "");
   if (format == ImageFormat::tiff) spec.attribute("compression", "zip");
   if (format == ImageFormat::exr) spec.attribute("compression", "zip");
   write_atomically(file, [&](const std::filesystem::path& tmp) {

@@ -19,6 +19,7 @@ void write_tape_frame(const std::filesystem::path& file, const TapeFrame& f) {
   spec.channelformats = {OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT};
   spec.z_channel = 1;
   spec.attribute("compression", "zip");
+  spec.attribute("DateTime", "");  // no wall-clock stamp (capDate): deterministic tapes
   spec.attribute("aeoss:frame", frame_spec_json(f.spec).dump());
   spec.attribute("aeoss:sequence", nlohmann::json{{"name", f.sequence.name},
                                                   {"frame_count", f.sequence.frame_count},

@@ -1,8 +1,10 @@
 #include <OpenImageIO/imageio.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "../test_util.hpp"
 #include "app/compare.hpp"
@@ -141,7 +143,10 @@ TEST_CASE("every format is deterministic, decodes, and embeds the frame's record
     a.threads = 1;
     b.threads = 2;
     b.frames = "2-6x2";
-    const auto da = run_render(a).directory, db = run_render(b).directory;
+    const auto da = run_render(a).directory;
+    // A second apart, so that a wall-clock stamp in the file would differ.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    const auto db = run_render(b).directory;
     const std::string ext = std::string(extension(*parse_image_format(format)));
     same_frames(da, db, {2, 4, 6}, ext);
     const auto file = da / ("frame_0003" + ext);
