@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 namespace aeoss {
 
@@ -39,19 +40,30 @@ void columns_portable(const float* const* rows, const FullSum& f, int c0, int c1
     for (int m = m0; m < m1; ++m) {
       float acc = 0.0f;
       for (int j = 0; j < f.lines; ++j)
-        acc = std::fma(f.weights[static_cast<std::size_t>(j * f.columns + c)], folded(rows, f, j, m),
-                       acc);
+        acc = std::fma(f.weights[static_cast<std::size_t>(j * f.columns + c)],
+                       folded(rows, f, j, m), acc);
       col[m] = acc;
     }
   }
 }
 
+/// Where stage 2 reads each kernel column's sums: the distinct column's line, shifted
+/// by the column's place in the kernel.
+std::array<const float*, max_kernel_side> column_taps(const float* cols, std::size_t stride,
+                                                      const FullSum& f) {
+  std::array<const float*, max_kernel_side> tap{};
+  for (int i = 0; i < f.width; ++i)
+    tap[static_cast<std::size_t>(i)] =
+        cols + static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + i;
+  return tap;
+}
+
 void sum_columns_portable(const float* cols, std::size_t stride, const FullSum& f, int x0, int x1,
                           float* out) {
+  const auto tap = column_taps(cols, stride, f);
   for (int x = x0; x < x1; ++x) {
-    float acc = cols[static_cast<std::size_t>(f.column_of[0]) * stride + x];
-    for (int i = 1; i < f.width; ++i)
-      acc += cols[static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + x + i];
+    float acc = tap[0][x];
+    for (int i = 1; i < f.width; ++i) acc += tap[static_cast<std::size_t>(i)][x];
     out[x] = acc;
   }
 }
@@ -65,6 +77,14 @@ void extend_columns(float* cols, std::size_t stride, const FullSum& f, int width
     std::fill(col, col + r, col[r]);
     std::fill(col + r + width, col + 2 * r + width, col[r + width - 1]);
   }
+}
+
+/// Stage 1 for a group of up to eight distinct columns, one instantiation per group size.
+using ColumnGroup = void (*)(const float* const* rows, const FullSum& f, int c0, int count,
+                             float* cols, std::size_t stride);
+template <template <int> class Group, int... N>
+constexpr std::array<ColumnGroup, sizeof...(N)> column_groups(std::integer_sequence<int, N...>) {
+  return {&Group<N + 1>::run...};
 }
 
 void direct_line(const float* const* rows, const FullSum& f, int width, float* cols,
@@ -132,32 +152,30 @@ __attribute__((target("avx512f"))) void columns_avx512(const float* const* rows,
   }
 }
 
+template <int N>
+struct ColumnsAvx512 {
+  static void run(const float* const* rows, const FullSum& f, int c0, int count, float* cols,
+                  std::size_t stride) {
+    columns_avx512<N>(rows, f, c0, count, cols, stride);
+  }
+};
+
 __attribute__((target("avx512f"))) void direct_line_avx512(const float* const* rows,
                                                            const FullSum& f, int width, float* cols,
                                                            std::size_t stride, float* out) {
-  float* const inside = cols + f.width / 2;
-  for (int c0 = 0; c0 < f.columns; c0 += 8) {
-    switch (std::min(8, f.columns - c0)) {
-      case 1: columns_avx512<1>(rows, f, c0, width, inside, stride); break;
-      case 2: columns_avx512<2>(rows, f, c0, width, inside, stride); break;
-      case 3: columns_avx512<3>(rows, f, c0, width, inside, stride); break;
-      case 4: columns_avx512<4>(rows, f, c0, width, inside, stride); break;
-      case 5: columns_avx512<5>(rows, f, c0, width, inside, stride); break;
-      case 6: columns_avx512<6>(rows, f, c0, width, inside, stride); break;
-      case 7: columns_avx512<7>(rows, f, c0, width, inside, stride); break;
-      default: columns_avx512<8>(rows, f, c0, width, inside, stride); break;
-    }
-  }
+  static constexpr auto groups =
+      column_groups<ColumnsAvx512>(std::make_integer_sequence<int, 8>{});
+  for (int c0 = 0; c0 < f.columns; c0 += 8)
+    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
+        rows, f, c0, width, cols + f.width / 2, stride);
   extend_columns(cols, stride, f, width);
-  std::array<const float*, max_kernel_side> tap{};
-  for (int i = 0; i < f.width; ++i)
-    tap[static_cast<std::size_t>(i)] =
-        cols + static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + i;
+  const auto tap = column_taps(cols, stride, f);
   const int taps = f.width;
   int x = 0;
   for (; x + 16 <= width; x += 16) {
     __m512 acc = _mm512_loadu_ps(tap[0] + x);
-    for (int i = 1; i < taps; ++i) acc = _mm512_add_ps(acc, _mm512_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
+    for (int i = 1; i < taps; ++i)
+      acc = _mm512_add_ps(acc, _mm512_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
     _mm512_storeu_ps(out + x, acc);
   }
   sum_columns_portable(cols, stride, f, x, width, out);
@@ -192,32 +210,30 @@ __attribute__((target("avx2,fma"))) void columns_avx2(const float* const* rows, 
   }
 }
 
+template <int N>
+struct ColumnsAvx2 {
+  static void run(const float* const* rows, const FullSum& f, int c0, int count, float* cols,
+                  std::size_t stride) {
+    columns_avx2<N>(rows, f, c0, count, cols, stride);
+  }
+};
+
 __attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows,
                                                           const FullSum& f, int width, float* cols,
                                                           std::size_t stride, float* out) {
-  float* const inside = cols + f.width / 2;
-  for (int c0 = 0; c0 < f.columns; c0 += 8) {
-    switch (std::min(8, f.columns - c0)) {
-      case 1: columns_avx2<1>(rows, f, c0, width, inside, stride); break;
-      case 2: columns_avx2<2>(rows, f, c0, width, inside, stride); break;
-      case 3: columns_avx2<3>(rows, f, c0, width, inside, stride); break;
-      case 4: columns_avx2<4>(rows, f, c0, width, inside, stride); break;
-      case 5: columns_avx2<5>(rows, f, c0, width, inside, stride); break;
-      case 6: columns_avx2<6>(rows, f, c0, width, inside, stride); break;
-      case 7: columns_avx2<7>(rows, f, c0, width, inside, stride); break;
-      default: columns_avx2<8>(rows, f, c0, width, inside, stride); break;
-    }
-  }
+  static constexpr auto groups =
+      column_groups<ColumnsAvx2>(std::make_integer_sequence<int, 8>{});
+  for (int c0 = 0; c0 < f.columns; c0 += 8)
+    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
+        rows, f, c0, width, cols + f.width / 2, stride);
   extend_columns(cols, stride, f, width);
-  std::array<const float*, max_kernel_side> tap{};
-  for (int i = 0; i < f.width; ++i)
-    tap[static_cast<std::size_t>(i)] =
-        cols + static_cast<std::size_t>(f.column_of[static_cast<std::size_t>(i)]) * stride + i;
+  const auto tap = column_taps(cols, stride, f);
   const int taps = f.width;
   int x = 0;
   for (; x + 8 <= width; x += 8) {
     __m256 acc = _mm256_loadu_ps(tap[0] + x);
-    for (int i = 1; i < taps; ++i) acc = _mm256_add_ps(acc, _mm256_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
+    for (int i = 1; i < taps; ++i)
+      acc = _mm256_add_ps(acc, _mm256_loadu_ps(tap[static_cast<std::size_t>(i)] + x));
     _mm256_storeu_ps(out + x, acc);
   }
   sum_columns_portable(cols, stride, f, x, width, out);
@@ -384,7 +400,8 @@ FullSum full_sum(const Kernel& k) {
       if (w(i, j) != w(k.width - 1 - i, j)) mirror = false;
   f.lines = f.fold ? k.height / 2 + 1 : k.height;
   f.columns = mirror ? k.width / 2 + 1 : k.width;
-  for (int i = 0; i < k.width; ++i) f.column_of.push_back(mirror ? std::min(i, k.width - 1 - i) : i);
+  for (int i = 0; i < k.width; ++i)
+    f.column_of.push_back(mirror ? std::min(i, k.width - 1 - i) : i);
   for (int j = 0; j < f.lines; ++j)
     for (int c = 0; c < f.columns; ++c) f.weights.push_back(w(c, j));
   return f;
@@ -396,8 +413,9 @@ LineConvolver::LineConvolver(const ToneImage& in, const Kernel& k, bool allow_se
       separable_(allow_separable && k.separable()),
       full_(separable_ ? FullSum{} : full_sum(k)),
       padded_width_(in.width + 2 * (k.width / 2)),
-      ring_(separable_ ? static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)
-                       : 0),
+      ring_(separable_
+                ? static_cast<std::size_t>(k.height) * static_cast<std::size_t>(padded_width_)
+                : 0),
       held_(static_cast<std::size_t>(k.height), std::numeric_limits<int>::min()),
       rows_(static_cast<std::size_t>(k.height)),
       column_sums_(separable_ ? static_cast<std::size_t>(padded_width_)
