@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <utility>
 
 namespace aeoss {
 
@@ -79,12 +78,19 @@ void extend_columns(float* cols, std::size_t stride, const FullSum& f, int width
   }
 }
 
-/// Stage 1 for a group of up to eight distinct columns, one instantiation per group size.
+/// Stage 1 for a group of up to eight distinct columns: one instantiation per group
+/// size and instruction set, indexed by the size less one.
 using ColumnGroup = void (*)(const float* const* rows, const FullSum& f, int c0, int count,
                              float* cols, std::size_t stride);
-template <template <int> class Group, int... N>
-constexpr std::array<ColumnGroup, sizeof...(N)> column_groups(std::integer_sequence<int, N...>) {
-  return {&Group<N + 1>::run...};
+using ColumnGroups = std::array<ColumnGroup, 8>;
+
+/// Stage 1 over every distinct column, then the sums extended beyond the line's ends.
+void all_columns(const ColumnGroups& groups, const float* const* rows, const FullSum& f,
+                 int width, float* cols, std::size_t stride) {
+  for (int c0 = 0; c0 < f.columns; c0 += 8)
+    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
+        rows, f, c0, width, cols + f.width / 2, stride);
+  extend_columns(cols, stride, f, width);
 }
 
 void direct_line(const float* const* rows, const FullSum& f, int width, float* cols,
@@ -152,23 +158,13 @@ __attribute__((target("avx512f"))) void columns_avx512(const float* const* rows,
   }
 }
 
-template <int N>
-struct ColumnsAvx512 {
-  static void run(const float* const* rows, const FullSum& f, int c0, int count, float* cols,
-                  std::size_t stride) {
-    columns_avx512<N>(rows, f, c0, count, cols, stride);
-  }
-};
-
 __attribute__((target("avx512f"))) void direct_line_avx512(const float* const* rows,
                                                            const FullSum& f, int width, float* cols,
                                                            std::size_t stride, float* out) {
-  static constexpr auto groups =
-      column_groups<ColumnsAvx512>(std::make_integer_sequence<int, 8>{});
-  for (int c0 = 0; c0 < f.columns; c0 += 8)
-    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
-        rows, f, c0, width, cols + f.width / 2, stride);
-  extend_columns(cols, stride, f, width);
+  static constexpr ColumnGroups groups = {
+      &columns_avx512<1>, &columns_avx512<2>, &columns_avx512<3>, &columns_avx512<4>,
+      &columns_avx512<5>, &columns_avx512<6>, &columns_avx512<7>, &columns_avx512<8>};
+  all_columns(groups, rows, f, width, cols, stride);
   const auto tap = column_taps(cols, stride, f);
   const int taps = f.width;
   int x = 0;
@@ -210,23 +206,13 @@ __attribute__((target("avx2,fma"))) void columns_avx2(const float* const* rows, 
   }
 }
 
-template <int N>
-struct ColumnsAvx2 {
-  static void run(const float* const* rows, const FullSum& f, int c0, int count, float* cols,
-                  std::size_t stride) {
-    columns_avx2<N>(rows, f, c0, count, cols, stride);
-  }
-};
-
 __attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows,
                                                           const FullSum& f, int width, float* cols,
                                                           std::size_t stride, float* out) {
-  static constexpr auto groups =
-      column_groups<ColumnsAvx2>(std::make_integer_sequence<int, 8>{});
-  for (int c0 = 0; c0 < f.columns; c0 += 8)
-    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
-        rows, f, c0, width, cols + f.width / 2, stride);
-  extend_columns(cols, stride, f, width);
+  static constexpr ColumnGroups groups = {
+      &columns_avx2<1>, &columns_avx2<2>, &columns_avx2<3>, &columns_avx2<4>,
+      &columns_avx2<5>, &columns_avx2<6>, &columns_avx2<7>, &columns_avx2<8>};
+  all_columns(groups, rows, f, width, cols, stride);
   const auto tap = column_taps(cols, stride, f);
   const int taps = f.width;
   int x = 0;

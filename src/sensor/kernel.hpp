@@ -69,9 +69,11 @@ struct FullSum {
 };
 FullSum full_sum(const Kernel& kernel);
 
-/// The transfer function one output line at a time, keeping only kernel-height input
-/// lines (extended at the ends) in a ring: no image-sized scratch, so Frame 4 can run
-/// line by line. `line` may be called for any y, fastest in increasing order.
+/// The transfer function one output line at a time, with no image-sized scratch, so
+/// Frame 4 can run line by line: the full sum reads the image's lines in place and keeps
+/// one line of sums per distinct kernel column; the separable pass keeps kernel-height
+/// input lines (extended at the ends) in a ring. `line` may be called for any y, fastest
+/// in increasing order.
 class LineConvolver {
  public:
   LineConvolver(const ToneImage& in, const Kernel& kernel, bool allow_separable = true);
