@@ -86,21 +86,31 @@ bool cross_section(const Prepared& p, double yy, bool closed, double& xl, float&
 }
 
 /// The 8 × 8 samples of element (x, y) inside the polygon, bit j·8 + i for sample
-/// (i, j). Each edge function is stepped from sample to sample with the same operations
-/// in both polygons that share the edge (only the final sign differs), so their masks
-/// are exact complements.
+/// (i, j). An edge's function at a sample is a column term plus a row term, f = c_i + r_j,
+/// and the sample is inside when c_i > −r_j (c_i ≥ −r_j where ties are inside; the
+/// other way round for an edge whose inside is negative). That is the sign of the
+/// rounded sum c_i + r_j too, since a rounded sum keeps the exact sum's sign and is 0
+/// only when it is. Both polygons sharing an edge compute the same terms (its endpoints
+/// are in canonical order) and opposite tests, so their masks are exact complements.
+constexpr double sample_step = 1.0 / samples_per_side;
+
+inline double column_term(const Edge& e, int x, int i) {
+  return -(e.y1 - e.y0) * ((x + (i + 0.5) * sample_step) - e.x0);
+}
+inline double negated_row_term(const Edge& e, int y, int j) {
+  return -((e.x1 - e.x0) * ((y + (j + 0.5) * sample_step) - e.y0));
+}
+
 std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
   std::uint64_t mask = all_samples;
-  constexpr double step = 1.0 / samples_per_side;
   for (const Edge& e : p.edges) {
-    const double a = -(e.y1 - e.y0), b = e.x1 - e.x0;  // f(sx, sy) = a·(sx − x0) + b·(sy − y0)
-    const double fx = a * step;
     std::uint64_t inside = 0;
     for (int j = 0; j < samples_per_side; ++j) {
-      double f = a * (x + 0.5 * step - e.x0) + b * (y + (j + 0.5) * step - e.y0);
-      for (int i = 0; i < samples_per_side; ++i, f += fx) {
-        const double g = f * e.inside_sign;
-        if (g > 0.0 || (g == 0.0 && e.tie_inside)) inside |= std::uint64_t{1} << (j * samples_per_side + i);
+      const double r = negated_row_term(e, y, j);
+      for (int i = 0; i < samples_per_side; ++i) {
+        const double c = column_term(e, x, i);
+        const bool in = e.inside_sign > 0.0 ? (e.tie_inside ? c >= r : c > r) : (e.tie_inside ? c <= r : c < r);
+        if (in) inside |= std::uint64_t{1} << (j * samples_per_side + i);
       }
     }
     mask &= inside;
@@ -109,49 +119,53 @@ std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
   return mask;
 }
 
-/// Transposes an 8 × 8 bit matrix held one row per byte (bit c of byte r ↔ bit r of byte c).
-constexpr std::uint64_t transpose_bits(std::uint64_t m) {
-  std::uint64_t t = (m ^ (m >> 7)) & 0x00AA00AA00AA00AAull;
-  m ^= t ^ (t << 7);
-  t = (m ^ (m >> 14)) & 0x0000CCCC0000CCCCull;
-  m ^= t ^ (t << 14);
-  t = (m ^ (m >> 28)) & 0x00000000F0F0F0F0ull;
-  m ^= t ^ (t << 28);
-  return m;
+/// One edge's 64 samples with AVX-512: the eight column terms in one register, compared
+/// with each row's term; the eight row masks joined in mask registers.
+template <int predicate>
+__attribute__((target("avx512f,avx512bw"))) inline std::uint64_t edge_samples(__m512d columns, const double* rows) {
+  const __mmask8 m0 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[0]), predicate);
+  const __mmask8 m1 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[1]), predicate);
+  const __mmask8 m2 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[2]), predicate);
+  const __mmask8 m3 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[3]), predicate);
+  const __mmask8 m4 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[4]), predicate);
+  const __mmask8 m5 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[5]), predicate);
+  const __mmask8 m6 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[6]), predicate);
+  const __mmask8 m7 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[7]), predicate);
+  const __mmask16 lo = _mm512_kunpackb(m1, m0), mid = _mm512_kunpackb(m3, m2);
+  const __mmask16 hi = _mm512_kunpackb(m5, m4), top = _mm512_kunpackb(m7, m6);
+  const __mmask32 low = _mm512_kunpackw(mid, lo), high = _mm512_kunpackw(top, hi);
+  return _cvtmask64_u64(_mm512_kunpackd(high, low));
 }
 
-/// The same with AVX-512: the eight rows' edge functions in one register, stepped
-/// along the columns with the same additions (the same values, bit for bit; the module
-/// is built with -ffp-contract=off).
-__attribute__((target("avx512f"))) std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y) {
-  constexpr double step = 1.0 / samples_per_side;
-  static_assert(samples_per_side == 8, "one register holds a column of samples");
-  // Lane j: (j + 0.5) · step, exact.
-  const __m512d row_offsets = _mm512_set_pd(7.5 * step, 6.5 * step, 5.5 * step, 4.5 * step, 3.5 * step,
-                                            2.5 * step, 1.5 * step, 0.5 * step);
-  const __m512d zero = _mm512_setzero_pd();
+/// The same with AVX-512 (the same values, bit for bit; the module is built with
+/// -ffp-contract=off).
+__attribute__((target("avx512f,avx512bw"))) std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y) {
+  static_assert(samples_per_side == 8, "one register holds a row of samples");
+  // Lane i: (i + 0.5) · step, exact.
+  const __m512d offsets = _mm512_set_pd(7.5 * sample_step, 6.5 * sample_step, 5.5 * sample_step, 4.5 * sample_step,
+                                        3.5 * sample_step, 2.5 * sample_step, 1.5 * sample_step, 0.5 * sample_step);
+  const __m512d sx = _mm512_add_pd(_mm512_set1_pd(x), offsets);
+  const __m512d sy = _mm512_add_pd(_mm512_set1_pd(y), offsets);
+  alignas(64) double rows[samples_per_side];
   std::uint64_t mask = all_samples;
   for (const Edge& e : p.edges) {
-    const double a = -(e.y1 - e.y0), b = e.x1 - e.x0;
-    const __m512d sy = _mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(y), row_offsets), _mm512_set1_pd(e.y0));
-    __m512d f = _mm512_add_pd(_mm512_set1_pd(a * (x + 0.5 * step - e.x0)),
-                              _mm512_mul_pd(_mm512_set1_pd(b), sy));
-    const __m512d fx = _mm512_set1_pd(a * step), sign = _mm512_set1_pd(e.inside_sign);
-    std::uint64_t columns = 0;  // byte i: column i, bit j: row j
-    for (int i = 0; i < samples_per_side; ++i, f = _mm512_add_pd(f, fx)) {
-      const __m512d g = _mm512_mul_pd(f, sign);
-      __mmask8 in = _mm512_cmp_pd_mask(g, zero, _CMP_GT_OQ);
-      if (e.tie_inside) in = static_cast<__mmask8>(in | _mm512_cmp_pd_mask(g, zero, _CMP_EQ_OQ));
-      columns |= static_cast<std::uint64_t>(in) << (samples_per_side * i);
-    }
-    mask &= transpose_bits(columns);
+    const __m512d columns = _mm512_mul_pd(_mm512_set1_pd(-(e.y1 - e.y0)), _mm512_sub_pd(sx, _mm512_set1_pd(e.x0)));
+    // −(b · (sy − y0)), lane j
+    const __m512d r = _mm512_mul_pd(_mm512_set1_pd(e.x1 - e.x0), _mm512_sub_pd(sy, _mm512_set1_pd(e.y0)));
+    _mm512_store_pd(rows, _mm512_sub_pd(_mm512_setzero_pd(), r));
+    std::uint64_t inside;
+    if (e.inside_sign > 0.0)
+      inside = e.tie_inside ? edge_samples<_CMP_GE_OQ>(columns, rows) : edge_samples<_CMP_GT_OQ>(columns, rows);
+    else
+      inside = e.tie_inside ? edge_samples<_CMP_LE_OQ>(columns, rows) : edge_samples<_CMP_LT_OQ>(columns, rows);
+    mask &= inside;
     if (mask == 0) break;
   }
   return mask;
 }
 
 std::uint64_t sample_mask(const Prepared& p, int x, int y) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
   return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
 }
 
