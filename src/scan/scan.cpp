@@ -699,44 +699,94 @@ inline float exp2_nonpositive(float x) {
   return p * scale;
 }
 
+/// A face's plane in station point coordinates, in float: n · (1, sx, sy) · u = offset
+/// along the ray through tangents (sx, sy).
+struct Plane {
+  float nx, ny, nz, offset;
+};
+
 /// What an element's distance and fogged tone along one span depend on.
 struct SpanFog {
-  float nx, ny, nz, offset;  ///< the face's plane in station point coordinates
+  Plane plane;
   float sx0, dsx, sy;        ///< tangents of the first element's ray; step per element
   float near;
   float tone, gradient;      ///< before fog
   float fog_tone, per_metre; ///< F = 2^(−d · per_metre)
 };
 
-/// Distance of element i of the span: u from the face's plane, times the ray's length.
-inline float span_distance(const SpanFog& s, int i) {
-  const float sx = s.sx0 + s.dsx * static_cast<float>(i);
-  const float u = std::max(s.offset / (s.nx + s.ny * sx + s.nz * s.sy), s.near);
-  return u * std::sqrt(1.0f + sx * sx + s.sy * s.sy);
+/// Distance along the ray (sx, sy) to the plane: u from the plane, at least the near
+/// distance, times the ray's length.
+inline float ray_distance(const Plane& p, float sx, float sy, float near) {
+  const float u = std::max(p.offset / (p.nx + p.ny * sx + p.nz * sy), near);
+  return u * std::sqrt(1.0f + sx * sx + sy * sy);
 }
+
+/// Distance of element i of the span.
+inline float span_distance(const SpanFog& s, int i) {
+  return ray_distance(s.plane, s.sx0 + s.dsx * static_cast<float>(i), s.sy, s.near);
+}
+
+/// Floats in the widest vector the loops below are built for (AVX-512).
+constexpr int vector_floats = 16;
 
 // The clones compute the same values: every operation is an exactly rounded IEEE one
 // and the module is built with -ffp-contract=off (no fused multiply-adds).
+
+/// A whole span: tones with exact fog, distances, the face and full coverage.
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void exact_fog_span(
-    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+    const SpanFog& s, int n, unsigned face_id, float* __restrict tone, float* __restrict depth,
+    unsigned* __restrict face, float* __restrict cover) {
   for (int i = 0; i < n; ++i) {
     const float d = span_distance(s, i);
     const float t = s.tone + s.gradient * static_cast<float>(i);
     tone[i] = s.fog_tone + (t - s.fog_tone) * exp2_nonpositive(-d * s.per_metre);
     depth[i] = d;
+    face[i] = face_id;
+    cover[i] = 1.0f;
   }
 }
 
-/// Fog exact at the span's ends, linear in between.
+/// The same with fog exact at the span's ends (n elements), linear in between, for
+/// `run` elements.
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void linear_fog_span(
-    const SpanFog& s, int n, float* __restrict tone, float* __restrict depth) {
+    const SpanFog& s, int n, int run, unsigned face_id, float* __restrict tone, float* __restrict depth,
+    unsigned* __restrict face, float* __restrict cover) {
   const float f0 = exp2_nonpositive(-span_distance(s, 0) * s.per_metre);
   const float f1 = exp2_nonpositive(-span_distance(s, n - 1) * s.per_metre);
   const float df = (f1 - f0) / static_cast<float>(n - 1);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < run; ++i) {
     const float t = s.tone + s.gradient * static_cast<float>(i);
     tone[i] = s.fog_tone + (t - s.fog_tone) * (f0 + df * static_cast<float>(i));
     depth[i] = span_distance(s, i);
+    face[i] = face_id;
+    cover[i] = 1.0f;
+  }
+}
+
+/// A line's edge fragments, one entry each: what their distances depend on.
+struct Fragments {
+  std::vector<float> nx, ny, nz, offset, sx;
+  std::vector<float> distance, fog;  ///< results: distance and fog factor F
+  void resize(std::size_t n) {
+    for (std::vector<float>* v : {&nx, &ny, &nz, &offset, &sx, &distance, &fog}) v->resize(n);
+  }
+};
+
+/// Distances and fog factors of n fragments on the line through sy, in one pass (the
+/// same operations as for an element of a span).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void fragment_fog(
+    Fragments& f, std::size_t n, float sy, float near, float per_metre) {
+  const float* __restrict nx = f.nx.data();
+  const float* __restrict ny = f.ny.data();
+  const float* __restrict nz = f.nz.data();
+  const float* __restrict offset = f.offset.data();
+  const float* __restrict sx = f.sx.data();
+  float* __restrict distance = f.distance.data();
+  float* __restrict fog = f.fog.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float d = ray_distance(Plane{nx[i], ny[i], nz[i], offset[i]}, sx[i], sy, near);
+    distance[i] = d;
+    fog[i] = exp2_nonpositive(-d * per_metre);
   }
 }
 
@@ -812,9 +862,8 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
                  const Conditions& conditions, FogMode fog) {
   const float inf = std::numeric_limits<float>::infinity();
   const int w = vas.width, h = vas.height;
-  // Every element is written once below (sky where no span is), so the images start
-  // zeroed, which costs less than filling them with the sky.
-  ToneFrame out{ToneImage(w, h), DepthImage(w, h), FaceIdImage(w, h), Image<float>(w, h)};
+  // Every element is written once below (sky where no span is), so the images start unset.
+  ToneFrame out{ToneImage(w, h, unset), DepthImage(w, h, unset), FaceIdImage(w, h, unset), Image<float>(w, h, unset)};
   const bool fogged = std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
   // F = exp(−k·d) = 2^(−d / half_distance).
   const float per_metre = fogged ? static_cast<float>(1.0 / conditions.fog.half_distance) : 0.0f;
@@ -822,6 +871,16 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
   const auto sky = static_cast<float>(conditions.sky_tone);
   const auto near = static_cast<float>(camera.near);
   const float dsx = static_cast<float>(2.0 * camera.tan_half_h / w);
+  // The tangent of each column's rays, and each polygon's plane.
+  std::vector<float> column_sx(static_cast<std::size_t>(w));
+  for (int x = 0; x < w; ++x)
+    column_sx[static_cast<std::size_t>(x)] = static_cast<float>(((x + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
+  std::vector<Plane> planes;
+  planes.reserve(view.polygons.size());
+  for (const ProjectedPolygon& poly : view.polygons)
+    planes.push_back({static_cast<float>(poly.normal.x), static_cast<float>(poly.normal.y),
+                      static_cast<float>(poly.normal.z), static_cast<float>(poly.offset)});
+  Fragments fragments;
 
   for (int y = 0; y < h; ++y) {
     const float sy = static_cast<float>((1.0 - (y + 0.5) * 2.0 / h) * camera.tan_half_v);
@@ -830,29 +889,36 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     unsigned* face_row = out.face.row(y);
     float* cover_row = out.coverage.row(y);
     const std::vector<Span>& spans = vas.lines[static_cast<std::size_t>(y)];
-    auto span_fog = [&](const Span& span) {
-      const ProjectedPolygon& poly = view.polygons[span.polygon];
-      return SpanFog{static_cast<float>(poly.normal.x),
-                     static_cast<float>(poly.normal.y),
-                     static_cast<float>(poly.normal.z),
-                     static_cast<float>(poly.offset),
-                     static_cast<float>(((span.first + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h),
-                     dsx,
-                     sy,
-                     near,
-                     span.tone,
-                     span.gradient,
-                     fog_tone,
-                     per_metre};
-    };
+
+    // The fragments' distances and fog factors first, all at once.
+    std::size_t n_fragments = 0;
+    for (const Span& span : spans) n_fragments += span.fragment;
+    // Whole vectors: the count rounded up, the rest a copy of the first.
+    const std::size_t padded = (n_fragments + vector_floats - 1) / vector_floats * vector_floats;
+    fragments.resize(padded);
+    std::size_t k = 0;
+    for (const Span& span : spans) {
+      if (!span.fragment) continue;
+      const Plane& p = planes[span.polygon];
+      fragments.nx[k] = p.nx, fragments.ny[k] = p.ny, fragments.nz[k] = p.nz, fragments.offset[k] = p.offset;
+      fragments.sx[k++] = column_sx[static_cast<std::size_t>(span.first)];
+    }
+    for (; k < padded; ++k) {
+      fragments.nx[k] = fragments.nx[0], fragments.ny[k] = fragments.ny[0], fragments.nz[k] = fragments.nz[0];
+      fragments.offset[k] = fragments.offset[0], fragments.sx[k] = fragments.sx[0];
+    }
+    fragment_fog(fragments, padded, sy, near, per_metre);
+
     int written = 0;  // elements [0, written) of the line are set
     auto sky_until = [&](int end) {
       if (end <= written) return;
       std::fill(tone_row + written, tone_row + end, sky);
       std::fill(depth_row + written, depth_row + end, inf);
       std::fill(face_row + written, face_row + end, no_face);
-      written = end;  // coverage stays 0
+      std::fill(cover_row + written, cover_row + end, 0.0f);
+      written = end;
     };
+    k = 0;
     for (std::size_t s = 0; s < spans.size();) {
       const Span& span = spans[s];
       sky_until(span.first);
@@ -861,16 +927,14 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         // front to back and with the sky for what they leave uncovered.
         const int x = span.first;
         float tone = 0.0f, weight = 0.0f, best = 0.0f;
-        for (; s < spans.size() && spans[s].fragment && spans[s].first == x; ++s) {
+        for (; s < spans.size() && spans[s].fragment && spans[s].first == x; ++s, ++k) {
           const Span& fragment = spans[s];
-          const float d = span_distance(span_fog(fragment), 0);
-          const float f = exp2_nonpositive(-d * per_metre);
-          tone += fragment.coverage * (fog_tone + (fragment.tone - fog_tone) * f);
+          tone += fragment.coverage * (fog_tone + (fragment.tone - fog_tone) * fragments.fog[k]);
           weight += fragment.coverage;
           if (fragment.coverage > best) {
             best = fragment.coverage;
             face_row[x] = view.polygons[fragment.polygon].face;
-            depth_row[x] = d;
+            depth_row[x] = fragments.distance[k];
           }
         }
         if (weight > 0.0f) {
@@ -878,20 +942,24 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
           tone_row[x] = tone + (1.0f - covered) * sky;
           cover_row[x] = covered;
         } else {
-          tone_row[x] = sky, depth_row[x] = inf, face_row[x] = no_face;
+          tone_row[x] = sky, depth_row[x] = inf, face_row[x] = no_face, cover_row[x] = 0.0f;
         }
         written = std::max(written, x + 1);
         continue;
       }
-      const SpanFog sf = span_fog(span);
-      const int n = span.count;
+      const SpanFog sf{planes[span.polygon], column_sx[static_cast<std::size_t>(span.first)], dsx, sy, near,
+                       span.tone, span.gradient, fog_tone, per_metre};
+      const int n = span.count, x = span.first;
+      // The span's elements, and past them up to a whole number of vectors where the
+      // line has room: those elements belong to later spans (or the sky), which write
+      // them again, so the loops need no scalar remainder.
+      const int run = std::min(w - x, (n + vector_floats - 1) / vector_floats * vector_floats);
+      const unsigned face_id = view.polygons[span.polygon].face;
       if (fog == FogMode::per_span_linear && n > 1)
-        linear_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
+        linear_fog_span(sf, n, run, face_id, tone_row + x, depth_row + x, face_row + x, cover_row + x);
       else
-        exact_fog_span(sf, n, tone_row + span.first, depth_row + span.first);
-      std::fill(face_row + span.first, face_row + span.first + n, view.polygons[span.polygon].face);
-      std::fill(cover_row + span.first, cover_row + span.first + n, 1.0f);
-      written = std::max(written, span.first + n);
+        exact_fog_span(sf, run, face_id, tone_row + x, depth_row + x, face_row + x, cover_row + x);
+      written = std::max(written, x + n);
       ++s;
     }
     sky_until(w);
