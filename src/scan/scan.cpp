@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <immintrin.h>
@@ -31,12 +32,16 @@ struct Edge {
 
 /// A polygon ready for scanning.
 struct Prepared {
-  std::vector<Edge> edges;
+  std::span<const Edge> edges;
   double ymin = 0.0, ymax = 0.0;
   float tmin = 0.0f, tmax = 0.0f;
 };
 
-Prepared prepare(const ProjectedPolygon& poly) {
+/// Prepares a polygon, appending its edges (at most one per corner) to `store`, which
+/// must have room for them without growing: `edges` points into it.
+Prepared prepare(const ProjectedPolygon& poly, std::vector<Edge>& store) {
+  assert(store.capacity() - store.size() >= poly.corners.size());
+  const std::size_t first = store.size();
   Prepared p;
   const auto& c = poly.corners;
   const std::size_t n = c.size();
@@ -61,9 +66,10 @@ Prepared prepare(const ProjectedPolygon& poly) {
     const ScreenVertex& e = forward ? b : a;
     // Traversal direction normalized to positive area; inside is to its left.
     const double dx = (b.x - a.x) * orientation, dy = (b.y - a.y) * orientation;
-    p.edges.push_back({s.x, s.y, e.x, e.y, tone(s), tone(e), forward ? orientation : -orientation,
-                       dy > 0.0 || (dy == 0.0 && dx > 0.0)});
+    store.push_back({s.x, s.y, e.x, e.y, tone(s), tone(e), forward ? orientation : -orientation,
+                     dy > 0.0 || (dy == 0.0 && dx > 0.0)});
   }
+  p.edges = std::span<const Edge>(store.data() + first, store.size() - first);
   return p;
 }
 
@@ -386,8 +392,9 @@ class LineScanner {
         head_(static_cast<std::size_t>(camera.width)),
         tail_(static_cast<std::size_t>(camera.width)) {}
 
+  /// Appends line y's spans to `spans`.
   void scan(int y, std::span<const std::uint32_t> bucket,
-            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& line) {
+            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& spans) {
     std::vector<Span>& out = spans_;
     out.clear();
     if (antialias_) {
@@ -433,11 +440,9 @@ class LineScanner {
       else starts_.cover(x), head_[e] = k;
       tail_[e] = k;
     }
-    line.clear();
-    line.reserve(out.size());
     for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
          x = starts_.next_covered(x + 1, camera_.width))
-      for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k]) line.push_back(out[k]);
+      for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k]) spans.push_back(out[k]);
   }
 
  private:
@@ -671,7 +676,9 @@ class LineScanner {
 std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y, bool portable) {
   ProjectedPolygon poly;
   poly.corners = corners;
-  const Prepared p = prepare(poly);
+  std::vector<Edge> edges;
+  edges.reserve(corners.size());
+  const Prepared p = prepare(poly, edges);
   return portable ? sample_mask_portable(p, x, y) : sample_mask(p, x, y);
 }
 
@@ -797,7 +804,7 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
   VideoAssembler vas;
   vas.width = width;
   vas.height = height;
-  vas.lines.resize(static_cast<std::size_t>(height));
+  vas.line_start.assign(static_cast<std::size_t>(height) + 1, 0);
 
   // A view built by hand (tests) may have no units: then one unit per polygon.
   View with_units;
@@ -816,11 +823,15 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
 
   std::vector<Prepared> prepared;
   prepared.reserve(v->polygons.size());
+  std::size_t corners = 0;
+  for (const ProjectedPolygon& poly : v->polygons) corners += poly.corners.size();
+  std::vector<Edge> edges;
+  edges.reserve(corners);
   // Lines [y0, y1) of each polygon, then the buckets in one array (line by line).
   std::vector<std::pair<int, int>> lines(v->polygons.size());
   std::vector<std::size_t> bucket_start(static_cast<std::size_t>(height) + 1, 0);
   for (std::uint32_t p = 0; p < v->polygons.size(); ++p) {
-    prepared.push_back(prepare(v->polygons[p]));
+    prepared.push_back(prepare(v->polygons[p], edges));
     const Prepared& pp = prepared.back();
     const int y0 = antialias ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
     const int y1 = antialias ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
@@ -836,7 +847,8 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
   for (int y = 0; y < height; ++y) {
     const auto k = static_cast<std::size_t>(y);
     scanner.scan(y, std::span<const std::uint32_t>(buckets.data() + bucket_start[k], bucket_start[k + 1] - bucket_start[k]),
-                 unit_of, vas.lines[k]);
+                 unit_of, vas.spans);
+    vas.line_start[k + 1] = vas.spans.size();
   }
   return vas;
 }
@@ -847,7 +859,7 @@ void point_visibility(const VideoAssembler& vas, const View& view, const Camera&
   depth = DepthImage(vas.width, vas.height, std::numeric_limits<float>::infinity());
   for (int y = 0; y < vas.height; ++y) {
     const double sy = (1.0 - (y + 0.5) * 2.0 / vas.height) * camera.tan_half_v;
-    for (const Span& span : vas.lines[static_cast<std::size_t>(y)]) {
+    for (const Span& span : vas.line(y)) {
       const ProjectedPolygon& poly = view.polygons[span.polygon];
       for (int x = span.first; x < span.first + span.count; ++x) {
         const double sx = ((x + 0.5) * 2.0 / vas.width - 1.0) * camera.tan_half_h;
@@ -888,7 +900,7 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     float* depth_row = out.depth.row(y);
     unsigned* face_row = out.face.row(y);
     float* cover_row = out.coverage.row(y);
-    const std::vector<Span>& spans = vas.lines[static_cast<std::size_t>(y)];
+    const std::span<const Span> spans = vas.line(y);
 
     // The fragments' distances and fog factors first, all at once.
     std::size_t n_fragments = 0;

@@ -32,6 +32,7 @@
 /// or exact at span ends and linear in between. Elements no face covers show the sky
 /// tone, depth infinity and face `no_face`.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/frame_spec.hpp"
@@ -55,7 +56,14 @@ struct Span {
 struct VideoAssembler {
   int width = 0;
   int height = 0;
-  std::vector<std::vector<Span>> lines;  ///< per scan line, spans in ascending element order
+  std::vector<Span> spans;              ///< line by line, each line's in ascending element order
+  std::vector<std::size_t> line_start;  ///< line y's spans: [line_start[y], line_start[y + 1])
+
+  /// Scan line y's spans.
+  [[nodiscard]] std::span<const Span> line(int y) const {
+    const auto k = static_cast<std::size_t>(y);
+    return {spans.data() + line_start[k], line_start[k + 1] - line_start[k]};
+  }
 };
 
 struct ToneFrame {

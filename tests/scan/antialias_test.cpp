@@ -31,7 +31,7 @@ ProjectedPolygon polygon(std::vector<ScreenVertex> corners, std::uint32_t face, 
 std::vector<double> coverage(const VideoAssembler& vas) {
   std::vector<double> c(static_cast<std::size_t>(vas.width * vas.height), 0.0);
   for (int y = 0; y < vas.height; ++y)
-    for (const Span& s : vas.lines[static_cast<std::size_t>(y)])
+    for (const Span& s : vas.line(y))
       for (int x = s.first; x < s.first + s.count; ++x) c[static_cast<std::size_t>(y * vas.width + x)] += s.coverage;
   return c;
 }

@@ -45,7 +45,7 @@ TEST_CASE("polygons sharing an edge cover every pixel exactly once", "[scan][fil
     view.polygons.push_back(screen_polygon({centre, ring[i], ring[(i + 1) % 11]}, 0, 10.0));
     const VideoAssembler vas = assemble(view, test_camera(w, h));
     for (int y = 0; y < h; ++y)
-      for (const Span& s : vas.lines[y])
+      for (const Span& s : vas.line(y))
         for (int x = s.first; x < s.first + s.count; ++x) ++count[y * w + x];
   }
   // Drawn as one convex polygon, the ring gives the union; every pixel of it once.
@@ -54,7 +54,7 @@ TEST_CASE("polygons sharing an edge cover every pixel exactly once", "[scan][fil
   const VideoAssembler all = assemble(whole, test_camera(w, h));
   std::vector<int> inside(w * h, 0);
   for (int y = 0; y < h; ++y)
-    for (const Span& s : all.lines[y])
+    for (const Span& s : all.line(y))
       for (int x = s.first; x < s.first + s.count; ++x) inside[y * w + x] = 1;
   int covered = 0;
   for (int i = 0; i < w * h; ++i) {
@@ -70,7 +70,7 @@ TEST_CASE("the Video Assembler writes front to back and never twice", "[scan]") 
   view.polygons.push_back(screen_polygon({{10, 10}, {30, 10}, {30, 30}, {10, 30}}, 1, 5.0));
   view.polygons.push_back(screen_polygon({{0, 0}, {40, 0}, {40, 40}, {0, 40}}, 2, 50.0));
   const VideoAssembler vas = assemble(view, test_camera(40, 40));
-  const auto& line = vas.lines[20];
+  const auto line = vas.line(20);
   REQUIRE(line.size() == 3);  // far, near, far
   CHECK(line[0].first == 0);
   CHECK(line[0].count == 10);
