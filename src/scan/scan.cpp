@@ -723,14 +723,15 @@ struct SpanFog {
 
 /// Distance along the ray (sx, sy) to the plane: u from the plane, at least the near
 /// distance, times the ray's length.
-inline float ray_distance(const Plane& p, float sx, float sy, float near) {
-  const float u = std::max(p.offset / (p.nx + p.ny * sx + p.nz * sy), near);
+inline float ray_distance(float nx, float ny, float nz, float offset, float sx, float sy, float near) {
+  const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
   return u * std::sqrt(1.0f + sx * sx + sy * sy);
 }
 
 /// Distance of element i of the span.
 inline float span_distance(const SpanFog& s, int i) {
-  return ray_distance(s.plane, s.sx0 + s.dsx * static_cast<float>(i), s.sy, s.near);
+  const Plane& p = s.plane;
+  return ray_distance(p.nx, p.ny, p.nz, p.offset, s.sx0 + s.dsx * static_cast<float>(i), s.sy, s.near);
 }
 
 /// Floats in the widest vector the loops below are built for (AVX-512).
@@ -782,16 +783,11 @@ struct Fragments {
 /// Distances and fog factors of n fragments on the line through sy, in one pass (the
 /// same operations as for an element of a span).
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void fragment_fog(
-    Fragments& f, std::size_t n, float sy, float near, float per_metre) {
-  const float* __restrict nx = f.nx.data();
-  const float* __restrict ny = f.ny.data();
-  const float* __restrict nz = f.nz.data();
-  const float* __restrict offset = f.offset.data();
-  const float* __restrict sx = f.sx.data();
-  float* __restrict distance = f.distance.data();
-  float* __restrict fog = f.fog.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float d = ray_distance(Plane{nx[i], ny[i], nz[i], offset[i]}, sx[i], sy, near);
+    const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
+    const float* __restrict offset, const float* __restrict sx, int n, float sy, float near,
+    float per_metre, float* __restrict distance, float* __restrict fog) {
+  for (int i = 0; i < n; ++i) {
+    const float d = ray_distance(nx[i], ny[i], nz[i], offset[i], sx[i], sy, near);
     distance[i] = d;
     fog[i] = exp2_nonpositive(-d * per_metre);
   }
@@ -919,7 +915,9 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
       fragments.nx[k] = fragments.nx[0], fragments.ny[k] = fragments.ny[0], fragments.nz[k] = fragments.nz[0];
       fragments.offset[k] = fragments.offset[0], fragments.sx[k] = fragments.sx[0];
     }
-    fragment_fog(fragments, padded, sy, near, per_metre);
+    fragment_fog(fragments.nx.data(), fragments.ny.data(), fragments.nz.data(), fragments.offset.data(),
+                 fragments.sx.data(), static_cast<int>(padded), sy, near, per_metre, fragments.distance.data(),
+                 fragments.fog.data());
 
     int written = 0;  // elements [0, written) of the line are set
     auto sky_until = [&](int end) {
