@@ -296,7 +296,14 @@ bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& r
     const int f1 = static_cast<int>(std::clamp(std::floor(inner_r), 0.0, static_cast<double>(width)));
     if (f0 < f1) row.full_first = f0, row.full_last = f1;
   }
-  // Tones from the cross-section through the element centres (or the band's middle).
+  // Tones from the cross-section through the element centres (or the band's middle);
+  // a polygon of one tone has it everywhere.
+  if (p.tmin == p.tmax) {
+    row.tone_x = 0.0;
+    row.tone = p.tmin;
+    row.gradient = 0.0f;
+    return row.first < row.last;
+  }
   double xl, xr;
   float tl = 0, tr = 0;
   const double ym = (y + 0.5 >= p.ymin && y + 0.5 <= p.ymax) ? y + 0.5 : (ya + yb) / 2;
