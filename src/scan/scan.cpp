@@ -395,6 +395,7 @@ class LineScanner {
         mask_(static_cast<std::size_t>(camera.width)),
         weight_(static_cast<std::size_t>(camera.width)),
         pending_(static_cast<std::size_t>(camera.width), none),
+        pending2_(static_cast<std::size_t>(camera.width), none),
         starts_(camera.width),
         head_(static_cast<std::size_t>(camera.width)),
         tail_(static_cast<std::size_t>(camera.width)) {}
@@ -460,9 +461,15 @@ class LineScanner {
     for (Span& span : out) {
       if (!span.fragment) continue;
       const auto k = static_cast<std::size_t>(span.first);
-      if (pending_[k] != none && deferred_.covered(span.first) && weight_[k] < 1.0f) {
-        mask_[k] |= sample_mask(prepared_[pending_[k]], span.first, y);
-        pending_[k] = none;
+      if (weight_[k] < 1.0f) {
+        if (pending_[k] != none && deferred_.covered(span.first)) {
+          mask_[k] |= sample_mask(prepared_[pending_[k]], span.first, y);
+          pending_[k] = none;
+        }
+        if (pending2_[k] != none) {
+          mask_[k] |= sample_mask(prepared_[pending2_[k]], span.first, y);
+          pending2_[k] = none;
+        }
       }
       if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
     }
@@ -519,7 +526,7 @@ class LineScanner {
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
     const auto k = static_cast<std::size_t>(x);
     if (whole_.covered(x)) return;
-    if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none;
+    if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
     else if (weight_[k] >= 1.0f) return;
     const bool whole = area >= 1.0;
     std::uint64_t samples = all_samples;
@@ -533,27 +540,41 @@ class LineScanner {
     } else {
       // A pending polygon on the other side of an edge this one shares holds none of
       // its samples: its mask can wait (close_seams draws it if it is still needed).
+      if (pending2_[k] != none && !opposite_sides(prepared_[pending2_[k]], prepared_[row.polygon])) {
+        mask_[k] |= sample_mask(prepared_[pending2_[k]], x, y);
+        pending2_[k] = none;
+      }
+      bool waits = false;
       if (pending_[k] != none) {
         if (opposite_sides(prepared_[pending_[k]], prepared_[row.polygon])) {
           deferred_.cover(x);
+          waits = mask_[k] == 0 && pending2_[k] == none;
         } else {
           mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
           pending_[k] = none;
         }
       }
-      samples = sample_mask(prepared_[row.polygon], x, y);
-      const int drawn = std::popcount(samples);
-      // The polygon's exact area, reduced by the share of its samples nearer polygons
-      // hold; a sliver between samples keeps its area (capped below by what is left).
-      w = drawn > 0 ? static_cast<float>(area) * static_cast<float>(std::popcount(samples & ~mask_[k])) /
-                          static_cast<float>(drawn)
-                    : static_cast<float>(area);
+      if (waits) {
+        // The second polygon here, across an edge from the first: no drawn sample is
+        // one of its own, so its share is its area, and its mask can wait as well.
+        w = static_cast<float>(area);
+        pending2_[k] = row.polygon;
+        samples = 0;
+      } else {
+        samples = sample_mask(prepared_[row.polygon], x, y);
+        const int drawn = std::popcount(samples);
+        // The polygon's exact area, reduced by the share of its samples nearer polygons
+        // hold; a sliver between samples keeps its area (capped below by what is left).
+        w = drawn > 0 ? static_cast<float>(area) * static_cast<float>(std::popcount(samples & ~mask_[k])) /
+                            static_cast<float>(drawn)
+                      : static_cast<float>(area);
+      }
       w = std::min(w, 1.0f - weight_[k]);
     }
     // Only an element nothing covered before becomes part of a whole span; a share
     // added to earlier fragments stays a fragment, so that they are blended.
     const bool fresh = weight_[k] == 0.0f;
-    if (whole) pending_[k] = none;
+    if (whole) pending_[k] = none, pending2_[k] = none;
     mask_[k] |= samples;
     if (whole) weight_[k] = 1.0f, whole_.cover(x);
     else weight_[k] += w;
@@ -668,6 +689,7 @@ class LineScanner {
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
+  std::vector<std::uint32_t> pending2_; ///< its second, across an edge from the first, mask not yet drawn
   std::vector<Row> rows_;
   std::vector<Span> spans_;            ///< the line's spans in the order written
   CoverageLine starts_;                ///< elements where spans start
