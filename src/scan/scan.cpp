@@ -719,16 +719,17 @@ double element_coverage(const std::vector<ScreenVertex>& corners, int x, int y) 
 namespace {
 
 /// exp2(x) for x <= 0 in float, branch-free so that span loops vectorize: 2^i by the
-/// exponent bits, 2^f on [0, 1) by a degree-6 polynomial (relative error < 2e-7).
+/// exponent bits, 2^f on [0, 1) by a degree-5 polynomial fitted to the relative error
+/// (Remez); measured against exp2 in double over [−100, 0], the relative error is below
+/// 1.9e-7, about 1.5 units in the last place.
 inline float exp2_nonpositive(float x) {
   x = std::max(x, -126.0f);
   // floor without a library call (x <= 0: truncation rounds up, so step down when inexact)
   const int truncated = static_cast<int>(x);
   const int i = truncated - static_cast<int>(x < static_cast<float>(truncated));
   const float f = x - static_cast<float>(i);
-  const float p =
-      1.0f + f * (0.693147182f + f * (0.240226507f + f * (0.0555041086f +
-      f * (0.00961812911f + f * (0.00133335581f + f * 0.000154035304f)))));
+  const float p = 1.0f + f * (0.693151312f + f * (0.24016445f + f * (0.0557999131f +
+                  f * (0.00901703028f + f * 0.00186713008f))));
   const std::int32_t bits = (i + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
