@@ -237,6 +237,60 @@ double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
   return std::min(1.0, std::abs(area) / 2.0);
 }
 
+/// The areas of a line's elements inside the band polygon, without clipping per
+/// element. The polygon's signed area is the sum over its edges of ∫ y dx along each;
+/// restricted to a column x <= px <= x + 1 the sum gives the area inside the column,
+/// since the cuts along the column's sides are vertical and add nothing. So an
+/// element's area is the sum of its edges' trapezoids within the column.
+class BandEdges {
+ public:
+  /// The edges of the band polygon (n corners) of line y.
+  void build(const dvec2* band, std::size_t n, int y) {
+    count_ = 0;
+    if (n < 3) return;
+    const auto base = static_cast<double>(y);  // heights from the line's top, in [0, 1]
+    for (std::size_t i = 0; i < n; ++i) {
+      const dvec2& a = band[i];
+      const dvec2& b = band[i + 1 < n ? i + 1 : 0];
+      if (a.x == b.x) continue;  // vertical: no area
+      Piece& e = pieces_[count_++];
+      const bool rightward = a.x < b.x;
+      const dvec2& l = rightward ? a : b;
+      const dvec2& r = rightward ? b : a;
+      e.x0 = l.x, e.x1 = r.x;
+      e.y0 = l.y - base, e.y1 = r.y - base;
+      e.slope = (e.y1 - e.y0) / (e.x1 - e.x0);
+      e.sign = rightward ? -1.0 : 1.0;
+    }
+  }
+
+  /// The polygon's area inside element x of the line (at most 1).
+  [[nodiscard]] double area(int x) const {
+    const auto c0 = static_cast<double>(x), c1 = static_cast<double>(x + 1);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < count_; ++k) {
+      const Piece& e = pieces_[k];
+      if (e.x1 <= c0 || e.x0 >= c1) continue;
+      const bool cut0 = e.x0 < c0, cut1 = e.x1 > c1;
+      const double t0 = cut0 ? c0 : e.x0, t1 = cut1 ? c1 : e.x1;
+      const double h0 = cut0 ? e.y0 + e.slope * (c0 - e.x0) : e.y0;
+      const double h1 = cut1 ? e.y0 + e.slope * (c1 - e.x0) : e.y1;
+      sum += e.sign * (t1 - t0) * (h0 + h1);
+    }
+    return std::min(1.0, std::abs(sum) / 2.0);
+  }
+
+ private:
+  struct Piece {
+    double x0, x1;  ///< its extent, x0 < x1
+    double y0, y1;  ///< its heights there, from the line's top
+    double slope;
+    double sign;    ///< −1 running rightward, +1 leftward
+  };
+  Piece pieces_[clip_capacity + 1];
+  std::size_t count_ = 0;
+};
+
 /// Whether the two polygons share an edge (the same endpoints) and lie on its two
 /// sides: then no sample is in both masks (the edge's test is the same in both, its
 /// sign and tie rule opposite).
@@ -595,11 +649,10 @@ class LineScanner {
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
     // The polygon clipped to the line once, when the row has elements partly inside.
-    std::size_t band = 0;
     bool clipped = false;
     auto partial = [&](int x) {
-      if (!clipped) band = clip_to_band(view_.polygons[row.polygon].corners, y, clip_), clipped = true;
-      const double area = band_coverage(clip_, band, x);
+      if (!clipped) band_.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y), clipped = true;
+      const double area = band_.area(x);
       if (area > 0.0) add_fragment(row, x, y, area, out);
     };
     const int full_last = std::min(row.last, row.full_last);
@@ -682,6 +735,7 @@ class LineScanner {
   const std::vector<Prepared>& prepared_;
   CoverageLine coverage_;
   ClipBuffer clip_;
+  BandEdges band_;
   CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
   CoverageLine whole_;    ///< AA: elements wholly covered
   CoverageLine deferred_; ///< AA: elements whose pending polygon's mask was put off

@@ -94,6 +94,53 @@ TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[sc
   CHECK(total_error / edge_pixels < 1.0 / 64);
 }
 
+TEST_CASE("a polygon's share of each element is its exact area there, from triangles to thin slivers", "[scan][aa]") {
+  // The renderer sums each element's edge trapezoids within the element's column; the
+  // reference clips the polygon to the element's square (Sutherland–Hodgman) and takes
+  // the shoelace area of what is left.
+  std::uint32_t state = 2024;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (state >> 8) / 16777216.0;
+  };
+  const int w = 40, h = 40;
+  int compared = 0, partial = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // A convex polygon: corners at increasing angles round a centre; every 4th a sliver.
+    const double cx = uniform(8, 32), cy = uniform(8, 32);
+    const bool sliver = trial % 4 == 0;
+    const int n = 3 + trial % 4;
+    std::vector<ScreenVertex> corners;
+    double angle = uniform(0, 2 * pi);
+    for (int i = 0; i < n; ++i, angle += 2 * pi / n * uniform(0.5, 1.5) * (n - 1) / n) {
+      const double rx = uniform(2, 9), ry = sliver ? rx * 0.03 : uniform(2, 9);
+      corners.push_back({cx + rx * std::cos(angle), cy + ry * std::sin(angle), 0.0f});
+    }
+    // Only convex corner rings are used (the turn keeps its sign all the way round).
+    bool convex = true;
+    double turn = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const ScreenVertex &a = corners[i], &b = corners[(i + 1) % n], &c = corners[(i + 2) % n];
+      const double cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+      if (turn * cross < 0.0) convex = false;
+      if (cross != 0.0) turn = cross;
+    }
+    if (!convex) continue;
+    View view;
+    view.polygons.push_back(polygon(corners, 0));
+    const std::vector<double> got = coverage(assemble(view, camera(w, h), true));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double exact = element_coverage(corners, x, y);
+        REQUIRE(got[static_cast<std::size_t>(y * w + x)] == Approx(exact).margin(1e-6));
+        ++compared;
+        partial += exact > 0.0 && exact < 1.0;
+      }
+  }
+  CHECK(compared > 100000);
+  CHECK(partial > 3000);
+}
+
 TEST_CASE("anti-aliased faces sharing edges leave no seam", "[scan][aa][fill]") {
   // A fan of 11 triangles: inside the fan every element is covered exactly once in all.
   const int w = 64, h = 48;
