@@ -329,14 +329,24 @@ bool point_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& 
   return row.first < row.last;
 }
 
+/// A polygon's extent at the bottom of the last line it was scanned on: the top of the next.
+struct Section {
+  double yy = std::numeric_limits<double>::quiet_NaN();
+  double left = 0.0, right = 0.0;
+  bool found = false;
+};
+
 bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& row,
-              const std::vector<ScreenVertex>& corners) {
+              const std::vector<ScreenVertex>& corners, Section& last) {
   const double ya = std::max<double>(y, p.ymin), yb = std::min<double>(y + 1, p.ymax);
   if (!(ya < yb)) return false;
   double la, ra, lb, rb;
   float ta = 0, tb = 0, tc = 0, td = 0;
-  if (!cross_section(p, ya, true, la, ta, ra, tb) || !cross_section(p, yb, true, lb, tc, rb, td))
-    return false;
+  const bool found_a = ya == last.yy ? (la = last.left, ra = last.right, last.found)
+                                     : cross_section(p, ya, true, la, ta, ra, tb);
+  const bool found_b = cross_section(p, yb, true, lb, tc, rb, td);
+  last = {yb, lb, rb, found_b};
+  if (!found_a || !found_b) return false;
   double lo = std::min(la, lb), hi = std::max(ra, rb);
   for (const ScreenVertex& c : corners)
     if (c.y > ya && c.y < yb) lo = std::min(lo, c.x), hi = std::max(hi, c.x);
@@ -443,6 +453,7 @@ class LineScanner {
         antialias_(antialias),
         prepared_(prepared),
         coverage_(camera.width),
+        sections_(prepared.size()),
         touched_(camera.width),
         whole_(camera.width),
         deferred_(camera.width),
@@ -477,7 +488,7 @@ class LineScanner {
         Row row;
         const std::uint32_t p = bucket[k];
         const bool touched = antialias_
-                                 ? band_row(prepared_[p], p, y, camera_.width, row, view_.polygons[p].corners)
+                                 ? band_row(prepared_[p], p, y, camera_.width, row, view_.polygons[p].corners, sections_[p])
                                  : point_row(prepared_[p], p, y, camera_.width, row);
         if (touched) rows_.push_back(row);
       }
@@ -735,6 +746,7 @@ class LineScanner {
   const std::vector<Prepared>& prepared_;
   CoverageLine coverage_;
   ClipBuffer clip_;
+  std::vector<Section> sections_;  ///< AA: per polygon, its extent at the bottom of its last line
   BandEdges band_;
   CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
   CoverageLine whole_;    ///< AA: elements wholly covered
