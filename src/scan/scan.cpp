@@ -790,10 +790,9 @@ namespace {
 /// 1.9e-7, about 1.5 units in the last place.
 inline float exp2_nonpositive(float x) {
   x = std::max(x, -126.0f);
-  // floor without a library call (x <= 0: truncation rounds up, so step down when inexact)
-  const int truncated = static_cast<int>(x);
-  const int i = truncated - static_cast<int>(x < static_cast<float>(truncated));
-  const float f = x - static_cast<float>(i);
+  const float whole = std::floor(x);  // one rounding instruction where the machine has it
+  const int i = static_cast<int>(whole);
+  const float f = x - whole;
   const float p = 1.0f + f * (0.693151312f + f * (0.24016445f + f * (0.0557999131f +
                   f * (0.00901703028f + f * 0.00186713008f))));
   const std::int32_t bits = (i + 127) << 23;
