@@ -934,6 +934,13 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
   std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
   for (std::uint32_t p = 0; p < v->polygons.size(); ++p)  // priority order within each line
     for (int y = lines[p].first; y < lines[p].second; ++y) buckets[fill[static_cast<std::size_t>(y)]++] = p;
+  // Room for the spans, estimated: a row's spans, and anti-aliased, a fragment for each
+  // element its edges pass through (about |dx| + |dy| of each), but not more than one
+  // for every fourth element of the frame (the vector grows past that if it must).
+  double fragments = 0.0;
+  if (antialias)
+    for (const Edge& e : edges) fragments += std::abs(e.x1 - e.x0) + std::abs(e.y1 - e.y0);
+  vas.spans.reserve(buckets.size() + static_cast<std::size_t>(std::min(fragments, width * (height / 4.0))));
   LineScanner scanner(*v, camera, antialias, prepared);
   for (int y = 0; y < height; ++y) {
     const auto k = static_cast<std::size_t>(y);
