@@ -1,6 +1,7 @@
 #include "scan/scan.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
@@ -605,13 +606,13 @@ class LineScanner {
     } else {
       // A pending polygon on the other side of an edge this one shares holds none of
       // its samples: its mask can wait (close_seams draws it if it is still needed).
-      if (pending2_[k] != none && !opposite_sides(prepared_[pending2_[k]], prepared_[row.polygon])) {
+      if (pending2_[k] != none && !across_edge(pending2_[k], row.polygon)) {
         mask_[k] |= sample_mask(prepared_[pending2_[k]], x, y);
         pending2_[k] = none;
       }
       bool waits = false;
       if (pending_[k] != none) {
-        if (opposite_sides(prepared_[pending_[k]], prepared_[row.polygon])) {
+        if (across_edge(pending_[k], row.polygon)) {
           deferred_.cover(x);
           waits = mask_[k] == 0 && pending2_[k] == none;
         } else {
@@ -656,6 +657,14 @@ class LineScanner {
       }
     }
     out.push_back({x, 1, span ? row.tone_at(x) : tone, row.gradient, row.polygon, w, !span});
+  }
+
+  /// opposite_sides of two polygons, remembered: along a shared edge the same two meet
+  /// in element after element.
+  bool across_edge(std::uint32_t a, std::uint32_t b) {
+    PairAnswer& slot = pairs_[(a * 2654435761u ^ b) % pairs_.size()];
+    if (slot.a != a || slot.b != b) slot = {a, b, opposite_sides(prepared_[a], prepared_[b])};
+    return slot.opposite;
   }
 
   void aa_row(const Row& row, int y, std::vector<Span>& out) {
@@ -729,6 +738,12 @@ class LineScanner {
     });
     for (const Entry& e : entries_) aa_element(rows_[e.row], e.x, y, out);
   }
+
+  struct PairAnswer {
+    std::uint32_t a = none, b = none;
+    bool opposite = false;
+  };
+  std::array<PairAnswer, 256> pairs_{};
 
   struct Best {
     int row = -1;
