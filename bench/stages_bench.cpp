@@ -62,6 +62,18 @@ void view_scan(benchmark::State& state, int width, int height, bool antialias) {
   }
 }
 
+/// Frames 2 + 3, anti-aliased at 640×480, on frame `state.range(0)` of the fly-in: how the
+/// time varies along it (the first frames see the whole complex, the last few buildings).
+void BM_view_scan_frame(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
+  const SceneTones tones = scene_tones(f.env, spec.conditions);
+  for (auto _ : state) {
+    const View view = build_view(f.env, tones, spec.camera);
+    benchmark::DoNotOptimize(expand(assemble(view, spec.camera, true), view, spec.camera, spec.conditions));
+  }
+}
+
 void BM_sensor(benchmark::State& state) {
   const Fixture& f = fixture();
   const Camera& c = f.spec.camera;
@@ -79,6 +91,7 @@ BENCHMARK_CAPTURE(view_scan, aa_640, 640, 480, true)->Name("BM_view_scan/missile
 BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)->Name("BM_view_scan/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)->Name("BM_view_scan_point/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)->Name("BM_view_scan_point/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_view_scan_frame)->Name("BM_view_scan_frame/missile-complex/640x480")->Arg(1)->Arg(60)->Arg(180)->Arg(240)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 
 /// The same frame's visibility through Embree, one ray per element centre, packets on
