@@ -594,7 +594,9 @@ class LineScanner {
     if (whole_.covered(x)) return;
     if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
     else if (weight_[k] >= 1.0f) return;
-    const bool whole = area >= 1.0;
+    // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
+    // hair short of it (by 1e-13 of an element), and its last column is still its own.
+    const bool whole = area >= 1.0 - 1e-9;
     std::uint64_t samples = all_samples;
     float w;
     if (whole) {

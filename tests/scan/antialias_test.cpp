@@ -141,6 +141,23 @@ TEST_CASE("a polygon's share of each element is its exact area there, from trian
   CHECK(partial > 3000);
 }
 
+TEST_CASE("a face ending a hair short of the window's edge still covers its last column", "[scan][aa]") {
+  // Clipped to the window, a background face may end 1e-13 of an element short of its
+  // edge. In front of it at the last column, a face covers 96 % of element (639, 10) and
+  // all of its samples (the uncovered strip lies below the last row of samples). The
+  // background must still fill the other 4 %: it covers its last column wholly.
+  const double edge = 640.0 - 1e-13;
+  View view;
+  view.polygons.push_back(polygon({{600, 10.0}, {640, 10.0}, {640, 10.96}, {600, 10.96}}, 0, 200.0f));
+  view.polygons.push_back(polygon({{0, 0}, {edge, 0}, {edge, 20}, {0, 20}}, 1, 50.0f));
+  const VideoAssembler vas = assemble(view, camera(640, 20), true);
+  double front = 0.0, back = 0.0;
+  for (const Span& s : vas.line(10))
+    if (s.first <= 639 && 639 < s.first + s.count) (s.polygon == 0 ? front : back) += s.coverage;
+  CHECK(front == Approx(0.96).margin(1e-6));
+  CHECK(back == Approx(0.04).margin(1e-6));
+}
+
 TEST_CASE("anti-aliased faces sharing edges leave no seam", "[scan][aa][fill]") {
   // A fan of 11 triangles: inside the fan every element is covered exactly once in all.
   const int w = 64, h = 48;
