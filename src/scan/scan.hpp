@@ -14,7 +14,7 @@
 ///   along it exactly once. This is the mode the Embree cross-check compares.
 /// - anti-aliased: elements wholly inside a polygon are spans of coverage 1; elements
 ///   on its edges get fragments (count 1) whose coverage is the exact area of the
-///   polygon inside the element, reduced by what nearer polygons already cover there
+///   polygon inside the element (within 1e-9 of 1: whole), reduced by what nearer polygons already cover there
 ///   as told by 8×8 sub-element sample masks (the A-buffer's rule): two faces sharing
 ///   an edge have complementary masks and areas that sum to 1, so no background
 ///   shows through the seam. An element's coverages never sum to more than 1; the
