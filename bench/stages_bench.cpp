@@ -49,17 +49,23 @@ void BM_view(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(build_view(f.env, tones, f.spec.camera));
 }
 
+/// Frames 2 + 3 of one frame, timed.
+void time_view_scan(benchmark::State& state, const Environment& env, const Camera& camera,
+                    const Conditions& conditions, bool antialias) {
+  const SceneTones tones = scene_tones(env, conditions);
+  for (auto _ : state) {
+    const View view = build_view(env, tones, camera);
+    benchmark::DoNotOptimize(expand(assemble(view, camera, antialias), view, camera, conditions));
+  }
+}
+
 /// Frames 2 + 3 at a resolution (the fly-in's field of view), anti-aliased or point sampled.
 void view_scan(benchmark::State& state, int width, int height, bool antialias) {
   const Fixture& f = fixture();
-  const SceneTones tones = scene_tones(f.env, f.spec.conditions);
   Camera c = f.spec.camera;
   c.width = width;
   c.height = height;
-  for (auto _ : state) {
-    const View view = build_view(f.env, tones, c);
-    benchmark::DoNotOptimize(expand(assemble(view, c, antialias), view, c, f.spec.conditions));
-  }
+  time_view_scan(state, f.env, c, f.spec.conditions, antialias);
 }
 
 /// Frames 2 + 3, anti-aliased at 640×480, on frame `state.range(0)` of the fly-in: how the
@@ -67,11 +73,7 @@ void view_scan(benchmark::State& state, int width, int height, bool antialias) {
 void BM_view_scan_frame(benchmark::State& state) {
   const Fixture& f = fixture();
   const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
-  const SceneTones tones = scene_tones(f.env, spec.conditions);
-  for (auto _ : state) {
-    const View view = build_view(f.env, tones, spec.camera);
-    benchmark::DoNotOptimize(expand(assemble(view, spec.camera, true), view, spec.camera, spec.conditions));
-  }
+  time_view_scan(state, f.env, spec.camera, spec.conditions, true);
 }
 
 void BM_sensor(benchmark::State& state) {

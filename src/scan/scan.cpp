@@ -528,14 +528,8 @@ class LineScanner {
       if (!span.fragment) continue;
       const auto k = static_cast<std::size_t>(span.first);
       if (weight_[k] < 1.0f) {
-        if (pending_[k] != none && deferred_.covered(span.first)) {
-          mask_[k] |= sample_mask(prepared_[pending_[k]], span.first, y);
-          pending_[k] = none;
-        }
-        if (pending2_[k] != none) {
-          mask_[k] |= sample_mask(prepared_[pending2_[k]], span.first, y);
-          pending2_[k] = none;
-        }
+        if (pending_[k] != none && deferred_.covered(span.first)) draw(pending_[k], span.first, y);
+        if (pending2_[k] != none) draw(pending2_[k], span.first, y);
       }
       if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
     }
@@ -608,18 +602,14 @@ class LineScanner {
     } else {
       // A pending polygon on the other side of an edge this one shares holds none of
       // its samples: its mask can wait (close_seams draws it if it is still needed).
-      if (pending2_[k] != none && !across_edge(pending2_[k], row.polygon)) {
-        mask_[k] |= sample_mask(prepared_[pending2_[k]], x, y);
-        pending2_[k] = none;
-      }
+      if (pending2_[k] != none && !across_edge(pending2_[k], row.polygon)) draw(pending2_[k], x, y);
       bool waits = false;
       if (pending_[k] != none) {
         if (across_edge(pending_[k], row.polygon)) {
           deferred_.cover(x);
           waits = mask_[k] == 0 && pending2_[k] == none;
         } else {
-          mask_[k] |= sample_mask(prepared_[pending_[k]], x, y);
-          pending_[k] = none;
+          draw(pending_[k], x, y);
         }
       }
       if (waits) {
@@ -659,6 +649,13 @@ class LineScanner {
       }
     }
     out.push_back({x, 1, span ? row.tone_at(x) : tone, row.gradient, row.polygon, w, !span});
+  }
+
+  /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
+  /// is pending no longer.
+  void draw(std::uint32_t& pending, int x, int y) {
+    mask_[static_cast<std::size_t>(x)] |= sample_mask(prepared_[pending], x, y);
+    pending = none;
   }
 
   /// opposite_sides of two polygons, remembered: along a shared edge the same two meet
