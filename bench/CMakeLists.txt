@@ -4,6 +4,11 @@
 add_executable(aeoss_bench stages_bench.cpp)
 target_link_libraries(aeoss_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options)
 target_compile_definitions(aeoss_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Frames 2 + 3 on the shipped paths' first, middle and last frames, occlusion culling on
+# and off, beside Embree on the same frames.
+add_executable(aeoss_visibility_bench visibility_bench.cpp)
+target_link_libraries(aeoss_visibility_bench PRIVATE aeoss_app benchmark::benchmark TBB::tbb aeoss_options)
+target_compile_definitions(aeoss_visibility_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Embree primary visibility, packets against single rays, the cross-check's overhead.
 add_executable(aeoss_raycast_bench raycast_bench.cpp)
 target_link_libraries(aeoss_raycast_bench PRIVATE aeoss_app benchmark::benchmark TBB::tbb aeoss_options)
@@ -15,6 +20,8 @@ target_compile_definitions(sensor_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOUR
 if(BUILD_TESTING)
   # Smoke runs, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)
+  add_test(NAME bench.visibility_smoke
+           COMMAND aeoss_visibility_bench --benchmark_min_time=0.001 --benchmark_filter=middle)
   add_test(NAME bench.raycast_smoke
            COMMAND aeoss_raycast_bench --benchmark_min_time=0.001 --benchmark_filter=640x480)
 endif()

@@ -35,18 +35,24 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
   out.times.illuminate_ms = since_ms(t);
 
   t = clock::now();
-  // Frame 2: station point coordinates, clipped, projected to pixels, priority order.
-  const View view = build_view(env, *tones, spec.camera, view_options(spec));
+  // Frames 2 and 3 together, in priority order: each step projected (station point
+  // coordinates, clipped, to pixels), then scanned into the Video Assembler, so that
+  // what the nearer steps close is never projected. `view_ms` holds both.
+  const VisibleFrame visible = render_visible(env, *tones, spec.camera, view_options(spec),
+                                              spec.render.antialias, spec.render.occlusion_culling);
+  const View& view = visible.view;
   out.stats = view.stats;
   out.times.view_ms = since_ms(t);
 
   t = clock::now();
-  // Frame 3: spans per scan line (the Video Assembler), then tone, depth and face id.
-  const VideoAssembler vas = assemble(view, spec.camera, spec.render.antialias);
-  out.tones = expand(vas, view, spec.camera, spec.conditions, spec.render.fog);
+  // Tone, depth and face id per element from the spans, with fog.
+  out.tones = expand(visible.vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
   if (visibility && spec.render.antialias) {
-    point_visibility(assemble(view, spec.camera, false), view, spec.camera, out.visible, out.visible_depth);
+    // The cross-check compares point samples: the same frame point sampled.
+    const VisibleFrame points = render_visible(env, *tones, spec.camera, view_options(spec), false,
+                                               spec.render.occlusion_culling);
+    point_visibility(points.vas, points.view, spec.camera, out.visible, out.visible_depth);
   } else {
     out.visible = out.tones.face;
     out.visible_depth = out.tones.depth;

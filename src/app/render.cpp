@@ -142,6 +142,10 @@ RenderSummary run_render(const RenderOptions& o) {
                        {"culled_outside", frame.stats.culled_outside},
                        {"culled_cluster", frame.stats.culled_cluster},
                        {"dropped", frame.stats.dropped},
+                       {"occluded", frame.stats.occluded},
+                       {"units", {{"culled_cluster", frame.stats.culled_cluster_units},
+                                  {"occluded", frame.stats.occluded_units},
+                                  {"dropped", frame.stats.dropped_units}}},
                        {"depth_units", frame.stats.depth_units}};
     record["timings_ms"] = {{"illuminate", frame.times.illuminate_ms},
                             {"view", frame.times.view_ms},

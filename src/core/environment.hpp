@@ -80,6 +80,10 @@ struct PriorityNode {
   std::int32_t front = -1;  ///< child node index, or -1
   std::int32_t back = -1;   ///< child node index, or -1
   std::vector<std::uint32_t> clusters;  ///< leaf only
+  dvec3 bounds_min{0.0};  ///< bounds of every cluster under the node
+  dvec3 bounds_max{0.0};
+  int faces = 0;  ///< faces of every cluster under the node
+  int units = 0;  ///< clusters under the node
   [[nodiscard]] bool is_leaf() const { return front < 0 && back < 0; }
 };
 
@@ -106,6 +110,31 @@ struct HeightField {
   [[nodiscard]] double height_at(double east, double north) const;
 };
 
+/// Where a terrain face lies in its tile's quadtree of grid cells: a square block of
+/// `size` cells from cell (i0, j0), or one of a cell's two triangles (split along its
+/// south-west to north-east diagonal: `lower` is the south-east one).
+struct TerrainBlock {
+  enum class Part : std::uint8_t { square, lower, upper };
+  int i0 = 0;
+  int j0 = 0;
+  int size = 1;
+  Part part = Part::square;
+};
+
+/// Side of a terrain tile, in grid cells (a power of two); tiles start at the grid's
+/// south-west cell.
+constexpr int terrain_tile_cells = 16;
+
+/// A tile of the terrain grid: one object whose faces are the leaves of a quadtree over
+/// the tile's cells, `blocks[k]` for the object's face `first_face + k`. From any
+/// viewpoint, the faces in the quadtree's front-to-back order (at each node, the
+/// quarter the viewpoint is in, or nearest, first; the opposite quarter last) are in
+/// priority order: a face can hide only faces after it.
+struct TerrainTile {
+  std::uint32_t object = 0;
+  std::vector<TerrainBlock> blocks;
+};
+
 struct Environment {
   std::string name;
   Geodetic origin;
@@ -118,6 +147,8 @@ struct Environment {
   /// distance to their centroids.
   std::vector<PriorityNode> priority;
   std::vector<UnseparatedPair> unseparated;
+  /// The terrain grid's tiles (empty without a grid); `terrain` gives their cells' place.
+  std::vector<TerrainTile> tiles;
 };
 
 }  // namespace aeoss

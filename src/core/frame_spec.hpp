@@ -115,6 +115,9 @@ struct RenderSettings {
   /// Order solids by the separating-plane tree; false: by centroid distance alone (the
   /// seed's simplest priority, kept for comparison).
   bool priority_tree = true;
+  /// Skip clusters and tree nodes whose bounds fall on elements already closed; the
+  /// frames are the same either way (false: for comparison and timing).
+  bool occlusion_culling = true;
 };
 
 struct FrameSpec {

@@ -322,6 +322,7 @@ RenderSettings read_render_settings(const TomlTable& t) {
   r.curvature = t.boolean_or("curvature", r.curvature);
   r.resolve_depth = t.boolean_or("resolve_depth", r.resolve_depth);
   r.priority_tree = t.boolean_or("priority_tree", r.priority_tree);
+  r.occlusion_culling = t.boolean_or("occlusion_culling", r.occlusion_culling);
   const std::string fog = t.string_or("fog", "exact");
   if (fog == "exact") r.fog = FogMode::exact;
   else if (fog == "per_span_linear") r.fog = FogMode::per_span_linear;

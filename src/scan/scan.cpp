@@ -444,79 +444,171 @@ bool in_front(const ProjectedPolygon& a, double ua, const ProjectedPolygon& b, d
   return ua < ub;
 }
 
-/// Scans one line; `rows` receives the line's rows of each polygon in `bucket`.
-class LineScanner {
+/// Per-element arrays of a frame scan, kept for the next frame of the same thread.
+struct ScanBuffers {
+  std::vector<std::uint64_t> mask;
+  std::vector<float> weight;
+  std::vector<std::uint32_t> pending, pending2;
+  std::vector<std::vector<Span>> lines;
+};
+
+ScanBuffers& kept_buffers() {
+  thread_local ScanBuffers buffers;
+  return buffers;
+}
+
+/// Frame 3 over a whole frame, one priority unit at a time (each unit's lines in turn),
+/// so that what is closed can be asked between units. Every element's state (weight,
+/// mask, pending polygons; which elements are touched, whole, covered) is kept for the
+/// frame; the result is the same as scanning line after line, since each element sees
+/// the same units in the same order.
+class FrameScanner final : public CoverageQuery {
  public:
-  LineScanner(const View& view, const Camera& camera, bool antialias,
-              const std::vector<Prepared>& prepared)
+  FrameScanner(const View& view, const Camera& camera, bool antialias)
       : view_(view),
         camera_(camera),
         antialias_(antialias),
-        prepared_(prepared),
-        coverage_(camera.width),
-        sections_(prepared.size()),
-        touched_(camera.width),
-        whole_(camera.width),
-        deferred_(camera.width),
-        mask_(static_cast<std::size_t>(camera.width)),
-        weight_(static_cast<std::size_t>(camera.width)),
-        pending_(static_cast<std::size_t>(camera.width), none),
-        pending2_(static_cast<std::size_t>(camera.width), none),
+        coverage_(static_cast<std::size_t>(camera.height), CoverageLine(antialias ? 0 : camera.width)),
+        touched_(static_cast<std::size_t>(camera.height), CoverageLine(antialias ? camera.width : 0)),
+        whole_(touched_),
+        deferred_(touched_),
+        full_(touched_),
         starts_(camera.width),
         head_(static_cast<std::size_t>(camera.width)),
-        tail_(static_cast<std::size_t>(camera.width)) {}
+        tail_(static_cast<std::size_t>(camera.width)) {
+    // The per-element arrays are kept from frame to frame (per thread): an element's
+    // state is set when it is first touched, so they need no clearing.
+    ScanBuffers& kept = kept_buffers();
+    mask_.swap(kept.mask), weight_.swap(kept.weight);
+    pending_.swap(kept.pending), pending2_.swap(kept.pending2), lines_.swap(kept.lines);
+    const std::size_t n = antialias ? elements() : 0;
+    mask_.resize(n), weight_.resize(n), pending_.resize(n, none), pending2_.resize(n, none);
+    lines_.resize(static_cast<std::size_t>(camera.height));
+    for (std::vector<Span>& line : lines_) line.clear();
+  }
+  ~FrameScanner() override {
+    ScanBuffers& kept = kept_buffers();
+    mask_.swap(kept.mask), weight_.swap(kept.weight);
+    pending_.swap(kept.pending), pending2_.swap(kept.pending2), lines_.swap(kept.lines);
+  }
+  FrameScanner(const FrameScanner&) = delete;
+  FrameScanner& operator=(const FrameScanner&) = delete;
 
-  /// Appends line y's spans to `spans`.
-  void scan(int y, std::span<const std::uint32_t> bucket,
-            const std::vector<std::uint32_t>& unit_of, std::vector<Span>& spans) {
-    std::vector<Span>& out = spans_;
-    out.clear();
-    if (antialias_) {
-      // An element's weight, mask and pending polygon are set when it is first touched.
-      touched_.reset();
-      whole_.reset();
-      deferred_.reset();
-    } else {
-      coverage_.reset();
+  /// Prepares the view's polygons not yet seen and scans units [first_unit, end).
+  void scan_units(std::size_t first_unit) {
+    for (std::size_t p = prepared_.size(); p < view_.polygons.size(); ++p) add_polygon(p);
+    for (std::size_t u = first_unit; u < view_.units.size(); ++u) scan_unit(view_.units[u]);
+  }
+
+  /// Elements whose centre a polygon holds (point sampled), or that no later polygon
+  /// can add to (anti-aliased: wholly covered, or with shares summing to 1).
+  [[nodiscard]] bool closed(int x0, int y0, int x1, int y1) const override {
+    const std::vector<CoverageLine>& lines = antialias_ ? full_ : coverage_;
+    for (int y = y0; y < y1; ++y)
+      if (lines[static_cast<std::size_t>(y)].next_free(x0) < x1) return false;
+    return true;
+  }
+
+  /// Closes the seams and puts each line's spans in element order.
+  VideoAssembler finish() {
+    VideoAssembler vas;
+    vas.width = camera_.width;
+    vas.height = camera_.height;
+    vas.line_start.assign(static_cast<std::size_t>(camera_.height) + 1, 0);
+    std::size_t total = 0;
+    for (const std::vector<Span>& line : lines_) total += line.size();
+    vas.spans.reserve(total);
+    for (int y = 0; y < camera_.height; ++y) {
+      std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
+      if (antialias_) close_seams(out, y);
+      // Ascending elements, in the order written where they tie (an element's fragments,
+      // front to back): the spans starting at each element are chained in the order
+      // written, and the elements with spans are visited through a bitset.
+      starts_.reset();
+      next_.resize(out.size());
+      for (std::uint32_t k = 0; k < out.size(); ++k) {
+        const int x = out[k].first;
+        const auto e = static_cast<std::size_t>(x);
+        next_[k] = none;
+        if (starts_.covered(x)) next_[tail_[e]] = k;
+        else starts_.cover(x), head_[e] = k;
+        tail_[e] = k;
+      }
+      for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
+           x = starts_.next_covered(x + 1, camera_.width))
+        for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k])
+          vas.spans.push_back(out[k]);
+      vas.line_start[static_cast<std::size_t>(y) + 1] = vas.spans.size();
+      out.clear();
     }
-    std::size_t i = 0;
-    while (i < bucket.size()) {
-      const std::uint32_t unit = unit_of[bucket[i]];
-      std::size_t j = i;
-      while (j < bucket.size() && unit_of[bucket[j]] == unit) ++j;
+    return vas;
+  }
+
+ private:
+  [[nodiscard]] std::size_t elements() const {
+    return static_cast<std::size_t>(camera_.width) * static_cast<std::size_t>(camera_.height);
+  }
+  [[nodiscard]] std::size_t at(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(camera_.width) + static_cast<std::size_t>(x);
+  }
+
+  /// Prepares polygon p. Its edges go to one store; when the store must grow, every
+  /// prepared polygon's edges are pointed at the new store.
+  void add_polygon(std::size_t p) {
+    const ProjectedPolygon& poly = view_.polygons[p];
+    if (edges_.capacity() - edges_.size() < poly.corners.size()) {
+      std::vector<Edge> grown;
+      grown.reserve(std::max(2 * edges_.capacity(), edges_.size() + poly.corners.size() + 256));
+      grown.insert(grown.end(), edges_.begin(), edges_.end());
+      for (std::size_t q = 0; q < prepared_.size(); ++q)
+        prepared_[q].edges = std::span<const Edge>(grown.data() + edge_first_[q], prepared_[q].edges.size());
+      edges_.swap(grown);
+    }
+    edge_first_.push_back(edges_.size());
+    prepared_.push_back(prepare(poly, edges_));
+    const Prepared& pp = prepared_.back();
+    const int y0 = antialias_ ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
+    const int y1 = antialias_ ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
+    line_range_.emplace_back(std::max(0, y0), std::min(camera_.height, y1));
+    sections_.emplace_back();
+  }
+
+  /// Scans one unit: its polygons bucketed by the lines they touch, in priority order.
+  void scan_unit(const PriorityUnit& unit) {
+    int ylo = camera_.height, yhi = 0;
+    for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+      ylo = std::min(ylo, line_range_[p].first), yhi = std::max(yhi, line_range_[p].second);
+    if (ylo >= yhi) return;
+    bucket_start_.assign(static_cast<std::size_t>(yhi - ylo) + 1, 0);
+    for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+      for (int y = line_range_[p].first; y < line_range_[p].second; ++y)
+        ++bucket_start_[static_cast<std::size_t>(y - ylo) + 1];
+    for (std::size_t k = 1; k < bucket_start_.size(); ++k) bucket_start_[k] += bucket_start_[k - 1];
+    buckets_.resize(bucket_start_.back());
+    fill_.assign(bucket_start_.begin(), bucket_start_.end() - 1);
+    for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+      for (int y = line_range_[p].first; y < line_range_[p].second; ++y)
+        buckets_[fill_[static_cast<std::size_t>(y - ylo)]++] = p;
+    for (int y = ylo; y < yhi; ++y) {
+      const auto b = static_cast<std::size_t>(y - ylo);
       rows_.clear();
-      for (std::size_t k = i; k < j; ++k) {
+      for (std::size_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
         Row row;
-        const std::uint32_t p = bucket[k];
+        const std::uint32_t p = buckets_[k];
         const bool touched = antialias_
                                  ? band_row(prepared_[p], p, y, camera_.width, row, view_.polygons[p].corners, sections_[p])
                                  : point_row(prepared_[p], p, y, camera_.width, row);
         if (touched) rows_.push_back(row);
       }
-      const bool by_depth = view_.units[unit].by_depth && rows_.size() > 1;
+      if (rows_.empty()) continue;
+      // A unit resolved by depth is so on every line, whatever rows it has there: the
+      // spans do not depend on which of its polygons were culled.
+      std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
       if (antialias_)
-        by_depth ? aa_by_depth(y, out) : aa_in_order(y, out);
+        unit.by_depth ? aa_by_depth(y, out) : aa_in_order(y, out);
       else
-        by_depth ? point_by_depth(y, out) : point_in_order(out);
-      i = j;
+        unit.by_depth ? point_by_depth(y, out) : point_in_order(y, out);
     }
-    if (antialias_) close_seams(out, y);
-    // Ascending elements, in the order written where they tie (an element's fragments,
-    // front to back): the spans starting at each element are chained in the order
-    // written, and the elements with spans are visited through a bitset.
-    starts_.reset();
-    next_.resize(out.size());
-    for (std::uint32_t k = 0; k < out.size(); ++k) {
-      const int x = out[k].first;
-      const auto e = static_cast<std::size_t>(x);
-      next_[k] = none;
-      if (starts_.covered(x)) next_[tail_[e]] = k;
-      else starts_.cover(x), head_[e] = k;
-      tail_[e] = k;
-    }
-    for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
-         x = starts_.next_covered(x + 1, camera_.width))
-      for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k]) spans.push_back(out[k]);
   }
 
  private:
@@ -526,22 +618,22 @@ class LineScanner {
   void close_seams(std::vector<Span>& out, int y) {
     for (Span& span : out) {
       if (!span.fragment) continue;
-      const auto k = static_cast<std::size_t>(span.first);
+      const std::size_t k = at(span.first, y);
       if (weight_[k] < 1.0f) {
-        if (pending_[k] != none && deferred_.covered(span.first)) draw(pending_[k], span.first, y);
+        if (pending_[k] != none && deferred_[y].covered(span.first)) draw(pending_[k], span.first, y);
         if (pending2_[k] != none) draw(pending2_[k], span.first, y);
       }
       if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
     }
   }
 
-  void point_in_order(std::vector<Span>& out) {
+  void point_in_order(int y, std::vector<Span>& out) {
     for (const Row& row : rows_) {
-      for (int x = coverage_.next_free(row.first); x < row.last;) {
-        const int end = coverage_.next_covered(x, row.last);
-        coverage_.cover(x, end);
+      for (int x = coverage_[y].next_free(row.first); x < row.last;) {
+        const int end = coverage_[y].next_covered(x, row.last);
+        coverage_[y].cover(x, end);
         out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f});
-        x = coverage_.next_free(end);
+        x = coverage_[y].next_free(end);
       }
     }
   }
@@ -554,7 +646,7 @@ class LineScanner {
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const ProjectedPolygon& poly = view_.polygons[row.polygon];
-      for (int x = coverage_.next_free(row.first); x < row.last; x = coverage_.next_free(x + 1)) {
+      for (int x = coverage_[y].next_free(row.first); x < row.last; x = coverage_[y].next_free(x + 1)) {
         Best& b = best_[static_cast<std::size_t>(x - lo)];
         if (count_[static_cast<std::size_t>(x - lo)] == 1) {  // no other polygon of the unit here
           b = {static_cast<int>(r), 0.0};
@@ -574,7 +666,7 @@ class LineScanner {
       }
       const int start = x;
       while (x < hi && best_[static_cast<std::size_t>(x - lo)].row == r) ++x;
-      coverage_.cover(start, x);
+      coverage_[y].cover(start, x);
       const Row& row = rows_[static_cast<std::size_t>(r)];
       out.push_back({start, x - start, row.tone_at(start), row.gradient, row.polygon, 1.0f});
     }
@@ -584,9 +676,9 @@ class LineScanner {
   /// Sample masks are needed only where two polygons share an element partly, so they
   /// are computed then: the first partial polygon of an element is kept pending.
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
-    const auto k = static_cast<std::size_t>(x);
-    if (whole_.covered(x)) return;
-    if (!touched_.covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
+    const std::size_t k = at(x, y);
+    if (whole_[y].covered(x)) return;
+    if (!touched_[y].covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
     else if (weight_[k] >= 1.0f) return;
     // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
     // hair short of it (by 1e-13 of an element), and its last column is still its own.
@@ -606,7 +698,7 @@ class LineScanner {
       bool waits = false;
       if (pending_[k] != none) {
         if (across_edge(pending_[k], row.polygon)) {
-          deferred_.cover(x);
+          deferred_[y].cover(x);
           waits = mask_[k] == 0 && pending2_[k] == none;
         } else {
           draw(pending_[k], x, y);
@@ -634,9 +726,10 @@ class LineScanner {
     const bool fresh = weight_[k] == 0.0f;
     if (whole) pending_[k] = none, pending2_[k] = none;
     mask_[k] |= samples;
-    if (whole) weight_[k] = 1.0f, whole_.cover(x);
+    if (whole) weight_[k] = 1.0f, whole_[y].cover(x);
     else weight_[k] += w;
-    if (weight_[k] > 0.0f) touched_.cover(x);  // (a share rounding to 0 leaves it untouched)
+    if (weight_[k] >= 1.0f) full_[y].cover(x);
+    if (weight_[k] > 0.0f) touched_[y].cover(x);  // (a share rounding to 0 leaves it untouched)
     if (w <= 0.0f) return;
     const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
     const bool span = fresh && whole;
@@ -654,7 +747,7 @@ class LineScanner {
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
   /// is pending no longer.
   void draw(std::uint32_t& pending, int x, int y) {
-    mask_[static_cast<std::size_t>(x)] |= sample_mask(prepared_[pending], x, y);
+    mask_[at(x, y)] |= sample_mask(prepared_[pending], x, y);
     pending = none;
   }
 
@@ -681,14 +774,15 @@ class LineScanner {
     while (x < full_last) {
       // Elements wholly inside: runs not yet touched become one span; elements other
       // polygons cover wholly are skipped; the rest get a whole fragment.
-      const int untouched = touched_.next_free(x);
-      for (x = whole_.next_free(x); x < std::min(untouched, full_last); x = whole_.next_free(x + 1))
+      const int untouched = touched_[y].next_free(x);
+      for (x = whole_[y].next_free(x); x < std::min(untouched, full_last); x = whole_[y].next_free(x + 1))
         add_fragment(row, x, y, 1.0, out);
       x = untouched;
       if (x >= full_last) break;
-      const int end = touched_.next_covered(x, full_last);
-      touched_.cover(x, end);
-      whole_.cover(x, end);
+      const int end = touched_[y].next_covered(x, full_last);
+      touched_[y].cover(x, end);
+      whole_[y].cover(x, end);
+      full_[y].cover(x, end);
       out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f, false});
       x = end;
     }
@@ -710,13 +804,20 @@ class LineScanner {
     for (std::size_t i = 1; i < count_.size(); ++i) count_[i] += count_[i - 1];
   }
 
-  void aa_element(const Row& row, int x, int y, std::vector<Span>& out) {
+  /// Row r's share of element x: whole inside its full range, else its area from the
+  /// edges of its polygon clipped to the line (the same sums as `aa_row`'s).
+  void aa_element(std::size_t r, int x, int y, std::vector<Span>& out) {
+    const Row& row = rows_[r];
     if (x >= row.full_first && x < row.full_last) {
       add_fragment(row, x, y, 1.0, out);
-    } else {
-      const double area = element_coverage(view_.polygons[row.polygon].corners, x, y);
-      if (area > 0.0) add_fragment(row, x, y, area, out);
+      return;
     }
+    if (!band_built_[r]) {
+      band_built_[r] = 1;
+      row_bands_[r].build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y);
+    }
+    const double area = row_bands_[r].area(x);
+    if (area > 0.0) add_fragment(row, x, y, area, out);
   }
 
   void aa_by_depth(int y, std::vector<Span>& out) {
@@ -724,10 +825,12 @@ class LineScanner {
     for (const Row& r : rows_) lo = std::min(lo, r.first), hi = std::max(hi, r.last);
     count_rows(lo, hi);
     entries_.clear();
+    if (row_bands_.size() < rows_.size()) row_bands_.resize(rows_.size());
+    band_built_.assign(rows_.size(), 0);
     for (std::size_t r = 0; r < rows_.size(); ++r)
       for (int x = rows_[r].first; x < rows_[r].last; ++x) {
         if (count_[static_cast<std::size_t>(x - lo)] == 1)
-          aa_element(rows_[r], x, y, out);
+          aa_element(r, x, y, out);
         else
           entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
       }
@@ -735,7 +838,7 @@ class LineScanner {
       if (a.x != b.x) return a.x < b.x;
       return in_front(view_.polygons[rows_[a.row].polygon], a.u, view_.polygons[rows_[b.row].polygon], b.u);
     });
-    for (const Entry& e : entries_) aa_element(rows_[e.row], e.x, y, out);
+    for (const Entry& e : entries_) aa_element(e.row, e.x, y, out);
   }
 
   struct PairAnswer {
@@ -757,24 +860,32 @@ class LineScanner {
   const View& view_;
   const Camera& camera_;
   bool antialias_;
-  const std::vector<Prepared>& prepared_;
-  CoverageLine coverage_;
+  std::vector<Prepared> prepared_;
+  std::vector<Edge> edges_;                    ///< every prepared polygon's edges
+  std::vector<std::size_t> edge_first_;        ///< per polygon: its first edge in edges_
+  std::vector<std::pair<int, int>> line_range_;  ///< per polygon: lines [first, second)
+  std::vector<std::size_t> bucket_start_, fill_;
+  std::vector<std::uint32_t> buckets_;
+  std::vector<CoverageLine> coverage_;  ///< point: per line, elements assigned
   ClipBuffer clip_;
   std::vector<Section> sections_;  ///< AA: per polygon, its extent at the bottom of its last line
   BandEdges band_;
-  CoverageLine touched_;  ///< AA: elements with a share on this line (weight, mask valid)
-  CoverageLine whole_;    ///< AA: elements wholly covered
-  CoverageLine deferred_; ///< AA: elements whose pending polygon's mask was put off
-  std::vector<std::uint64_t> mask_;
+  std::vector<BandEdges> row_bands_;  ///< AA by depth: per row of the line, its clipped edges
+  std::vector<char> band_built_;
+  std::vector<CoverageLine> touched_;  ///< AA: per line, elements with a share (weight, mask valid)
+  std::vector<CoverageLine> whole_;    ///< AA: elements wholly covered
+  std::vector<CoverageLine> deferred_; ///< AA: elements whose pending polygon's mask was put off
+  std::vector<CoverageLine> full_;     ///< AA: elements no later polygon adds to (weight 1)
+  std::vector<std::uint64_t> mask_;   ///< per element (y · width + x)
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
   std::vector<std::uint32_t> pending2_; ///< its second, across an edge from the first, mask not yet drawn
   std::vector<Row> rows_;
-  std::vector<Span> spans_;            ///< the line's spans in the order written
+  std::vector<std::vector<Span>> lines_;  ///< per line, its spans in the order written
   CoverageLine starts_;                ///< elements where spans start
-  std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span in spans_
-  std::vector<std::uint32_t> next_;    ///< per span in spans_: the next starting at its element
+  std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span on the line
+  std::vector<std::uint32_t> next_;    ///< per span of the line: the next starting at its element
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
@@ -905,64 +1016,31 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void fragmen
 }  // namespace
 
 VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) {
-  const int width = camera.width, height = camera.height;
-  VideoAssembler vas;
-  vas.width = width;
-  vas.height = height;
-  vas.line_start.assign(static_cast<std::size_t>(height) + 1, 0);
-
   // A view built by hand (tests) may have no units: then one unit per polygon.
-  View with_units;
-  const View* v = &view;
   if (view.units.empty() && !view.polygons.empty()) {
+    View with_units;
     with_units.polygons = view.polygons;
     for (std::uint32_t p = 0; p < view.polygons.size(); ++p) with_units.units.push_back({p, 1, false});
-    v = &with_units;
+    return assemble(with_units, camera, antialias);
   }
-  // Which unit each polygon belongs to; each polygon bucketed by the lines it touches,
-  // in priority order.
-  std::vector<std::uint32_t> unit_of(v->polygons.size(), 0);
-  for (std::uint32_t u = 0; u < v->units.size(); ++u)
-    for (std::uint32_t p = v->units[u].first; p < v->units[u].first + v->units[u].count; ++p)
-      unit_of[p] = u;
+  FrameScanner scanner(view, camera, antialias);
+  scanner.scan_units(0);
+  return scanner.finish();
+}
 
-  std::vector<Prepared> prepared;
-  prepared.reserve(v->polygons.size());
-  std::size_t corners = 0;
-  for (const ProjectedPolygon& poly : v->polygons) corners += poly.corners.size();
-  std::vector<Edge> edges;
-  edges.reserve(corners);
-  // Lines [y0, y1) of each polygon, then the buckets in one array (line by line).
-  std::vector<std::pair<int, int>> lines(v->polygons.size());
-  std::vector<std::size_t> bucket_start(static_cast<std::size_t>(height) + 1, 0);
-  for (std::uint32_t p = 0; p < v->polygons.size(); ++p) {
-    prepared.push_back(prepare(v->polygons[p], edges));
-    const Prepared& pp = prepared.back();
-    const int y0 = antialias ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
-    const int y1 = antialias ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
-    lines[p] = {std::max(0, y0), std::min(height, y1)};
-    for (int y = lines[p].first; y < lines[p].second; ++y) ++bucket_start[static_cast<std::size_t>(y) + 1];
+VisibleFrame render_visible(const Environment& env, const SceneTones& tones, const Camera& camera,
+                            const ViewOptions& options, bool antialias, bool occlusion) {
+  VisibleFrame out;
+  out.view.stats.faces = static_cast<int>(env.faces.size());
+  FrameScanner scanner(out.view, camera, antialias);
+  ViewBuilder builder(env, tones, camera, options);
+  std::size_t scanned = 0;
+  while (builder.next(out.view, occlusion ? &scanner : nullptr)) {
+    scanner.scan_units(scanned);
+    scanned = out.view.units.size();
   }
-  for (std::size_t y = 1; y < bucket_start.size(); ++y) bucket_start[y] += bucket_start[y - 1];
-  std::vector<std::uint32_t> buckets(bucket_start.back());
-  std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
-  for (std::uint32_t p = 0; p < v->polygons.size(); ++p)  // priority order within each line
-    for (int y = lines[p].first; y < lines[p].second; ++y) buckets[fill[static_cast<std::size_t>(y)]++] = p;
-  // Room for the spans, estimated: a row's spans, and anti-aliased, a fragment for each
-  // element its edges pass through (about |dx| + |dy| of each), but not more than one
-  // for every fourth element of the frame (the vector grows past that if it must).
-  double fragments = 0.0;
-  if (antialias)
-    for (const Edge& e : edges) fragments += std::abs(e.x1 - e.x0) + std::abs(e.y1 - e.y0);
-  vas.spans.reserve(buckets.size() + static_cast<std::size_t>(std::min(fragments, width * (height / 4.0))));
-  LineScanner scanner(*v, camera, antialias, prepared);
-  for (int y = 0; y < height; ++y) {
-    const auto k = static_cast<std::size_t>(y);
-    scanner.scan(y, std::span<const std::uint32_t>(buckets.data() + bucket_start[k], bucket_start[k + 1] - bucket_start[k]),
-                 unit_of, vas.spans);
-    vas.line_start[k + 1] = vas.spans.size();
-  }
-  return vas;
+  out.vas = scanner.finish();
+  return out;
 }
 
 void point_visibility(const VideoAssembler& vas, const View& view, const Camera& camera,

@@ -74,6 +74,19 @@ struct ToneFrame {
 };
 
 VideoAssembler assemble(const View& view, const Camera& camera, bool antialias = false);
+
+/// Frames 2 and 3 together, lazily: each step of the priority order (`ViewBuilder`) is
+/// scanned before the next is projected, and with `occlusion` a cluster or tree node
+/// whose bounds project onto closed elements only is never projected. Closed: point
+/// sampled, an element a polygon already holds; anti-aliased, an element wholly covered
+/// or whose shares sum to 1, so that no later polygon adds to it. Culling so changes no
+/// element: the result equals `assemble(build_view(...))` bit for bit (tested).
+struct VisibleFrame {
+  View view;  ///< the polygons drawn, in priority order, and their units
+  VideoAssembler vas;
+};
+VisibleFrame render_visible(const Environment& env, const SceneTones& tones, const Camera& camera,
+                            const ViewOptions& options, bool antialias, bool occlusion = true);
 ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& camera,
                  const Conditions& conditions, FogMode fog = FogMode::exact);
 

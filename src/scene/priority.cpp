@@ -127,6 +127,17 @@ struct Builder {
   int build(std::vector<std::uint32_t> set) {
     const int id = static_cast<int>(nodes.size());
     nodes.emplace_back();
+    {
+      PriorityNode& node = nodes.back();
+      node.bounds_min = dvec3(std::numeric_limits<double>::infinity());
+      node.bounds_max = -node.bounds_min;
+      node.units = static_cast<int>(set.size());
+      for (std::uint32_t c : set) {
+        for (std::uint32_t o : env.clusters[c].objects) node.faces += static_cast<int>(env.objects[o].face_count);
+        node.bounds_min = glm::min(node.bounds_min, env.clusters[c].bounds_min);
+        node.bounds_max = glm::max(node.bounds_max, env.clusters[c].bounds_max);
+      }
+    }
     if (set.size() > 1) {
       dvec3 n(0.0);
       double d = 0.0;
@@ -215,7 +226,7 @@ void build_priority(Environment& env) {
   env.clusters.clear();
   env.priority.clear();
   env.unseparated.clear();
-  std::vector<std::uint32_t> solids;
+  std::vector<std::uint32_t> all;
   for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
     Object& obj = env.objects[o];
     obj.cluster = static_cast<std::uint32_t>(env.clusters.size());
@@ -226,12 +237,12 @@ void build_priority(Environment& env) {
     c.centroid = obj.centroid;
     c.bounds_min = obj.bounds_min;
     c.bounds_max = obj.bounds_max;
-    if (obj.layer == Layer::solid) solids.push_back(obj.cluster);
+    if (obj.layer == Layer::solid) all.push_back(obj.cluster);
     env.clusters.push_back(std::move(c));
   }
-  if (solids.empty()) return;
+  if (all.empty()) return;
   Builder b(env);
-  b.build(std::move(solids));
+  b.build(std::move(all));
   env.priority = std::move(b.nodes);
   env.unseparated = std::move(b.unseparated);
 }

@@ -113,9 +113,26 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   }
   terrain.finish();
   report.has_grid = true;
+  // One object per grid tile, its faces in the order of their blocks; the surround's
+  // faces one object each.
+  std::stable_sort(faces.begin(), faces.end(), [](const TerrainFace& a, const TerrainFace& b) {
+    return static_cast<unsigned>(a.tile) < static_cast<unsigned>(b.tile);
+  });
   SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
-  for (const TerrainFace& face : faces) out.add_face(face.corners, face.tones);
-  out.finish();
+  std::vector<TerrainTile> tiles;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const TerrainFace& face = faces[k];
+    const bool new_part = k > 0 && (face.tile != faces[k - 1].tile || face.tile < 0);
+    if (new_part) out.begin_part();
+    if (face.tile >= 0) {
+      if (tiles.empty() || new_part || k == 0) tiles.emplace_back();
+      tiles.back().blocks.push_back(face.block);
+    }
+    out.add_face(face.corners, face.tones);
+  }
+  const std::vector<std::uint32_t> parts = out.finish();
+  for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t].object = parts[t];
+  env.tiles = std::move(tiles);
   (void)id;
   env.terrain = std::move(grid.field);
 }

@@ -295,35 +295,47 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
         stats.largest_shift = std::max(stats.largest_shift, std::abs(z[vid(i, j)] - h(i, j)));
       }
 
-  // Rectangles within each region (greedy: east first, then north).
+  // Square blocks within each tile, quadtree-aligned: a block whose cells all belong to
+  // one region is one face; any other block is cut into its four quarters, down to single
+  // cells, which outside any region are two triangles. So no face crosses a tile's edge,
+  // and the faces of a tile are the leaves of a quadtree (their front-to-back order).
   struct Rect {
-    int i0, j0, i1, j1;  // vertex index bounds
+    int i0, j0, size;  // first cell and side, in cells
   };
   std::vector<Rect> rects;
-  std::vector<char> taken(cells, 0);
+  std::vector<Rect> cells_unmerged;
   std::vector<char> used(f.heights.size(), 0);
-  for (int j = 0; j < cr; ++j)
-    for (int i = 0; i < cc; ++i) {
-      const int r = region[cid(i, j)];
-      if (r < 0) {
+  auto one_region = [&](int i0, int j0, int size) {
+    if (i0 + size > cc || j0 + size > cr) return -1;
+    const int r = region[cid(i0, j0)];
+    if (r < 0) return -1;
+    for (int y = j0; y < j0 + size; ++y)
+      for (int x = i0; x < i0 + size; ++x)
+        if (region[cid(x, y)] != r) return -1;
+    return r;
+  };
+  auto cover = [&](auto&& self, int i0, int j0, int size) -> void {
+    if (i0 >= cc || j0 >= cr) return;
+    if (size == 1 || one_region(i0, j0, size) >= 0) {
+      if (region[cid(i0, j0)] >= 0) {
+        rects.push_back({i0, j0, size});
+        used[vid(i0, j0)] = used[vid(i0 + size, j0)] = 1;
+        used[vid(i0 + size, j0 + size)] = used[vid(i0, j0 + size)] = 1;
+      } else {
+        cells_unmerged.push_back({i0, j0, 1});
         for (int dj = 0; dj <= 1; ++dj)
-          for (int di = 0; di <= 1; ++di) used[vid(i + di, j + dj)] = 1;
-        continue;
+          for (int di = 0; di <= 1; ++di) used[vid(i0 + di, j0 + dj)] = 1;
       }
-      if (taken[cid(i, j)]) continue;
-      int i1 = i + 1;
-      while (i1 < cc && region[cid(i1, j)] == r && !taken[cid(i1, j)]) ++i1;
-      int j1 = j + 1;
-      for (bool grow = true; grow && j1 < cr;) {
-        for (int x = i; x < i1; ++x)
-          if (region[cid(x, j1)] != r || taken[cid(x, j1)]) grow = false;
-        if (grow) ++j1;
-      }
-      for (int y = j; y < j1; ++y)
-        for (int x = i; x < i1; ++x) taken[cid(x, y)] = 1;
-      rects.push_back({i, j, i1, j1});
-      used[vid(i, j)] = used[vid(i1, j)] = used[vid(i1, j1)] = used[vid(i, j1)] = 1;
+      return;
     }
+    const int half = size / 2;
+    self(self, i0, j0, half);
+    self(self, i0 + half, j0, half);
+    self(self, i0, j0 + half, half);
+    self(self, i0 + half, j0 + half, half);
+  };
+  for (int j = 0; j < cr; j += terrain_tile_cells)
+    for (int i = 0; i < cc; i += terrain_tile_cells) cover(cover, i, j, terrain_tile_cells);
 
   auto point = [&](int i, int j) {
     return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]);
@@ -344,32 +356,39 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
     for (const dvec3& p : c) sum += p.z;
     return sum / static_cast<double>(c.size());
   };
+  auto tile_of = [&](int i, int j) {
+    const int tiles_east = (cc + terrain_tile_cells - 1) / terrain_tile_cells;
+    return (j / terrain_tile_cells) * tiles_east + i / terrain_tile_cells;
+  };
   std::vector<TerrainFace> faces;
   for (const Rect& q : rects) {
+    const int i1 = q.i0 + q.size, j1 = q.j0 + q.size;
     std::vector<dvec3> c;
-    for (int i = q.i0; i < q.i1; ++i)
+    for (int i = q.i0; i < i1; ++i)
       if (used[vid(i, q.j0)]) c.push_back(point(i, q.j0));
-    for (int j = q.j0; j < q.j1; ++j)
-      if (used[vid(q.i1, j)]) c.push_back(point(q.i1, j));
-    for (int i = q.i1; i > q.i0; --i)
-      if (used[vid(i, q.j1)]) c.push_back(point(i, q.j1));
-    for (int j = q.j1; j > q.j0; --j)
+    for (int j = q.j0; j < j1; ++j)
+      if (used[vid(i1, j)]) c.push_back(point(i1, j));
+    for (int i = i1; i > q.i0; --i)
+      if (used[vid(i, j1)]) c.push_back(point(i, j1));
+    for (int j = j1; j > q.j0; --j)
       if (used[vid(q.i0, j)]) c.push_back(point(q.i0, j));
-    // The rectangle's own corners are the first of each side's run, so corners 0, 1, 2 of
-    // `c` are never collinear when taken as SW, (first used east of it), ... : use SW, SE, NE.
-    std::vector<dvec3> tri{point(q.i0, q.j0), point(q.i1, q.j0), point(q.i1, q.j1)};
+    // The block's own corners are the first of each side's run: SW, SE, NE are never
+    // collinear.
+    std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
     const double height = mean_height(c);
-    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri, height)});
+    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri, height), tile_of(q.i0, q.j0),
+                     {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
-  for (int j = 0; j < cr; ++j)
-    for (int i = 0; i < cc; ++i) {
-      if (region[cid(i, j)] >= 0) continue;
-      const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
-                  nw = point(i, j + 1);
-      const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
-      faces.push_back({lower, tones_for(cls(i, j), lower, mean_height(lower))});
-      faces.push_back({upper, tones_for(cls(i, j), upper, mean_height(upper))});
-    }
+  for (const Rect& q : cells_unmerged) {
+    const int i = q.i0, j = q.j0;
+    const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
+                nw = point(i, j + 1);
+    const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
+    faces.push_back({lower, tones_for(cls(i, j), lower, mean_height(lower)), tile_of(i, j),
+                     {i, j, 1, TerrainBlock::Part::lower}});
+    faces.push_back({upper, tones_for(cls(i, j), upper, mean_height(upper)), tile_of(i, j),
+                     {i, j, 1, TerrainBlock::Part::upper}});
+  }
   stats.cells = static_cast<int>(cells);
   stats.unmerged_faces = static_cast<int>(2 * cells);
   stats.faces = static_cast<int>(faces.size());
@@ -442,14 +461,14 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
       if (out.empty() || p.x != out.back().x || p.y != out.back().y) out.push_back(p);
     while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y)
       out.pop_back();
-    if (out.size() >= 3) faces.push_back({out, tones});
+    if (out.size() >= 3) faces.push_back({out, tones, -1, {}});
   };
   if (!level) {
     // Each edge segment joins the outer rectangle's side (level at H) by two triangles;
     // each corner square by two more.
     auto triangle = [&](dvec3 a, dvec3 b, dvec3 c) {
       if (glm::cross(b - a, c - a).z < 0) std::swap(b, c);
-      faces.push_back({{a, b, c}, tones});
+      faces.push_back({{a, b, c}, tones, -1, {}});
     };
     auto strip = [&](const std::vector<dvec3>& side, auto outward) {
       for (std::size_t k = 0; k + 1 < side.size(); ++k) {

@@ -11,8 +11,10 @@
 /// Faces: the grid surface is the grid's cells, each split into two triangles along its
 /// south-west to north-east diagonal (the reference surface). Cells are merged: a region
 /// of cells of one class whose samples all lie within `tolerance` (vertically) of one
-/// plane becomes a few rectangles on that plane, with every corner of a neighbouring face
-/// on its edge kept, so no crack opens. Regions never share a vertex (a ring of unmerged
+/// plane becomes a few squares on that plane, with every corner of a neighbouring face
+/// on its edge kept, so no crack opens. The squares are the leaves of a quadtree over
+/// each tile of `terrain_tile_cells` × `terrain_tile_cells` cells (tiles start at the
+/// grid's south-west cell): no face crosses a tile's edge. Regions never share a vertex (a ring of unmerged
 /// cells lies between them), so each vertex moves at most `tolerance` and therefore no
 /// point of the surface moves by more than `tolerance`.
 #include <filesystem>
@@ -60,6 +62,8 @@ struct TerrainTones {
 struct TerrainFace {
   std::vector<dvec3> corners;
   FourTones tones;
+  int tile = -1;       ///< the grid tile it lies in (row-major over tiles); -1: outside the grid
+  TerrainBlock block;  ///< where in the tile
 };
 
 /// Merged faces of a height field. With `pin_edge`, vertices on the grid's edge keep their

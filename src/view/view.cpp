@@ -20,7 +20,8 @@ ScreenVertex project(const Camera& c, const dvec3& p) {
           (1.0 - p.z / p.x / c.tan_half_v) * c.height / 2.0, 0.0f};
 }
 
-namespace {
+// Not in an anonymous namespace: ViewBuilder::Impl holds these types.
+namespace view_internal {
 
 /// A corner on its way through clipping: station point coordinates and tone.
 struct ClipVertex {
@@ -82,93 +83,578 @@ struct ViewCluster {
   Layer layer = Layer::solid;
   std::vector<std::uint32_t> objects;
   dvec3 lo{0.0}, hi{0.0}, centroid{0.0};
-  long rank = std::numeric_limits<long>::max();  ///< position in the tree's order
   bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
-  int leaf = -1;                                 ///< tree node that holds it
+  int leaf = -1;      ///< tree node that holds it
   double distance = 0.0;
+  int faces = 0;
+  /// Set: the object stands in planar ground on this face's plane; only its part above
+  /// the plane is drawn (the rest is under the ground), so the ground hides none of it.
+  const Face* ground = nullptr;
   // Filled while drawing:
   std::uint32_t first_polygon = 0, polygon_count = 0;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, u0 = 1e300, u1 = -1e300;
 };
 
-std::vector<ViewCluster> view_clusters(const Environment& env, const Camera& camera) {
-  std::vector<ViewCluster> out;
-  if (env.clusters.empty()) {
-    for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
-      const Object& obj = env.objects[o];
-      out.push_back({o, obj.layer, {o}, obj.bounds_min, obj.bounds_max, obj.centroid});
-    }
-  } else {
-    for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
-      const Cluster& cl = env.clusters[c];
-      out.push_back({c, cl.layer, cl.objects, cl.bounds_min, cl.bounds_max, cl.centroid});
-    }
-  }
-  for (ViewCluster& c : out) {
-    c.distance = glm::length(c.centroid - camera.position);
-    if (c.layer == Layer::solid && !env.terrain.empty()) {
-      // Terrain heights at the footprint's corners and centre against the base.
-      const double base = c.lo.z + 0.01;
-      for (const dvec2& p : {dvec2(c.lo.x, c.lo.y), dvec2(c.hi.x, c.lo.y), dvec2(c.lo.x, c.hi.y),
-                             dvec2(c.hi.x, c.hi.y), (dvec2(c.lo) + dvec2(c.hi)) / 2.0})
-        c.sunk = c.sunk || env.terrain.height_at(p.x, p.y) > base;
-    }
-  }
-  return out;
-}
+}  // namespace view_internal
 
-/// Ranks clusters in the tree's order for this viewpoint: the subtree on the sensor's
-/// side of each plane first; a node's own clusters (straddling its plane) between.
-void rank_by_tree(const Environment& env, const dvec3& eye, std::vector<ViewCluster>& clusters) {
-  long next = 0;
-  auto visit = [&](auto&& self, std::int32_t node) -> void {
-    if (node < 0 || static_cast<std::size_t>(node) >= env.priority.size()) return;
-    const PriorityNode& n = env.priority[static_cast<std::size_t>(node)];
-    const bool front = glm::dot(n.normal, eye) > n.offset;
-    if (!n.is_leaf()) self(self, front ? n.front : n.back);
+using namespace view_internal;
+
+/// Frame 2, lazily: the tree is walked front to back, one leaf at a time.
+struct ViewBuilder::Impl {
+  const Environment& env;
+  const SceneTones& tones;
+  const Camera& camera;
+  ViewOptions options;
+  bool tree = false;
+  std::vector<ViewCluster> clusters;
+  std::vector<int> tile_of_object;           ///< index into env.tiles, or -1
+  std::vector<std::uint32_t> list;           ///< every cluster, in priority order
+  std::vector<std::pair<std::size_t, std::size_t>> steps;  ///< ranges of `list`, drawn in turn
+  std::vector<std::pair<std::size_t, std::size_t>> depth_runs;  ///< ranges of `list` to resolve by depth
+  std::size_t next_step = 0;
+  std::vector<std::size_t> drawn_at;         ///< per drawn cluster: its place in `list`
+  ViewStats tree_stats;                      ///< what the tree walk culled
+  std::vector<std::pair<std::size_t, std::size_t>> order_objects_before;
+  bool stats_added = false;
+  std::vector<ClipVertex> poly, scratch;
+  std::vector<std::uint32_t> objects, leaf, drawn;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> face_order;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
+  double pixels_per_tangent = 0.0;
+
+  Impl(const Environment& environment, const SceneTones& scene_tones, const Camera& sensor,
+       const ViewOptions& view_options)
+      : env(environment), tones(scene_tones), camera(sensor), options(view_options) {
+    tree = options.priority_tree && !env.priority.empty() && !env.clusters.empty();
+    pixels_per_tangent = camera.width / (2.0 * camera.tan_half_h);
+    tile_of_object.assign(env.objects.size(), -1);
+    for (std::size_t t = 0; t < env.tiles.size(); ++t)
+      if (env.tiles[t].object < env.objects.size())
+        tile_of_object[env.tiles[t].object] = static_cast<int>(t);
+    if (env.clusters.empty()) {
+      for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
+        const Object& obj = env.objects[o];
+        clusters.push_back({o, obj.layer, {o}, obj.bounds_min, obj.bounds_max, obj.centroid});
+      }
+    } else {
+      for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
+        const Cluster& cl = env.clusters[c];
+        clusters.push_back({c, cl.layer, cl.objects, cl.bounds_min, cl.bounds_max, cl.centroid});
+      }
+    }
+    for (ViewCluster& c : clusters) {
+      c.distance = glm::length(c.centroid - camera.position);
+      for (std::uint32_t o : c.objects) c.faces += static_cast<int>(env.objects[o].face_count);
+    }
+    if (!env.clusters.empty())
+      for (const UnseparatedPair& p : env.unseparated)
+        unseparated.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
+    if (tree) {
+      order_with_terrain();
+    } else {
+      // Without the tree: by layer, then by distance; solids sunk into the terrain are
+      // resolved by depth with it.
+      for (ViewCluster& c : clusters) {
+        if (c.layer == Layer::solid && !env.terrain.empty()) {
+          const double base = c.lo.z + 0.01;
+          for (const dvec2& p : {dvec2(c.lo.x, c.lo.y), dvec2(c.hi.x, c.lo.y), dvec2(c.lo.x, c.hi.y),
+                                 dvec2(c.hi.x, c.hi.y), (dvec2(c.lo) + dvec2(c.hi)) / 2.0})
+            c.sunk = c.sunk || env.terrain.height_at(p.x, p.y) > base;
+        }
+      }
+      list.resize(clusters.size());
+      std::iota(list.begin(), list.end(), 0u);
+      std::stable_sort(list.begin(), list.end(), [&](std::uint32_t a, std::uint32_t b) {
+        const ViewCluster &p = clusters[a], &q = clusters[b];
+        return std::tie(p.layer, p.distance) < std::tie(q.layer, q.distance);
+      });
+      if (!list.empty()) steps.push_back({0, list.size()});
+    }
+  }
+
+  /// The solids in the tree's order: at each node the subtree on the sensor's side of
+  /// its plane first, a leaf's clusters by distance; a subtree whose bounds lie outside
+  /// the view volume is culled whole.
+  void walk_tree(std::int32_t id, std::vector<std::uint32_t>& out) {
+    if (id < 0 || static_cast<std::size_t>(id) >= env.priority.size()) return;
+    const PriorityNode& n = env.priority[static_cast<std::size_t>(id)];
+    if (n.units > 1 && box_outside(camera, n.bounds_min, n.bounds_max)) {
+      tree_stats.culled_cluster += n.faces;
+      tree_stats.culled_cluster_units += n.units;
+      return;
+    }
+    if (!n.is_leaf()) {
+      const bool front = glm::dot(n.normal, camera.position) > n.offset;
+      walk_tree(front ? n.front : n.back, out);
+      walk_tree(front ? n.back : n.front, out);
+      return;
+    }
     std::vector<std::uint32_t> own = n.clusters;
-    std::sort(own.begin(), own.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return clusters[a].distance < clusters[b].distance;
-    });
+    std::sort(own.begin(), own.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return clusters[a].distance < clusters[b].distance; });
     for (std::uint32_t c : own) {
       if (c >= clusters.size()) continue;
-      clusters[c].rank = next++;
-      clusters[c].leaf = node;
+      clusters[c].leaf = id;
+      out.push_back(c);
     }
-    if (!n.is_leaf()) self(self, front ? n.back : n.front);
-  };
-  visit(visit, 0);
-}
+  }
 
-}  // namespace
+  /// The terrain's clusters front to back. The grid's tiles follow the quadtree over
+  /// tiles (the quarter holding the sensor, or nearest it, first); the faces outside the
+  /// grid lie in the eight regions the grid's edge lines cut the plane into, which are
+  /// ordered by those lines: first by row (south, middle, north: the sensor's first,
+  /// then outward), then by column within the row. A region of several faces is
+  /// resolved by depth.
+  std::vector<std::uint32_t> terrain_order(std::vector<std::pair<std::size_t, std::size_t>>& runs) {
+    const HeightField& f = env.terrain;
+    const bool grid = !f.empty();
+    const double gx0 = f.west, gy0 = f.south, gx1 = f.west + (f.columns - 1) * f.spacing,
+                 gy1 = f.south + (f.rows - 1) * f.spacing;
+    auto band = [](double v, double lo, double hi) { return v < lo ? 0 : v > hi ? 2 : 1; };
+    const int eye_row = grid ? band(camera.position.y, gy0, gy1) : 1;
+    const int eye_col = grid ? band(camera.position.x, gx0, gx1) : 1;
+    const double tile_size = f.spacing * terrain_tile_cells;
+    const double tx = grid ? (camera.position.x - gx0) / tile_size : 0.0;
+    const double ty = grid ? (camera.position.y - gy0) / tile_size : 0.0;
+    int levels = 0;
+    if (grid) {
+      const int cells = std::max(f.columns, f.rows) - 1;
+      const int tiles = (cells + terrain_tile_cells - 1) / terrain_tile_cells;
+      while ((1 << levels) < tiles) ++levels;
+    }
+    struct Item {
+      int region;          // row rank · 3 + column rank
+      std::uint64_t key;   // tiles: quadtree key
+      double distance;
+      std::uint32_t cluster;
+    };
+    std::vector<Item> items;
+    for (std::uint32_t c = 0; c < clusters.size(); ++c) {
+      const ViewCluster& k = clusters[c];
+      if (k.layer != Layer::terrain) continue;
+      std::uint64_t key = 0;
+      int region = 0;
+      const int t = k.objects.size() == 1 ? tile_of_object[k.objects[0]] : -1;
+      if (grid && t >= 0 && !env.tiles[static_cast<std::size_t>(t)].blocks.empty()) {
+        region = std::abs(1 - eye_row) * 3 + std::abs(1 - eye_col);
+        const TerrainBlock& b = env.tiles[static_cast<std::size_t>(t)].blocks.front();
+        const int ti = b.i0 / terrain_tile_cells, tj = b.j0 / terrain_tile_cells;
+        for (int level = levels - 1; level >= 0; --level) {
+          const int half = 1 << level;
+          const int mask = ~(2 * half - 1);
+          const double mx = (ti & mask) + half, my = (tj & mask) + half;
+          const bool qx = ((ti & half) != 0) != (tx >= mx), qy = ((tj & half) != 0) != (ty >= my);
+          key = key << 2 | static_cast<std::uint64_t>(qy) << 1 | static_cast<std::uint64_t>(qx);
+        }
+      } else if (grid) {
+        const dvec2 centre = (dvec2(k.lo) + dvec2(k.hi)) / 2.0;
+        region = std::abs(band(centre.y, gy0, gy1) - eye_row) * 3 + std::abs(band(centre.x, gx0, gx1) - eye_col);
+      }
+      items.push_back({region, key, k.distance, c});
+    }
+    std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+      return std::tie(a.region, a.key, a.distance) < std::tie(b.region, b.key, b.distance);
+    });
+    std::vector<std::uint32_t> out;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      out.push_back(items[i].cluster);
+      const int t = clusters[items[i].cluster].objects.size() == 1
+                        ? tile_of_object[clusters[items[i].cluster].objects[0]] : -1;
+      if (t >= 0 || !grid) continue;
+      std::size_t j = i;
+      while (j + 1 < items.size() && items[j + 1].region == items[i].region && items[j + 1].key == 0 &&
+             (clusters[items[j + 1].cluster].objects.size() != 1 ||
+              tile_of_object[clusters[items[j + 1].cluster].objects[0]] < 0))
+        ++j;
+      if (j > i) runs.push_back({i, j});
+      for (std::size_t k = i + 1; k <= j; ++k) out.push_back(items[k].cluster);
+      i = j;
+    }
+    return out;
+  }
 
-View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
-                const ViewOptions& options) {
-  View view;
-  view.stats.faces = static_cast<int>(env.faces.size());
+  /// Whether an axis-aligned plane between the boxes of q and o has the sensor on o's
+  /// side: then q cannot hide any of o.
+  [[nodiscard]] bool behind(const ViewCluster& q, const ViewCluster& o) const {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (q.hi[axis] <= o.lo[axis] && camera.position[axis] >= q.hi[axis]) return true;
+      if (q.lo[axis] >= o.hi[axis] && camera.position[axis] <= q.lo[axis]) return true;
+    }
+    return false;
+  }
 
-  std::vector<ViewCluster> clusters = view_clusters(env, camera);
-  const bool tree = options.priority_tree && !env.priority.empty() && !env.clusters.empty();
-  if (tree) rank_by_tree(env, camera.position, clusters);
-  std::vector<std::uint32_t> order(clusters.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const ViewCluster &p = clusters[a], &q = clusters[b];
-    return std::tie(p.layer, p.rank, p.distance) < std::tie(q.layer, q.rank, q.distance);
-  });
+  /// The most the grid's surface over cells meeting [lo, hi] rises above the lowest
+  /// sight line from the sensor (at height eye_z) falling to `base` over `reach`: above 0,
+  /// it may hide what stands there.
+  [[nodiscard]] double grid_rise(const dvec2& lo, const dvec2& hi, const dvec2& eye, double eye_z,
+                                 double base, double reach) const {
+    const HeightField& f = env.terrain;
+    auto index = [&](double v, double origin, int count) {
+      return std::clamp(static_cast<int>(std::floor((v - origin) / f.spacing)), 0, count - 1);
+    };
+    const int i0 = index(lo.x, f.west, f.columns), i1 = std::min(f.columns - 1, index(hi.x, f.west, f.columns) + 1);
+    const int j0 = index(lo.y, f.south, f.rows), j1 = std::min(f.rows - 1, index(hi.y, f.south, f.rows) + 1);
+    double rise = -std::numeric_limits<double>::infinity();
+    const double sight_at_reach = base;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const dvec2 p(f.west + i * f.spacing, f.south + j * f.spacing);
+        const double fraction = std::min(1.0, glm::length(p - eye) / reach);
+        const double sight = eye_z + fraction * (sight_at_reach - eye_z);
+        rise = std::max(rise, f.heights[static_cast<std::size_t>(j) * f.columns + i] - sight);
+      }
+    return rise;
+  }
 
-  // Elements per unit of tangent, for projected sizes.
-  const double pixels_per_tangent = camera.width / (2.0 * camera.tan_half_h);
-  std::vector<ClipVertex> poly, scratch;
-  std::vector<std::uint32_t> objects;
-  std::vector<std::uint32_t> drawn;  // clusters with polygons, in priority order
-  for (std::uint32_t ci : order) {
+  static bool same_plane(const Face& a, const Face& b) {
+    return glm::dot(a.normal, b.normal) > 1.0 - 1e-12 && std::abs(a.offset - b.offset) <= 1e-6;
+  }
+
+  /// The one face of a cluster of one object with one face, else null.
+  [[nodiscard]] const Face* single_face(std::uint32_t c) const {
+    const ViewCluster& k = clusters[c];
+    if (k.objects.size() != 1 || env.objects[k.objects[0]].face_count != 1) return nullptr;
+    return &env.faces[env.objects[k.objects[0]].first_face];
+  }
+
+  /// The priority list: the solids in the tree's order and the decals by distance,
+  /// merged with the terrain front to back. An object goes before the first terrain
+  /// cluster under it (its footprint's), and no later than the objects after it. A
+  /// terrain cluster can hide an object only if it lies, in plan, between the sensor and
+  /// the object's footprint and rises above the lower of the sensor and the object's
+  /// base; where such a cluster comes after the object's place, the object and the
+  /// terrain from its place to that cluster are resolved by depth.
+  void order_with_terrain() {
+    std::vector<std::uint32_t> objs;
+    walk_tree(0, objs);
+    std::vector<std::uint32_t> decals;
+    for (std::uint32_t c = 0; c < clusters.size(); ++c)
+      if (clusters[c].layer == Layer::decal) decals.push_back(c);
+    std::sort(decals.begin(), decals.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return clusters[a].distance < clusters[b].distance; });
+    objs.insert(objs.end(), decals.begin(), decals.end());
+    std::vector<std::pair<std::size_t, std::size_t>> terrain_runs;
+    const std::vector<std::uint32_t> terrain = terrain_order(terrain_runs);
+    const std::size_t n = terrain.size();
+    double highest = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t t : terrain) highest = std::max(highest, clusters[t].hi.z);
+    constexpr double eps = 1e-6;
+    auto overlaps = [](const ViewCluster& t, dvec2 lo, dvec2 hi) {
+      return t.lo.x <= hi.x + eps && lo.x <= t.hi.x + eps && t.lo.y <= hi.y + eps && lo.y <= t.hi.y + eps;
+    };
+    std::vector<std::size_t> place(objs.size(), n);
+    std::vector<long> last_hider(objs.size(), -1);
+    std::vector<char> several(objs.size(), 0);  // over more than one terrain cluster
+    std::vector<char> planar(objs.size(), 1);   // every terrain that may hide it: one plane
+    std::vector<const Face*> plane_of(objs.size(), nullptr);
+    const dvec2 eye(camera.position);
+    for (std::size_t k = 0; k < objs.size(); ++k) {
+      const ViewCluster& o = clusters[objs[k]];
+      const dvec2 lo(o.lo), hi(o.hi);
+      // Terrain after the last cluster under the object comes after everything of the
+      // terrain between the sensor and the object, in the terrain's order: it hides none.
+      std::size_t last_under = n;
+      for (std::size_t p = n; p-- > 0;)
+        if (overlaps(clusters[terrain[p]], lo, hi)) {
+          last_under = p;
+          break;
+        }
+      const double base = std::min(camera.position.z, o.lo.z);
+      const bool can_hide = highest > base + eps;
+      const dvec2 between_lo = glm::min(lo, eye), between_hi = glm::max(hi, eye);
+      // The nearest point of the footprint, in plan: sight lines to the object fall from
+      // the sensor's height towards the base no faster than over that distance.
+      const double reach = glm::length(glm::max(glm::max(lo - eye, eye - hi), dvec2(0.0)));
+      const double eye_z = camera.position.z;
+      for (std::size_t p = 0; p < n; ++p) {
+        const ViewCluster& t = clusters[terrain[p]];
+        if (overlaps(t, lo, hi)) {
+          several[k] = several[k] || place[k] != n;
+          place[k] = std::min(place[k], p);
+        }
+        if (!can_hide || (last_under < n && p > last_under) || !(t.hi.z > base + eps) ||
+            !overlaps(t, between_lo, between_hi))
+          continue;
+        // The part of the cluster between the sensor and the object, in plan, and the
+        // highest its ground rises there (a single face: its plane's highest corner).
+        const dvec2 part_lo = glm::max(dvec2(t.lo), between_lo), part_hi = glm::min(dvec2(t.hi), between_hi);
+        double top = t.hi.z;
+        if (const Face* face = single_face(terrain[p]); face && std::abs(face->normal.z) > 1e-9) {
+          top = -std::numeric_limits<double>::infinity();
+          for (const dvec2 c : {part_lo, part_hi, dvec2(part_lo.x, part_hi.y), dvec2(part_hi.x, part_lo.y)})
+            top = std::max(top, (face->offset - face->normal.x * c.x - face->normal.y * c.y) / face->normal.z);
+          top = std::min(top, t.hi.z);
+        }
+        // The lowest a sight line from the sensor to the object (at or above its base)
+        // passes over that part: at its far corner from the sensor.
+        double sight = base;
+        if (eye_z > base && reach > 0.0) {
+          const dvec2 far(std::abs(part_lo.x - eye.x) > std::abs(part_hi.x - eye.x) ? part_lo.x : part_hi.x,
+                          std::abs(part_lo.y - eye.y) > std::abs(part_hi.y - eye.y) ? part_lo.y : part_hi.y);
+          const double fraction = std::min(1.0, glm::length(far - eye) / reach);
+          sight = eye_z + fraction * (base - eye_z);
+        }
+        // A grid tile that may rise above that: its heights, each against the sight line's
+        // lowest at its own distance from the sensor.
+        if (top > sight + eps && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
+            clusters[terrain[p]].objects.size() == 1 && eye_z > base && reach > 0.0)
+          top = grid_rise(part_lo, part_hi, eye, eye_z, base, reach) + sight;
+        if (top > sight + eps) {
+          last_hider[k] = static_cast<long>(p);
+          const Face* face = single_face(terrain[p]);
+          if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k]))) planar[k] = 0;
+          else plane_of[k] = face;
+        }
+      }
+    }
+    // Objects by the terrain cluster they go before, then in their own order: an object
+    // over one terrain cluster can hide another only from a place no later than the
+    // other's. An object over several keeps its place before the first; an object of the
+    // tree's order (or, for a decal, a solid) placed after it that comes before it in
+    // that order and may hide it is resolved with it by depth.
+    // An object that only terrain on one plane could hide, with the sensor above that
+    // plane, is drawn cut to the plane: then nothing of the plane hides it.
+    for (std::size_t k = 0; k < objs.size(); ++k) {
+      const Face* face = plane_of[k];
+      if (last_hider[k] < 0 || !planar[k] || !face) continue;
+      if (!(glm::dot(face->normal, camera.position) - face->offset > eps) || face->normal.z <= 0.0) continue;
+      clusters[objs[k]].ground = face;
+      last_hider[k] = -1;
+    }
+    std::vector<std::size_t> by_place(objs.size());
+    std::iota(by_place.begin(), by_place.end(), std::size_t{0});
+    std::stable_sort(by_place.begin(), by_place.end(),
+                     [&](std::size_t x, std::size_t y) { return place[x] < place[y]; });
+    {
+      std::vector<std::uint32_t> sorted;
+      std::vector<std::size_t> sorted_place;
+      std::vector<long> sorted_hider;
+      std::vector<char> sorted_several;
+      for (std::size_t i : by_place) {
+        sorted.push_back(objs[i]), sorted_place.push_back(place[i]);
+        sorted_hider.push_back(last_hider[i]), sorted_several.push_back(several[i]);
+      }
+      // Ranks in the first order, to find objects that moved past an object of several.
+      std::vector<std::size_t> rank(objs.size());
+      for (std::size_t j = 0; j < by_place.size(); ++j) rank[j] = by_place[j];
+      order_objects_before.clear();
+      for (std::size_t j = 0; j < sorted.size(); ++j) {
+        if (!sorted_several[j] || clusters[sorted[j]].layer == Layer::terrain) continue;
+        const ViewCluster& o = clusters[sorted[j]];
+        const dvec2 between_lo = glm::min(dvec2(o.lo), eye), between_hi = glm::max(dvec2(o.hi), eye);
+        std::size_t last = j;
+        for (std::size_t m = j + 1; m < sorted.size(); ++m) {
+          const ViewCluster& q = clusters[sorted[m]];
+          if (rank[m] < rank[j] && q.layer == Layer::solid &&
+              q.lo.x <= between_hi.x && between_lo.x <= q.hi.x && q.lo.y <= between_hi.y &&
+              between_lo.y <= q.hi.y && !behind(q, o))
+            last = m;
+        }
+        if (last > j) order_objects_before.push_back({j, last});
+      }
+      objs = std::move(sorted), place = std::move(sorted_place);
+      last_hider = std::move(sorted_hider);
+    }
+    // The merged list, with each object's place and each terrain cluster's.
+    std::vector<std::size_t> object_at(objs.size()), terrain_at(n);
+    std::size_t k = 0;
+    for (std::size_t p = 0; p <= n; ++p) {
+      for (; k < objs.size() && place[k] == p; ++k) object_at[k] = list.size(), list.push_back(objs[k]);
+      if (p < n) terrain_at[p] = list.size(), list.push_back(terrain[p]);
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    for (std::size_t i = 0; i < objs.size(); ++i)
+      if (last_hider[i] >= static_cast<long>(place[i]))
+        depth_runs.push_back({object_at[i], terrain_at[static_cast<std::size_t>(last_hider[i])]});
+    for (const auto& [a, b] : terrain_runs) depth_runs.push_back({terrain_at[a], terrain_at[b]});
+    for (const auto& [a, b] : order_objects_before) depth_runs.push_back({object_at[a], object_at[b]});
+    ranges = depth_runs;
+    // A leaf's clusters are drawn in one step, so that the pairs among them are found.
+    std::vector<std::pair<std::size_t, std::size_t>> leaf_range(env.priority.size(), {SIZE_MAX, 0});
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      const int leaf_id = clusters[objs[i]].leaf;
+      if (leaf_id < 0) continue;
+      auto& r = leaf_range[static_cast<std::size_t>(leaf_id)];
+      r.first = std::min(r.first, object_at[i]), r.second = std::max(r.second, object_at[i]);
+    }
+    for (const auto& r : leaf_range)
+      if (r.first != SIZE_MAX && r.second > r.first) ranges.push_back(r);
+    std::sort(ranges.begin(), ranges.end());
+    std::size_t at = 0;
+    for (const auto& r : ranges) {
+      for (; at < r.first; ++at) steps.push_back({at, at + 1});
+      if (at > r.first) {
+        steps.back().second = std::max(steps.back().second, r.second + 1);
+        at = std::max(at, r.second + 1);
+        continue;
+      }
+      steps.push_back({r.first, r.second + 1});
+      at = r.second + 1;
+    }
+    for (; at < list.size(); ++at) steps.push_back({at, at + 1});
+  }
+
+  /// The element rectangle [x0, x1) × [y0, y1) a box can touch on screen; false when
+  /// some corner is not in front of the sensor (the box's extent is then unknown).
+  bool screen_rect(const dvec3& lo, const dvec3& hi, int& x0, int& y0, int& x1, int& y1) const {
+    double a = 1e300, b = -1e300, c = 1e300, d = -1e300;
+    for (int i = 0; i < 8; ++i) {
+      const dvec3 p = to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+      if (!(p.x >= camera.near)) return false;
+      const ScreenVertex s = project(camera, p);
+      a = std::min(a, s.x), b = std::max(b, s.x), c = std::min(c, s.y), d = std::max(d, s.y);
+    }
+    // One element of margin either side for the rounding of the faces' own projections.
+    x0 = static_cast<int>(std::clamp(std::floor(a) - 1.0, 0.0, static_cast<double>(camera.width)));
+    x1 = static_cast<int>(std::clamp(std::ceil(b) + 1.0, 0.0, static_cast<double>(camera.width)));
+    y0 = static_cast<int>(std::clamp(std::floor(c) - 1.0, 0.0, static_cast<double>(camera.height)));
+    y1 = static_cast<int>(std::clamp(std::ceil(d) + 1.0, 0.0, static_cast<double>(camera.height)));
+    return true;
+  }
+
+  /// Whether everything a box could draw is behind elements already closed.
+  bool hidden(const dvec3& lo, const dvec3& hi, const CoverageQuery* coverage) const {
+    if (!coverage) return false;
+    int x0, y0, x1, y1;
+    if (!screen_rect(lo, hi, x0, y0, x1, y1)) return false;
+    return coverage->closed(x0, y0, x1, y1);
+  }
+
+  /// A terrain tile's faces in its quadtree's front-to-back order: each face's key
+  /// interleaves, level by level, which quarter of the node it is in, counted from the
+  /// quarter nearest the sensor; a cell's two triangles, the one on the sensor's side of
+  /// the diagonal first.
+  void tile_faces(const Object& object, const TerrainTile& tile) {
+    const HeightField& f = env.terrain;
+    const double ex = (camera.position.x - f.west) / f.spacing;
+    const double ey = (camera.position.y - f.south) / f.spacing;
+    face_order.clear();
+    for (std::size_t k = 0; k < tile.blocks.size(); ++k) {
+      const TerrainBlock& b = tile.blocks[k];
+      std::uint64_t key = 0;
+      for (int half = terrain_tile_cells / 2; half >= 1; half /= 2) {
+        const int mask = ~(2 * half - 1);
+        const double mx = (b.i0 & mask) + half, my = (b.j0 & mask) + half;
+        const bool east = (b.i0 & half) != 0, north = (b.j0 & half) != 0;
+        const bool qx = east != (ex >= mx), qy = north != (ey >= my);
+        key = key << 2 | static_cast<std::uint64_t>(qy) << 1 | static_cast<std::uint64_t>(qx);
+      }
+      key <<= 1;
+      if (b.part != TerrainBlock::Part::square) {
+        const bool sensor_south_east = ex - b.i0 > ey - b.j0;
+        key |= (b.part == TerrainBlock::Part::lower) != sensor_south_east;
+      }
+      face_order.emplace_back(key, object.first_face + static_cast<std::uint32_t>(k));
+    }
+    std::sort(face_order.begin(), face_order.end());
+  }
+
+  /// The face's corners cut to the part above the ground plane, into `poly`; false when
+  /// nothing is above it.
+  bool cut_to_ground(std::uint32_t f, const Face& ground) {
+    const Face& face = env.faces[f];
+    const int corner = f < tones.corner_first.size() ? tones.corner_first[f] : -1;
+    scratch.clear();
+    bool all_above = true, any_above = false;
+    for (std::size_t k = 0; k < face.vertices.size(); ++k) {
+      const dvec3& p = env.vertices[face.vertices[k]];
+      const double d = glm::dot(ground.normal, p) - ground.offset;
+      all_above = all_above && d >= 0.0;
+      any_above = any_above || d > 0.0;
+      scratch.push_back({p, corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
+    }
+    if (!any_above) return false;
+    if (!all_above) {
+      // Sutherland–Hodgman against the ground plane, in ENU.
+      poly.clear();
+      const std::size_t n = scratch.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const ClipVertex& a = scratch[i];
+        const ClipVertex& b = scratch[i + 1 < n ? i + 1 : 0];
+        const double da = glm::dot(ground.normal, a.p) - ground.offset;
+        const double db = glm::dot(ground.normal, b.p) - ground.offset;
+        if (da >= 0) poly.push_back(a);
+        if ((da >= 0) != (db >= 0)) poly.push_back(cut(a, da, b, db));
+      }
+      std::swap(poly, scratch);
+      if (scratch.size() < 3) return false;
+    }
+    poly.clear();
+    for (const ClipVertex& v : scratch) poly.push_back({to_station(camera, v.p), v.tone});
+    return true;
+  }
+
+  void draw_face(std::uint32_t f, std::uint32_t o, const Object& object, ViewCluster& cluster,
+                 View& view) {
+    if (cluster.ground && !cut_to_ground(f, *cluster.ground)) {
+      ++view.stats.culled_outside;
+      return;
+    }
+    const Face& face = env.faces[f];
+    if (glm::dot(face.normal, camera.position) - face.offset <= 0.0) {
+      ++view.stats.culled_back;
+      return;
+    }
+    const int corner = f < tones.corner_first.size() ? tones.corner_first[f] : -1;
+    if (!cluster.ground) {
+      poly.clear();
+      for (std::size_t k = 0; k < face.vertices.size(); ++k)
+        poly.push_back({to_station(camera, env.vertices[face.vertices[k]]),
+                        corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
+    }
+    // Planes that keep every corner leave the polygon as it is; at the first plane
+    // that does not, a polygon wholly outside it is culled without clipping.
+    std::size_t first_cut = std::size(clip_planes);
+    bool outside = false;
+    for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes); ++k) {
+      std::size_t kept = 0;
+      for (const ClipVertex& v : poly) kept += clip_planes[k](v.p, camera) >= 0;
+      if (kept < poly.size()) first_cut = k, outside = kept == 0;
+    }
+    if (outside) poly.clear();
+    for (std::size_t k = first_cut; k < std::size(clip_planes) && !outside; ++k) {
+      clip(poly, clip_planes[k], camera, scratch);
+      std::swap(poly, scratch);
+      if (poly.size() < 3) break;
+    }
+    if (poly.size() < 3) {
+      ++view.stats.culled_outside;
+      return;
+    }
+    ProjectedPolygon out;
+    out.face = f;
+    out.object = o;
+    out.layer = object.layer;
+    out.tone = tones.face[f];
+    out.smooth = corner >= 0;
+    for (const ClipVertex& v : poly) {
+      ScreenVertex s = project(camera, v.p);
+      s.tone = static_cast<float>(v.tone);
+      out.corners.push_back(s);
+      cluster.x0 = std::min(cluster.x0, s.x), cluster.x1 = std::max(cluster.x1, s.x);
+      cluster.y0 = std::min(cluster.y0, s.y), cluster.y1 = std::max(cluster.y1, s.y);
+      cluster.u0 = std::min(cluster.u0, v.p.x), cluster.u1 = std::max(cluster.u1, v.p.x);
+    }
+    out.normal = {glm::dot(face.normal, camera.axes[0]), glm::dot(face.normal, camera.axes[1]),
+                  glm::dot(face.normal, camera.axes[2])};
+    out.offset = face.offset - glm::dot(face.normal, camera.position);
+    view.polygons.push_back(std::move(out));
+    ++view.stats.kept;
+  }
+
+  /// Projects one cluster's faces (nearest object first), unless it lies outside the
+  /// view volume or behind closed elements.
+  bool draw_cluster(std::uint32_t ci, View& view, const CoverageQuery* coverage) {
     ViewCluster& cluster = clusters[ci];
-    int cluster_faces = 0;
-    for (std::uint32_t o : cluster.objects) cluster_faces += static_cast<int>(env.objects[o].face_count);
     if (box_outside(camera, cluster.lo, cluster.hi)) {
-      view.stats.culled_cluster += cluster_faces;
-      continue;
+      view.stats.culled_cluster += cluster.faces;
+      ++view.stats.culled_cluster_units;
+      return false;
+    }
+    if (hidden(cluster.lo, cluster.hi, coverage)) {
+      view.stats.occluded += cluster.faces;
+      ++view.stats.occluded_units;
+      return false;
     }
     cluster.first_polygon = static_cast<std::uint32_t>(view.polygons.size());
     objects = cluster.objects;
@@ -185,116 +671,119 @@ View build_view(const Environment& env, const SceneTones& tones, const Camera& c
         if (distance > radius &&
             2.0 * radius / distance * pixels_per_tangent < options.min_object_pixels) {
           view.stats.dropped += static_cast<int>(object.face_count);
+          ++view.stats.dropped_units;
           continue;
         }
       }
-      for (std::uint32_t f = object.first_face; f < object.first_face + object.face_count; ++f) {
-        const Face& face = env.faces[f];
-        if (glm::dot(face.normal, camera.position) - face.offset <= 0.0) {
-          ++view.stats.culled_back;
-          continue;
-        }
-        const int corner = f < tones.corner_first.size() ? tones.corner_first[f] : -1;
-        poly.clear();
-        for (std::size_t k = 0; k < face.vertices.size(); ++k)
-          poly.push_back({to_station(camera, env.vertices[face.vertices[k]]),
-                          corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k]
-                                      : tones.face[f]});
-        // Planes that keep every corner leave the polygon as it is; at the first plane
-        // that does not, a polygon wholly outside it is culled without clipping.
-        std::size_t first_cut = std::size(clip_planes);
-        bool outside = false;
-        for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes); ++k) {
-          std::size_t kept = 0;
-          for (const ClipVertex& v : poly) kept += clip_planes[k](v.p, camera) >= 0;
-          if (kept < poly.size()) first_cut = k, outside = kept == 0;
-        }
-        if (outside) poly.clear();
-        for (std::size_t k = first_cut; k < std::size(clip_planes) && !outside; ++k) {
-          clip(poly, clip_planes[k], camera, scratch);
-          std::swap(poly, scratch);
-          if (poly.size() < 3) break;
-        }
-        if (poly.size() < 3) {
-          ++view.stats.culled_outside;
-          continue;
-        }
-        ProjectedPolygon out;
-        out.face = f;
-        out.object = o;
-        out.layer = object.layer;
-        out.tone = tones.face[f];
-        out.smooth = corner >= 0;
-        for (const ClipVertex& v : poly) {
-          ScreenVertex s = project(camera, v.p);
-          s.tone = static_cast<float>(v.tone);
-          out.corners.push_back(s);
-          cluster.x0 = std::min(cluster.x0, s.x), cluster.x1 = std::max(cluster.x1, s.x);
-          cluster.y0 = std::min(cluster.y0, s.y), cluster.y1 = std::max(cluster.y1, s.y);
-          cluster.u0 = std::min(cluster.u0, v.p.x), cluster.u1 = std::max(cluster.u1, v.p.x);
-        }
-        out.normal = {glm::dot(face.normal, camera.axes[0]), glm::dot(face.normal, camera.axes[1]),
-                      glm::dot(face.normal, camera.axes[2])};
-        out.offset = face.offset - glm::dot(face.normal, camera.position);
-        view.polygons.push_back(std::move(out));
-        ++view.stats.kept;
+      if (const int t = tile_of_object[o]; t >= 0 && !env.terrain.empty()) {
+        tile_faces(object, env.tiles[static_cast<std::size_t>(t)]);
+        for (const auto& [key, f] : face_order) draw_face(f, o, object, cluster, view);
+      } else {
+        for (std::uint32_t f = object.first_face; f < object.first_face + object.face_count; ++f)
+          draw_face(f, o, object, cluster, view);
       }
     }
     cluster.polygon_count = static_cast<std::uint32_t>(view.polygons.size()) - cluster.first_polygon;
-    if (cluster.polygon_count > 0) drawn.push_back(ci);
+    if (cluster.polygon_count == 0) return false;
+    drawn.push_back(ci);
+    return true;
   }
 
-  // Runs of the list that need depth resolution: [first, last] positions in `drawn`.
-  std::vector<std::pair<std::size_t, std::size_t>> runs;
-  if (options.resolve_depth && drawn.size() > 1) {
-    std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
-    if (!env.clusters.empty())
-      for (const UnseparatedPair& p : env.unseparated)
-        unseparated.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
-    // Sweep over clusters sorted by their left screen edge.
-    std::vector<std::size_t> by_x(drawn.size());
-    std::iota(by_x.begin(), by_x.end(), std::size_t{0});
-    std::sort(by_x.begin(), by_x.end(),
-              [&](std::size_t a, std::size_t b) { return clusters[drawn[a]].x0 < clusters[drawn[b]].x0; });
-    for (std::size_t i = 0; i < by_x.size(); ++i) {
-      const ViewCluster& a = clusters[drawn[by_x[i]]];
-      for (std::size_t j = i + 1; j < by_x.size(); ++j) {
-        const ViewCluster& b = clusters[drawn[by_x[j]]];
-        if (b.x0 > a.x1) break;
-        if (b.y0 > a.y1 || a.y0 > b.y1) continue;
-        const bool listed = unseparated.count({std::min(a.id, b.id), std::max(a.id, b.id)}) > 0;
-        const bool depths_overlap = a.u0 <= b.u1 && b.u0 <= a.u1;
-        const bool unordered = a.layer == Layer::solid && b.layer == Layer::solid &&
-                               (!tree || a.leaf == b.leaf) && depths_overlap;
-        // A solid sunk into the terrain (its base below the ground somewhere under it)
-        // is not wholly in front of the terrain: the layers do not order them.
-        const bool sunk = depths_overlap && ((a.sunk && b.layer == Layer::terrain) ||
-                                             (b.sunk && a.layer == Layer::terrain));
-        if (listed || unordered || sunk)
-          runs.push_back({std::min(by_x[i], by_x[j]), std::max(by_x[i], by_x[j])});
+  /// Units of the clusters just drawn (`drawn`, in priority order): runs where the list
+  /// cannot be trusted become one unit resolved by depth.
+  void make_units(View& view) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    if (options.resolve_depth && drawn.size() > 1) {
+      // Sweep over clusters sorted by their left screen edge.
+      std::vector<std::size_t> by_x(drawn.size());
+      std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+      std::sort(by_x.begin(), by_x.end(),
+                [&](std::size_t a, std::size_t b) { return clusters[drawn[a]].x0 < clusters[drawn[b]].x0; });
+      for (std::size_t i = 0; i < by_x.size(); ++i) {
+        const ViewCluster& a = clusters[drawn[by_x[i]]];
+        for (std::size_t j = i + 1; j < by_x.size(); ++j) {
+          const ViewCluster& b = clusters[drawn[by_x[j]]];
+          if (b.x0 > a.x1) break;
+          if (b.y0 > a.y1 || a.y0 > b.y1) continue;
+          const bool listed = unseparated.count({std::min(a.id, b.id), std::max(a.id, b.id)}) > 0;
+          const bool depths_overlap = a.u0 <= b.u1 && b.u0 <= a.u1;
+          // A leaf's solids (all solids, without the tree) are ordered only by distance;
+          // without the tree, a solid sunk into the terrain is not wholly in front of it.
+          const bool unordered = a.layer == Layer::solid && b.layer == Layer::solid &&
+                                 (!tree || a.leaf == b.leaf) && depths_overlap;
+          const bool sunk = !tree && depths_overlap && ((a.sunk && b.layer == Layer::terrain) ||
+                                                        (b.sunk && a.layer == Layer::terrain));
+          if (listed || unordered || sunk)
+            runs.push_back({std::min(by_x[i], by_x[j]), std::max(by_x[i], by_x[j])});
+        }
       }
+      // The runs found with the terrain, as places among the drawn clusters.
+      for (const auto& [a, b] : depth_runs) {
+        const auto lo = std::lower_bound(drawn_at.begin(), drawn_at.end(), a);
+        const auto hi = std::upper_bound(drawn_at.begin(), drawn_at.end(), b);
+        if (hi - lo > 1)
+          runs.push_back({static_cast<std::size_t>(lo - drawn_at.begin()),
+                          static_cast<std::size_t>(hi - drawn_at.begin()) - 1});
+      }
+      std::sort(runs.begin(), runs.end());
+      std::vector<std::pair<std::size_t, std::size_t>> merged;
+      for (const auto& r : runs) {
+        if (!merged.empty() && r.first <= merged.back().second)
+          merged.back().second = std::max(merged.back().second, r.second);
+        else
+          merged.push_back(r);
+      }
+      runs = std::move(merged);
     }
-    std::sort(runs.begin(), runs.end());
-    std::vector<std::pair<std::size_t, std::size_t>> merged;
-    for (const auto& r : runs) {
-      if (!merged.empty() && r.first <= merged.back().second)
-        merged.back().second = std::max(merged.back().second, r.second);
-      else
-        merged.push_back(r);
+    std::size_t next_run = 0;
+    for (std::size_t k = 0; k < drawn.size(); ++k) {
+      const ViewCluster& c = clusters[drawn[k]];
+      if (next_run < runs.size() && runs[next_run].first == k) {
+        const ViewCluster& last = clusters[drawn[runs[next_run].second]];
+        view.units.push_back({c.first_polygon, last.first_polygon + last.polygon_count - c.first_polygon, true});
+        ++view.stats.depth_units;
+        k = runs[next_run++].second;
+        continue;
+      }
+      view.units.push_back({c.first_polygon, c.polygon_count, false});
     }
-    runs = std::move(merged);
+    drawn.clear();
+    drawn_at.clear();
   }
-  std::size_t next_run = 0;
-  for (std::size_t k = 0; k < drawn.size(); ++k) {
-    const ViewCluster& c = clusters[drawn[k]];
-    if (next_run < runs.size() && runs[next_run].first == k) {
-      const ViewCluster& last = clusters[drawn[runs[next_run].second]];
-      view.units.push_back({c.first_polygon, last.first_polygon + last.polygon_count - c.first_polygon, true});
-      ++view.stats.depth_units;
-      k = runs[next_run++].second;
-      continue;
+
+  bool next(View& view, const CoverageQuery* coverage) {
+    if (!stats_added) {
+      stats_added = true;
+      view.stats.culled_cluster += tree_stats.culled_cluster;
+      view.stats.culled_cluster_units += tree_stats.culled_cluster_units;
     }
-    view.units.push_back({c.first_polygon, c.polygon_count, false});
+    while (next_step < steps.size()) {
+      const auto [first, end] = steps[next_step++];
+      for (std::size_t i = first; i < end; ++i)
+        if (draw_cluster(list[i], view, coverage)) drawn_at.push_back(i);
+      if (drawn.empty()) continue;
+      make_units(view);
+      return true;
+    }
+    return false;
+  }
+};
+
+ViewBuilder::ViewBuilder(const Environment& env, const SceneTones& tones, const Camera& camera,
+                         const ViewOptions& options)
+    : impl_(std::make_unique<Impl>(env, tones, camera, options)) {}
+ViewBuilder::~ViewBuilder() = default;
+
+bool ViewBuilder::next(View& view, const CoverageQuery* coverage) {
+  return impl_->next(view, coverage);
+}
+
+View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
+                const ViewOptions& options) {
+  View view;
+  view.stats.faces = static_cast<int>(env.faces.size());
+  ViewBuilder builder(env, tones, camera, options);
+  while (builder.next(view, nullptr)) {
   }
   return view;
 }

@@ -28,6 +28,7 @@
 /// last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage resolves
 /// it by comparing depths along the spans.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/environment.hpp"
@@ -69,6 +70,10 @@ struct ViewStats {
   int culled_cluster = 0;  ///< faces of clusters wholly outside the view volume
   int dropped = 0;         ///< faces of objects below the projected-size threshold
   int depth_units = 0;     ///< priority units resolved by depth
+  int culled_cluster_units = 0;  ///< clusters wholly outside the view volume
+  int occluded = 0;        ///< faces of clusters wholly behind closed elements (not projected)
+  int occluded_units = 0;  ///< clusters wholly behind closed elements
+  int dropped_units = 0;   ///< objects below the projected-size threshold
 };
 
 struct View {
@@ -88,6 +93,38 @@ dvec3 to_station(const Camera& camera, const dvec3& enu);
 /// Pixel position of a station point coordinate with u > 0.
 ScreenVertex project(const Camera& camera, const dvec3& station);
 
+/// What Frame 2 asks of the elements already drawn, for occlusion culling.
+class CoverageQuery {
+ public:
+  virtual ~CoverageQuery() = default;
+  /// Whether every element of [x0, x1) × [y0, y1) is closed: no polygon drawn after
+  /// now can add to it.
+  [[nodiscard]] virtual bool closed(int x0, int y0, int x1, int y1) const = 0;
+};
+
+/// Frame 2 one step at a time, in priority order, so that the scan stage can draw each
+/// step before the next is projected. The tree is walked front to back: a node whose
+/// bounds lie outside the view volume is culled with its whole subtree (hierarchical
+/// frustum culling), and so is one whose bounds project onto closed elements only
+/// (occlusion culling; a box with a corner not in front of the sensor is never culled
+/// so). Each step projects one leaf's clusters and appends their units.
+class ViewBuilder {
+ public:
+  ViewBuilder(const Environment& env, const SceneTones& tones, const Camera& camera,
+              const ViewOptions& options = {});
+  ~ViewBuilder();
+  ViewBuilder(const ViewBuilder&) = delete;
+  ViewBuilder& operator=(const ViewBuilder&) = delete;
+  /// Appends the next step's polygons and units to `view` (`coverage` null: nothing is
+  /// hidden); false when nothing is left.
+  bool next(View& view, const CoverageQuery* coverage);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The whole priority list, without occlusion culling.
 View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
                 const ViewOptions& options = {});
 

@@ -50,6 +50,7 @@ namespace {
 
 const std::vector<std::string> catalog = {"pole-through-roof",
                                           "sunk-building",
+                                          "ridge-hides-hall",
                                           "three-beams",
                                           "long-road-tall-building",
                                           "camera-inside-cluster",
@@ -164,8 +165,10 @@ void check_verdict(const TomlTable& verdict, const Measured& m, const Environmen
     const std::string scan = where->string("scan"), ray = where->string("ray");
     where->finish();
     REQUIRE_FALSE(total.pairs.empty());
-    CHECK(object_name(env, total.pairs.front().scan_object) == scan);
-    CHECK(object_name(env, total.pairs.front().ray_object) == ray);
+    // An object's parts (name#2, ...; the terrain's tiles) go by the object's name.
+    auto base = [](const std::string& n) { return n.substr(0, n.find('#')); };
+    CHECK(base(object_name(env, total.pairs.front().scan_object)) == scan);
+    CHECK(base(object_name(env, total.pairs.front().ray_object)) == ray);
   }
 }
 
@@ -322,6 +325,7 @@ TEST_CASE("three-beams: no order of the whole beams is right", "[catalog]") {
 
 CATALOG_CASE("pole-through-roof")
 CATALOG_CASE("sunk-building")
+CATALOG_CASE("ridge-hides-hall")
 CATALOG_CASE("three-beams")
 CATALOG_CASE("long-road-tall-building")
 CATALOG_CASE("camera-inside-cluster")

@@ -39,9 +39,19 @@ std::string grid_scene(const std::string& extra) {
          extra;
 }
 
+/// The terrain's faces: its objects (one per tile, one per surround face) come first and
+/// hold consecutive faces.
+Object terrain_all(const Environment& env) {
+  Object t = env.objects.at(0);
+  t.face_count = 0;
+  for (const Object& o : env.objects)
+    if (o.layer == Layer::terrain) t.face_count += o.face_count;
+  return t;
+}
+
 /// The compiled terrain's height under (x, y): the plane of the face whose plan contains it.
 double compiled_height(const Environment& env, double x, double y) {
-  const Object& t = env.objects[0];
+  const Object t = terrain_all(env);
   for (std::uint32_t f = t.first_face; f < t.first_face + t.face_count; ++f) {
     const Face& face = env.faces[f];
     bool inside = true;
@@ -58,19 +68,26 @@ double compiled_height(const Environment& env, double x, double y) {
 /// Every edge of the terrain is shared by two faces (in opposite directions) unless it
 /// lies on the grid's outer edge: no crack, no T-junction.
 bool crack_free(const Environment& env, const HeightField& f) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
-  const Object& t = env.objects[0];
+  // Edges by their end points' positions: the tiles are objects of their own and do not
+  // share vertex indices with each other.
+  using Point = std::tuple<double, double, double>;
+  std::map<std::pair<Point, Point>, int> edges;
+  const Object t = terrain_all(env);
+  auto at = [&](std::uint32_t v) {
+    const dvec3& p = env.vertices[v];
+    return Point{p.x, p.y, p.z};
+  };
   for (std::uint32_t i = t.first_face; i < t.first_face + t.face_count; ++i) {
     const auto& v = env.faces[i].vertices;
-    for (std::size_t k = 0; k < v.size(); ++k) ++edges[{v[k], v[(k + 1) % v.size()]}];
+    for (std::size_t k = 0; k < v.size(); ++k) ++edges[{at(v[k]), at(v[(k + 1) % v.size()])}];
   }
   const double x1 = f.west + (f.columns - 1) * f.spacing, y1 = f.south + (f.rows - 1) * f.spacing;
   for (const auto& [e, n] : edges) {
     if (n != 1) return false;
     if (edges.count({e.second, e.first})) continue;
-    const dvec3 a = env.vertices[e.first], b = env.vertices[e.second];
-    const bool outer = (a.x == b.x && (a.x == f.west || a.x == x1)) ||
-                       (a.y == b.y && (a.y == f.south || a.y == y1));
+    const auto [ax, ay, az] = e.first;
+    const auto [bx, by, bz] = e.second;
+    const bool outer = (ax == bx && (ax == f.west || ax == x1)) || (ay == by && (ay == f.south || ay == y1));
     if (!outer) return false;
   }
   return true;
@@ -142,7 +159,7 @@ TEST_CASE("the merge never moves the surface by more than the tolerance and leav
     const HeightField& f = c.env.terrain;
     CHECK(c.report.terrain.cells == 40 * 30);
     CHECK(c.report.terrain.unmerged_faces == 2 * 40 * 30);
-    CHECK(c.report.terrain.faces == static_cast<int>(c.env.objects[0].face_count));
+    CHECK(c.report.terrain.faces == static_cast<int>(terrain_all(c.env).face_count));
     CHECK(c.report.terrain.largest_shift <= tolerance + 1e-12);
     CHECK(crack_free(c.env, f));
     std::uniform_real_distribution<double> ux(0.0, 400.0), uy(0.0, 300.0);
@@ -173,7 +190,9 @@ TEST_CASE("a flat or gently sloped grid becomes a handful of faces", "[scene][te
   write_file(dir / "scene.toml", grid_scene("tolerance = 0.02\n"));
   const CompiledScene c = compile_scene_report(dir / "scene.toml");
   CHECK(c.report.terrain.cells == 8000);
-  CHECK(c.report.terrain.faces <= 20);  // instead of 16000
+  // One face per whole tile of 16 × 16 cells (6 × 5 of them), a few per part tile at the
+  // grid's north and east edges: instead of 16 000.
+  CHECK(c.report.terrain.faces <= 60);
   CHECK(c.report.terrain.largest_shift <= 0.02);
   CHECK(crack_free(c.env, c.env.terrain));
 }
@@ -195,7 +214,7 @@ TEST_CASE("classes and slope give terrain faces their tones; a surround extends 
           "night_dark = 99 } }\n"
           "size = { east = 1000.0, north = 1000.0 }\n"));
   const Environment env = compile_scene(dir / "scene.toml");
-  const Object& t = env.objects[0];
+  const Object t = terrain_all(env);
   int steep = 0, north = 0, south = 0;
   for (std::uint32_t f = t.first_face; f < t.first_face + t.face_count; ++f) {
     const Face& face = env.faces[f];
@@ -234,7 +253,7 @@ TEST_CASE("height bands give higher faces their tones", "[scene][terrain]") {
       "night_dark = 70 } }]\n";
   write_file(dir / "scene.toml", grid_scene("tolerance = 0.0\n" + bands));
   const Environment env = compile_scene(dir / "scene.toml");
-  const Object& t = env.objects[0];
+  const Object t = terrain_all(env);
   std::set<float> seen;
   for (std::uint32_t f = t.first_face; f < t.first_face + t.face_count; ++f) {
     const Face& face = env.faces[f];

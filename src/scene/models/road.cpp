@@ -11,7 +11,8 @@
 /// terrain and under solids. Its corners sit `lift` above the terrain (bilinear
 /// heights), so ray casting never meets it coplanar with the ground; keep the terrain's
 /// merge tolerance below the lift. Bends are mitred. On a terrain grid each piece
-/// whose corners are not coplanar becomes two triangles.
+/// whose corners are not coplanar becomes two triangles, and every eight pieces make a
+/// part of their own (`name#2`, ...), so that each part lies on few terrain tiles.
 #include <cmath>
 
 #include "scene/shapes.hpp"
@@ -53,10 +54,15 @@ ModelPage road_page() {
               e.z = place.ground(e) + lift;
               return e;
             };
+            // On a terrain grid the road is cut into parts of a few pieces each, so that
+            // each part lies on a few terrain tiles and is ordered among them.
+            constexpr int pieces_per_part = 8;
+            int in_part = 0;
             for (std::size_t i = 0; i + 1 < p.size(); ++i) {
               const double length = glm::length(p[i + 1] - p[i]);
               const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;
               for (int k = 0; k < pieces; ++k) {
+                if (grid && in_part++ == pieces_per_part) out.begin_part(), in_part = 1;
                 const double t0 = static_cast<double>(k) / pieces,
                              t1 = static_cast<double>(k + 1) / pieces;
                 auto at = [&](double t, double side) {

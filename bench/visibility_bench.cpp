@@ -1,0 +1,91 @@
+// Frames 2 + 3 (lazy priority order, occlusion culling, scan) on the shipped paths'
+// first, middle and last frames at 640×480 on one thread, anti-aliased and point sampled,
+// with occlusion culling on and off, beside Embree's single-ray caster on the same
+// frames: BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/<path>/<frame>.
+// Compare as ratios within one run.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <tbb/global_control.h>
+
+#include "flight/flight_path.hpp"
+#include "illuminate/illuminate.hpp"
+#include "raycast/raycast.hpp"
+#include "scan/scan.hpp"
+#include "scene/scene.hpp"
+#include "view/view.hpp"
+
+namespace {
+
+using namespace aeoss;
+
+struct PathFixture {
+  FlightPath path;
+  Environment env;
+  std::unique_ptr<RayCaster> caster;
+};
+
+PathFixture& fixture(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<PathFixture>> cache;
+  auto& slot = cache[name];
+  if (!slot) {
+    slot = std::make_unique<PathFixture>();
+    slot->path = read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) / "flightpaths" / (name + ".toml"));
+    slot->env = compile_scene(slot->path.scene);
+  }
+  return *slot;
+}
+
+int frame_of(const PathFixture& f, int which) {
+  return which == 0 ? 1 : which == 1 ? (f.path.frame_count + 1) / 2 : f.path.frame_count;
+}
+
+void frames23(benchmark::State& state, const std::string& name, bool antialias, bool occlusion) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  PathFixture& f = fixture(name);
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
+  const SceneTones tones = scene_tones(f.env, spec.conditions);
+  ViewOptions options;
+  for (auto _ : state) {
+    const VisibleFrame v = render_visible(f.env, tones, spec.camera, options, antialias, occlusion);
+    benchmark::DoNotOptimize(expand(v.vas, v.view, spec.camera, spec.conditions));
+    state.counters["faces_drawn"] = v.view.stats.kept;
+    state.counters["faces_occluded"] = v.view.stats.occluded;
+    state.counters["spans"] = static_cast<double>(v.vas.spans.size());
+    state.counters["units"] = static_cast<double>(v.view.units.size());
+  }
+}
+
+void embree(benchmark::State& state, const std::string& name) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  PathFixture& f = fixture(name);
+  if (!f.caster) f.caster = std::make_unique<RayCaster>(f.env);
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(f.caster->cast(spec.camera));
+}
+
+void register_all() {
+  for (const std::string name : {"missile-complex-fly-in", "city-block-approach", "ridge-crest"}) {
+    for (int which = 0; which < 3; ++which) {
+      const std::string at = "/" + name + "/" + std::string(which == 0 ? "first" : which == 1 ? "middle" : "last");
+      benchmark::RegisterBenchmark(("BM_frames23" + at).c_str(), frames23, name, true, true)->Arg(which)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_frames23_point" + at).c_str(), frames23, name, false, true)->Arg(which)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_frames23_no_occlusion" + at).c_str(), frames23, name, true, false)->Arg(which)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_embree_1thread" + at).c_str(), embree, name)->Arg(which)->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
