@@ -1,6 +1,8 @@
 // Per-stage timings of one frame of the default fly-in at 640x480, measured in one
 // run so that they can be compared as ratios. The frame is the fly-in's middle frame.
-// (Embree's visibility of the same frame: raycast_bench.cpp.)
+// (Embree's visibility of the same frame: BM_embree_1thread, the cross-check's caster on
+// one thread, and BM_embree_plain, plain Embree on one thread, below; more in
+// raycast_bench.cpp.)
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
+#include "raycast/packet_cast.hpp"
 #include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
@@ -110,6 +113,26 @@ void embree_1thread(benchmark::State& state, int width, int height) {
 
 BENCHMARK_CAPTURE(embree_1thread, 640, 640, 480)->Name("BM_embree_1thread/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(embree_1thread, 1920, 1920, 1080)->Name("BM_embree_1thread/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
+
+/// The same visibility through plain Embree (raycast/packet_cast.hpp): one thread, default
+/// scene flags, rtcIntersect16 packets over 4×4 elements, no intersection filter.
+void embree_plain(benchmark::State& state, int width, int height) {
+  const Fixture& f = fixture();
+  const PacketCaster caster(f.env);
+  Camera c = f.spec.camera;
+  c.width = width;
+  c.height = height;
+  FaceIdImage face;
+  DepthImage depth;
+  for (auto _ : state) {
+    caster.cast(c, face, depth);
+    benchmark::DoNotOptimize(face.pixels.data());
+    benchmark::DoNotOptimize(depth.pixels.data());
+  }
+}
+
+BENCHMARK_CAPTURE(embree_plain, 640, 640, 480)->Name("BM_embree_plain/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_plain, 1920, 1920, 1080)->Name("BM_embree_plain/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   aeoss::keep_freed_frame_buffers();  // as the aeoss command does

@@ -46,6 +46,12 @@ nlohmann::json pair_json(const ObjectPair& p, const Environment& env) {
           {"edge_disagreement", p.edge}};
 }
 
+nlohmann::json tone_json(const ToneDifference& t) {
+  return {{"tone_rmse", t.rmse()},
+          {"tone_max", t.max_abs},
+          {"tone_outlier_fraction", t.outlier_fraction()}};
+}
+
 nlohmann::json figures_json(const Comparison& c) {
   return {{"agreement", c.agreement},
           {"edge_disagreement", c.edge_disagreement},
@@ -83,6 +89,11 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
   cmd->add_option("--flicker-reference", o.flicker_reference,
                   "rays per element (RxR) of the flicker reference (default 12)")
       ->check(CLI::Range(2, 32));
+  cmd->add_flag("--antialiased", o.antialiased,
+               "also check the anti-aliased output against Embree at NxN rays per element");
+  cmd->add_option("--supersample", o.supersample,
+                  "rays per element (NxN) of the --antialiased check (default 4)")
+      ->check(CLI::Range(2, 16));
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
@@ -144,6 +155,22 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
                      spec.camera.width, spec.camera.height,
                      false_colour(check.comparison, frame.visible));
     check.comparison.classes = {};
+    if (o.antialiased) {
+      // The frame as users get it: anti-aliased, against the majority of N×N rays.
+      std::optional<RenderedFrame> own;
+      if (!spec.render.antialias) {
+        FrameSpec aa_spec = spec;
+        aa_spec.render.antialias = true;
+        own = render_frame(env, aa_spec, tone_cache);
+      }
+      const RenderedFrame& aa = own ? *own : frame;
+      const SampleTones tones{face_tones(env, spec.conditions),
+                              static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+      const Supersampled rays = caster.cast_supersampled(spec.camera, o.supersample, &tones);
+      check.antialiased = compare_antialiased(env, aa.tones.face, aa.tones.depth, rays);
+      check.antialiased->classes = {};
+      check.tones = compare_tones(aa.tones.tone, rays.tone);
+    }
   });
 
   if (o.flicker > 0) {
@@ -184,7 +211,17 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     }
     if (o.fail_below && f.comparison.agreement < *o.fail_below) summary.below.push_back(f.frame);
     csv += crosscheck_csv_row(f, env) + "\n";
+    if (f.antialiased) {
+      if (!summary.antialiased_total) summary.antialiased_total.emplace();
+      accumulate(*summary.antialiased_total, *f.antialiased);
+      accumulate(summary.tones, f.tones);
+      summary.antialiased_lowest = std::min(summary.antialiased_lowest, f.antialiased->agreement);
+    }
     nlohmann::json record = figures_json(f.comparison);
+    if (f.antialiased) {
+      record["antialiased"] = figures_json(*f.antialiased);
+      record["antialiased"].update(tone_json(f.tones));
+    }
     record["frame"] = f.frame;
     record["scan_ms"] = f.scan_ms;
     record["embree_ms"] = f.embree_ms;
@@ -231,6 +268,13 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
                          {"ray", flicker_json(*summary.ray_flicker)},
                          {"supersampled", flicker_json(*summary.supersampled_flicker)}};
   }
+  if (summary.antialiased_total) {
+    nlohmann::json aa = figures_json(*summary.antialiased_total);
+    aa.update(tone_json(summary.tones));
+    aa["lowest_agreement"] = summary.antialiased_lowest;
+    aa["supersample"] = o.supersample;
+    report["antialiased"] = aa;
+  }
   write_text_atomically(summary.directory / "crosscheck.csv", csv);
   write_text_atomically(summary.directory / "crosscheck.json", report.dump(2) + "\n");
 
@@ -250,6 +294,17 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
       fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n",
                  object_name(env, p.scan_object), object_name(env, p.ray_object), p.interior(),
                  p.coplanar);
+    }
+    if (summary.antialiased_total) {
+      const Comparison& a = *summary.antialiased_total;
+      fmt::print(
+          "  anti-aliased against {}x{} rays per element: lowest agreement {:.6f}, "
+          "edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting "
+          "wrong {}), coplanar {}; tone RMSE {:.3f}, max {:.2f}, {:.6f} of elements more than 8 "
+          "levels off\n",
+          o.supersample, o.supersample, summary.antialiased_lowest, a.edge_disagreement,
+          a.interior_disagreement, a.scan_line_wrong, a.ray_casting_wrong, a.coplanar,
+          summary.tones.rmse(), summary.tones.max_abs, summary.tones.outlier_fraction());
     }
     if (o.flicker > 0) {
       const Flicker &a = *summary.scan_line_flicker, &p = *summary.scan_line_point_flicker,

@@ -32,6 +32,18 @@
 /// (`scan_line`: the flight path's render settings, anti-aliased by default; `scan_line_point`:
 /// point sampled).
 ///
+/// With `--antialiased`, each frame's anti-aliased output is also checked against Embree
+/// supersampled at N×N rays per element (`--supersample N`, default 4; raycast.hpp:
+/// cast_supersampled): per element the face of largest anti-aliased coverage against the
+/// face most of the rays see, classed as above (compare.hpp: compare_antialiased;
+/// interior disagreement judged by the two faces' depths at the element centre), and
+/// the tone image (Frame 3's, before the sensor) against the rays' mean fogged tone:
+/// RMSE, largest difference and the fraction of elements more than 8 levels apart. The
+/// frame is rendered anti-aliased for this whatever its `[render] antialias` says. In
+/// the JSON as `antialiased` (the totals, lowest agreement, `tone_rmse`, `tone_max`,
+/// `tone_outlier_fraction`, `supersample`) and per frame as `frames[].antialiased`;
+/// the CSV stays point-sampled. `--fail-below` judges the point-sampled agreement.
+///
 /// With `--fail-below FRACTION`, a frame whose agreement is below FRACTION makes the
 /// command fail (exit code 1, a message naming the frames) after the reports are written.
 #include <filesystem>
@@ -59,6 +71,8 @@ struct CrosscheckOptions {
   int threads = 0;  ///< 0: all cores
   int flicker = 0;  ///< N of the supersampled ray cast whose flicker is measured; 0: none
   int flicker_reference = 12;  ///< N of the reference
+  bool antialiased = false;    ///< also check the anti-aliased output against N×N rays
+  int supersample = 4;         ///< N of that supersampled cast
   bool quiet = false;
 };
 
@@ -67,6 +81,9 @@ struct FrameCheck {
   Comparison comparison;  ///< without the per-element classes
   double scan_ms = 0.0;
   double embree_ms = 0.0;
+  /// With --antialiased: the anti-aliased output against the supersampled cast.
+  std::optional<Comparison> antialiased;  ///< without the per-element classes
+  ToneDifference tones;
 };
 
 struct CrosscheckSummary {
@@ -74,6 +91,10 @@ struct CrosscheckSummary {
   std::vector<FrameCheck> frames;  ///< in frame order
   Comparison total;                ///< summed over the frames
   double lowest_agreement = 1.0;
+  /// With --antialiased: summed over the frames, and the lowest agreement.
+  std::optional<Comparison> antialiased_total;
+  double antialiased_lowest = 1.0;
+  ToneDifference tones;
   std::vector<int> below;  ///< frames under --fail-below
   /// With --flicker: scan-line, ray casting at 1 and at N×N rays per element.
   std::optional<Flicker> scan_line_flicker, scan_line_point_flicker, ray_flicker, supersampled_flicker;

@@ -116,6 +116,42 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
   return out;
 }
 
+Comparison compare_antialiased(const Environment& env, const FaceIdImage& scan_face,
+                               const DepthImage& scan_depth, const Supersampled& ray,
+                               const VisibilityCompareOptions& options) {
+  return compare_visibility(env, scan_face, scan_depth, Visibility{ray.majority, ray.depth},
+                            options);
+}
+
+double ToneDifference::rmse() const {
+  return pixels ? std::sqrt(sum_squares / static_cast<double>(pixels)) : 0.0;
+}
+
+double ToneDifference::outlier_fraction() const {
+  return pixels ? static_cast<double>(outliers) / static_cast<double>(pixels) : 0.0;
+}
+
+ToneDifference compare_tones(const ToneImage& a, const ToneImage& b, double outlier_levels) {
+  if (a.width != b.width || a.height != b.height)
+    throw std::invalid_argument("compare_tones: the images differ in size");
+  ToneDifference out;
+  out.pixels = a.pixels.size();
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = std::abs(static_cast<double>(a.pixels[i]) - b.pixels[i]);
+    out.sum_squares += d * d;
+    out.max_abs = std::max(out.max_abs, d);
+    out.outliers += d > outlier_levels;
+  }
+  return out;
+}
+
+void accumulate(ToneDifference& a, const ToneDifference& b) {
+  a.pixels += b.pixels;
+  a.sum_squares += b.sum_squares;
+  a.max_abs = std::max(a.max_abs, b.max_abs);
+  a.outliers += b.outliers;
+}
+
 std::string object_name(const Environment& env, std::uint32_t object) {
   return object == sky_object || object >= env.objects.size() ? "sky" : env.objects[object].name;
 }

@@ -108,6 +108,33 @@ Comparison compare_visibility(const Environment& env, const FaceIdImage& scan_fa
                               const DepthImage& scan_depth, const Visibility& ray,
                               const VisibilityCompareOptions& options = {});
 
+/// The anti-aliased comparison: the scan-line renderer's anti-aliased face and depth
+/// images (per element the face of largest coverage and its distance at the element's
+/// centre) against a supersampled cast (`ray.majority`, the face most of the N×N rays
+/// see, and `ray.depth`, its distance at the centre). The classes are those above —
+/// edge elements by the 3×3 neighbourhoods, interior disagreement judged by depth.
+Comparison compare_antialiased(const Environment& env, const FaceIdImage& scan_face,
+                               const DepthImage& scan_depth, const Supersampled& ray,
+                               const VisibilityCompareOptions& options = {});
+
+/// Two tone images (0–255) of one frame compared element by element: the scan-line
+/// renderer's anti-aliased tones against the supersampled ray-cast tone.
+struct ToneDifference {
+  std::size_t pixels = 0;
+  double sum_squares = 0.0;  ///< Σ (a − b)², tone levels²
+  double max_abs = 0.0;      ///< largest |a − b|, tone levels
+  std::size_t outliers = 0;  ///< elements with |a − b| > the outlier threshold
+  [[nodiscard]] double rmse() const;
+  [[nodiscard]] double outlier_fraction() const;
+};
+
+/// Compares `a` with `b` (same size, else std::invalid_argument); an element more than
+/// `outlier_levels` apart is an outlier.
+ToneDifference compare_tones(const ToneImage& a, const ToneImage& b, double outlier_levels = 8.0);
+
+/// Adds `b` into `a` (RMSE and outlier fraction then over both).
+void accumulate(ToneDifference& a, const ToneDifference& b);
+
 /// The object's name, or "sky".
 std::string object_name(const Environment& env, std::uint32_t object);
 

@@ -56,6 +56,8 @@ struct RayCaster::Impl {
   dvec3 anchor{0.0};
   std::vector<std::uint32_t> triangle_face;  ///< Embree primID -> face index
   std::vector<vec3> face_normal;             ///< outward normals, for back-face rejection
+  std::vector<dvec3> plane_normal;           ///< ENU planes: dot(plane_normal, p) == plane_offset
+  std::vector<double> plane_offset;
 
   /// Rejects hits on back faces. The geometry's user pointer is the caster's Impl.
   static void reject_back_faces(const RTCFilterFunctionNArguments* args) {
@@ -178,6 +180,8 @@ RayCaster::RayCaster(const Environment& env, const dvec3& anchor)
       impl_->triangle_face.push_back(f);
     }
     impl_->face_normal.push_back(vec3(env.faces[f].normal));
+    impl_->plane_normal.push_back(env.faces[f].normal);
+    impl_->plane_offset.push_back(env.faces[f].offset);
   }
   rtcSetGeometryUserData(geom, impl_.get());
   rtcSetGeometryIntersectFilterFunction(geom, Impl::reject_back_faces);
@@ -249,6 +253,7 @@ Supersampled RayCaster::cast_supersampled(const Camera& camera, int n,
   const int samples = n * n;
   Supersampled out;
   out.majority = FaceIdImage(w, h, no_face);
+  out.depth = DepthImage(w, h, std::numeric_limits<float>::infinity());
   if (tones) out.tone = ToneImage(w, h, tones->sky_tone);
   const double fog_k =
       tones && std::isfinite(tones->fog.half_distance) && tones->fog.half_distance > 0
@@ -301,7 +306,26 @@ Supersampled RayCaster::cast_supersampled(const Camera& camera, int n,
       std::stable_sort(
           shares.begin() + static_cast<std::ptrdiff_t>(first), shares.end(),
           [](const FaceShare& a, const FaceShare& b) { return a.samples > b.samples; });
-      out.majority.at(x, y) = shares[first].face;
+      const unsigned majority = shares[first].face;
+      out.majority.at(x, y) = majority;
+      if (majority != no_face) {
+        // Distance along the centre ray to the majority face's plane, in double ENU.
+        const dvec3 dir = frame.direction(x + 0.5, y + 0.5);
+        const dvec3& normal = impl_->plane_normal[majority];
+        const double along = glm::dot(normal, dir);
+        const double u =
+            along != 0.0
+                ? (impl_->plane_offset[majority] - glm::dot(normal, camera.position)) / along
+                : -1.0;
+        if (u >= camera.near) {
+          out.depth.at(x, y) = static_cast<float>(u * glm::length(dir));
+        } else {
+          double sum = 0.0;
+          for (std::size_t s = 0; s < face.size(); ++s)
+            if (face[s] == majority) sum += distance[s];
+          out.depth.at(x, y) = static_cast<float>(sum / shares[first].samples);
+        }
+      }
       counts.push_back(static_cast<std::uint32_t>(shares.size() - first));
     }
   });

@@ -86,6 +86,12 @@ struct SampleTones {
 struct Supersampled {
   Coverage coverage;
   FaceIdImage majority;  ///< the face most sub-samples see (ties: the lower face id)
+  /// The majority face's distance from the sensor at the element's centre, metres: where
+  /// the centre ray meets the face's plane, as the scan-line renderer measures the depth
+  /// of an element's most-covering face (infinity for sky; the mean distance of the
+  /// face's sub-samples where the centre ray runs along the plane or meets it behind the
+  /// near plane).
+  DepthImage depth;
   ToneImage tone;        ///< the mean of the sub-samples' tones; empty without SampleTones
 };
 

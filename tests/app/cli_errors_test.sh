@@ -2,7 +2,10 @@
 # For each tests/data/bad/*.toml with a first line "# expect: MESSAGE": `aeoss render`
 # must print exactly "aeoss: MESSAGE" on stderr (one line, paths relative to the data
 # folder), exit with code 3 (input error), print nothing on stdout, and create no
-# output folder. Also a missing file, and a bad command line (exit code 2).
+# output folder. A file there that is no case starts "# used by: CASE.toml" (a file a
+# case reads, such as its scene); any other first line fails the test. Also a missing
+# file, errors found while forming frames (frames beyond the sequence, a look-at point
+# at the camera), and a bad command line (exit code 2).
 set -u
 aeoss=$1
 tests=$2
@@ -34,12 +37,27 @@ check() {  # check NAME EXPECTED_CODE EXPECTED_STDERR -- ARGS...
 
 for f in bad/*.toml; do
   expected=$(sed -n '1s/^# expect: //p' "$f")
-  [ -n "$expected" ] || continue
+  if [ -z "$expected" ]; then
+    user=$(sed -n '1s/^# used by: //p' "$f")
+    if [ -n "$user" ] && [ -e "bad/$user" ] && grep -q "$(basename "$f")" "bad/$user"; then
+      echo "ok   $f (read by bad/$user)"
+    else
+      echo "FAIL $f: no '# expect: MESSAGE' (or '# used by: CASE.toml' naming a case that reads it) on its first line"
+      failures=$((failures + 1))
+    fi
+    continue
+  fi
   check "$f" 3 "aeoss: $expected" -- render "$f"
 done
 check missing-file 3 "aeoss: bad/no-such-file.toml: cannot open file" -- render bad/no-such-file.toml
 check bad-frames 3 "aeoss: --frames: 9-12: frame 9 is beyond the sequence's 6 frames" -- \
   render ../cases/tiny/fly-in.toml --frames 9-12
+check bad-frames-crosscheck 3 "aeoss: --frames: 7: frame 7 is beyond the sequence's 6 frames" -- \
+  crosscheck ../cases/tiny/fly-in.toml --frames 7
+check look-at-camera-frames 3 "aeoss: bad/look-at-camera.toml:10:11: camera.look_at: the look-at point is at the camera's position at frame 4" -- \
+  render bad/look-at-camera.toml --frames 2-5
+check look-at-camera-crosscheck 3 "aeoss: bad/look-at-camera.toml:10:11: camera.look_at: the look-at point is at the camera's position at frame 4" -- \
+  crosscheck bad/look-at-camera.toml
 check usage 2 "" -- render
 check unknown-preset 2 'aeoss: --preset: unknown sensor preset "radar" (known: visual, flir, llltv)' -- \
   render ../cases/tiny/fly-in.toml --preset radar

@@ -2,11 +2,29 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <vector>
 
 using namespace aeoss;
 
+TEST_CASE("the mixer is SplitMix64's finalizer", "[random]") {
+  // SplitMix64 seeded with 0 outputs these first (its reference implementation, Vigna):
+  // the k-th output is the finalizer of k·0x9E3779B97F4A7C15, i.e. mix64((k − 1)·golden).
+  constexpr std::uint64_t golden = 0x9E3779B97F4A7C15ull;
+  CHECK(mix64(0) == 0xE220A8397B1DCDAFull);
+  CHECK(mix64(golden) == 0x6E789E6AA1B965F4ull);
+  CHECK(mix64(2 * golden) == 0x06C45D188009454Full);
+}
+
 TEST_CASE("counter-based draws depend only on their keys", "[random]") {
-  CHECK(random_bits(1, 2, 3) == random_bits(1, 2, 3));
+  // The same keys drawn in opposite orders, with other draws in between, give the same
+  // values: no state is kept between calls.
+  std::vector<std::uint64_t> forward, backward(64);
+  for (std::uint64_t c = 0; c < 64; ++c) forward.push_back(random_bits(1, 2, c));
+  for (std::uint64_t c = 64; c-- > 0;) {
+    (void)random_normal(9, 9, c);
+    backward[c] = random_bits(1, 2, c);
+  }
+  CHECK(forward == backward);
   CHECK(random_bits(1, 2, 3) != random_bits(1, 2, 4));
   CHECK(random_bits(1, 2, 3) != random_bits(1, 3, 3));
   CHECK(random_bits(1, 2, 3) != random_bits(2, 2, 3));

@@ -11,11 +11,20 @@
 
 namespace aeoss::test {
 
-/// Writes `text` as `<scratch>/<name>.toml` (with any extra files beside it) and reads it.
+/// The scratch folder `folder` of this process (created on first use, kept for the
+/// process's later writes to it): tests run side by side in other processes never share
+/// it, as with scratch_dir.
+inline std::filesystem::path folder_of(const std::string& folder) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("aeoss-test-" + std::to_string(getpid()) + "-" + folder);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Writes `text` as `<folder_of(folder)>/<name>` (any extra files go beside it).
 inline std::filesystem::path write_file(const std::string& folder, const std::string& name,
                                         const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("aeoss-test-" + folder);
-  std::filesystem::create_directories(dir);
+  const auto dir = folder_of(folder);
   std::ofstream(dir / name) << text;
   return dir / name;
 }

@@ -74,7 +74,7 @@ TEST_CASE("a KML gx:Track reproduces the path it was written from", "[flight][im
             << " mm, boresight " << angle << "°\n";
   CHECK(position < 1e-3);
   CHECK(angle < 1e-5);
-  const Track t = read_kml_track(std::filesystem::temp_directory_path() / "aeoss-test-track-import/track.kml");
+  const Track t = read_kml_track(test::folder_of("track-import") / "track.kml");
   CHECK(t.has_start);
   CHECK(t.start_utc == original.start_utc);
   CHECK_FALSE(t.above_terrain);  // absolute

@@ -1,7 +1,9 @@
 // The failure catalog: each folder tests/cases/<case>/ with an expected.toml holds a
 // scene, a flight path and the verdict the cross-check must reach on it — which method
 // is wrong, where (the object pair charged), and by how much (bounds on the measured
-// figures). Every case also must not crash and must produce no NaN.
+// figures) — for point-sampled visibility (one ray per element centre) and for the
+// anti-aliased frames users get (Embree supersampled). Every case also must not crash
+// and must produce no NaN.
 //
 // expected.toml:
 //   [verdict]
@@ -11,6 +13,13 @@
 //   [expect]                              # bounds { min = , max = } on figures:
 //   agreement = { min = 0.99 }            #   the lowest per-frame agreement;
 //   interior_disagreement = { max = 0 }   #   counts summed over the frames
+//   [antialiased]                         # required: the anti-aliased frames against
+//   supersample = 4                       #   Embree at N×N rays per element
+//   wrong = "neither"                     #   (compare_antialiased: largest-coverage face
+//   expect = { ... }                      #   against the rays' majority face); figures
+//                                         #   as above plus tone_rmse, tone_max and
+//                                         #   tone_outlier_fraction (|Δ| > 8 levels) of
+//                                         #   the tone image against the rays' mean tone
 //   [simpler_priority]                    # optional: the same, rendered with a simpler
 //   priority_tree = false                 #   priority: with or without the separating-
 //   resolve_depth = false                 #   plane tree (false: centroid distance alone),
@@ -21,10 +30,20 @@
 //   [flicker]                             # optional (sub-pixel cases): flicker.hpp
 //   supersample = 4                       #   N of the supersampled ray cast
 //   reference = 12                        #   N of the reference
-//   ray_blink_fraction = { min = 0.01 }   #   bounds on {scan_line,ray,supersampled}_
+//   flickering = "ray,scan_line_point"    #   methods that flicker and methods that are
+//   steady = "supersampled"               #   steady (see check_flicker_verdict), of
+//   ray_blink_fraction = { min = 0.01 }   #   scan_line_point, scan_line_antialiased, ray,
+//                                         #   supersampled; bounds on their
 //                                         #   {flicker,blink_fraction}
 //   [unanchored]                          # optional (far cases): the same casts with the
 //   agreement = { max = 0.99 }            #   Embree scene about the ENU origin
+//
+// Bounds are set from the measured figure with a margin, stated in each expected.toml:
+// a count's max is the larger of 2× and +20 elements over the measured count, a
+// count's min the smaller of ½× and −20 (not below 1 where the verdict needs one), an
+// agreement's min leaves the larger of 2× and +20 elements per frame of the measured
+// disagreement; tone figures get the larger of 2× and +0.5 levels (+0.01 for the
+// outlier fraction). The catalog test prints every figure it measures.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -103,17 +122,24 @@ SampleTones sample_tones(const Environment& env, const FrameSpec& spec) {
 struct Measured {
   Comparison total;
   double lowest = 1.0;
-  std::vector<ToneImage> scan_tones;
+  std::size_t frames = 0;
+  /// With a supersampled cast: the anti-aliased frames against it.
+  Comparison aa_total;
+  double aa_lowest = 1.0;
+  ToneDifference tones;
 };
 
-/// Every frame through both methods, with the renderer's priority choices as given.
+/// Every frame through both methods, with the renderer's priority choices as given;
+/// with `supersample` > 0 also the anti-aliased frames against N×N rays per element.
 Measured measure(const Environment& env, const std::vector<FrameSpec>& specs,
-                 const RayCaster& caster, bool resolve_depth, bool priority_tree) {
+                 const RayCaster& caster, bool resolve_depth, bool priority_tree,
+                 int supersample = 0) {
   Measured m;
   ToneCache tone_cache(env);
   for (FrameSpec spec : specs) {
     spec.render.resolve_depth = resolve_depth;
     spec.render.priority_tree = priority_tree;
+    spec.render.antialias = true;
     const RenderedFrame frame = render_frame(env, spec, tone_cache, true);
     const Visibility seen = caster.cast(spec.camera);
     REQUIRE_FALSE(has_nan(frame.tones.tone));
@@ -122,30 +148,68 @@ Measured measure(const Environment& env, const std::vector<FrameSpec>& specs,
     const Comparison c = compare_visibility(env, frame.visible, frame.visible_depth, seen);
     m.lowest = std::min(m.lowest, c.agreement);
     accumulate(m.total, c);
-    m.scan_tones.push_back(frame.tones.tone);
+    ++m.frames;
+    if (supersample > 0) {
+      const SampleTones tones = sample_tones(env, spec);
+      const Supersampled rays = caster.cast_supersampled(spec.camera, supersample, &tones);
+      REQUIRE_FALSE(has_nan(rays.depth));
+      const Comparison a = compare_antialiased(env, frame.tones.face, frame.tones.depth, rays);
+      m.aa_lowest = std::min(m.aa_lowest, a.agreement);
+      accumulate(m.aa_total, a);
+      accumulate(m.tones, compare_tones(frame.tones.tone, rays.tone));
+    }
   }
   return m;
+}
+
+/// The scan-line tone images of every frame, point-sampled or anti-aliased.
+std::vector<ToneImage> scan_tones(const Environment& env, const std::vector<FrameSpec>& specs,
+                                  bool antialias) {
+  std::vector<ToneImage> out;
+  for (FrameSpec spec : specs) {
+    spec.render.antialias = antialias;
+    out.push_back(render_frame(env, spec).tones.tone);
+    REQUIRE_FALSE(has_nan(out.back()));
+  }
+  return out;
 }
 
 void print_figures(const std::string& label, const Measured& m) {
   const Comparison& t = m.total;
   std::printf(
       "%-40s agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting wrong %zu) "
-      "coplanar %zu holes scan %zu ray %zu\n",
+      "coplanar %zu holes scan %zu ray %zu elements %zu frames %zu\n",
       label.c_str(), m.lowest, t.edge_disagreement, t.interior_disagreement, t.scan_line_wrong,
-      t.ray_casting_wrong, t.coplanar, t.scan_line_holes, t.ray_casting_holes);
+      t.ray_casting_wrong, t.coplanar, t.scan_line_holes, t.ray_casting_holes, t.pixels, m.frames);
 }
 
-/// Checks `wrong` and `where` of a verdict table against the measured figures.
-void check_verdict(const TomlTable& verdict, const Measured& m, const Environment& env,
-                   const std::string& name, bool flickers) {
-  const Comparison& total = m.total;
+void print_antialiased(const std::string& label, const Measured& m, int n) {
+  const Comparison& t = m.aa_total;
+  std::printf(
+      "%-40s anti-aliased against %dx%d rays: agreement %.6f edge %zu interior %zu (scan-line "
+      "wrong %zu, ray casting wrong %zu) coplanar %zu holes scan %zu ray %zu; tone RMSE %.4f max "
+      "%.3f outliers %.6f elements %zu frames %zu\n",
+      label.c_str(), n, n, m.aa_lowest, t.edge_disagreement, t.interior_disagreement,
+      t.scan_line_wrong, t.ray_casting_wrong, t.coplanar, t.scan_line_holes, t.ray_casting_holes,
+      m.tones.rmse(), m.tones.max_abs, m.tones.outlier_fraction(), t.pixels, m.frames);
+}
+
+/// Checks `wrong` and `where` of a verdict table against the measured figures. A method
+/// is wrong where the comparison judges it so (interior disagreement, coplanar layers
+/// for ray casting) and, with `holes_judged`, where it leaves isolated holes. The
+/// anti-aliased comparison does not judge holes: there a face of sub-element size can
+/// hold the largest coverage of an element in one method and only a minority of the
+/// rays in the other, which the hole test cannot tell from a hole; their counts are
+/// bounded instead.
+void check_verdict(const TomlTable& verdict, const Comparison& total, const Environment& env,
+                   const std::string& name, bool holes_judged = true) {
   (void)verdict.string_or("summary", "");
   const std::string wrong = verdict.string("wrong");
   INFO(name << ": verdict " << wrong);
-  const bool scan_wrong = total.scan_line_wrong > 0 || total.scan_line_holes > 0;
-  const bool ray_wrong =
-      total.ray_casting_wrong > 0 || total.coplanar > 0 || total.ray_casting_holes > 0;
+  const bool scan_wrong =
+      total.scan_line_wrong > 0 || (holes_judged && total.scan_line_holes > 0);
+  const bool ray_wrong = total.ray_casting_wrong > 0 || total.coplanar > 0 ||
+                         (holes_judged && total.ray_casting_holes > 0);
   if (wrong == "scan_line") {
     CHECK(scan_wrong);
     CHECK_FALSE(ray_wrong);
@@ -153,7 +217,8 @@ void check_verdict(const TomlTable& verdict, const Measured& m, const Environmen
     CHECK(ray_wrong);
     CHECK_FALSE(scan_wrong);
   } else if (wrong == "both") {
-    CHECK(((scan_wrong && ray_wrong) || flickers));
+    CHECK(scan_wrong);
+    CHECK(ray_wrong);
   } else if (wrong == "neither") {
     CHECK_FALSE(scan_wrong);
     CHECK_FALSE(ray_wrong);
@@ -169,6 +234,41 @@ void check_verdict(const TomlTable& verdict, const Measured& m, const Environmen
   }
 }
 
+/// The flicker verdict: every `flickering` method's blink fraction is above zero and at
+/// least ten times the largest `steady` method's, and every steady method blinks on
+/// fewer than one static element in a thousand.
+void check_flicker_verdict(const TomlTable& flicker, const std::map<std::string, Flicker>& by_name,
+                           const std::string& name) {
+  auto names = [&](const char* key) {
+    std::vector<std::string> out;
+    const std::string list = flicker.string(key);  // method names separated by commas
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t end = std::min(list.find(',', start), list.size());
+      const std::string method = list.substr(start, end - start);
+      INFO(name << ": flicker." << key << " names " << method);
+      REQUIRE(by_name.count(method) == 1);
+      out.push_back(method);
+      start = end + 1;
+    }
+    return out;
+  };
+  const std::vector<std::string> flickering = names("flickering"), steady = names("steady");
+  double steady_most = 0.0;
+  for (const std::string& method : steady) {
+    const double b = by_name.at(method).blink_fraction;
+    INFO(name << ": " << method << " is steady: blink fraction " << b);
+    CHECK(b < 1e-3);
+    steady_most = std::max(steady_most, b);
+  }
+  for (const std::string& method : flickering) {
+    const double b = by_name.at(method).blink_fraction;
+    INFO(name << ": " << method << " flickers: blink fraction " << b << ", steady at most "
+              << steady_most);
+    CHECK(b > 0.0);
+    CHECK(b >= 10.0 * steady_most);
+  }
+}
+
 void check_case(const std::string& name) {
   const auto dir = test::source_dir() / "tests/cases" / name;
   const FlightPath path = read_flight_path(dir / "flight.toml");
@@ -176,16 +276,25 @@ void check_case(const std::string& name) {
   const TomlTable expected = read_toml_file(dir / "expected.toml");
   const RayCaster caster(env);
   const std::vector<FrameSpec> specs = frame_specs(path, env);
-  const bool flickers = expected.has("flicker");
 
-  // The renderer as it runs: priority list, with depth resolution where it cannot order.
-  const Measured m = measure(env, specs, caster, true, true);
+  // The renderer as it runs: priority list, with depth resolution where it cannot order;
+  // point-sampled visibility against one ray per element, anti-aliased against N×N.
+  const TomlTable antialiased = expected.table("antialiased");
+  const int n = static_cast<int>(antialiased.integer("supersample", {2, 16}));
+  const Measured m = measure(env, specs, caster, true, true, n);
   print_figures(name, m);
+  print_antialiased(name, m, n);
   const TomlTable verdict = expected.table("verdict");
-  check_verdict(verdict, m, env, name, flickers);
+  check_verdict(verdict, m.total, env, name);
   verdict.finish();
   check_bounds(expected.table("expect"), figures_of(m.total, m.lowest), name);
-  const std::vector<ToneImage>& scan_tones = m.scan_tones;
+  check_verdict(antialiased, m.aa_total, env, name + " (anti-aliased)", false);
+  std::map<std::string, double> aa_figures = figures_of(m.aa_total, m.aa_lowest);
+  aa_figures["tone_rmse"] = m.tones.rmse();
+  aa_figures["tone_max"] = m.tones.max_abs;
+  aa_figures["tone_outlier_fraction"] = m.tones.outlier_fraction();
+  check_bounds(antialiased.table("expect"), aa_figures, name + " (anti-aliased)");
+  antialiased.finish();
 
   // A simpler priority (no depth resolution; optionally no separating-plane tree): the
   // failure the case is built for, which the renderer's full priority removes.
@@ -196,39 +305,39 @@ void check_case(const std::string& name) {
     const std::string label =
         name + (tree ? " (tree" : " (centroids") + (depth ? ", depth)" : ", no depth)");
     print_figures(label, b);
-    check_verdict(*before, b, env, label, flickers);
+    check_verdict(*before, b.total, env, label);
     check_bounds(before->table("expect"), figures_of(b.total, b.lowest), label);
     before->finish();
   }
 
   if (const auto flicker = expected.optional_table("flicker")) {
-    const int n = static_cast<int>(flicker->integer("supersample", {1, 16}));
+    const int ns = static_cast<int>(flicker->integer("supersample", {1, 16}));
     const int r = static_cast<int>(flicker->integer("reference", {2, 32}));
     std::vector<ToneImage> ray1, rayn, reference;
     for (const FrameSpec& spec : specs) {
       const SampleTones tones = sample_tones(env, spec);
       ray1.push_back(caster.cast_supersampled(spec.camera, 1, &tones).tone);
-      rayn.push_back(caster.cast_supersampled(spec.camera, n, &tones).tone);
+      rayn.push_back(caster.cast_supersampled(spec.camera, ns, &tones).tone);
       reference.push_back(caster.cast_supersampled(spec.camera, r, &tones).tone);
       REQUIRE_FALSE(has_nan(rayn.back()));
     }
-    const Flicker fs = measure_flicker(scan_tones, reference);
-    const Flicker f1 = measure_flicker(ray1, reference);
-    const Flicker fn = measure_flicker(rayn, reference);
-    std::printf(
-        "%-24s flicker (tone levels) / blink fraction over %zu static elements: scan-line %.4f / "
-        "%.5f, "
-        "ray 1x1 %.4f / %.5f, ray %dx%d %.4f / %.5f (reference %dx%d)\n",
-        name.c_str(), f1.static_elements, fs.flicker, fs.blink_fraction, f1.flicker,
-        f1.blink_fraction, n, n, fn.flicker, fn.blink_fraction, r, r);
-    check_bounds(*flicker,
-                 {{"scan_line_flicker", fs.flicker},
-                  {"scan_line_blink_fraction", fs.blink_fraction},
-                  {"ray_flicker", f1.flicker},
-                  {"ray_blink_fraction", f1.blink_fraction},
-                  {"supersampled_flicker", fn.flicker},
-                  {"supersampled_blink_fraction", fn.blink_fraction}},
-                 name);
+    const std::map<std::string, Flicker> by_name = {
+        {"scan_line_point", measure_flicker(scan_tones(env, specs, false), reference)},
+        {"scan_line_antialiased", measure_flicker(scan_tones(env, specs, true), reference)},
+        {"ray", measure_flicker(ray1, reference)},
+        {"supersampled", measure_flicker(rayn, reference)}};
+    std::map<std::string, double> figures;
+    std::printf("%-24s flicker (tone levels) / blink fraction over %zu static elements "
+                "(reference %dx%d, supersampled %dx%d):",
+                name.c_str(), by_name.at("ray").static_elements, r, r, ns, ns);
+    for (const auto& [method, f] : by_name) {
+      std::printf(" %s %.6f / %.7f", method.c_str(), f.flicker, f.blink_fraction);
+      figures[method + "_flicker"] = f.flicker;
+      figures[method + "_blink_fraction"] = f.blink_fraction;
+    }
+    std::printf("\n");
+    check_flicker_verdict(*flicker, by_name, name);
+    check_bounds(*flicker, figures, name);
   }
 
   if (const auto unanchored = expected.optional_table("unanchored")) {
@@ -246,9 +355,10 @@ void check_case(const std::string& name) {
     }
     std::printf(
         "%-24s unanchored: agreement %.6f edge %zu interior %zu (scan-line wrong %zu, ray casting "
-        "wrong %zu) coplanar %zu\n",
+        "wrong %zu) coplanar %zu holes scan %zu ray %zu elements %zu frames %zu\n",
         name.c_str(), raw_lowest, raw_total.edge_disagreement, raw_total.interior_disagreement,
-        raw_total.scan_line_wrong, raw_total.ray_casting_wrong, raw_total.coplanar);
+        raw_total.scan_line_wrong, raw_total.ray_casting_wrong, raw_total.coplanar,
+        raw_total.scan_line_holes, raw_total.ray_casting_holes, raw_total.pixels, specs.size());
     check_bounds(*unanchored, figures_of(raw_total, raw_lowest), name + " (unanchored)");
   }
   expected.finish();

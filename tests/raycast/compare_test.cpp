@@ -169,20 +169,36 @@ TEST_CASE("an isolated ray through a surface is a hole", "[compare]") {
   CHECK(m.scan_line_holes == 0);
 }
 
-TEST_CASE("comparisons accumulate and are deterministic", "[compare]") {
+TEST_CASE("comparisons accumulate", "[compare]") {
   const Environment env = three_layers();
+  // Two frames: one where the scan-line is wrong (the ray's block is nearer), one where
+  // ray casting is (its block is farther than what the scan-line drew).
   const Pair p = block_case(2, 100.0f, 0, 50.0f);
+  const Pair q = block_case(2, 100.0f, 1, 150.0f);
   const Comparison a = compare_visibility(env, p.scan_face, p.scan_depth, p.ray);
-  const Comparison b = compare_visibility(env, p.scan_face, p.scan_depth, p.ray);
-  CHECK(a.classes == b.classes);
+  const Comparison b = compare_visibility(env, q.scan_face, q.scan_depth, q.ray);
+  REQUIRE(b.ray_casting_wrong == 9);
   Comparison total;
-  accumulate(total, a);
   accumulate(total, b);
+  accumulate(total, a);
   CHECK(total.pixels == 162);
+  CHECK(total.agreeing == 2 * 56);
+  CHECK(total.agreement == Approx(112.0 / 162.0));
+  CHECK(total.edge_disagreement == 32);
   CHECK(total.interior_disagreement == 18);
-  REQUIRE(total.pairs.size() == 1);
+  CHECK(total.scan_line_wrong == 9);
+  CHECK(total.ray_casting_wrong == 9);
+  // Pairs kept apart, in the documented order (equal counts: by object indices).
+  REQUIRE(total.pairs.size() == 2);
+  CHECK(total.pairs[0].ray_object == 0);
+  CHECK(total.pairs[0].scan_line_wrong == 9);
+  CHECK(total.pairs[1].ray_object == 1);
+  CHECK(total.pairs[1].ray_casting_wrong == 9);
+  // The same frame twice merges into its pair.
+  accumulate(total, a);
+  REQUIRE(total.pairs.size() == 2);
   CHECK(total.pairs[0].scan_line_wrong == 18);
-  CHECK(total.agreement == Approx(a.agreement));
+  CHECK(total.pairs[0].edge == 32);
   const std::vector<std::uint8_t> rgb = false_colour(a, p.scan_face);
   REQUIRE(rgb.size() == 81 * 3);
   const std::size_t centre = 3 * (4 * 9 + 4);

@@ -1,6 +1,8 @@
 // Anti-aliased coverage, Gouraud tones and the fog modes, against exact geometry.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "scan/scan.hpp"
 
@@ -36,31 +38,55 @@ std::vector<double> coverage(const VideoAssembler& vas) {
   return c;
 }
 
-/// Independent reference: the area of the half plane n·p <= d inside the unit square
-/// at (x, y), by integrating the covered length of 4096 thin horizontal strips exactly.
-double half_plane_area(double nx, double ny, double d, int x, int y) {
-  const int strips = 4096;
-  double area = 0.0;
-  for (int i = 0; i < strips; ++i) {
-    const double py = y + (i + 0.5) / strips;
-    double lo = x, hi = x + 1;
-    if (std::abs(nx) < 1e-15) {
-      if (ny * py > d) continue;
-    } else {
-      const double xc = (d - ny * py) / nx;  // n·p = d on this strip
-      if (nx > 0) hi = std::min(hi, xc);
-      else lo = std::max(lo, xc);
+/// Independent reference, sharing no code with the renderer: the polygon clipped to the
+/// unit square of element (x, y) by the four half planes x >= x0, x <= x0 + 1, y >= y0,
+/// y <= y0 + 1 in turn (Sutherland–Hodgman), and the shoelace area of what is left.
+double clipped_area(const std::vector<dvec2>& polygon, int x, int y) {
+  std::vector<dvec2> poly = polygon, next;
+  // Each side as (axis, bound, keep below): a point p is kept when p[axis] is on the
+  // square's side of the bound.
+  const struct {
+    int axis;
+    double bound;
+    bool below;
+  } sides[4] = {{0, double(x), false}, {0, x + 1.0, true}, {1, double(y), false}, {1, y + 1.0, true}};
+  for (const auto& side : sides) {
+    next.clear();
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const dvec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+      const double fp = side.below ? p[side.axis] - side.bound : side.bound - p[side.axis];
+      const double fq = side.below ? q[side.axis] - side.bound : side.bound - q[side.axis];
+      if (fp <= 0) next.push_back(p);
+      if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
+        dvec2 cut = p + (q - p) * (fp / (fp - fq));
+        cut[side.axis] = side.bound;  // on the side exactly
+        next.push_back(cut);
+      }
     }
-    area += std::max(0.0, hi - lo) / strips;
+    poly.swap(next);
+    if (poly.size() < 3) return 0.0;
   }
-  return area;
+  double twice = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const dvec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    twice += p.x * q.y - q.x * p.y;
+  }
+  return std::abs(twice) * 0.5;
+}
+
+std::vector<dvec2> points_of(const std::vector<ScreenVertex>& corners) {
+  std::vector<dvec2> out;
+  for (const ScreenVertex& c : corners) out.emplace_back(c.x, c.y);
+  return out;
 }
 
 }  // namespace
 
 TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[scan][aa]") {
+  // The VAS keeps coverage in float: within 1e-6 of the exact area (8×8 sample counting
+  // is off by up to 1/128 and more).
   const int w = 48, h = 48;
-  double total_error = 0.0;
+  double worst = 0.0;
   int edge_pixels = 0;
   for (int a = 0; a < 36; ++a) {
     const double angle = a * 10.0 * degrees + 0.013;
@@ -83,21 +109,23 @@ TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[sc
       const std::vector<double> got = coverage(assemble(view, camera(w, h), true));
       for (int y = 4; y < h - 4; ++y)
         for (int x = 4; x < w - 4; ++x) {
-          const double exact = half_plane_area(nx, ny, d, x, y);
+          const double exact = clipped_area(next, x, y);
           if (exact <= 0.0 || exact >= 1.0) continue;
-          total_error += std::abs(got[static_cast<std::size_t>(y * w + x)] - exact);
+          worst = std::max(worst, std::abs(got[static_cast<std::size_t>(y * w + x)] - exact));
           ++edge_pixels;
         }
     }
   }
   REQUIRE(edge_pixels > 1000);
-  CHECK(total_error / edge_pixels < 1.0 / 64);
+  INFO("largest coverage error on " << edge_pixels << " edge elements: " << worst);
+  CHECK(worst < 1e-6);
 }
 
 TEST_CASE("a polygon's share of each element is its exact area there, from triangles to thin slivers", "[scan][aa]") {
   // The renderer sums each element's edge trapezoids within the element's column; the
-  // reference clips the polygon to the element's square (Sutherland–Hodgman) and takes
-  // the shoelace area of what is left.
+  // reference (clipped_area, above) clips the polygon to the element's square
+  // (Sutherland–Hodgman) and takes the shoelace area of what is left. element_coverage,
+  // in double, is held to 1e-9 of it; the VAS's float coverage to 1e-6.
   std::uint32_t state = 2024;
   auto uniform = [&](double lo, double hi) {
     state = state * 1664525u + 1013904223u;
@@ -129,10 +157,14 @@ TEST_CASE("a polygon's share of each element is its exact area there, from trian
     View view;
     view.polygons.push_back(polygon(corners, 0));
     const std::vector<double> got = coverage(assemble(view, camera(w, h), true));
+    const std::vector<dvec2> points = points_of(corners);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const double exact = element_coverage(corners, x, y);
-        REQUIRE(got[static_cast<std::size_t>(y * w + x)] == Approx(exact).margin(1e-6));
+        const double exact = clipped_area(points, x, y);
+        INFO("trial " << trial << (sliver ? " (sliver)" : "") << ", element " << x << ", " << y
+                      << ": exact area " << exact);
+        REQUIRE(std::abs(element_coverage(corners, x, y) - exact) <= 1e-9);
+        REQUIRE(std::abs(got[static_cast<std::size_t>(y * w + x)] - exact) <= 1e-6);
         ++compared;
         partial += exact > 0.0 && exact < 1.0;
       }
