@@ -19,3 +19,8 @@ add_test(NAME cli.slurm_chunks
 # A killed render, resumed, gives the uninterrupted run's bytes.
 add_test(NAME cli.resume_after_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# The exactly degenerate cases: the eye exactly in the planes, from `aeoss path`.
+add_test(NAME cli.degenerate_cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_cases_test.sh $<TARGET_FILE:aeoss>
+                 ${PROJECT_SOURCE_DIR}/tests/cases)

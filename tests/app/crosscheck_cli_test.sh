@@ -31,5 +31,28 @@ code=$?
 code=$?
 [ "$code" -eq 2 ] || fail "--fail-below 1.5: exit code $code, expected 2"
 
+# --antialiased: the anti-aliased frames against 4x4 rays per element, in the JSON, the
+# same for any thread count; sunk-building's full priority leaves no interior
+# disagreement in either mode.
+for t in 1 2; do
+  "$aeoss" crosscheck "$cases/sunk-building/flight.toml" --out "$scratch/aa$t" --antialiased \
+    --threads $t --quiet || fail "--antialiased --threads $t: exit code $?"
+done
+python3 - "$scratch/aa1/sunk-building/crosscheck.json" "$scratch/aa2/sunk-building/crosscheck.json" <<'PY' || fail "--antialiased report"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+aa = a["antialiased"]
+assert aa["supersample"] == 4, aa
+assert aa["interior_disagreement"] == 0 and aa["edge_disagreement"] > 0, aa
+assert 0 < aa["tone_rmse"] < 5 and 0 < aa["lowest_agreement"] < 1, aa
+assert all("antialiased" in f for f in a["frames"]) and len(a["frames"]) == 3
+assert aa == b["antialiased"], (aa, b["antialiased"])
+assert [f["antialiased"] for f in a["frames"]] == [f["antialiased"] for f in b["frames"]]
+PY
+"$aeoss" crosscheck "$cases/sunk-building/flight.toml" --out "$scratch/aa0" --antialiased --supersample 1 \
+  >/dev/null 2>&1
+code=$?
+[ "$code" -eq 2 ] || fail "--supersample 1: exit code $code, expected 2"
+
 [ "$failures" -eq 0 ] && echo "ok   crosscheck command line"
 exit "$failures"
