@@ -60,7 +60,8 @@ def visibility_chart(r, charts):
         ax.scatter(xs, ys, marker=markers.get(fam, "x"), label=name, s=36)
     ax.set_xscale("log")
     ax.set_xlabel("time per frame, one thread (ms, log scale)")
-    ax.set_ylabel("tone RMSE against 16×16-ray reference (0–255 scale)")
+    n = math.isqrt(frames[0]["reference_rays_per_element"])
+    ax.set_ylabel(f"tone RMSE against {n}×{n}-ray reference (0–255 scale)")
     f0 = frames[0]
     ax.set_title(f"Visibility and edges: {len(frames)} frames at {f0['width']}×{f0['height']}")
     ax.legend(fontsize=8)
@@ -150,6 +151,16 @@ def detail_chart(r, charts):
     return save(fig, r, charts, "detail.png")
 
 
+# The one-thread series of the scaling section, like with like: point-sampled visibility
+# against one ray per element, anti-aliased tones against 4×4 rays with tones.
+LIKE_WITH_LIKE = [
+    ("point_visibility_ms_1_thread", "scan-line point-sampled visibility, 1 thread", "-."),
+    ("embree_ms_1_thread", "Embree 1 ray, cross-check caster, 1 thread", ":"),
+    ("embree_plain_ms_1_thread", "Embree 1 ray, plain packets, 1 thread", ":"),
+    ("embree_4x4_tone_ms_1_thread", "Embree 4×4 rays with tones, 1 thread", "--"),
+]
+
+
 def scaling_chart(r, charts):
     s = r["scaling"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
@@ -162,10 +173,13 @@ def scaling_chart(r, charts):
         slopes[f"faces_{th}"] = k
         a1.plot(xs, ys, marker="o", label=f"scan-line, {th} thread{'s' if th > 1 else ''} (slope {k:.2f})")
     xs = [f["faces"] for f in s["faces"]]
-    ys = [f["embree_ms_1_thread"] for f in s["faces"]]
-    k = fit_slope(xs, ys)
-    slopes["faces_embree"] = k
-    a1.plot(xs, ys, marker="s", linestyle=":", label=f"Embree 1 ray, 1 thread (slope {k:.2f})")
+    for key, label, style in LIKE_WITH_LIKE:
+        if key not in s["faces"][0]:
+            continue
+        ys = [f[key] for f in s["faces"]]
+        k = fit_slope(xs, ys)
+        slopes["faces_" + key] = k
+        a1.plot(xs, ys, marker="s", linestyle=style, label=f"{label} (slope {k:.2f})")
     a1.set_xscale("log")
     a1.set_yscale("log")
     a1.set_xlabel("faces in the generated city (log scale)")
@@ -206,62 +220,146 @@ def fmt_ms(x):
     return f"{x:.1f}" if x >= 1 else f"{x:.2f}"
 
 
+def ratio_words(a, b):
+    """How a compares with b, phrased from their ratio."""
+    q = a / b if b else math.inf
+    if q >= 1.1:
+        return f"{q:.1f}× the time of"
+    if q <= 1 / 1.1:
+        return f"{1 / q:.1f}× faster than"
+    return f"within 10 % of"
+
+
+def machine_sentence(r):
+    """What else ran on the machine, from the load averages recorded per section."""
+    load = r.get("load") or {}
+    cores = r["machine"]["cores"]
+    samples = [(name, when, v[when][0]) for name, v in load.items() for when in ("before", "after") if v.get(when)]
+    if not samples:
+        return "No load averages were recorded in this run. "
+    lo = min(samples, key=lambda x: x[2])
+    hi = max(samples, key=lambda x: x[2])
+    text = (f"The 1-minute load average, read before and after each section, ranged from {lo[2]:.2f} "
+            f"({lo[1]} {lo[0]}) to {hi[2]:.2f} ({hi[1]} {hi[0]}) on {cores} cores")
+    if hi[2] > 1.0:
+        text += (f", up to {hi[2] - 1.0:.2f} above the study's own one thread: other work shared the machine, "
+                 "so absolute times carry that load; ratios within a section were measured back to back. ")
+    else:
+        text += ": the study's thread had the machine nearly to itself. "
+    return text
+
+
+def findings(r):
+    """The three most important findings, each a claim with the premise the data must meet.
+    Returns (title, text, premise_holds, premise)."""
+    out = []
+    vis = r["visibility"]
+    n_ref = math.isqrt(vis[0]["reference_rays_per_element"])
+    names = [v["name"] for v in vis[0]["variants"]]
+    mean = {n: (sum(f["variants"][i]["ms"] for f in vis) / len(vis),
+                sum(f["variants"][i]["error"]["rmse"] for f in vis) / len(vis)) for i, n in enumerate(names)}
+    aa_name = "scan-line anti-aliased"
+    aa = mean[aa_name]
+    others = {n: v for n, v in mean.items() if n != aa_name}
+    dominating = [n for n, (ms, e) in others.items() if ms <= aa[0] and e <= aa[1]]
+    more_accurate = {n: v for n, v in others.items() if v[1] < aa[1]}
+    faster = {n: v for n, v in others.items() if v[0] < aa[0]}
+    premise = ("no variant is both as fast and as accurate; every more accurate variant takes at least 2× its "
+               "time; every faster variant has at least 2× its error")
+    holds = (not dominating and all(v[0] >= 2 * aa[0] for v in more_accurate.values())
+             and all(v[1] >= 2 * aa[1] for v in faster.values()))
+    parts = [f"Against the {n_ref}×{n_ref}-ray reference (mean over {len(vis)} frames) the anti-aliased scan-line "
+             f"renderer has a tone RMSE of {aa[1]:.2f} in {fmt_ms(aa[0])} ms per frame."]
+    for n, (ms, e) in sorted(more_accurate.items(), key=lambda x: x[1][0]):
+        parts.append(f"More accurate: {n}, {e:.2f} in {fmt_ms(ms)} ms ({ms / aa[0]:.1f}× the time).")
+    for n, (ms, e) in sorted(faster.items(), key=lambda x: x[1][0]):
+        parts.append(f"Faster: {n}, {e:.2f} in {fmt_ms(ms)} ms ({e / aa[1]:.1f}× the error).")
+    for n in dominating:
+        parts.append(f"{n} is both at least as fast and at least as accurate.")
+    rest = [n for n in others if n not in more_accurate and n not in faster and n not in dominating]
+    for n in rest:
+        ms, e = others[n]
+        parts.append(f"{n}: {e:.2f} in {fmt_ms(ms)} ms (slower and less accurate).")
+    out.append(("Anti-aliased scan-line is the best trade for edges", " ".join(parts), holds, premise))
+
+    t = r["transfer"]
+    tv = {v["name"]: v for v in t["variants"]}
+    uni = tv["uniform 5x5 separable"]
+    ys = t["noise_yardstick"]["rmse"]
+    d = uni["versus_gaussian"]["rmse"]
+    agree = d < ys / 10
+    filters = {n: v["ms"] for n, v in tv.items() if "5x5" in n}
+    fast = min(filters, key=filters.get)
+    slow = max(filters, key=filters.get)
+    spread = filters[slow] / filters[fast] if filters[fast] else math.inf
+    cost = (f"The {len(filters)} 5×5 filters cost within {spread:.1f}× of each other "
+            f"({fmt_ms(filters[fast])} to {fmt_ms(filters[slow])} ms)" if spread <= 1.5 else
+            f"The {len(filters)} 5×5 filters differ in cost by {spread:.0f}×: {fast} {fmt_ms(filters[fast])} ms "
+            f"to {slow} {fmt_ms(filters[slow])} ms")
+    cost += "; " + ", ".join(f"{n} {fmt_ms(ms)} ms" for n, ms in sorted(filters.items(), key=lambda x: x[1])) + "."
+    out.append(("Uniform and Gaussian 5×5 transfer functions are indistinguishable through Frame 4, as the seed "
+                "found",
+                f"Through the whole of Frame 4 (the fly-in's sensor, the same noise draw) uniform 5×5 differs from the "
+                f"Gaussian 5×5 by an RMSE of {d:.2f} tone levels (noise-free "
+                f"{uni['versus_gaussian_noise_free']['rmse']:.2f}, SSIM {uni['versus_gaussian_noise_free']['ssim']:.4f}); "
+                f"two noise draws of the same frame differ by {ys:.2f}, "
+                f"{ys / max(d, 1e-9):.1f}× as much. " + cost,
+                agree, "the uniform-against-Gaussian RMSE below a tenth of the noise yardstick (two noise draws)"))
+
+    sf = r["scaling"]["faces"]
+    xs = [f["faces"] for f in sf]
+    big = sf[-1]
+    series = {k: fit_slope(xs, [f[k] for f in sf]) for k, _, _ in LIKE_WITH_LIKE if k in sf[0]}
+    k_aa = fit_slope(xs, [f["scan_ms_1_threads"] for f in sf])
+    have = all(k in sf[0] for k, _, _ in LIKE_WITH_LIKE) and len(sf) >= 2
+    if have:
+        pv, e1, ep, e16 = (big[k] for k, _, _ in LIKE_WITH_LIKE)
+        aa_ms = big["scan_ms_1_threads"]
+        plain_cross = next((f["faces"] for f in sf if f["embree_plain_ms_1_thread"] < f["point_visibility_ms_1_thread"]), None)
+        text = (f"On the generated city at {big['width']}×{big['height']}, one thread, like with like. Visibility "
+                f"alone: the scan-line's point-sampled face and depth images grow as faces^{series['point_visibility_ms_1_thread']:.2f}, "
+                f"one Embree ray per element as faces^{series['embree_ms_1_thread']:.2f} (cross-check caster) and "
+                f"faces^{series['embree_plain_ms_1_thread']:.2f} (plain packets); at {big['faces']} faces they take "
+                f"{fmt_ms(pv)}, {fmt_ms(e1)} and {fmt_ms(ep)} ms: the scan-line is {ratio_words(pv, ep)} plain Embree"
+                + (f", which is the faster from {plain_cross} faces up" if plain_cross else
+                   ", at every city size measured" if pv < ep else "") + ". "
+                f"Anti-aliased tones: the scan-line grows as faces^{k_aa:.2f} ({fmt_ms(aa_ms)} ms at {big['faces']} faces), "
+                f"Embree at 4×4 rays with tones as faces^{series['embree_4x4_tone_ms_1_thread']:.2f} ({fmt_ms(e16)} ms): "
+                f"the scan-line is {ratio_words(aa_ms, e16)} it. " + culling_note(r["culling"]))
+        holds = (series["point_visibility_ms_1_thread"] > series["embree_plain_ms_1_thread"]
+                 and k_aa > series["embree_4x4_tone_ms_1_thread"])
+        out.append(("Scan-line time grows faster with the faces than Embree's, like with like", text, holds,
+                    "the fitted slope of point-sampled visibility above plain Embree's one ray per element, and "
+                    "that of anti-aliased tones above Embree's 4×4 rays with tones"))
+    else:
+        out.append(("Scaling against faces", "This run lacks the like-with-like series of the scaling section.",
+                    False, "the one-thread visibility and tone series over at least two city sizes"))
+    return out
+
+
 def page(r, charts_rel, slopes):
     m = r["machine"]
     L = []
     L.append("# Speed against accuracy\n")
     L.append("Generated by `bash scripts/study.sh` (the driver `bench/study.cpp`, the charts "
-             "`scripts/study_charts.py`); do not edit by hand. Every figure below was measured in one run "
-             f"on one machine: **{m['cpu']}, {m['cores']} cores, {r['date']}**; times are medians of "
-             f"{r['repetitions']} repetitions, milliseconds per frame on one thread unless stated. "
-             "The machine was shared (other builds running), so absolute times are noisy; ratios within a "
-             "section were measured back to back.\n")
+             "`scripts/study_charts.py`, the data `docs/performance/results.json`); do not edit by hand. Every "
+             f"figure below was measured in one run on one machine: **{m['cpu']}, {m['cores']} cores, {r['date']}**; "
+             f"times are medians of {r['repetitions']} repetitions, milliseconds per frame on one thread unless "
+             "stated. " + machine_sentence(r) + "\n")
 
-    # Findings first: computed from the data.
+    # Findings first: computed from the data, each printed only where its premise holds.
     vis = r["visibility"]
-    def mean_variant(i, key):
-        return sum(f["variants"][i][key] if key == "ms" else f["variants"][i]["error"]["rmse"] for f in vis) / len(vis)
-    names = [v["name"] for v in vis[0]["variants"]]
-    vrow = {n: (mean_variant(i, "ms"), mean_variant(i, "rmse")) for i, n in enumerate(names)}
     t = r["transfer"]
-    tv = {v["name"]: v for v in t["variants"]}
+    ys = t["noise_yardstick"]["rmse"]
     c = r["culling"]
     cv = r["curvature"]["variants"]
-
-    aa = vrow["scan-line anti-aliased"]
-    e16 = vrow["Embree 16 rays, supersampled cast"]
-    e1 = vrow["Embree 1 ray, packets"]
-    pt = vrow["scan-line point-sampled"]
     L.append("## The three most important findings\n")
-    L.append(f"1. **Anti-aliased scan-line is the best trade for edges.** Against the 16×16-ray reference the "
-             f"anti-aliased scan-line renderer has a mean tone RMSE of {aa[1]:.2f} in {fmt_ms(aa[0])} ms per frame; "
-             f"Embree at 16 rays per element reaches only {e16[1]:.2f} in {fmt_ms(e16[0])} ms "
-             f"({e16[0] / aa[0]:.0f}× the time). Point sampling (scan-line {pt[1]:.2f} in {fmt_ms(pt[0])} ms, "
-             f"Embree 1 ray {e1[1]:.2f} in {fmt_ms(e1[0])} ms) has {pt[1] / aa[1]:.0f}× the anti-aliased error.")
-    uni = tv["uniform 5x5 separable"]
-    seed = tv["seed 5x5 weights"]
-    gs = tv["Gaussian 5x5 separable"]
-    ys = t["noise_yardstick"]["rmse"]
-    agree = uni["versus_gaussian"]["rmse"] < ys / 10
-    L.append(f"2. **Uniform against Gaussian: {'indistinguishable, as the seed found' if agree else 'distinguishable, unlike the seed'}.** "
-             f"Through the whole of Frame 4 (the fly-in's sensor, the same noise draw) uniform 5×5 differs from the "
-             f"Gaussian 5×5 by an RMSE of {uni['versus_gaussian']['rmse']:.2f} tone levels (noise-free "
-             f"{uni['versus_gaussian_noise_free']['rmse']:.2f}, SSIM {uni['versus_gaussian_noise_free']['ssim']:.4f}), "
-             f"{ys / max(uni['versus_gaussian']['rmse'], 1e-9):.0f}× less than two noise draws of the same frame differ "
-             f"({ys:.2f}). All 5×5 filters cost about the same: separable Gaussian {fmt_ms(gs['ms'])} ms, seed's weights "
-             f"{fmt_ms(seed['ms'])} ms, OpenCV filter2D {fmt_ms(tv['OpenCV filter2D seed 5x5']['ms'])} ms, OpenImageIO "
-             f"convolve {fmt_ms(tv['OpenImageIO convolve seed 5x5']['ms'])} ms.")
-    sf = r["scaling"]["faces"]
-    k_scan = fit_slope([f["faces"] for f in sf], [f["scan_ms_1_threads"] for f in sf])
-    k_ray = fit_slope([f["faces"] for f in sf], [f["embree_ms_1_thread"] for f in sf])
-    cross = next((f["faces"] for f in sf if f["embree_ms_1_thread"] < f["scan_ms_1_threads"]), None)
-    big = sf[-1]
-    L.append(f"3. **Scan-line time grows with the faces as faces^{k_scan:.2f}, Embree's as faces^{k_ray:.2f}.** "
-             f"On the generated city at {big['width']}×{big['height']}, Frames 2+3 take "
-             f"{fmt_ms(sf[0]['scan_ms_1_threads'])} ms at {sf[0]['faces']} faces and {fmt_ms(big['scan_ms_1_threads'])} ms "
-             f"at {big['faces']}; one Embree ray per element takes {fmt_ms(big['embree_ms_1_thread'])} ms there "
-             + (f"and is the faster visibility from {cross} faces up" if cross else "") +
-             ". " + culling_note(c) + "\n")
+    for i, (title, text, holds, premise) in enumerate(findings(r), 1):
+        if holds:
+            L.append(f"{i}. **{title}.** {text}")
+        else:
+            L.append(f"{i}. **Not supported by this run: {title}.** Premise not met: {premise}. {text}")
+    L.append("")
 
     L.append("## 1. Visibility and edges\n")
     L.append(f"![visibility]({charts_rel}/visibility.png)\n")
@@ -344,19 +442,31 @@ def page(r, charts_rel, slopes):
     s = r["scaling"]
     L.append("## 5. Scaling\n")
     L.append(f"![scaling]({charts_rel}/scaling.png)\n")
-    L.append("Against faces: generated city blocks (a grid of box buildings with the Object Compiler's priority "
-             "tree), Frames 2+3 per frame; 2 threads render two frames at once (the renderer parallelizes over "
-             "frames), so the 2-thread figure is wall time per frame of throughput. Against pixels: the whole "
-             "pipeline (illumination to Frame 4, FLIR preset) on the fly-in's middle frames. Fitted log-log "
-             "slopes: " + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in slopes.items()) + ". "
-             "Where the 2-thread figure is no better than the 1-thread one, the second core was busy with "
-             "other work during the run (the machine was shared).\n")
     th = s["threads"]
-    L.append("| faces | kept | " + " | ".join(f"scan-line ms, {x} thr" for x in th) + " | Embree 1 ray ms | build ms |")
-    L.append("|---:|---:|" + "---:|" * len(th) + "---:|---:|")
+    no_gain = [f["faces"] for f in s["faces"] if len(th) > 1 and f[f"scan_ms_{th[-1]}_threads"] >= f["scan_ms_1_threads"]]
+    ld = (r.get("load") or {}).get("scaling")
+    load_text = (f" The 1-minute load average was {ld['before'][0]:.2f} before this section and "
+                 f"{ld['after'][0]:.2f} after it." if ld and ld.get("before") and ld.get("after") else "")
+    L.append("Against faces: generated city blocks (a grid of box buildings with the Object Compiler's priority "
+             "tree). The scan-line columns are anti-aliased Frames 2+3 with tones and fog; 2 threads render two "
+             "frames at once (the renderer parallelizes over frames), so the 2-thread figure is wall time per frame "
+             "of throughput. Like with like on one thread: point-sampled visibility alone against one Embree ray "
+             "per element (the cross-check's caster, robust with a back-face filter, and plain packets: default "
+             "flags, rtcIntersect16 over 4×4 elements, no filter), and the anti-aliased tones against Embree at 4×4 "
+             "rays per element with tones. Against pixels: the whole pipeline (illumination to Frame 4, FLIR preset) "
+             "on the fly-in's middle frames. Fitted log-log slopes: "
+             + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in slopes.items()) + ". "
+             + (f"In {len(no_gain)} of {len(s['faces'])} city sizes the {th[-1]}-thread figure is no better than the "
+                f"1-thread one ({', '.join(str(x) for x in no_gain)} faces)." if no_gain else
+                (f"Every {th[-1]}-thread figure is better than the 1-thread one." if len(th) > 1 else ""))
+             + load_text + "\n")
+    extra = [(k, lbl) for k, lbl, _ in LIKE_WITH_LIKE if k in s["faces"][0]]
+    L.append("| faces | kept | " + " | ".join(f"scan-line AA ms, {x} thr" for x in th) + " | "
+             + " | ".join(f"{lbl} ms" for _, lbl in extra) + " | build ms |")
+    L.append("|---:|---:|" + "---:|" * len(th) + "---:|" * len(extra) + "---:|")
     for f in s["faces"]:
         L.append(f"| {f['faces']} | {f['faces_kept']} | " + " | ".join(fmt_ms(f[f'scan_ms_{x}_threads']) for x in th)
-                 + f" | {fmt_ms(f['embree_ms_1_thread'])} | {f['build_ms']:.0f} |")
+                 + " | " + " | ".join(fmt_ms(f[k]) for k, _ in extra) + f" | {f['build_ms']:.0f} |")
     L.append("")
     L.append("| pixels | " + " | ".join(f"frame ms, {x} thr" for x in th) + " |")
     L.append("|---|" + "---:|" * len(th))
@@ -374,7 +484,11 @@ def main():
     ap.add_argument("--results", required=True)
     ap.add_argument("--charts", required=True, help="folder for the PNG charts")
     ap.add_argument("--doc", required=True, help="the Markdown page to write")
-    ap.add_argument("--check", action="store_true")
+    ap.add_argument("--check", action="store_true",
+                    help="fail (exit 1) if a chart, section or link is missing or a finding's premise is not met")
+    ap.add_argument("--check-structure", action="store_true",
+                    help="as --check, without the findings' premises (for reduced runs, whose timings "
+                         "on a shared machine are no test material)")
     a = ap.parse_args()
     with open(a.results) as f:
         r = json.load(f)
@@ -387,7 +501,7 @@ def main():
     text = page(r, rel, slopes)
     with open(a.doc, "w") as f:
         f.write(text)
-    if a.check:
+    if a.check or a.check_structure:
         missing = [p for p in written if not os.path.getsize(p)]
         for section in ("three most important findings", "Visibility", "Transfer function", "culling",
                         "Fog and curvature", "Scaling"):
@@ -396,6 +510,9 @@ def main():
         for p in written:
             if os.path.basename(p) not in text:
                 missing.append("link to " + p)
+        for title, _, holds, premise in findings(r) if a.check else []:
+            if not holds:
+                missing.append(f"the premise of the finding \"{title}\": {premise}")
         if missing:
             print("study_charts: missing: " + ", ".join(missing), file=sys.stderr)
             return 1
