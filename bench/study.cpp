@@ -605,8 +605,8 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
       FaceIdImage face;
       DepthImage depth;
       row["embree_plain_ms_1_thread"] = median_ms([&] { plain.cast(spec.camera, face, depth); });
-      const SampleTones sample{face_tones(env, spec.conditions), static_cast<float>(spec.conditions.sky_tone),
-                               spec.conditions.fog};
+      const SampleTones sample{face_tones(env, spec.conditions),
+                               static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
       row["embree_4x4_tone_ms_1_thread"] =
           median_ms([&] { (void)caster.cast_supersampled(spec.camera, 4, &sample); });
     }
@@ -691,7 +691,8 @@ int main(int argc, char** argv) {
     const json before = load_average();
     const double t0 = now_ms();
     results[name] = run();
-    results["load"][name] = {{"before", before}, {"after", load_average()}, {"seconds", (now_ms() - t0) / 1000.0}};
+    results["load"][name] = {
+        {"before", before}, {"after", load_average()}, {"seconds", (now_ms() - t0) / 1000.0}};
     fmt::print("  ({:.0f} s)\n", (now_ms() - start) / 1000.0);
   };
   section("visibility", [&] { return visibility_study(o, fly_in, oil); });

@@ -5,7 +5,7 @@
 
 Runs the catalog test binary, reads the figures it prints for every case and mode, and
 rewrites the number of each bound line already in an expected.toml (a line
-`[expect.]NAME = { min = .., max = .. }` in [expect], [antialiased], [simpler_priority],
+`[expect.]NAME = { min = .., max = .. }` in [expect], [antialiased], [[simpler_priority]],
 [flicker] or [unanchored]): which bounds a figure has (min, max or both) is the case's
 choice, their values follow from the measurement by one rule, written into each line's
 comment with the measured value:
@@ -56,7 +56,7 @@ def measure(binary):
             elif "unanchored:" in line:
                 section = "unanchored"
             elif "(" in label:
-                section = "simpler_priority"
+                section = "simpler_priority " + label[label.index("("):]
             else:
                 section = "expect"
             elements, frames = int(g[12]), int(g[13])
@@ -114,12 +114,23 @@ def bound(kind, value, scale, side, verdict_zero):
 def rewrite(path, case, figures):
     lines = path.read_text().splitlines()
     section, out, changed = None, [], False
+    tree, depth = True, False
     for line in lines:
-        h = re.match(r"^\[(\w+)\]", line)
+        h = re.match(r"^\[\[?(\w+)\]\]?", line)
         if h:
             section = h.group(1)
+            tree, depth = True, False
+        if section == "simpler_priority":
+            b = re.match(r"^(priority_tree|resolve_depth) = (true|false)", line)
+            if b and b.group(1) == "priority_tree":
+                tree = b.group(2) == "true"
+            elif b:
+                depth = b.group(2) == "true"
         m = BOUND.match(line)
         key = (case, section)
+        if section == "simpler_priority":
+            key = (case, "simpler_priority " + ("(tree" if tree else "(centroids")
+                   + (", depth)" if depth else ", no depth)"))
         if m and section in ("expect", "antialiased", "simpler_priority", "flicker", "unanchored") \
                 and key in figures and m.group("name") in figures[key]:
             name = m.group("name")

@@ -20,7 +20,7 @@
 //                                         #   as above plus tone_rmse, tone_max and
 //                                         #   tone_outlier_fraction (|Δ| > 8 levels) of
 //                                         #   the tone image against the rays' mean tone
-//   [simpler_priority]                    # optional: the same, rendered with a simpler
+//   [[simpler_priority]]                  # optional, any number: the same, rendered with a simpler
 //   priority_tree = false                 #   priority: with or without the separating-
 //   resolve_depth = false                 #   plane tree (false: centroid distance alone),
 //   wrong = "scan_line"                   #   and without depth resolution (optional, the
@@ -298,16 +298,16 @@ void check_case(const std::string& name) {
 
   // A simpler priority (no depth resolution; optionally no separating-plane tree): the
   // failure the case is built for, which the renderer's full priority removes.
-  if (const auto before = expected.optional_table("simpler_priority")) {
-    const bool tree = before->boolean("priority_tree");
-    const bool depth = before->boolean_or("resolve_depth", false);
+  for (const TomlTable& before : expected.tables("simpler_priority")) {
+    const bool tree = before.boolean("priority_tree");
+    const bool depth = before.boolean_or("resolve_depth", false);
     const Measured b = measure(env, specs, caster, depth, tree);
     const std::string label =
         name + (tree ? " (tree" : " (centroids") + (depth ? ", depth)" : ", no depth)");
     print_figures(label, b);
-    check_verdict(*before, b.total, env, label);
-    check_bounds(before->table("expect"), figures_of(b.total, b.lowest), label);
-    before->finish();
+    check_verdict(before, b.total, env, label);
+    check_bounds(before.table("expect"), figures_of(b.total, b.lowest), label);
+    before.finish();
   }
 
   if (const auto flicker = expected.optional_table("flicker")) {

@@ -49,7 +49,8 @@ double clipped_area(const std::vector<dvec2>& polygon, int x, int y) {
     int axis;
     double bound;
     bool below;
-  } sides[4] = {{0, double(x), false}, {0, x + 1.0, true}, {1, double(y), false}, {1, y + 1.0, true}};
+  } sides[4] = {
+      {0, double(x), false}, {0, x + 1.0, true}, {1, double(y), false}, {1, y + 1.0, true}};
   for (const auto& side : sides) {
     next.clear();
     for (std::size_t i = 0; i < poly.size(); ++i) {
