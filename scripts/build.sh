@@ -8,7 +8,7 @@ kind=${1:-release}
 jobs=${AEOSS_JOBS:-$(nproc)}
 case "$kind" in
   release)  dir=build;      flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  sanitize) dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DAEOSS_SANITIZE=ON -DAEOSS_BENCH=OFF) ;;
+  sanitize) dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DAEOSS_SANITIZE=ON -DAEOSS_BENCH=ON) ;;
   *) echo "usage: scripts/build.sh [release|sanitize]" >&2; exit 2 ;;
 esac
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null
