@@ -25,6 +25,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(GDAL REQUIRED)         # elevation models and vector footprints (src/scene/)
+find_package(assimp REQUIRED)       # mesh models from files (src/scene/models/mesh.cpp)
 find_package(OpenCVCore REQUIRED)   # cmake/FindOpenCVCore.cmake: Debian's -core-dev ships no config
 if(AEOSS_BENCH)
   find_package(benchmark REQUIRED)

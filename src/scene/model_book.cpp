@@ -18,6 +18,7 @@ ModelPage missile_launcher_page();
 ModelPage letter_page();
 ModelPage prism_page();
 ModelPage polyhedron_page();
+ModelPage mesh_page();
 
 const std::vector<ModelPage>& model_book() {
   static const std::vector<ModelPage> pages = {
@@ -34,6 +35,7 @@ const std::vector<ModelPage>& model_book() {
       letter_page(),
       prism_page(),
       polyhedron_page(),
+      mesh_page(),
   };
   return pages;
 }

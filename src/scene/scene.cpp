@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/dem.hpp"
+#include "scene/footprints.hpp"
 #include "scene/model_book.hpp"
 #include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
@@ -38,7 +40,7 @@ Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
 void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
   const FourTones tones = read_tones(terrain.table("tones"));
   const auto id = static_cast<std::uint32_t>(env.objects.size());
-  if (!terrain.has("grid")) {
+  if (!terrain.has("grid") && !terrain.has("dem")) {
     const TomlTable size = terrain.table("size");
     const double east = size.number("east", positive);
     const double north = size.number("north", positive);
@@ -51,12 +53,19 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
     return;
   }
 
-  Grid grid = read_grid_key(terrain, "grid");
-  const std::string heights = terrain.string_or("heights", "relative");
-  if (heights == "ellipsoidal") {
-    for (double& h : grid.field.heights) h -= env.origin.height;
-  } else if (heights != "relative") {
-    terrain.fail("heights", "must be \"relative\" or \"ellipsoidal\"");
+  if (terrain.has("grid") && terrain.has("dem"))
+    terrain.fail("dem", "give `grid` or `dem`, not both");
+  Grid grid;
+  if (terrain.has("dem")) {
+    grid = read_dem_terrain(terrain, env.origin);  // ENU heights above the origin (dem.hpp)
+  } else {
+    grid = read_grid_key(terrain, "grid");
+    const std::string heights = terrain.string_or("heights", "relative");
+    if (heights == "ellipsoidal") {
+      for (double& h : grid.field.heights) h -= env.origin.height;
+    } else if (heights != "relative") {
+      terrain.fail("heights", "must be \"relative\" or \"ellipsoidal\"");
+    }
   }
   const double tolerance = terrain.number_or("tolerance", 0.05, {0.0, 10.0});
 
@@ -178,6 +187,16 @@ CompiledScene compile_scene_report(const TomlTable& root) {
   add_terrain(env, report, root.table("terrain"));
   const std::vector<TomlTable> objects = root.tables("object");
   for (const TomlTable& object : objects) add_object(env, report, enu, object);
+  for (const TomlTable& buildings : root.tables("buildings")) {  // footprints.hpp
+    const FootprintReport added = add_footprints(env, buildings);
+    report.notes.push_back(buildings.location("source").str() + ": " +
+                           std::to_string(added.buildings) + " buildings (" +
+                           std::to_string(added.parts) + " convex parts) and " +
+                           std::to_string(added.roads) + " roads from footprints, " +
+                           std::to_string(added.skipped) + " features skipped");
+    report.notes.insert(report.notes.end(), added.notes.begin(), added.notes.end());
+    report.warnings.insert(report.warnings.end(), added.warnings.begin(), added.warnings.end());
+  }
   root.finish();
   report.scene_objects = static_cast<int>(objects.size());
 

@@ -111,6 +111,85 @@ void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base
   }
 }
 
+void add_gable_building(SolidBuilder& out, const Placement& place, double length, double width,
+                        double eave, double ridge, const FourTones& roof, const FourTones& walls) {
+  const double x = length / 2, y = width / 2;
+  auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
+  out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
+  out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
+  out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
+  out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, 0, ridge), p(x, -y, eave)}, walls);
+  out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, 0, ridge), p(-x, y, eave)},
+               walls);
+  out.add_face({p(-x, -y, eave), p(x, -y, eave), p(x, 0, ridge), p(-x, 0, ridge)}, roof);
+  out.add_face({p(x, y, eave), p(-x, y, eave), p(-x, 0, ridge), p(x, 0, ridge)}, roof);
+}
+
+void add_hip_building(SolidBuilder& out, const Placement& place, double length, double width,
+                      double eave, double ridge, double ridge_length, const FourTones& roof,
+                      const FourTones& walls) {
+  const double x = length / 2, y = width / 2, r = ridge_length / 2;
+  auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
+  out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
+  out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
+  out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
+  out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, -y, eave)}, walls);
+  out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, y, eave)}, walls);
+  if (r > 0.0) {
+    out.add_face({p(-x, -y, eave), p(x, -y, eave), p(r, 0, ridge), p(-r, 0, ridge)}, roof);
+    out.add_face({p(x, y, eave), p(-x, y, eave), p(-r, 0, ridge), p(r, 0, ridge)}, roof);
+  } else {
+    out.add_face({p(-x, -y, eave), p(x, -y, eave), p(0, 0, ridge)}, roof);
+    out.add_face({p(x, y, eave), p(-x, y, eave), p(0, 0, ridge)}, roof);
+  }
+  out.add_face({p(x, -y, eave), p(x, y, eave), p(r, 0, ridge)}, roof);
+  out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
+}
+
+bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& p,
+                    double width, double lift, double step, const FourTones& surface) {
+  // Left offsets at every point: mitred at bends, at most twice the half width.
+  std::vector<dvec2> left(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const dvec2 in =
+        glm::normalize(p[std::max<std::size_t>(i, 1)] - p[std::max<std::size_t>(i, 1) - 1]);
+    const dvec2 on =
+        glm::normalize(p[std::min(i + 1, p.size() - 1)] - p[std::min(i + 1, p.size() - 1) - 1]);
+    const dvec2 nin(-in.y, in.x), non(-on.y, on.x);
+    dvec2 m = glm::normalize(nin + non);
+    const double c = glm::dot(m, non);
+    if (!(c >= 0.5)) return false;
+    left[i] = m * (width / 2 / c);
+  }
+  const bool grid = place.terrain && !place.terrain->empty();
+  auto corner = [&](const dvec2& q) {
+    dvec3 e = place.to_enu({q.x, q.y, 0.0});
+    e.z = place.ground(e) + lift;
+    return e;
+  };
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const double length = glm::length(p[i + 1] - p[i]);
+    const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;
+    for (int k = 0; k < pieces; ++k) {
+      const double t0 = static_cast<double>(k) / pieces, t1 = static_cast<double>(k + 1) / pieces;
+      auto at = [&](double t, double side) {
+        const dvec2 centre = p[i] + t * (p[i + 1] - p[i]);
+        const dvec2 off = (1 - t) * left[i] + t * left[i + 1];
+        return corner(centre + side * off);
+      };
+      const dvec3 r0 = at(t0, -1), r1 = at(t1, -1), l1 = at(t1, 1), l0 = at(t0, 1);
+      const dvec3 n = glm::cross(r1 - r0, l0 - r0);
+      if (std::abs(glm::dot(glm::normalize(n), l1 - r0)) < 1e-7) {
+        out.add_face({r0, r1, l1, l0}, surface);
+      } else {
+        out.add_face({r0, r1, l1}, surface);
+        out.add_face({r0, l1, l0}, surface);
+      }
+    }
+  }
+  return true;
+}
+
 namespace {
 
 double cross(const dvec2& o, const dvec2& a, const dvec2& b) {

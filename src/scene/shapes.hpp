@@ -27,6 +27,25 @@ void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origi
 void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
                double base, double top, const FourTones& top_tones, const FourTones& side_tones);
 
+/// A rectangular building length x width (local x along the length) under a gable roof
+/// whose ridge runs along the length: walls from z = 0 to `eave`, ridge at `ridge` (>
+/// eave). Seven faces, one convex solid (the page `gable_roof_building`).
+void add_gable_building(SolidBuilder& out, const Placement& place, double length, double width,
+                        double eave, double ridge, const FourTones& roof, const FourTones& walls);
+
+/// The same under a hip roof with a ridge `ridge_length` long (0: a pyramid). Nine faces,
+/// one convex solid (the page `hip_roof_building`).
+void add_hip_building(SolidBuilder& out, const Placement& place, double length, double width,
+                      double eave, double ridge, double ridge_length, const FourTones& roof,
+                      const FourTones& walls);
+
+/// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
+/// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred
+/// at bends (the page `road`). Returns false, adding nothing, when a bend is sharper than
+/// 120 degrees.
+bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& points,
+                    double width, double lift, double step, const FourTones& surface);
+
 /// One point of a surface of revolution's profile: `radius` from the axis at `along`
 /// metres along it. `normal` (radial, axial) is the smooth surface's normal there; zero
 /// means "use the facet's own slope" (a crease).

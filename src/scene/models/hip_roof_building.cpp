@@ -29,22 +29,7 @@ ModelPage hip_roof_building_page() {
         const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
         const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
         finish_tones(object);
-        const double x = length / 2, y = width / 2, r = ridge_length / 2;
-        auto p = [&](double lx, double ly, double lz) { return place.to_enu({lx, ly, lz}); };
-        out.add_face({p(-x, -y, 0), p(-x, y, 0), p(x, y, 0), p(x, -y, 0)}, walls);
-        out.add_face({p(-x, -y, 0), p(x, -y, 0), p(x, -y, eave), p(-x, -y, eave)}, walls);
-        out.add_face({p(x, y, 0), p(-x, y, 0), p(-x, y, eave), p(x, y, eave)}, walls);
-        out.add_face({p(x, -y, 0), p(x, y, 0), p(x, y, eave), p(x, -y, eave)}, walls);
-        out.add_face({p(-x, y, 0), p(-x, -y, 0), p(-x, -y, eave), p(-x, y, eave)}, walls);
-        if (r > 0.0) {
-          out.add_face({p(-x, -y, eave), p(x, -y, eave), p(r, 0, ridge), p(-r, 0, ridge)}, roof);
-          out.add_face({p(x, y, eave), p(-x, y, eave), p(-r, 0, ridge), p(r, 0, ridge)}, roof);
-        } else {
-          out.add_face({p(-x, -y, eave), p(x, -y, eave), p(0, 0, ridge)}, roof);
-          out.add_face({p(x, y, eave), p(-x, y, eave), p(0, 0, ridge)}, roof);
-        }
-        out.add_face({p(x, -y, eave), p(x, y, eave), p(r, 0, ridge)}, roof);
-        out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
+        add_hip_building(out, place, length, width, eave, ridge, ridge_length, roof, walls);
       }};
 }
 
