@@ -1,8 +1,334 @@
-// Footprints and meshes (see geodata_test.cpp for the elevation models).
+// Footprints through OGR and meshes through Assimp (geodata_test.cpp has the elevation
+// models). Corners are checked against PROJ (the gdaltransform program) and GeographicLib.
+#include <GeographicLib/LocalCartesian.hpp>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <sstream>
 
 #include "../test_util.hpp"
 #include "scene/scene.hpp"
 
 using namespace aeoss;
 using namespace aeoss::test;
+
+namespace {
+
+const std::filesystem::path valley = source_dir() / "terrain" / "valley-town";
+
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string run(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  REQUIRE(pclose(pipe) == 0);
+  return out;
+}
+
+std::string flat_scene(const std::string& extra) {
+  return "[scene]\nname = \"f\"\norigin = { lat = 46.5, lon = 7.5, height = 550.0 }\n"
+         "[terrain]\nsize = { east = 4000.0, north = 4000.0 }\n"
+         "tones = { day_bright = 1, day_dark = 2, night_bright = 3, night_dark = 4 }\n" +
+         extra;
+}
+
+/// Objects whose name starts with `prefix` (a building and its parts).
+std::vector<const Object*> objects(const Environment& env, const std::string& prefix) {
+  std::vector<const Object*> out;
+  for (const Object& o : env.objects)
+    if (o.name.rfind(prefix, 0) == 0) out.push_back(&o);
+  return out;
+}
+
+/// The distance from `p` to the nearest vertex of the objects (plan only).
+double nearest(const Environment& env, const std::vector<const Object*>& objs, dvec2 p) {
+  double best = 1e300;
+  for (const Object* o : objs)
+    for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f)
+      for (std::uint32_t v : env.faces[f].vertices)
+        best = std::min(best, glm::length(dvec2(env.vertices[v]) - p));
+  return best;
+}
+
+double max_z(const std::vector<const Object*>& objs, bool lowest = false) {
+  double z = lowest ? 1e300 : -1e300;
+  for (const Object* o : objs)
+    z = lowest ? std::min(z, o->bounds_min.z) : std::max(z, o->bounds_max.z);
+  return z;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A GeoJSON in UTM 32N (a named CRS), corners in metres about (X0, Y0), near the origin.
+constexpr double X0 = 384900.0, Y0 = 5150700.0;
+std::string utm_feature(int id, const std::string& props, const std::vector<dvec2>& ring,
+                        const std::vector<dvec2>& hole = {}) {
+  auto coords = [](const std::vector<dvec2>& r) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "[";
+    for (std::size_t i = 0; i <= r.size(); ++i)
+      s << (i ? "," : "") << "[" << X0 + r[i % r.size()].x << "," << Y0 + r[i % r.size()].y << "]";
+    s << "]";
+    return s.str();
+  };
+  std::ostringstream f;
+  f << "{\"type\":\"Feature\",\"id\":" << id << ",\"properties\":{" << props
+    << "},\"geometry\":{\"type\":\"Polygon\",\"coordinates\":[" << coords(ring);
+  if (!hole.empty()) f << "," << coords(hole);
+  f << "]}}";
+  return f.str();
+}
+
+std::string collection(const std::vector<std::string>& features) {
+  std::string s = "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":"
+                  "{\"name\":\"urn:ogc:def:crs:EPSG::32632\"}},\"features\":[";
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    if (i) s += ",";
+    s += features[i];
+  }
+  return s + "]}\n";
+}
+
+std::vector<dvec2> rect(double x, double y, double l, double w) {
+  return {{x, y}, {x + l, y}, {x + l, y + w}, {x, y + w}};
+}
+
+}  // namespace
+
+TEST_CASE("footprint corners land where PROJ puts them, in any format", "[footprints]") {
+  const auto dir = scratch_dir("footprints-corners");
+  write(dir / "one.geojson",
+        collection({utm_feature(7, "\"building\":\"house\",\"height\":\"9\"",
+                                rect(20.0, 30.0, 14.0, 9.0))}));
+  write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"one.geojson\"\n"));
+  const Environment env = compile_scene(dir / "scene.toml");
+  const auto house = objects(env, "one:7");
+  REQUIRE(house.size() == 1);
+  // The corner (X0 + 34, Y0 + 39) through gdaltransform (PROJ) and GeographicLib.
+  std::istringstream out(run("echo " + std::to_string(X0 + 34.0) + " " + std::to_string(Y0 + 39.0) +
+                             " | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326"));
+  double lon = 0, lat = 0;
+  out >> lon >> lat;
+  const GeographicLib::LocalCartesian enu(46.5, 7.5, 550.0);
+  double e, n, u;
+  enu.Forward(lat, lon, 550.0, e, n, u);
+  CHECK(nearest(env, house, {e, n}) < 1e-3);
+  CHECK(max_z(house) == Approx(9.0).margin(1e-9));     // height to the top
+  CHECK(max_z(house, true) == Approx(-0.2).margin(1e-9));  // the sink below ground
+
+  // The same file as a shapefile and a GeoPackage in WGS84, through ogr2ogr.
+  for (const std::string& format : {std::string("ESRI Shapefile"), std::string("GPKG")}) {
+    const std::string name = format == "GPKG" ? "one.gpkg" : "one.shp";
+    run("ogr2ogr -f \"" + format + "\" -t_srs EPSG:4326 " + (dir / name).string() + " " +
+        (dir / "one.geojson").string());
+    write(dir / "other.toml", flat_scene("[[buildings]]\nsource = \"" + name + "\"\n"));
+    const Environment other = compile_scene(dir / "other.toml");
+    REQUIRE(other.objects.size() == 2);
+    CHECK(nearest(other, {&other.objects[1]}, {e, n}) < 1e-3);
+    CHECK(other.objects[1].bounds_max.z == Approx(9.0).margin(1e-9));
+  }
+}
+
+TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "[footprints]") {
+  const auto dir = scratch_dir("footprints-shapes");
+  const std::vector<dvec2> ell = {{0, 0}, {20, 0}, {20, 8}, {8, 8}, {8, 20}, {0, 20}};
+  write(dir / "town.geojson",
+        collection({
+            utm_feature(1, "\"building\":\"house\",\"building:levels\":\"3\",\"roof:shape\":\"gabled\"",
+                        rect(0, 0, 12, 8)),
+            utm_feature(2, "\"building\":\"house\",\"roof:shape\":\"hipped\"", rect(40, 0, 12, 8)),
+            utm_feature(3, "\"building\":\"retail\",\"height\":\"5 m\"", ell),
+            utm_feature(4, "\"building\":\"industrial\"", rect(100, 0, 30, 30), rect(110, 10, 10, 10)),
+            utm_feature(5, "\"building\":\"no\"", rect(200, 0, 10, 10)),
+            utm_feature(6, "\"building\":\"yes\"", {{300, 0}, {310, 10}, {310, 0}, {300, 10}}),
+            utm_feature(8, "\"building\":\"yes\"", {{400, 0}, {410, 0}, {410, 0}, {410, 10}}),
+            utm_feature(9, "\"building\":\"yes\"", rect(500, 0, 10, 10), rect(520, 0, 4, 4)),
+        }));
+  write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
+                                       "tone_table = [ { value = \"retail\", roof = { day_bright "
+                                       "= 77, day_dark = 2, night_bright = 3, night_dark = 4 } } ]\n"));
+  const CompiledScene compiled = compile_scene_report(dir / "scene.toml");
+  const Environment& env = compiled.env;
+  // Gabled: 3 storeys of 3 m to the eaves, ridge 4 m wide x tan 30 above: 7 faces.
+  const auto gabled = objects(env, "town:1");
+  REQUIRE(gabled.size() == 1);
+  CHECK(gabled[0]->face_count == 7);
+  // (UTM's scale factor here, 0.9997, makes the footprint 0.03 % larger than its numbers.)
+  CHECK(max_z(gabled) == Approx(9.0 + 4.0 * std::tan(30.0 * degrees)).margin(2e-3));
+  // Hipped, default 6 m to the top: 9 faces.
+  const auto hipped = objects(env, "town:2");
+  REQUIRE(hipped.size() == 1);
+  CHECK(hipped[0]->face_count == 9);
+  CHECK(max_z(hipped) == Approx(6.0).margin(1e-9));
+  // The L: two convex parts, 5 m, in the retail tones.
+  const auto ell_parts = objects(env, "town:3");
+  CHECK(ell_parts.size() == 2);
+  CHECK(max_z(ell_parts) == Approx(5.0).margin(1e-9));
+  CHECK(env.faces[ell_parts[0]->first_face].tones.day_bright == 77.0f);
+  // The courtyard: parts whose tops cover the outline less the hole (900 - 100 m2).
+  const auto yard = objects(env, "town:4");
+  CHECK(yard.size() >= 4);
+  double roof_area = 0.0;
+  for (const Object* o : yard)
+    for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f) {
+      const Face& face = env.faces[f];
+      if (face.normal.z < 0.99) continue;
+      std::vector<dvec2> ring;
+      for (std::uint32_t v : face.vertices) ring.emplace_back(env.vertices[v]);
+      double a = 0;
+      for (std::size_t i = 0; i < ring.size(); ++i)
+        a += ring[i].x * ring[(i + 1) % ring.size()].y - ring[(i + 1) % ring.size()].x * ring[i].y;
+      roof_area += a / 2;
+    }
+  CHECK(roof_area == Approx(800.0).epsilon(1e-3));  // UTM's scale factor aside
+  // Not a building, and three bad features: one warning each, naming file and id.
+  CHECK(objects(env, "town:5").empty());
+  for (const auto& [id, what] : {std::pair{"6", "self-intersecting"}, std::pair{"8", "repeated corner"},
+                                 std::pair{"9", "hole outside"}}) {
+    std::string prefix = "town:";
+    prefix += id;
+    CHECK(objects(env, prefix).empty());
+    bool found = false;
+    for (const std::string& w : compiled.report.warnings)
+      found |= w.find(std::string("town.geojson: feature ").append(id).append(": ")) !=
+                   std::string::npos &&
+               w.find(what) != std::string::npos && w.find("scene.toml:8:10") != std::string::npos;
+    INFO(id);
+    CHECK(found);
+  }
+}
+
+TEST_CASE("a building stands on its lowest ground point", "[footprints]") {
+  const auto dir = scratch_dir("footprints-slope");
+  // Ground rising 0.1 m per metre east, the grid centred on the origin.
+  std::ostringstream g;
+  g << "ncols 41\nnrows 41\nxllcenter -200\nyllcenter -200\ncellsize 10\n";
+  for (int r = 0; r < 41; ++r) {
+    for (int c = 0; c < 41; ++c) g << (c ? " " : "") << 0.1 * (-200 + 10 * c);
+    g << "\n";
+  }
+  write(dir / "ground.asc", g.str());
+  write(dir / "b.geojson",
+        collection({utm_feature(1, "\"building\":\"yes\",\"height\":\"8\"", rect(10, 0, 20, 10))}));
+  write(dir / "scene.toml",
+        "[scene]\nname = \"s\"\norigin = { lat = 46.5, lon = 7.5, height = 550.0 }\n"
+        "[terrain]\ngrid = \"ground.asc\"\n"
+        "tones = { day_bright = 1, day_dark = 2, night_bright = 3, night_dark = 4 }\n"
+        "[[buildings]]\nsource = \"b.geojson\"\n");
+  const Environment env = compile_scene(dir / "scene.toml");
+  const auto b = objects(env, "b:1");
+  REQUIRE(b.size() == 1);
+  const double west = b[0]->bounds_min.x;  // the footprint's lowest point is its west side
+  CHECK(b[0]->bounds_min.z == Approx(0.1 * west - 0.2).margin(0.02));
+  CHECK(b[0]->bounds_max.z == Approx(0.1 * west + 8.0).margin(0.02));
+}
+
+TEST_CASE("the shipped OSM and GeoJSON towns are the same town", "[footprints]") {
+  const auto dir = scratch_dir("footprints-osm");
+  for (const char* f : {"town.geojson", "town.osm"})
+    std::filesystem::copy(valley / f, dir / f);
+  write(dir / "a.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\n"));
+  write(dir / "b.toml", flat_scene("[[buildings]]\nsource = \"town.osm\"\n"));
+  const Environment a = compile_scene(dir / "a.toml");
+  const Environment b = compile_scene(dir / "b.toml");
+  CHECK(a.objects.size() > 300);
+  CHECK(a.objects.size() == b.objects.size());
+  CHECK(a.faces.size() == b.faces.size());
+  double worst = 0.0;
+  dvec3 sa(0.0), sb(0.0);
+  for (const dvec3& v : a.vertices) sa += v;
+  for (const dvec3& v : b.vertices) sb += v;
+  worst = glm::length(sa / double(a.vertices.size()) - sb / double(b.vertices.size()));
+  CHECK(worst < 0.01);
+}
+
+TEST_CASE("bad footprint files are located errors", "[footprints]") {
+  const auto dir = scratch_dir("footprints-bad");
+  auto err = [&](const std::string& file, const std::string& extra = "") {
+    write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"" + file + "\"\n" + extra));
+    return error_of([&] { compile_scene(dir / "scene.toml"); });
+  };
+  write(dir / "empty.geojson", "{\"type\":\"FeatureCollection\",\"features\":[]}\n");
+  CHECK(err("empty.geojson").find("scene.toml:8:10: buildings[1].source: ") != std::string::npos);
+  CHECK(err("empty.geojson").find("no features") != std::string::npos);
+  write(dir / "cut.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))})
+                                 .substr(0, 150));
+  CHECK(err("cut.geojson").find("cut.geojson: GDAL cannot open it") != std::string::npos);
+  CHECK(err("none.geojson").find("cannot open vector file") != std::string::npos);
+  write(dir / "ok.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}));
+  CHECK(err("ok.geojson", "layers = \"roads\"\n").find("has no layer \"roads\"") !=
+        std::string::npos);
+  write(dir / "allbad.geojson",
+        collection({utm_feature(1, "\"building\":\"yes\"", {{0, 0}, {9, 9}, {9, 0}, {0, 9}})}));
+  CHECK(err("allbad.geojson").find("no usable building or road") != std::string::npos);
+}
+
+TEST_CASE("meshes: a convex mesh is one solid, a non-convex one convex patches", "[mesh]") {
+  const auto dir = scratch_dir("mesh");
+  for (const char* f : {"hangar.gltf", "tower.gltf", "tank.obj", "tank.mtl"})
+    std::filesystem::copy(valley / f, dir / f);
+  auto object = [](const std::string& name, const std::string& file, const std::string& extra) {
+    return "[[object]]\nmodel = \"mesh\"\nname = \"" + name + "\"\nfile = \"" + file +
+           "\"\nat = { east = 0.0, north = 0.0 }\n" + extra;
+  };
+  std::string text = flat_scene(
+      object("tower", "tower.gltf",
+             "tones.roof = { day_bright = 99, day_dark = 2, night_bright = 3, night_dark = 4 }\n") +
+      "[[object]]\nmodel = \"mesh\"\nname = \"tank\"\nfile = \"tank.obj\"\n"
+      "at = { east = 100.0, north = 0.0 }\n" +
+      "[[object]]\nmodel = \"mesh\"\nname = \"hangar\"\nfile = \"hangar.gltf\"\n"
+      "at = { east = 300.0, north = 0.0 }\nheading = 90.0\nscale = 2.0\n");
+  write(dir / "scene.toml", text);
+  const CompiledScene compiled = compile_scene_report(dir / "scene.toml");
+  const Environment& env = compiled.env;
+  const auto tower = objects(env, "tower");
+  REQUIRE(tower.size() == 1);
+  CHECK(tower[0]->face_count == 10);  // eight sides, two octagonal caps
+  CHECK(tower[0]->bounds_max.z == Approx(22.0).margin(1e-5));
+  int roof = 0;
+  for (std::uint32_t f = tower[0]->first_face; f < tower[0]->first_face + tower[0]->face_count; ++f)
+    roof += env.faces[f].tones.day_bright == 99.0f;
+  CHECK(roof == 1);
+  const auto tank = objects(env, "tank");
+  REQUIRE(tank.size() == 1);
+  CHECK(tank[0]->bounds_min.x == Approx(100.0 - 9.0).margin(1e-4));
+  const auto hangar = objects(env, "hangar");
+  CHECK(hangar.size() > 1);
+  bool noted = false;
+  for (const std::string& n : compiled.report.notes) noted |= n.find("convex patches") != std::string::npos;
+  CHECK(noted);
+  // Scale 2 and heading 90: the file's 40 m along x (east at heading 0) runs 80 m south.
+  double lo = 1e300, hi = -1e300;
+  for (const Object* o : hangar) {
+    lo = std::min(lo, o->bounds_min.y);
+    hi = std::max(hi, o->bounds_max.y);
+  }
+  CHECK(hi - lo == Approx(80.0).margin(1e-4));
+
+  // A tone group naming no material, and a truncated file: located errors.
+  write(dir / "bad.toml", flat_scene(object("t", "tower.gltf",
+                                            "tones.glass = { day_bright = 1, day_dark = 2, "
+                                            "night_bright = 3, night_dark = 4 }\n")));
+  CHECK(error_of([&] { compile_scene(dir / "bad.toml"); }).find("glass") != std::string::npos);
+  std::ifstream in(dir / "tower.gltf");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  write(dir / "cut.gltf", bytes.substr(0, bytes.size() / 2));
+  write(dir / "cut.toml", flat_scene(object("t", "cut.gltf", "")));
+  const std::string e = error_of([&] { compile_scene(dir / "cut.toml"); });
+  INFO(e);
+  CHECK(e.find("cut.toml:10:8: object[1].file: ") != std::string::npos);
+  CHECK(e.find("cannot read the mesh") != std::string::npos);
+}
