@@ -42,3 +42,7 @@ if(BUILD_TESTING)
   add_test(NAME bench.flight_smoke COMMAND aeoss_flight_bench --benchmark_min_time=0.001)
   add_test(NAME bench.sensor_smoke COMMAND sensor_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()
+
+# Elevation models through GDAL: load time and peak memory at 1 M and 11 M grid nodes.
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE aeoss_scene GDAL::GDAL benchmark::benchmark aeoss_options)

@@ -60,7 +60,8 @@ const std::vector<std::string> catalog = {"pole-through-roof",
                                           "eye-plane",
                                           "edge-on",
                                           "narrow-fov",
-                                          "wide-fov"};
+                                          "wide-fov",
+                                          "nonconvex-mesh"};
 
 bool has_nan(const Image<float>& img) {
   for (float v : img.pixels)
@@ -333,3 +334,4 @@ CATALOG_CASE("eye-plane")
 CATALOG_CASE("edge-on")
 CATALOG_CASE("narrow-fov")
 CATALOG_CASE("wide-fov")
+CATALOG_CASE("nonconvex-mesh")
