@@ -34,7 +34,8 @@ std::filesystem::path dem_file(double size, double pixel) {
                      std::to_string(static_cast<int>(pixel)) + ".tif");
   if (std::filesystem::exists(path)) return path;
   GDALAllRegister();
-  const int n = static_cast<int>(std::ceil((size + 4 * pixel) / pixel));
+  // 3 % wider than the extent: UTM north is 1.1 degrees off the ENU north there.
+  const int n = static_cast<int>(std::ceil((size * 1.03 + 4 * pixel) / pixel));
   const double x0 = 384900.0 - n * pixel / 2, y0 = 5150700.0 + n * pixel / 2;
   const char* options[] = {"TILED=YES", nullptr};
   GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(

@@ -17,6 +17,9 @@ packages=(
   libbenchmark-dev                              # bench/
   ffmpeg                                        # aeoss video; tests read frames back through it
   python3-matplotlib                            # charts (run with /usr/bin/python3)
+  libgdal-dev gdal-bin proj-data                # DEMs and footprints (src/scene/); tools the tests and
+                                                # terrain/valley-town/generate.py run; the EGM96 grid
+  libassimp-dev                                 # mesh models from glTF / OBJ files
 )
 
 missing=()

@@ -30,6 +30,16 @@
 ///                                     # `above` metres (ascending; the highest that applies)
 ///                                     # Tone precedence: steep, a listed class, a band, `tones`.
 ///
+///     [terrain]                       # ... or an elevation model GDAL reads (see dem.hpp)
+///     dem       = "ground.tif"        # GeoTIFF, DTED, SRTM .hgt, VRT, ...; any CRS
+///     vertical  = "egm96"             # "egm96", "egm2008" or "ellipsoid" (default by format)
+///     extent    = { west = -5000.0, east = 5000.0, south = -5000.0, north = 5000.0 }
+///     spacing   = 10.0                # ENU grid spacing, metres (default: the DEM's pixel)
+///                                     # (tolerance, size, tones, steep, bands as for a grid)
+///
+///     [[buildings]]                   # footprints and roads from vector data (footprints.hpp)
+///     source    = "town.osm"          # GeoJSON, OSM XML/PBF, shapefile, GeoPackage, ...
+///
 ///     [[object]]
 ///     model   = "box_building"        # a page of the model book (see model_book.hpp)
 ///     name    = "assembly-hall"
