@@ -80,6 +80,8 @@ void load(benchmark::State& state, double size, double spacing) {
 }  // namespace
 
 BENCHMARK_CAPTURE(load, 1M, 10000.0, 10.0)->Name("BM_load_dem/1M")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(load, 11M, 100000.0, 30.0)->Name("BM_load_dem/11M")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(load, 11M, 100000.0, 30.0)
+    ->Name("BM_load_dem/11M")
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

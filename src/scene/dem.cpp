@@ -77,8 +77,8 @@ class Geoid {
  public:
   explicit Geoid(const std::string& vertical) {
     const char* source = vertical == "egm96" ? "EPSG:4326+5773" : "EPSG:4326+3855";
-    const char* grid = vertical == "egm96" ? "us_nga_egm96_15.tif (or egm96_15.gtx)"
-                                           : "us_nga_egm08_25.tif";
+    const char* grid =
+        vertical == "egm96" ? "us_nga_egm96_15.tif (or egm96_15.gtx)" : "us_nga_egm08_25.tif";
     const OGRSpatialReference from = crs(source), to = crs("EPSG:4979");
     transform_ = make_transform(from, to, false);
     double lon = 0.0, lat = 0.0, z = 0.0;
@@ -136,8 +136,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   };
   std::error_code ec;
   if (!std::filesystem::is_regular_file(request.file, ec)) fail("cannot open DEM file");
-  const GDALDatasetUniquePtr ds(
-      GDALDataset::Open(name.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  const GDALDatasetUniquePtr ds(GDALDataset::Open(name.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
   if (!ds) fail("GDAL cannot open it as a raster" + QuietGdal::last());
   const int width = ds->GetRasterXSize(), height = ds->GetRasterYSize();
   if (ds->GetRasterCount() < 1 || width < 2 || height < 2)
@@ -205,8 +204,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
     double x = origin.lon, y = origin.lat;
     if (!to_raster->Transform(1, &x, &y)) fail("PROJ cannot place the scene origin in its CRS");
     const double px = std::clamp(std::floor(inv[0] + inv[1] * x + inv[2] * y), 0.0, width - 2.0);
-    const double py =
-        std::clamp(std::floor(inv[3] + inv[4] * x + inv[5] * y), 0.0, height - 2.0);
+    const double py = std::clamp(std::floor(inv[3] + inv[4] * x + inv[5] * y), 0.0, height - 2.0);
     double e0, n0, e1, n1, e2, n2;
     if (!pixel_to_enu(px + 0.5, py + 0.5, e0, n0) || !pixel_to_enu(px + 1.5, py + 0.5, e1, n1) ||
         !pixel_to_enu(px + 0.5, py + 1.5, e2, n2))
@@ -222,8 +220,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
     // The raster's area in ENU: each edge's innermost point bounds its side; one spacing
     // in from there, so that heights shifting a node along the ENU vertical stay inside.
     struct Edge {
-      double mean_e = 0, mean_n = 0, min_e = 1e300, max_e = -1e300, min_n = 1e300,
-             max_n = -1e300;
+      double mean_e = 0, mean_n = 0, min_e = 1e300, max_e = -1e300, min_n = 1e300, max_n = -1e300;
     };
     Edge edges[4];
     const int steps = 64;
@@ -267,9 +264,8 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   const int C = static_cast<int>(columns), R = static_cast<int>(rows);
 
   // The lattice: nodes every `step`, the last row and column included.
-  const int step = request.lattice > 0
-                       ? request.lattice
-                       : std::max(1, static_cast<int>(std::floor(256.0 / spacing)));
+  const int step = request.lattice > 0 ? request.lattice
+                                       : std::max(1, static_cast<int>(std::floor(256.0 / spacing)));
   const int lc = (C - 1 + step - 1) / step + 1, lr = (R - 1 + step - 1) / step + 1;
   auto lattice_index = [&](int a, int count) { return std::min(a * step, count - 1); };
   const std::size_t lattice_count = static_cast<std::size_t>(lc) * static_cast<std::size_t>(lr);
@@ -339,8 +335,8 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   GDALRasterBand* band = ds->GetRasterBand(1);
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
-  if (window_ok && band->RasterIO(GF_Read, x0, y0, ww, wh, pixels.data(), ww, wh, GDT_Float32, 0,
-                                  0, nullptr) != CE_None)
+  if (window_ok && band->RasterIO(GF_Read, x0, y0, ww, wh, pixels.data(), ww, wh, GDT_Float32, 0, 0,
+                                  nullptr) != CE_None)
     fail("cannot read its heights" + QuietGdal::last());
   const auto nodata_f = static_cast<float>(nodata);
 
@@ -378,12 +374,12 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   // Bilinear between pixel centres; false outside the raster's area (pixel positions
   // [0, width] x [0, height]); `hole` set when a pixel it weighs is no-data.
   auto sample = [&](double px, double py, double& value, bool& hole, int& bx, int& by) {
-    if (!(px >= -1e-9 && px <= width + 1e-9 && py >= -1e-9 && py <= height + 1e-9))
-      return false;
+    if (!(px >= -1e-9 && px <= width + 1e-9 && py >= -1e-9 && py <= height + 1e-9)) return false;
     const double cx = std::clamp(px - 0.5, 0.0, width - 1.0) - x0;
     const double cy = std::clamp(py - 0.5, 0.0, height - 1.0) - y0;
     if (!(cx >= 0 && cy >= 0 && cx <= ww - 1 && cy <= wh - 1)) return false;
-    const int i = std::min(static_cast<int>(cx), ww - 2), j = std::min(static_cast<int>(cy), wh - 2);
+    const int i = std::min(static_cast<int>(cx), ww - 2),
+              j = std::min(static_cast<int>(cy), wh - 2);
     const double u = cx - i, v = cy - j;
     const double w[4] = {(1 - u) * (1 - v), u * (1 - v), (1 - u) * v, u * v};
     const int di[4] = {0, 1, 0, 1}, dj[4] = {0, 0, 1, 1};
@@ -415,7 +411,8 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
       const LatticeNode& l01 = lattice[static_cast<std::size_t>(b + 1) * lc + a];
       const LatticeNode& l11 = lattice[static_cast<std::size_t>(b + 1) * lc + a + 1];
       auto mix = [&](double LatticeNode::*m) {
-        return (1 - tv) * ((1 - tu) * l00.*m + tu * l10.*m) + tv * ((1 - tu) * l01.*m + tu * l11.*m);
+        return (1 - tv) * ((1 - tu) * l00.*m + tu * l10.*m) +
+               tv * ((1 - tu) * l01.*m + tu * l11.*m);
       };
       const double px0 = mix(&LatticeNode::px0), py0 = mix(&LatticeNode::py0);
       const double dpx = (mix(&LatticeNode::px1) - px0) / probe;
@@ -461,8 +458,9 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
     fail("does not cover the terrain's extent (west " + fixed(extent.west, 1) + ", east " +
          fixed(extent.east, 1) + ", south " + fixed(extent.south, 1) + ", north " +
          fixed(extent.north, 1) + " m): " + std::to_string(uncovered) + " grid nodes outside it" +
-         (sides.empty() ? std::string() : ", on the " + sides + " side" +
-                                              (sides.find(',') != std::string::npos ? "s" : "")));
+         (sides.empty()
+              ? std::string()
+              : ", on the " + sides + " side" + (sides.find(',') != std::string::npos ? "s" : "")));
   }
   if (holes > 0)
     fail("no-data height at pixel (column " + std::to_string(hole_px) + ", row " +

@@ -62,12 +62,12 @@ struct EnuRectangle {
 
 struct DemRequest {
   std::filesystem::path file;
-  SourceLocation where;     ///< the `dem` key: errors about the file name it
-  std::string vertical;     ///< "", "egm96", "egm2008", "ellipsoid"
+  SourceLocation where;  ///< the `dem` key: errors about the file name it
+  std::string vertical;  ///< "", "egm96", "egm2008", "ellipsoid"
   SourceLocation vertical_where;
   std::optional<EnuRectangle> extent;
-  double spacing = 0.0;     ///< metres; 0: the DEM's pixel size at the origin
-  int lattice = 0;          ///< nodes between exactly computed nodes; 0: automatic
+  double spacing = 0.0;  ///< metres; 0: the DEM's pixel size at the origin
+  int lattice = 0;       ///< nodes between exactly computed nodes; 0: automatic
 };
 
 /// What was read, for reports and tests.

@@ -160,7 +160,8 @@ std::vector<dvec2> join_holes(std::vector<dvec2> outline, std::vector<std::vecto
       }
     }
     if (!chosen) return {};
-    std::vector<dvec2> joined(outline.begin(), outline.begin() + static_cast<std::ptrdiff_t>(*chosen + 1));
+    std::vector<dvec2> joined(outline.begin(),
+                              outline.begin() + static_cast<std::ptrdiff_t>(*chosen + 1));
     for (std::size_t k = 0; k <= hole.size(); ++k) joined.push_back(hole[(m + k) % hole.size()]);
     joined.insert(joined.end(), outline.begin() + static_cast<std::ptrdiff_t>(*chosen),
                   outline.end());
@@ -218,8 +219,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
     road_widths[t.string("highway")] = t.number("width", positive);
     t.finish();
   }
-  const FourTones road_tones = table.has("road_tones") ? read_tones(table.table("road_tones"))
-                                                       : FourTones{90, 75, 110, 105};
+  const FourTones road_tones =
+      table.has("road_tones") ? read_tones(table.table("road_tones")) : FourTones{90, 75, 110, 105};
   const double road_lift = table.number_or("road_lift", 0.1, {0.02, 1.0});
   table.finish();
 
@@ -257,7 +258,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
 
   for (OGRLayer* layer : layers) {
     const OGRSpatialReference* srs = layer->GetSpatialRef();
-    if (!srs) fail("layer \"" + std::string(layer->GetName()) + "\" has no coordinate reference system");
+    if (!srs)
+      fail("layer \"" + std::string(layer->GetName()) + "\" has no coordinate reference system");
     OGRSpatialReference source(*srs);
     source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     const std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> to_wgs84(
@@ -278,7 +280,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
       const OGRGeometry* geometry = feature->GetGeometryRef();
       const std::optional<std::string> building = attribute(*feature, "building");
       const std::optional<std::string> highway = attribute(*feature, "highway");
-      const OGRwkbGeometryType type = geometry ? wkbFlatten(geometry->getGeometryType()) : wkbUnknown;
+      const OGRwkbGeometryType type =
+          geometry ? wkbFlatten(geometry->getGeometryType()) : wkbUnknown;
       const bool areal = type == wkbPolygon || type == wkbMultiPolygon;
       const bool linear = type == wkbLineString || type == wkbMultiLineString;
       const bool is_building = (building ? *building != "no" : !layer_has_building);
@@ -475,17 +478,22 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
           }
-          const int i0 = std::max(0, static_cast<int>(std::ceil((lo.x - ground.west) / ground.spacing)));
-          const int i1 = std::min(ground.columns - 1,
-                                  static_cast<int>(std::floor((hi.x - ground.west) / ground.spacing)));
-          const int j0 = std::max(0, static_cast<int>(std::ceil((lo.y - ground.south) / ground.spacing)));
-          const int j1 = std::min(ground.rows - 1,
-                                  static_cast<int>(std::floor((hi.y - ground.south) / ground.spacing)));
+          const int i0 =
+              std::max(0, static_cast<int>(std::ceil((lo.x - ground.west) / ground.spacing)));
+          const int i1 =
+              std::min(ground.columns - 1,
+                       static_cast<int>(std::floor((hi.x - ground.west) / ground.spacing)));
+          const int j0 =
+              std::max(0, static_cast<int>(std::ceil((lo.y - ground.south) / ground.spacing)));
+          const int j1 =
+              std::min(ground.rows - 1,
+                       static_cast<int>(std::floor((hi.y - ground.south) / ground.spacing)));
           for (int j = j0; j <= j1; ++j)
             for (int i = i0; i <= i1; ++i) {
               const dvec2 p(ground.west + i * ground.spacing, ground.south + j * ground.spacing);
               if (inside(outline, p))
-                low = std::min(low, ground.heights[static_cast<std::size_t>(j) * ground.columns + i]);
+                low =
+                    std::min(low, ground.heights[static_cast<std::size_t>(j) * ground.columns + i]);
             }
         }
         const double base = low - sink;
@@ -497,17 +505,17 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           const dvec2 b = glm::normalize(outline[(i + 2) % 4] - outline[(i + 1) % 4]);
           if (std::abs(glm::dot(a, b)) > std::sin(3.0 * degrees)) rectangle = false;
         }
-        const bool pitched = roof_shape == "gabled" || roof_shape == "hipped" ||
-                             roof_shape == "pyramidal";
+        const bool pitched =
+            roof_shape == "gabled" || roof_shape == "hipped" || roof_shape == "pyramidal";
         const bool pitch_it = pitched && rectangle;
         if (pitched && !rectangle) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
         if (pitch_it) {
-          const double s0 = 0.5 * (glm::length(outline[1] - outline[0]) +
-                                   glm::length(outline[3] - outline[2]));
-          const double s1 = 0.5 * (glm::length(outline[2] - outline[1]) +
-                                   glm::length(outline[0] - outline[3]));
+          const double s0 =
+              0.5 * (glm::length(outline[1] - outline[0]) + glm::length(outline[3] - outline[2]));
+          const double s1 =
+              0.5 * (glm::length(outline[2] - outline[1]) + glm::length(outline[0] - outline[3]));
           along = s0 >= s1 ? outline[1] - outline[0] : outline[2] - outline[1];
           length = std::max(s0, s1);
           width = std::min(s0, s1);
@@ -529,7 +537,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           rise = std::min(rise, top / 2);
           eave = top - rise;
         }
-        std::string object_name = stem + ":" + id + (shapes.size() > 1 ? "." + std::to_string(s + 1) : "");
+        std::string object_name =
+            stem + ":" + id + (shapes.size() > 1 ? "." + std::to_string(s + 1) : "");
         for (int k = 2; used_names.count(object_name); ++k)
           object_name = stem + ":" + id + "." + std::to_string(s + 1) + "." + std::to_string(k);
         SolidBuilder out(env, object_name, Layer::solid, where, table.path("source"));

@@ -57,10 +57,10 @@
 namespace aeoss {
 
 struct FootprintReport {
-  int buildings = 0;   ///< buildings added
-  int parts = 0;       ///< convex parts of them
-  int roads = 0;       ///< road objects added
-  int skipped = 0;     ///< features skipped with a warning
+  int buildings = 0;  ///< buildings added
+  int parts = 0;      ///< convex parts of them
+  int roads = 0;      ///< road objects added
+  int skipped = 0;    ///< features skipped with a warning
   std::vector<std::string> notes;
   std::vector<std::string> warnings;
 };

@@ -93,8 +93,9 @@ std::string utm_feature(int id, const std::string& props, const std::vector<dvec
 }
 
 std::string collection(const std::vector<std::string>& features) {
-  std::string s = "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":"
-                  "{\"name\":\"urn:ogc:def:crs:EPSG::32632\"}},\"features\":[";
+  std::string s =
+      "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":"
+      "{\"name\":\"urn:ogc:def:crs:EPSG::32632\"}},\"features\":[";
   for (std::size_t i = 0; i < features.size(); ++i) {
     if (i) s += ",";
     s += features[i];
@@ -110,9 +111,8 @@ std::vector<dvec2> rect(double x, double y, double l, double w) {
 
 TEST_CASE("footprint corners land where PROJ puts them, in any format", "[footprints]") {
   const auto dir = scratch_dir("footprints-corners");
-  write(dir / "one.geojson",
-        collection({utm_feature(7, "\"building\":\"house\",\"height\":\"9\"",
-                                rect(20.0, 30.0, 14.0, 9.0))}));
+  write(dir / "one.geojson", collection({utm_feature(7, "\"building\":\"house\",\"height\":\"9\"",
+                                                     rect(20.0, 30.0, 14.0, 9.0))}));
   write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"one.geojson\"\n"));
   const Environment env = compile_scene(dir / "scene.toml");
   const auto house = objects(env, "one:7");
@@ -126,7 +126,7 @@ TEST_CASE("footprint corners land where PROJ puts them, in any format", "[footpr
   double e, n, u;
   enu.Forward(lat, lon, 550.0, e, n, u);
   CHECK(nearest(env, house, {e, n}) < 1e-3);
-  CHECK(max_z(house) == Approx(9.0).margin(1e-9));     // height to the top
+  CHECK(max_z(house) == Approx(9.0).margin(1e-9));         // height to the top
   CHECK(max_z(house, true) == Approx(-0.2).margin(1e-9));  // the sink below ground
 
   // The same file as a shapefile and a GeoPackage in WGS84, through ogr2ogr.
@@ -147,19 +147,22 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   const std::vector<dvec2> ell = {{0, 0}, {20, 0}, {20, 8}, {8, 8}, {8, 20}, {0, 20}};
   write(dir / "town.geojson",
         collection({
-            utm_feature(1, "\"building\":\"house\",\"building:levels\":\"3\",\"roof:shape\":\"gabled\"",
-                        rect(0, 0, 12, 8)),
+            utm_feature(
+                1, "\"building\":\"house\",\"building:levels\":\"3\",\"roof:shape\":\"gabled\"",
+                rect(0, 0, 12, 8)),
             utm_feature(2, "\"building\":\"house\",\"roof:shape\":\"hipped\"", rect(40, 0, 12, 8)),
             utm_feature(3, "\"building\":\"retail\",\"height\":\"5 m\"", ell),
-            utm_feature(4, "\"building\":\"industrial\"", rect(100, 0, 30, 30), rect(110, 10, 10, 10)),
+            utm_feature(4, "\"building\":\"industrial\"", rect(100, 0, 30, 30),
+                        rect(110, 10, 10, 10)),
             utm_feature(5, "\"building\":\"no\"", rect(200, 0, 10, 10)),
             utm_feature(6, "\"building\":\"yes\"", {{300, 0}, {310, 10}, {310, 0}, {300, 10}}),
             utm_feature(8, "\"building\":\"yes\"", {{400, 0}, {410, 0}, {410, 0}, {410, 10}}),
             utm_feature(9, "\"building\":\"yes\"", rect(500, 0, 10, 10), rect(520, 0, 4, 4)),
         }));
-  write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
-                                       "tone_table = [ { value = \"retail\", roof = { day_bright "
-                                       "= 77, day_dark = 2, night_bright = 3, night_dark = 4 } } ]\n"));
+  write(dir / "scene.toml",
+        flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
+                   "tone_table = [ { value = \"retail\", roof = { day_bright "
+                   "= 77, day_dark = 2, night_bright = 3, night_dark = 4 } } ]\n"));
   const CompiledScene compiled = compile_scene_report(dir / "scene.toml");
   const Environment& env = compiled.env;
   // Gabled: 3 storeys of 3 m to the eaves, ridge 4 m wide x tan 30 above: 7 faces.
@@ -196,8 +199,9 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   CHECK(roof_area == Approx(800.0).epsilon(1e-3));  // UTM's scale factor aside
   // Not a building, and three bad features: one warning each, naming file and id.
   CHECK(objects(env, "town:5").empty());
-  for (const auto& [id, what] : {std::pair{"6", "self-intersecting"}, std::pair{"8", "repeated corner"},
-                                 std::pair{"9", "hole outside"}}) {
+  for (const auto& [id, what] :
+       {std::pair{"6", "self-intersecting"}, std::pair{"8", "repeated corner"},
+        std::pair{"9", "hole outside"}}) {
     std::string prefix = "town:";
     prefix += id;
     CHECK(objects(env, prefix).empty());
@@ -238,8 +242,7 @@ TEST_CASE("a building stands on its lowest ground point", "[footprints]") {
 
 TEST_CASE("the shipped OSM and GeoJSON towns are the same town", "[footprints]") {
   const auto dir = scratch_dir("footprints-osm");
-  for (const char* f : {"town.geojson", "town.osm"})
-    std::filesystem::copy(valley / f, dir / f);
+  for (const char* f : {"town.geojson", "town.osm"}) std::filesystem::copy(valley / f, dir / f);
   write(dir / "a.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\n"));
   write(dir / "b.toml", flat_scene("[[buildings]]\nsource = \"town.osm\"\n"));
   const Environment a = compile_scene(dir / "a.toml");
@@ -264,8 +267,8 @@ TEST_CASE("bad footprint files are located errors", "[footprints]") {
   write(dir / "empty.geojson", "{\"type\":\"FeatureCollection\",\"features\":[]}\n");
   CHECK(err("empty.geojson").find("scene.toml:8:10: buildings[1].source: ") != std::string::npos);
   CHECK(err("empty.geojson").find("no features") != std::string::npos);
-  write(dir / "cut.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))})
-                                 .substr(0, 150));
+  write(dir / "cut.geojson",
+        collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}).substr(0, 150));
   CHECK(err("cut.geojson").find("cut.geojson: GDAL cannot open it") != std::string::npos);
   CHECK(err("none.geojson").find("cannot open vector file") != std::string::npos);
   write(dir / "ok.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}));
@@ -308,7 +311,8 @@ TEST_CASE("meshes: a convex mesh is one solid, a non-convex one convex patches",
   const auto hangar = objects(env, "hangar");
   CHECK(hangar.size() > 1);
   bool noted = false;
-  for (const std::string& n : compiled.report.notes) noted |= n.find("convex patches") != std::string::npos;
+  for (const std::string& n : compiled.report.notes)
+    noted |= n.find("convex patches") != std::string::npos;
   CHECK(noted);
   // Scale 2 and heading 90: the file's 40 m along x (east at heading 0) runs 80 m south.
   double lo = 1e300, hi = -1e300;

@@ -25,9 +25,7 @@ namespace {
 const std::filesystem::path valley = source_dir() / "terrain" / "valley-town";
 const Geodetic valley_origin{46.5, 7.5, 550.0};
 
-void write(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 std::string run(const std::string& command) {
   std::string out;
@@ -200,15 +198,16 @@ TEST_CASE("the shipped DTED, SRTM and GeoTIFF samples agree", "[dem]") {
   double dh = 0.0, mean = 0.0;
   for (std::size_t k = 0; k < a.field.heights.size(); ++k) {
     dh = std::max(dh, std::abs(a.field.heights[k] - b.field.heights[k]));
-    mean += std::abs(a.field.heights[k] - c.field.heights[k]) / static_cast<double>(a.field.heights.size());
+    mean += std::abs(a.field.heights[k] - c.field.heights[k]) /
+            static_cast<double>(a.field.heights.size());
   }
   CHECK(dh < 1e-9);  // one tile in two formats
   // 3-arc-second whole metres against 10 m float pixels of the same terrain.
   CHECK(mean < 1.5);
   // The origin: 500.5 m above EGM96 in the generator (height() at the origin's UTM
   // point), the geoid about 49.6 m above the ellipsoid there, minus the origin's 550 m.
-  CHECK(c.field.height_at(0, 0) == Approx(500.48 + geoid_undulation("egm96", 46.5, 7.5) - 550.0)
-                                       .margin(0.05));
+  CHECK(c.field.height_at(0, 0) ==
+        Approx(500.48 + geoid_undulation("egm96", 46.5, 7.5) - 550.0).margin(0.05));
 }
 
 TEST_CASE("bad elevation models are located errors", "[dem]") {
@@ -255,9 +254,11 @@ TEST_CASE("a scene names a DEM with located keys", "[dem]") {
   const std::string head =
       "[scene]\nname = \"d\"\norigin = { lat = 46.5, lon = 7.5, height = 550.0 }\n[terrain]\n"
       "tones = { day_bright = 1, day_dark = 2, night_bright = 3, night_dark = 4 }\n"
-      "dem = \"" + (valley / "N46E007.dt1").string() + "\"\n";
-  write(dir / "good.toml", head + "extent = { west = -1000.0, east = 1000.0, south = -800.0, "
-                                  "north = 800.0 }\nspacing = 50.0\n");
+      "dem = \"" +
+      (valley / "N46E007.dt1").string() + "\"\n";
+  write(dir / "good.toml", head +
+                               "extent = { west = -1000.0, east = 1000.0, south = -800.0, "
+                               "north = 800.0 }\nspacing = 50.0\n");
   const Environment env = compile_scene(dir / "good.toml");
   CHECK(env.terrain.columns == 41);
   CHECK(env.terrain.rows == 33);
@@ -267,7 +268,8 @@ TEST_CASE("a scene names a DEM with located keys", "[dem]") {
   write(dir / "vertical.toml", head + "vertical = \"geoid\"\n");
   CHECK(error_of([&] { compile_scene(dir / "vertical.toml"); }).find("vertical.toml:7:12") !=
         std::string::npos);
-  write(dir / "extent.toml", head + "extent = { west = 10.0, east = -10.0, south = 0.0, north = 9.0 }\n");
+  write(dir / "extent.toml",
+        head + "extent = { west = 10.0, east = -10.0, south = 0.0, north = 9.0 }\n");
   CHECK(error_of([&] { compile_scene(dir / "extent.toml"); }).find("greater than west") !=
         std::string::npos);
 }

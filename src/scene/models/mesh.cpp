@@ -24,11 +24,11 @@
 /// separates is resolved by depth as interpenetrating solids are. The split is reported.
 /// A mesh that is not closed also warns: its faces are one-sided, so it shows holes
 /// where its back faces would be seen.
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <map>
 #include <set>
@@ -74,7 +74,8 @@ std::vector<std::size_t> hull(const std::vector<dvec2>& p) {
 
 ModelPage mesh_page() {
   return {
-      "mesh", "3D model from a glTF 2.0 / GLB or OBJ file (non-convex meshes cut into convex patches)",
+      "mesh",
+      "3D model from a glTF 2.0 / GLB or OBJ file (non-convex meshes cut into convex patches)",
       Layer::solid, [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
         const std::filesystem::path given(object.string("file"));
         const std::filesystem::path file =
@@ -91,8 +92,8 @@ ModelPage mesh_page() {
                                aiProcess_PreTransformVertices | aiProcess_FindDegenerates |
                                aiProcess_SortByPType);
         if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
-          object.fail("file", file.string() + ": cannot read the mesh: " +
-                                  importer.GetErrorString());
+          object.fail("file",
+                      file.string() + ": cannot read the mesh: " + importer.GetErrorString());
 
         // File axes to the object's local frame (x forward = the file's -z, y left = -x,
         // z up = y), then roll about x, pitch (nose up) about y.
@@ -130,7 +131,9 @@ ModelPage mesh_page() {
             const aiFace& face = mesh->mFaces[f];
             if (face.mNumIndices != 3) continue;
             Triangle t{{ids[face.mIndices[0]], ids[face.mIndices[1]], ids[face.mIndices[2]]},
-                       mi, dvec3(0.0), 0.0};
+                       mi,
+                       dvec3(0.0),
+                       0.0};
             const dvec3 n = glm::cross(vertices[t.v[1]] - vertices[t.v[0]],
                                        vertices[t.v[2]] - vertices[t.v[0]]);
             if (glm::length(n) < 1e-12) continue;  // degenerate: no face
