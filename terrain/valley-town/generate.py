@@ -142,9 +142,12 @@ def town():
     for y in range(-1280, 1281, 320):
         a = math.atan2(1.0, 300.0 / 1500.0 * math.cos(y / 1500.0))
         nx, ny = -math.sin(a), math.cos(a)
-        pts = [(axis(y) + t * nx, y + t * ny) for t in (-90.0, -30.0, 30.0, 90.0)]
-        roads.append((ident, {"highway": "residential"}, pts))
-        ident += 1
+        # Two streets, each from the main road's edge (5 m from its centre line) outward,
+        # so that no two roads overlap (overlapping decals have no one right order).
+        for side in (-1.0, 1.0):
+            pts = [(axis(y) + side * t * nx, y + side * t * ny) for t in (5.0, 30.0, 90.0)]
+            roads.append((ident, {"highway": "residential"}, pts))
+            ident += 1
     return buildings, roads
 
 
