@@ -11,7 +11,8 @@
 /// terrain and under solids. Its corners sit `lift` above the terrain (bilinear
 /// heights), so ray casting never meets it coplanar with the ground; keep the terrain's
 /// merge tolerance below the lift. Bends are mitred. On a terrain grid each piece
-/// whose corners are not coplanar becomes two triangles.
+/// whose corners are not coplanar becomes two triangles, and every eight pieces make a
+/// part of their own (`name#2`, ...), so that each part lies on few terrain tiles.
 #include <cmath>
 
 #include "scene/shapes.hpp"
