@@ -25,6 +25,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)   # PNG encoding (src/output/png.cpp)
 find_package(OpenCVCore REQUIRED)   # cmake/FindOpenCVCore.cmake: Debian's -core-dev ships no config
 if(AEOSS_BENCH)
   find_package(benchmark REQUIRED)

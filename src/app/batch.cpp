@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <set>
+
+#include "output/atomic_file.hpp"
 
 #include "core/error.hpp"
 #include "sensor/sensor.hpp"
@@ -52,7 +55,10 @@ std::optional<ToneRange> auto_gain_range(const FrameSpec& spec,
   return window_range(window, a.low_percent, a.high_percent);
 }
 
-std::string frame_description(const nlohmann::json& record) { return record.dump(); }
+// ASCII (non-ASCII characters escaped): a PNG tEXt chunk holds Latin-1 only.
+std::string frame_description(const nlohmann::json& record) {
+  return record.dump(-1, ' ', true);
+}
 
 Progress::Progress(std::size_t total, bool quiet)
     : total_(total),
@@ -81,27 +87,104 @@ void Progress::finish() {
   if (show_ && done_ > 0) fmt::print(stderr, "\n");
 }
 
+std::vector<int> frames_present(const std::filesystem::path& dir, int frame_count,
+                                ImageFormat format) {
+  std::vector<int> frames;
+  std::error_code ec;
+  std::filesystem::directory_iterator it(dir, ec);
+  if (ec) return frames;
+  for (; it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    if (ec) break;
+    const std::string name = it->path().filename().string();
+    const std::optional<int> f = frame_number_of(name, extension(format));
+    if (!f || *f < 1 || *f > frame_count || name != frame_file_name(*f, frame_count, format))
+      continue;
+    std::error_code type;
+    if (it->is_regular_file(type)) frames.push_back(*f);
+  }
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+namespace {
+
+/// `value` as `json::dump(2)` prints it nested at `indent` spaces: every line after the
+/// first indented by that much more.
+void write_nested(CheckedFile& out, const nlohmann::json& value, int indent) {
+  const std::string text = value.dump(2);
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find('\n', start);
+    out.write(std::string_view(text).substr(start, end - start));
+    if (end == std::string::npos) break;
+    out.write("\n");
+    out.write(pad);
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::map<int, nlohmann::json>& fresh) {
-  nlohmann::json frames = nlohmann::json::array();
-  for (int f = 1; f <= frame_count; ++f) {
-    if (auto it = fresh.find(f); it != fresh.end()) {
-      frames.push_back(it->second);
-      continue;
-    }
-    const auto file = dir / frame_file_name(f, frame_count, format);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) continue;
-    const std::string description = read_description(file);
-    const auto record = nlohmann::json::parse(description, nullptr, false);
-    if (!record.is_discarded() && record.is_object()) frames.push_back(record);
-  }
+  std::vector<int> frames = frames_present(dir, frame_count, format);
+  for (const auto& [f, record] : fresh) frames.push_back(f);
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
   header["frame_count"] = frame_count;
   header["format"] = to_string(format);
   header["pattern"] = frame_file_pattern(frame_count, format);
-  header["frames_present"] = frames.size();
-  header["frames"] = std::move(frames);
-  write_text_atomically(dir / "manifest.json", header.dump(2) + "\n");
+  header["frames"] = nullptr;  // a place holder: the records are streamed in its place
+  header.erase("frames_present");
+  // The same bytes as `header.dump(2)` with the records and their count in it (keys in
+  // nlohmann's sorted order: "frames" comes just before "frames_present").
+  write_atomically(dir / "manifest.json", [&](CheckedFile& out) {
+    out.write("{");
+    bool first_key = true;
+    for (auto item = header.begin(); item != header.end(); ++item) {
+      out.write(first_key ? "\n  \"" : ",\n  \"");
+      first_key = false;
+      out.write(item.key());
+      out.write("\": ");
+      if (item.key() != "frames") {
+        write_nested(out, item.value(), 2);
+        continue;
+      }
+      std::size_t count = 0;
+      for (int f : frames) {
+        nlohmann::json embedded;
+        const nlohmann::json* record = nullptr;
+        if (auto it = fresh.find(f); it != fresh.end()) {
+          record = &it->second;
+        } else {
+          embedded = nlohmann::json::parse(
+              read_description(dir / frame_file_name(f, frame_count, format)), nullptr, false);
+          if (embedded.is_discarded() || !embedded.is_object()) continue;
+          record = &embedded;
+        }
+        out.write(count == 0 ? "[\n    " : ",\n    ");
+        write_nested(out, *record, 4);
+        ++count;
+      }
+      out.write(count == 0 ? "[]" : "\n  ]");
+      out.write(fmt::format(",\n  \"frames_present\": {}", count));
+    }
+    out.write("\n}\n");
+  });
+}
+
+void naming_frame(int frame, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const OutputError& e) {
+    throw OutputError(fmt::format("frame {}: {}", frame, e.what()));
+  }
+}
+
+void remove_stale_output(const std::filesystem::path& dir, bool tape) {
+  remove_stale_temporaries(dir);
+  if (tape) remove_stale_temporaries(dir / "tape");
 }
 
 }  // namespace aeoss

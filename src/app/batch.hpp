@@ -4,6 +4,7 @@
 /// progress line, and the manifest assembled from every frame in the folder.
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -61,8 +62,22 @@ class Progress {
 /// Writes `<dir>/manifest.json`: `header` plus `frames`, one record per frame of the
 /// sequence present in the folder, in frame order — `fresh` records for frames
 /// written by this run, the embedded record of every other frame file found (from an
-/// earlier run or another chunk of a split range).
+/// earlier run or another chunk of a split range). The cost grows with the frames
+/// present (one folder listing), not with the sequence's length, and the records are
+/// streamed to the file one at a time. The per-run fields of a record (`faces`,
+/// `timings_ms`, `crosscheck`) are only in the records of frames this run wrote.
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::map<int, nlohmann::json>& fresh);
+
+/// The frame numbers of the files `frame_<digits><ext>` in `dir` named exactly as
+/// `frame_file_name` names a frame of this sequence, sorted.
+std::vector<int> frames_present(const std::filesystem::path& dir, int frame_count,
+                                ImageFormat format);
+
+/// Runs `write`; an `OutputError` it throws is thrown again prefixed with "frame N: ".
+void naming_frame(int frame, const std::function<void()>& write);
+
+/// `--resume`: removes the temporary files a killed run left in `dir` (and `dir/tape`).
+void remove_stale_output(const std::filesystem::path& dir, bool tape);
 
 }  // namespace aeoss

@@ -6,6 +6,7 @@
 #include "app/compare.hpp"
 #include "app/compile.hpp"
 #include "app/crosscheck.hpp"
+#include "app/interrupt.hpp"
 #include "app/path.hpp"
 #include "app/render.hpp"
 #include "app/sensor_verb.hpp"
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sensor")) aeoss::run_sensor(sensor);
     if (app.got_subcommand("video")) aeoss::run_video(video);
     if (app.got_subcommand("compare")) aeoss::run_compare(compare);
+  } catch (const aeoss::Interrupted& e) {
+    fmt::print(stderr, "aeoss: {}\n", e.what());
+    return e.exit_code();
   } catch (const aeoss::UsageError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::usage);

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/batch.hpp"
+#include "app/interrupt.hpp"
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
@@ -53,6 +54,7 @@ std::map<int, ToneHistogram> tone_histograms(const FlightPath& path, const Envir
                                              const std::vector<int>& frames) {
   std::vector<ToneHistogram> h(frames.size());
   tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t i) {
+    if (InterruptWatch::received()) return;  // the run ends before its first frame
     FrameSpec spec = frame_spec(path, env, frames[i]);
     sensor_preset("visual", spec.sensor);  // Frame 4 plays no part in the tones
     h[i] = tone_histogram(render_frame(env, spec).tones.tone);
@@ -108,8 +110,10 @@ RenderSummary run_render(const RenderOptions& o) {
   std::unique_ptr<RayCaster> caster;
   if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
 
+  const InterruptWatch interrupt_watch;
   create_output_folder(summary.directory);
   if (o.tape) create_output_folder(summary.directory / "tape");
+  if (o.resume) remove_stale_output(summary.directory, o.tape);
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
@@ -121,21 +125,23 @@ RenderSummary run_render(const RenderOptions& o) {
       tone_histograms(path, env, auto_gain_frames(pending));
 
   Progress progress(todo.size(), o.quiet);
+  std::vector<char> complete(todo.size(), 0);
   tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t t) {
+    if (InterruptWatch::received()) return;  // frames in flight finish; no new ones start
     const std::size_t i = todo[t];
     const FrameSpec& spec = specs[i];
     const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr, auto_gain_range(spec, histograms));
     nlohmann::json& record = records[i];
     const auto written = clock::now();
-    write_frame(summary.directory / summary.files[i], frame.display, *format,
-                frame_description(record));
-    if (o.tape)
-      write_tape_frame(summary.directory / "tape" / tape_file_name(spec.frame, path.frame_count),
-                       {spec,
-                        {path.name, path.frame_count, path.fps},
-                        frame.tones.tone,
-                        frame.tones.depth,
-                        frame.tones.face});
+    naming_frame(spec.frame, [&] {
+      write_frame(summary.directory / summary.files[i], frame.display, *format,
+                  frame_description(record));
+      if (o.tape)
+        write_tape_frame(
+            summary.directory / "tape" / tape_file_name(spec.frame, path.frame_count),
+            {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone, frame.tones.depth,
+             frame.tones.face});
+    });
     record["faces"] = {{"total", frame.stats.faces},
                        {"kept", frame.stats.kept},
                        {"culled_back", frame.stats.culled_back},
@@ -160,12 +166,15 @@ RenderSummary run_render(const RenderOptions& o) {
                               {"coplanar", c.coplanar},
                               {"embree_ms", ms}};
     }
+    complete[t] = 1;
     progress.frame_done();
   });
   progress.finish();
 
   std::map<int, nlohmann::json> fresh;
-  for (std::size_t i : todo) {
+  for (std::size_t t = 0; t < todo.size(); ++t) {
+    if (!complete[t]) continue;
+    const std::size_t i = todo[t];
     fresh.emplace(specs[i].frame, records[i]);
     summary.rendered.push_back(specs[i].frame);
   }
@@ -176,6 +185,8 @@ RenderSummary run_render(const RenderOptions& o) {
                   {"fps", path.fps},
                   {"tape", o.tape}},
                  path.frame_count, *format, fresh);
+  if (const int signal = InterruptWatch::received())
+    throw Interrupted(signal, summary.rendered.size(), todo.size());
 
   if (!o.quiet) {
     if (caster) {

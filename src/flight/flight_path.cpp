@@ -331,6 +331,21 @@ RenderSettings read_render_settings(const TomlTable& t) {
   return r;
 }
 
+std::string sequence_name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name.size() > 100)
+    return fmt::format("{} characters: at most 100 (it names the output folder)", name.size());
+  if (name == "." || name == "..") return "\"" + name + "\" is not a folder name of its own";
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c == '/' || c == '\\')
+      return fmt::format("character {} is a path separator: the name is one folder name", i + 1);
+    if (c < 0x20 || c == 0x7f)
+      return fmt::format("character {} is the control character U+{:04X}", i + 1, c);
+  }
+  return {};
+}
+
 FlightPath read_flight_path(const std::filesystem::path& file) {
   const TomlTable root = read_toml_file(file);
   FlightPath path;
@@ -338,9 +353,11 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
 
   const TomlTable seq = root.table("sequence");
   path.name = seq.string_or("name", file.stem().string());
-  if (path.name.empty() || path.name.find_first_of("/\\") != std::string::npos)
-    seq.fail("name", "must be a non-empty name without slashes");
-  path.scene = file.parent_path() / seq.string("scene");
+  if (const std::string problem = sequence_name_problem(path.name); !problem.empty())
+    seq.fail("name", problem);
+  const std::string scene = seq.string("scene");
+  if (scene.empty()) seq.fail("scene", "must name a scene file");
+  path.scene = file.parent_path() / scene;
   path.fps = seq.number("fps", {0.0, 1000.0, true});
   const double duration = seq.number("duration", positive);
   const double frames = std::round(duration * path.fps);

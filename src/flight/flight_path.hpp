@@ -5,7 +5,10 @@
 /// Schema (every key is checked; unknown keys are errors):
 ///
 ///     [sequence]
-///     name       = "missile-complex-fly-in" # optional; default: the file's stem
+///     name       = "missile-complex-fly-in" # optional; default: the file's stem. The
+///                                           # output folder's name: 1 to 100 characters,
+///                                           # no '/' or '\\', no control characters,
+///                                           # not "." or ".."
 ///     scene      = "../terrain/missile-complex/scene.toml"   # relative to this file
 ///     fps        = 30
 ///     duration   = 8.0                      # sequence seconds; frames = round(duration * fps)
@@ -183,6 +186,9 @@ struct FlightPath {
   SourceLocation sun_where;
   std::vector<ConditionKey> conditions;
 };
+
+/// Why `name` cannot be a sequence name (see the schema), or empty when it can.
+std::string sequence_name_problem(const std::string& name);
 
 /// Reads and checks a flight-path file (and its track file). Throws `InputError`.
 FlightPath read_flight_path(const std::filesystem::path& file);

@@ -1,17 +1,67 @@
 #pragma once
-/// Writing a file atomically: `write` fills a temporary file beside the final name
-/// (same folder, so the rename cannot cross file systems; same extension, since
-/// OpenImageIO picks the format from it) and returns an empty string or what went
-/// wrong; then the temporary file is renamed onto the final name. On any failure the
-/// temporary file is removed and an `OutputError` names the final path and the reason.
+/// Writing a file atomically: the bytes go to a temporary file beside the final name
+/// (same folder, so the rename cannot cross file systems), every write and the close
+/// are checked, and only a completely written temporary file is renamed onto the final
+/// name. On any failure — a short or failed write (disk full, quota), a failed close
+/// (a network file system reports there), a failed rename — the temporary file is
+/// removed and an `OutputError` names the final path and the reason; whatever was at
+/// the final name before is untouched.
+///
+/// Temporary names are `.<stem>.<pid>-<n>.tmp<extension>`: hidden (a leading dot) so
+/// that a folder listing or `ffmpeg -i frame_%04d.png` never picks one up, and unique
+/// to the process and call. `remove_stale_temporaries` removes those a killed run left.
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <sys/types.h>
 
 namespace aeoss {
 
-void write_atomically(
-    const std::filesystem::path& file,
-    const std::function<std::string(const std::filesystem::path& temporary)>& write);
+/// The system calls every output file goes through. Tests replace them to inject
+/// faults (ENOSPC after so many bytes, EIO at close) without a full disk.
+struct FileCalls {
+  int (*open)(const char* path, int flags, mode_t mode);
+  ssize_t (*write)(int fd, const void* data, std::size_t size);
+  int (*close)(int fd);
+};
+/// The calls in use (the real ones unless a test replaced them).
+const FileCalls& file_calls();
+/// Replaces the calls (`nullptr`: the real ones again). For tests; not thread-safe.
+void set_file_calls(const FileCalls* calls);
+
+/// A file being written: buffered, every write and the close checked. A failure
+/// throws `std::runtime_error` with the system's reason (`No space left on device`).
+class CheckedFile {
+ public:
+  explicit CheckedFile(const std::filesystem::path& file);
+  CheckedFile(const CheckedFile&) = delete;
+  CheckedFile& operator=(const CheckedFile&) = delete;
+  /// Closes the file if `close` was not called (errors ignored: the file is abandoned).
+  ~CheckedFile();
+  void write(const void* data, std::size_t size);
+  void write(std::string_view text) { write(text.data(), text.size()); }
+  /// Writes what is buffered and closes; throws when either fails.
+  void close();
+
+ private:
+  void flush();
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+/// Writes `file` atomically from what `fill` writes into the temporary file.
+void write_atomically(const std::filesystem::path& file,
+                      const std::function<void(CheckedFile& temporary)>& fill);
+/// Writes `file` atomically with these bytes.
+void write_bytes_atomically(const std::filesystem::path& file, const void* data, std::size_t size);
+
+/// True for a name this code gives temporary files (`.frame_0001.1234-5.tmp.png`).
+bool is_temporary_name(std::string_view name);
+/// Removes every temporary file of that pattern in `folder` whose process is not running
+/// on this host (a run killed before it could clean up); returns how many it removed.
+/// Not recursive. A failure to remove one is an `OutputError`.
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder);
 
 }  // namespace aeoss

@@ -1,5 +1,6 @@
 #include "output/output.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -9,6 +10,8 @@
 #include <system_error>
 
 #include "output/atomic_file.hpp"
+#include "output/oiio_encode.hpp"
+#include "output/png.hpp"
 
 namespace aeoss {
 
@@ -118,21 +121,43 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
       break;
     }
   }
+  if (format == ImageFormat::png8 || format == ImageFormat::png16) {
+    std::vector<unsigned char> png;
+    try {
+      png = format == ImageFormat::png8 ? encode_png(u8.data(), w, h, description)
+                                        : encode_png(u16.data(), w, h, description);
+    } catch (const std::exception& e) {
+      throw OutputError(fmt::format("{}: cannot write: {}", file.string(), e.what()));
+    }
+    write_bytes_atomically(file, png.data(), png.size());
+    return;
+  }
   OIIO::ImageSpec spec(w, h, 1, type);
   spec.channelnames = {"Y"};
   if (!description.empty()) spec.attribute("ImageDescription", description);
   // OpenImageIO stamps TIFF and EXR files with the wall-clock time unless DateTime is
   // given; an empty one keeps a file a function of its frame alone (deterministic).
   spec.attribute("DateTime", "");
-  if (format == ImageFormat::tiff) spec.attribute("compression", "zip");
-  if (format == ImageFormat::exr) spec.attribute("compression", "zip");
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    bool ok = out && out->open(tmp.string(), spec) && out->write_image(type, data);
-    if (out) ok = out->close() && ok;
-    if (!ok) return out ? out->geterror() : OIIO::geterror();
-    return std::string();
-  });
+  spec.attribute("compression", "zip");
+  const std::vector<unsigned char> bytes = encode_with_oiio(file, spec, type, data);
+  write_bytes_atomically(file, bytes.data(), bytes.size());
+}
+
+std::vector<unsigned char> encode_with_oiio(const std::filesystem::path& file,
+                                            const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                                            const void* data) {
+  // Encoded in memory, so that writing the file is one checked write (OpenImageIO's own
+  // file writes do not all report a full disk).
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  auto out = OIIO::ImageOutput::create(file.string());
+  bool ok = out && out->set_ioproxy(&memory) && out->open(file.string(), spec) &&
+            out->write_image(type, data);
+  if (out) ok = out->close() && ok;
+  // libtiff reports a harmless Exif-directory message on every file; only `ok` counts.
+  const std::string why = out ? out->geterror() : OIIO::geterror();
+  if (!ok) throw OutputError(fmt::format("{}: cannot write: {}", file.string(), why));
+  return bytes;
 }
 
 void write_png8(const std::filesystem::path& file, const DisplayImage& image) {
@@ -146,12 +171,7 @@ void create_output_folder(const std::filesystem::path& folder) {
 }
 
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    return out ? std::string() : std::string("write failed (disk full?)");
-  });
+  write_bytes_atomically(file, text.data(), text.size());
 }
 
 std::string read_description(const std::filesystem::path& file) {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "output/atomic_file.hpp"
+#include "output/oiio_encode.hpp"
 #include "output/output.hpp"
 
 namespace aeoss {
@@ -44,14 +45,9 @@ void write_tape_frame(const std::filesystem::path& file, const TapeFrame& f) {
   std::vector<Pixel> pixels(f.tone.size());
   for (std::size_t i = 0; i < pixels.size(); ++i)
     pixels[i] = {f.tone.pixels[i], f.depth.pixels[i], f.face.pixels[i]};
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    bool ok = out && out->open(tmp.string(), spec) &&
-              out->write_image(OIIO::TypeDesc::UNKNOWN, pixels.data());
-    if (out) ok = out->close() && ok;
-    if (!ok) return out ? out->geterror() : OIIO::geterror();
-    return std::string();
-  });
+  const std::vector<unsigned char> bytes =
+      encode_with_oiio(file, spec, OIIO::TypeDesc::UNKNOWN, pixels.data());
+  write_bytes_atomically(file, bytes.data(), bytes.size());
 }
 
 TapeFrame read_tape_frame(const std::filesystem::path& file, bool images) {
