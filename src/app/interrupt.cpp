@@ -24,8 +24,12 @@ InterruptWatch::InterruptWatch() {
   // SA_RESETHAND: a second signal takes the default action and ends the process.
   // SA_RESTART: a write the signal interrupts carries on.
   action.sa_flags = SA_RESETHAND | SA_RESTART;
-  sigaction(SIGINT, &action, &previous_int);
-  sigaction(SIGTERM, &action, &previous_term);
+  // A signal the process was started ignoring (SIGINT for a shell's background job)
+  // stays ignored, as the shell meant.
+  sigaction(SIGINT, nullptr, &previous_int);
+  sigaction(SIGTERM, nullptr, &previous_term);
+  if (previous_int.sa_handler != SIG_IGN) sigaction(SIGINT, &action, nullptr);
+  if (previous_term.sa_handler != SIG_IGN) sigaction(SIGTERM, &action, nullptr);
 }
 
 InterruptWatch::~InterruptWatch() {

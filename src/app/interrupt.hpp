@@ -8,6 +8,7 @@
 /// manifest of the frames that are complete, and throws `Interrupted`; the command
 /// line prints "interrupted after N of M frames" and exits with 128 + the signal
 /// (130 for SIGINT, 143 for SIGTERM), as a shell reports a process the signal ended.
+/// A signal ignored when the run starts (SIGINT in a script's background job) stays ignored.
 #include <cstddef>
 #include <stdexcept>
 

@@ -19,3 +19,13 @@ add_test(NAME cli.slurm_chunks
 # A killed render, resumed, gives the uninterrupted run's bytes.
 add_test(NAME cli.resume_after_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# SIGINT / SIGTERM mid-run: exit 130 / 143, the manifest of complete frames, no
+# temporaries; --resume then matches an uninterrupted run.
+add_test(NAME cli.signals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# A real full disk (a 3 MiB tmpfs; root only, skipped otherwise).
+add_test(NAME cli.disk_full
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.disk_full PROPERTIES SKIP_RETURN_CODE 77)
