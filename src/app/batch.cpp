@@ -29,11 +29,24 @@ SensorChoice::SensorChoice(const std::optional<std::string>& name,
 }
 
 SensorSettings SensorChoice::settings_for(const SensorSettings& from_input, const FrameSpec& spec,
-                                          const std::string& where) const {
+                                          const SourceLocation& where) const {
   SensorSettings s = overrides.apply(preset ? *preset : from_input);
   if (const std::string problem = validate(s, element_size(spec.camera)); !problem.empty())
-    throw InputError({where}, "sensor", fmt::format("frame {}: {}", spec.frame, problem));
+    throw InputError(where, "sensor", fmt::format("frame {}: {}", spec.frame, problem));
   return s;
+}
+
+std::function<std::string(const std::string&)> unsigned_integer_check() {
+  return [](const std::string& text) -> std::string {
+    constexpr std::string_view max = "18446744073709551615";  // 2^64 - 1
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+      return "\"" + text + "\" is not a whole number of 0 or more";
+    const std::size_t first = std::min(text.find_first_not_of('0'), text.size() - 1);
+    const std::string_view digits = std::string_view(text).substr(first);
+    if (digits.size() > max.size() || (digits.size() == max.size() && digits > max))
+      return "\"" + text + "\" is more than " + std::string(max);
+    return {};
+  };
 }
 
 std::vector<int> auto_gain_frames(const std::vector<FrameSpec>& specs) {

@@ -29,8 +29,12 @@ struct SensorChoice {
   /// The settings for a frame whose input gives `from_input`; validated for the
   /// frame's element size (`InputError` naming `where`).
   [[nodiscard]] SensorSettings settings_for(const SensorSettings& from_input, const FrameSpec& spec,
-                                            const std::string& where) const;
+                                            const SourceLocation& where) const;
 };
+
+/// A CLI11 check that a value is digits only (CLI11 alone turns "-1" into 2^64 − 1
+/// for an unsigned option).
+std::function<std::string(const std::string&)> unsigned_integer_check();
 
 /// The frames whose tone histograms automatic gain needs for these frames (each
 /// frame with automatic gain needs its window), sorted.

@@ -73,15 +73,19 @@ std::vector<int> parse_frame_selection(const std::string& text, int frame_count)
     for (int f = 1; f <= frame_count; ++f) frames.insert(f);
     return {frames.begin(), frames.end()};
   }
-  auto number = [&](const std::string& s) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
+  // Digits only: no sign, no spaces (std::stoi would take "+1" and " 1").
+  auto digits = [](const std::string& s, int& v) {
+    v = 0;
+    if (s.empty() || s.size() > 9) return false;
+    for (char c : s) {
+      if (c < '0' || c > '9') return false;
+      v = v * 10 + (c - '0');
     }
-    if (used != s.size() || s.empty() || v < 1)
+    return true;
+  };
+  auto number = [&](const std::string& s) {
+    int v = 0;
+    if (!digits(s, v) || v < 1)
       throw std::invalid_argument("\"" + s + "\" is not a frame number (1 or more)");
     if (v > frame_count)
       throw std::invalid_argument("frame " + s + " is beyond the sequence's " +
@@ -95,20 +99,14 @@ std::vector<int> parse_frame_selection(const std::string& text, int frame_count)
     int step = 1;
     if (const auto x = part.find('x'); x != std::string::npos) {
       const std::string s = part.substr(x + 1);
-      std::size_t used = 0;
-      try {
-        step = std::stoi(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || step < 1)
+      if (!digits(s, step) || step < 1)
         throw std::invalid_argument("\"" + s + "\" is not a step (1 or more)");
       part = part.substr(0, x);
     }
     if (const auto dash = part.find('-'); dash != std::string::npos) {
       const int a = number(part.substr(0, dash)), b = number(part.substr(dash + 1));
       if (b < a) throw std::invalid_argument("range " + part + " runs backwards");
-      for (int f = a; f <= b; f += step) frames.insert(f);
+      for (long long f = a; f <= b; f += step) frames.insert(static_cast<int>(f));
     } else {
       frames.insert(number(part));
     }

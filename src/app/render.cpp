@@ -29,7 +29,8 @@ void setup_render(CLI::App& app, RenderOptions& o) {
                   "frames to render: 1-100, 1-100x5, 7,9,20-30 (default: all)");
   cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)");
+  cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)")
+      ->check(unsigned_integer_check());
   cmd->add_option("--preset", o.preset,
                   "sensor preset replacing the flight path's: visual, flir, llltv");
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
@@ -84,7 +85,7 @@ RenderSummary run_render(const RenderOptions& o) {
   std::vector<FrameSpec> specs = frame_specs(path, env, selected);
   for (FrameSpec& spec : specs) {
     if (o.seed) spec.seed = *o.seed;
-    spec.sensor = choice.settings_for(spec.sensor, spec, o.flightpath.string());
+    spec.sensor = choice.settings_for(spec.sensor, spec, path.sensor_where);
   }
   if (!o.quiet)
     for (const std::string& warning : path_warnings(path, env)) fmt::print(stderr, "aeoss: warning: {}\n", warning);

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "app/batch.hpp"
+#include "flight/flight_path.hpp"
 #include "app/pipeline.hpp"
 #include "output/output.hpp"
 #include "output/tape.hpp"
@@ -71,13 +72,16 @@ SensorSummary run_sensor(const SensorOptions& o) {
   for (int f : selected) {
     specs.push_back(read_tape_frame(files.at(f), false).spec);
     specs.back().sensor =
-        choice.settings_for(specs.back().sensor, specs.back(), files.at(f).string());
+        choice.settings_for(specs.back().sensor, specs.back(), {files.at(f).string()});
   }
   for (int f : auto_gain_frames(specs))
     if (!files.count(f))
       throw InputError({dir.string()}, "auto_gain",
                        fmt::format("automatic gain needs frame {} on the tape", f));
 
+  if (o.name)
+    if (const std::string problem = sequence_name_problem(*o.name); !problem.empty())
+      throw UsageError("--name: " + problem);
   SensorSummary summary;
   summary.directory =
       o.out / o.name.value_or(sequence.name + "-" + (o.preset ? choice.preset->preset : "sensor"));

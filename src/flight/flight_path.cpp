@@ -377,6 +377,11 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
 
   read_camera(root.table("camera"), path, root.has("fov"));
   path.sensor = read_sensor_schedule(root);
+  path.sensor_where = root.location();
+  if (root.has("sensor")) {
+    const TomlTable sensor = root.table("sensor");
+    path.sensor_where = sensor.has("kernel") ? sensor.location("kernel") : sensor.location();
+  }
   if (auto render = root.optional_table("render")) path.render = read_render_settings(*render);
 
   for (const TomlTable& k : root.tables("fov")) {
@@ -508,8 +513,12 @@ std::vector<std::string> path_warnings(const FlightPath& path, const Environment
   };
   for (int f = 1; f <= path.frame_count; ++f) {
     const double t = (f - 1) / path.fps * path.time_lapse;
-    const dvec3 p = plan.to_enu(plan.position(t));
-    const double below = env.terrain.height_at(p.x, p.y) - p.z;
+    // By height above the ellipsoid, not the local up axis: far from the origin (over
+    // the pole of a scene at the equator) the up axis runs thousands of km below the
+    // ground while the camera flies above it.
+    const Geodetic g = plan.position(t);
+    const dvec3 p = plan.to_enu(g);
+    const double below = env.terrain.height_at(p.x, p.y) + env.origin.height - g.height;
     if (below > 0.0) {
       if (first == 0) {
         first = f;

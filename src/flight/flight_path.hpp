@@ -177,6 +177,7 @@ struct FlightPath {
   std::vector<FovKey> fov;  ///< one key for a fixed field of view
 
   SensorSchedule sensor;
+  SourceLocation sensor_where;  ///< `[sensor]`'s kernel (or the table): where a Frame 4 check points
   RenderSettings render;
   std::vector<Waypoint> waypoints;
   GeodesicPath route;       ///< the horizontal motion through `waypoints`

@@ -1,5 +1,7 @@
 #include "flight/solar_position.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -64,6 +66,15 @@ bool parse_utc_seconds(const std::string& text, double& seconds, std::string& pr
   if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s >= 61.0) {
     problem = "date or time out of range";
     return false;
+  }
+  {
+    const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    constexpr int month_days[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    const int last = month_days[mo - 1] + (mo == 2 && leap ? 1 : 0);
+    if (d > last) {
+      problem = fmt::format("{:04d}-{:02d} has {} days, not {}", y, mo, last, d);
+      return false;
+    }
   }
   const auto days = days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d));
   seconds = static_cast<double>(days) * 86400.0 + h * 3600.0 + mi * 60.0 + s - offset_minutes * 60.0;

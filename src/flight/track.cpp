@@ -143,7 +143,9 @@ Track read_csv_track(const std::filesystem::path& file) {
     p.time = v[0] - first_time;
     p.position = {v[1], v[2], v[3]};
     if (track.has_attitude) {
+      check_range(v[4], -360.0, 360.0, at(4), "heading");
       check_range(v[5], -90.0, 90.0, at(5), "pitch");
+      check_range(v[6], -180.0, 180.0, at(6), "roll");
       p.attitude = {v[4], v[5], v[6]};
     }
     track.points.push_back(p);
@@ -158,19 +160,21 @@ namespace {
 
 /// A small scanner over KML text that knows the line and column of every offset.
 struct KmlText {
+  KmlText(std::string contents, std::string file) : text(std::move(contents)), name(std::move(file)) {
+    line_starts.push_back(0);
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') line_starts.push_back(i + 1);
+  }
   std::string text;
   std::string name;
+  std::vector<std::size_t> line_starts;  ///< offset of each line's first character
+  /// Line and column of an offset, by binary search (the track's every sample asks:
+  /// a scan from the start made reading quadratic in the samples).
   SourceLocation at(std::size_t offset) const {
-    int line = 1, column = 1;
-    for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    return {name, line, column};
+    offset = std::min(offset, text.size());
+    const auto line = std::upper_bound(line_starts.begin(), line_starts.end(), offset) - 1;
+    return {name, static_cast<int>(line - line_starts.begin()) + 1,
+            static_cast<int>(offset - *line) + 1};
   }
   /// Contents of every <tag>...</tag> in [from, to), with the offsets of the contents.
   std::vector<std::pair<std::string, std::size_t>> all(const std::string& tag, std::size_t from,
@@ -269,7 +273,9 @@ Track read_kml_track(const std::filesystem::path& file) {
       if (a.size() != 3) throw InputError(wa, "gx:angles", "expected \"heading tilt roll\"");
       for (const auto& [v, off] : a)
         if (std::isnan(v)) throw InputError(kml.at(angles[i].second + static_cast<std::size_t>(off)), "gx:angles", "not a number");
+      check_range(a[0].first, -360.0, 360.0, wa, "gx:angles heading");
       check_range(a[1].first, -90.0, 90.0, wa, "gx:angles tilt");
+      check_range(a[2].first, -180.0, 180.0, wa, "gx:angles roll");
       p.attitude = {a[0].first, a[1].first, a[2].first};
     }
     track.points.push_back(p);

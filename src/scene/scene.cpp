@@ -3,6 +3,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "scene/model_book.hpp"
 #include "scene/priority.hpp"
@@ -35,13 +36,17 @@ Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
   return read_esri_grid(file);
 }
 
+/// terrain.size: at most 1000 km a side (beyond that the float precision of the
+/// ray caster and the depth of a frame's faces give out).
+constexpr Range terrain_extent{0.0, 1.0e6, true};
+
 void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
   const FourTones tones = read_tones(terrain.table("tones"));
   const auto id = static_cast<std::uint32_t>(env.objects.size());
   if (!terrain.has("grid")) {
     const TomlTable size = terrain.table("size");
-    const double east = size.number("east", positive);
-    const double north = size.number("north", positive);
+    const double east = size.number("east", terrain_extent);
+    const double north = size.number("north", terrain_extent);
     size.finish();
     terrain.finish();
     SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
@@ -105,8 +110,8 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   std::vector<TerrainFace> faces =
       terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {
-    const double east = size->number("east", positive);
-    const double north = size->number("north", positive);
+    const double east = size->number("east", terrain_extent);
+    const double north = size->number("north", terrain_extent);
     size->finish();
     std::string why;
     if (!add_surround(grid.field, east, north, tones, faces, why)) terrain.fail("size", why);
@@ -120,17 +125,28 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   env.terrain = std::move(grid.field);
 }
 
+/// The names of `env.objects`, kept up to date as objects are added: each name is
+/// looked up once, so checking n objects costs O(n), not O(n²).
+struct ObjectNames {
+  std::unordered_map<std::string, std::size_t> index;
+  std::size_t seen = 0;
+  const Object* find(const Environment& env, const std::string& name) {
+    for (; seen < env.objects.size(); ++seen) index.emplace(env.objects[seen].name, seen);
+    const auto it = index.find(name);
+    return it == index.end() ? nullptr : &env.objects[it->second];
+  }
+};
+
 void add_object(Environment& env, CompileReport& report, const GeographicLib::LocalCartesian& enu,
-                const TomlTable& object) {
+                const TomlTable& object, ObjectNames& names) {
   const std::string model = object.string("model");
   const ModelPage* page = find_model(model);
   if (!page) object.fail("model", "unknown model \"" + model + "\"");
   const std::string name = object.string("name");
   if (name.empty() || name.find('#') != std::string::npos)
     object.fail("name", "must be a non-empty name without '#'");
-  for (const Object& other : env.objects)
-    if (other.name == name)
-      object.fail("name", "object name \"" + name + "\" is already used at " + other.where.str());
+  if (const Object* other = names.find(env, name))
+    object.fail("name", "object name \"" + name + "\" is already used at " + other->where.str());
 
   const TomlTable at = object.table("at");
   Placement place;
@@ -177,7 +193,8 @@ CompiledScene compile_scene_report(const TomlTable& root) {
 
   add_terrain(env, report, root.table("terrain"));
   const std::vector<TomlTable> objects = root.tables("object");
-  for (const TomlTable& object : objects) add_object(env, report, enu, object);
+  ObjectNames names;
+  for (const TomlTable& object : objects) add_object(env, report, enu, object, names);
   root.finish();
   report.scene_objects = static_cast<int>(objects.size());
 

@@ -79,8 +79,34 @@ Grid read_esri_grid(const std::filesystem::path& file) {
     return static_cast<int>(v);
   };
   const int columns = count("ncols"), rows = count("nrows");
+  // Limits, checked before anything is allocated: at most 16 777 216 heights (4096 ×
+  // 4096, 128 MiB of doubles), and no more than the rest of the file has bytes (each
+  // height takes at least one), so a short file never allocates more than 8 bytes for
+  // each of its own.
+  constexpr double max_cells = 16777216.0;
+  const double cells = static_cast<double>(columns) * static_cast<double>(rows);
+  if (cells > max_cells)
+    fail(header_line["nrows"], "nrows",
+         std::to_string(columns) + " × " + std::to_string(rows) +
+             " heights: at most 16777216 (4096 × 4096)");
+  {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(file, ec);
+    in.clear();
+    const auto header_bytes = static_cast<double>(data_start);
+    if (!ec && header_bytes >= 0 && cells > static_cast<double>(bytes) - header_bytes)
+      fail(header_line["nrows"], "nrows",
+           std::to_string(columns) + " × " + std::to_string(rows) +
+               " heights cannot fit in the " +
+               std::to_string(static_cast<long long>(static_cast<double>(bytes) - header_bytes)) +
+               " bytes after the header");
+  }
   const double cellsize = need("cellsize");
-  if (!(cellsize > 0)) fail(header_line["cellsize"], "cellsize", "must be greater than 0");
+  if (!(cellsize > 0) || cellsize > 1.0e5)
+    fail(header_line["cellsize"], "cellsize", "must be greater than 0 and at most 100000 m");
+  for (const char* k : {"xllcorner", "xllcenter", "yllcorner", "yllcenter"})
+    if (header.count(k) && std::abs(header[k]) > 1.0e7)
+      fail(header_line[k], k, "must be within ±10 000 000 m of the scene origin");
   const bool x_centre = header.count("xllcenter"), y_centre = header.count("yllcenter");
   if (x_centre == static_cast<bool>(header.count("xllcorner")))
     fail(header_end + 1, "xllcorner", "grid header needs exactly one of xllcorner and xllcenter");
@@ -114,6 +140,10 @@ Grid read_esri_grid(const std::filesystem::path& file) {
       if (!v)
         fail(line_no, "row " + std::to_string(row + 1),
              "expected a number, found \"" + word + "\"");
+      if (std::abs(*v) > 1.0e5)
+        fail(line_no, "row " + std::to_string(row + 1),
+             "height " + word + " in column " + std::to_string(column) +
+                 " is out of range: must be within ±100 000 m");
       if (has_nodata && *v == nodata)
         fail(line_no, "row " + std::to_string(row + 1),
              "no-data height in column " + std::to_string(column) +

@@ -278,7 +278,12 @@ Kernel outer_product(std::vector<float> column, std::vector<float> row) {
 
 int gaussian_support(double size_arcmin, double element_arcmin) {
   // A hair below an integer ratio still counts as that integer (0.375′ × 8 = 3′ exactly).
-  const int n = std::max(1, static_cast<int>(std::ceil(size_arcmin / element_arcmin - 1e-9)));
+  const double ratio = std::ceil(size_arcmin / element_arcmin - 1e-9);
+  // Clamped before the conversion: a ratio beyond int's range (1e12′ over 0.1′) is
+  // undefined behaviour as an int and came out as 1. Anything that large is only ever
+  // compared against max_kernel_side, so any value above it serves.
+  constexpr double cap = 1 << 30;
+  const int n = !(ratio <= cap) ? static_cast<int>(cap) + 1 : std::max(1, static_cast<int>(ratio));
   return n % 2 == 1 ? n : n + 1;
 }
 

@@ -29,3 +29,8 @@ add_test(NAME cli.signals
 add_test(NAME cli.disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.disk_full PROPERTIES SKIP_RETURN_CODE 77)
+
+# The bad-input catalog (tests/app/bad_inputs/catalog.txt): each case one located line,
+# its exit code, nothing on stdout, nothing written.
+add_test(NAME cli.bad_input_catalog
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalog.py $<TARGET_FILE:aeoss>)
