@@ -12,6 +12,10 @@ target_compile_definitions(aeoss_raycast_bench PRIVATE AEOSS_SOURCE_DIR="${PROJE
 add_executable(sensor_bench sensor_bench.cpp)
 target_link_libraries(sensor_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options OpenCV::core_imgproc)
 target_compile_definitions(sensor_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Batch runs at scale: manifest, KML, 100 000 objects, PNG levels, frames/s end to end.
+add_executable(batch_bench batch_bench.cpp)
+target_link_libraries(batch_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options fmt::fmt)
+target_compile_definitions(batch_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BUILD_TESTING)
   # Smoke runs, so the benchmarks cannot rot; timings are not checked here.
   add_test(NAME bench.smoke COMMAND aeoss_bench --benchmark_min_time=0.001 --benchmark_filter=.)

@@ -3,10 +3,11 @@
 /// chunk with the keyword `Description` (OpenImageIO reads it as `ImageDescription`).
 /// The bytes are a function of the pixels, the description and the settings alone.
 ///
-/// The default settings were chosen by measurement on the fly-in's noisy FLIR frames
-/// (`bench/png_bench.cpp`, docs/output.md): zlib level 1 with the filter chosen per row
-/// from all five encodes about 10× faster than OpenImageIO's default (level 6) for a
-/// file a few per cent larger.
+/// The default settings were chosen by measurement (`build/bench/batch_bench
+/// --benchmark_filter=png_level`, docs/output.md) on the fly-in's first FLIR frame,
+/// 640×480, noisy: zlib level 1 without row filters encodes in 9.2 ms of CPU for
+/// 268 986 bytes; the five filters add 5 ms for 0.6 % less, level 6 or 9 nothing
+/// more; level 0 (stored) takes 0.26 ms but 15 % more bytes.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,7 +16,7 @@ namespace aeoss {
 
 struct PngSettings {
   int level = 1;           ///< zlib level, 0 (store) to 9
-  bool all_filters = true; ///< per-row choice among the five filters; false: none
+  bool all_filters = false; ///< per-row choice among the five filters; false: none
 };
 
 /// `pixels`: width × height samples, rows top to bottom; 16-bit samples in host order.

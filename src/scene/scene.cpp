@@ -36,9 +36,10 @@ Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
   return read_esri_grid(file);
 }
 
-/// terrain.size: at most 1000 km a side (beyond that the float precision of the
-/// ray caster and the depth of a frame's faces give out).
-constexpr Range terrain_extent{0.0, 1.0e6, true};
+/// terrain.size: at most 20 000 km a side, enough for a scene 5 000 km from its origin
+/// (tests/cases/far-from-origin); far beyond it (1e20 m) the ground vanished or a frame
+/// ran out of memory after the output folder existed.
+constexpr Range terrain_extent{0.0, 2.0e7, true};
 
 void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
   const FourTones tones = read_tones(terrain.table("tones"));
