@@ -110,7 +110,7 @@ def check(aeoss, scratch, index, fields, record):
     lines = err.splitlines()
     first = lines[0][len("aeoss: "):] if lines and lines[0].startswith("aeoss: ") else (lines[0] if lines else "")
     if record:
-        return " | ".join([name, str(p.returncode), edits, args, first.replace("|", "\\|")])
+        return " | ".join([name, str(p.returncode), edits, args, first.replace("\\", "\\\\").replace("|", "\\|")])
     if p.returncode != int(code):
         problems.append(f"exit code {p.returncode}, expected {code}")
     if int(code) != 2 and len(lines) != 1:
