@@ -332,6 +332,21 @@ RenderSettings read_render_settings(const TomlTable& t) {
   return r;
 }
 
+std::string sequence_name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name.size() > 100)
+    return fmt::format("{} characters: at most 100 (it names the output folder)", name.size());
+  if (name == "." || name == "..") return "\"" + name + "\" is not a folder name of its own";
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c == '/' || c == '\\')
+      return fmt::format("character {} is a path separator: the name is one folder name", i + 1);
+    if (c < 0x20 || c == 0x7f)
+      return fmt::format("character {} is the control character U+{:04X}", i + 1, c);
+  }
+  return {};
+}
+
 FlightPath read_flight_path(const std::filesystem::path& file) {
   const TomlTable root = read_toml_file(file);
   FlightPath path;
@@ -339,9 +354,11 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
 
   const TomlTable seq = root.table("sequence");
   path.name = seq.string_or("name", file.stem().string());
-  if (path.name.empty() || path.name.find_first_of("/\\") != std::string::npos)
-    seq.fail("name", "must be a non-empty name without slashes");
-  path.scene = file.parent_path() / seq.string("scene");
+  if (const std::string problem = sequence_name_problem(path.name); !problem.empty())
+    seq.fail("name", problem);
+  const std::string scene = seq.string("scene");
+  if (scene.empty()) seq.fail("scene", "must name a scene file");
+  path.scene = file.parent_path() / scene;
   path.fps = seq.number("fps", {0.0, 1000.0, true});
   const double duration = seq.number("duration", positive);
   const double frames = std::round(duration * path.fps);
@@ -361,6 +378,11 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
 
   read_camera(root.table("camera"), path, root.has("fov"));
   path.sensor = read_sensor_schedule(root);
+  path.sensor_where = root.location();
+  if (root.has("sensor")) {
+    const TomlTable sensor = root.table("sensor");
+    path.sensor_where = sensor.has("kernel") ? sensor.location("kernel") : sensor.location();
+  }
   if (auto render = root.optional_table("render")) path.render = read_render_settings(*render);
 
   for (const TomlTable& k : root.tables("fov")) {
@@ -492,8 +514,12 @@ std::vector<std::string> path_warnings(const FlightPath& path, const Environment
   };
   for (int f = 1; f <= path.frame_count; ++f) {
     const double t = (f - 1) / path.fps * path.time_lapse;
-    const dvec3 p = plan.to_enu(plan.position(t));
-    const double below = env.terrain.height_at(p.x, p.y) - p.z;
+    // By height above the ellipsoid, not the local up axis: far from the origin (over
+    // the pole of a scene at the equator) the up axis runs thousands of km below the
+    // ground while the camera flies above it.
+    const Geodetic g = plan.position(t);
+    const dvec3 p = plan.to_enu(g);
+    const double below = env.terrain.height_at(p.x, p.y) + env.origin.height - g.height;
     if (below > 0.0) {
       if (first == 0) {
         first = f;

@@ -3,6 +3,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "scene/dem.hpp"
 #include "scene/footprints.hpp"
@@ -37,13 +38,18 @@ Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
   return read_esri_grid(file);
 }
 
+/// terrain.size: at most 20 000 km a side, enough for a scene 5 000 km from its origin
+/// (tests/cases/far-from-origin); far beyond it (1e20 m) the ground vanished or a frame
+/// ran out of memory after the output folder existed.
+constexpr Range terrain_extent{0.0, 2.0e7, true};
+
 void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
   const FourTones tones = read_tones(terrain.table("tones"));
   const auto id = static_cast<std::uint32_t>(env.objects.size());
   if (!terrain.has("grid") && !terrain.has("dem")) {
     const TomlTable size = terrain.table("size");
-    const double east = size.number("east", positive);
-    const double north = size.number("north", positive);
+    const double east = size.number("east", terrain_extent);
+    const double north = size.number("north", terrain_extent);
     size.finish();
     terrain.finish();
     SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
@@ -114,8 +120,8 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   std::vector<TerrainFace> faces =
       terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {
-    const double east = size->number("east", positive);
-    const double north = size->number("north", positive);
+    const double east = size->number("east", terrain_extent);
+    const double north = size->number("north", terrain_extent);
     size->finish();
     std::string why;
     if (!add_surround(grid.field, east, north, tones, faces, why)) terrain.fail("size", why);
@@ -146,17 +152,28 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   env.terrain = std::move(grid.field);
 }
 
+/// The names of `env.objects`, kept up to date as objects are added: each name is
+/// looked up once, so checking n objects costs O(n), not O(n²).
+struct ObjectNames {
+  std::unordered_map<std::string, std::size_t> index;
+  std::size_t seen = 0;
+  const Object* find(const Environment& env, const std::string& name) {
+    for (; seen < env.objects.size(); ++seen) index.emplace(env.objects[seen].name, seen);
+    const auto it = index.find(name);
+    return it == index.end() ? nullptr : &env.objects[it->second];
+  }
+};
+
 void add_object(Environment& env, CompileReport& report, const GeographicLib::LocalCartesian& enu,
-                const TomlTable& object) {
+                const TomlTable& object, ObjectNames& names) {
   const std::string model = object.string("model");
   const ModelPage* page = find_model(model);
   if (!page) object.fail("model", "unknown model \"" + model + "\"");
   const std::string name = object.string("name");
   if (name.empty() || name.find('#') != std::string::npos)
     object.fail("name", "must be a non-empty name without '#'");
-  for (const Object& other : env.objects)
-    if (other.name == name)
-      object.fail("name", "object name \"" + name + "\" is already used at " + other.where.str());
+  if (const Object* other = names.find(env, name))
+    object.fail("name", "object name \"" + name + "\" is already used at " + other->where.str());
 
   const TomlTable at = object.table("at");
   Placement place;
@@ -203,7 +220,8 @@ CompiledScene compile_scene_report(const TomlTable& root) {
 
   add_terrain(env, report, root.table("terrain"));
   const std::vector<TomlTable> objects = root.tables("object");
-  for (const TomlTable& object : objects) add_object(env, report, enu, object);
+  ObjectNames names;
+  for (const TomlTable& object : objects) add_object(env, report, enu, object, names);
   for (const TomlTable& buildings : root.tables("buildings")) {  // footprints.hpp
     const FootprintReport added = add_footprints(env, buildings);
     report.notes.push_back(buildings.location("source").str() + ": " +

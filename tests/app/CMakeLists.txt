@@ -24,3 +24,18 @@ add_test(NAME cli.resume_after_kill
 add_test(NAME cli.degenerate_cases
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/degenerate_cases_test.sh $<TARGET_FILE:aeoss>
                  ${PROJECT_SOURCE_DIR}/tests/cases)
+
+# SIGINT / SIGTERM mid-run: exit 130 / 143, the manifest of complete frames, no
+# temporaries; --resume then matches an uninterrupted run.
+add_test(NAME cli.signals
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+
+# A real full disk (a 3 MiB tmpfs; root only, skipped otherwise).
+add_test(NAME cli.disk_full
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.disk_full PROPERTIES SKIP_RETURN_CODE 77)
+
+# The bad-input catalog (tests/app/bad_inputs/catalog.txt): each case one located line,
+# its exit code, nothing on stdout, nothing written.
+add_test(NAME cli.bad_input_catalog
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalog.py $<TARGET_FILE:aeoss>)
