@@ -9,4 +9,5 @@ add_subdirectory(view)        # Frame 2: transform, clip, cull, priority list
 add_subdirectory(scan)        # Frame 3: Video Assembler spans -> tone, depth, face id
 add_subdirectory(raycast)     # Embree cross-check                           (Embree)
 add_subdirectory(output)      # frames, manifest                             (OpenImageIO)
+add_subdirectory(analysis)    # ground truth, target acquisition, MTF
 add_subdirectory(app)         # verbs and the aeoss executable

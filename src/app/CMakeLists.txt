@@ -1,8 +1,8 @@
 add_library(aeoss_app STATIC pipeline.cpp batch.cpp render.cpp compile.cpp path.cpp crosscheck.cpp
-            sensor_verb.cpp video.cpp compare.cpp)
+            sensor_verb.cpp video.cpp compare.cpp truth_verb.cpp acquire.cpp)
 target_link_libraries(aeoss_app
   PUBLIC aeoss_scene aeoss_flight aeoss_illuminate aeoss_view aeoss_scan aeoss_sensor
-         aeoss_raycast aeoss_output
+         aeoss_raycast aeoss_output aeoss_analysis
   PRIVATE CLI11::CLI11 fmt::fmt TBB::tbb nlohmann_json::nlohmann_json)
 
 add_executable(aeoss main.cpp)

@@ -3,12 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/acquire.hpp"
 #include "app/compare.hpp"
 #include "app/compile.hpp"
 #include "app/crosscheck.hpp"
 #include "app/path.hpp"
 #include "app/render.hpp"
 #include "app/sensor_verb.hpp"
+#include "app/truth_verb.hpp"
 #include "app/video.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
@@ -32,6 +34,10 @@ int main(int argc, char** argv) {
   aeoss::setup_video(app, video);
   aeoss::CompareOptions compare;
   aeoss::setup_compare(app, compare);
+  aeoss::TruthOptions truth;
+  aeoss::setup_truth(app, truth);
+  aeoss::AcquireOptions acquire;
+  aeoss::setup_acquire(app, acquire);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +51,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sensor")) aeoss::run_sensor(sensor);
     if (app.got_subcommand("video")) aeoss::run_video(video);
     if (app.got_subcommand("compare")) aeoss::run_compare(compare);
+    if (app.got_subcommand("truth")) aeoss::run_truth(truth);
+    if (app.got_subcommand("acquire")) aeoss::run_acquire(acquire);
   } catch (const aeoss::UsageError& e) {
     fmt::print(stderr, "aeoss: {}\n", e.what());
     return static_cast<int>(ExitCode::usage);

@@ -5,6 +5,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "analysis/truth.hpp"
+
 
 namespace aeoss {
 
@@ -26,7 +28,8 @@ ViewOptions view_options(const FrameSpec& spec) {
 }
 
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& cache,
-                           bool visibility, const std::optional<ToneRange>& auto_range) {
+                           bool visibility, const std::optional<ToneRange>& auto_range,
+                           std::vector<double>* coverage) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
@@ -45,6 +48,7 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
   const VideoAssembler vas = assemble(view, spec.camera, spec.render.antialias);
   out.tones = expand(vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
+  if (coverage) *coverage = part_coverage(vas, view, env.objects.size());
   if (visibility && spec.render.antialias) {
     point_visibility(assemble(view, spec.camera, false), view, spec.camera, out.visible, out.visible_depth);
   } else {

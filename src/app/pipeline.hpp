@@ -33,10 +33,13 @@ struct RenderedFrame {
 /// illumination across frames (computed again only when its conditions change);
 /// `visibility` asks for point-sampled face ids when the render is anti-aliased;
 /// `auto_range` is the smoothed tone range for automatic gain (see
-/// sensor/auto_gain.hpp) — without it a frame with automatic gain uses its own range.
+/// sensor/auto_gain.hpp) — without it a frame with automatic gain uses its own range;
+/// `coverage`, when given, receives the anti-aliased coverage of each Environment
+/// object summed over the frame (analysis/truth.hpp's `part_coverage`).
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& tones,
                            bool visibility = false,
-                           const std::optional<ToneRange>& auto_range = std::nullopt);
+                           const std::optional<ToneRange>& auto_range = std::nullopt,
+                           std::vector<double>* coverage = nullptr);
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
                            const std::optional<ToneRange>& auto_range = std::nullopt);
 

@@ -5,11 +5,13 @@
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
 #include "app/batch.hpp"
 #include "app/pipeline.hpp"
+#include "app/truth_verb.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
 #include "raycast/compare.hpp"
@@ -40,6 +42,11 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_flag("--crosscheck", o.crosscheck,
                 "cast one Embree ray per element and report face-id agreement");
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  cmd->add_flag("--truth", o.truth,
+                "also write the ground truth (object, class, range images; COCO) into truth/");
+  cmd->add_option("--truth-min-pixels", o.truth_min_pixels,
+                  "visible pixels under which an object is marked below_threshold (default 4)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 namespace {
@@ -110,6 +117,22 @@ RenderSummary run_render(const RenderOptions& o) {
 
   create_output_folder(summary.directory);
   if (o.tape) create_output_folder(summary.directory / "tape");
+  std::unique_ptr<TruthWriter> truth;
+  if (o.truth) {
+    truth = std::make_unique<TruthWriter>(env, summary.directory, path.frame_count,
+                                          o.truth_min_pixels);
+    // --resume: a frame whose truth files are missing is rendered again.
+    std::vector<std::size_t> again;
+    for (std::size_t i = 0, t = 0; i < n; ++i) {
+      if (t < todo.size() && todo[t] == i) {
+        ++t;
+      } else if (!truth->has_frame(specs[i].frame)) {
+        again.push_back(i);
+      }
+    }
+    todo.insert(todo.end(), again.begin(), again.end());
+    std::sort(todo.begin(), todo.end());
+  }
 
   std::optional<tbb::global_control> limit;
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
@@ -124,7 +147,10 @@ RenderSummary run_render(const RenderOptions& o) {
   tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t t) {
     const std::size_t i = todo[t];
     const FrameSpec& spec = specs[i];
-    const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr, auto_gain_range(spec, histograms));
+    std::vector<double> coverage;
+    const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr,
+                                             auto_gain_range(spec, histograms),
+                                             truth ? &coverage : nullptr);
     nlohmann::json& record = records[i];
     const auto written = clock::now();
     write_frame(summary.directory / summary.files[i], frame.display, *format,
@@ -136,6 +162,11 @@ RenderSummary run_render(const RenderOptions& o) {
                         frame.tones.tone,
                         frame.tones.depth,
                         frame.tones.face});
+    if (truth) {
+      const auto t0 = clock::now();
+      record["truth"] = truth->write(spec, frame.tones, coverage, summary.files[i]);
+      record["truth"]["ms"] = ms_since(t0);
+    }
     record["faces"] = {{"total", frame.stats.faces},
                        {"kept", frame.stats.kept},
                        {"culled_back", frame.stats.culled_back},
@@ -169,13 +200,15 @@ RenderSummary run_render(const RenderOptions& o) {
     fresh.emplace(specs[i].frame, records[i]);
     summary.rendered.push_back(specs[i].frame);
   }
-  write_manifest(summary.directory,
-                 {{"sequence", path.name},
-                  {"flightpath", o.flightpath.string()},
-                  {"scene", env.name},
-                  {"fps", path.fps},
-                  {"tape", o.tape}},
-                 path.frame_count, *format, fresh);
+  nlohmann::json header = {{"sequence", path.name},
+                           {"flightpath", o.flightpath.string()},
+                           {"scene", env.name},
+                           {"fps", path.fps},
+                           {"tape", o.tape}};
+  if (truth) header["truth"] = truth->legend();
+  write_manifest(summary.directory, header, path.frame_count, *format, fresh);
+
+  if (truth) truth->finish(path.name);
 
   if (!o.quiet) {
     if (caster) {

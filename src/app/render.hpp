@@ -49,6 +49,8 @@ struct RenderOptions {
   bool tape = false;                  ///< also write the pre-Frame-4 tape
   bool resume = false;                ///< skip frames already written and valid
   bool count_frames = false;          ///< print the number of selected frames, write nothing
+  bool truth = false;                 ///< also write the ground truth (app/truth_verb.hpp)
+  double truth_min_pixels = 4.0;      ///< visible pixels under which an object is marked
 };
 
 struct RenderSummary {

@@ -56,6 +56,10 @@ struct Object {
   dvec3 bounds_min{0.0};
   dvec3 bounds_max{0.0};
   std::uint32_t cluster = 0;  ///< index into Environment::clusters
+  /// Ground-truth class (last, so that positional initializers of the rest still hold):
+  /// the object's `class` key, or its model's (building, tank, ...); empty for the
+  /// terrain, whose class is `terrain` (see analysis/truth.hpp).
+  std::string category;
 };
 
 /// A group of objects ordered as one unit by the priority tree (the seed's "groups").

@@ -140,6 +140,24 @@ std::string TomlTable::string_or(std::string_view key, std::string fallback) con
   return has(key) ? string(key) : (get(key), fallback);
 }
 
+std::vector<LocatedString> TomlTable::string_array(std::string_view key) const {
+  const toml::node& n = require(key);
+  const toml::array* arr = n.as_array();
+  if (!arr) fail(key, "expected an array of strings, found " + std::string(type_name(n)));
+  std::vector<LocatedString> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node& e = (*arr)[i];
+    const auto& src = e.source();
+    const SourceLocation where{doc_->file.string(), static_cast<int>(src.begin.line),
+                               static_cast<int>(src.begin.column)};
+    if (!e.is_string())
+      throw InputError(where, path(std::string(key) + "[" + std::to_string(i) + "]"),
+                       "expected a string, found " + std::string(type_name(e)));
+    out.push_back({*e.value<std::string>(), where});
+  }
+  return out;
+}
+
 std::vector<double> TomlTable::number_array(std::string_view key, Range range) const {
   const toml::node& n = require(key);
   const toml::array* arr = n.as_array();

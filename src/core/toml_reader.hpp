@@ -37,6 +37,12 @@ inline constexpr Range non_negative{0.0, std::numeric_limits<double>::infinity()
 
 class TomlDocument;
 class TomlTable;
+
+/// A string read from a file, with where it stands.
+struct LocatedString {
+  std::string value;
+  SourceLocation where;
+};
 TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
 
 class TomlTable {
@@ -52,6 +58,8 @@ class TomlTable {
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
   std::vector<double> number_array(std::string_view key, Range range = {}) const;
+  /// A required array of strings, each with its own location.
+  std::vector<LocatedString> string_array(std::string_view key) const;
   bool has(std::string_view key) const;
 
   TomlTable table(std::string_view key) const;

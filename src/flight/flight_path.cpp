@@ -331,6 +331,33 @@ RenderSettings read_render_settings(const TomlTable& t) {
   return r;
 }
 
+namespace {
+Target read_target(const TomlTable& t) {
+  Target target;
+  target.where = t.location();
+  if (t.has("object") && t.has("objects")) t.fail("objects", "give either object or objects, not both");
+  if (t.has("object"))
+    target.objects.push_back({t.string("object"), t.location("object")});
+  else if (t.has("objects"))
+    target.objects = t.string_array("objects");
+  else
+    t.fail("objects", "a target names its scene objects: objects = [\"...\"] or object = \"...\"");
+  if (target.objects.empty()) t.fail("objects", "names no object");
+  target.name = t.string_or("name", target.objects.front().value);
+  if (target.name.empty()) t.fail("name", "must not be empty");
+  target.critical_dimension = t.number_or("critical_dimension", 0.0, positive);
+  if (auto n50 = t.optional_table("n50")) {
+    target.n50_detection = n50->number_or("detection", target.n50_detection, positive);
+    target.n50_recognition = n50->number_or("recognition", target.n50_recognition, positive);
+    target.n50_identification =
+        n50->number_or("identification", target.n50_identification, positive);
+    n50->finish();
+  }
+  t.finish();
+  return target;
+}
+}  // namespace
+
 FlightPath read_flight_path(const std::filesystem::path& file) {
   const TomlTable root = read_toml_file(file);
   FlightPath path;
@@ -448,8 +475,23 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
   if (path.conditions.empty())
     throw InputError(root.location(), "condition", "at least one [[condition]] entry is needed");
   check_times(path.conditions, "condition");
+  for (const TomlTable& t : root.tables("target")) path.targets.push_back(read_target(t));
   root.finish();
   return path;
+}
+
+void check_targets(const FlightPath& path, const Environment& env) {
+  for (std::size_t i = 0; i < path.targets.size(); ++i)
+    for (std::size_t j = 0; j < path.targets[i].objects.size(); ++j) {
+      const LocatedString& name = path.targets[i].objects[j];
+      const bool found = std::any_of(env.objects.begin(), env.objects.end(), [&](const Object& o) {
+        return o.name == name.value && o.layer != Layer::terrain;
+      });
+      if (!found)
+        throw InputError(name.where,
+                         fmt::format("target[{}].objects[{}]", i + 1, j),
+                         fmt::format("the scene {} has no object \"{}\"", env.name, name.value));
+    }
 }
 
 FrameSpec frame_spec(const FlightPath& path, const Environment& env, int frame) {

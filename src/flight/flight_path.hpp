@@ -74,6 +74,15 @@
 ///                                           # optional; with [sun] only strength
 ///     sky = 170                             # optional tone where no face is seen; default fog tone
 ///
+///     [[target]]                            # optional: what `aeoss acquire` measures
+///     name = "missile"                      # optional label; default: its first object
+///     objects = ["missile"]                 # scene objects (their names, without #parts);
+///     object = "missile"                    #   or one of them
+///     critical_dimension = 3.5              # optional, metres > 0; default: the square root
+///                                           # of the objects' projected area, per frame
+///     n50 = { detection = 1.0, recognition = 4.0, identification = 6.4 }
+///                                           # optional cycles for 50 % probability, > 0
+///
 /// Clocks. Frame n (1-based) is at sequence time (n − 1) / fps, `FrameSpec::time`, and at
 /// flight time `time_lapse` times that, `FrameSpec::flight_time`. Waypoint, attitude,
 /// field-of-view and condition keys are on the flight clock, so a 24-hour day plays in
@@ -150,6 +159,15 @@ struct ConditionKey {
   SourceLocation where;
 };
 
+/// A target for acquisition figures (`[[target]]`, see analysis/acquire.hpp).
+struct Target {
+  std::string name;
+  std::vector<LocatedString> objects;  ///< scene object names, as written
+  double critical_dimension = 0.0;     ///< metres; 0: the square root of the projected area
+  double n50_detection = 1.0, n50_recognition = 4.0, n50_identification = 6.4;  ///< cycles
+  SourceLocation where;
+};
+
 enum class Pointing { look_at_point, look_at_object, along_velocity, keyed };
 
 struct FlightPath {
@@ -182,6 +200,7 @@ struct FlightPath {
   double twilight = 6.0;    ///< degrees
   SourceLocation sun_where;
   std::vector<ConditionKey> conditions;
+  std::vector<Target> targets;
 };
 
 /// Reads and checks a flight-path file (and its track file). Throws `InputError`.
@@ -201,6 +220,10 @@ FrameSpec frame_spec(const FlightPath& path, const Environment& env, int frame);
 std::vector<FrameSpec> frame_specs(const FlightPath& path, const Environment& env);
 std::vector<FrameSpec> frame_specs(const FlightPath& path, const Environment& env,
                                    const std::vector<int>& frames);
+
+/// Checks each target's objects against the scene: an object the scene does not have
+/// is an `InputError` at the name's place in the flight-path file.
+void check_targets(const FlightPath& path, const Environment& env);
 
 /// Warnings about a path that can be flown but is probably not what was meant: frames
 /// where the camera is below the terrain, each as `file:line:column: key: what`

@@ -1,3 +1,4 @@
 add_library(aeoss_output STATIC output.cpp atomic_file.cpp tape.cpp compare.cpp rgb_image.cpp oiio_convolve.cpp)
 target_link_libraries(aeoss_output PUBLIC aeoss_sensor nlohmann_json::nlohmann_json
                                    PRIVATE OpenImageIO::OpenImageIO fmt::fmt)
+target_sources(aeoss_output PRIVATE truth_image.cpp)

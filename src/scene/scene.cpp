@@ -120,6 +120,15 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   env.terrain = std::move(grid.field);
 }
 
+/// The ground-truth class of a model page (an object's `class` key overrides it).
+std::string_view model_class(std::string_view model) {
+  if (model.ends_with("building")) return "building";
+  if (model == "lattice_tower") return "tower";
+  if (model == "missile_launcher") return "missile";
+  if (model == "polyhedron" || model == "prism") return "structure";
+  return model;  // tank, dome, pad, road, sign, letter
+}
+
 void add_object(Environment& env, CompileReport& report, const GeographicLib::LocalCartesian& enu,
                 const TomlTable& object) {
   const std::string model = object.string("model");
@@ -151,10 +160,15 @@ void add_object(Environment& env, CompileReport& report, const GeographicLib::Lo
   place.terrain = &env.terrain;
   place.at.z = env.terrain.height_at(place.at.x, place.at.y) + height;
 
-  const std::size_t faces_before = env.faces.size();
+  const std::string category = object.string_or("class", std::string(model_class(model)));
+  if (category.empty()) object.fail("class", "must be a non-empty class name");
+
+  const std::size_t faces_before = env.faces.size(), objects_before = env.objects.size();
   SolidBuilder out(env, name, page->layer, object.location(), object.path(""));
   page->build(object, place, out);
   object.finish();
+  for (std::size_t i = objects_before; i < env.objects.size(); ++i)
+    env.objects[i].category = category;
   if (env.faces.size() == faces_before) out.fail("the model produced no faces");
   out.finish();
   report.notes.insert(report.notes.end(), out.notes().begin(), out.notes().end());

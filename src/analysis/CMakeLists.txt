@@ -1,0 +1,3 @@
+add_library(aeoss_analysis STATIC truth.cpp mtf.cpp acquire.cpp)
+target_link_libraries(aeoss_analysis PUBLIC aeoss_scan aeoss_sensor nlohmann_json::nlohmann_json
+                                     PRIVATE fmt::fmt)

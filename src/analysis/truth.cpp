@@ -1,0 +1,401 @@
+#include "analysis/truth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "scan/scan.hpp"
+#include "view/view.hpp"
+
+namespace aeoss {
+
+namespace {
+
+std::string base_name(const std::string& part) { return part.substr(0, part.find('#')); }
+
+double cross(const dvec2& a, const dvec2& b) { return a.x * b.y - a.y * b.x; }
+
+double signed_area(const std::vector<dvec2>& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) a += cross(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * a;
+}
+
+/// Sutherland–Hodgman against the half space f(p) >= 0, f linear.
+template <class F>
+std::vector<dvec3> clip(const std::vector<dvec3>& in, F f) {
+  std::vector<dvec3> out;
+  if (in.empty()) return out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const dvec3& a = in[i];
+    const dvec3& b = in[(i + 1) % in.size()];
+    const double fa = f(a), fb = f(b);
+    if (fa >= 0.0) out.push_back(a);
+    if ((fa >= 0.0) != (fb >= 0.0)) out.push_back(a + (b - a) * (fa / (fa - fb)));
+  }
+  return out;
+}
+
+const char* layer_name(Layer l) {
+  switch (l) {
+    case Layer::solid:
+      return "solid";
+    case Layer::decal:
+      return "decal";
+    case Layer::terrain:
+      return "terrain";
+  }
+  return "?";
+}
+
+}  // namespace
+
+TruthLegend make_legend(const Environment& env) {
+  TruthLegend legend;
+  std::map<std::string, std::uint32_t> by_name;
+  std::map<std::string, std::uint32_t> class_ids;
+  legend.id_of_part.resize(env.objects.size());
+  for (std::size_t i = 0; i < env.objects.size(); ++i) {
+    const Object& part = env.objects[i];
+    const std::string name = base_name(part.name);
+    auto [it, added] = by_name.emplace(name, static_cast<std::uint32_t>(legend.objects.size() + 1));
+    if (added) {
+      TruthObject o;
+      o.id = it->second;
+      o.name = name;
+      o.category = part.layer == Layer::terrain ? "terrain"
+                   : part.category.empty()       ? "object"
+                                                 : part.category;
+      auto [c, new_class] =
+          class_ids.emplace(o.category, static_cast<std::uint32_t>(legend.classes.size() + 1));
+      if (new_class) legend.classes.push_back(o.category);
+      o.class_id = c->second;
+      o.layer = part.layer;
+      o.bounds_min = part.bounds_min;
+      o.bounds_max = part.bounds_max;
+      legend.objects.push_back(o);
+    }
+    TruthObject& o = legend.objects[it->second - 1];
+    o.parts.push_back(static_cast<std::uint32_t>(i));
+    o.bounds_min = glm::min(o.bounds_min, part.bounds_min);
+    o.bounds_max = glm::max(o.bounds_max, part.bounds_max);
+    legend.id_of_part[i] = it->second;
+  }
+  legend.id_of_face.resize(env.faces.size());
+  legend.class_of_face.resize(env.faces.size());
+  for (std::size_t f = 0; f < env.faces.size(); ++f) {
+    const std::uint32_t id = legend.id_of_part[env.faces[f].object];
+    legend.id_of_face[f] = id;
+    legend.class_of_face[f] = legend.objects[id - 1].class_id;
+  }
+  return legend;
+}
+
+nlohmann::json legend_json(const TruthLegend& legend) {
+  nlohmann::json objects = nlohmann::json::array(), classes = nlohmann::json::array();
+  for (const TruthObject& o : legend.objects)
+    objects.push_back({{"id", o.id},
+                       {"name", o.name},
+                       {"class", o.category},
+                       {"class_id", o.class_id},
+                       {"layer", layer_name(o.layer)}});
+  for (std::size_t c = 0; c < legend.classes.size(); ++c)
+    classes.push_back({{"id", c + 1}, {"name", legend.classes[c]}});
+  return {{"objects", objects}, {"classes", classes}, {"none", 0}};
+}
+
+std::vector<double> part_coverage(const VideoAssembler& vas, const View& view,
+                                  std::size_t object_count) {
+  std::vector<double> coverage(object_count, 0.0);
+  for (const Span& s : vas.spans)
+    coverage[view.polygons[s.polygon].object] +=
+        static_cast<double>(s.count) * static_cast<double>(s.coverage);
+  return coverage;
+}
+
+double union_area(const std::vector<std::vector<dvec2>>& input) {
+  // Counter-clockwise (positive area) copies with their bounds; degenerate ones dropped.
+  struct Poly {
+    std::vector<dvec2> p;
+    dvec2 lo, hi;
+  };
+  std::vector<Poly> polys;
+  for (const auto& p : input) {
+    if (p.size() < 3) continue;
+    const double a = signed_area(p);
+    if (!(std::abs(a) > 0.0)) continue;
+    Poly q;
+    q.p = p;
+    if (a < 0.0) std::reverse(q.p.begin(), q.p.end());
+    q.lo = q.hi = q.p.front();
+    for (const dvec2& v : q.p) {
+      q.lo = glm::min(q.lo, v);
+      q.hi = glm::max(q.hi, v);
+    }
+    polys.push_back(std::move(q));
+  }
+  // Distances below this (pixels) are rounding: points on a line, edges on one line.
+  constexpr double tolerance = 1e-7;
+  double area2 = 0.0;
+  std::vector<std::pair<double, double>> covered;
+  for (std::size_t qi = 0; qi < polys.size(); ++qi) {
+    const Poly& q = polys[qi];
+    for (std::size_t e = 0; e < q.p.size(); ++e) {
+      const dvec2 a = q.p[e], b = q.p[(e + 1) % q.p.size()];
+      const dvec2 d = b - a;
+      if (d.x == 0.0 && d.y == 0.0) continue;
+      const dvec2 lo = glm::min(a, b) - tolerance, hi = glm::max(a, b) + tolerance;
+      covered.clear();
+      for (std::size_t pj = 0; pj < polys.size(); ++pj) {
+        if (pj == qi) continue;
+        const Poly& p = polys[pj];
+        if (p.hi.x < lo.x || p.lo.x > hi.x || p.hi.y < lo.y || p.lo.y > hi.y) continue;
+        // The part of a + t·d, t in [0, 1], inside p (closed), half plane by half plane.
+        double t0 = 0.0, t1 = 1.0;
+        for (std::size_t k = 0; k < p.p.size() && t0 < t1; ++k) {
+          const dvec2 c = p.p[k], g = p.p[(k + 1) % p.p.size()] - c;
+          const double length = std::hypot(g.x, g.y);
+          if (length == 0.0) continue;
+          // Signed distances of a and b from the edge's line, positive inside.
+          const double fa = cross(g, a - c) / length, fb = cross(g, b - c) / length;
+          if (std::abs(fa) <= tolerance && std::abs(fb) <= tolerance) {
+            // On this edge's line: opposite directions put the two polygons on opposite
+            // sides (inside the union); the same direction on one side, and the edge
+            // then counts once, for the polygon listed first.
+            const bool same_direction = glm::dot(g, d) > 0.0;
+            if (same_direction && pj > qi) t1 = t0;
+            continue;
+          }
+          if (fa >= 0.0 && fb >= 0.0) continue;
+          if (fa < 0.0 && fb < 0.0) {
+            t1 = t0;
+            break;
+          }
+          const double t = fa / (fa - fb);
+          if (fa < 0.0)
+            t0 = std::max(t0, t);
+          else
+            t1 = std::min(t1, t);
+        }
+        if (t1 > t0) covered.emplace_back(t0, t1);
+      }
+      std::sort(covered.begin(), covered.end());
+      double at = 0.0;
+      auto add = [&](double s0, double s1) {
+        if (s1 <= s0) return;
+        area2 += cross(a + d * s0, a + d * s1);
+      };
+      for (const auto& [c0, c1] : covered) {
+        add(at, c0);
+        at = std::max(at, c1);
+      }
+      add(at, 1.0);
+    }
+  }
+  return 0.5 * area2;
+}
+
+Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& parts,
+                    const Camera& camera) {
+  Footprint out;
+  const dvec3 u = camera.axes[0], v = camera.axes[1], w = camera.axes[2];
+  const double th = camera.tan_half_h, tv = camera.tan_half_v;
+  std::vector<dvec3> corners;
+  for (std::uint32_t part : parts) {
+    const Object& o = env.objects[part];
+    for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count; ++f) {
+      const Face& face = env.faces[f];
+      // Front faces only: the sensor on the outward side of the face's plane.
+      if (!(glm::dot(face.normal, camera.position) > face.offset)) continue;
+      corners.clear();
+      for (std::uint32_t vi : face.vertices) {
+        const dvec3 d = env.vertices[vi] - camera.position;
+        corners.push_back({glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)});
+      }
+      // Station point coordinates (u, v, w): near plane, then the four window planes.
+      std::vector<dvec3> s = clip(corners, [&](const dvec3& p) { return p.x - camera.near; });
+      if (s.size() < 3) continue;
+      if (std::any_of(corners.begin(), corners.end(),
+                      [&](const dvec3& p) { return p.x < camera.near; }))
+        out.truncated = true;  // partly behind the near plane
+      for (const dvec3& p : s)
+        if (std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12))
+          out.truncated = true;
+      s = clip(s, [&](const dvec3& p) { return p.x * th - p.y; });
+      s = clip(s, [&](const dvec3& p) { return p.x * th + p.y; });
+      s = clip(s, [&](const dvec3& p) { return p.x * tv - p.z; });
+      s = clip(s, [&](const dvec3& p) { return p.x * tv + p.z; });
+      if (s.size() < 3) continue;
+      std::vector<dvec2> screen;
+      for (const dvec3& p : s)
+        screen.push_back({(p.y / p.x / th + 1.0) * camera.width / 2.0,
+                          (1.0 - p.z / p.x / tv) * camera.height / 2.0});
+      out.polygons.push_back(std::move(screen));
+    }
+  }
+  out.pixels = union_area(out.polygons);
+  return out;
+}
+
+void id_images(const TruthLegend& legend, const FaceIdImage& face, Image<std::uint32_t>& object,
+               Image<std::uint32_t>& category) {
+  object = Image<std::uint32_t>(face.width, face.height, unset);
+  category = Image<std::uint32_t>(face.width, face.height, unset);
+  for (std::size_t i = 0; i < face.size(); ++i) {
+    const unsigned f = face.pixels[i];
+    object.pixels[i] = f == no_face ? 0u : legend.id_of_face[f];
+    category.pixels[i] = f == no_face ? 0u : legend.class_of_face[f];
+  }
+}
+
+namespace {
+/// COCO RLE of `id` within the box [x0, x1] × [y0, y1] that holds all of its elements.
+std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::uint32_t id, int x0,
+                                      int x1, int y0, int y1) {
+  std::vector<std::uint32_t> counts;
+  const auto h = static_cast<std::uint64_t>(image.height);
+  std::uint64_t run_start = 0;
+  bool inside = false;
+  for (int x = x0; x <= x1; ++x)
+    for (int y = y0; y <= y1; ++y) {
+      const bool is = image.at(x, y) == id;
+      if (is == inside) continue;
+      const std::uint64_t p = static_cast<std::uint64_t>(x) * h + static_cast<std::uint64_t>(y);
+      counts.push_back(static_cast<std::uint32_t>(p - run_start));
+      run_start = p;
+      inside = is;
+    }
+  counts.push_back(static_cast<std::uint32_t>(image.size() - run_start));
+  return counts;
+}
+}  // namespace
+
+std::vector<std::uint32_t> coco_rle(const Image<std::uint32_t>& image, std::uint32_t id) {
+  return rle_in_box(image, id, 0, image.width - 1, 0, image.height - 1);
+}
+
+FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const Camera& camera,
+                       const FaceIdImage& face, const DepthImage& depth,
+                       const std::vector<double>& coverage, double min_visible_pixels) {
+  FrameTruth out;
+  id_images(legend, face, out.object, out.category);
+  // The mask of every object in one pass: bounds, count, nearest range.
+  struct Mask {
+    int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1,
+        y1 = -1;
+    std::uint64_t count = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+  };
+  std::vector<Mask> masks(legend.objects.size() + 1);
+  for (int y = 0; y < out.object.height; ++y) {
+    const std::uint32_t* row = out.object.row(y);
+    const float* d = depth.row(y);
+    for (int x = 0; x < out.object.width; ++x) {
+      Mask& m = masks[row[x]];
+      m.x0 = std::min(m.x0, x);
+      m.x1 = std::max(m.x1, x);
+      m.y0 = std::min(m.y0, y);
+      m.y1 = std::max(m.y1, y);
+      ++m.count;
+      m.nearest = std::min(m.nearest, static_cast<double>(d[x]));
+    }
+  }
+  for (const TruthObject& o : legend.objects) {
+    if (o.layer == Layer::terrain) continue;
+    double visible = 0.0;
+    for (std::uint32_t p : o.parts) visible += coverage[p];
+    const Footprint print = footprint(env, o.parts, camera);
+    const Mask& m = masks[o.id];
+    if (print.pixels <= 0.0 && visible <= 0.0 && m.count == 0) continue;
+    ObjectTruth t;
+    t.id = o.id;
+    t.visible_pixels = visible;
+    t.unoccluded_pixels = print.pixels;
+    t.visible_fraction = print.pixels > 0.0 ? std::min(1.0, visible / print.pixels) : 0.0;
+    t.truncated = print.truncated;
+    t.mask_pixels = m.count;
+    t.has_mask = m.count > 0;
+    if (t.has_mask) {
+      t.bbox[0] = m.x0;
+      t.bbox[1] = m.y0;
+      t.bbox[2] = m.x1 - m.x0 + 1;
+      t.bbox[3] = m.y1 - m.y0 + 1;
+      t.nearest_range = m.nearest;
+      t.rle = rle_in_box(out.object, o.id, m.x0, m.x1, m.y0, m.y1);
+    } else {
+      t.rle = {static_cast<std::uint32_t>(out.object.size())};
+    }
+    const dvec3 d = 0.5 * (o.bounds_min + o.bounds_max) - camera.position;
+    const double su = glm::dot(camera.axes[0], d), sv = glm::dot(camera.axes[1], d),
+                 sw = glm::dot(camera.axes[2], d);
+    t.range = glm::length(d);
+    t.azimuth = std::atan2(sv, su) / degrees;
+    t.elevation = std::atan2(sw, std::hypot(su, sv)) / degrees;
+    t.below_threshold = visible < min_visible_pixels;
+    out.objects.push_back(std::move(t));
+  }
+  return out;
+}
+
+nlohmann::json camera_truth_json(const FrameSpec& spec) {
+  const Camera& c = spec.camera;
+  const double fx = c.width / (2.0 * c.tan_half_h), fy = c.height / (2.0 * c.tan_half_v);
+  const double cx = c.width / 2.0, cy = c.height / 2.0;
+  // Camera frame: x right (v), y down (−w), z forward (u); columns of the rotation.
+  const dvec3 x = c.axes[1], y = -c.axes[2], z = c.axes[0];
+  nlohmann::json m = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    m.push_back({x[r], y[r], z[r], c.position[r]});
+  m.push_back({0.0, 0.0, 0.0, 1.0});
+  return {{"width", c.width},
+          {"height", c.height},
+          {"fx", fx},
+          {"fy", fy},
+          {"cx", cx},
+          {"cy", cy},
+          {"K", {{fx, 0.0, cx}, {0.0, fy, cy}, {0.0, 0.0, 1.0}}},
+          {"world_from_camera", m},
+          {"near", c.near},
+          {"fov_horizontal", 2.0 * std::atan(c.tan_half_h) / degrees},
+          {"fov_vertical", 2.0 * std::atan(c.tan_half_v) / degrees},
+          {"lat", spec.geodetic.lat},
+          {"lon", spec.geodetic.lon},
+          {"height_ellipsoidal", spec.geodetic.height},
+          {"heading", spec.attitude.heading},
+          {"pitch", spec.attitude.pitch},
+          {"roll", spec.attitude.roll}};
+}
+
+nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,
+                                const FrameTruth& truth, const std::string& image_file) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectTruth& t : truth.objects) {
+    const TruthObject& o = legend.objects[t.id - 1];
+    nlohmann::json j = {{"id", t.id},
+                        {"name", o.name},
+                        {"class", o.category},
+                        {"class_id", o.class_id},
+                        {"visible_pixels", t.visible_pixels},
+                        {"mask_pixels", t.mask_pixels},
+                        {"unoccluded_pixels", t.unoccluded_pixels},
+                        {"visible_fraction", t.visible_fraction},
+                        {"truncated", t.truncated},
+                        {"range", t.range},
+                        {"azimuth", t.azimuth},
+                        {"elevation", t.elevation},
+                        {"below_threshold", t.below_threshold}};
+    j["bbox"] = t.has_mask ? nlohmann::json{t.bbox[0], t.bbox[1], t.bbox[2], t.bbox[3]}
+                           : nlohmann::json(nullptr);
+    j["nearest_range"] = t.has_mask ? nlohmann::json(t.nearest_range) : nlohmann::json(nullptr);
+    j["segmentation"] = {{"counts", t.rle}, {"size", {truth.object.height, truth.object.width}}};
+    objects.push_back(std::move(j));
+  }
+  return {{"frame", spec.frame},
+          {"time", spec.time},
+          {"truth_image", image_file},
+          {"camera", camera_truth_json(spec)},
+          {"objects", objects}};
+}
+
+}  // namespace aeoss

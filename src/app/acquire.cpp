@@ -1,0 +1,259 @@
+#include "app/acquire.hpp"
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <sstream>
+
+#include "analysis/mtf.hpp"
+#include "app/batch.hpp"
+#include "app/pipeline.hpp"
+#include "app/truth_verb.hpp"
+#include "flight/flight_path.hpp"
+#include "output/atomic_file.hpp"
+#include "output/output.hpp"
+#include "scene/scene.hpp"
+#include "sensor/sensor.hpp"
+
+namespace aeoss {
+
+namespace {
+
+/// The chart: probabilities against frame (with range along the top) and against range.
+constexpr const char* chart_script = R"PY(
+import json, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+data = json.load(open(sys.argv[1]))
+targets = data["targets"]
+fig, axes = plt.subplots(len(targets), 2, figsize=(12, 4.2 * len(targets)), squeeze=False)
+names = ["detection", "recognition", "identification"]
+colours = ["tab:green", "tab:orange", "tab:red"]
+for row, t in enumerate(targets):
+    frames = [s["frame"] for s in t["frames"]]
+    ranges = [s["range"] for s in t["frames"]]
+    for k, name in enumerate(names):
+        p = [s["p_" + name] for s in t["frames"]]
+        axes[row][0].plot(frames, p, color=colours[k], label=name)
+        axes[row][1].plot(ranges, p, color=colours[k], label=name)
+        first = t["first_at_50"][name]
+        if first is not None:
+            axes[row][0].axvline(first["frame"], color=colours[k], ls="--", lw=0.8)
+            axes[row][0].annotate("frame %d\n%.0f m" % (first["frame"], first["range"]),
+                                  (first["frame"], 0.5), textcoords="offset points",
+                                  xytext=(4, -28 - 22 * k), fontsize=8, color=colours[k])
+            axes[row][1].axvline(first["range"], color=colours[k], ls="--", lw=0.8)
+    for ax in axes[row]:
+        ax.axhline(0.5, color="grey", lw=0.5)
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_ylabel("probability")
+        ax.grid(alpha=0.3)
+    axes[row][0].set_xlabel("frame")
+    axes[row][1].set_xlabel("slant range, m")
+    axes[row][1].invert_xaxis()
+    axes[row][0].set_title("%s: %s" % (t["name"], data["label"]))
+    axes[row][1].set_title("%s against range" % t["name"])
+    axes[row][0].legend(loc="upper left")
+fig.tight_layout()
+fig.savefig(sys.argv[2], dpi=100)
+)PY";
+
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Runs the chart script; returns what went wrong, or an empty string.
+std::string draw_chart(const std::filesystem::path& json, const std::filesystem::path& png) {
+  const std::string python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python)) return python + " is missing";
+  const std::string command =
+      python + " - " + quoted(json.string()) + " " + quoted(png.string()) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "w");
+  if (!pipe) return "cannot run " + python;
+  std::fputs(chart_script, pipe);
+  const int status = pclose(pipe);
+  if (status != 0) return "matplotlib could not draw it (is python3-matplotlib installed?)";
+  return {};
+}
+
+}  // namespace
+
+void setup_acquire(CLI::App& app, AcquireOptions& o) {
+  auto* cmd = app.add_subcommand(
+      "acquire", "detection, recognition and identification probabilities of [[target]]s");
+  cmd->add_option("flightpath", o.flightpath, "flight-path file with [[target]] tables")
+      ->required();
+  cmd->add_option("--out", o.out, "output folder (default: out)");
+  cmd->add_option("--name", o.name, "folder name under OUT (default: the sequence's name)");
+  cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: all)");
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--preset", o.preset,
+                  "sensor preset replacing the flight path's: visual, flir, llltv");
+  cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
+  cmd->add_option("--resolution", o.resolution,
+                  "WxH: the camera's resolution at the same field of view");
+  cmd->add_option("--snr-threshold", o.snr_threshold,
+                  "integrated SNR at which a bar shows (default 3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--eye-seconds", o.eye_seconds,
+                  "the eye's integration time, seconds (default 0.1)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("!--no-chart", o.chart, "do not draw acquire.png");
+  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+}
+
+AcquireResult run_acquire(const AcquireOptions& o) {
+  const SensorChoice choice(o.preset, o.sets);
+  int width = 0, height = 0;
+  if (o.resolution) {
+    char x = 0;
+    std::istringstream in(*o.resolution);
+    if (!(in >> width >> x >> height) || x != 'x' || !in.eof() || width < 1 || height < 1 ||
+        width > 100000 || height > 100000)
+      throw UsageError("--resolution: \"" + *o.resolution + "\" is not WxH (e.g. 320x240)");
+  }
+  const FlightPath path = read_flight_path(o.flightpath);
+  const Environment env = compile_scene(path.scene);
+  if (path.targets.empty())
+    throw InputError({o.flightpath.string()}, "target",
+                     "no [[target]] table: aeoss acquire needs at least one");
+  check_targets(path, env);
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
+  std::vector<FrameSpec> specs = frame_specs(path, env, selected);
+  for (FrameSpec& spec : specs) {
+    if (width > 0) {
+      spec.camera.width = width;
+      spec.camera.height = height;
+    }
+    spec.sensor = choice.settings_for(spec.sensor, spec, o.flightpath.string());
+  }
+  const TruthLegend legend = make_legend(env);
+  std::vector<AcquireTarget> targets;
+  for (const Target& t : path.targets) {
+    AcquireTarget a;
+    a.name = t.name;
+    a.critical_dimension = t.critical_dimension;
+    a.n50[0] = t.n50_detection;
+    a.n50[1] = t.n50_recognition;
+    a.n50[2] = t.n50_identification;
+    for (const LocatedString& name : t.objects)
+      for (const TruthObject& obj : legend.objects)
+        if (obj.name == name.value) a.ids.push_back(obj.id);
+    targets.push_back(a);
+  }
+  AcquireModel model;
+  model.snr_threshold = o.snr_threshold;
+  model.eye_seconds = o.eye_seconds;
+  model.fps = path.fps;
+
+  AcquireResult result;
+  result.directory = o.out / (o.name ? *o.name : path.name);
+  create_output_folder(result.directory);
+  result.samples.assign(targets.size(), std::vector<AcquireSample>(specs.size()));
+  std::optional<tbb::global_control> limit;
+  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
+  ToneCache cache(env);
+  Progress progress(specs.size(), o.quiet);
+  tbb::parallel_for(std::size_t{0}, specs.size(), [&](std::size_t i) {
+    std::vector<double> coverage;
+    const ToneFrame frame = frames_one_to_three(env, specs[i], cache, coverage);
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      result.samples[t][i] =
+          measure_target(env, legend, targets[t], specs[i], frame.tone, frame.face, model);
+    progress.frame_done();
+  });
+  progress.finish();
+
+  const char* tasks[3] = {"detection", "recognition", "identification"};
+  const std::string label =
+      fmt::format("{} sensor, {}x{}", specs.front().sensor.preset.empty() ? "custom"
+                                                                           : specs.front().sensor.preset,
+                  specs.front().camera.width, specs.front().camera.height);
+  nlohmann::json targets_json = nlohmann::json::array();
+  std::ostringstream csv;
+  csv << "target," << sample_csv_header() << "\n";
+  std::vector<std::string> lines;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const std::vector<AcquireSample>& samples = result.samples[t];
+    result.targets.push_back(targets[t].name);
+    nlohmann::json first = nlohmann::json::object(), frames = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k) {
+      const auto at = first_at_half(samples, k);
+      first[tasks[k]] = at ? nlohmann::json{{"frame", samples[*at].frame},
+                                            {"range", samples[*at].range},
+                                            {"cycles", samples[*at].cycles}}
+                           : nlohmann::json(nullptr);
+      lines.push_back(at ? fmt::format("{}: {} >= 50 % from frame {} (range {:.0f} m)",
+                                       targets[t].name, tasks[k], samples[*at].frame,
+                                       samples[*at].range)
+                         : fmt::format("{}: {} >= 50 %: not reached in the {} frames", targets[t].name,
+                                       tasks[k], samples.size()));
+    }
+    for (const AcquireSample& s : samples) {
+      frames.push_back(sample_json(s));
+      csv << targets[t].name << ',' << sample_csv_row(s) << '\n';
+    }
+    targets_json.push_back({{"name", targets[t].name},
+                            {"objects", [&] {
+                               nlohmann::json names = nlohmann::json::array();
+                               for (std::uint32_t id : targets[t].ids)
+                                 names.push_back(legend.objects[id - 1].name);
+                               return names;
+                             }()},
+                            {"critical_dimension", targets[t].critical_dimension > 0.0
+                                                       ? nlohmann::json(targets[t].critical_dimension)
+                                                       : nlohmann::json("sqrt(projected area)")},
+                            {"n50",
+                             {{"detection", targets[t].n50[0]},
+                              {"recognition", targets[t].n50[1]},
+                              {"identification", targets[t].n50[2]}}},
+                            {"first_at_50", first},
+                            {"frames", frames}});
+  }
+  const FrameSpec& s0 = specs.front();
+  const nlohmann::json doc = {
+      {"sequence", path.name},
+      {"flightpath", o.flightpath.string()},
+      {"label", label},
+      {"resolution", {s0.camera.width, s0.camera.height}},
+      {"sensor", sensor_json(s0.sensor)},
+      {"mtf", mtf_json(mtf_curve(make_kernel(s0.sensor.transfer, element_size(s0.camera)),
+                                 element_size(s0.camera)))},
+      {"model",
+       {{"ttpf", "P = x^E / (1 + x^E), x = N / N50, E = 2.7 + 0.7 x"},
+        {"cycles", "N = D * f_r; f_r: lowest f (<= 0.5 cycles/element) where C_fog*MTF(f) < "
+                   "floor or C_fog*MTF(f)*sqrt(n(f)*m)/sigma < k, n(f) = clamp(D/(2f), 1, D^2), "
+                   "m = max(1, fps*eye_seconds)"},
+        {"snr_threshold", model.snr_threshold},
+        {"eye_seconds", model.eye_seconds},
+        {"frames_integrated", std::max(1.0, model.fps * model.eye_seconds)}}},
+      {"targets", targets_json}};
+  write_text_atomically(result.directory / "acquire.json", doc.dump(2) + "\n");
+  write_text_atomically(result.directory / "acquire.csv", csv.str());
+  if (o.chart) {
+    std::string why;
+    try {
+      write_atomically(result.directory / "acquire.png", [&](const std::filesystem::path& tmp) {
+        return draw_chart(result.directory / "acquire.json", tmp);
+      });
+    } catch (const OutputError& e) {
+      why = e.what();
+    }
+    if (!why.empty()) fmt::print(stderr, "aeoss: warning: no chart: {}\n", why);
+  }
+  if (!o.quiet) {
+    for (const std::string& line : lines) fmt::print("{}\n", line);
+    fmt::print("acquisition figures of {} frames: {}\n", specs.size(),
+               (result.directory / "acquire.json").string());
+  }
+  return result;
+}
+
+}  // namespace aeoss
