@@ -257,7 +257,14 @@ std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::ui
   const auto h = static_cast<std::uint64_t>(image.height);
   std::uint64_t run_start = 0;
   bool inside = false;
-  for (int x = x0; x <= x1; ++x)
+  for (int x = x0; x <= x1; ++x) {
+    // The elements between the box's columns (below it, then above it) are outside.
+    if (inside && x > x0 && (y1 + 1 < image.height || y0 > 0)) {
+      counts.push_back(static_cast<std::uint32_t>(
+          static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1) - run_start));
+      run_start = static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1);
+      inside = false;
+    }
     for (int y = y0; y <= y1; ++y) {
       const bool is = image.at(x, y) == id;
       if (is == inside) continue;
@@ -266,6 +273,12 @@ std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::ui
       run_start = p;
       inside = is;
     }
+  }
+  const std::uint64_t after = static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
+  if (inside && after < image.size()) {
+    counts.push_back(static_cast<std::uint32_t>(after - run_start));
+    run_start = after;
+  }
   counts.push_back(static_cast<std::uint32_t>(image.size() - run_start));
   return counts;
 }

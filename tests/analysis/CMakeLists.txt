@@ -1,0 +1,2 @@
+aeoss_test(analysis_test SOURCES truth_test.cpp acquire_test.cpp
+           LIBS aeoss_app aeoss_analysis OpenImageIO::OpenImageIO)

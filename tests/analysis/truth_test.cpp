@@ -1,0 +1,335 @@
+// Ground truth: object and class images against the tape's face ids, unoccluded pixels
+// against a render of the object alone, occlusion, COCO run-length masks, union areas.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "analysis/truth.hpp"
+#include "app/render.hpp"
+#include "app/truth_verb.hpp"
+#include "output/tape.hpp"
+#include "output/truth_image.hpp"
+#include "scenes.hpp"
+#include "../test_util.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+const std::string complex_objects = R"(
+[[object]]
+model = "box_building"
+name = "front"
+at = { east = -6, north = 150 }
+size = { length = 8, width = 10, height = 6 }
+[[object]]
+model = "box_building"
+name = "back"
+at = { east = 2, north = 200 }
+size = { length = 10, width = 14, height = 14 }
+[[object]]
+model = "missile_launcher"
+name = "missile"
+at = { east = 14, north = 170 }
+heading = 70
+size = { length = 12, diameter = 1.2 }
+[[object]]
+model = "lattice_tower"
+name = "mast"
+class = "mast"
+at = { east = -20, north = 230 }
+size = { width = 4, height = 20 }
+levels = 5
+)";
+
+double coverage_of(const TruthLegend& legend, const std::vector<double>& coverage,
+                   std::uint32_t id) {
+  double sum = 0.0;
+  for (std::uint32_t p : legend.objects[id - 1].parts) sum += coverage[p];
+  return sum;
+}
+
+std::uint32_t id_named(const TruthLegend& legend, const std::string& name) {
+  for (const TruthObject& o : legend.objects)
+    if (o.name == name) return o.id;
+  FAIL("no object " << name);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("union area of convex polygons", "[truth]") {
+  const std::vector<dvec2> a = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  const std::vector<dvec2> b = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
+  const std::vector<dvec2> c = {{2, 0}, {4, 0}, {4, 2}, {2, 2}};       // shares a's right edge
+  const std::vector<dvec2> inner = {{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}};
+  std::vector<dvec2> clockwise(b.rbegin(), b.rend());
+  CHECK(union_area({a}) == Approx(4.0));
+  CHECK(union_area({a, b}) == Approx(7.0));
+  CHECK(union_area({a, clockwise}) == Approx(7.0));
+  CHECK(union_area({a, a}) == Approx(4.0));
+  CHECK(union_area({a, c}) == Approx(8.0));
+  CHECK(union_area({a, inner}) == Approx(4.0));
+  CHECK(union_area({a, b, c, inner, a}) == Approx(4.0 + 4.0 + 3.0 - 1.0));
+  // A triangle of area 2 over a square's corner, overlapping it by [1, 2]².
+  CHECK(union_area({a, {{1, 1}, {3, 1}, {1, 3}}}) == Approx(4.0 + 2.0 - 1.0));
+}
+
+TEST_CASE("object and class images follow the tape's face ids through face -> object", "[truth]") {
+  const auto dir = test::scratch_dir("truth-tape");
+  std::ofstream(dir / "scene.toml") << test::scene_text(complex_objects);
+  std::ofstream(dir / "path.toml") << R"(
+[sequence]
+scene = "scene.toml"
+fps = 10
+duration = 0.3
+[camera]
+resolution = [240, 180]
+fov = { horizontal = 12.0, vertical = 9.0 }
+look_at = { object = "missile" }
+[sensor]
+preset = "visual"
+[[waypoint]]
+time = 0.0
+lat = 29.9985
+lon = -86.0002
+height = 40.0
+[[waypoint]]
+time = 0.3
+lat = 29.9988
+lon = -86.0001
+height = 35.0
+[[condition]]
+time = 0.0
+day_night = 1.0
+fog = { tone = 150, half_distance = 5000.0 }
+)";
+  RenderOptions o;
+  o.flightpath = dir / "path.toml";
+  o.out = dir / "out";
+  o.tape = true;
+  o.truth = true;
+  o.quiet = true;
+  run_render(o);
+  const Environment env = compile_scene(dir / "scene.toml");
+  const auto seq = dir / "out" / "path";
+  std::map<std::string, std::uint32_t> id_of_name;
+  std::map<std::uint32_t, std::string> class_of_id;
+  std::ifstream legend_file(seq / "truth" / "legend.json");
+  const auto legend = nlohmann::json::parse(legend_file);
+  std::map<std::uint32_t, std::string> class_names;
+  for (const auto& c : legend.at("classes")) class_names[c.at("id")] = c.at("name");
+  for (const auto& ob : legend.at("objects")) {
+    id_of_name[ob.at("name")] = ob.at("id");
+    class_of_id[ob.at("id")] = class_names.at(ob.at("class_id"));
+  }
+  CHECK(class_of_id.at(id_of_name.at("missile")) == "missile");
+  CHECK(class_of_id.at(id_of_name.at("front")) == "building");
+  CHECK(class_of_id.at(id_of_name.at("mast")) == "mast");  // the class key
+  for (int f = 1; f <= 3; ++f) {
+    const std::string name = "frame_000" + std::to_string(f) + ".exr";
+    const TapeFrame tape = read_tape_frame(seq / "tape" / name);
+    const TruthImage truth = read_truth_image(seq / "truth" / name);
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < tape.face.size(); ++i) {
+      const unsigned face = tape.face.pixels[i];
+      if (face == no_face) {
+        REQUIRE(truth.object.pixels[i] == 0u);
+        REQUIRE(truth.category.pixels[i] == 0u);
+        continue;
+      }
+      // The tape's face -> its part -> the scene object's name -> the legend's id.
+      const std::string part = env.objects[env.faces[face].object].name;
+      const std::uint32_t expected = id_of_name.at(part.substr(0, part.find('#')));
+      REQUIRE(truth.object.pixels[i] == expected);
+      REQUIRE(class_names.at(truth.category.pixels[i]) == class_of_id.at(expected));
+      REQUIRE(truth.range.pixels[i] == tape.depth.pixels[i]);
+      seen += expected == id_of_name.at("missile") ? 1 : 0;
+    }
+    CHECK(seen > 50);
+  }
+  // COCO: one image per frame, categories, and each annotation's RLE decodes to the mask.
+  std::ifstream coco_file(seq / "truth" / "coco.json");
+  const auto coco = nlohmann::json::parse(coco_file);
+  CHECK(coco.at("images").size() == 3);
+  CHECK(coco.at("categories").size() == legend.at("classes").size());
+  int checked = 0;
+  for (const auto& a : coco.at("annotations")) {
+    const int frame = a.at("image_id");
+    const TruthImage truth =
+        read_truth_image(seq / "truth" / ("frame_000" + std::to_string(frame) + ".exr"));
+    const std::uint32_t id = a.at("object_id");
+    const int h = a.at("segmentation").at("size").at(0), w = a.at("segmentation").at("size").at(1);
+    REQUIRE(w == truth.object.width);
+    REQUIRE(h == truth.object.height);
+    // Decode: alternate runs, outside first, down each column then the next.
+    std::vector<char> mask(static_cast<std::size_t>(w * h), 0);
+    std::size_t at = 0;
+    bool inside = false;
+    for (const auto& run : a.at("segmentation").at("counts")) {
+      const std::size_t n = run.get<std::size_t>();
+      for (std::size_t k = 0; k < n; ++k, ++at) {
+        REQUIRE(at < mask.size());
+        const std::size_t x = at / static_cast<std::size_t>(h), y = at % static_cast<std::size_t>(h);
+        mask[y * static_cast<std::size_t>(w) + x] = inside;
+      }
+      inside = !inside;
+    }
+    REQUIRE(at == mask.size());
+    std::size_t area = 0;
+    int x0 = w, y0 = h, x1 = -1, y1 = -1;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const bool is = truth.object.at(x, y) == id;
+        REQUIRE(static_cast<bool>(mask[static_cast<std::size_t>(y * w + x)]) == is);
+        if (!is) continue;
+        ++area;
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    CHECK(a.at("area").get<std::size_t>() == area);
+    if (area > 0) {
+      CHECK(a.at("bbox") == nlohmann::json{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+    }
+    CHECK(a.at("iscrowd") == 0);
+    ++checked;
+  }
+  CHECK(checked >= 9);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("unoccluded pixels equal a render of the object alone", "[truth]") {
+  const Environment env = test::scene(complex_objects);
+  const TruthLegend legend = make_legend(env);
+  int compared = 0;
+  for (const dvec3 eye : {dvec3(0, 0, 30), dvec3(20, 60, 12), dvec3(-30, 100, 50)}) {
+    FrameSpec spec = test::looking_north(eye);
+    // Aim at the missile so every object is in or near the window.
+    const dvec3 to = glm::normalize(dvec3(10, 180, 3) - eye);
+    const dvec3 right = glm::normalize(glm::cross(to, dvec3(0, 0, 1)));
+    spec.camera.axes = dmat3(to, right, glm::cross(right, to));
+    for (const char* name : {"front", "back", "missile", "mast"}) {
+      const std::uint32_t id = id_named(legend, name);
+      const Footprint print = footprint(env, legend.objects[id - 1].parts, spec.camera);
+      // The object alone: its own [[object]] table in a scene with nothing else.
+      const std::string only = [&] {
+        const std::size_t start = complex_objects.find("name = \"" + std::string(name) + "\"");
+        const std::size_t begin = complex_objects.rfind("[[object]]", start);
+        const std::size_t end = complex_objects.find("[[object]]", start);
+        return complex_objects.substr(begin, end == std::string::npos ? end : end - begin);
+      }();
+      const Environment alone = test::scene(only);
+      const TruthLegend alone_legend = make_legend(alone);
+      ToneCache cache(alone);
+      std::vector<double> coverage;
+      frames_one_to_three(alone, spec, cache, coverage);
+      const double rendered = coverage_of(alone_legend, coverage, id_named(alone_legend, name));
+      INFO(name << " from " << eye.x << "," << eye.y << "," << eye.z);
+      if (rendered < 1.0) {  // out of the window from here
+        CHECK(print.pixels < 1.0);
+        continue;
+      }
+      ++compared;
+      // Anti-aliasing rounds each element's share of a shared sample mask to 1/64.
+      CHECK(print.pixels == Approx(rendered).epsilon(0.004).margin(0.5));
+    }
+  }
+  CHECK(compared >= 10);
+}
+
+TEST_CASE("an object half behind a wall is half visible", "[truth]") {
+  // A 10 m wide box 100 m north; a wall 50 m north covering everything west of the
+  // boresight. The camera at the box's mid height sees only its south face.
+  const Environment env = test::scene(R"(
+[[object]]
+model = "box_building"
+name = "target"
+at = { east = 0, north = 100 }
+size = { length = 4, width = 10, height = 10 }
+[[object]]
+model = "box_building"
+name = "wall"
+at = { east = -15, north = 50 }
+heading = 90
+size = { length = 30, width = 1, height = 30 }
+)");
+  const TruthLegend legend = make_legend(env);
+  const FrameSpec spec = test::looking_north({0, 0, 5});
+  ToneCache cache(env);
+  std::vector<double> coverage;
+  const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
+  const FrameTruth truth =
+      frame_truth(env, legend, spec.camera, frame.face, frame.depth, coverage, 4.0);
+  const std::uint32_t id = id_named(legend, "target");
+  const auto it = std::find_if(truth.objects.begin(), truth.objects.end(),
+                               [&](const ObjectTruth& t) { return t.id == id; });
+  REQUIRE(it != truth.objects.end());
+  CHECK(it->visible_fraction == Approx(0.5).margin(0.01));
+  CHECK_FALSE(it->truncated);
+  CHECK_FALSE(it->below_threshold);
+  CHECK(it->range == Approx(100.0).epsilon(0.01));
+  CHECK(it->azimuth == Approx(0.0).margin(1e-9));
+  // The box covers x in [160 - s, 160 + s]: the mask is the right half.
+  CHECK(it->bbox[0] == 160);
+  // Without the wall's faces in front, the same object is wholly visible.
+  const FrameSpec wide = test::looking_north({0, 60, 5});  // the wall is behind the camera
+  const ToneFrame clear = frames_one_to_three(env, wide, cache, coverage);
+  const FrameTruth open =
+      frame_truth(env, legend, wide.camera, clear.face, clear.depth, coverage, 4.0);
+  for (const ObjectTruth& t : open.objects)
+    if (t.id == id) CHECK(t.visible_fraction == Approx(1.0).margin(1e-6));
+}
+
+TEST_CASE("an object cut by the frame edge is truncated", "[truth]") {
+  const Environment env = test::scene(R"(
+[[object]]
+model = "box_building"
+name = "edge"
+at = { east = 18, north = 100 }
+size = { length = 4, width = 10, height = 4 }
+)");
+  const TruthLegend legend = make_legend(env);
+  const FrameSpec spec = test::looking_north({0, 0, 2});  // the window ends at east 17.6
+  const Footprint print = footprint(env, legend.objects[id_named(legend, "edge") - 1].parts,
+                                    spec.camera);
+  CHECK(print.truncated);
+  FrameSpec centred = spec;
+  centred.camera.position.x = 18;
+  CHECK_FALSE(footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, centred.camera)
+                  .truncated);
+}
+
+TEST_CASE("COCO run-length encoding of a small image", "[truth]") {
+  Image<std::uint32_t> image(3, 2, 0u);
+  image.at(0, 1) = 7;  // column-major positions: (0,0)=0, (0,1)=1, (1,0)=2 ...
+  image.at(1, 0) = 7;
+  image.at(2, 0) = 7;
+  image.at(2, 1) = 7;
+  CHECK(coco_rle(image, 7) == std::vector<std::uint32_t>{1, 2, 1, 2});
+  CHECK(coco_rle(image, 9) == std::vector<std::uint32_t>{6});
+  image.at(0, 0) = 9;
+  CHECK(coco_rle(image, 9) == std::vector<std::uint32_t>{0, 1, 5});
+}
+
+TEST_CASE("the camera's intrinsics and pose project a point as the renderer does", "[truth]") {
+  FrameSpec spec = test::looking_north({10, -20, 30});
+  const dvec3 to = glm::normalize(dvec3(1, 3, -0.4));
+  const dvec3 right = glm::normalize(glm::cross(to, dvec3(0, 0, 1)));
+  spec.camera.axes = dmat3(to, right, glm::cross(right, to));
+  const nlohmann::json c = camera_truth_json(spec);
+  // A world point through world_from_camera's inverse, then K.
+  const dvec3 p(40, 80, 10);
+  glm::dmat4 m(1.0);
+  for (int r = 0; r < 4; ++r)
+    for (int col = 0; col < 4; ++col) m[col][r] = c.at("world_from_camera").at(r).at(col);
+  const glm::dvec4 q = glm::inverse(m) * glm::dvec4(p, 1.0);
+  const double x = c.at("fx").get<double>() * q.x / q.z + c.at("cx").get<double>();
+  const double y = c.at("fy").get<double>() * q.y / q.z + c.at("cy").get<double>();
+  // The renderer's projection (view.hpp): x = (v/u / tan_h + 1) w/2, y = (1 − w/u / tan_v) h/2.
+  const dvec3 d = p - spec.camera.position;
+  const double u = glm::dot(spec.camera.axes[0], d), v = glm::dot(spec.camera.axes[1], d),
+               w = glm::dot(spec.camera.axes[2], d);
+  CHECK(x == Approx((v / u / spec.camera.tan_half_h + 1.0) * 160.0).epsilon(1e-12));
+  CHECK(y == Approx((1.0 - w / u / spec.camera.tan_half_v) * 120.0).epsilon(1e-12));
+}
