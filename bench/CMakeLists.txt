@@ -42,3 +42,11 @@ if(BUILD_TESTING)
   add_test(NAME bench.flight_smoke COMMAND aeoss_flight_bench --benchmark_min_time=0.001)
   add_test(NAME bench.sensor_smoke COMMAND sensor_bench --benchmark_min_time=0.001 --benchmark_filter=.)
 endif()
+
+# The cost of ground truth (`render --truth`) against a plain render, in one run.
+add_executable(truth_bench truth_bench.cpp)
+target_link_libraries(truth_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options)
+target_compile_definitions(truth_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BUILD_TESTING)
+  add_test(NAME bench.truth_smoke COMMAND truth_bench --benchmark_min_time=0.001)
+endif()

@@ -118,6 +118,7 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   // Counter-clockwise (positive area) copies with their bounds; degenerate ones dropped.
   struct Poly {
     std::vector<dvec2> p;
+    std::vector<double> length;  ///< of each edge
     dvec2 lo, hi;
   };
   std::vector<Poly> polys;
@@ -128,6 +129,10 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     Poly q;
     q.p = p;
     if (a < 0.0) std::reverse(q.p.begin(), q.p.end());
+    for (std::size_t k = 0; k < q.p.size(); ++k) {
+      const dvec2 g = q.p[(k + 1) % q.p.size()] - q.p[k];
+      q.length.push_back(std::sqrt(g.x * g.x + g.y * g.y));
+    }
     q.lo = q.hi = q.p.front();
     for (const dvec2& v : q.p) {
       q.lo = glm::min(q.lo, v);
@@ -155,7 +160,7 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
         double t0 = 0.0, t1 = 1.0;
         for (std::size_t k = 0; k < p.p.size() && t0 < t1; ++k) {
           const dvec2 c = p.p[k], g = p.p[(k + 1) % p.p.size()] - c;
-          const double length = std::hypot(g.x, g.y);
+          const double length = p.length[k];
           if (length == 0.0) continue;
           // Signed distances of a and b from the edge's line, positive inside.
           const double fa = cross(g, a - c) / length, fb = cross(g, b - c) / length;
@@ -304,14 +309,19 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
   for (int y = 0; y < out.object.height; ++y) {
     const std::uint32_t* row = out.object.row(y);
     const float* d = depth.row(y);
-    for (int x = 0; x < out.object.width; ++x) {
-      Mask& m = masks[row[x]];
-      m.x0 = std::min(m.x0, x);
-      m.x1 = std::max(m.x1, x);
+    // A run of one id at a time: bounds once per run.
+    for (int x = 0; x < out.object.width;) {
+      const std::uint32_t id = row[x];
+      const int start = x;
+      float nearest = d[x];
+      for (++x; x < out.object.width && row[x] == id; ++x) nearest = std::min(nearest, d[x]);
+      Mask& m = masks[id];
+      m.x0 = std::min(m.x0, start);
+      m.x1 = std::max(m.x1, x - 1);
       m.y0 = std::min(m.y0, y);
       m.y1 = std::max(m.y1, y);
-      ++m.count;
-      m.nearest = std::min(m.nearest, static_cast<double>(d[x]));
+      m.count += static_cast<std::uint64_t>(x - start);
+      m.nearest = std::min(m.nearest, static_cast<double>(nearest));
     }
   }
   for (const TruthObject& o : legend.objects) {

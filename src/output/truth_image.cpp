@@ -13,7 +13,7 @@ void write_truth_image(const std::filesystem::path& file, const TruthImage& t) {
   spec.channelnames = {"object", "class", "Z"};
   spec.channelformats = {OIIO::TypeDesc::UINT, OIIO::TypeDesc::UINT, OIIO::TypeDesc::FLOAT};
   spec.z_channel = 2;
-  spec.attribute("compression", "zip");
+  spec.attribute("compression", "zip:1");
   spec.attribute("DateTime", "");  // no wall-clock stamp: deterministic files
   struct Pixel {
     std::uint32_t object, category;

@@ -1,0 +1,97 @@
+// The cost of ground truth: one frame of the default fly-in rendered and written as
+// `aeoss render` does (Frames 1-4, the PNG display frame), against the same with
+// `--truth` (the per-object coverage, the exact unoccluded areas, the masks, the truth
+// EXR and JSON). Both in one run, on one thread, at frames 1, 121 and 240:
+//   build/bench/truth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "app/pipeline.hpp"
+#include "app/truth_verb.hpp"
+#include "core/memory.hpp"
+#include "flight/flight_path.hpp"
+#include "output/output.hpp"
+#include "output/truth_image.hpp"
+#include "scene/scene.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+struct Fixture {
+  FlightPath path;
+  Environment env;
+  std::filesystem::path dir;
+  std::unique_ptr<TruthWriter> truth;
+  std::unique_ptr<ToneCache> cache;
+  Fixture()
+      : path(read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) /
+                              "flightpaths/missile-complex-fly-in.toml")),
+        env(compile_scene(path.scene)),
+        dir(std::filesystem::temp_directory_path() / "aeoss-truth-bench") {
+    std::filesystem::create_directories(dir);
+    truth = std::make_unique<TruthWriter>(env, dir, path.frame_count, default_truth_min_pixels);
+    cache = std::make_unique<ToneCache>(env);
+  }
+  ~Fixture() { std::filesystem::remove_all(dir); }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void render(benchmark::State& state, bool with_truth) {
+  Fixture& f = fixture();
+  const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
+  const std::string file = frame_file_name(spec.frame, f.path.frame_count);
+  for (auto _ : state) {
+    std::vector<double> coverage;
+    const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt,
+                                             with_truth ? &coverage : nullptr);
+    write_frame(f.dir / file, frame.display, ImageFormat::png8, "{}");
+    if (with_truth) benchmark::DoNotOptimize(f.truth->write(spec, frame.tones, coverage, file));
+  }
+}
+
+/// The parts of --truth alone: 0 the figures (frame_truth), 1 the EXR, 2 the JSON record.
+void part(benchmark::State& state, int which) {
+  Fixture& f = fixture();
+  const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
+  std::vector<double> coverage;
+  const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt, &coverage);
+  const TruthLegend& legend = f.truth->truth_legend();
+  const FrameTruth truth = frame_truth(f.env, legend, spec.camera, frame.tones.face,
+                                       frame.tones.depth, coverage, 4.0);
+  for (auto _ : state) {
+    if (which == 0)
+      benchmark::DoNotOptimize(frame_truth(f.env, legend, spec.camera, frame.tones.face,
+                                           frame.tones.depth, coverage, 4.0));
+    if (which == 1)
+      write_truth_image(f.dir / "t.exr", {truth.object, truth.category, frame.tones.depth});
+    if (which == 2)
+      write_text_atomically(f.dir / "t.json",
+                            frame_truth_json(spec, legend, truth, "t.exr").dump() + "\n");
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(part, BM_truth_figures/missile-complex/640x480, 0)->Arg(121)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_exr/missile-complex/640x480, 1)->Arg(121)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_json/missile-complex/640x480, 2)->Arg(121)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render, BM_render_write/missile-complex/640x480, false)
+    ->Arg(1)->Arg(121)->Arg(240)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render, BM_render_write_truth/missile-complex/640x480, true)
+    ->Arg(1)->Arg(121)->Arg(240)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv) {
+  keep_freed_frame_buffers();  // as the aeoss command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
