@@ -294,6 +294,13 @@ size = { length = 4, width = 10, height = 4 }
   const Footprint print = footprint(env, legend.objects[id_named(legend, "edge") - 1].parts,
                                     spec.camera);
   CHECK(print.truncated);
+  // Clipped to the window: the area a render of it (alone in the scene) covers.
+  ToneCache cache(env);
+  std::vector<double> coverage;
+  frames_one_to_three(env, spec, cache, coverage);
+  const double rendered = coverage_of(legend, coverage, id_named(legend, "edge"));
+  REQUIRE(rendered > 100.0);
+  CHECK(print.pixels == Approx(rendered).epsilon(1e-6));
   FrameSpec centred = spec;
   centred.camera.position.x = 18;
   CHECK_FALSE(footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, centred.camera)
