@@ -81,6 +81,7 @@ RenderSummary run_render(const RenderOptions& o) {
   const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
+  check_targets(path, env);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   if (o.count_frames) {
     fmt::print("{}\n", selected.size());

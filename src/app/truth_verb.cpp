@@ -163,6 +163,7 @@ void run_truth(const TruthOptions& o) {
   const auto started = std::chrono::steady_clock::now();
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
+  check_targets(path, env);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
   const std::filesystem::path dir = o.out / path.name;

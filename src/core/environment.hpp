@@ -59,7 +59,7 @@ struct Object {
   /// Ground-truth class (last, so that positional initializers of the rest still hold):
   /// the object's `class` key, or its model's (building, tank, ...); empty for the
   /// terrain, whose class is `terrain` (see analysis/truth.hpp).
-  std::string category;
+  std::string category = {};
 };
 
 /// A group of objects ordered as one unit by the priority tree (the seed's "groups").

@@ -39,6 +39,9 @@
 ///     heading = 30.0                  # degrees clockwise from north of the length axis
 ///     size    = { ... }               # the model's parameters
 ///     tones.<group> = { day_bright = ..., day_dark = ..., night_bright = ..., night_dark = ... }
+///     class   = "launcher"            # optional ground-truth class; default from the model
+///                                     # (building, tank, dome, pad, road, sign, tower,
+///                                     # missile, letter, structure), see analysis/truth.hpp
 ///
 /// Compiled result: one `Object` per convex part (a model that is not convex is built of
 /// parts, see solid_builder.hpp), one `Cluster` per object, and a tree of separating
