@@ -57,3 +57,10 @@ endif()
 # Elevation models through GDAL: load time and peak memory at 1 M and 11 M grid nodes.
 add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE aeoss_scene GDAL::GDAL benchmark::benchmark aeoss_options)
+# The cost of ground truth (`render --truth`) against a plain render, in one run.
+add_executable(truth_bench truth_bench.cpp)
+target_link_libraries(truth_bench PRIVATE aeoss_app benchmark::benchmark aeoss_options)
+target_compile_definitions(truth_bench PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BUILD_TESTING)
+  add_test(NAME bench.truth_smoke COMMAND truth_bench --benchmark_min_time=0.001)
+endif()

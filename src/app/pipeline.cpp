@@ -5,6 +5,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "analysis/truth.hpp"
+
 
 namespace aeoss {
 
@@ -26,7 +28,8 @@ ViewOptions view_options(const FrameSpec& spec) {
 }
 
 RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCache& cache,
-                           bool visibility, const std::optional<ToneRange>& auto_range) {
+                           bool visibility, const std::optional<ToneRange>& auto_range,
+                           std::vector<double>* coverage) {
   using clock = std::chrono::steady_clock;
   RenderedFrame out;
   auto t = clock::now();
@@ -48,6 +51,7 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
   // Tone, depth and face id per element from the spans, with fog.
   out.tones = expand(visible.vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
+  if (coverage) *coverage = part_coverage(visible.vas, view, env.objects.size());
   if (visibility && spec.render.antialias) {
     // The cross-check compares point samples: the same frame point sampled.
     const VisibleFrame points = render_visible(env, *tones, spec.camera, view_options(spec), false,
