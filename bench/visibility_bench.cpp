@@ -1,7 +1,8 @@
 // Frames 2 + 3 (lazy priority order, occlusion culling, scan) on the shipped paths'
 // first, middle and last frames at 640×480 on one thread, anti-aliased and point sampled,
-// with occlusion culling on and off, beside Embree's single-ray caster on the same
-// frames: BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/<path>/<frame>.
+// with occlusion culling on and off, beside Embree on the same frames (the cross-check's
+// caster, and plain Embree: coherent 16-ray packets, default scene flags):
+// BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/..., BM_embree_plain/....
 // Compare as ratios within one run.
 #include <benchmark/benchmark.h>
 
@@ -14,6 +15,7 @@
 
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
+#include "raycast/packet_cast.hpp"
 #include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
@@ -27,6 +29,7 @@ struct PathFixture {
   FlightPath path;
   Environment env;
   std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<PacketCaster> plain;
 };
 
 PathFixture& fixture(const std::string& name) {
@@ -68,6 +71,18 @@ void embree(benchmark::State& state, const std::string& name) {
   for (auto _ : state) benchmark::DoNotOptimize(f.caster->cast(spec.camera));
 }
 
+void embree_plain(benchmark::State& state, const std::string& name) {
+  PathFixture& f = fixture(name);
+  if (!f.plain) f.plain = std::make_unique<PacketCaster>(f.env);
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
+  FaceIdImage face;
+  DepthImage depth;
+  for (auto _ : state) {
+    f.plain->cast(spec.camera, face, depth);
+    benchmark::DoNotOptimize(face.pixels.data());
+  }
+}
+
 void register_all() {
   for (const std::string name : {"missile-complex-fly-in", "city-block-approach", "ridge-crest"}) {
     for (int which = 0; which < 3; ++which) {
@@ -76,6 +91,7 @@ void register_all() {
       benchmark::RegisterBenchmark(("BM_frames23_point" + at).c_str(), frames23, name, false, true)->Arg(which)->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_frames23_no_occlusion" + at).c_str(), frames23, name, true, false)->Arg(which)->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_embree_1thread" + at).c_str(), embree, name)->Arg(which)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_embree_plain" + at).c_str(), embree_plain, name)->Arg(which)->Unit(benchmark::kMillisecond);
     }
   }
 }
