@@ -7,8 +7,7 @@ bash scripts/install-deps.sh
 bash scripts/build.sh release
 (cd build && ctest --output-on-failure -j "$(nproc)")
 # The sanitizer build includes the benchmarks and the study (AEOSS_BENCH=ON), so their
-# smoke runs and the reduced study (ctest -R 'bench|study') run under ASan + UBSan too:
-# measured on this project's 2-core box, the six of them took 26 s there in all.
+# smoke runs and the reduced study (ctest -R 'bench|study') run under ASan + UBSan too.
 bash scripts/build.sh sanitize
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j "$(nproc)")
