@@ -13,37 +13,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scene/gdal_support.hpp"
+
 namespace aeoss {
 
 namespace {
 
-void register_gdal() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
+using gdal_support::QuietGdal;
+using gdal_support::register_gdal;
+using gdal_support::TransformDeleter;
 
-/// Keeps GDAL's and PROJ's messages off the terminal while it lives; `last()` reads the
-/// most recent one for an error message.
-class QuietGdal {
- public:
-  QuietGdal() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdal() { CPLPopErrorHandler(); }
-  QuietGdal(const QuietGdal&) = delete;
-  QuietGdal& operator=(const QuietGdal&) = delete;
-  static std::string last() {
-    const char* m = CPLGetLastErrorMsg();
-    return m && *m ? std::string(": ") + m : std::string();
-  }
-};
-
-struct TransformDeleter {
-  void operator()(OGRCoordinateTransformation* t) const {
-    OGRCoordinateTransformation::DestroyCT(t);
-  }
-};
 using Transform = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
 
 Transform make_transform(const OGRSpatialReference& from, const OGRSpatialReference& to,

@@ -14,6 +14,7 @@
 #include <optional>
 #include <set>
 
+#include "scene/gdal_support.hpp"
 #include "scene/model_book.hpp"
 #include "scene/shapes.hpp"
 
@@ -21,31 +22,10 @@ namespace aeoss {
 
 namespace {
 
-void register_gdal() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
+using gdal_support::QuietGdal;
+using gdal_support::register_gdal;
+using gdal_support::TransformDeleter;
 
-class QuietGdal {
- public:
-  QuietGdal() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdal() { CPLPopErrorHandler(); }
-  QuietGdal(const QuietGdal&) = delete;
-  QuietGdal& operator=(const QuietGdal&) = delete;
-  static std::string last() {
-    const char* m = CPLGetLastErrorMsg();
-    return m && *m ? std::string(": ") + m : std::string();
-  }
-};
-
-struct TransformDeleter {
-  void operator()(OGRCoordinateTransformation* t) const {
-    OGRCoordinateTransformation::DestroyCT(t);
-  }
-};
 
 /// The value of `key` in an OSM `other_tags` hstore text (`"k"=>"v","k2"=>"v2"`).
 std::optional<std::string> hstore_value(const std::string& text, const std::string& key) {
