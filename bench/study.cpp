@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "app/pipeline.hpp"
+#include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
 #include "output/compare.hpp"
@@ -659,6 +660,7 @@ std::string machine_name() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  aeoss::keep_freed_frame_buffers();  // as the aeoss command does
   StudyOptions o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

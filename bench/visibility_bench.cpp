@@ -13,6 +13,7 @@
 
 #include <tbb/global_control.h>
 
+#include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
 #include "raycast/packet_cast.hpp"
@@ -99,6 +100,7 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  aeoss::keep_freed_frame_buffers();  // as the aeoss command does
   register_all();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

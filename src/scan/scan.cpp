@@ -759,17 +759,19 @@ class FrameScanner final : public CoverageQuery {
     return slot.opposite;
   }
 
-  void aa_row(const Row& row, int y, std::vector<Span>& out) {
-    // The polygon clipped to the line once, when the row has elements partly inside.
-    bool clipped = false;
+  /// Row `row`'s shares of elements [a, b) of line y (within the row's extent): runs of
+  /// elements wholly inside that nothing touched yet become one span each; elements
+  /// partly inside take their area from the polygon clipped to the line (`band`, built
+  /// on first use: `built`).
+  void aa_row(const Row& row, int y, int a, int b, BandEdges& band, char& built, std::vector<Span>& out) {
     auto partial = [&](int x) {
-      if (!clipped) band_.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y), clipped = true;
-      const double area = band_.area(x);
+      if (!built) band.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y), built = 1;
+      const double area = band.area(x);
       if (area > 0.0) add_fragment(row, x, y, area, out);
     };
-    const int full_last = std::min(row.last, row.full_last);
-    const int full_first = std::min(std::max(row.first, row.full_first), full_last);
-    int x = row.first;
+    const int full_last = std::clamp(row.full_last, a, b);
+    const int full_first = std::clamp(row.full_first, a, full_last);
+    int x = a;
     for (; x < full_first; ++x) partial(x);
     while (x < full_last) {
       // Elements wholly inside: runs not yet touched become one span; elements other
@@ -786,11 +788,14 @@ class FrameScanner final : public CoverageQuery {
       out.push_back({x, end - x, row.tone_at(x), row.gradient, row.polygon, 1.0f, false});
       x = end;
     }
-    for (x = full_last; x < row.last; ++x) partial(x);
+    for (x = full_last; x < b; ++x) partial(x);
   }
 
   void aa_in_order(int y, std::vector<Span>& out) {
-    for (const Row& row : rows_) aa_row(row, y, out);
+    for (const Row& row : rows_) {
+      char built = 0;
+      aa_row(row, y, row.first, row.last, band_, built, out);
+    }
   }
 
   /// How many of the unit's rows touch each element of [lo, hi): elements touched by one
@@ -827,12 +832,19 @@ class FrameScanner final : public CoverageQuery {
     entries_.clear();
     if (row_bands_.size() < rows_.size()) row_bands_.resize(rows_.size());
     band_built_.assign(rows_.size(), 0);
+    // Elements of one row only need no depth: each maximal run of them is drawn as in
+    // list order; the others are sorted by depth, element by element.
     for (std::size_t r = 0; r < rows_.size(); ++r)
-      for (int x = rows_[r].first; x < rows_[r].last; ++x) {
-        if (count_[static_cast<std::size_t>(x - lo)] == 1)
-          aa_element(r, x, y, out);
-        else
-          entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
+      for (int x = rows_[r].first; x < rows_[r].last;) {
+        int end = x;
+        while (end < rows_[r].last && count_[static_cast<std::size_t>(end - lo)] == 1) ++end;
+        if (end > x) {
+          aa_row(rows_[r], y, x, end, row_bands_[r], band_built_[r], out);
+          x = end;
+          continue;
+        }
+        entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
+        ++x;
       }
     std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
       if (a.x != b.x) return a.x < b.x;

@@ -317,6 +317,44 @@ struct ViewBuilder::Impl {
     return &env.faces[env.objects[k.objects[0]].first_face];
   }
 
+  /// Whether solid q may hide part of o: it overlaps, in plan, what lies between the
+  /// sensor and o, and no axis-aligned plane between them has the sensor on o's side.
+  [[nodiscard]] bool may_hide(const ViewCluster& q, const ViewCluster& o) const {
+    const dvec2 eye(camera.position);
+    const dvec2 lo = glm::min(dvec2(o.lo), eye), hi = glm::max(dvec2(o.hi), eye);
+    return q.layer == Layer::solid && q.lo.x <= hi.x && lo.x <= q.hi.x && q.lo.y <= hi.y &&
+           lo.y <= q.hi.y && !behind(q, o);
+  }
+
+  /// Objects `objs` (in the tree's order, decals last) at their terrain places: a solid
+  /// placed after an object over several terrain clusters that comes before it in the
+  /// tree's order and may hide it (a missile on a launch pad that spans tiles) is moved
+  /// up to the pad's place, where it goes before the pad. It moves only if no object it
+  /// would now precede may hide it (that would be a wrong order), and only if no terrain
+  /// from the new place to the old one may hide it (else the move trades the pair's
+  /// depth run for a run from it to that terrain). Otherwise it stays, and the pair is
+  /// resolved by depth below.
+  void hoist_onto_several(const std::vector<std::uint32_t>& objs, std::vector<std::size_t>& place,
+                          const std::vector<long>& last_hider, const std::vector<char>& several) const {
+    // The key of an object's position in the merged list: its place, then its rank.
+    auto before = [&](std::size_t a, std::size_t b) {
+      return place[a] != place[b] ? place[a] < place[b] : a < b;
+    };
+    for (std::size_t j = 0; j < objs.size(); ++j) {
+      if (!several[j] || clusters[objs[j]].layer == Layer::terrain) continue;
+      for (std::size_t m = 0; m < j; ++m) {
+        if (!before(j, m) || !may_hide(clusters[objs[m]], clusters[objs[j]])) continue;
+        if (last_hider[m] >= static_cast<long>(place[j])) continue;
+        // The objects m would move in front of: between (place[j], m) and its position.
+        bool safe = true;
+        for (std::size_t i = 0; i < m && safe; ++i)
+          if (!before(i, m) || place[i] < place[j] || (place[i] == place[j] && i < m)) continue;
+          else safe = !may_hide(clusters[objs[i]], clusters[objs[m]]);
+        if (safe) place[m] = place[j];
+      }
+    }
+  }
+
   /// The priority list: the solids in the tree's order and the decals by distance,
   /// merged with the terrain front to back. An object goes before the first terrain
   /// cluster under it (its footprint's), and no later than the objects after it. A
@@ -421,6 +459,7 @@ struct ViewBuilder::Impl {
       clusters[objs[k]].ground = face;
       last_hider[k] = -1;
     }
+    hoist_onto_several(objs, place, last_hider, several);
     std::vector<std::size_t> by_place(objs.size());
     std::iota(by_place.begin(), by_place.end(), std::size_t{0});
     std::stable_sort(by_place.begin(), by_place.end(),

@@ -70,6 +70,7 @@ namespace {
 const std::vector<std::string> catalog = {"pole-through-roof",
                                           "sunk-building",
                                           "ridge-hides-hall",
+                                          "tower-behind-hill-on-pad",
                                           "three-beams",
                                           "long-road-tall-building",
                                           "camera-inside-cluster",
@@ -437,6 +438,7 @@ TEST_CASE("three-beams: no order of the whole beams is right", "[catalog]") {
 CATALOG_CASE("pole-through-roof")
 CATALOG_CASE("sunk-building")
 CATALOG_CASE("ridge-hides-hall")
+CATALOG_CASE("tower-behind-hill-on-pad")
 CATALOG_CASE("three-beams")
 CATALOG_CASE("long-road-tall-building")
 CATALOG_CASE("camera-inside-cluster")

@@ -90,3 +90,31 @@ TEST_CASE("a house sunk into a hillside is resolved by depth with the terrain", 
   CHECK(with_house == 1);
   CHECK(depth_units(view_of(c, false)).empty());
 }
+
+TEST_CASE("missiles standing on a launch pad that spans terrain tiles go before the pad", "[view]") {
+  // The fly-in's middle frame: the pad (a decal) lies over several tiles, so its place
+  // in the list is before the first of them; the missiles on it, placed by their own
+  // first tile, come later. They are moved up before the pad (no terrain between the
+  // two places can hide them), so the pad and the terrain need no depth run.
+  const FlightPath path =
+      read_flight_path(test::source_dir() / "flightpaths/missile-complex-fly-in.toml");
+  const Environment env = compile_scene(path.scene);
+  const Camera camera = frame_spec(path, env, (path.frame_count + 1) / 2).camera;
+  const View view = build_view(env, std::vector<float>(env.faces.size(), 100.0f), camera);
+  auto base = [](const std::string& n) { return n.substr(0, n.find('#')); };
+  for (const PriorityUnit& u : depth_units(view)) {
+    std::set<std::string> names;
+    for (const std::string& n : unit_objects(env, view, u)) names.insert(base(n));
+    INFO("a depth unit holds the launch pad and a missile");
+    CHECK(!(names.count("launch-pad") && names.count("missile")));
+  }
+  std::size_t first_pad = view.polygons.size(), last_missile = 0, missiles = 0;
+  for (std::size_t p = 0; p < view.polygons.size(); ++p) {
+    const std::string n = base(env.objects[view.polygons[p].object].name);
+    if (n == "launch-pad") first_pad = std::min(first_pad, p);
+    if (n == "missile") last_missile = p, ++missiles;
+  }
+  REQUIRE(missiles > 0);
+  REQUIRE(first_pad < view.polygons.size());
+  CHECK(last_missile < first_pad);
+}
