@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -273,16 +274,6 @@ struct ViewBuilder::Impl {
     return out;
   }
 
-  /// Whether an axis-aligned plane between the boxes of q and o has the sensor on o's
-  /// side: then q cannot hide any of o.
-  [[nodiscard]] bool behind(const ViewCluster& q, const ViewCluster& o) const {
-    for (int axis = 0; axis < 3; ++axis) {
-      if (q.hi[axis] <= o.lo[axis] && camera.position[axis] >= q.hi[axis]) return true;
-      if (q.lo[axis] >= o.hi[axis] && camera.position[axis] <= q.lo[axis]) return true;
-    }
-    return false;
-  }
-
   /// The most the grid's surface over cells meeting [lo, hi] rises above the lowest
   /// sight line from the sensor (at height eye_z) falling to `base` over `reach`: above 0,
   /// it may hide what stands there.
@@ -306,6 +297,72 @@ struct ViewBuilder::Impl {
     return rise;
   }
 
+  /// A terrain cluster's faces, each with its bounds in plan (built on first use).
+  struct PlanFace {
+    const Face* face;
+    dvec2 lo, hi;
+  };
+  std::map<std::uint32_t, std::vector<PlanFace>> plan_faces_;  ///< per terrain cluster, when asked
+  const std::vector<PlanFace>& plan_faces(std::uint32_t c) {
+    std::vector<PlanFace>& out = plan_faces_[c];
+    if (!out.empty()) return out;
+    const Object& object = env.objects[clusters[c].objects[0]];
+    for (std::uint32_t f = object.first_face; f < object.first_face + object.face_count; ++f) {
+      PlanFace pf{&env.faces[f], dvec2(std::numeric_limits<double>::infinity()),
+                  dvec2(-std::numeric_limits<double>::infinity())};
+      for (const std::uint32_t v : env.faces[f].vertices)
+        pf.lo = glm::min(pf.lo, dvec2(env.vertices[v])), pf.hi = glm::max(pf.hi, dvec2(env.vertices[v]));
+      out.push_back(pf);
+    }
+    return out;
+  }
+
+  /// Whether the sensor and every corner of cluster o lie on the upper side of face f's
+  /// plane (or in it): then no sight line to o crosses the plane, and f hides none of o
+  /// (a road lying on the ground's plane, seen from above it).
+  [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) {
+    constexpr double eps = 1e-6;
+    if (!(f.normal.z > 0.0) || !(glm::dot(f.normal, camera.position) - f.offset > eps)) return false;
+    // The answer for the plane last asked of o, kept: o's hiders mostly share the
+    // ground's plane.
+    if (above_plane_.size() < clusters.size()) above_plane_.resize(clusters.size());
+    AbovePlane& last = above_plane_[o.id];
+    if (last.face && same_plane(*last.face, f)) return last.above;
+    last = {&f, true};
+    for (const std::uint32_t id : o.objects) {
+      const Object& object = env.objects[id];
+      for (std::uint32_t k = object.first_face; k < object.first_face + object.face_count; ++k)
+        for (const std::uint32_t v : env.faces[k].vertices)
+          if (glm::dot(f.normal, env.vertices[v]) - f.offset < -eps) return last.above = false;
+    }
+    return true;
+  }
+  struct AbovePlane {
+    const Face* face = nullptr;
+    bool above = false;
+  };
+  std::vector<AbovePlane> above_plane_;  ///< per cluster: `above_plane`'s last answer
+
+  /// The highest the faces of terrain cluster c that may hide part of o rise over the
+  /// rectangle [lo, hi] in plan: each face whose bounds meet it and that o does not lie
+  /// above (`above_plane`), its plane's highest corner over the common rectangle (a
+  /// face upright in plan: +infinity). Stops once above `enough`.
+  double planes_top(std::uint32_t c, const dvec2& lo, const dvec2& hi, double enough,
+                    const ViewCluster& o) {
+    double top = -std::numeric_limits<double>::infinity();
+    for (const PlanFace& pf : plan_faces(c)) {
+      const dvec2 a = glm::max(pf.lo, lo), b = glm::min(pf.hi, hi);
+      if (a.x > b.x || a.y > b.y) continue;
+      const Face& face = *pf.face;
+      if (above_plane(o, face)) continue;
+      if (!(std::abs(face.normal.z) > 1e-9)) return std::numeric_limits<double>::infinity();
+      for (const dvec2 q : {a, b, dvec2(a.x, b.y), dvec2(b.x, a.y)})
+        top = std::max(top, (face.offset - face.normal.x * q.x - face.normal.y * q.y) / face.normal.z);
+      if (top > enough) break;
+    }
+    return top;
+  }
+
   static bool same_plane(const Face& a, const Face& b) {
     return glm::dot(a.normal, b.normal) > 1.0 - 1e-12 && std::abs(a.offset - b.offset) <= 1e-6;
   }
@@ -317,13 +374,27 @@ struct ViewBuilder::Impl {
     return &env.faces[env.objects[k.objects[0]].first_face];
   }
 
+  /// A cluster's bounds, kept side by side for the loops over object pairs below.
+  struct Bounds {
+    dvec3 lo, hi;
+    bool solid;
+  };
+  [[nodiscard]] Bounds bounds_of(std::uint32_t c) const {
+    return {clusters[c].lo, clusters[c].hi, clusters[c].layer == Layer::solid};
+  }
+
   /// Whether solid q may hide part of o: it overlaps, in plan, what lies between the
   /// sensor and o, and no axis-aligned plane between them has the sensor on o's side.
-  [[nodiscard]] bool may_hide(const ViewCluster& q, const ViewCluster& o) const {
-    const dvec2 eye(camera.position);
-    const dvec2 lo = glm::min(dvec2(o.lo), eye), hi = glm::max(dvec2(o.hi), eye);
-    return q.layer == Layer::solid && q.lo.x <= hi.x && lo.x <= q.hi.x && q.lo.y <= hi.y &&
-           lo.y <= q.hi.y && !behind(q, o);
+  [[nodiscard]] bool may_hide(const Bounds& q, const Bounds& o) const {
+    const dvec3& eye = camera.position;
+    if (!q.solid || q.lo.x > std::max(o.hi.x, eye.x) || std::min(o.lo.x, eye.x) > q.hi.x ||
+        q.lo.y > std::max(o.hi.y, eye.y) || std::min(o.lo.y, eye.y) > q.hi.y)
+      return false;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (q.hi[axis] <= o.lo[axis] && eye[axis] >= q.hi[axis]) return false;
+      if (q.lo[axis] >= o.hi[axis] && eye[axis] <= q.lo[axis]) return false;
+    }
+    return true;
   }
 
   /// Objects `objs` (in the tree's order, decals last) at their terrain places: a solid
@@ -335,22 +406,37 @@ struct ViewBuilder::Impl {
   /// depth run for a run from it to that terrain). Otherwise it stays, and the pair is
   /// resolved by depth below.
   void hoist_onto_several(const std::vector<std::uint32_t>& objs, std::vector<std::size_t>& place,
-                          const std::vector<long>& last_hider, const std::vector<char>& several) const {
-    // The key of an object's position in the merged list: its place, then its rank.
-    auto before = [&](std::size_t a, std::size_t b) {
-      return place[a] != place[b] ? place[a] < place[b] : a < b;
-    };
+                          const std::vector<long>& last_hider, const std::vector<char>& several,
+                          std::size_t places) const {
+    std::vector<Bounds> box(objs.size());
+    for (std::size_t k = 0; k < objs.size(); ++k) box[k] = bounds_of(objs[k]);
+    // The objects at each place, in the tree's order.
+    std::vector<std::vector<std::uint32_t>> at(places + 1);
+    for (std::uint32_t k = 0; k < objs.size(); ++k) at[place[k]].push_back(k);
     for (std::size_t j = 0; j < objs.size(); ++j) {
       if (!several[j] || clusters[objs[j]].layer == Layer::terrain) continue;
-      for (std::size_t m = 0; m < j; ++m) {
-        if (!before(j, m) || !may_hide(clusters[objs[m]], clusters[objs[j]])) continue;
-        if (last_hider[m] >= static_cast<long>(place[j])) continue;
-        // The objects m would move in front of: between (place[j], m) and its position.
+      // Candidates come before j in the tree's order but after it in the list.
+      for (std::uint32_t m = 0; m < j; ++m) {
+        if (place[m] <= place[j] || last_hider[m] >= static_cast<long>(place[j]) ||
+            !may_hide(box[m], box[j]))
+          continue;
+        // The objects m would move in front of: those after j's place, up to its own
+        // (before it in the tree's order).
         bool safe = true;
-        for (std::size_t i = 0; i < m && safe; ++i)
-          if (!before(i, m) || place[i] < place[j] || (place[i] == place[j] && i < m)) continue;
-          else safe = !may_hide(clusters[objs[i]], clusters[objs[m]]);
-        if (safe) place[m] = place[j];
+        for (std::size_t p = place[j] + 1; p <= place[m] && safe; ++p)
+          for (const std::uint32_t i : at[p]) {
+            if (i >= m) break;
+            if (may_hide(box[i], box[m])) {
+              safe = false;
+              break;
+            }
+          }
+        if (!safe) continue;
+        std::vector<std::uint32_t>& from = at[place[m]];
+        from.erase(std::find(from.begin(), from.end(), m));
+        std::vector<std::uint32_t>& to = at[place[j]];
+        to.insert(std::lower_bound(to.begin(), to.end(), m), m);
+        place[m] = place[j];
       }
     }
   }
@@ -413,16 +499,8 @@ struct ViewBuilder::Impl {
         if (!can_hide || (last_under < n && p > last_under) || !(t.hi.z > base + eps) ||
             !overlaps(t, between_lo, between_hi))
           continue;
-        // The part of the cluster between the sensor and the object, in plan, and the
-        // highest its ground rises there (a single face: its plane's highest corner).
+        // The part of the cluster between the sensor and the object, in plan.
         const dvec2 part_lo = glm::max(dvec2(t.lo), between_lo), part_hi = glm::min(dvec2(t.hi), between_hi);
-        double top = t.hi.z;
-        if (const Face* face = single_face(terrain[p]); face && std::abs(face->normal.z) > 1e-9) {
-          top = -std::numeric_limits<double>::infinity();
-          for (const dvec2 c : {part_lo, part_hi, dvec2(part_lo.x, part_hi.y), dvec2(part_hi.x, part_lo.y)})
-            top = std::max(top, (face->offset - face->normal.x * c.x - face->normal.y * c.y) / face->normal.z);
-          top = std::min(top, t.hi.z);
-        }
         // The lowest a sight line from the sensor to the object (at or above its base)
         // passes over that part: at its far corner from the sensor.
         double sight = base;
@@ -432,6 +510,12 @@ struct ViewBuilder::Impl {
           const double fraction = std::min(1.0, glm::length(far - eye) / reach);
           sight = eye_z + fraction * (base - eye_z);
         }
+        // The highest its ground rises there (not for a grid tile of several faces, which
+        // its heights answer below): over each face whose bounds meet the part, its
+        // plane's highest over their common rectangle.
+        double top = t.hi.z;
+        if (t.objects.size() == 1 && (tile_of_object[t.objects[0]] < 0 || single_face(terrain[p])))
+          top = std::min(t.hi.z, planes_top(terrain[p], part_lo, part_hi, sight + eps, o));
         // A grid tile that may rise above that: its heights, each against the sight line's
         // lowest at its own distance from the sensor.
         if (top > sight + eps && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
@@ -459,7 +543,7 @@ struct ViewBuilder::Impl {
       clusters[objs[k]].ground = face;
       last_hider[k] = -1;
     }
-    hoist_onto_several(objs, place, last_hider, several);
+    hoist_onto_several(objs, place, last_hider, several, n);
     std::vector<std::size_t> by_place(objs.size());
     std::iota(by_place.begin(), by_place.end(), std::size_t{0});
     std::stable_sort(by_place.begin(), by_place.end(),
@@ -477,18 +561,16 @@ struct ViewBuilder::Impl {
       std::vector<std::size_t> rank(objs.size());
       for (std::size_t j = 0; j < by_place.size(); ++j) rank[j] = by_place[j];
       order_objects_before.clear();
+      std::vector<Bounds> box(sorted.size());
+      for (std::size_t k = 0; k < sorted.size(); ++k) box[k] = bounds_of(sorted[k]);
       for (std::size_t j = 0; j < sorted.size(); ++j) {
         if (!sorted_several[j] || clusters[sorted[j]].layer == Layer::terrain) continue;
-        const ViewCluster& o = clusters[sorted[j]];
-        const dvec2 between_lo = glm::min(dvec2(o.lo), eye), between_hi = glm::max(dvec2(o.hi), eye);
         std::size_t last = j;
-        for (std::size_t m = j + 1; m < sorted.size(); ++m) {
-          const ViewCluster& q = clusters[sorted[m]];
-          if (rank[m] < rank[j] && q.layer == Layer::solid &&
-              q.lo.x <= between_hi.x && between_lo.x <= q.hi.x && q.lo.y <= between_hi.y &&
-              between_lo.y <= q.hi.y && !behind(q, o))
+        for (std::size_t m = sorted.size(); m-- > j + 1;)
+          if (rank[m] < rank[j] && may_hide(box[m], box[j])) {
             last = m;
-        }
+            break;
+          }
         if (last > j) order_objects_before.push_back({j, last});
       }
       objs = std::move(sorted), place = std::move(sorted_place);
