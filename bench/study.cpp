@@ -148,9 +148,9 @@ ScanResult scan(const Environment& env, const SceneTones& tones, const FrameSpec
   ViewOptions vo;
   vo.min_object_pixels = min_object_pixels;
   vo.resolve_depth = spec.render.resolve_depth;
-  const View view = build_view(env, tones, spec.camera, vo);
-  const VideoAssembler vas = assemble(view, spec.camera, antialias);
-  return {expand(vas, view, spec.camera, spec.conditions, fog), view.stats};
+  // As the renderer runs them: interleaved, with occlusion culling as the path chooses.
+  const VisibleFrame v = render_visible(env, tones, spec.camera, vo, antialias, spec.render.occlusion_culling);
+  return {expand(v.vas, v.view, spec.camera, spec.conditions, fog), v.view.stats};
 }
 
 struct Sequence {
@@ -597,10 +597,10 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
       const PacketCaster plain(env);
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
       row["point_visibility_ms_1_thread"] = median_ms([&] {
-        const View view = build_view(env, tones, spec.camera);
+        const VisibleFrame v = render_visible(env, tones, spec.camera, {}, false, true);
         FaceIdImage face;
         DepthImage depth;
-        point_visibility(assemble(view, spec.camera, false), view, spec.camera, face, depth);
+        point_visibility(v.vas, v.view, spec.camera, face, depth);
       });
       row["embree_ms_1_thread"] = median_ms([&] { (void)caster.cast(spec.camera); });
       FaceIdImage face;

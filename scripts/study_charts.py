@@ -448,7 +448,9 @@ def page(r, charts_rel, slopes):
     load_text = (f" The 1-minute load average was {ld['before'][0]:.2f} before this section and "
                  f"{ld['after'][0]:.2f} after it." if ld and ld.get("before") and ld.get("after") else "")
     L.append("Against faces: generated city blocks (a grid of box buildings with the Object Compiler's priority "
-             "tree). The scan-line columns are anti-aliased Frames 2+3 with tones and fog; 2 threads render two "
+             "tree). The scan-line columns are anti-aliased Frames 2+3 with tones and fog, run as the renderer runs "
+             "them (interleaved, one priority step at a time, with occlusion culling; \"kept\" counts the faces "
+             "projected); 2 threads render two "
              "frames at once (the renderer parallelizes over frames), so the 2-thread figure is wall time per frame "
              "of throughput. Like with like on one thread: point-sampled visibility alone against one Embree ray "
              "per element (the cross-check's caster, robust with a back-face filter, and plain packets: default "
