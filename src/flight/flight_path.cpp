@@ -276,7 +276,11 @@ FrameSpec Plan::frame(int frame) const {
   cam.axes = pointing(spec);
   spec.attitude = attitude_from_axes(cam.axes);
 
-  const auto [vi, vf] = bracket(path_.fov, spec.flight_time);
+  // Not a structured binding: the lambda below uses vf (clang 14, which builds the fuzz
+  // targets, cannot capture a structured binding).
+  const std::pair<std::size_t, double> fov_at = bracket(path_.fov, spec.flight_time);
+  const std::size_t vi = fov_at.first;
+  const double vf = fov_at.second;
   const FovKey& va = path_.fov[vi];
   const FovKey& vb = path_.fov[std::min(vi + 1, path_.fov.size() - 1)];
   auto tan_half = [](double deg) { return std::tan(deg * degrees / 2); };

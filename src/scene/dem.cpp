@@ -184,7 +184,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
     if (!to_raster->Transform(1, &x, &y)) fail("PROJ cannot place the scene origin in its CRS");
     const double px = std::clamp(std::floor(inv[0] + inv[1] * x + inv[2] * y), 0.0, width - 2.0);
     const double py = std::clamp(std::floor(inv[3] + inv[4] * x + inv[5] * y), 0.0, height - 2.0);
-    double e0, n0, e1, n1, e2, n2;
+    double e0 = 0.0, n0 = 0.0, e1 = 0.0, n1 = 0.0, e2 = 0.0, n2 = 0.0;
     if (!pixel_to_enu(px + 0.5, py + 0.5, e0, n0) || !pixel_to_enu(px + 1.5, py + 0.5, e1, n1) ||
         !pixel_to_enu(px + 0.5, py + 1.5, e2, n2))
       fail("PROJ cannot place its pixels in the scene's frame");
@@ -334,7 +334,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   bool missing[4] = {false, false, false, false};
   int side_of_left = 0, side_of_right = 1, side_of_top = 3, side_of_bottom = 2;
   {
-    double e0, n0, e1, n1, e2, n2;
+    double e0 = 0.0, n0 = 0.0, e1 = 0.0, n1 = 0.0, e2 = 0.0, n2 = 0.0;
     if (pixel_to_enu(width / 2.0, height / 2.0, e0, n0) &&
         pixel_to_enu(width / 2.0 + 1, height / 2.0, e1, n1) &&
         pixel_to_enu(width / 2.0, height / 2.0 + 1, e2, n2)) {

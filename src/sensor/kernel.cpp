@@ -101,8 +101,10 @@ void direct_line(const float* const* rows, const FullSum& f, int width, float* c
 }
 
 // GCC 12 warns inside its own AVX-512 intrinsics (their undefined pass-through operand).
+#if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 /// Stage 1 for distinct columns c0 … c0 + N − 1, 16 elements at a time (the last
 /// elements of a line under a mask: the same operations on fewer lanes). With the
@@ -176,7 +178,9 @@ __attribute__((target("avx512f"))) void direct_line_avx512(const float* const* r
   }
   sum_columns_portable(cols, stride, f, x, width, out);
 }
+#if !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 /// Stage 1 with AVX2 and FMA, 8 elements at a time (the last under a mask).
 template <int N>

@@ -105,8 +105,10 @@ float gaussian_value(std::uint32_t bits, const OctaveCubics& t) {
 }
 
 // GCC 12 warns inside its own AVX-512 intrinsics (their undefined pass-through operand).
+#if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 __attribute__((target("avx512f"))) inline __m512i lowbias32_avx512(__m512i x) {
   x = _mm512_xor_si512(x, _mm512_srli_epi32(x, 16));
@@ -166,7 +168,9 @@ __attribute__((target("avx512f"))) int noise_line_avx512(std::uint32_t k0, std::
   }
   return x;  // the elements done; the caller finishes the rest
 }
+#if !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 __attribute__((target("avx2"))) inline __m256i lowbias32_avx2(__m256i x) {
   x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));

@@ -149,8 +149,14 @@ __attribute__((target_clones("avx2", "default"))) void display_line(
   display_modes(signal, gains, z, count, sigma, signal_dependent, g, b, scale, top, black_hot, out);
 }
 
-/// The same for AVX-512, in 512-bit vectors (GCC otherwise keeps to 256 bits).
-__attribute__((target("avx512f,avx512bw,prefer-vector-width=512"))) void display_line_avx512(
+/// The same for AVX-512, in 512-bit vectors (GCC otherwise keeps to 256 bits; clang, which
+/// builds the fuzz targets, has no such target option).
+#if defined(__clang__)
+#define AEOSS_DISPLAY_AVX512 "avx512f,avx512bw"
+#else
+#define AEOSS_DISPLAY_AVX512 "avx512f,avx512bw,prefer-vector-width=512"
+#endif
+__attribute__((target(AEOSS_DISPLAY_AVX512))) void display_line_avx512(
     const float* signal, const float* gains, const float* z, int count, float sigma,
     bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
     std::uint16_t* out) {
