@@ -11,6 +11,7 @@ endif()
 
 option(AEOSS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AEOSS_BENCH "Build the Google Benchmark binaries under bench/" ON)
+option(AEOSS_FUZZ "Build the libFuzzer targets of tests/fuzz/ (clang; ASan + UBSan)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib ${CMAKE_SOURCE_DIR}/cmake)
 
@@ -55,11 +56,22 @@ if(AEOSS_SANITIZE)
   target_link_options(aeoss_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(AEOSS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AEOSS_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  target_compile_options(aeoss_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(aeoss_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+elseif(AEOSS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(AEOSS_BENCH)
   add_subdirectory(bench)

@@ -21,6 +21,8 @@ packages=(
   libgdal-dev gdal-bin proj-data                # DEMs and footprints (src/scene/); tools the tests and
                                                 # terrain/valley-town/generate.py run; the EGM96 grid
   libassimp-dev                                 # mesh models from glTF / OBJ files
+  clang-14 libfuzzer-14-dev                     # the libFuzzer targets (tests/fuzz/, scripts/fuzz.sh)
+  munge slurmctld slurmd slurm-client           # the one-node Slurm of tests/app/slurm_cluster_test.sh
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, second command: installs what is missing, builds, and runs every test
-# with ctest — in the Release build, then in the sanitizer build (ASan + UBSan).
+# with ctest — in the Release build, then in the sanitizer build (ASan + UBSan) — and
+# runs each libFuzzer target briefly (scripts/fuzz.sh, clang-14, ASan + UBSan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -11,3 +12,6 @@ bash scripts/build.sh release
 bash scripts/build.sh sanitize
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j "$(nproc)")
+# The libFuzzer targets, 10 s each (8 targets; with the clang-14 build of the libraries
+# they need: see docs/fuzzing.md for the time this step takes). A finding fails the run.
+bash scripts/fuzz.sh 10

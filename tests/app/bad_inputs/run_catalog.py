@@ -62,30 +62,36 @@ def listing(folder):
                   for r, _, files in os.walk(folder) for f in files)
 
 
+def apply_edits(case, name, edits):
+    """Applies a case's EDITS to the copy of base/ in `case`."""
+    if edits == "-":
+        return
+    for edit in edits.split(" ;; "):
+        file, _, rest = edit.partition(": ")
+        old, _, new = rest.partition(" =>")
+        new = new[1:] if new.startswith(" ") else new
+        path = os.path.join(case, file.strip())
+        new = unescape(new)
+        if old == "@write":
+            text = new
+        else:
+            with open(path, "rb") as f:
+                text = f.read().decode("utf-8", "surrogateescape")
+            if old == "@end":
+                text += new
+            else:
+                old = unescape(old)
+                if old not in text:
+                    raise SystemExit(f"catalog error in {name}: {old!r} is not in {file}")
+                text = text.replace(old, new, 1)
+        with open(path, "wb") as f:
+            f.write(text.encode("utf-8", "surrogateescape"))
+
+
 def run_case(aeoss, scratch, name, edits, args):
     case = os.path.join(scratch, "case")
     shutil.copytree(os.path.join(here, "base"), case)
-    if edits != "-":
-        for edit in edits.split(" ;; "):
-            file, _, rest = edit.partition(": ")
-            old, _, new = rest.partition(" =>")
-            new = new[1:] if new.startswith(" ") else new
-            path = os.path.join(case, file.strip())
-            new = unescape(new)
-            if old == "@write":
-                text = new
-            else:
-                with open(path, "rb") as f:
-                    text = f.read().decode("utf-8", "surrogateescape")
-                if old == "@end":
-                    text += new
-                else:
-                    old = unescape(old)
-                    if old not in text:
-                        raise SystemExit(f"catalog error in {name}: {old!r} is not in {file}")
-                    text = text.replace(old, new, 1)
-            with open(path, "wb") as f:
-                f.write(text.encode("utf-8", "surrogateescape"))
+    apply_edits(case, name, edits)
     before = listing(case)
     argv = [aeoss] + shlex.split(args)
     out = os.path.join(scratch, "out")
@@ -152,4 +158,5 @@ def main():
     sys.exit(1 if failures else 0)
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,9 @@
+// libFuzzer target: the CSV flight-data reader (`read_csv_track`).
+#include "flight/track.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace aeoss;
+  const auto file = fuzz::write_file("log.csv", fuzz::as_text(data, size));
+  return fuzz::expect_input_error_or_success([&] { (void)read_csv_track(file); });
+}

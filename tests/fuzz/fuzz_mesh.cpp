@@ -1,0 +1,34 @@
+// libFuzzer target: the Assimp mesh page (scene/models/mesh.cpp), through a fixed scene
+// with one `mesh` object whose `file` names the input: model.gltf when it starts with
+// '{', model.glb when it starts with "glTF", else model.obj (beside the companion
+// tank.mtl).
+#include "fuzz_support.hpp"
+#include "scene/scene.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace aeoss;
+  const std::string_view bytes = fuzz::as_text(data, size);
+  fuzz::copy_companions();
+  const char* name = bytes.starts_with("{")      ? "model.gltf"
+                     : bytes.starts_with("glTF") ? "model.glb"
+                                                 : "model.obj";
+  fuzz::write_file(name, bytes);
+  const auto file = fuzz::write_file("scene.toml",
+                                     std::string(R"([scene]
+name = "mesh"
+origin = { lat = 46.5, lon = 7.5, height = 550.0 }
+[terrain]
+size = { east = 2000.0, north = 2000.0 }
+tones = { day_bright = 120, day_dark = 90, night_bright = 70, night_dark = 60 }
+[[object]]
+model = "mesh"
+name = "m"
+file = ")") + name + R"("
+at = { east = 10.0, north = -20.0 }
+heading = 10.0
+)");
+  fuzz::expect_input_error_or_success([&] { (void)compile_scene_report(file); });
+  std::error_code ec;
+  std::filesystem::remove(fuzz::scratch() / name, ec);
+  return 0;
+}
