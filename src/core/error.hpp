@@ -4,8 +4,9 @@
 /// Every error a user can cause by what they wrote is an `InputError`: it carries the
 /// source location (file, line, column; line and column 0 when unknown), the key or
 /// grid line it concerns, and what is wrong, and formats as
-/// `file:line:column: key: what is wrong`. Write failures are `OutputError`; a bad
-/// command line found after parsing is a `UsageError`.
+/// `file:line:column: key: what is wrong`, on one line (control characters, which can only
+/// come from the input, written as `\n`, `\r`, `\t` or `\xNN`). Write failures are
+/// `OutputError`; a bad command line found after parsing is a `UsageError`.
 /// The command line maps each class to its own exit code (see `ExitCode`).
 #include <stdexcept>
 #include <string>
