@@ -339,8 +339,10 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         place.heading = 90.0;  // local x east, y north
         place.terrain = &env.terrain;
         for (const std::vector<dvec2>& strip : strips)
-          if (!add_road_strip(out, place, strip, width, road_lift, 10.0, road_tones))
-            out.fail("feature " + id + ": a bend sharper than 120 degrees");
+          if (const std::string why =
+                  add_road_strip(out, place, strip, width, road_lift, 10.0, road_tones);
+              !why.empty())
+            out.fail("feature " + id + ": " + why);
         out.finish();
         used_names.insert(object_name);
         ++report.roads;

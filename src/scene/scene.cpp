@@ -193,8 +193,8 @@ void add_object(Environment& env, CompileReport& report, const GeographicLib::Lo
     if (std::hypot(place.at.x, place.at.y) > 200000.0)
       at.fail("lat", "is more than 200 km from the scene's origin");
   } else {
-    place.at.x = at.number("east");
-    place.at.y = at.number("north");
+    place.at.x = at.number("east", object_reach);
+    place.at.y = at.number("north", object_reach);
   }
   at.finish();
   place.heading = object.number_or("heading", 0.0, {-360.0, 360.0});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace aeoss {
 
@@ -146,8 +147,8 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
   out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
 }
 
-bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& p,
-                    double width, double lift, double step, const FourTones& surface) {
+std::string add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& p,
+                           double width, double lift, double step, const FourTones& surface) {
   // Left offsets at every point: mitred at bends, at most twice the half width.
   std::vector<dvec2> left(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -158,10 +159,22 @@ bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector
     const dvec2 nin(-in.y, in.x), non(-on.y, on.x);
     dvec2 m = glm::normalize(nin + non);
     const double c = glm::dot(m, non);
-    if (!(c >= 0.5)) return false;
+    if (!(c >= 0.5)) return "a bend is sharper than 120 degrees";
     left[i] = m * (width / 2 / c);
   }
   const bool grid = place.terrain && !place.terrain->empty();
+  // Counted in floating point before anything is added: a far point would otherwise ask
+  // for billions of pieces (and overflow the integer count).
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i)
+    total += grid ? std::max(1.0, std::ceil(glm::length(p[i + 1] - p[i]) / step)) : 1.0;
+  if (!(total <= max_road_pieces)) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  "the road needs %.0f pieces of at most %g m on the terrain grid: at most %.0f",
+                  total, step, max_road_pieces);
+    return why;
+  }
   auto corner = [&](const dvec2& q) {
     dvec3 e = place.to_enu({q.x, q.y, 0.0});
     e.z = place.ground(e) + lift;
@@ -173,7 +186,7 @@ bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector
   int in_part = 0;
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const double length = glm::length(p[i + 1] - p[i]);
-    const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;
+    const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;  // <= 1e5
     for (int k = 0; k < pieces; ++k) {
       if (grid && in_part++ == pieces_per_part) out.begin_part(), in_part = 1;
       const double t0 = static_cast<double>(k) / pieces, t1 = static_cast<double>(k + 1) / pieces;
@@ -192,7 +205,7 @@ bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector
       }
     }
   }
-  return true;
+  return {};
 }
 
 namespace {

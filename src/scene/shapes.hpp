@@ -1,6 +1,7 @@
 #pragma once
 /// Convex building blocks shared by the model book's pages, all in an object's local
 /// frame (x along the heading, y left, z up; metres) and wound outward.
+#include <string>
 #include <vector>
 
 #include "scene/model_book.hpp"
@@ -41,9 +42,10 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
 
 /// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
 /// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred
-/// at bends (the page `road`). Returns false, adding nothing, when a bend is sharper than
-/// 120 degrees.
-bool add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& points,
+/// at bends (the page `road`). Returns why it cannot, adding nothing: a bend sharper than
+/// 120 degrees, or more than `max_road_pieces` pieces; empty when it added the road.
+constexpr double max_road_pieces = 100000.0;
+std::string add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& points,
                     double width, double lift, double step, const FourTones& surface);
 
 /// One point of a surface of revolution's profile: `radius` from the axis at `along`

@@ -1,1 +1,1 @@
-aeoss_test(core_test SOURCES toml_reader_test.cpp random_test.cpp LIBS aeoss_core)
+aeoss_test(core_test SOURCES toml_reader_test.cpp random_test.cpp environment_test.cpp LIBS aeoss_core)

@@ -1,7 +1,8 @@
 /// Model book page `road`: a road surface along a polyline, following the terrain.
 ///
-///     points = [0.0, 0.0,  120.0, 0.0,  200.0, 60.0]   # x, y pairs, local metres (>= 2 points);
-///                          # with heading = 90 they are metres east and north of `at`
+///     points = [0.0, 0.0,  120.0, 0.0,  200.0, 60.0]   # x, y pairs, local metres (>= 2 points,
+///                          # each within ±200 km); with heading = 90 they are metres east
+///                          # and north of `at`
 ///     width  = 8.0         # metres (default 8)
 ///     lift   = 0.1         # metres above the terrain surface, 0.02..1 (default 0.1)
 ///     step   = 10.0        # longest piece along the road on a terrain grid, metres (default 10)
@@ -12,7 +13,8 @@
 /// heights), so ray casting never meets it coplanar with the ground; keep the terrain's
 /// merge tolerance below the lift. Bends are mitred. On a terrain grid each piece
 /// whose corners are not coplanar becomes two triangles, and every eight pieces make a
-/// part of their own (`name#2`, ...), so that each part lies on few terrain tiles.
+/// part of their own (`name#2`, ...), so that each part lies on few terrain tiles; at most
+/// `max_road_pieces` (100 000) pieces.
 #include <cmath>
 
 #include "scene/shapes.hpp"
@@ -22,7 +24,7 @@ namespace aeoss {
 ModelPage road_page() {
   return {"road", "road surface along a polyline, following the terrain (decal layer)",
           Layer::decal, [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
-            const std::vector<double> xy = object.number_array("points");
+            const std::vector<double> xy = object.number_array("points", object_reach);
             if (xy.size() < 4 || xy.size() % 2 != 0)
               object.fail("points", "needs x, y pairs of at least two points");
             const double width = object.number_or("width", 8.0, positive);
@@ -35,8 +37,9 @@ ModelPage road_page() {
             for (std::size_t i = 0; i + 1 < p.size(); ++i)
               if (glm::length(p[i + 1] - p[i]) < 1e-6)
                 object.fail("points", "two consecutive points coincide");
-            if (!add_road_strip(out, place, p, width, lift, step, surface))
-              object.fail("points", "a bend is sharper than 120 degrees");
+            if (const std::string why = add_road_strip(out, place, p, width, lift, step, surface);
+                !why.empty())
+              object.fail("points", why);
           }};
 }
 
