@@ -16,6 +16,13 @@ add_test(NAME cli.crosscheck
 add_test(NAME cli.slurm_chunks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
 
+# A real one-node Slurm (munged, slurmctld, slurmd on localhost): the submitted array and
+# assembly match a single run. Exit 77 (ctest: Skipped, with the reason) only where the
+# machine will not run the daemons; a missing package is a failure.
+add_test(NAME cli.slurm_cluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # A killed render, resumed, gives the uninterrupted run's bytes.
 add_test(NAME cli.resume_after_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_kill_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})
