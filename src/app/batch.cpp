@@ -4,7 +4,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <set>
+#include <string_view>
 
 #include "output/atomic_file.hpp"
 
@@ -121,21 +126,161 @@ std::vector<int> frames_present(const std::filesystem::path& dir, int frame_coun
 
 namespace {
 
-/// `value` as `json::dump(2)` prints it nested at `indent` spaces: every line after the
-/// first indented by that much more.
-void write_nested(CheckedFile& out, const nlohmann::json& value, int indent) {
-  const std::string text = value.dump(2);
-  const std::string pad(static_cast<std::size_t>(indent), ' ');
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = text.find('\n', start);
-    out.write(std::string_view(text).substr(start, end - start));
-    if (end == std::string::npos) break;
-    out.write("\n");
-    out.write(pad);
-    start = end + 1;
+/// `text` as a JSON string, escaped exactly as nlohmann escapes it (see append_json).
+void append_string(std::string& out, const std::string& text) {
+  if (std::any_of(text.begin(), text.end(), [](char c) { return (c & 0x80) != 0; })) {
+    out += nlohmann::json(text).dump();
+    return;
+  }
+  out += '"';
+  std::size_t run = 0;  // start of the characters not yet appended (appended in bulk)
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (static_cast<unsigned char>(c) > 0x1F && c != '"' && c != '\\') continue;
+    out.append(text, run, i - run);
+    run = i + 1;
+    switch (c) {
+      case '\b': out += "\\b"; break;
+      case '\t': out += "\\t"; break;
+      case '\n': out += "\\n"; break;
+      case '\f': out += "\\f"; break;
+      case '\r': out += "\\r"; break;
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      default: {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
+        out += escaped;
+      }
+    }
+  }
+  out.append(text, run, text.size() - run);
+  out += '"';
+}
+
+/// Appends `value` to `out` exactly as `json::dump(2)` prints it nested at `indent`
+/// spaces (every line after the first indented by that much more), without building the
+/// text of the whole value: objects and arrays as nlohmann's pretty printer lays them out
+/// (keys in its sorted order), numbers through nlohmann's own conversions (Grisu2 for
+/// floating point, null for NaN and infinity), ASCII strings escaped as it escapes them.
+/// A string with a byte over 0x7F, and any binary value, goes through nlohmann itself
+/// (its UTF-8 decoding, and its error on invalid UTF-8, stay exactly its own).
+void append_json(std::string& out, const nlohmann::json& value, int indent) {
+  using nlohmann::json;
+  switch (value.type()) {
+    case json::value_t::object: {
+      const auto& object = value.get_ref<const json::object_t&>();
+      if (object.empty()) {
+        out += "{}";
+        return;
+      }
+      out += "{\n";
+      bool first = true;
+      for (const auto& [key, member] : object) {
+        if (!first) out += ",\n";
+        first = false;
+        out.append(static_cast<std::size_t>(indent + 2), ' ');
+        append_string(out, key);
+        out += ": ";
+        append_json(out, member, indent + 2);
+      }
+      out += '\n';
+      out.append(static_cast<std::size_t>(indent), ' ');
+      out += '}';
+      return;
+    }
+    case json::value_t::array: {
+      const auto& array = value.get_ref<const json::array_t&>();
+      if (array.empty()) {
+        out += "[]";
+        return;
+      }
+      out += "[\n";
+      for (std::size_t i = 0; i < array.size(); ++i) {
+        if (i > 0) out += ",\n";
+        out.append(static_cast<std::size_t>(indent + 2), ' ');
+        append_json(out, array[i], indent + 2);
+      }
+      out += '\n';
+      out.append(static_cast<std::size_t>(indent), ' ');
+      out += ']';
+      return;
+    }
+    case json::value_t::string:
+      append_string(out, value.get_ref<const json::string_t&>());
+      return;
+    case json::value_t::boolean:
+      out += value.get<bool>() ? "true" : "false";
+      return;
+    case json::value_t::null:
+      out += "null";
+      return;
+    case json::value_t::number_integer: {
+      char digits[24];
+      const auto end = std::to_chars(digits, digits + sizeof digits, value.get<std::int64_t>()).ptr;
+      out.append(digits, static_cast<std::size_t>(end - digits));
+      return;
+    }
+    case json::value_t::number_unsigned: {
+      char digits[24];
+      const auto end = std::to_chars(digits, digits + sizeof digits, value.get<std::uint64_t>()).ptr;
+      out.append(digits, static_cast<std::size_t>(end - digits));
+      return;
+    }
+    case json::value_t::number_float: {
+      const double x = value.get<double>();
+      if (!std::isfinite(x)) {
+        out += "null";
+        return;
+      }
+      char digits[64];
+      const char* end = nlohmann::detail::to_chars(digits, digits + sizeof digits, x);
+      out.append(digits, static_cast<std::size_t>(end - digits));
+      return;
+    }
+    case json::value_t::binary:
+    case json::value_t::discarded:
+    default: {
+      // Not in a manifest; nlohmann's own output, re-indented.
+      const std::string text = value.dump(2);
+      const std::string pad(static_cast<std::size_t>(indent), ' ');
+      for (const char c : text) {
+        out += c;
+        if (c == '\n') out += pad;
+      }
+      return;
+    }
   }
 }
+
+/// Streams `value` (nested at `indent`) into `file` through a buffer of about 1 MiB.
+class JsonStream {
+ public:
+  explicit JsonStream(CheckedFile& file) : file_(file) { buffer_.reserve(2u << 20); }
+  void text(std::string_view t) {
+    buffer_ += t;
+    spill();
+  }
+  void key(const std::string& k) {
+    append_string(buffer_, k);
+    spill();
+  }
+  void value(const nlohmann::json& v, int indent) {
+    append_json(buffer_, v, indent);
+    spill();
+  }
+  void flush() {
+    file_.write(buffer_);
+    buffer_.clear();
+  }
+
+ private:
+  void spill() {
+    if (buffer_.size() >= (1u << 20)) flush();
+  }
+  CheckedFile& file_;
+  std::string buffer_;
+};
 
 }  // namespace
 
@@ -152,16 +297,17 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
   header.erase("frames_present");
   // The same bytes as `header.dump(2)` with the records and their count in it (keys in
   // nlohmann's sorted order: "frames" comes just before "frames_present").
-  write_atomically(dir / "manifest.json", [&](CheckedFile& out) {
-    out.write("{");
+  write_atomically(dir / "manifest.json", [&](CheckedFile& file) {
+    JsonStream out(file);
+    out.text("{");
     bool first_key = true;
     for (auto item = header.begin(); item != header.end(); ++item) {
-      out.write(first_key ? "\n  \"" : ",\n  \"");
+      out.text(first_key ? "\n  " : ",\n  ");
       first_key = false;
-      out.write(item.key());
-      out.write("\": ");
+      out.key(item.key());
+      out.text(": ");
       if (item.key() != "frames") {
-        write_nested(out, item.value(), 2);
+        out.value(item.value(), 2);
         continue;
       }
       std::size_t count = 0;
@@ -176,14 +322,15 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
           if (embedded.is_discarded() || !embedded.is_object()) continue;
           record = &embedded;
         }
-        out.write(count == 0 ? "[\n    " : ",\n    ");
-        write_nested(out, *record, 4);
+        out.text(count == 0 ? "[\n    " : ",\n    ");
+        out.value(*record, 4);
         ++count;
       }
-      out.write(count == 0 ? "[]" : "\n  ]");
-      out.write(fmt::format(",\n  \"frames_present\": {}", count));
+      out.text(count == 0 ? "[]" : "\n  ]");
+      out.text(fmt::format(",\n  \"frames_present\": {}", count));
     }
-    out.write("\n}\n");
+    out.text("\n}\n");
+    out.flush();
   });
 }
 
