@@ -5,6 +5,12 @@
 #include "fuzz_support.hpp"
 #include "scene/scene.hpp"
 
+// Assimp 5.2 (Debian 12) leaks the meshes its OBJ importer had built when it rejects a
+// file part-way ("OBJ: vertex index out of range": regressions/mesh/assimp-obj-leak);
+// the error still reaches the user as one located line and `aeoss` exits. Third-party
+// code; suppressed here so that the target can keep fuzzing for our own findings.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libassimp.so\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
