@@ -12,6 +12,7 @@
 #include "app/batch.hpp"
 #include "app/pipeline.hpp"
 #include "app/render.hpp"
+#include "core/memory.hpp"
 #include "core/toml_reader.hpp"
 #include "flight/flight_path.hpp"
 #include "flight/solar_position.hpp"
@@ -19,6 +20,7 @@
 #include "output/output.hpp"
 #include "output/png.hpp"
 #include "scene/scene.hpp"
+#include "sensor/sensor.hpp"
 
 using namespace aeoss;
 
@@ -78,8 +80,7 @@ void BM_kml_read(benchmark::State& state) {
 }
 BENCHMARK(BM_kml_read)->Arg(86400)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-void BM_compile_objects(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
+std::string many_objects(int n) {
   std::string text =
       "[scene]\nname = \"many\"\norigin = { lat = 30.47, lon = -86.53, height = 20.0 }\n"
       "[terrain]\nsize = { east = 30000.0, north = 30000.0 }\n"
@@ -92,29 +93,54 @@ void BM_compile_objects(benchmark::State& state) {
         "tones.roof = {{ day_bright = 200, day_dark = 120, night_bright = 60, night_dark = 50 }}\n"
         "tones.walls = {{ day_bright = 170, day_dark = 110, night_bright = 120, night_dark = 110 }}\n",
         i, (i % side) * 25.0 - side * 12.5, (i / side) * 25.0 - side * 12.5);
+  return text;
+}
+
+/// Parsing, compiling and freeing a scene of n box buildings (as `aeoss compile` does,
+/// with its allocator settings).
+void BM_compile_objects(benchmark::State& state) {
+  keep_freed_frame_buffers();
+  const std::string text = many_objects(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(compile_scene(read_toml_text(text, "many.toml")));
 }
 BENCHMARK(BM_compile_objects)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+/// The parts of it: parsing alone (toml++ builds and frees the document).
+void BM_parse_objects(benchmark::State& state) {
+  keep_freed_frame_buffers();
+  const std::string text = many_objects(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(read_toml_text(text, "many.toml"));
+}
+BENCHMARK(BM_parse_objects)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 /// PNG encoding of the fly-in's first FLIR frame (640×480) per zlib level, filters on
-/// and off; counter `bytes` is the file size.
+/// and off, and zlib strategy (-1: libspng's default); visual:1 the same frame through
+/// the noiseless `visual` preset. Counter `bytes` is the file size.
+DisplayImage fly_in_frame(const char* preset) {
+  const FlightPath path = read_flight_path(source / "flightpaths/missile-complex-fly-in.toml");
+  const Environment env = compile_scene(path.scene);
+  FrameSpec spec = frame_spec(path, env, 1);
+  if (!sensor_preset(preset, spec.sensor)) throw std::runtime_error("no such preset");
+  return render_frame(env, spec).display;
+}
+
 void BM_png_level(benchmark::State& state) {
-  static const DisplayImage display = [] {
-    const FlightPath path = read_flight_path(source / "flightpaths/missile-complex-fly-in.toml");
-    const Environment env = compile_scene(path.scene);
-    return render_frame(env, frame_spec(path, env, 1)).display;
-  }();
+  static const DisplayImage flir = fly_in_frame("flir");
+  static const DisplayImage visual = fly_in_frame("visual");
+  const DisplayImage& display = state.range(3) == 0 ? flir : visual;
   std::vector<std::uint8_t> u8(display.levels.size());
   for (std::size_t i = 0; i < u8.size(); ++i) u8[i] = display.display8(i);
-  const PngSettings settings{static_cast<int>(state.range(0)), state.range(1) != 0};
+  const PngSettings settings{static_cast<int>(state.range(0)), state.range(1) != 0,
+                             static_cast<int>(state.range(2))};
   std::size_t bytes = 0;
   for (auto _ : state)
     bytes = encode_png(u8.data(), display.levels.width, display.levels.height, "{}", settings).size();
   state.counters["bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_png_level)
-    ->ArgsProduct({{0, 1, 2, 3, 6, 9}, {0, 1}})
-    ->ArgNames({"level", "filters"})
+    ->ArgsProduct({{0, 1, 2, 3, 6, 9}, {0, 1}, {-1}, {0, 1}})
+    ->ArgsProduct({{1, 6}, {0, 1}, {2, 3}, {0, 1}})  // zlib strategies: 2 Huffman only, 3 RLE
+    ->ArgNames({"level", "filters", "strategy", "visual"})
     ->Unit(benchmark::kMillisecond);
 
 /// `aeoss render` of the fly-in's first 120 frames (640×480, FLIR) on 2 threads, reading,

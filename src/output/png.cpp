@@ -30,6 +30,8 @@ std::vector<unsigned char> encode(const void* samples, std::size_t bytes, int wi
   check(spng_set_option(ctx.get(), SPNG_FILTER_CHOICE,
                         settings.all_filters ? SPNG_FILTER_CHOICE_ALL : SPNG_FILTER_CHOICE_NONE),
         "filter");
+  if (settings.strategy >= 0)
+    check(spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_STRATEGY, settings.strategy), "strategy");
   spng_ihdr ihdr{};
   ihdr.width = static_cast<std::uint32_t>(width);
   ihdr.height = static_cast<std::uint32_t>(height);

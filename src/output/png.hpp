@@ -4,10 +4,10 @@
 /// The bytes are a function of the pixels, the description and the settings alone.
 ///
 /// The default settings were chosen by measurement (`build/bench/batch_bench
-/// --benchmark_filter=png_level`, docs/output.md) on the fly-in's first FLIR frame,
-/// 640×480, noisy: zlib level 1 without row filters encodes in 9.2 ms of CPU for
-/// 268 986 bytes; the five filters add 5 ms for 0.6 % less, level 6 or 9 nothing
-/// more; level 0 (stored) takes 0.26 ms but 15 % more bytes.
+/// --benchmark_filter=png_level`, docs/output.md) on the fly-in's first frame, 640×480,
+/// through the noisy FLIR preset and the noiseless visual one: zlib level 1, no row
+/// filters, run-length strategy (Z_RLE) — the cheapest of those measured that keeps both
+/// small (FLIR 3.0 ms of CPU for 266 701 bytes, visual 0.4 ms for 7 874 bytes).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +17,7 @@ namespace aeoss {
 struct PngSettings {
   int level = 1;           ///< zlib level, 0 (store) to 9
   bool all_filters = false; ///< per-row choice among the five filters; false: none
+  int strategy = 3;        ///< zlib strategy (1 filtered, 2 Huffman only, 3 RLE); -1: libspng's
 };
 
 /// `pixels`: width × height samples, rows top to bottom; 16-bit samples in host order.
