@@ -19,9 +19,10 @@
 
 namespace aeoss {
 
-/// How far from the scene's origin an object's `at` may lie (east and north, metres; as
-/// for `at = { lat, lon }`), and a page's local points from `at`: 200 km.
-inline constexpr Range object_reach{-200000.0, 200000.0};
+/// How far from the scene's origin an object's `at` may lie (east and north, metres), and
+/// a page's local points from `at`: 10 000 km, as far as the largest terrain reaches
+/// (`terrain.size` at most 2e7 m a side; tests/cases/far-from-origin stands at 3000 km).
+inline constexpr Range object_reach{-1.0e7, 1.0e7};
 
 /// Placement of an object: its local x runs along the heading (length), y to the left
 /// (width), z up; the local origin sits at `at` (on the terrain plus the object's

@@ -43,7 +43,7 @@
 ///     [[object]]
 ///     model   = "box_building"        # a page of the model book (see model_book.hpp)
 ///     name    = "assembly-hall"
-///     at      = { east = 120.0, north = -40.0 }   # metres from the origin (within ±200 km), or
+///     at      = { east = 120.0, north = -40.0 }   # metres from the origin (within ±1e7), or
 ///     at      = { lat = 30.4702, lon = -86.5297 } # WGS84 degrees
 ///     height  = 0.0                   # metres above the terrain under `at` (default 0)
 ///     heading = 30.0                  # degrees clockwise from north of the length axis

@@ -1,7 +1,7 @@
 /// Model book page `road`: a road surface along a polyline, following the terrain.
 ///
 ///     points = [0.0, 0.0,  120.0, 0.0,  200.0, 60.0]   # x, y pairs, local metres (>= 2 points,
-///                          # each within ±200 km); with heading = 90 they are metres east
+///                          # each within ±1e7); with heading = 90 they are metres east
 ///                          # and north of `at`
 ///     width  = 8.0         # metres (default 8)
 ///     lift   = 0.1         # metres above the terrain surface, 0.02..1 (default 0.1)
