@@ -124,7 +124,36 @@ struct Builder {
     return found;
   }
 
-  int build(std::vector<std::uint32_t> set) {
+  /// One child of a node still to be built: the clusters on its side of the node's plane.
+  struct Pending {
+    std::vector<std::uint32_t> set;
+    int parent = -1;
+    bool front = false;
+  };
+
+  /// The tree over `root`, built depth first with a stack of its own rather than by
+  /// recursion, so that a deep tree (a split can take one cluster off at a time) never
+  /// depends on the thread's stack. Nodes are numbered as the recursion numbered them
+  /// (a node, its front subtree, then its back subtree). Returns the root's index.
+  int build(std::vector<std::uint32_t> root) {
+    const int first = static_cast<int>(nodes.size());
+    std::vector<Pending> stack;
+    stack.push_back({std::move(root), -1, false});
+    while (!stack.empty()) {
+      Pending p = std::move(stack.back());
+      stack.pop_back();
+      const int id = build_node(std::move(p.set), stack);
+      if (p.parent >= 0) {
+        PriorityNode& parent = nodes[static_cast<std::size_t>(p.parent)];
+        (p.front ? parent.front : parent.back) = id;
+      }
+    }
+    return first;
+  }
+
+  /// One node over `set`; when a plane splits it, its two sides go onto `stack` (front
+  /// on top, so it is built first).
+  int build_node(std::vector<std::uint32_t> set, std::vector<Pending>& stack) {
     const int id = static_cast<int>(nodes.size());
     nodes.emplace_back();
     {
@@ -133,7 +162,8 @@ struct Builder {
       node.bounds_max = -node.bounds_min;
       node.units = static_cast<int>(set.size());
       for (std::uint32_t c : set) {
-        for (std::uint32_t o : env.clusters[c].objects) node.faces += static_cast<int>(env.objects[o].face_count);
+        for (std::uint32_t o : env.clusters[c].objects)
+          node.faces += static_cast<int>(env.objects[o].face_count);
         node.bounds_min = glm::min(node.bounds_min, env.clusters[c].bounds_min);
         node.bounds_max = glm::max(node.bounds_max, env.clusters[c].bounds_max);
       }
@@ -146,13 +176,15 @@ struct Builder {
       if (split) {
         std::vector<std::uint32_t> front, back;
         for (std::uint32_t c : set) (classify(c, n, d).front ? front : back).push_back(c);
-        nodes[static_cast<std::size_t>(id)].normal = n;
-        nodes[static_cast<std::size_t>(id)].offset = d;
-        const int f = build(std::move(front));
-        const int b = build(std::move(back));
-        nodes[static_cast<std::size_t>(id)].front = f;
-        nodes[static_cast<std::size_t>(id)].back = b;
-        return id;
+        // A plane that leaves every cluster on one side splits nothing: building that side
+        // again would never end (seen with clang's build of a fuzzed mesh). A leaf then.
+        if (!front.empty() && !back.empty()) {
+          nodes[static_cast<std::size_t>(id)].normal = n;
+          nodes[static_cast<std::size_t>(id)].offset = d;
+          stack.push_back({std::move(back), id, false});
+          stack.push_back({std::move(front), id, true});
+          return id;
+        }
       }
       for (std::size_t i = 0; i < set.size(); ++i)
         for (std::size_t j = i + 1; j < set.size(); ++j) {
