@@ -243,14 +243,26 @@ TomlTable read_toml_text(std::string_view text, const std::filesystem::path& fil
   return TomlTable(std::move(doc), root, "");
 }
 
-TomlTable read_toml_file(const std::filesystem::path& file) {
+std::string read_file_text(const std::filesystem::path& file) {
   std::error_code ec;
   std::ifstream in;
   if (std::filesystem::is_regular_file(file, ec)) in.open(file, std::ios::binary);
   if (!in.is_open()) throw InputError({file.string()}, "", "cannot open file");
   std::ostringstream text;
   text << in.rdbuf();
-  return read_toml_text(text.str(), file);
+  return text.str();
+}
+
+TomlTable read_toml_file(const std::filesystem::path& file) {
+  return read_toml_text(read_file_text(file), file);
+}
+
+Geodetic read_geodetic(const TomlTable& t, double highest) {
+  Geodetic g;
+  g.lat = t.number("lat", {-90.0, 90.0});
+  g.lon = t.number("lon", {-180.0, 180.0});
+  g.height = t.number("height", {-12000.0, highest});
+  return g;
 }
 
 }  // namespace aeoss

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/environment.hpp"
 #include "core/error.hpp"
 
 namespace toml {
@@ -92,8 +93,14 @@ class TomlTable {
   std::set<std::string, std::less<>>* read_;  ///< keys read, shared by every view of this table
 };
 
+/// A whole file's bytes; a missing or unreadable file is an `InputError` ("cannot open file").
+std::string read_file_text(const std::filesystem::path& file);
 /// Parses a whole file; a missing file or malformed TOML is an `InputError`.
 TomlTable read_toml_file(const std::filesystem::path& file);
+
+/// A table's `lat` (−90 to 90°), `lon` (−180 to 180°) and `height` (−12 000 m to
+/// `highest` metres).
+Geodetic read_geodetic(const TomlTable& table, double highest);
 /// Parses text as if it were the named file (for tests and in-memory descriptions).
 TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
 

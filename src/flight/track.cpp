@@ -10,21 +10,12 @@
 #include <optional>
 #include <sstream>
 
+#include "core/toml_reader.hpp"
 #include "flight/solar_position.hpp"
 
 namespace aeoss {
 
 namespace {
-
-std::string read_all(const std::filesystem::path& file) {
-  std::error_code ec;
-  std::ifstream in;
-  if (std::filesystem::is_regular_file(file, ec)) in.open(file, std::ios::binary);
-  if (!in.is_open()) throw InputError({file.string()}, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -80,7 +71,7 @@ void check_increasing(const Track& t) {
 }  // namespace
 
 Track read_csv_track(const std::filesystem::path& file) {
-  const std::string text = read_all(file);
+  const std::string text = read_file_text(file);
   const std::string name = file.string();
   Track track;
   constexpr std::array<const char*, 7> names{"time", "lat", "lon", "height", "heading", "pitch", "roll"};
@@ -211,7 +202,7 @@ std::vector<std::pair<double, int>> numbers_in(const std::string& s) {
 }  // namespace
 
 Track read_kml_track(const std::filesystem::path& file) {
-  const KmlText kml{read_all(file), file.string()};
+  const KmlText kml{read_file_text(file), file.string()};
   const std::size_t begin = kml.text.find("<gx:Track");
   if (begin == std::string::npos) throw InputError({kml.name}, "gx:Track", "no <gx:Track> in the file");
   const std::size_t end = kml.text.find("</gx:Track>", begin);

@@ -16,10 +16,7 @@ namespace aeoss {
 namespace {
 
 Geodetic read_origin(const TomlTable& t) {
-  Geodetic g;
-  g.lat = t.number("lat", {-90.0, 90.0});
-  g.lon = t.number("lon", {-180.0, 180.0});
-  g.height = t.number("height", {-12000.0, 100000.0});
+  const Geodetic g = read_geodetic(t, 100000.0);
   t.finish();
   return g;
 }

@@ -111,6 +111,18 @@ void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base
   }
 }
 
+RoofedSize read_roofed_size(const TomlTable& object) {
+  const TomlTable size = object.table("size");
+  RoofedSize r{};
+  r.length = size.number("length", positive);
+  r.width = size.number("width", positive);
+  r.eave = size.number("eave", positive);
+  r.ridge = size.number("ridge", positive);
+  if (r.ridge <= r.eave) size.fail("ridge", "must be higher than eave");
+  size.finish();
+  return r;
+}
+
 void add_gable_building(SolidBuilder& out, const Placement& place, double length, double width,
                         double eave, double ridge, const FourTones& roof, const FourTones& walls) {
   const double x = length / 2, y = width / 2;

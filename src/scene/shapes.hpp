@@ -27,6 +27,13 @@ void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origi
 void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
                double base, double top, const FourTones& top_tones, const FourTones& side_tones);
 
+/// A pitched-roof building's `size = { length, width, eave, ridge }` (metres, each
+/// positive, the ridge higher than the eave), read and finished.
+struct RoofedSize {
+  double length, width, eave, ridge;
+};
+RoofedSize read_roofed_size(const TomlTable& object);
+
 /// A rectangular building length x width (local x along the length) under a gable roof
 /// whose ridge runs along the length: walls from z = 0 to `eave`, ridge at `ridge` (>
 /// eave). Seven faces, one convex solid (the page `gable_roof_building`).

@@ -14,17 +14,11 @@ namespace aeoss {
 ModelPage gable_roof_building_page() {
   return {"gable_roof_building", "building with a gable (pitched) roof", Layer::solid,
           [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
-            const TomlTable size = object.table("size");
-            const double length = size.number("length", positive);
-            const double width = size.number("width", positive);
-            const double eave = size.number("eave", positive);
-            const double ridge = size.number("ridge", positive);
-            if (ridge <= eave) size.fail("ridge", "must be higher than eave");
-            size.finish();
+            const RoofedSize s = read_roofed_size(object);
             const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
             const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
             finish_tones(object);
-            add_gable_building(out, place, length, width, eave, ridge, roof, walls);
+            add_gable_building(out, place, s.length, s.width, s.eave, s.ridge, roof, walls);
           }};
 }
 

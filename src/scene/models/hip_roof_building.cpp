@@ -16,20 +16,15 @@ ModelPage hip_roof_building_page() {
   return {
       "hip_roof_building", "building with a hip roof", Layer::solid,
       [](const TomlTable& object, const Placement& place, SolidBuilder& out) {
-        const TomlTable size = object.table("size");
-        const double length = size.number("length", positive);
-        const double width = size.number("width", positive);
-        const double eave = size.number("eave", positive);
-        const double ridge = size.number("ridge", positive);
-        if (ridge <= eave) size.fail("ridge", "must be higher than eave");
-        size.finish();
+        const RoofedSize s = read_roofed_size(object);
         const double ridge_length =
-            object.number_or("ridge_length", std::max(length - width, 0.0), {0.0, length});
-        if (ridge_length >= length) object.fail("ridge_length", "must be shorter than length");
+            object.number_or("ridge_length", std::max(s.length - s.width, 0.0), {0.0, s.length});
+        if (ridge_length >= s.length) object.fail("ridge_length", "must be shorter than length");
         const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
         const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
         finish_tones(object);
-        add_hip_building(out, place, length, width, eave, ridge, ridge_length, roof, walls);
+        add_hip_building(out, place, s.length, s.width, s.eave, s.ridge, ridge_length, roof,
+                         walls);
       }};
 }
 
