@@ -189,79 +189,164 @@ double reference_height(const HeightField& f, double east, double north) {
   return h(i, j) + v * (h(i, j + 1) - h(i, j)) + u * (h(i + 1, j + 1) - h(i, j + 1));
 }
 
-std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones& tt,
-                                       double tolerance, bool pin_edge, TerrainStats& stats) {
-  if (!(tolerance >= 0)) throw std::invalid_argument("terrain tolerance must be >= 0");
-  const int C = f.columns, R = f.rows, cc = C - 1, cr = R - 1;
-  const auto cells = static_cast<std::size_t>(cc) * static_cast<std::size_t>(cr);
-  auto vid = [&](int i, int j) { return static_cast<std::size_t>(j) * C + i; };
-  auto cid = [&](int i, int j) { return static_cast<std::size_t>(j) * cc + i; };
-  auto h = [&](int i, int j) { return f.heights[vid(i, j)]; };
-  auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[cid(i, j)]; };
+namespace {
 
-  std::vector<int> region(cells, -1), owner(f.heights.size(), -1);
+/// Row-major indices into a height field's vertices (columns × rows) and its cells
+/// ((columns − 1) × (rows − 1)); (i, j) is column, row, row 0 southern.
+struct GridIndex {
+  int columns, rows;          ///< vertices
+  int cell_columns, cell_rows;  ///< cells
+  explicit GridIndex(const HeightField& f)
+      : columns(f.columns), rows(f.rows), cell_columns(f.columns - 1), cell_rows(f.rows - 1) {}
+  [[nodiscard]] std::size_t vertex(int i, int j) const {
+    return static_cast<std::size_t>(j) * columns + i;
+  }
+  [[nodiscard]] std::size_t cell(int i, int j) const {
+    return static_cast<std::size_t>(j) * cell_columns + i;
+  }
+  [[nodiscard]] std::size_t cells() const {
+    return static_cast<std::size_t>(cell_columns) * static_cast<std::size_t>(cell_rows);
+  }
+  [[nodiscard]] bool on_edge(int i, int j) const {
+    return i == 0 || j == 0 || i == columns - 1 || j == rows - 1;
+  }
+  /// The tile (row-major over tiles of terrain_tile_cells²) holding cell (i, j).
+  [[nodiscard]] int tile(int i, int j) const {
+    const int tiles_east = (cell_columns + terrain_tile_cells - 1) / terrain_tile_cells;
+    return (j / terrain_tile_cells) * tiles_east + i / terrain_tile_cells;
+  }
+};
+
+using CellList = std::vector<std::pair<int, int>>;
+
+/// The planar regions: per cell its region (−1: none), per vertex the plane it was put
+/// on (−1: none), and the planes.
+struct Regions {
+  std::vector<int> region, owner;
   std::vector<Plane> planes;
-  auto fits = [&](const Plane& p, int i, int j) {
+  int count = 0;
+};
+
+/// Grows planar regions of cells of one class, cell by cell in row order.
+class RegionGrower {
+ public:
+  RegionGrower(const HeightField& f, const TerrainTones& tt, double tolerance, bool pin_edge)
+      : f_(f), tt_(tt), g_(f), tolerance_(tolerance), pin_edge_(pin_edge) {
+    r_.region.assign(g_.cells(), -1);
+    r_.owner.assign(f.heights.size(), -1);
+    stamp_.assign(g_.cells(), -1);
+  }
+
+  Regions grow() {
+    CellList best, tried;
+    for (int j = 0; j < g_.cell_rows; ++j)
+      for (int i = 0; i < g_.cell_columns; ++i) {
+        if (r_.region[g_.cell(i, j)] >= 0) continue;
+        const int shared = corner_plane(i, j);
+        if (shared == -2) continue;
+        int plane = shared;
+        if (shared >= 0) {
+          // Next to a region already placed: continue its plane if the cell fits it.
+          if (!fits(r_.planes[static_cast<std::size_t>(shared)], i, j)) continue;
+          grow_region(r_.planes[static_cast<std::size_t>(shared)], shared, i, j, best);
+        } else {
+          Plane p = fit({{i, j}}, i, j);
+          if (!fits(p, i, j)) continue;
+          plane = static_cast<int>(r_.planes.size());
+          // Grow, refit the plane to everything grown, grow again: a plane from one cell
+          // carries that cell's rounding as a slope error over the whole region.
+          grow_region(p, plane, i, j, best);
+          for (int pass = 0; pass < 3 && best.size() > 1; ++pass) {
+            const Plane refit = fit(best, i, j);
+            if (!fits(refit, i, j)) break;
+            grow_region(refit, plane, i, j, tried);
+            if (tried.size() <= best.size()) break;
+            best.swap(tried);
+            p = refit;
+          }
+          r_.planes.push_back(p);
+        }
+        const int r = r_.count++;
+        for (const auto& [ci, cj] : best) {
+          r_.region[g_.cell(ci, cj)] = r;
+          for (int dj = 0; dj <= 1; ++dj)
+            for (int di = 0; di <= 1; ++di) r_.owner[g_.vertex(ci + di, cj + dj)] = plane;
+        }
+      }
+    return std::move(r_);
+  }
+
+ private:
+  [[nodiscard]] double height(int i, int j) const { return f_.heights[g_.vertex(i, j)]; }
+  [[nodiscard]] int cell_class(int i, int j) const {
+    return tt_.cell_class.empty() ? 0 : tt_.cell_class[g_.cell(i, j)];
+  }
+
+  /// Whether the cell's corners lie on `p` (within the tolerance; pinned edge vertices
+  /// exactly).
+  [[nodiscard]] bool fits(const Plane& p, int i, int j) const {
     for (int dj = 0; dj <= 1; ++dj)
       for (int di = 0; di <= 1; ++di) {
         const int x = i + di, y = j + dj;
-        const bool edge = pin_edge && (x == 0 || y == 0 || x == C - 1 || y == R - 1);
-        if (std::abs(p.at(x, y) - h(x, y)) > (edge ? 1e-9 : tolerance)) return false;
+        const bool edge = pin_edge_ && g_.on_edge(x, y);
+        if (std::abs(p.at(x, y) - height(x, y)) > (edge ? 1e-9 : tolerance_)) return false;
       }
     return true;
-  };
+  }
+
   // owner[v]: the plane a vertex has been put on (-1: none). Regions of different classes
   // may share a plane, and so share vertices; regions on different planes never do.
-  auto free_for = [&](int plane, int i, int j) {
+  [[nodiscard]] bool free_for(int plane, int i, int j) const {
     for (int dj = 0; dj <= 1; ++dj)
       for (int di = 0; di <= 1; ++di) {
-        const int o = owner[vid(i + di, j + dj)];
+        const int o = r_.owner[g_.vertex(i + di, j + dj)];
         if (o >= 0 && o != plane) return false;
       }
     return true;
-  };
+  }
+
   /// The one plane the cell's owned corners are on: -1 none owned, -2 several.
-  auto corner_plane = [&](int i, int j) {
+  [[nodiscard]] int corner_plane(int i, int j) const {
     int plane = -1;
     for (int dj = 0; dj <= 1; ++dj)
       for (int di = 0; di <= 1; ++di) {
-        const int o = owner[vid(i + di, j + dj)];
+        const int o = r_.owner[g_.vertex(i + di, j + dj)];
         if (o < 0) continue;
         if (plane >= 0 && o != plane) return -2;
         plane = o;
       }
     return plane;
-  };
-  // Grows a region from a seed cell on plane p without committing it (stamps mark the
-  // trial's cells).
-  std::vector<int> stamp(cells, -1);
-  int trial = 0;
-  auto grow_region = [&](const Plane& p, int plane, int si, int sj,
-                         std::vector<std::pair<int, int>>& out) {
-    ++trial;
+  }
+
+  /// Grows a region from a seed cell on plane p without committing it (stamps mark the
+  /// trial's cells).
+  void grow_region(const Plane& p, int plane, int si, int sj, CellList& out) {
+    ++trial_;
     out.assign(1, {si, sj});
-    stamp[cid(si, sj)] = trial;
+    stamp_[g_.cell(si, sj)] = trial_;
     for (std::size_t q = 0; q < out.size(); ++q) {
       const auto [ci, cj] = out[q];
       const int ni[] = {ci + 1, ci - 1, ci, ci}, nj[] = {cj, cj, cj + 1, cj - 1};
       for (int k = 0; k < 4; ++k) {
         const int x = ni[k], y = nj[k];
-        if (x < 0 || y < 0 || x >= cc || y >= cr || region[cid(x, y)] >= 0 ||
-            stamp[cid(x, y)] == trial)
+        if (x < 0 || y < 0 || x >= g_.cell_columns || y >= g_.cell_rows ||
+            r_.region[g_.cell(x, y)] >= 0 || stamp_[g_.cell(x, y)] == trial_)
           continue;
-        if (cls(x, y) != cls(si, sj) || !free_for(plane, x, y) || !fits(p, x, y)) continue;
-        stamp[cid(x, y)] = trial;
+        if (cell_class(x, y) != cell_class(si, sj) || !free_for(plane, x, y) || !fits(p, x, y))
+          continue;
+        stamp_[g_.cell(x, y)] = trial_;
         out.emplace_back(x, y);
       }
     }
-  };
-  // Least-squares plane through the corners of a set of cells, about (x0, y0).
-  auto fit = [&](const std::vector<std::pair<int, int>>& set, double x0, double y0) {
+  }
+
+  /// Least-squares plane through the corners of a set of cells, about (x0, y0).
+  [[nodiscard]] Plane fit(const CellList& set, double x0, double y0) const {
     double sxx = 0, sxy = 0, syy = 0, sx = 0, sy = 0, n = 0, sz = 0, sxz = 0, syz = 0;
     for (const auto& [ci, cj] : set)
       for (int dj = 0; dj <= 1; ++dj)
         for (int di = 0; di <= 1; ++di) {
-          const double x = ci + di - x0, y = cj + dj - y0, zz = h(ci + di, cj + dj);
+          const double x = ci + di - x0, y = cj + dj - y0, zz = height(ci + di, cj + dj);
           sxx += x * x, sxy += x * y, syy += y * y, sx += x, sy += y, n += 1, sz += zz,
               sxz += x * zz, syz += y * zz;
         }
@@ -277,84 +362,71 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
       p.c = glm::determinant(mc) / det;
     }
     return p;
-  };
-  std::vector<std::pair<int, int>> best, tried;
-  int regions = 0;
-  for (int j = 0; j < cr; ++j)
-    for (int i = 0; i < cc; ++i) {
-      if (region[cid(i, j)] >= 0) continue;
-      const int shared = corner_plane(i, j);
-      if (shared == -2) continue;
-      int plane = shared;
-      if (shared >= 0) {
-        // Next to a region already placed: continue its plane if the cell fits it.
-        if (!fits(planes[static_cast<std::size_t>(shared)], i, j)) continue;
-        grow_region(planes[static_cast<std::size_t>(shared)], shared, i, j, best);
-      } else {
-        Plane p = fit({{i, j}}, i, j);
-        if (!fits(p, i, j)) continue;
-        plane = static_cast<int>(planes.size());
-        // Grow, refit the plane to everything grown, grow again: a plane from one cell
-        // carries that cell's rounding as a slope error over the whole region.
-        grow_region(p, plane, i, j, best);
-        for (int pass = 0; pass < 3 && best.size() > 1; ++pass) {
-          const Plane refit = fit(best, i, j);
-          if (!fits(refit, i, j)) break;
-          grow_region(refit, plane, i, j, tried);
-          if (tried.size() <= best.size()) break;
-          best.swap(tried);
-          p = refit;
-        }
-        planes.push_back(p);
-      }
-      const int r = regions++;
-      for (const auto& [ci, cj] : best) {
-        region[cid(ci, cj)] = r;
-        for (int dj = 0; dj <= 1; ++dj)
-          for (int di = 0; di <= 1; ++di) owner[vid(ci + di, cj + dj)] = plane;
-      }
-    }
+  }
 
-  // Final heights: on a region's plane for its vertices, the grid's own elsewhere.
+  const HeightField& f_;
+  const TerrainTones& tt_;
+  GridIndex g_;
+  double tolerance_;
+  bool pin_edge_;
+  Regions r_;
+  std::vector<int> stamp_;
+  int trial_ = 0;
+};
+
+/// Final heights: on a region's plane for its vertices, the grid's own elsewhere.
+std::vector<double> flatten(const HeightField& f, const GridIndex& g, const Regions& r,
+                            double& largest_shift) {
   std::vector<double> z(f.heights);
-  stats.largest_shift = 0.0;
-  for (int j = 0; j < R; ++j)
-    for (int i = 0; i < C; ++i)
-      if (const int o = owner[vid(i, j)]; o >= 0) {
-        z[vid(i, j)] = planes[static_cast<std::size_t>(o)].at(i, j);
-        stats.largest_shift = std::max(stats.largest_shift, std::abs(z[vid(i, j)] - h(i, j)));
+  largest_shift = 0.0;
+  for (int j = 0; j < g.rows; ++j)
+    for (int i = 0; i < g.columns; ++i)
+      if (const int o = r.owner[g.vertex(i, j)]; o >= 0) {
+        z[g.vertex(i, j)] = r.planes[static_cast<std::size_t>(o)].at(i, j);
+        largest_shift = std::max(largest_shift, std::abs(z[g.vertex(i, j)] - f.heights[g.vertex(i, j)]));
       }
+  return z;
+}
 
-  // Square blocks within each tile, quadtree-aligned: a block whose cells all belong to
-  // one region is one face; any other block is cut into its four quarters, down to single
-  // cells, which outside any region are two triangles. So no face crosses a tile's edge,
-  // and the faces of a tile are the leaves of a quadtree (their front-to-back order).
-  struct Rect {
-    int i0, j0, size;  // first cell and side, in cells
-  };
-  std::vector<Rect> rects;
-  std::vector<Rect> cells_unmerged;
-  std::vector<char> used(f.heights.size(), 0);
+/// A square block of cells: its first cell and side, in cells.
+struct Block {
+  int i0, j0, size;
+};
+
+/// The blocks that become faces: merged squares, and cells outside any region (two
+/// triangles each); `used` marks every vertex that is a corner of a block.
+struct Cover {
+  std::vector<Block> squares, unmerged;
+  std::vector<char> used;
+};
+
+/// Square blocks within each tile, quadtree-aligned: a block whose cells all belong to
+/// one region is one face; any other block is cut into its four quarters, down to single
+/// cells, which outside any region are two triangles. So no face crosses a tile's edge,
+/// and the faces of a tile are the leaves of a quadtree (their front-to-back order).
+Cover cover_with_squares(const GridIndex& g, const std::vector<int>& region, std::size_t vertices) {
+  Cover out;
+  out.used.assign(vertices, 0);
   auto one_region = [&](int i0, int j0, int size) {
-    if (i0 + size > cc || j0 + size > cr) return -1;
-    const int r = region[cid(i0, j0)];
+    if (i0 + size > g.cell_columns || j0 + size > g.cell_rows) return -1;
+    const int r = region[g.cell(i0, j0)];
     if (r < 0) return -1;
     for (int y = j0; y < j0 + size; ++y)
       for (int x = i0; x < i0 + size; ++x)
-        if (region[cid(x, y)] != r) return -1;
+        if (region[g.cell(x, y)] != r) return -1;
     return r;
   };
   auto cover = [&](auto&& self, int i0, int j0, int size) -> void {
-    if (i0 >= cc || j0 >= cr) return;
+    if (i0 >= g.cell_columns || j0 >= g.cell_rows) return;
     if (size == 1 || one_region(i0, j0, size) >= 0) {
-      if (region[cid(i0, j0)] >= 0) {
-        rects.push_back({i0, j0, size});
-        used[vid(i0, j0)] = used[vid(i0 + size, j0)] = 1;
-        used[vid(i0 + size, j0 + size)] = used[vid(i0, j0 + size)] = 1;
+      if (region[g.cell(i0, j0)] >= 0) {
+        out.squares.push_back({i0, j0, size});
+        out.used[g.vertex(i0, j0)] = out.used[g.vertex(i0 + size, j0)] = 1;
+        out.used[g.vertex(i0 + size, j0 + size)] = out.used[g.vertex(i0, j0 + size)] = 1;
       } else {
-        cells_unmerged.push_back({i0, j0, 1});
+        out.unmerged.push_back({i0, j0, 1});
         for (int dj = 0; dj <= 1; ++dj)
-          for (int di = 0; di <= 1; ++di) used[vid(i0 + di, j0 + dj)] = 1;
+          for (int di = 0; di <= 1; ++di) out.used[g.vertex(i0 + di, j0 + dj)] = 1;
       }
       return;
     }
@@ -364,70 +436,95 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
     self(self, i0, j0 + half, half);
     self(self, i0 + half, j0 + half, half);
   };
-  for (int j = 0; j < cr; j += terrain_tile_cells)
-    for (int i = 0; i < cc; i += terrain_tile_cells) cover(cover, i, j, terrain_tile_cells);
+  for (int j = 0; j < g.cell_rows; j += terrain_tile_cells)
+    for (int i = 0; i < g.cell_columns; i += terrain_tile_cells)
+      cover(cover, i, j, terrain_tile_cells);
+  return out;
+}
 
-  auto point = [&](int i, int j) {
-    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[vid(i, j)]);
-  };
+/// A face's tones: steep, then a listed class, then a height band, then the default.
+FourTones tones_for(const TerrainTones& tt, int cell_class, const std::vector<dvec3>& corners,
+                    double centroid_height) {
   const double steep_cos = std::cos(tt.steep_slope * degrees);
-  auto tones_for = [&](int cls_value, const std::vector<dvec3>& corners, double centroid_height) {
-    const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
-    if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
-    for (std::size_t k = 0; k < tt.classes.size(); ++k)
-      if (tt.classes[k] == cls_value) return tt.class_tones[k];
-    const FourTones* band = &tt.tones;
-    for (const auto& [above, tones] : tt.bands)
-      if (centroid_height > above) band = &tones;
-    return *band;
+  const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
+  if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
+  for (std::size_t k = 0; k < tt.classes.size(); ++k)
+    if (tt.classes[k] == cell_class) return tt.class_tones[k];
+  const FourTones* band = &tt.tones;
+  for (const auto& [above, tones] : tt.bands)
+    if (centroid_height > above) band = &tones;
+  return *band;
+}
+
+double mean_height(const std::vector<dvec3>& c) {
+  double sum = 0.0;
+  for (const dvec3& p : c) sum += p.z;
+  return sum / static_cast<double>(c.size());
+}
+
+/// The faces of the cover on the final heights `z`: a square's corners are every used
+/// vertex along its sides, counter-clockwise from its south-west corner.
+std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt,
+                                    const GridIndex& g, const Cover& cover,
+                                    const std::vector<double>& z) {
+  auto point = [&](int i, int j) {
+    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
   };
-  auto mean_height = [](const std::vector<dvec3>& c) {
-    double sum = 0.0;
-    for (const dvec3& p : c) sum += p.z;
-    return sum / static_cast<double>(c.size());
-  };
-  auto tile_of = [&](int i, int j) {
-    const int tiles_east = (cc + terrain_tile_cells - 1) / terrain_tile_cells;
-    return (j / terrain_tile_cells) * tiles_east + i / terrain_tile_cells;
-  };
+  auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(i, j)]; };
   std::vector<TerrainFace> faces;
-  for (const Rect& q : rects) {
+  for (const Block& q : cover.squares) {
     const int i1 = q.i0 + q.size, j1 = q.j0 + q.size;
     std::vector<dvec3> c;
     for (int i = q.i0; i < i1; ++i)
-      if (used[vid(i, q.j0)]) c.push_back(point(i, q.j0));
+      if (cover.used[g.vertex(i, q.j0)]) c.push_back(point(i, q.j0));
     for (int j = q.j0; j < j1; ++j)
-      if (used[vid(i1, j)]) c.push_back(point(i1, j));
+      if (cover.used[g.vertex(i1, j)]) c.push_back(point(i1, j));
     for (int i = i1; i > q.i0; --i)
-      if (used[vid(i, j1)]) c.push_back(point(i, j1));
+      if (cover.used[g.vertex(i, j1)]) c.push_back(point(i, j1));
     for (int j = j1; j > q.j0; --j)
-      if (used[vid(q.i0, j)]) c.push_back(point(q.i0, j));
+      if (cover.used[g.vertex(q.i0, j)]) c.push_back(point(q.i0, j));
     // The block's own corners are the first of each side's run: SW, SE, NE are never
     // collinear.
     std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
     const double height = mean_height(c);
-    faces.push_back({std::move(c), tones_for(cls(q.i0, q.j0), tri, height), tile_of(q.i0, q.j0),
-                     {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
+    faces.push_back({std::move(c), tones_for(tt, cls(q.i0, q.j0), tri, height),
+                     g.tile(q.i0, q.j0), {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
-  for (const Rect& q : cells_unmerged) {
+  for (const Block& q : cover.unmerged) {
     const int i = q.i0, j = q.j0;
     const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
                 nw = point(i, j + 1);
     const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
-    faces.push_back({lower, tones_for(cls(i, j), lower, mean_height(lower)), tile_of(i, j),
+    faces.push_back({lower, tones_for(tt, cls(i, j), lower, mean_height(lower)), g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::lower}});
-    faces.push_back({upper, tones_for(cls(i, j), upper, mean_height(upper)), tile_of(i, j),
+    faces.push_back({upper, tones_for(tt, cls(i, j), upper, mean_height(upper)), g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::upper}});
   }
-  stats.cells = static_cast<int>(cells);
-  stats.unmerged_faces = static_cast<int>(2 * cells);
+  return faces;
+}
+
+}  // namespace
+
+std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones& tt,
+                                       double tolerance, bool pin_edge, TerrainStats& stats) {
+  if (!(tolerance >= 0)) throw std::invalid_argument("terrain tolerance must be >= 0");
+  const GridIndex g(f);
+  const Regions regions = RegionGrower(f, tt, tolerance, pin_edge).grow();
+  const std::vector<double> z = flatten(f, g, regions, stats.largest_shift);
+  const Cover cover = cover_with_squares(g, regions.region, f.heights.size());
+  std::vector<TerrainFace> faces = emit_faces(f, tt, g, cover, z);
+  stats.cells = static_cast<int>(g.cells());
+  stats.unmerged_faces = static_cast<int>(2 * g.cells());
   stats.faces = static_cast<int>(faces.size());
-  stats.regions = regions;
+  stats.regions = regions.count;
   stats.tolerance = tolerance;
   return faces;
 }
 
-bool level_edge(const HeightField& f) {
+namespace {
+
+/// The lowest and highest heights on the grid's edge.
+std::pair<double, double> edge_range(const HeightField& f) {
   double lo = f.heights[0], hi = f.heights[0];
   auto edge = [&](int i, int j) {
     const double v = f.heights[static_cast<std::size_t>(j) * f.columns + i];
@@ -436,8 +533,14 @@ bool level_edge(const HeightField& f) {
   };
   for (int i = 0; i < f.columns; ++i) edge(i, 0), edge(i, f.rows - 1);
   for (int j = 0; j < f.rows; ++j) edge(0, j), edge(f.columns - 1, j);
-  return hi - lo <= 1e-6;
+  return {lo, hi};
 }
+
+bool level(const std::pair<double, double>& range) { return range.second - range.first <= 1e-6; }
+
+}  // namespace
+
+bool level_edge(const HeightField& f) { return level(edge_range(f)); }
 
 bool add_surround(const HeightField& f, double east, double north, const FourTones& tones,
                   std::vector<TerrainFace>& faces, std::string& why) {
@@ -448,23 +551,16 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
     why = "the surround must contain the whole grid";
     return false;
   }
-  double lo = f.heights[0], hi = f.heights[0];
-  auto edge = [&](int i, int j) {
-    const double v = f.heights[static_cast<std::size_t>(j) * f.columns + i];
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  };
-  for (int i = 0; i < f.columns; ++i) edge(i, 0), edge(i, f.rows - 1);
-  for (int j = 0; j < f.rows; ++j) edge(0, j), edge(f.columns - 1, j);
-  const bool level = hi - lo <= 1e-6;
+  const std::pair<double, double> edge = edge_range(f);
+  const bool flat = level(edge);
   double sum = 0.0;
   int count = 0;
   for (int i = 0; i < f.columns; ++i)
     sum += f.heights[static_cast<std::size_t>(i)] +
            f.heights[static_cast<std::size_t>(f.rows - 1) * f.columns + i],
         count += 2;
-  const double H =
-      level ? lo : sum / count;  // a sloping grid's surround: level at the mean edge height
+  // A sloping grid's surround: level at the mean edge height.
+  const double H = flat ? edge.first : sum / count;
   // Every corner of the grid's faces that lies on its edge, per side.
   std::vector<dvec3> south, north_side, west, east_side;
   for (const TerrainFace& face : faces)
@@ -493,7 +589,7 @@ bool add_surround(const HeightField& f, double east, double north, const FourTon
       out.pop_back();
     if (out.size() >= 3) faces.push_back({out, tones, -1, {}});
   };
-  if (!level) {
+  if (!flat) {
     // Each edge segment joins the outer rectangle's side (level at H) by two triangles;
     // each corner square by two more.
     auto triangle = [&](dvec3 a, dvec3 b, dvec3 c) {

@@ -14,9 +14,11 @@
 /// plane becomes a few squares on that plane, with every corner of a neighbouring face
 /// on its edge kept, so no crack opens. The squares are the leaves of a quadtree over
 /// each tile of `terrain_tile_cells` × `terrain_tile_cells` cells (tiles start at the
-/// grid's south-west cell): no face crosses a tile's edge. Regions never share a vertex (a ring of unmerged
-/// cells lies between them), so each vertex moves at most `tolerance` and therefore no
-/// point of the surface moves by more than `tolerance`.
+/// grid's south-west cell): no face crosses a tile's edge. Regions on different planes
+/// never share a vertex (a ring of unmerged cells lies between them); regions of
+/// different classes on one plane may, since the shared vertex lies on both. So each
+/// vertex is on one plane and moves at most `tolerance`, and therefore no point of the
+/// surface moves by more than `tolerance`.
 #include <filesystem>
 #include <string>
 #include <vector>
