@@ -3,11 +3,13 @@
 /// camera pose, field of view, conditions and sensor settings. Renderers read only
 /// this, never the flight-path file.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/environment.hpp"
 #include "core/math.hpp"
+#include "core/named.hpp"
 
 namespace aeoss {
 
@@ -71,6 +73,22 @@ enum class NoiseModel {
 enum class NoiseShape { gaussian, uniform };
 enum class Polarity { white_hot, black_hot };
 
+/// The names of the choices in files, on the command line, in the manifest and on
+/// the tape (core/named.hpp).
+inline constexpr Named<KernelKind> kernel_kind_names[] = {{KernelKind::weights, "weights"},
+                                                          {KernelKind::gaussian, "gaussian"},
+                                                          {KernelKind::uniform, "uniform"}};
+inline constexpr Named<NoiseModel> noise_model_names[] = {
+    {NoiseModel::additive, "additive"}, {NoiseModel::signal_dependent, "signal-dependent"}};
+inline constexpr Named<NoiseShape> noise_shape_names[] = {{NoiseShape::gaussian, "gaussian"},
+                                                          {NoiseShape::uniform, "uniform"}};
+inline constexpr Named<Polarity> polarity_names[] = {{Polarity::white_hot, "white-hot"},
+                                                     {Polarity::black_hot, "black-hot"}};
+constexpr std::span<const Named<KernelKind>> names(KernelKind) { return kernel_kind_names; }
+constexpr std::span<const Named<NoiseModel>> names(NoiseModel) { return noise_model_names; }
+constexpr std::span<const Named<NoiseShape>> names(NoiseShape) { return noise_shape_names; }
+constexpr std::span<const Named<Polarity>> names(Polarity) { return polarity_names; }
+
 /// Automatic gain: the display range follows the scene's tone range (between two
 /// percentiles), averaged over a window of the frame and the frames before it.
 struct AutoGain {
@@ -102,6 +120,9 @@ enum class FogMode : std::uint8_t {
   exact,           ///< F = exp(−k·d) with the exact distance of every element
   per_span_linear  ///< exact at each span's ends, linear in between
 };
+inline constexpr Named<FogMode> fog_mode_names[] = {{FogMode::exact, "exact"},
+                                                    {FogMode::per_span_linear, "per_span_linear"}};
+constexpr std::span<const Named<FogMode>> names(FogMode) { return fog_mode_names; }
 
 struct RenderSettings {
   bool antialias = true;  ///< area-coverage edges; false: point samples at element centres

@@ -16,19 +16,11 @@ namespace aeoss {
 
 namespace {
 
-Geodetic read_geodetic(const TomlTable& t) {
-  Geodetic g;
-  g.lat = t.number("lat", {-90.0, 90.0});
-  g.lon = t.number("lon", {-180.0, 180.0});
-  g.height = t.number("height", {-12000.0, 1.0e6});
-  return g;
-}
-
 Interpolation read_interpolation(const TomlTable& t) {
   const std::string s = t.string_or("interpolation", "linear");
-  if (s == "linear") return Interpolation::linear;
-  if (s == "smooth") return Interpolation::smooth;
-  t.fail("interpolation", "expected \"linear\" or \"smooth\", not \"" + s + "\"");
+  if (const std::optional<Interpolation> value = value_named<Interpolation>(s)) return *value;
+  t.fail("interpolation",
+         "expected \"" + known_names<Interpolation>("\" or \"") + "\", not \"" + s + "\"");
 }
 
 FovKey read_fov(const TomlTable& t) {
@@ -64,7 +56,7 @@ void read_camera(const TomlTable& t, FlightPath& path, bool keyed_fov) {
       path.look_at_object = look->string("object");
     } else {
       path.pointing = Pointing::look_at_point;
-      path.look_at = read_geodetic(*look);
+      path.look_at = read_geodetic(*look, 1.0e6);
     }
     look->finish();
   } else if (auto along = t.optional_table("along_velocity")) {
@@ -324,9 +316,9 @@ RenderSettings read_render_settings(const TomlTable& t) {
   r.priority_tree = t.boolean_or("priority_tree", r.priority_tree);
   r.occlusion_culling = t.boolean_or("occlusion_culling", r.occlusion_culling);
   const std::string fog = t.string_or("fog", "exact");
-  if (fog == "exact") r.fog = FogMode::exact;
-  else if (fog == "per_span_linear") r.fog = FogMode::per_span_linear;
-  else t.fail("fog", "unknown fog mode \"" + fog + "\" (known: exact, per_span_linear)");
+  const std::optional<FogMode> mode = value_named<FogMode>(fog);
+  if (!mode) t.fail("fog", "unknown fog mode \"" + fog + "\" (known: " + known_names<FogMode>() + ")");
+  r.fog = *mode;
   r.min_object_pixels = t.number_or("min_object_pixels", r.min_object_pixels, {0.0, 1e6});
   t.finish();
   return r;

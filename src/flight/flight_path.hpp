@@ -127,6 +127,11 @@
 namespace aeoss {
 
 enum class Interpolation { linear, smooth };
+inline constexpr Named<Interpolation> interpolation_names[] = {{Interpolation::linear, "linear"},
+                                                               {Interpolation::smooth, "smooth"}};
+constexpr std::span<const Named<Interpolation>> names(Interpolation) {
+  return interpolation_names;
+}
 
 struct Waypoint {
   double time = 0.0;  ///< flight seconds

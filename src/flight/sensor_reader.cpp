@@ -8,23 +8,12 @@ namespace aeoss {
 
 namespace {
 
-std::string known_presets() {
-  std::string names;
-  for (auto n : sensor_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-  return names;
-}
-
 template <class Enum>
-Enum read_choice(const TomlTable& t, std::string_view key, Enum fallback,
-                 std::initializer_list<Enum> choices) {
+Enum read_choice(const TomlTable& t, std::string_view key, Enum fallback) {
   if (!t.has(key)) return (t.string_or(key, ""), fallback);
   const std::string text = t.string(key);
-  std::string names;
-  for (Enum c : choices) {
-    if (text == to_string(c)) return c;
-    names += (names.empty() ? "" : ", ") + std::string(to_string(c));
-  }
-  t.fail(key, "\"" + text + "\" is not one of " + names);
+  if (const std::optional<Enum> value = value_named<Enum>(text)) return *value;
+  t.fail(key, "\"" + text + "\" is not one of " + known_names<Enum>());
 }
 
 void read_kernel(const TomlTable& k, TransferFunction& tf) {
@@ -91,10 +80,8 @@ void apply_sensor_table(const TomlTable& t, SensorSettings& s) {
   if (t.has("sensitivity")) s.line_gains = read_gains(t, "sensitivity");
   if (t.has("column_sensitivity")) s.column_gains = read_gains(t, "column_sensitivity");
   s.noise_percent = t.number_or("noise", s.noise_percent, non_negative);
-  s.noise_model = read_choice(t, "noise_model", s.noise_model,
-                              {NoiseModel::additive, NoiseModel::signal_dependent});
-  s.noise_shape =
-      read_choice(t, "noise_shape", s.noise_shape, {NoiseShape::gaussian, NoiseShape::uniform});
+  s.noise_model = read_choice(t, "noise_model", s.noise_model);
+  s.noise_shape = read_choice(t, "noise_shape", s.noise_shape);
   s.gain = t.number_or("gain", s.gain);
   s.brightness = t.number_or("brightness", s.brightness);
   s.auto_gain.enabled = t.boolean_or("auto_gain", s.auto_gain.enabled);
@@ -107,7 +94,7 @@ void apply_sensor_table(const TomlTable& t, SensorSettings& s) {
     s.auto_gain.low_percent = p[0];
     s.auto_gain.high_percent = p[1];
   }
-  s.polarity = read_choice(t, "polarity", s.polarity, {Polarity::white_hot, Polarity::black_hot});
+  s.polarity = read_choice(t, "polarity", s.polarity);
   s.bits = static_cast<int>(t.integer_or("bits", s.bits, {1.0, 16.0}));
 }
 
@@ -116,7 +103,7 @@ SensorSettings read_base(const TomlTable& t) {
   SensorSettings s;
   const std::string preset = t.string("preset");
   if (!sensor_preset(preset, s))
-    t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + known_presets() + ")");
+    t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + known_preset_names() + ")");
   apply_sensor_table(t, s);
   check(t, s);
   return s;

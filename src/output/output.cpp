@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <system_error>
@@ -24,47 +25,27 @@ int digits(int frame_count) {
 using json = nlohmann::json;
 
 template <class Enum>
-Enum enum_from(const json& j, std::initializer_list<Enum> choices) {
+Enum enum_from(const json& j) {
   const std::string text = j.get<std::string>();
-  for (Enum c : choices)
-    if (text == to_string(c)) return c;
+  if (const std::optional<Enum> value = value_named<Enum>(text)) return *value;
   throw std::invalid_argument("unknown value \"" + text + "\"");
 }
 
 }  // namespace
 
+const ImageFormatEntry& format_entry(ImageFormat format) {
+  for (const ImageFormatEntry& entry : image_formats)
+    if (entry.value == format) return entry;
+  throw std::logic_error("an image format without a row in the format table");
+}
+
 std::optional<ImageFormat> parse_image_format(std::string_view name) {
-  for (ImageFormat f : {ImageFormat::png8, ImageFormat::png16, ImageFormat::tiff, ImageFormat::exr})
-    if (name == to_string(f)) return f;
-  return std::nullopt;
+  return value_named<ImageFormat>(name);
 }
 
-std::string_view to_string(ImageFormat f) {
-  switch (f) {
-    case ImageFormat::png8:
-      return "png";
-    case ImageFormat::png16:
-      return "png16";
-    case ImageFormat::tiff:
-      return "tiff";
-    case ImageFormat::exr:
-      return "exr";
-  }
-  return "?";
-}
+std::string_view to_string(ImageFormat f) { return name_of(f); }
 
-std::string_view extension(ImageFormat f) {
-  switch (f) {
-    case ImageFormat::png8:
-    case ImageFormat::png16:
-      return ".png";
-    case ImageFormat::tiff:
-      return ".tif";
-    case ImageFormat::exr:
-      return ".exr";
-  }
-  return "";
-}
+std::string_view extension(ImageFormat f) { return format_entry(f).extension; }
 
 std::string frame_file_name(int frame, int frame_count, ImageFormat format) {
   return fmt::format("frame_{:0{}d}{}", frame, digits(frame_count), extension(format));
@@ -80,7 +61,9 @@ std::optional<int> frame_number_of(const std::string& name, std::string_view onl
   if (name.rfind(prefix, 0) != 0 || dot == std::string::npos || dot <= prefix.size())
     return std::nullopt;
   const std::string_view ext = std::string_view(name).substr(dot);
-  if (only.empty() ? (ext != ".png" && ext != ".tif" && ext != ".exr") : ext != only)
+  if (!only.empty() && ext != only) return std::nullopt;
+  if (only.empty() && std::none_of(std::begin(image_formats), std::end(image_formats),
+                                   [&](const ImageFormatEntry& f) { return f.extension == ext; }))
     return std::nullopt;
   int frame = 0;
   for (std::size_t i = prefix.size(); i < dot; ++i) {
@@ -92,26 +75,26 @@ std::optional<int> frame_number_of(const std::string& name, std::string_view onl
 
 void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
                  const std::string& description) {
+  const ImageFormatEntry& entry = format_entry(format);
   const int w = image.levels.width, h = image.levels.height;
   OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
   std::vector<std::uint8_t> u8;
   std::vector<std::uint16_t> u16;
   std::vector<float> f32;
   const void* data = nullptr;
-  switch (format) {
-    case ImageFormat::png8:
+  switch (entry.sample) {
+    case SampleType::uint8:
       u8.resize(image.levels.size());
       for (std::size_t i = 0; i < u8.size(); ++i) u8[i] = image.display8(i);
       data = u8.data();
       break;
-    case ImageFormat::png16:
-    case ImageFormat::tiff:
+    case SampleType::uint16:
       type = OIIO::TypeDesc::UINT16;
       u16.resize(image.levels.size());
       for (std::size_t i = 0; i < u16.size(); ++i) u16[i] = image.display16(i);
       data = u16.data();
       break;
-    case ImageFormat::exr: {
+    case SampleType::float32: {
       type = OIIO::TypeDesc::FLOAT;
       f32.resize(image.levels.size());
       const auto top = static_cast<float>((1u << image.bits) - 1u);
@@ -121,11 +104,11 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
       break;
     }
   }
-  if (format == ImageFormat::png8 || format == ImageFormat::png16) {
+  if (entry.extension == ".png") {
     std::vector<unsigned char> png;
     try {
-      png = format == ImageFormat::png8 ? encode_png(u8.data(), w, h, description)
-                                        : encode_png(u16.data(), w, h, description);
+      png = entry.sample == SampleType::uint8 ? encode_png(u8.data(), w, h, description)
+                                              : encode_png(u16.data(), w, h, description);
     } catch (const std::exception& e) {
       throw OutputError(fmt::format("{}: cannot write: {}", file.string(), e.what()));
     }
@@ -138,7 +121,7 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
   // OpenImageIO stamps TIFF and EXR files with the wall-clock time unless DateTime is
   // given; an empty one keeps a file a function of its frame alone (deterministic).
   spec.attribute("DateTime", "");
-  spec.attribute("compression", "zip");
+  spec.attribute("compression", entry.compression);
   const std::vector<unsigned char> bytes = encode_with_oiio(file, spec, type, data);
   write_bytes_atomically(file, bytes.data(), bytes.size());
 }
@@ -244,7 +227,7 @@ SensorSettings sensor_from_json(const json& j) {
   z.preset = j.at("preset").get<std::string>();
   const json& k = j.at("kernel");
   z.transfer.kind =
-      enum_from(k.at("kind"), {KernelKind::weights, KernelKind::gaussian, KernelKind::uniform});
+      enum_from<KernelKind>(k.at("kind"));
   if (z.transfer.kind == KernelKind::gaussian) {
     z.transfer.gaussian_width_arcmin = k.at("gaussian_arcmin").at(0).get<double>();
     z.transfer.gaussian_height_arcmin = k.at("gaussian_arcmin").at(1).get<double>();
@@ -257,9 +240,8 @@ SensorSettings sensor_from_json(const json& j) {
   z.line_gains = j.at("sensitivity").get<std::vector<double>>();
   z.column_gains = j.at("column_sensitivity").get<std::vector<double>>();
   z.noise_percent = j.at("noise_percent").get<double>();
-  z.noise_model =
-      enum_from(j.at("noise_model"), {NoiseModel::additive, NoiseModel::signal_dependent});
-  z.noise_shape = enum_from(j.at("noise_shape"), {NoiseShape::gaussian, NoiseShape::uniform});
+  z.noise_model = enum_from<NoiseModel>(j.at("noise_model"));
+  z.noise_shape = enum_from<NoiseShape>(j.at("noise_shape"));
   z.gain = j.at("gain").get<double>();
   z.brightness = j.at("brightness").get<double>();
   const json& a = j.at("auto_gain");
@@ -267,7 +249,7 @@ SensorSettings sensor_from_json(const json& j) {
   z.auto_gain.window = a.at("window").get<int>();
   z.auto_gain.low_percent = a.at("percentiles").at(0).get<double>();
   z.auto_gain.high_percent = a.at("percentiles").at(1).get<double>();
-  z.polarity = enum_from(j.at("polarity"), {Polarity::white_hot, Polarity::black_hot});
+  z.polarity = enum_from<Polarity>(j.at("polarity"));
   z.bits = j.at("bits").get<int>();
   return z;
 }

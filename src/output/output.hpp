@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +24,33 @@
 namespace aeoss {
 
 enum class ImageFormat { png8, png16, tiff, exr };
+
+/// How a format stores a display level.
+enum class SampleType {
+  uint8,   ///< the level scaled to 0–255 (`display8`)
+  uint16,  ///< the level scaled to 0–65535 (`display16`)
+  float32  ///< the level over its top level, 0–1
+};
+
+/// A row of the format table: what `--format` names it, its file extension, its
+/// sample type, and the encoder's compression (PNG files go through libspng, which
+/// takes none; the others through OpenImageIO with this `compression` attribute).
+struct ImageFormatEntry {
+  ImageFormat value;
+  std::string_view name;
+  std::string_view extension;
+  SampleType sample;
+  std::string_view compression;
+};
+inline constexpr ImageFormatEntry image_formats[] = {
+    {ImageFormat::png8, "png", ".png", SampleType::uint8, ""},
+    {ImageFormat::png16, "png16", ".png", SampleType::uint16, ""},
+    {ImageFormat::tiff, "tiff", ".tif", SampleType::uint16, "zip"},
+    {ImageFormat::exr, "exr", ".exr", SampleType::float32, "zip"},
+};
+constexpr std::span<const ImageFormatEntry> names(ImageFormat) { return image_formats; }
+/// The format's row of the table.
+const ImageFormatEntry& format_entry(ImageFormat format);
 
 /// `png` (8-bit), `png16`, `tiff` (16-bit), `exr`; nullopt for anything else.
 std::optional<ImageFormat> parse_image_format(std::string_view name);

@@ -244,25 +244,15 @@ bool sensor_preset(std::string_view name, SensorSettings& out) {
 
 std::vector<std::string_view> sensor_preset_names() { return {"visual", "flir", "llltv"}; }
 
-std::string_view to_string(KernelKind k) {
-  switch (k) {
-    case KernelKind::weights:
-      return "weights";
-    case KernelKind::gaussian:
-      return "gaussian";
-    case KernelKind::uniform:
-      return "uniform";
-  }
-  return "?";
-}
-std::string_view to_string(NoiseModel m) {
-  return m == NoiseModel::additive ? "additive" : "signal-dependent";
-}
-std::string_view to_string(NoiseShape s) {
-  return s == NoiseShape::gaussian ? "gaussian" : "uniform";
-}
-std::string_view to_string(Polarity p) {
-  return p == Polarity::white_hot ? "white-hot" : "black-hot";
+std::string_view to_string(KernelKind k) { return name_of(k); }
+std::string_view to_string(NoiseModel m) { return name_of(m); }
+std::string_view to_string(NoiseShape s) { return name_of(s); }
+std::string_view to_string(Polarity p) { return name_of(p); }
+
+std::string known_preset_names() {
+  std::string names;
+  for (auto n : sensor_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
+  return names;
 }
 
 }  // namespace aeoss

@@ -90,7 +90,10 @@ const std::vector<double>& seed_sensitivity_pattern();
 bool sensor_preset(std::string_view name, SensorSettings& out);
 /// The preset names, for messages.
 std::vector<std::string_view> sensor_preset_names();
+/// The same joined by ", " ("visual, flir, llltv"), for messages and help text.
+std::string known_preset_names();
 
+/// The names in the tables of core/frame_spec.hpp.
 std::string_view to_string(KernelKind kind);
 std::string_view to_string(NoiseModel model);
 std::string_view to_string(NoiseShape shape);
