@@ -14,7 +14,7 @@
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "raycast/raycast.hpp"
 #include "scene/scene.hpp"
 

@@ -1,8 +1,6 @@
-#include "app/acquire.hpp"
+#include "app/acquire_verb.hpp"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -97,7 +95,7 @@ void setup_acquire(CLI::App& app, AcquireOptions& o) {
   cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--preset", o.preset,
-                  "sensor preset replacing the flight path's: visual, flir, llltv");
+                  "sensor preset replacing the flight path's: " + known_preset_names());
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
   cmd->add_option("--resolution", o.resolution,
                   "WxH: the camera's resolution at the same field of view");
@@ -156,22 +154,21 @@ AcquireResult run_acquire(const AcquireOptions& o) {
   model.fps = path.fps;
 
   AcquireResult result;
-  result.directory = o.out / (o.name ? *o.name : path.name);
-  create_output_folder(result.directory);
+  FrameBatch batch({o.out / (o.name ? *o.name : path.name), path.frame_count, ImageFormat::png8,
+                    o.threads, false, o.quiet, {}},
+                   specs);
+  result.directory = batch.directory();
+  batch.create_folders();
   result.samples.assign(targets.size(), std::vector<AcquireSample>(specs.size()));
-  std::optional<tbb::global_control> limit;
-  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
   ToneCache cache(env);
-  Progress progress(specs.size(), o.quiet);
-  tbb::parallel_for(std::size_t{0}, specs.size(), [&](std::size_t i) {
+  batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
     std::vector<double> coverage;
-    const ToneFrame frame = frames_one_to_three(env, specs[i], cache, coverage);
+    const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
     for (std::size_t t = 0; t < targets.size(); ++t)
       result.samples[t][i] =
-          measure_target(env, legend, targets[t], specs[i], frame.tone, frame.face, model);
-    progress.frame_done();
+          measure_target(env, legend, targets[t], spec, frame.tone, frame.face, model);
   });
-  progress.finish();
+  batch.end();  // interrupted: no report of a part of the frames
 
   const char* tasks[3] = {"detection", "recognition", "identification"};
   const std::string label =

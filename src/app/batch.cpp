@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <set>
 
@@ -18,12 +20,9 @@ SensorChoice::SensorChoice(const std::optional<std::string>& name,
     : overrides(sets) {
   if (name) {
     SensorSettings s;
-    if (!sensor_preset(*name, s)) {
-      std::string names;
-      for (auto n : sensor_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-      throw UsageError(
-          fmt::format("--preset: unknown sensor preset \"{}\" (known: {})", *name, names));
-    }
+    if (!sensor_preset(*name, s))
+      throw UsageError(fmt::format("--preset: unknown sensor preset \"{}\" (known: {})", *name,
+                                   known_preset_names()));
     preset = s;
   }
 }
@@ -195,9 +194,110 @@ void naming_frame(int frame, const std::function<void()>& write) {
   }
 }
 
-void remove_stale_output(const std::filesystem::path& dir, bool tape) {
-  remove_stale_temporaries(dir);
-  if (tape) remove_stale_temporaries(dir / "tape");
+ImageFormat image_format_option(const std::string& name) {
+  const std::optional<ImageFormat> format = parse_image_format(name);
+  if (!format)
+    throw UsageError("--format: \"" + name + "\" is not one of " + known_names<ImageFormat>());
+  return *format;
+}
+
+FrameBatch::FrameBatch(BatchSettings settings, std::vector<FrameSpec> specs)
+    : settings_(std::move(settings)), specs_(std::move(specs)) {
+  const std::size_t n = specs_.size();
+  files_.resize(n);
+  records_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    files_[i] = frame_file_name(specs_[i].frame, settings_.frame_count, settings_.format);
+    records_[i] = frame_record(specs_[i], files_[i]);
+    todo_.push_back(i);
+  }
+  if (settings_.threads > 0)
+    thread_limit_.emplace(tbb::global_control::max_allowed_parallelism, settings_.threads);
+}
+
+void FrameBatch::skip_done(const std::function<bool(const FrameSpec&)>& also_done) {
+  if (!settings_.resume) return;
+  std::vector<std::size_t> todo;
+  for (std::size_t i : todo_) {
+    const FrameSpec& spec = specs_[i];
+    const bool done = frame_is_valid(settings_.directory / files_[i], spec.camera.width,
+                                     spec.camera.height, frame_description(records_[i])) &&
+                      (!also_done || also_done(spec));
+    if (!done) todo.push_back(i);
+  }
+  todo_ = std::move(todo);
+}
+
+void FrameBatch::create_folders() {
+  create_output_folder(settings_.directory);
+  for (const std::string& sub : settings_.subfolders)
+    create_output_folder(settings_.directory / sub);
+  if (settings_.resume) {
+    remove_stale_temporaries(settings_.directory);
+    for (const std::string& sub : settings_.subfolders)
+      remove_stale_temporaries(settings_.directory / sub);
+  }
+}
+
+void FrameBatch::redo(const std::function<bool(const FrameSpec&)>& again) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0, t = 0; i < specs_.size(); ++i) {
+    if (t < todo_.size() && todo_[t] == i) {
+      todo.push_back(i);
+      ++t;
+    } else if (again(specs_[i])) {
+      todo.push_back(i);
+    }
+  }
+  todo_ = std::move(todo);
+}
+
+std::map<int, ToneHistogram> FrameBatch::auto_gain_histograms(
+    const std::function<ToneHistogram(int frame)>& histogram) const {
+  std::vector<FrameSpec> pending;
+  for (std::size_t i : todo_) pending.push_back(specs_[i]);
+  const std::vector<int> frames = auto_gain_frames(pending);
+  std::vector<ToneHistogram> h(frames.size());
+  tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t i) {
+    if (InterruptWatch::received()) return;  // the run ends before its first frame
+    h[i] = histogram(frames[i]);
+  });
+  std::map<int, ToneHistogram> out;
+  for (std::size_t i = 0; i < frames.size(); ++i) out.emplace(frames[i], h[i]);
+  return out;
+}
+
+void FrameBatch::run(const FrameWork& work) {
+  Progress progress(todo_.size(), settings_.quiet);
+  complete_.assign(todo_.size(), 0);
+  tbb::parallel_for(std::size_t{0}, todo_.size(), [&](std::size_t t) {
+    if (InterruptWatch::received()) return;  // frames in flight finish; no new ones start
+    const std::size_t i = todo_[t];
+    work(i, specs_[i], records_[i]);
+    complete_[t] = 1;
+    progress.frame_done();
+  });
+  progress.finish();
+}
+
+std::vector<int> FrameBatch::completed() const {
+  std::vector<int> frames;
+  for (std::size_t t = 0; t < complete_.size(); ++t)
+    if (complete_[t]) frames.push_back(specs_[todo_[t]].frame);
+  return frames;
+}
+
+void FrameBatch::write_manifest(const nlohmann::json& header) const {
+  std::map<int, nlohmann::json> fresh;
+  for (std::size_t t = 0; t < complete_.size(); ++t)
+    if (complete_[t]) fresh.emplace(specs_[todo_[t]].frame, records_[todo_[t]]);
+  aeoss::write_manifest(settings_.directory, header, settings_.frame_count, settings_.format,
+                        fresh);
+}
+
+void FrameBatch::end() const {
+  if (const int signal = InterruptWatch::received())
+    throw Interrupted(signal, completed().size(), todo_.size());
 }
 
 }  // namespace aeoss

@@ -1,7 +1,9 @@
 #pragma once
-/// What the batch verbs (`render`, `sensor`) share: the sensor settings a command line
-/// chooses, automatic gain's window of frames, frame validity for `--resume`, the
-/// progress line, and the manifest assembled from every frame in the folder.
+/// What the batch verbs (`render`, `sensor`, `crosscheck`, `truth`, `acquire`) share:
+/// `FrameBatch`, the one loop over a run's frames, and its parts — the sensor settings a
+/// command line chooses, automatic gain's window of frames, frame validity for
+/// `--resume`, the progress line, and the manifest assembled from every frame in the
+/// folder.
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -12,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include <tbb/global_control.h>
+
+#include "app/interrupt.hpp"
 #include "core/frame_spec.hpp"
 #include "flight/sensor_reader.hpp"
 #include "output/output.hpp"
@@ -81,7 +86,83 @@ std::vector<int> frames_present(const std::filesystem::path& dir, int frame_coun
 /// Runs `write`; an `OutputError` it throws is thrown again prefixed with "frame N: ".
 void naming_frame(int frame, const std::function<void()>& write);
 
-/// `--resume`: removes the temporary files a killed run left in `dir` (and `dir/tape`).
-void remove_stale_output(const std::filesystem::path& dir, bool tape);
+/// `--format NAME` as an `ImageFormat`; a name not in the table is a `UsageError`
+/// listing the known ones.
+ImageFormat image_format_option(const std::string& name);
+
+/// Where and how a batch runs.
+struct BatchSettings {
+  std::filesystem::path directory;  ///< the sequence's output folder
+  int frame_count = 0;              ///< of the whole sequence: sets the digits of file names
+  ImageFormat format = ImageFormat::png8;
+  int threads = 0;                  ///< `--threads`; 0: all cores
+  bool resume = false;              ///< `--resume`
+  bool quiet = false;               ///< `--quiet`: no progress line
+  std::vector<std::string> subfolders;  ///< created beside the frames (`tape`)
+};
+
+/// One run over the selected frames of a sequence, shared by every verb that loops
+/// over frames; the verb supplies only what it does to one frame. In order:
+///
+/// 1. Constructed once every input is read and checked (nothing is written before):
+///    names each frame's file (`frame_file_name`) and its manifest record
+///    (`frame_record`), limits the threads, and from then on watches SIGINT and
+///    SIGTERM (app/interrupt.hpp).
+/// 2. `skip_done` (`--resume` only): frames whose file is valid (`frame_is_valid`: it
+///    decodes, has the size and embeds the record) and that `also_done` accepts are
+///    not run again.
+/// 3. `create_folders`: the folder and its subfolders; with `--resume` the temporary
+///    files of a killed run in them are removed. `redo` then puts skipped frames back.
+/// 4. `auto_gain_histograms`, then `run`: the frames to do, in parallel. Once a
+///    signal has arrived no new frame starts; the frames in flight finish.
+/// 5. `write_manifest` (verbs that write frames) of every complete frame and every
+///    valid one already present, then `end`, which throws `Interrupted` ("interrupted
+///    after N of M frames") if a signal stopped the run.
+class FrameBatch {
+ public:
+  FrameBatch(BatchSettings settings, std::vector<FrameSpec> specs);
+
+  void skip_done(const std::function<bool(const FrameSpec&)>& also_done = {});
+  void create_folders();
+  /// Frames skipped by `skip_done` for which `again` is true are run after all.
+  void redo(const std::function<bool(const FrameSpec&)>& again);
+
+  /// The tone histograms automatic gain needs for the frames to do, by frame number;
+  /// `tones` gives one frame's (in parallel). Empty once a signal has arrived.
+  std::map<int, ToneHistogram> auto_gain_histograms(
+      const std::function<ToneHistogram(int frame)>& histogram) const;
+
+  /// One frame: its index among the selected frames, its specification, and its
+  /// manifest record (which the frame may add per-run fields to).
+  using FrameWork = std::function<void(std::size_t index, const FrameSpec&, nlohmann::json&)>;
+  /// Runs `work` on every frame to do, in parallel, with the progress line.
+  void run(const FrameWork& work);
+
+  /// Writes `manifest.json`: `header` and the records of the complete frames and of
+  /// the other frames present (see `write_manifest` above).
+  void write_manifest(const nlohmann::json& header) const;
+  /// Throws `Interrupted` when a signal stopped the run.
+  void end() const;
+
+  [[nodiscard]] const std::filesystem::path& directory() const { return settings_.directory; }
+  [[nodiscard]] const std::vector<FrameSpec>& specs() const { return specs_; }
+  /// The file name of selected frame `index`.
+  [[nodiscard]] const std::string& file(std::size_t index) const { return files_[index]; }
+  [[nodiscard]] const std::vector<std::string>& files() const { return files_; }
+  /// The indices of the frames to do (all selected frames without `--resume`), in order.
+  [[nodiscard]] const std::vector<std::size_t>& todo() const { return todo_; }
+  /// The frame numbers this run completed, in order.
+  [[nodiscard]] std::vector<int> completed() const;
+
+ private:
+  BatchSettings settings_;
+  std::vector<FrameSpec> specs_;
+  std::vector<std::string> files_;
+  std::vector<nlohmann::json> records_;
+  std::vector<std::size_t> todo_;
+  std::vector<char> complete_;  ///< per entry of todo_
+  std::optional<tbb::global_control> thread_limit_;
+  InterruptWatch interrupt_watch_;
+};
 
 }  // namespace aeoss

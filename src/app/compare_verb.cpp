@@ -1,4 +1,4 @@
-#include "app/compare.hpp"
+#include "app/compare_verb.hpp"
 
 #include <fmt/format.h>
 

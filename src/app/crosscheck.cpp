@@ -1,15 +1,14 @@
 #include "app/crosscheck.hpp"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "app/batch.hpp"
 #include "app/pipeline.hpp"
+#include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
 #include "output/output.hpp"
@@ -116,124 +115,133 @@ std::string crosscheck_csv_row(const FrameCheck& f, const Environment& env) {
                      c.scan_line_wrong, c.ray_casting_wrong, c.coplanar, csv_quoted(pairs));
 }
 
-CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
-  using clock = std::chrono::steady_clock;
-  auto ms_since = [](clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(clock::now() - t).count();
-  };
-  // Read and check everything before anything is written.
-  const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
-  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
-  if (o.flicker > 0 && o.flicker_reference <= o.flicker)
-    throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),
-                     "must be more rays per element than --flicker " + std::to_string(o.flicker));
-  const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
-  const RayCaster caster(env);
+namespace {
 
-  CrosscheckSummary summary;
-  summary.directory = o.out / path.name;
-  create_output_folder(summary.directory);
-
-  std::optional<tbb::global_control> limit;
-  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
-  summary.frames.resize(specs.size());
-  ToneCache tone_cache(env);
-  tbb::parallel_for(std::size_t{0}, specs.size(), [&](std::size_t i) {
-    const FrameSpec& spec = specs[i];
-    // Point-sampled visibility is what a ray through each element's centre answers.
-    const RenderedFrame frame = render_frame(env, spec, tone_cache, true);
-    const auto t = clock::now();
-    const Visibility seen = caster.cast(spec.camera);
-    FrameCheck& check = summary.frames[i];
-    check.frame = spec.frame;
-    check.embree_ms = ms_since(t);
-    check.scan_ms = frame.times.view_ms + frame.times.scan_ms;
-    check.comparison = compare_visibility(env, frame.visible, frame.visible_depth, seen);
-    if (o.diff_images)
-      write_png_rgb8(summary.directory / diff_file_name(spec.frame, path.frame_count),
-                     spec.camera.width, spec.camera.height,
-                     false_colour(check.comparison, frame.visible));
-    check.comparison.classes = {};
-    if (o.antialiased) {
-      // The frame as users get it: anti-aliased, against the majority of N×N rays.
-      std::optional<RenderedFrame> own;
-      if (!spec.render.antialias) {
-        FrameSpec aa_spec = spec;
-        aa_spec.render.antialias = true;
-        own = render_frame(env, aa_spec, tone_cache);
-      }
-      const RenderedFrame& aa = own ? *own : frame;
-      const SampleTones tones{face_tones(env, spec.conditions),
-                              static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
-      const Supersampled rays = caster.cast_supersampled(spec.camera, o.supersample, &tones);
-      check.antialiased = compare_antialiased(env, aa.tones.face, aa.tones.depth, rays);
-      check.antialiased->classes = {};
-      check.tones = compare_tones(aa.tones.tone, rays.tone);
-    }
-  });
-
-  if (o.flicker > 0) {
-    // Frame after frame in order: each pair needs its predecessor.
-    FlickerMeter scan_line, scan_line_point, ray, supersampled;
-    for (const FrameSpec& spec : specs) {
-      const RenderedFrame frame = render_frame(env, spec);
-      FrameSpec point_spec = spec;
-      point_spec.render.antialias = false;
-      const RenderedFrame point = render_frame(env, point_spec);
-      const SampleTones tones{face_tones(env, spec.conditions),
-                              static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
-      const ToneImage reference =
-          caster.cast_supersampled(spec.camera, o.flicker_reference, &tones).tone;
-      scan_line.add(frame.tones.tone, reference);
-      scan_line_point.add(point.tones.tone, reference);
-      ray.add(caster.cast_supersampled(spec.camera, 1, &tones).tone, reference);
-      supersampled.add(caster.cast_supersampled(spec.camera, o.flicker, &tones).tone, reference);
-    }
-    summary.scan_line_flicker = scan_line.result();
-    summary.scan_line_point_flicker = scan_line_point.result();
-    summary.ray_flicker = ray.result();
-    summary.supersampled_flicker = supersampled.result();
+/// One frame point-sampled against one ray per element (and with --antialiased, the
+/// anti-aliased frame against N×N rays); with --diff-images its false-colour picture.
+FrameCheck check_frame(const CrosscheckOptions& o, const Environment& env, const RayCaster& caster,
+                       ToneCache& tone_cache, const FrameSpec& spec,
+                       const std::filesystem::path& diff_image) {
+  // Point-sampled visibility is what a ray through each element's centre answers.
+  const RenderedFrame frame = render_frame(env, spec, tone_cache, true);
+  const auto t = steady_clock::now();
+  const Visibility seen = caster.cast(spec.camera);
+  FrameCheck check;
+  check.frame = spec.frame;
+  check.embree_ms = ms_since(t);
+  check.scan_ms = frame.times.view_ms + frame.times.scan_ms;
+  check.comparison = compare_visibility(env, frame.visible, frame.visible_depth, seen);
+  if (o.diff_images)
+    write_png_rgb8(diff_image, spec.camera.width, spec.camera.height,
+                   false_colour(check.comparison, frame.visible));
+  check.comparison.classes = {};
+  if (!o.antialiased) return check;
+  // The frame as users get it: anti-aliased, against the majority of N×N rays.
+  std::optional<RenderedFrame> own;
+  if (!spec.render.antialias) {
+    FrameSpec aa_spec = spec;
+    aa_spec.render.antialias = true;
+    own = render_frame(env, aa_spec, tone_cache);
   }
+  const RenderedFrame& aa = own ? *own : frame;
+  const SampleTones tones{face_tones(env, spec.conditions),
+                          static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+  const Supersampled rays = caster.cast_supersampled(spec.camera, o.supersample, &tones);
+  check.antialiased = compare_antialiased(env, aa.tones.face, aa.tones.depth, rays);
+  check.antialiased->classes = {};
+  check.tones = compare_tones(aa.tones.tone, rays.tone);
+  return check;
+}
 
-  std::vector<double> agreements, scan_ms, embree_ms;
-  nlohmann::json per_frame = nlohmann::json::array();
-  std::string csv = crosscheck_csv_header() + "\n";
-  int lowest_frame = 0;
+/// --flicker: frame after frame in order, since each pair needs its predecessor.
+void measure_flicker_of(const CrosscheckOptions& o, const Environment& env,
+                        const RayCaster& caster, const std::vector<FrameSpec>& specs,
+                        CrosscheckSummary& summary) {
+  FlickerMeter scan_line, scan_line_point, ray, supersampled;
+  for (std::size_t done = 0; done < specs.size(); ++done) {
+    if (const int signal = InterruptWatch::received())  // the pass's frames so far
+      throw Interrupted(signal, done, specs.size());
+    const FrameSpec& spec = specs[done];
+    const RenderedFrame frame = render_frame(env, spec);
+    FrameSpec point_spec = spec;
+    point_spec.render.antialias = false;
+    const RenderedFrame point = render_frame(env, point_spec);
+    const SampleTones tones{face_tones(env, spec.conditions),
+                            static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+    const ToneImage reference =
+        caster.cast_supersampled(spec.camera, o.flicker_reference, &tones).tone;
+    scan_line.add(frame.tones.tone, reference);
+    scan_line_point.add(point.tones.tone, reference);
+    ray.add(caster.cast_supersampled(spec.camera, 1, &tones).tone, reference);
+    supersampled.add(caster.cast_supersampled(spec.camera, o.flicker, &tones).tone, reference);
+  }
+  summary.scan_line_flicker = scan_line.result();
+  summary.scan_line_point_flicker = scan_line_point.result();
+  summary.ray_flicker = ray.result();
+  summary.supersampled_flicker = supersampled.result();
+}
+
+/// The totals, the lowest agreement and the frames under --fail-below.
+void tally(const CrosscheckOptions& o, CrosscheckSummary& summary) {
   for (const FrameCheck& f : summary.frames) {
     accumulate(summary.total, f.comparison);
-    agreements.push_back(f.comparison.agreement);
-    scan_ms.push_back(f.scan_ms);
-    embree_ms.push_back(f.embree_ms);
-    if (lowest_frame == 0 || f.comparison.agreement < summary.lowest_agreement) {
+    if (summary.lowest_agreement_frame == 0 ||
+        f.comparison.agreement < summary.lowest_agreement) {
       summary.lowest_agreement = f.comparison.agreement;
-      lowest_frame = f.frame;
+      summary.lowest_agreement_frame = f.frame;
     }
     if (o.fail_below && f.comparison.agreement < *o.fail_below) summary.below.push_back(f.frame);
-    csv += crosscheck_csv_row(f, env) + "\n";
     if (f.antialiased) {
       if (!summary.antialiased_total) summary.antialiased_total.emplace();
       accumulate(*summary.antialiased_total, *f.antialiased);
       accumulate(summary.tones, f.tones);
       summary.antialiased_lowest = std::min(summary.antialiased_lowest, f.antialiased->agreement);
     }
-    nlohmann::json record = figures_json(f.comparison);
-    if (f.antialiased) {
-      record["antialiased"] = figures_json(*f.antialiased);
-      record["antialiased"].update(tone_json(f.tones));
-    }
-    record["frame"] = f.frame;
-    record["scan_ms"] = f.scan_ms;
-    record["embree_ms"] = f.embree_ms;
-    nlohmann::json pairs = nlohmann::json::array();
-    for (const ObjectPair& p : f.comparison.pairs) pairs.push_back(pair_json(p, env));
-    record["pairs"] = pairs;
-    per_frame.push_back(record);
   }
-  std::size_t frames_with_interior = 0;
-  for (const FrameCheck& f : summary.frames)
-    frames_with_interior += f.comparison.interior_disagreement > 0;
+}
 
+/// The median over the frames of one figure.
+double median_of(const CrosscheckSummary& summary, double (*figure)(const FrameCheck&)) {
+  std::vector<double> v;
+  for (const FrameCheck& f : summary.frames) v.push_back(figure(f));
+  return median(v);
+}
+double agreement_of(const FrameCheck& f) { return f.comparison.agreement; }
+double scan_ms_of(const FrameCheck& f) { return f.scan_ms; }
+double embree_ms_of(const FrameCheck& f) { return f.embree_ms; }
+
+nlohmann::json frame_json(const FrameCheck& f, const Environment& env) {
+  nlohmann::json record = figures_json(f.comparison);
+  if (f.antialiased) {
+    record["antialiased"] = figures_json(*f.antialiased);
+    record["antialiased"].update(tone_json(f.tones));
+  }
+  record["frame"] = f.frame;
+  record["scan_ms"] = f.scan_ms;
+  record["embree_ms"] = f.embree_ms;
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const ObjectPair& p : f.comparison.pairs) pairs.push_back(pair_json(p, env));
+  record["pairs"] = pairs;
+  return record;
+}
+
+nlohmann::json flicker_json(const Flicker& f) {
+  return {{"flicker", f.flicker},
+          {"blink_fraction", f.blink_fraction},
+          {"blinks", f.blinks},
+          {"static_elements", f.static_elements},
+          {"frame_pairs", f.frame_pairs}};
+}
+
+/// crosscheck.json.
+nlohmann::json report_json(const CrosscheckOptions& o, const FlightPath& path,
+                           const Environment& env, const CrosscheckSummary& summary) {
+  nlohmann::json per_frame = nlohmann::json::array();
+  std::size_t frames_with_interior = 0;
+  for (const FrameCheck& f : summary.frames) {
+    per_frame.push_back(frame_json(f, env));
+    frames_with_interior += f.comparison.interior_disagreement > 0;
+  }
   nlohmann::json pairs = nlohmann::json::array();
   for (const ObjectPair& p : summary.total.pairs) pairs.push_back(pair_json(p, env));
   nlohmann::json report = {
@@ -244,30 +252,22 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
       {"resolution", {path.width, path.height}},
       {"totals", figures_json(summary.total)},
       {"lowest_agreement", summary.lowest_agreement},
-      {"lowest_agreement_frame", lowest_frame},
-      {"median_agreement", median(agreements)},
+      {"lowest_agreement_frame", summary.lowest_agreement_frame},
+      {"median_agreement", median_of(summary, agreement_of)},
       {"frames_with_interior_disagreement", frames_with_interior},
-      {"median_scan_ms", median(scan_ms)},
-      {"median_embree_ms", median(embree_ms)},
+      {"median_scan_ms", median_of(summary, scan_ms_of)},
+      {"median_embree_ms", median_of(summary, embree_ms_of)},
       {"pairs", pairs},
       {"fail_below", o.fail_below ? nlohmann::json(*o.fail_below) : nlohmann::json(nullptr)},
       {"passed", summary.below.empty()},
       {"frames", per_frame}};
-  if (o.flicker > 0) {
-    auto flicker_json = [](const Flicker& f) {
-      return nlohmann::json{{"flicker", f.flicker},
-                            {"blink_fraction", f.blink_fraction},
-                            {"blinks", f.blinks},
-                            {"static_elements", f.static_elements},
-                            {"frame_pairs", f.frame_pairs}};
-    };
+  if (o.flicker > 0)
     report["flicker"] = {{"supersample", o.flicker},
                          {"reference", o.flicker_reference},
                          {"scan_line", flicker_json(*summary.scan_line_flicker)},
                          {"scan_line_point", flicker_json(*summary.scan_line_point_flicker)},
                          {"ray", flicker_json(*summary.ray_flicker)},
                          {"supersampled", flicker_json(*summary.supersampled_flicker)}};
-  }
   if (summary.antialiased_total) {
     nlohmann::json aa = figures_json(*summary.antialiased_total);
     aa.update(tone_json(summary.tones));
@@ -275,51 +275,94 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     aa["supersample"] = o.supersample;
     report["antialiased"] = aa;
   }
-  write_text_atomically(summary.directory / "crosscheck.csv", csv);
-  write_text_atomically(summary.directory / "crosscheck.json", report.dump(2) + "\n");
+  return report;
+}
 
-  if (!o.quiet) {
-    fmt::print("crosscheck {}: {} frames, lowest agreement {:.6f} (frame {}), median {:.6f}\n",
-               path.name, summary.frames.size(), summary.lowest_agreement, lowest_frame,
-               median(agreements));
-    fmt::print(
-        "  edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting wrong "
-        "{}), "
-        "coplanar {}\n",
-        summary.total.edge_disagreement, summary.total.interior_disagreement,
-        summary.total.scan_line_wrong, summary.total.ray_casting_wrong, summary.total.coplanar);
-    for (std::size_t i = 0; i < std::min<std::size_t>(5, summary.total.pairs.size()); ++i) {
-      const ObjectPair& p = summary.total.pairs[i];
-      if (p.interior() + p.coplanar == 0) break;
-      fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n",
-                 object_name(env, p.scan_object), object_name(env, p.ray_object), p.interior(),
-                 p.coplanar);
-    }
-    if (summary.antialiased_total) {
-      const Comparison& a = *summary.antialiased_total;
-      fmt::print(
-          "  anti-aliased against {}x{} rays per element: lowest agreement {:.6f}, "
-          "edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting "
-          "wrong {}), coplanar {}; tone RMSE {:.3f}, max {:.2f}, {:.6f} of elements more than 8 "
-          "levels off\n",
-          o.supersample, o.supersample, summary.antialiased_lowest, a.edge_disagreement,
-          a.interior_disagreement, a.scan_line_wrong, a.ray_casting_wrong, a.coplanar,
-          summary.tones.rmse(), summary.tones.max_abs, summary.tones.outlier_fraction());
-    }
-    if (o.flicker > 0) {
-      const Flicker &a = *summary.scan_line_flicker, &p = *summary.scan_line_point_flicker,
-                    &b = *summary.ray_flicker, &c = *summary.supersampled_flicker;
-      fmt::print(
-          "  flicker (tone levels, blink fraction) against {}x{} rays per element: scan-line "
-          "{:.4f}, {:.6f}; scan-line point sampled {:.4f}, {:.6f}; 1 ray {:.4f}, {:.6f}; "
-          "{}x{} rays {:.4f}, {:.6f}\n",
-          o.flicker_reference, o.flicker_reference, a.flicker, a.blink_fraction, p.flicker,
-          p.blink_fraction, b.flicker, b.blink_fraction, o.flicker, o.flicker, c.flicker,
-          c.blink_fraction);
-    }
-    fmt::print("  median scan-line {:.2f} ms, Embree {:.2f} ms per frame; {}\n", median(scan_ms),
-               median(embree_ms), (summary.directory / "crosscheck.csv").string());
+/// crosscheck.csv.
+std::string report_csv(const Environment& env, const CrosscheckSummary& summary) {
+  std::string csv = crosscheck_csv_header() + "\n";
+  for (const FrameCheck& f : summary.frames) csv += crosscheck_csv_row(f, env) + "\n";
+  return csv;
+}
+
+void print_summary(const CrosscheckOptions& o, const FlightPath& path, const Environment& env,
+                   const CrosscheckSummary& summary) {
+  const Comparison& total = summary.total;
+  fmt::print("crosscheck {}: {} frames, lowest agreement {:.6f} (frame {}), median {:.6f}\n",
+             path.name, summary.frames.size(), summary.lowest_agreement,
+             summary.lowest_agreement_frame, median_of(summary, agreement_of));
+  fmt::print(
+      "  edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting wrong "
+      "{}), "
+      "coplanar {}\n",
+      total.edge_disagreement, total.interior_disagreement, total.scan_line_wrong,
+      total.ray_casting_wrong, total.coplanar);
+  for (std::size_t i = 0; i < std::min<std::size_t>(5, total.pairs.size()); ++i) {
+    const ObjectPair& p = total.pairs[i];
+    if (p.interior() + p.coplanar == 0) break;
+    fmt::print("  {} (scan-line) / {} (ray): {} interior, {} coplanar\n",
+               object_name(env, p.scan_object), object_name(env, p.ray_object), p.interior(),
+               p.coplanar);
   }
+  if (summary.antialiased_total) {
+    const Comparison& a = *summary.antialiased_total;
+    fmt::print(
+        "  anti-aliased against {}x{} rays per element: lowest agreement {:.6f}, "
+        "edge_disagreement {}, interior_disagreement {} (scan-line wrong {}, ray casting "
+        "wrong {}), coplanar {}; tone RMSE {:.3f}, max {:.2f}, {:.6f} of elements more than 8 "
+        "levels off\n",
+        o.supersample, o.supersample, summary.antialiased_lowest, a.edge_disagreement,
+        a.interior_disagreement, a.scan_line_wrong, a.ray_casting_wrong, a.coplanar,
+        summary.tones.rmse(), summary.tones.max_abs, summary.tones.outlier_fraction());
+  }
+  if (o.flicker > 0) {
+    const Flicker &a = *summary.scan_line_flicker, &p = *summary.scan_line_point_flicker,
+                  &b = *summary.ray_flicker, &c = *summary.supersampled_flicker;
+    fmt::print(
+        "  flicker (tone levels, blink fraction) against {}x{} rays per element: scan-line "
+        "{:.4f}, {:.6f}; scan-line point sampled {:.4f}, {:.6f}; 1 ray {:.4f}, {:.6f}; "
+        "{}x{} rays {:.4f}, {:.6f}\n",
+        o.flicker_reference, o.flicker_reference, a.flicker, a.blink_fraction, p.flicker,
+        p.blink_fraction, b.flicker, b.blink_fraction, o.flicker, o.flicker, c.flicker,
+        c.blink_fraction);
+  }
+  fmt::print("  median scan-line {:.2f} ms, Embree {:.2f} ms per frame; {}\n",
+             median_of(summary, scan_ms_of), median_of(summary, embree_ms_of),
+             (summary.directory / "crosscheck.csv").string());
+}
+
+}  // namespace
+
+CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
+  // Read and check everything before anything is written.
+  const FlightPath path = read_flight_path(o.flightpath);
+  const Environment env = compile_scene(path.scene);
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
+  if (o.flicker > 0 && o.flicker_reference <= o.flicker)
+    throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),
+                     "must be more rays per element than --flicker " + std::to_string(o.flicker));
+  const RayCaster caster(env);  // before the thread limit, as Embree's build has always run
+  FrameBatch batch(
+      {o.out / path.name, path.frame_count, ImageFormat::png8, o.threads, false, o.quiet, {}},
+      frame_specs(path, env, selected));
+
+  CrosscheckSummary summary;
+  summary.directory = batch.directory();
+  batch.create_folders();
+  summary.frames.resize(batch.specs().size());
+  ToneCache tone_cache(env);
+  batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
+    const auto diff_image = summary.directory / diff_file_name(spec.frame, path.frame_count);
+    summary.frames[i] = check_frame(o, env, caster, tone_cache, spec, diff_image);
+  });
+  batch.end();  // interrupted: no report of a part of the frames
+  if (o.flicker > 0) measure_flicker_of(o, env, caster, batch.specs(), summary);
+
+  tally(o, summary);
+  write_text_atomically(summary.directory / "crosscheck.csv", report_csv(env, summary));
+  write_text_atomically(summary.directory / "crosscheck.json",
+                        report_json(o, path, env, summary).dump(2) + "\n");
+  if (!o.quiet) print_summary(o, path, env, summary);
   if (!summary.below.empty()) {
     std::string frames;
     for (std::size_t i = 0; i < summary.below.size() && i < 10; ++i)
@@ -329,7 +372,7 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
         fmt::format("crosscheck: {} of {} frames have agreement below --fail-below {} (lowest "
                     "{:.6f}, frame {}); frames {}",
                     summary.below.size(), summary.frames.size(), *o.fail_below,
-                    summary.lowest_agreement, lowest_frame, frames));
+                    summary.lowest_agreement, summary.lowest_agreement_frame, frames));
   }
   return summary;
 }

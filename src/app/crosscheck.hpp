@@ -4,7 +4,7 @@
 ///
 /// Each selected frame is rendered by the pipeline (render_frame: its Frame 3 face-id
 /// and depth images) and cast by Embree, one ray per element centre; the two are
-/// compared by `compare_visibility` (raycast/compare.hpp, where the classes are
+/// compared by `compare_visibility` (raycast/visibility_compare.hpp, where the classes are
 /// defined). Figures use the names `agreement` (fraction of elements whose face ids
 /// agree), `edge_disagreement` and `interior_disagreement` (element counts).
 ///
@@ -17,7 +17,7 @@
 /// eight; "sky" where nothing is seen). crosscheck.json holds the sequence's totals,
 /// lowest and median agreement, median times, every pair over the sequence, the
 /// `--fail-below` verdict and the same figures per frame. With `--diff-images`, a
-/// false-colour picture per frame, `crosscheck_0001.png` … (compare.hpp: false_colour).
+/// false-colour picture per frame, `crosscheck_0001.png` … (visibility_compare.hpp: false_colour).
 ///
 /// Everything but the `*_ms` times is the same for any thread count and frame split.
 /// Frames are cross-checked concurrently, so the times are wall-clock under load; use
@@ -35,7 +35,7 @@
 /// With `--antialiased`, each frame's anti-aliased output is also checked against Embree
 /// supersampled at N×N rays per element (`--supersample N`, default 4; raycast.hpp:
 /// cast_supersampled): per element the face of largest anti-aliased coverage against the
-/// face most of the rays see, classed as above (compare.hpp: compare_antialiased;
+/// face most of the rays see, classed as above (visibility_compare.hpp: compare_antialiased;
 /// interior disagreement judged by the two faces' depths at the element centre), and
 /// the tone image (Frame 3's, before the sensor) against the rays' mean fogged tone:
 /// RMSE, largest difference and the fraction of elements more than 8 levels apart. The
@@ -53,7 +53,7 @@
 #include <vector>
 
 #include "core/frame_spec.hpp"
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "raycast/flicker.hpp"
 
 namespace CLI {
@@ -91,6 +91,7 @@ struct CrosscheckSummary {
   std::vector<FrameCheck> frames;  ///< in frame order
   Comparison total;                ///< summed over the frames
   double lowest_agreement = 1.0;
+  int lowest_agreement_frame = 0;
   /// With --antialiased: summed over the frames, and the lowest agreement.
   std::optional<Comparison> antialiased_total;
   double antialiased_lowest = 1.0;

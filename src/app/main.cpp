@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "app/acquire.hpp"
-#include "app/compare.hpp"
+#include "app/acquire_verb.hpp"
+#include "app/compare_verb.hpp"
 #include "app/compile.hpp"
 #include "app/crosscheck.hpp"
 #include "app/interrupt.hpp"

@@ -1,21 +1,18 @@
 #include "app/render.hpp"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <memory>
 
 #include "app/batch.hpp"
-#include "app/interrupt.hpp"
 #include "app/pipeline.hpp"
 #include "app/truth_verb.hpp"
+#include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "output/tape.hpp"
 #include "raycast/raycast.hpp"
 #include "scene/scene.hpp"
@@ -34,9 +31,9 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)")
       ->check(unsigned_integer_check());
   cmd->add_option("--preset", o.preset,
-                  "sensor preset replacing the flight path's: visual, flir, llltv");
+                  "sensor preset replacing the flight path's: " + known_preset_names());
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
-  cmd->add_option("--format", o.format, "frame format: png, png16, tiff, exr (default: png)");
+  cmd->add_option("--format", o.format, "frame format: " + known_names<ImageFormat>() + " (default: png)");
   cmd->add_flag("--tape", o.tape, "also write each frame before Frame 4 as OpenEXR into tape/");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
   cmd->add_flag("--count-frames", o.count_frames,
@@ -53,34 +50,53 @@ void setup_render(CLI::App& app, RenderOptions& o) {
 
 namespace {
 
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+/// Frames 1–3 of a frame automatic gain needs, reduced to its tone histogram.
+ToneHistogram tone_histogram_of(const FlightPath& path, const Environment& env, int frame) {
+  FrameSpec spec = frame_spec(path, env, frame);
+  sensor_preset("visual", spec.sensor);  // Frame 4 plays no part in the tones
+  return tone_histogram(render_frame(env, spec).tones.tone);
 }
 
-/// Frames 1–3 of the frames automatic gain needs, reduced to their tone histograms.
-std::map<int, ToneHistogram> tone_histograms(const FlightPath& path, const Environment& env,
-                                             const std::vector<int>& frames) {
-  std::vector<ToneHistogram> h(frames.size());
-  tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t i) {
-    if (InterruptWatch::received()) return;  // the run ends before its first frame
-    FrameSpec spec = frame_spec(path, env, frames[i]);
-    sensor_preset("visual", spec.sensor);  // Frame 4 plays no part in the tones
-    h[i] = tone_histogram(render_frame(env, spec).tones.tone);
-  });
-  std::map<int, ToneHistogram> out;
-  for (std::size_t i = 0; i < frames.size(); ++i) out.emplace(frames[i], h[i]);
-  return out;
+nlohmann::json faces_json(const ViewStats& s) {
+  return {{"total", s.faces},
+          {"kept", s.kept},
+          {"culled_back", s.culled_back},
+          {"culled_outside", s.culled_outside},
+          {"culled_cluster", s.culled_cluster},
+          {"dropped", s.dropped},
+          {"occluded", s.occluded},
+          {"units",
+           {{"culled_cluster", s.culled_cluster_units},
+            {"occluded", s.occluded_units},
+            {"dropped", s.dropped_units}}},
+          {"depth_units", s.depth_units}};
+}
+
+/// The cross-check figures of one frame (`--crosscheck`).
+nlohmann::json crosscheck_json(const Comparison& c, double embree_ms) {
+  return {{"agreement", c.agreement},
+          {"edge_disagreement", c.edge_disagreement},
+          {"interior_disagreement", c.interior_disagreement},
+          {"coplanar", c.coplanar},
+          {"embree_ms", embree_ms}};
+}
+
+void print_crosscheck(const FrameBatch& batch, const std::vector<double>& agreement) {
+  double worst = 1.0;
+  for (std::size_t i : batch.todo()) {
+    fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", batch.specs()[i].frame,
+               agreement[i]);
+    worst = std::min(worst, agreement[i]);
+  }
+  fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, batch.todo().size());
 }
 
 }  // namespace
 
 RenderSummary run_render(const RenderOptions& o) {
-  using clock = std::chrono::steady_clock;
-  const auto started = clock::now();
+  const auto started = steady_clock::now();
   // Read and check everything before anything is written.
-  const std::optional<ImageFormat> format = parse_image_format(o.format);
-  if (!format)
-    throw UsageError("--format: \"" + o.format + "\" is not one of png, png16, tiff, exr");
+  const ImageFormat format = image_format_option(o.format);
   const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
@@ -96,152 +112,85 @@ RenderSummary run_render(const RenderOptions& o) {
     spec.sensor = choice.settings_for(spec.sensor, spec, path.sensor_where);
   }
   if (!o.quiet)
-    for (const std::string& warning : path_warnings(path, env)) fmt::print(stderr, "aeoss: warning: {}\n", warning);
-
-  RenderSummary summary;
-  summary.directory = o.out / path.name;
-  const std::size_t n = specs.size();
-  summary.files.resize(n);
-  summary.agreement.assign(o.crosscheck ? n : 0, 0.0);
-  std::vector<nlohmann::json> records(n);
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < n; ++i) {
-    summary.files[i] = frame_file_name(specs[i].frame, path.frame_count, *format);
-    records[i] = frame_record(specs[i], summary.files[i]);
-    const bool done =
-        o.resume &&
-        frame_is_valid(summary.directory / summary.files[i], specs[i].camera.width,
-                       specs[i].camera.height, frame_description(records[i])) &&
-        (!o.tape || std::filesystem::exists(summary.directory / "tape" /
-                                            tape_file_name(specs[i].frame, path.frame_count)));
-    if (!done) todo.push_back(i);
-  }
+    for (const std::string& warning : path_warnings(path, env))
+      fmt::print(stderr, "aeoss: warning: {}\n", warning);
   std::unique_ptr<RayCaster> caster;
   if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
 
-  const InterruptWatch interrupt_watch;
-  create_output_folder(summary.directory);
-  if (o.tape) create_output_folder(summary.directory / "tape");
-  if (o.resume) remove_stale_output(summary.directory, o.tape);
+  const std::size_t n = specs.size();
+  FrameBatch batch({o.out / path.name, path.frame_count, format, o.threads, o.resume, o.quiet,
+                    o.tape ? std::vector<std::string>{"tape"} : std::vector<std::string>{}},
+                   std::move(specs));
+  const std::filesystem::path& dir = batch.directory();
+  auto tape_file = [&](int frame) { return dir / "tape" / tape_file_name(frame, path.frame_count); };
+  batch.skip_done([&](const FrameSpec& spec) {
+    return !o.tape || std::filesystem::exists(tape_file(spec.frame));
+  });
+  batch.create_folders();
   std::unique_ptr<TruthWriter> truth;
   if (o.truth) {
-    truth = std::make_unique<TruthWriter>(env, summary.directory, path.frame_count,
-                                          o.truth_min_pixels);
+    truth = std::make_unique<TruthWriter>(env, dir, path.frame_count, o.truth_min_pixels);
     // --resume: a frame whose truth files are missing is rendered again.
-    std::vector<std::size_t> again;
-    for (std::size_t i = 0, t = 0; i < n; ++i) {
-      if (t < todo.size() && todo[t] == i) {
-        ++t;
-      } else if (!truth->has_frame(specs[i].frame)) {
-        again.push_back(i);
-      }
-    }
-    todo.insert(todo.end(), again.begin(), again.end());
-    std::sort(todo.begin(), todo.end());
+    batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
   }
-
-  std::optional<tbb::global_control> limit;
-  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
   ToneCache tone_cache(env);
-
-  std::vector<FrameSpec> pending;
-  for (std::size_t i : todo) pending.push_back(specs[i]);
   const std::map<int, ToneHistogram> histograms =
-      tone_histograms(path, env, auto_gain_frames(pending));
+      batch.auto_gain_histograms([&](int f) { return tone_histogram_of(path, env, f); });
 
-  Progress progress(todo.size(), o.quiet);
-  std::vector<char> complete(todo.size(), 0);
-  tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t t) {
-    if (InterruptWatch::received()) return;  // frames in flight finish; no new ones start
-    const std::size_t i = todo[t];
-    const FrameSpec& spec = specs[i];
+  std::vector<double> agreement(caster ? n : 0, 0.0);
+  batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json& record) {
     std::vector<double> coverage;
     const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr,
                                              auto_gain_range(spec, histograms),
                                              truth ? &coverage : nullptr);
-    nlohmann::json& record = records[i];
-    const auto written = clock::now();
+    const auto written = steady_clock::now();
     naming_frame(spec.frame, [&] {
-      write_frame(summary.directory / summary.files[i], frame.display, *format,
-                  frame_description(record));
+      write_frame(dir / batch.file(i), frame.display, format, frame_description(record));
       if (o.tape)
-        write_tape_frame(
-            summary.directory / "tape" / tape_file_name(spec.frame, path.frame_count),
-            {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone, frame.tones.depth,
-             frame.tones.face});
+        write_tape_frame(tape_file(spec.frame),
+                         {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone,
+                          frame.tones.depth, frame.tones.face});
     });
     if (truth) {
-      const auto t0 = clock::now();
-      record["truth"] = truth->write(spec, frame.tones, coverage, summary.files[i]);
+      const auto t0 = steady_clock::now();
+      record["truth"] = truth->write(spec, frame.tones, coverage, batch.file(i));
       record["truth"]["ms"] = ms_since(t0);
     }
-    record["faces"] = {{"total", frame.stats.faces},
-                       {"kept", frame.stats.kept},
-                       {"culled_back", frame.stats.culled_back},
-                       {"culled_outside", frame.stats.culled_outside},
-                       {"culled_cluster", frame.stats.culled_cluster},
-                       {"dropped", frame.stats.dropped},
-                       {"occluded", frame.stats.occluded},
-                       {"units", {{"culled_cluster", frame.stats.culled_cluster_units},
-                                  {"occluded", frame.stats.occluded_units},
-                                  {"dropped", frame.stats.dropped_units}}},
-                       {"depth_units", frame.stats.depth_units}};
+    record["faces"] = faces_json(frame.stats);
     record["timings_ms"] = {{"illuminate", frame.times.illuminate_ms},
                             {"view", frame.times.view_ms},
                             {"scan", frame.times.scan_ms},
                             {"sensor", frame.times.sensor_ms},
                             {"write", ms_since(written)}};
     if (caster) {
-      const auto t0 = clock::now();
+      const auto t0 = steady_clock::now();
       const Visibility seen = caster->cast(spec.camera);
-      const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+      const double ms = ms_since(t0);
       const Comparison c = compare_visibility(env, frame.visible, frame.visible_depth, seen);
-      summary.agreement[i] = c.agreement;
-      record["crosscheck"] = {{"agreement", c.agreement},
-                              {"edge_disagreement", c.edge_disagreement},
-                              {"interior_disagreement", c.interior_disagreement},
-                              {"coplanar", c.coplanar},
-                              {"embree_ms", ms}};
+      agreement[i] = c.agreement;
+      record["crosscheck"] = crosscheck_json(c, ms);
     }
-    complete[t] = 1;
-    progress.frame_done();
   });
-  progress.finish();
 
-  std::map<int, nlohmann::json> fresh;
-  for (std::size_t t = 0; t < todo.size(); ++t) {
-    if (!complete[t]) continue;
-    const std::size_t i = todo[t];
-    fresh.emplace(specs[i].frame, records[i]);
-    summary.rendered.push_back(specs[i].frame);
-  }
   nlohmann::json header = {{"sequence", path.name},
                            {"flightpath", o.flightpath.string()},
                            {"scene", env.name},
                            {"fps", path.fps},
                            {"tape", o.tape}};
   if (truth) header["truth"] = truth->legend();
-  write_manifest(summary.directory, header, path.frame_count, *format, fresh);
-  if (const int signal = InterruptWatch::received())
-    throw Interrupted(signal, summary.rendered.size(), todo.size());
-
+  batch.write_manifest(header);
+  batch.end();
   if (truth) truth->finish(path.name);
 
+  const std::size_t done = batch.todo().size();
   if (!o.quiet) {
-    if (caster) {
-      for (std::size_t i : todo)
-        fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", specs[i].frame,
-                   summary.agreement[i]);
-      double worst = 1.0;
-      for (std::size_t i : todo) worst = std::min(worst, summary.agreement[i]);
-      fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, todo.size());
-    }
-    const double seconds = std::chrono::duration<double>(clock::now() - started).count();
-    fmt::print("rendered {} frames of {} in {:.1f} s{}: {}/{}\n", todo.size(), path.name, seconds,
-               n > todo.size() ? fmt::format(" ({} already done)", n - todo.size()) : "",
-               summary.directory.string(), frame_file_pattern(path.frame_count, *format));
+    if (caster) print_crosscheck(batch, agreement);
+    fmt::print("rendered {} frames of {} in {:.1f} s{}: {}/{}\n", done, path.name,
+               seconds_since(started),
+               n > done ? fmt::format(" ({} already done)", n - done) : "", dir.string(),
+               frame_file_pattern(path.frame_count, format));
   }
-  return summary;
+  return {dir, batch.files(), batch.completed(), agreement};
 }
 
 }  // namespace aeoss

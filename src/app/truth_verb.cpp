@@ -1,17 +1,15 @@
 #include "app/truth_verb.hpp"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <fstream>
 #include <optional>
 #include <sstream>
 
 #include "app/batch.hpp"
 #include "app/pipeline.hpp"
+#include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
 #include "output/truth_image.hpp"
@@ -160,31 +158,28 @@ void setup_truth(CLI::App& app, TruthOptions& o) {
 }
 
 void run_truth(const TruthOptions& o) {
-  const auto started = std::chrono::steady_clock::now();
+  const auto started = steady_clock::now();
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
   check_targets(path, env);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
-  const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
-  const std::filesystem::path dir = o.out / path.name;
-  create_output_folder(dir);
-  const TruthWriter writer(env, dir, path.frame_count, o.min_pixels);
-  std::optional<tbb::global_control> limit;
-  if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
+  FrameBatch batch(
+      {o.out / path.name, path.frame_count, ImageFormat::png8, o.threads, false, o.quiet, {}},
+      frame_specs(path, env, selected));
+  batch.create_folders();
+  const TruthWriter writer(env, batch.directory(), path.frame_count, o.min_pixels);
   ToneCache cache(env);
-  Progress progress(specs.size(), o.quiet);
-  tbb::parallel_for(std::size_t{0}, specs.size(), [&](std::size_t i) {
+  batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
     std::vector<double> coverage;
-    const ToneFrame frame = frames_one_to_three(env, specs[i], cache, coverage);
-    writer.write(specs[i], frame, coverage, frame_file_name(specs[i].frame, path.frame_count));
-    progress.frame_done();
+    const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
+    writer.write(spec, frame, coverage, batch.file(i));
   });
-  progress.finish();
+  // Interrupted: the legend, COCO file and table still list every complete frame.
   writer.finish(path.name);
+  batch.end();
   if (!o.quiet)
-    fmt::print("ground truth of {} frames of {} in {:.1f} s: {}\n", specs.size(), path.name,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
-               (dir / "truth").string());
+    fmt::print("ground truth of {} frames of {} in {:.1f} s: {}\n", batch.todo().size(),
+               path.name, seconds_since(started), (batch.directory() / "truth").string());
 }
 
 }  // namespace aeoss

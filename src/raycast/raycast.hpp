@@ -35,7 +35,7 @@
 ///
 /// Hits keep the nearest face; two faces at exactly the same distance (coplanar
 /// layers) are decided by Embree's traversal, which is why the comparison resolves
-/// coplanar layers by their stated priority (compare.hpp).
+/// coplanar layers by their stated priority (visibility_compare.hpp).
 #include <cstdint>
 #include <memory>
 #include <span>

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "../test_util.hpp"
-#include "app/compare.hpp"
+#include "app/compare_verb.hpp"
 #include "app/pipeline.hpp"
 #include "app/render.hpp"
 #include "app/sensor_verb.hpp"

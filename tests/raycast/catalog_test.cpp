@@ -56,7 +56,7 @@
 #include "core/toml_reader.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "raycast/flicker.hpp"
 #include "raycast/raycast.hpp"
 #include "scan/scan.hpp"

@@ -10,7 +10,7 @@
 #include "core/toml_reader.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
 

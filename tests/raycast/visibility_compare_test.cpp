@@ -1,4 +1,4 @@
-#include "raycast/compare.hpp"
+#include "raycast/visibility_compare.hpp"
 
 #include <catch2/catch.hpp>
 
