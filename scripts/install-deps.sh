@@ -6,6 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  clang-format-14                               # the format check (scripts/format.sh)
   libembree-dev                                 # ray-casting cross-check (Embree 3)
   libopenimageio-dev libopenexr-dev             # image files, the EXR tape
   libspng-dev                                   # fast PNG encoding of frames

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Quick start, second command: installs what is missing, builds, and runs every test
-# with ctest — in the Release build, then in the sanitizer build (ASan + UBSan).
+# Quick start, second command: installs what is missing, checks the formatting, builds,
+# and runs every test with ctest — in the Release build, then in the sanitizer build
+# (ASan + UBSan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/format.sh --check  # clang-format-14 --dry-run -Werror over src/ tests/ bench/
 bash scripts/build.sh release
 (cd build && ctest --output-on-failure -j "$(nproc)")
 # The sanitizer build includes the benchmarks and the study (AEOSS_BENCH=ON), so their
