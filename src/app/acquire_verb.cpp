@@ -109,16 +109,132 @@ void setup_acquire(CLI::App& app, AcquireOptions& o) {
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }
 
-AcquireResult run_acquire(const AcquireOptions& o) {
-  const SensorChoice choice(o.preset, o.sets);
+namespace {
+
+/// `--resolution WxH`, or 0 × 0 without it.
+std::pair<int, int> resolution_option(const std::optional<std::string>& text) {
   int width = 0, height = 0;
-  if (o.resolution) {
+  if (text) {
     char x = 0;
-    std::istringstream in(*o.resolution);
+    std::istringstream in(*text);
     if (!(in >> width >> x >> height) || x != 'x' || !in.eof() || width < 1 || height < 1 ||
         width > 100000 || height > 100000)
-      throw UsageError("--resolution: \"" + *o.resolution + "\" is not WxH (e.g. 320x240)");
+      throw UsageError("--resolution: \"" + *text + "\" is not WxH (e.g. 320x240)");
   }
+  return {width, height};
+}
+
+/// The flight path's `[[target]]`s with the legend's ids of their objects.
+std::vector<AcquireTarget> acquire_targets(const FlightPath& path, const TruthLegend& legend) {
+  std::vector<AcquireTarget> targets;
+  for (const Target& t : path.targets) {
+    AcquireTarget a;
+    a.name = t.name;
+    a.critical_dimension = t.critical_dimension;
+    a.n50[0] = t.n50_detection;
+    a.n50[1] = t.n50_recognition;
+    a.n50[2] = t.n50_identification;
+    for (const LocatedString& name : t.objects)
+      for (const TruthObject& obj : legend.objects)
+        if (obj.name == name.value) a.ids.push_back(obj.id);
+    targets.push_back(a);
+  }
+  return targets;
+}
+
+constexpr const char* tasks[3] = {"detection", "recognition", "identification"};
+
+/// A target's entry of acquire.json, its rows of acquire.csv and its printed lines.
+nlohmann::json target_report(const AcquireTarget& target, const std::vector<AcquireSample>& samples,
+                             const TruthLegend& legend, std::ostringstream& csv,
+                             std::vector<std::string>& lines) {
+  nlohmann::json first = nlohmann::json::object(), frames = nlohmann::json::array();
+  for (int k = 0; k < 3; ++k) {
+    const auto at = first_at_half(samples, k);
+    first[tasks[k]] = at ? nlohmann::json{{"frame", samples[*at].frame},
+                                          {"range", samples[*at].range},
+                                          {"cycles", samples[*at].cycles}}
+                         : nlohmann::json(nullptr);
+    lines.push_back(at ? fmt::format("{}: {} >= 50 % from frame {} (range {:.0f} m)",
+                                     target.name, tasks[k], samples[*at].frame,
+                                     samples[*at].range)
+                       : fmt::format("{}: {} >= 50 %: not reached in the {} frames", target.name,
+                                     tasks[k], samples.size()));
+  }
+  for (const AcquireSample& s : samples) {
+    frames.push_back(sample_json(s));
+    csv << target.name << ',' << sample_csv_row(s) << '\n';
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (std::uint32_t id : target.ids) names.push_back(legend.objects[id - 1].name);
+  return {{"name", target.name},
+          {"objects", names},
+          {"critical_dimension", target.critical_dimension > 0.0
+                                     ? nlohmann::json(target.critical_dimension)
+                                     : nlohmann::json("sqrt(projected area)")},
+          {"n50",
+           {{"detection", target.n50[0]},
+            {"recognition", target.n50[1]},
+            {"identification", target.n50[2]}}},
+          {"first_at_50", first},
+          {"frames", frames}};
+}
+
+/// acquire.json around the targets' entries.
+nlohmann::json acquire_json(const AcquireOptions& o, const FlightPath& path, const FrameSpec& s0,
+                            const AcquireModel& model, nlohmann::json targets) {
+  const std::string label =
+      fmt::format("{} sensor, {}x{}", s0.sensor.preset.empty() ? "custom" : s0.sensor.preset,
+                  s0.camera.width, s0.camera.height);
+  return {
+      {"sequence", path.name},
+      {"flightpath", o.flightpath.string()},
+      {"label", label},
+      {"resolution", {s0.camera.width, s0.camera.height}},
+      {"sensor", sensor_json(s0.sensor)},
+      {"mtf", mtf_json(mtf_curve(make_kernel(s0.sensor.transfer, element_size(s0.camera)),
+                                 element_size(s0.camera)))},
+      {"model",
+       {{"ttpf", "P = x^E / (1 + x^E), x = N / N50, E = 2.7 + 0.7 x"},
+        {"cycles", "N = D * f_r; f_r: lowest f (<= 0.5 cycles/element) where C_fog*MTF(f) < "
+                   "floor or C_fog*MTF(f)*sqrt(n(f)*m)/sigma < k, n(f) = clamp(D/(2f), 1, D^2), "
+                   "m = max(1, fps*eye_seconds)"},
+        {"snr_threshold", model.snr_threshold},
+        {"eye_seconds", model.eye_seconds},
+        {"frames_integrated", std::max(1.0, model.fps * model.eye_seconds)}}},
+      {"targets", std::move(targets)}};
+}
+
+/// acquire.png from acquire.json; a problem is a warning, not a failure.
+void write_chart(const std::filesystem::path& directory) {
+  std::string why;
+  try {
+    // matplotlib draws into a hidden file beside the chart; its bytes then go to the
+    // chart's name in one checked atomic write, and the hidden file is removed.
+    const std::filesystem::path drawn = directory / ".acquire.chart.png";
+    why = draw_chart(directory / "acquire.json", drawn);
+    if (why.empty()) {
+      std::ifstream in(drawn, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+      if (!in.good() && !in.eof())
+        why = "cannot read the drawn chart";
+      else
+        write_bytes_atomically(directory / "acquire.png", bytes.data(), bytes.size());
+    }
+    std::error_code ec;
+    std::filesystem::remove(drawn, ec);
+  } catch (const OutputError& e) {
+    why = e.what();
+  }
+  if (!why.empty()) fmt::print(stderr, "aeoss: warning: no chart: {}\n", why);
+}
+
+}  // namespace
+
+AcquireResult run_acquire(const AcquireOptions& o) {
+  const SensorChoice choice(o.preset, o.sets);
+  const auto [width, height] = resolution_option(o.resolution);
   const FlightPath path = read_flight_path(o.flightpath);
   const Environment env = compile_scene(path.scene);
   if (path.targets.empty())
@@ -135,23 +251,8 @@ AcquireResult run_acquire(const AcquireOptions& o) {
     spec.sensor = choice.settings_for(spec.sensor, spec, {o.flightpath.string()});
   }
   const TruthLegend legend = make_legend(env);
-  std::vector<AcquireTarget> targets;
-  for (const Target& t : path.targets) {
-    AcquireTarget a;
-    a.name = t.name;
-    a.critical_dimension = t.critical_dimension;
-    a.n50[0] = t.n50_detection;
-    a.n50[1] = t.n50_recognition;
-    a.n50[2] = t.n50_identification;
-    for (const LocatedString& name : t.objects)
-      for (const TruthObject& obj : legend.objects)
-        if (obj.name == name.value) a.ids.push_back(obj.id);
-    targets.push_back(a);
-  }
-  AcquireModel model;
-  model.snr_threshold = o.snr_threshold;
-  model.eye_seconds = o.eye_seconds;
-  model.fps = path.fps;
+  const std::vector<AcquireTarget> targets = acquire_targets(path, legend);
+  const AcquireModel model{o.snr_threshold, o.eye_seconds, path.fps};
 
   AcquireResult result;
   FrameBatch batch({o.out / (o.name ? *o.name : path.name), path.frame_count, ImageFormat::png8,
@@ -170,92 +271,18 @@ AcquireResult run_acquire(const AcquireOptions& o) {
   });
   batch.end();  // interrupted: no report of a part of the frames
 
-  const char* tasks[3] = {"detection", "recognition", "identification"};
-  const std::string label =
-      fmt::format("{} sensor, {}x{}", specs.front().sensor.preset.empty() ? "custom"
-                                                                           : specs.front().sensor.preset,
-                  specs.front().camera.width, specs.front().camera.height);
   nlohmann::json targets_json = nlohmann::json::array();
   std::ostringstream csv;
   csv << "target," << sample_csv_header() << "\n";
   std::vector<std::string> lines;
   for (std::size_t t = 0; t < targets.size(); ++t) {
-    const std::vector<AcquireSample>& samples = result.samples[t];
     result.targets.push_back(targets[t].name);
-    nlohmann::json first = nlohmann::json::object(), frames = nlohmann::json::array();
-    for (int k = 0; k < 3; ++k) {
-      const auto at = first_at_half(samples, k);
-      first[tasks[k]] = at ? nlohmann::json{{"frame", samples[*at].frame},
-                                            {"range", samples[*at].range},
-                                            {"cycles", samples[*at].cycles}}
-                           : nlohmann::json(nullptr);
-      lines.push_back(at ? fmt::format("{}: {} >= 50 % from frame {} (range {:.0f} m)",
-                                       targets[t].name, tasks[k], samples[*at].frame,
-                                       samples[*at].range)
-                         : fmt::format("{}: {} >= 50 %: not reached in the {} frames", targets[t].name,
-                                       tasks[k], samples.size()));
-    }
-    for (const AcquireSample& s : samples) {
-      frames.push_back(sample_json(s));
-      csv << targets[t].name << ',' << sample_csv_row(s) << '\n';
-    }
-    targets_json.push_back({{"name", targets[t].name},
-                            {"objects", [&] {
-                               nlohmann::json names = nlohmann::json::array();
-                               for (std::uint32_t id : targets[t].ids)
-                                 names.push_back(legend.objects[id - 1].name);
-                               return names;
-                             }()},
-                            {"critical_dimension", targets[t].critical_dimension > 0.0
-                                                       ? nlohmann::json(targets[t].critical_dimension)
-                                                       : nlohmann::json("sqrt(projected area)")},
-                            {"n50",
-                             {{"detection", targets[t].n50[0]},
-                              {"recognition", targets[t].n50[1]},
-                              {"identification", targets[t].n50[2]}}},
-                            {"first_at_50", first},
-                            {"frames", frames}});
+    targets_json.push_back(target_report(targets[t], result.samples[t], legend, csv, lines));
   }
-  const FrameSpec& s0 = specs.front();
-  const nlohmann::json doc = {
-      {"sequence", path.name},
-      {"flightpath", o.flightpath.string()},
-      {"label", label},
-      {"resolution", {s0.camera.width, s0.camera.height}},
-      {"sensor", sensor_json(s0.sensor)},
-      {"mtf", mtf_json(mtf_curve(make_kernel(s0.sensor.transfer, element_size(s0.camera)),
-                                 element_size(s0.camera)))},
-      {"model",
-       {{"ttpf", "P = x^E / (1 + x^E), x = N / N50, E = 2.7 + 0.7 x"},
-        {"cycles", "N = D * f_r; f_r: lowest f (<= 0.5 cycles/element) where C_fog*MTF(f) < "
-                   "floor or C_fog*MTF(f)*sqrt(n(f)*m)/sigma < k, n(f) = clamp(D/(2f), 1, D^2), "
-                   "m = max(1, fps*eye_seconds)"},
-        {"snr_threshold", model.snr_threshold},
-        {"eye_seconds", model.eye_seconds},
-        {"frames_integrated", std::max(1.0, model.fps * model.eye_seconds)}}},
-      {"targets", targets_json}};
+  const nlohmann::json doc = acquire_json(o, path, specs.front(), model, std::move(targets_json));
   write_text_atomically(result.directory / "acquire.json", doc.dump(2) + "\n");
   write_text_atomically(result.directory / "acquire.csv", csv.str());
-  if (o.chart) {
-    std::string why;
-    try {
-      // matplotlib draws into a hidden file beside the chart; its bytes then go to the
-      // chart's name in one checked atomic write, and the hidden file is removed.
-      const std::filesystem::path drawn = result.directory / ".acquire.chart.png";
-      why = draw_chart(result.directory / "acquire.json", drawn);
-      if (why.empty()) {
-        std::ifstream in(drawn, std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        if (!in.good() && !in.eof()) why = "cannot read the drawn chart";
-        else write_bytes_atomically(result.directory / "acquire.png", bytes.data(), bytes.size());
-      }
-      std::error_code ec;
-      std::filesystem::remove(drawn, ec);
-    } catch (const OutputError& e) {
-      why = e.what();
-    }
-    if (!why.empty()) fmt::print(stderr, "aeoss: warning: no chart: {}\n", why);
-  }
+  if (o.chart) write_chart(result.directory);
   if (!o.quiet) {
     for (const std::string& line : lines) fmt::print("{}\n", line);
     fmt::print("acquisition figures of {} frames: {}\n", specs.size(),
