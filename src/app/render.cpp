@@ -91,63 +91,47 @@ void print_crosscheck(const FrameBatch& batch, const std::vector<double>& agreem
   fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, batch.todo().size());
 }
 
-}  // namespace
-
-RenderSummary run_render(const RenderOptions& o) {
-  const auto started = steady_clock::now();
-  // Read and check everything before anything is written.
-  const ImageFormat format = image_format_option(o.format);
-  const SensorChoice choice(o.preset, o.sets);
-  const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
-  check_targets(path, env);
-  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
-  if (o.count_frames) {
-    fmt::print("{}\n", selected.size());
-    return {o.out / path.name, {}, {}, {}};
-  }
+/// Every selected frame's specification with the command line's seed and sensor choice.
+std::vector<FrameSpec> render_specs(const RenderOptions& o, const SensorChoice& choice,
+                                    const FlightPath& path, const Environment& env,
+                                    const std::vector<int>& selected) {
   std::vector<FrameSpec> specs = frame_specs(path, env, selected);
   for (FrameSpec& spec : specs) {
     if (o.seed) spec.seed = *o.seed;
     spec.sensor = choice.settings_for(spec.sensor, spec, path.sensor_where);
   }
-  if (!o.quiet)
-    for (const std::string& warning : path_warnings(path, env))
-      fmt::print(stderr, "aeoss: warning: {}\n", warning);
-  std::unique_ptr<RayCaster> caster;
-  if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
+  return specs;
+}
 
-  const std::size_t n = specs.size();
-  FrameBatch batch({o.out / path.name, path.frame_count, format, o.threads, o.resume, o.quiet,
-                    o.tape ? std::vector<std::string>{"tape"} : std::vector<std::string>{}},
-                   std::move(specs));
-  const std::filesystem::path& dir = batch.directory();
-  auto tape_file = [&](int frame) { return dir / "tape" / tape_file_name(frame, path.frame_count); };
-  batch.skip_done([&](const FrameSpec& spec) {
-    return !o.tape || std::filesystem::exists(tape_file(spec.frame));
-  });
-  batch.create_folders();
-  std::unique_ptr<TruthWriter> truth;
-  if (o.truth) {
-    truth = std::make_unique<TruthWriter>(env, dir, path.frame_count, o.truth_min_pixels);
-    // --resume: a frame whose truth files are missing is rendered again.
-    batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
-  }
-  ToneCache tone_cache(env);
-  const std::map<int, ToneHistogram> histograms =
-      batch.auto_gain_histograms([&](int f) { return tone_histogram_of(path, env, f); });
+std::filesystem::path tape_path(const std::filesystem::path& dir, int frame, int frame_count) {
+  return dir / "tape" / tape_file_name(frame, frame_count);
+}
 
-  std::vector<double> agreement(caster ? n : 0, 0.0);
-  batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json& record) {
+/// What rendering one frame needs besides its specification.
+struct FrameRenderer {
+  const RenderOptions& o;
+  const FlightPath& path;
+  const Environment& env;
+  const FrameBatch& batch;
+  ImageFormat format;
+  ToneCache& tone_cache;
+  const std::map<int, ToneHistogram>& histograms;
+  const RayCaster* caster;        ///< --crosscheck
+  const TruthWriter* truth;       ///< --truth
+  std::vector<double>& agreement;  ///< per selected frame, with --crosscheck
+
+  /// Frames 1–4, the frame file (and tape frame, truth), and the record's per-run fields.
+  void operator()(std::size_t i, const FrameSpec& spec, nlohmann::json& record) const {
     std::vector<double> coverage;
     const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr,
                                              auto_gain_range(spec, histograms),
                                              truth ? &coverage : nullptr);
     const auto written = steady_clock::now();
     naming_frame(spec.frame, [&] {
-      write_frame(dir / batch.file(i), frame.display, format, frame_description(record));
+      write_frame(batch.directory() / batch.file(i), frame.display, format,
+                  frame_description(record));
       if (o.tape)
-        write_tape_frame(tape_file(spec.frame),
+        write_tape_frame(tape_path(batch.directory(), spec.frame, path.frame_count),
                          {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone,
                           frame.tones.depth, frame.tones.face});
     });
@@ -170,7 +154,52 @@ RenderSummary run_render(const RenderOptions& o) {
       agreement[i] = c.agreement;
       record["crosscheck"] = crosscheck_json(c, ms);
     }
+  }
+};
+
+}  // namespace
+
+RenderSummary run_render(const RenderOptions& o) {
+  const auto started = steady_clock::now();
+  // Read and check everything before anything is written.
+  const ImageFormat format = image_format_option(o.format);
+  const SensorChoice choice(o.preset, o.sets);
+  const FlightPath path = read_flight_path(o.flightpath);
+  const Environment env = compile_scene(path.scene);
+  check_targets(path, env);
+  const std::vector<int> selected = select_frames(o.frames, path.frame_count);
+  if (o.count_frames) {
+    fmt::print("{}\n", selected.size());
+    return {o.out / path.name, {}, {}, {}};
+  }
+  std::vector<FrameSpec> specs = render_specs(o, choice, path, env, selected);
+  if (!o.quiet)
+    for (const std::string& warning : path_warnings(path, env))
+      fmt::print(stderr, "aeoss: warning: {}\n", warning);
+  std::unique_ptr<RayCaster> caster;
+  if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
+
+  const std::size_t n = specs.size();
+  FrameBatch batch({o.out / path.name, path.frame_count, format, o.threads, o.resume, o.quiet,
+                    o.tape ? std::vector<std::string>{"tape"} : std::vector<std::string>{}},
+                   std::move(specs));
+  batch.skip_done([&](const FrameSpec& spec) {
+    return !o.tape || exists(tape_path(batch.directory(), spec.frame, path.frame_count));
   });
+  batch.create_folders();
+  std::unique_ptr<TruthWriter> truth;
+  if (o.truth) {
+    truth = std::make_unique<TruthWriter>(env, batch.directory(), path.frame_count,
+                                          o.truth_min_pixels);
+    // --resume: a frame whose truth files are missing is rendered again.
+    batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
+  }
+  ToneCache tone_cache(env);
+  const std::map<int, ToneHistogram> histograms =
+      batch.auto_gain_histograms([&](int f) { return tone_histogram_of(path, env, f); });
+  std::vector<double> agreement(caster ? n : 0, 0.0);
+  batch.run(FrameRenderer{o, path, env, batch, format, tone_cache, histograms, caster.get(),
+                          truth.get(), agreement});
 
   nlohmann::json header = {{"sequence", path.name},
                            {"flightpath", o.flightpath.string()},
@@ -181,16 +210,14 @@ RenderSummary run_render(const RenderOptions& o) {
   batch.write_manifest(header);
   batch.end();
   if (truth) truth->finish(path.name);
-
   const std::size_t done = batch.todo().size();
   if (!o.quiet) {
     if (caster) print_crosscheck(batch, agreement);
     fmt::print("rendered {} frames of {} in {:.1f} s{}: {}/{}\n", done, path.name,
-               seconds_since(started),
-               n > done ? fmt::format(" ({} already done)", n - done) : "", dir.string(),
-               frame_file_pattern(path.frame_count, format));
+               seconds_since(started), n > done ? fmt::format(" ({} already done)", n - done) : "",
+               batch.directory().string(), frame_file_pattern(path.frame_count, format));
   }
-  return {dir, batch.files(), batch.completed(), agreement};
+  return {batch.directory(), batch.files(), batch.completed(), agreement};
 }
 
 }  // namespace aeoss
