@@ -1,5 +1,7 @@
 #include "raycast/embree_geometry.hpp"
 
+#include <stdexcept>
+
 namespace aeoss {
 
 RTCGeometry new_face_geometry(RTCDevice device, const Environment& env, const dvec3& anchor,
@@ -29,6 +31,15 @@ RTCGeometry new_face_geometry(RTCDevice device, const Environment& env, const dv
     }
   }
   return geom;
+}
+
+void commit_scene(RTCDevice device, RTCScene scene, RTCGeometry geom) {
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);  // the scene holds it now
+  rtcCommitScene(scene);
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
+    throw std::runtime_error("Embree: building the scene failed");
 }
 
 }  // namespace aeoss

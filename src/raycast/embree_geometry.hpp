@@ -16,4 +16,8 @@ namespace aeoss {
 RTCGeometry new_face_geometry(RTCDevice device, const Environment& env, const dvec3& anchor,
                               std::vector<std::uint32_t>& triangle_face);
 
+/// Commits `geom`, attaches it to `scene` (which then holds it) and commits the scene;
+/// throws std::runtime_error when Embree reports an error.
+void commit_scene(RTCDevice device, RTCScene scene, RTCGeometry geom);
+
 }  // namespace aeoss

@@ -38,12 +38,7 @@ PacketCaster::PacketCaster(const Environment& env) : impl_(std::make_unique<Impl
   impl_->scene = rtcNewScene(impl_->device);
 
   RTCGeometry geom = new_face_geometry(impl_->device, env, impl_->anchor, impl_->triangle_face);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(impl_->scene, geom);
-  rtcReleaseGeometry(geom);  // the scene holds it now
-  rtcCommitScene(impl_->scene);
-  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: building the scene failed");
+  commit_scene(impl_->device, impl_->scene, geom);
 }
 
 PacketCaster::~PacketCaster() = default;

@@ -166,12 +166,7 @@ RayCaster::RayCaster(const Environment& env, const dvec3& anchor)
   }
   rtcSetGeometryUserData(geom, impl_.get());
   rtcSetGeometryIntersectFilterFunction(geom, Impl::reject_back_faces);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(impl_->scene, geom);
-  rtcReleaseGeometry(geom);  // the scene holds it now
-  rtcCommitScene(impl_->scene);
-  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE)
-    throw std::runtime_error("Embree: building the scene failed");
+  commit_scene(impl_->device, impl_->scene, geom);
 }
 
 RayCaster::~RayCaster() = default;
