@@ -29,143 +29,178 @@ std::optional<double> parse_number(const std::string& s) {
 
 }  // namespace
 
-Grid read_esri_grid(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError({file.string()}, "", "cannot open grid file");
-  std::map<std::string, double> header;
-  std::map<std::string, int> header_line;
-  std::string line;
-  int line_no = 0;
-  auto fail = [&](int at, const std::string& key, const std::string& what) -> void {
-    throw InputError({file.string(), at, 1}, key, what);
-  };
-  // Header lines: a key and a number; the first line that starts with a number ends it.
-  std::streampos data_start = in.tellg();
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::istringstream words(line);
-    std::string key, value, extra;
-    if (!(words >> key)) {
-      data_start = in.tellg();
-      continue;
-    }
-    if (parse_number(key)) {
-      --line_no;
-      break;
-    }
-    if (!(words >> value) || (words >> extra))
-      fail(line_no, lower(key), "expected a key and one number");
-    const std::string k = lower(key);
-    static const char* known[] = {"ncols",     "nrows",     "xllcorner", "xllcenter",
-                                  "yllcorner", "yllcenter", "cellsize",  "nodata_value"};
-    if (std::find(std::begin(known), std::end(known), k) == std::end(known))
-      fail(line_no, k, "unknown grid header key");
-    if (header.count(k)) fail(line_no, k, "repeated grid header key");
-    const auto v = parse_number(value);
-    if (!v) fail(line_no, k, "expected a number, found \"" + value + "\"");
-    header[k] = *v;
-    header_line[k] = line_no;
-    data_start = in.tellg();
+namespace {
+
+/// Reading one ESRI ASCII grid: the header, its checks, then the rows of heights. Every
+/// error names the file, the line and the header key or row.
+class GridReader {
+ public:
+  explicit GridReader(const std::filesystem::path& file) : file_(file), in_(file) {
+    if (!in_) throw InputError({file.string()}, "", "cannot open grid file");
   }
-  const int header_end = line_no;
-  auto need = [&](const std::string& k) {
-    if (!header.count(k)) fail(header_end + 1, k, "grid header is missing " + k);
-    return header[k];
-  };
-  auto count = [&](const std::string& k) {
+
+  Grid read() {
+    read_header();
+    Grid grid;
+    grid.file = file_;
+    check_header(grid.field);
+    read_heights(grid.field);
+    return grid;
+  }
+
+ private:
+  [[noreturn]] void fail(int at, const std::string& key, const std::string& what) const {
+    throw InputError({file_.string(), at, 1}, key, what);
+  }
+
+  /// Header lines: a key and a number; the first line that starts with a number ends it.
+  void read_header() {
+    std::string line;
+    data_start_ = in_.tellg();
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      std::istringstream words(line);
+      std::string key, value, extra;
+      if (!(words >> key)) {
+        data_start_ = in_.tellg();
+        continue;
+      }
+      if (parse_number(key)) {
+        --line_no_;
+        break;
+      }
+      if (!(words >> value) || (words >> extra))
+        fail(line_no_, lower(key), "expected a key and one number");
+      const std::string k = lower(key);
+      static const char* known[] = {"ncols",     "nrows",     "xllcorner", "xllcenter",
+                                    "yllcorner", "yllcenter", "cellsize",  "nodata_value"};
+      if (std::find(std::begin(known), std::end(known), k) == std::end(known))
+        fail(line_no_, k, "unknown grid header key");
+      if (header_.count(k)) fail(line_no_, k, "repeated grid header key");
+      const auto v = parse_number(value);
+      if (!v) fail(line_no_, k, "expected a number, found \"" + value + "\"");
+      header_[k] = *v;
+      header_line_[k] = line_no_;
+      data_start_ = in_.tellg();
+    }
+    header_end_ = line_no_;
+  }
+
+  double need(const std::string& k) {
+    if (!header_.count(k)) fail(header_end_ + 1, k, "grid header is missing " + k);
+    return header_[k];
+  }
+
+  int count(const std::string& k) {
     const double v = need(k);
     if (v != std::floor(v) || v < 2 || v > 100000)
-      fail(header_line[k], k, "must be a whole number from 2 to 100000");
+      fail(header_line_[k], k, "must be a whole number from 2 to 100000");
     return static_cast<int>(v);
-  };
-  const int columns = count("ncols"), rows = count("nrows");
-  // Limits, checked before anything is allocated: at most 16 777 216 heights (4096 ×
-  // 4096, 128 MiB of doubles), and no more than the rest of the file has bytes (each
-  // height takes at least one), so a short file never allocates more than 8 bytes for
-  // each of its own.
-  constexpr double max_cells = 16777216.0;
-  const double cells = static_cast<double>(columns) * static_cast<double>(rows);
-  if (cells > max_cells)
-    fail(header_line["nrows"], "nrows",
-         std::to_string(columns) + " × " + std::to_string(rows) +
-             " heights: at most 16777216 (4096 × 4096)");
-  {
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(file, ec);
-    in.clear();
-    const auto header_bytes = static_cast<double>(data_start);
-    if (!ec && header_bytes >= 0 && cells > static_cast<double>(bytes) - header_bytes)
-      fail(header_line["nrows"], "nrows",
+  }
+
+  /// The header's values checked, into the field's size, spacing and origin (its
+  /// heights allocated).
+  void check_header(HeightField& f) {
+    const int columns = count("ncols"), rows = count("nrows");
+    // Limits, checked before anything is allocated: at most 16 777 216 heights (4096 ×
+    // 4096, 128 MiB of doubles), and no more than the rest of the file has bytes (each
+    // height takes at least one), so a short file never allocates more than 8 bytes for
+    // each of its own.
+    constexpr double max_cells = 16777216.0;
+    const double cells = static_cast<double>(columns) * static_cast<double>(rows);
+    if (cells > max_cells)
+      fail(header_line_["nrows"], "nrows",
            std::to_string(columns) + " × " + std::to_string(rows) +
-               " heights cannot fit in the " +
-               std::to_string(static_cast<long long>(static_cast<double>(bytes) - header_bytes)) +
-               " bytes after the header");
-  }
-  const double cellsize = need("cellsize");
-  if (!(cellsize > 0) || cellsize > 1.0e5)
-    fail(header_line["cellsize"], "cellsize", "must be greater than 0 and at most 100000 m");
-  for (const char* k : {"xllcorner", "xllcenter", "yllcorner", "yllcenter"})
-    if (header.count(k) && std::abs(header[k]) > 1.0e7)
-      fail(header_line[k], k, "must be within ±10 000 000 m of the scene origin");
-  const bool x_centre = header.count("xllcenter"), y_centre = header.count("yllcenter");
-  if (x_centre == static_cast<bool>(header.count("xllcorner")))
-    fail(header_end + 1, "xllcorner", "grid header needs exactly one of xllcorner and xllcenter");
-  if (y_centre == static_cast<bool>(header.count("yllcorner")))
-    fail(header_end + 1, "yllcorner", "grid header needs exactly one of yllcorner and yllcenter");
-
-  Grid grid;
-  grid.file = file;
-  HeightField& f = grid.field;
-  f.columns = columns;
-  f.rows = rows;
-  f.spacing = cellsize;
-  f.west = x_centre ? header["xllcenter"] : header["xllcorner"] + cellsize / 2;
-  f.south = y_centre ? header["yllcenter"] : header["yllcorner"] + cellsize / 2;
-  f.heights.assign(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows), 0.0);
-  const bool has_nodata = header.count("nodata_value") > 0;
-  const double nodata = has_nodata ? header["nodata_value"] : 0.0;
-
-  in.clear();
-  in.seekg(data_start);
-  int row = 0;  // file order: northern row first
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::istringstream words(line);
-    std::string word;
-    std::vector<double> values;
-    int column = 0;
-    while (words >> word) {
-      ++column;
-      const auto v = parse_number(word);
-      if (!v)
-        fail(line_no, "row " + std::to_string(row + 1),
-             "expected a number, found \"" + word + "\"");
-      if (std::abs(*v) > 1.0e5)
-        fail(line_no, "row " + std::to_string(row + 1),
-             "height " + word + " in column " + std::to_string(column) +
-                 " is out of range: must be within ±100 000 m");
-      if (has_nodata && *v == nodata)
-        fail(line_no, "row " + std::to_string(row + 1),
-             "no-data height in column " + std::to_string(column) +
-                 ": the terrain needs every height");
-      values.push_back(*v);
+               " heights: at most 16777216 (4096 × 4096)");
+    {
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(file_, ec);
+      in_.clear();
+      const auto header_bytes = static_cast<double>(data_start_);
+      if (!ec && header_bytes >= 0 && cells > static_cast<double>(bytes) - header_bytes)
+        fail(header_line_["nrows"], "nrows",
+             std::to_string(columns) + " × " + std::to_string(rows) +
+                 " heights cannot fit in the " +
+                 std::to_string(static_cast<long long>(static_cast<double>(bytes) - header_bytes)) +
+                 " bytes after the header");
     }
-    if (values.empty()) continue;
-    if (row >= rows) fail(line_no, "nrows", "more rows than nrows = " + std::to_string(rows));
-    if (static_cast<int>(values.size()) != columns)
-      fail(line_no, "row " + std::to_string(row + 1),
-           "expected " + std::to_string(columns) + " heights (ncols), found " +
-               std::to_string(values.size()));
-    const std::size_t south_row = static_cast<std::size_t>(rows - 1 - row);
-    std::copy(values.begin(), values.end(),
-              f.heights.begin() + static_cast<std::ptrdiff_t>(south_row * columns));
-    ++row;
+    const double cellsize = need("cellsize");
+    if (!(cellsize > 0) || cellsize > 1.0e5)
+      fail(header_line_["cellsize"], "cellsize", "must be greater than 0 and at most 100000 m");
+    for (const char* k : {"xllcorner", "xllcenter", "yllcorner", "yllcenter"})
+      if (header_.count(k) && std::abs(header_[k]) > 1.0e7)
+        fail(header_line_[k], k, "must be within ±10 000 000 m of the scene origin");
+    const bool x_centre = header_.count("xllcenter"), y_centre = header_.count("yllcenter");
+    if (x_centre == static_cast<bool>(header_.count("xllcorner")))
+      fail(header_end_ + 1, "xllcorner", "grid header needs exactly one of xllcorner and xllcenter");
+    if (y_centre == static_cast<bool>(header_.count("yllcorner")))
+      fail(header_end_ + 1, "yllcorner", "grid header needs exactly one of yllcorner and yllcenter");
+    f.columns = columns;
+    f.rows = rows;
+    f.spacing = cellsize;
+    f.west = x_centre ? header_["xllcenter"] : header_["xllcorner"] + cellsize / 2;
+    f.south = y_centre ? header_["yllcenter"] : header_["yllcorner"] + cellsize / 2;
+    f.heights.assign(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows), 0.0);
   }
-  if (row != rows)
-    fail(line_no, "nrows",
-         "expected " + std::to_string(rows) + " rows (nrows), found " + std::to_string(row));
-  return grid;
-}
+
+  /// The rows of heights after the header, northern row first.
+  void read_heights(HeightField& f) {
+    const bool has_nodata = header_.count("nodata_value") > 0;
+    const double nodata = has_nodata ? header_["nodata_value"] : 0.0;
+    const int columns = f.columns, rows = f.rows;
+    in_.clear();
+    in_.seekg(data_start_);
+    std::string line;
+    int row = 0;  // file order: northern row first
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      std::istringstream words(line);
+      std::string word;
+      std::vector<double> values;
+      int column = 0;
+      while (words >> word) {
+        ++column;
+        const auto v = parse_number(word);
+        if (!v)
+          fail(line_no_, "row " + std::to_string(row + 1),
+               "expected a number, found \"" + word + "\"");
+        if (std::abs(*v) > 1.0e5)
+          fail(line_no_, "row " + std::to_string(row + 1),
+               "height " + word + " in column " + std::to_string(column) +
+                   " is out of range: must be within ±100 000 m");
+        if (has_nodata && *v == nodata)
+          fail(line_no_, "row " + std::to_string(row + 1),
+               "no-data height in column " + std::to_string(column) +
+                   ": the terrain needs every height");
+        values.push_back(*v);
+      }
+      if (values.empty()) continue;
+      if (row >= rows) fail(line_no_, "nrows", "more rows than nrows = " + std::to_string(rows));
+      if (static_cast<int>(values.size()) != columns)
+        fail(line_no_, "row " + std::to_string(row + 1),
+             "expected " + std::to_string(columns) + " heights (ncols), found " +
+                 std::to_string(values.size()));
+      const std::size_t south_row = static_cast<std::size_t>(rows - 1 - row);
+      std::copy(values.begin(), values.end(),
+                f.heights.begin() + static_cast<std::ptrdiff_t>(south_row * columns));
+      ++row;
+    }
+    if (row != rows)
+      fail(line_no_, "nrows",
+           "expected " + std::to_string(rows) + " rows (nrows), found " + std::to_string(row));
+  }
+
+  const std::filesystem::path& file_;
+  std::ifstream in_;
+  std::map<std::string, double> header_;
+  std::map<std::string, int> header_line_;
+  int line_no_ = 0, header_end_ = 0;
+  std::streampos data_start_;
+};
+
+}  // namespace
+
+Grid read_esri_grid(const std::filesystem::path& file) { return GridReader(file).read(); }
 
 namespace {
 
