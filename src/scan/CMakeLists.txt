@@ -1,2 +1,2 @@
-add_library(aeoss_scan STATIC scan.cpp)
+add_library(aeoss_scan STATIC coverage.cpp assemble.cpp expand.cpp)
 target_link_libraries(aeoss_scan PUBLIC aeoss_view)

@@ -441,14 +441,9 @@ struct ViewBuilder::Impl {
     }
   }
 
-  /// The priority list: the solids in the tree's order and the decals by distance,
-  /// merged with the terrain front to back. An object goes before the first terrain
-  /// cluster under it (its footprint's), and no later than the objects after it. A
-  /// terrain cluster can hide an object only if it lies, in plan, between the sensor and
-  /// the object's footprint and rises above the lower of the sensor and the object's
-  /// base; where such a cluster comes after the object's place, the object and the
-  /// terrain from its place to that cluster are resolved by depth.
-  void order_with_terrain() {
+  /// The objects to merge with the terrain: the solids in the tree's order, then the
+  /// decals by distance.
+  std::vector<std::uint32_t> objects_in_order() {
     std::vector<std::uint32_t> objs;
     walk_tree(0, objs);
     std::vector<std::uint32_t> decals;
@@ -457,20 +452,25 @@ struct ViewBuilder::Impl {
     std::sort(decals.begin(), decals.end(),
               [&](std::uint32_t a, std::uint32_t b) { return clusters[a].distance < clusters[b].distance; });
     objs.insert(objs.end(), decals.begin(), decals.end());
-    std::vector<std::pair<std::size_t, std::size_t>> terrain_runs;
-    const std::vector<std::uint32_t> terrain = terrain_order(terrain_runs);
+    return objs;
+  }
+
+  static constexpr double terrain_eps = 1e-6;
+
+  /// Per object: the terrain cluster it goes before (`place`; the first under it), whether
+  /// it lies over several, the last terrain cluster that may hide it (`last_hider`, −1:
+  /// none), and whether every terrain that may hide it is one plane (`planar`, `plane_of`).
+  void place_on_terrain(const std::vector<std::uint32_t>& objs,
+                        const std::vector<std::uint32_t>& terrain, std::vector<std::size_t>& place,
+                        std::vector<long>& last_hider, std::vector<char>& several,
+                        std::vector<char>& planar, std::vector<const Face*>& plane_of) {
     const std::size_t n = terrain.size();
+    constexpr double eps = terrain_eps;
     double highest = -std::numeric_limits<double>::infinity();
     for (std::uint32_t t : terrain) highest = std::max(highest, clusters[t].hi.z);
-    constexpr double eps = 1e-6;
     auto overlaps = [](const ViewCluster& t, dvec2 lo, dvec2 hi) {
       return t.lo.x <= hi.x + eps && lo.x <= t.hi.x + eps && t.lo.y <= hi.y + eps && lo.y <= t.hi.y + eps;
     };
-    std::vector<std::size_t> place(objs.size(), n);
-    std::vector<long> last_hider(objs.size(), -1);
-    std::vector<char> several(objs.size(), 0);  // over more than one terrain cluster
-    std::vector<char> planar(objs.size(), 1);   // every terrain that may hide it: one plane
-    std::vector<const Face*> plane_of(objs.size(), nullptr);
     const dvec2 eye(camera.position);
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const ViewCluster& o = clusters[objs[k]];
@@ -529,13 +529,14 @@ struct ViewBuilder::Impl {
         }
       }
     }
-    // Objects by the terrain cluster they go before, then in their own order: an object
-    // over one terrain cluster can hide another only from a place no later than the
-    // other's. An object over several keeps its place before the first; an object of the
-    // tree's order (or, for a decal, a solid) placed after it that comes before it in
-    // that order and may hide it is resolved with it by depth.
-    // An object that only terrain on one plane could hide, with the sensor above that
-    // plane, is drawn cut to the plane: then nothing of the plane hides it.
+  }
+
+  /// An object that only terrain on one plane could hide, with the sensor above that
+  /// plane, is drawn cut to the plane: then nothing of the plane hides it.
+  void cut_to_planar_ground(const std::vector<std::uint32_t>& objs, std::vector<long>& last_hider,
+                            const std::vector<char>& planar,
+                            const std::vector<const Face*>& plane_of) {
+    constexpr double eps = terrain_eps;
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const Face* face = plane_of[k];
       if (last_hider[k] < 0 || !planar[k] || !face) continue;
@@ -543,7 +544,13 @@ struct ViewBuilder::Impl {
       clusters[objs[k]].ground = face;
       last_hider[k] = -1;
     }
-    hoist_onto_several(objs, place, last_hider, several, n);
+  }
+
+  /// The objects (and their places and hiders) sorted by place, stably; the runs of
+  /// objects that moved past an object over several terrain clusters and may hide it
+  /// into `order_objects_before`.
+  void sort_by_place(std::vector<std::uint32_t>& objs, std::vector<std::size_t>& place,
+                     std::vector<long>& last_hider, const std::vector<char>& several) {
     std::vector<std::size_t> by_place(objs.size());
     std::iota(by_place.begin(), by_place.end(), std::size_t{0});
     std::stable_sort(by_place.begin(), by_place.end(),
@@ -576,6 +583,54 @@ struct ViewBuilder::Impl {
       objs = std::move(sorted), place = std::move(sorted_place);
       last_hider = std::move(sorted_hider);
     }
+  }
+
+  /// The steps drawn in turn: single entries of the list, except each range (sorted;
+  /// overlapping ones joined), drawn in one step.
+  void make_steps(std::vector<std::pair<std::size_t, std::size_t>> ranges) {
+    std::sort(ranges.begin(), ranges.end());
+    std::size_t at = 0;
+    for (const auto& r : ranges) {
+      for (; at < r.first; ++at) steps.push_back({at, at + 1});
+      if (at > r.first) {
+        steps.back().second = std::max(steps.back().second, r.second + 1);
+        at = std::max(at, r.second + 1);
+        continue;
+      }
+      steps.push_back({r.first, r.second + 1});
+      at = r.second + 1;
+    }
+    for (; at < list.size(); ++at) steps.push_back({at, at + 1});
+  }
+
+  /// The priority list: the solids in the tree's order and the decals by distance,
+  /// merged with the terrain front to back. An object goes before the first terrain
+  /// cluster under it (its footprint's), and no later than the objects after it. A
+  /// terrain cluster can hide an object only if it lies, in plan, between the sensor and
+  /// the object's footprint and rises above the lower of the sensor and the object's
+  /// base; where such a cluster comes after the object's place, the object and the
+  /// terrain from its place to that cluster are resolved by depth.
+  void order_with_terrain() {
+    std::vector<std::uint32_t> objs = objects_in_order();
+    std::vector<std::pair<std::size_t, std::size_t>> terrain_runs;
+    const std::vector<std::uint32_t> terrain = terrain_order(terrain_runs);
+    const std::size_t n = terrain.size();
+    std::vector<std::size_t> place(objs.size(), n);
+    std::vector<long> last_hider(objs.size(), -1);
+    std::vector<char> several(objs.size(), 0);  // over more than one terrain cluster
+    std::vector<char> planar(objs.size(), 1);   // every terrain that may hide it: one plane
+    std::vector<const Face*> plane_of(objs.size(), nullptr);
+    place_on_terrain(objs, terrain, place, last_hider, several, planar, plane_of);
+    // Objects by the terrain cluster they go before, then in their own order: an object
+    // over one terrain cluster can hide another only from a place no later than the
+    // other's. An object over several keeps its place before the first; an object of the
+    // tree's order (or, for a decal, a solid) placed after it that comes before it in
+    // that order and may hide it is resolved with it by depth.
+    // An object that only terrain on one plane could hide, with the sensor above that
+    // plane, is drawn cut to the plane: then nothing of the plane hides it.
+    cut_to_planar_ground(objs, last_hider, planar, plane_of);
+    hoist_onto_several(objs, place, last_hider, several, n);
+    sort_by_place(objs, place, last_hider, several);
     // The merged list, with each object's place and each terrain cluster's.
     std::vector<std::size_t> object_at(objs.size()), terrain_at(n);
     std::size_t k = 0;
@@ -600,19 +655,7 @@ struct ViewBuilder::Impl {
     }
     for (const auto& r : leaf_range)
       if (r.first != SIZE_MAX && r.second > r.first) ranges.push_back(r);
-    std::sort(ranges.begin(), ranges.end());
-    std::size_t at = 0;
-    for (const auto& r : ranges) {
-      for (; at < r.first; ++at) steps.push_back({at, at + 1});
-      if (at > r.first) {
-        steps.back().second = std::max(steps.back().second, r.second + 1);
-        at = std::max(at, r.second + 1);
-        continue;
-      }
-      steps.push_back({r.first, r.second + 1});
-      at = r.second + 1;
-    }
-    for (; at < list.size(); ++at) steps.push_back({at, at + 1});
+    make_steps(std::move(ranges));
   }
 
   /// The element rectangle [x0, x1) × [y0, y1) a box can touch on screen; false when

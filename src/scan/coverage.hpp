@@ -1,0 +1,117 @@
+#pragma once
+/// Element coverage for Frame 3, private to src/scan/ (coverage.cpp; scan.hpp is the
+/// interface): polygons prepared for scanning, their 8 × 8 sub-element sample masks
+/// and their exact area inside elements, shared by the Video Assembler (assemble.cpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "scan/scan.hpp"
+
+namespace aeoss::scan_detail {
+
+constexpr int samples_per_side = 8;  // 8 × 8 sub-element samples: one bit each of a uint64
+constexpr std::uint64_t all_samples = ~std::uint64_t{0};
+
+/// An edge with its endpoints in canonical order (by y, then x), so that the two
+/// polygons sharing it compute bit-identical crossings.
+struct Edge {
+  double x0, y0, x1, y1;
+  float t0, t1;
+  double inside_sign;  ///< +1 or −1: sign of the edge function inside the polygon
+  bool tie_inside;     ///< a sample exactly on the edge belongs to this polygon
+};
+
+/// A polygon ready for scanning.
+struct Prepared {
+  std::span<const Edge> edges;
+  double ymin = 0.0, ymax = 0.0;
+  float tmin = 0.0f, tmax = 0.0f;
+};
+
+/// Exact area of a convex polygon inside an element by Sutherland–Hodgman clipping to
+/// its square, then the shoelace formula: first to the element's line (y <= py <= y + 1),
+/// then to its column. A line's elements share the first two passes. A convex n-gon
+/// clipped by four lines has at most n + 4 corners; each pass's input is closed by a
+/// copy of its first corner (one slot more), so no index wraps.
+constexpr std::size_t clip_capacity = 64;
+struct ClipBuffer {
+  dvec2 band[clip_capacity + 1];  ///< the polygon clipped to the line
+  double band_x0 = 0.0, band_x1 = 0.0;  ///< its extent
+  dvec2 work[2][clip_capacity + 1];
+};
+
+/// Prepares a polygon, appending its edges (at most one per corner) to `store`, which
+/// must have room for them without growing: `edges` points into it.
+Prepared prepare(const ProjectedPolygon& poly, std::vector<Edge>& store);
+
+/// The 8 × 8 samples of element (x, y) inside the polygon, bit j·8 + i for sample (i, j)
+/// (coverage.cpp tells how; with AVX-512 where the machine has it).
+std::uint64_t sample_mask(const Prepared& p, int x, int y);
+
+/// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
+/// 3: nothing of it on the line).
+std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBuffer& buffer);
+
+/// Whether the two polygons share an edge (the same endpoints) and lie on its two
+/// sides: then no sample is in both masks (the edge's test is the same in both, its
+/// sign and tie rule opposite).
+bool opposite_sides(const Prepared& a, const Prepared& b);
+
+/// The areas of a line's elements inside the band polygon, without clipping per
+/// element. The polygon's signed area is the sum over its edges of ∫ y dx along each;
+/// restricted to a column x <= px <= x + 1 the sum gives the area inside the column,
+/// since the cuts along the column's sides are vertical and add nothing. So an
+/// element's area is the sum of its edges' trapezoids within the column.
+class BandEdges {
+ public:
+  /// The edges of the band polygon (n corners) of line y.
+  void build(const dvec2* band, std::size_t n, int y) {
+    count_ = 0;
+    if (n < 3) return;
+    const auto base = static_cast<double>(y);  // heights from the line's top, in [0, 1]
+    for (std::size_t i = 0; i < n; ++i) {
+      const dvec2& a = band[i];
+      const dvec2& b = band[i + 1 < n ? i + 1 : 0];
+      if (a.x == b.x) continue;  // vertical: no area
+      Piece& e = pieces_[count_++];
+      const bool rightward = a.x < b.x;
+      const dvec2& l = rightward ? a : b;
+      const dvec2& r = rightward ? b : a;
+      e.x0 = l.x, e.x1 = r.x;
+      e.y0 = l.y - base, e.y1 = r.y - base;
+      e.slope = (e.y1 - e.y0) / (e.x1 - e.x0);
+      e.sign = rightward ? -1.0 : 1.0;
+    }
+  }
+
+  /// The polygon's area inside element x of the line (at most 1).
+  [[nodiscard]] double area(int x) const {
+    const auto c0 = static_cast<double>(x), c1 = static_cast<double>(x + 1);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < count_; ++k) {
+      const Piece& e = pieces_[k];
+      if (e.x1 <= c0 || e.x0 >= c1) continue;
+      const bool cut0 = e.x0 < c0, cut1 = e.x1 > c1;
+      const double t0 = cut0 ? c0 : e.x0, t1 = cut1 ? c1 : e.x1;
+      const double h0 = cut0 ? e.y0 + e.slope * (c0 - e.x0) : e.y0;
+      const double h1 = cut1 ? e.y0 + e.slope * (c1 - e.x0) : e.y1;
+      sum += e.sign * (t1 - t0) * (h0 + h1);
+    }
+    return std::min(1.0, std::abs(sum) / 2.0);
+  }
+
+ private:
+  struct Piece {
+    double x0, x1;  ///< its extent, x0 < x1
+    double y0, y1;  ///< its heights there, from the line's top
+    double slope;
+    double sign;    ///< −1 running rightward, +1 leftward
+  };
+  Piece pieces_[clip_capacity + 1];
+  std::size_t count_ = 0;
+};
+
+}  // namespace aeoss::scan_detail
