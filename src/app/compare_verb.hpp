@@ -1,6 +1,6 @@
 #pragma once
 /// `aeoss compare A B`: how discernible two frames, or two sequences, are (see
-/// output/compare.hpp for the measures). A and B are image files, or sequence folders
+/// analysis/image_difference.hpp for the measures). A and B are image files, or sequence folders
 /// whose frame files (`frame_*.png|tif|exr`) are matched by name; for sequences each
 /// frame's line is printed and then the summary: mean RMSE, lowest PSNR, lowest SSIM,
 /// largest difference, mean share over the threshold. `--json` prints the same as JSON.
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "output/compare.hpp"
+#include "analysis/image_difference.hpp"
 
 namespace CLI {
 class App;

@@ -1,4 +1,4 @@
-#include "output/compare.hpp"
+#include "analysis/image_difference.hpp"
 
 #include <cmath>
 #include <limits>

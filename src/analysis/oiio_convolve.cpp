@@ -1,4 +1,4 @@
-#include "output/oiio_convolve.hpp"
+#include "analysis/oiio_convolve.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
