@@ -27,8 +27,8 @@ using namespace aeoss;
 namespace {
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   fmt::format("aeoss-bench-{}-{}", getpid(), name);
+  const auto dir =
+      std::filesystem::temp_directory_path() / fmt::format("aeoss-bench-{}-{}", getpid(), name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -51,7 +51,8 @@ void BM_manifest(benchmark::State& state) {
   }
   const auto dir = scratch("manifest");
   for (auto _ : state) write_manifest(dir, {{"sequence", "bench"}}, n, ImageFormat::png8, fresh);
-  state.counters["MiB"] = static_cast<double>(std::filesystem::file_size(dir / "manifest.json")) / 1048576.0;
+  state.counters["MiB"] =
+      static_cast<double>(std::filesystem::file_size(dir / "manifest.json")) / 1048576.0;
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_manifest)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -63,7 +64,8 @@ void BM_manifest_two_of_1e8(benchmark::State& state) {
   std::map<int, nlohmann::json> fresh;
   for (int f = 1; f <= 2; ++f) fresh.emplace(f, frame_record(frame_spec(path, env, f), "x"));
   const auto dir = scratch("manifest-1e8");
-  for (auto _ : state) write_manifest(dir, {{"sequence", "bench"}}, 100000000, ImageFormat::png8, fresh);
+  for (auto _ : state)
+    write_manifest(dir, {{"sequence", "bench"}}, 100000000, ImageFormat::png8, fresh);
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_manifest_two_of_1e8)->Unit(benchmark::kMillisecond);
@@ -72,7 +74,8 @@ void BM_kml_read(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   std::vector<TrackPoint> points;
   for (int i = 0; i < n; ++i)
-    points.push_back({static_cast<double>(i), {30.0 + i * 1e-6, -86.5, 1000.0}, {10.0, -5.0, 0.0}, {}});
+    points.push_back(
+        {static_cast<double>(i), {30.0 + i * 1e-6, -86.5, 1000.0}, {10.0, -5.0, 0.0}, {}});
   const auto dir = scratch("kml");
   std::ofstream(dir / "day.kml") << track_kml("day", points, 0.0);
   for (auto _ : state) benchmark::DoNotOptimize(read_kml_track(dir / "day.kml"));
@@ -91,7 +94,8 @@ std::string many_objects(int n) {
         "[[object]]\nmodel = \"box_building\"\nname = \"b{}\"\nat = {{ east = {}, north = {} }}\n"
         "size = {{ length = 10.0, width = 8.0, height = 6.0 }}\n"
         "tones.roof = {{ day_bright = 200, day_dark = 120, night_bright = 60, night_dark = 50 }}\n"
-        "tones.walls = {{ day_bright = 170, day_dark = 110, night_bright = 120, night_dark = 110 }}\n",
+        "tones.walls = {{ day_bright = 170, day_dark = 110, night_bright = 120, night_dark = 110 "
+        "}}\n",
         i, (i % side) * 25.0 - side * 12.5, (i / side) * 25.0 - side * 12.5);
   return text;
 }
@@ -134,7 +138,8 @@ void BM_png_level(benchmark::State& state) {
                              static_cast<int>(state.range(2))};
   std::size_t bytes = 0;
   for (auto _ : state)
-    bytes = encode_png(u8.data(), display.levels.width, display.levels.height, "{}", settings).size();
+    bytes =
+        encode_png(u8.data(), display.levels.width, display.levels.height, "{}", settings).size();
   state.counters["bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_png_level)
@@ -159,8 +164,8 @@ void BM_render_end_to_end(benchmark::State& state) {
     std::filesystem::remove_all(dir);
     state.ResumeTiming();
   }
-  state.counters["frames_per_s"] = benchmark::Counter(120.0 * static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      120.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_render_end_to_end)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -16,7 +16,8 @@ using namespace aeoss;
 constexpr int frames = 100000;
 
 void interpret(benchmark::State& state, const char* name) {
-  FlightPath path = read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) / "flightpaths" / name);
+  FlightPath path =
+      read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) / "flightpaths" / name);
   const Environment env = compile_scene(path.scene);
   // The same flight, sampled 100 000 times.
   path.fps *= static_cast<double>(frames) / path.frame_count;
@@ -30,6 +31,8 @@ void BM_flight_orbit(benchmark::State& state) { interpret(state, "oil-storage-or
 
 }  // namespace
 
-BENCHMARK(BM_flight_fly_in)->Name("BM_flight/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_flight_fly_in)
+    ->Name("BM_flight/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_flight_orbit)->Name("BM_flight/oil-storage/640x480")->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -14,8 +14,8 @@
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
-#include "raycast/visibility_compare.hpp"
 #include "raycast/raycast.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "scene/scene.hpp"
 
 namespace {

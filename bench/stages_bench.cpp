@@ -4,11 +4,10 @@
 // one thread, and BM_embree_plain, plain Embree on one thread, below; more in
 // raycast_bench.cpp.)
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <filesystem>
 #include <optional>
-
-#include <tbb/global_control.h>
 
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
@@ -90,13 +89,29 @@ void BM_sensor(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_illuminate)->Name("BM_illuminate/missile-complex/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_illuminate)
+    ->Name("BM_illuminate/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_view)->Name("BM_view/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(view_scan, aa_640, 640, 480, true)->Name("BM_view_scan/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)->Name("BM_view_scan/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)->Name("BM_view_scan_point/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)->Name("BM_view_scan_point/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_view_scan_frame)->Name("BM_view_scan_frame/missile-complex/640x480")->Arg(1)->Arg(60)->Arg(180)->Arg(240)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, aa_640, 640, 480, true)
+    ->Name("BM_view_scan/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, aa_1920, 1920, 1080, true)
+    ->Name("BM_view_scan/missile-complex/1920x1080")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, point_640, 640, 480, false)
+    ->Name("BM_view_scan_point/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(view_scan, point_1920, 1920, 1080, false)
+    ->Name("BM_view_scan_point/missile-complex/1920x1080")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_view_scan_frame)
+    ->Name("BM_view_scan_frame/missile-complex/640x480")
+    ->Arg(1)
+    ->Arg(60)
+    ->Arg(180)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sensor)->Name("BM_sensor/missile-complex/640x480")->Unit(benchmark::kMillisecond);
 
 /// The same frame's visibility through Embree, one ray per element centre, packets on
@@ -111,8 +126,12 @@ void embree_1thread(benchmark::State& state, int width, int height) {
   for (auto _ : state) benchmark::DoNotOptimize(caster.cast(c, RayMode::packets));
 }
 
-BENCHMARK_CAPTURE(embree_1thread, 640, 640, 480)->Name("BM_embree_1thread/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(embree_1thread, 1920, 1920, 1080)->Name("BM_embree_1thread/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_1thread, 640, 640, 480)
+    ->Name("BM_embree_1thread/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_1thread, 1920, 1920, 1080)
+    ->Name("BM_embree_1thread/missile-complex/1920x1080")
+    ->Unit(benchmark::kMillisecond);
 
 /// The same visibility through plain Embree (raycast/packet_cast.hpp): one thread, default
 /// scene flags, rtcIntersect16 packets over 4×4 elements, no intersection filter.
@@ -131,8 +150,12 @@ void embree_plain(benchmark::State& state, int width, int height) {
   }
 }
 
-BENCHMARK_CAPTURE(embree_plain, 640, 640, 480)->Name("BM_embree_plain/missile-complex/640x480")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(embree_plain, 1920, 1920, 1080)->Name("BM_embree_plain/missile-complex/1920x1080")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_plain, 640, 640, 480)
+    ->Name("BM_embree_plain/missile-complex/640x480")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(embree_plain, 1920, 1920, 1080)
+    ->Name("BM_embree_plain/missile-complex/1920x1080")
+    ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   aeoss::keep_freed_frame_buffers();  // as the aeoss command does

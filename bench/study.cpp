@@ -34,31 +34,31 @@
 // small images, few frames, one repetition, and checks of what must hold whatever
 // the machine (exit code 1 when one fails).
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "analysis/image_difference.hpp"
+#include "analysis/oiio_convolve.hpp"
 #include "app/pipeline.hpp"
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "analysis/image_difference.hpp"
-#include "analysis/oiio_convolve.hpp"
 #include "raycast/packet_cast.hpp"
 #include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
@@ -93,7 +93,9 @@ void check(bool ok, const std::string& what) {
 }
 
 double now_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 /// Median wall time of `fn` over the study's repetitions, milliseconds.
@@ -143,13 +145,14 @@ struct ScanResult {
   ViewStats stats;
 };
 
-ScanResult scan(const Environment& env, const SceneTones& tones, const FrameSpec& spec, bool antialias,
-                double min_object_pixels = 0.0, FogMode fog = FogMode::exact) {
+ScanResult scan(const Environment& env, const SceneTones& tones, const FrameSpec& spec,
+                bool antialias, double min_object_pixels = 0.0, FogMode fog = FogMode::exact) {
   ViewOptions vo;
   vo.min_object_pixels = min_object_pixels;
   vo.resolve_depth = spec.render.resolve_depth;
   // As the renderer runs them: interleaved, with occlusion culling as the path chooses.
-  const VisibleFrame v = render_visible(env, tones, spec.camera, vo, antialias, spec.render.occlusion_culling);
+  const VisibleFrame v =
+      render_visible(env, tones, spec.camera, vo, antialias, spec.render.occlusion_culling);
   return {expand(v.vas, v.view, spec.camera, spec.conditions, fog), v.view.stats};
 }
 
@@ -181,14 +184,17 @@ json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Seque
   if (o.quick) {
     picks = {{&fly_in, fly_in.path.frame_count}};
   } else {
-    picks = {{&fly_in, 1}, {&fly_in, (fly_in.path.frame_count + 1) / 2}, {&fly_in, fly_in.path.frame_count},
+    picks = {{&fly_in, 1},
+             {&fly_in, (fly_in.path.frame_count + 1) / 2},
+             {&fly_in, fly_in.path.frame_count},
              {&oil, 1}};
   }
   for (const Pick& p : picks) {
     FrameSpec spec = with_resolution(frame_spec(p.seq->path, p.seq->env, p.frame), w, h);
     const Environment& env = p.seq->env;
     const SceneTones tones = scene_tones(env, spec.conditions, false);
-    const SampleTones sample{tones.face, static_cast<float>(spec.conditions.sky_tone), spec.conditions.fog};
+    const SampleTones sample{tones.face, static_cast<float>(spec.conditions.sky_tone),
+                             spec.conditions.fog};
     const RayCaster caster(env);
     const ToneImage reference = caster.cast_supersampled(spec.camera, reference_n, &sample).tone;
 
@@ -207,7 +213,8 @@ json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Seque
       for (bool aa : {false, true}) {
         ScanResult r;
         const double ms = median_ms([&] { r = scan(env, tones, spec, aa); });
-        add(aa ? "scan-line anti-aliased" : "scan-line point-sampled", "scan-line", 0, ms, r.tones.tone);
+        add(aa ? "scan-line anti-aliased" : "scan-line point-sampled", "scan-line", 0, ms,
+            r.tones.tone);
       }
       {
         // One ray per element through the packet path: face and distance, shaded and
@@ -220,7 +227,8 @@ json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Seque
             const unsigned f = seen.face.pixels[i];
             if (f == no_face) continue;
             const double fog = fog_factor(seen.depth.pixels[i], sample.fog.half_distance);
-            shaded.pixels[i] = static_cast<float>(sample.fog.tone + (sample.face_tones[f] - sample.fog.tone) * fog);
+            shaded.pixels[i] = static_cast<float>(sample.fog.tone +
+                                                  (sample.face_tones[f] - sample.fog.tone) * fog);
           }
         });
         add("Embree 1 ray, packets", "Embree", 1, ms, shaded);
@@ -228,15 +236,18 @@ json visibility_study(const StudyOptions& o, const Sequence& fly_in, const Seque
       for (int n : {1, 2, 4}) {
         Supersampled s;
         const double ms = median_ms([&] { s = caster.cast_supersampled(spec.camera, n, &sample); });
-        add(fmt::format("Embree {} ray{}, supersampled cast", n * n, n > 1 ? "s" : ""), "Embree", n * n, ms, s.tone);
+        add(fmt::format("Embree {} ray{}, supersampled cast", n * n, n > 1 ? "s" : ""), "Embree",
+            n * n, ms, s.tone);
       }
     }
     const double point_rmse = variants[0]["error"]["rmse"], aa_rmse = variants[1]["error"]["rmse"];
     const double ray1 = variants[3]["error"]["rmse"], ray16 = variants[5]["error"]["rmse"];
-    check(aa_rmse < point_rmse, fmt::format("visibility {} frame {}: anti-aliased RMSE {:.3f} below point-sampled {:.3f}",
-                                            p.seq->path.name, p.frame, aa_rmse, point_rmse));
-    check(ray16 < ray1, fmt::format("visibility {} frame {}: 16 rays RMSE {:.3f} below 1 ray {:.3f}", p.seq->path.name,
-                                    p.frame, ray16, ray1));
+    check(aa_rmse < point_rmse,
+          fmt::format("visibility {} frame {}: anti-aliased RMSE {:.3f} below point-sampled {:.3f}",
+                      p.seq->path.name, p.frame, aa_rmse, point_rmse));
+    check(ray16 < ray1,
+          fmt::format("visibility {} frame {}: 16 rays RMSE {:.3f} below 1 ray {:.3f}",
+                      p.seq->path.name, p.frame, ray16, ray1));
     frames.push_back({{"sequence", p.seq->path.name},
                       {"frame", p.frame},
                       {"width", w},
@@ -263,14 +274,19 @@ json transfer_study(const StudyOptions& o, const Sequence& fly_in) {
   const ElementSize element = sframe.element;
 
   // The Gaussian whose support is the seed's 5 elements: 5 element widths of arc.
-  TransferFunction gaussian{KernelKind::gaussian, 1, 1, {1.0}, 5 * element.horizontal_arcmin * 0.999,
+  TransferFunction gaussian{KernelKind::gaussian,
+                            1,
+                            1,
+                            {1.0},
+                            5 * element.horizontal_arcmin * 0.999,
                             5 * element.vertical_arcmin * 0.999};
   const TransferFunction seed{KernelKind::weights, 5, 5, seed_5x5_weights(), 0.0, 0.0};
   const TransferFunction uniform{KernelKind::uniform, 5, 5, {1.0}, 0.0, 0.0};
   const TransferFunction none{KernelKind::weights, 1, 1, {1.0}, 0.0, 0.0};
   const Kernel k_seed = make_kernel(seed, element), k_uniform = make_kernel(uniform, element),
                k_gauss = make_kernel(gaussian, element), k_none = make_kernel(none, element);
-  check(k_gauss.width == 5 && k_gauss.height == 5, fmt::format("Gaussian support {}x{} is 5x5", k_gauss.width, k_gauss.height));
+  check(k_gauss.width == 5 && k_gauss.height == 5,
+        fmt::format("Gaussian support {}x{} is 5x5", k_gauss.width, k_gauss.height));
 
   // Frame 4 outputs with each transfer function: with the FLIR noise and without it.
   auto frame4 = [&](const TransferFunction& t, double noise, std::uint64_t seed_value) {
@@ -282,8 +298,10 @@ json transfer_study(const StudyOptions& o, const Sequence& fly_in) {
     return display_tones(run_frame4(tone, s, f));
   };
   const double noise = spec.sensor.noise_percent;
-  const ToneImage seed_noisy = frame4(seed, noise, spec.seed), seed_clean = frame4(seed, 0.0, spec.seed);
-  const ToneImage gauss_noisy = frame4(gaussian, noise, spec.seed), gauss_clean = frame4(gaussian, 0.0, spec.seed);
+  const ToneImage seed_noisy = frame4(seed, noise, spec.seed),
+                  seed_clean = frame4(seed, 0.0, spec.seed);
+  const ToneImage gauss_noisy = frame4(gaussian, noise, spec.seed),
+                  gauss_clean = frame4(gaussian, 0.0, spec.seed);
   const ToneImage other_draw = frame4(seed, noise, spec.seed + 1);
 
   cv::setNumThreads(1);
@@ -294,41 +312,55 @@ json transfer_study(const StudyOptions& o, const Sequence& fly_in) {
     return t;
   };
   json variants = json::array();
-  auto add = [&](const std::string& name, const std::string& family, const std::optional<TransferFunction>& t,
-                 const Kernel& k, const std::function<ToneImage()>& filter) {
+  auto add = [&](const std::string& name, const std::string& family,
+                 const std::optional<TransferFunction>& t, const Kernel& k,
+                 const std::function<ToneImage()>& filter) {
     ToneImage filtered;
     double ms = 0.0;
     {
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
       ms = median_ms([&] { filtered = filter(); }, std::max(repetitions, 5));
     }
-    json v = {{"name", name}, {"family", family}, {"kernel", fmt::format("{}x{}", k.width, k.height)}, {"ms", ms}};
+    json v = {{"name", name},
+              {"family", family},
+              {"kernel", fmt::format("{}x{}", k.width, k.height)},
+              {"ms", ms}};
     // A peer must compute what Frame 4 computes with the same kernel.
     const ImageDifference same = differ(filtered, convolve_direct(tone, k));
     v["difference_from_frame4_filter"] = same.max_difference;
-    check(same.max_difference < 0.01, fmt::format("{}: differs from Frame 4's own filter by {}", name, same.max_difference));
+    check(same.max_difference < 0.01,
+          fmt::format("{}: differs from Frame 4's own filter by {}", name, same.max_difference));
     if (t) {
       v["versus_seed_5x5"] = difference_json(differ(frame4(*t, noise, spec.seed), seed_noisy));
-      v["versus_seed_5x5_noise_free"] = difference_json(differ(frame4(*t, 0.0, spec.seed), seed_clean));
+      v["versus_seed_5x5_noise_free"] =
+          difference_json(differ(frame4(*t, 0.0, spec.seed), seed_clean));
       v["versus_gaussian"] = difference_json(differ(frame4(*t, noise, spec.seed), gauss_noisy));
-      v["versus_gaussian_noise_free"] = difference_json(differ(frame4(*t, 0.0, spec.seed), gauss_clean));
+      v["versus_gaussian_noise_free"] =
+          difference_json(differ(frame4(*t, 0.0, spec.seed), gauss_clean));
     }
     variants.push_back(v);
   };
   add("none", "aeoss", none, k_none, [&] { return convolve(tone, k_none); });
   add("seed 5x5 weights", "aeoss", seed, k_seed, [&] { return convolve(tone, k_seed); });
-  add("uniform 5x5 separable", "aeoss", uniform, k_uniform, [&] { return convolve(tone, k_uniform); });
-  add("uniform 5x5 direct", "aeoss", uniform, k_uniform, [&] { return convolve_direct(tone, k_uniform); });
-  add("Gaussian 5x5 separable", "aeoss", gaussian, k_gauss, [&] { return convolve(tone, k_gauss); });
-  add("Gaussian 5x5 direct", "aeoss", gaussian, k_gauss, [&] { return convolve_direct(tone, k_gauss); });
+  add("uniform 5x5 separable", "aeoss", uniform, k_uniform,
+      [&] { return convolve(tone, k_uniform); });
+  add("uniform 5x5 direct", "aeoss", uniform, k_uniform,
+      [&] { return convolve_direct(tone, k_uniform); });
+  add("Gaussian 5x5 separable", "aeoss", gaussian, k_gauss,
+      [&] { return convolve(tone, k_gauss); });
+  add("Gaussian 5x5 direct", "aeoss", gaussian, k_gauss,
+      [&] { return convolve_direct(tone, k_gauss); });
   {
     TransferFunction wide = gaussian;
-    wide.gaussian_width_arcmin = wide.gaussian_height_arcmin = 9 * element.horizontal_arcmin * 0.999;
+    wide.gaussian_width_arcmin = wide.gaussian_height_arcmin =
+        9 * element.horizontal_arcmin * 0.999;
     const Kernel k = make_kernel(wide, element);
-    add(fmt::format("Gaussian {}x{} separable", k.width, k.height), "aeoss", wide, k, [&] { return convolve(tone, k); });
+    add(fmt::format("Gaussian {}x{} separable", k.width, k.height), "aeoss", wide, k,
+        [&] { return convolve(tone, k); });
   }
   add("OpenCV filter2D seed 5x5", "OpenCV", std::nullopt, k_seed, [&] {
-    const cv::Mat kernel(k_seed.height, k_seed.width, CV_32F, const_cast<float*>(k_seed.weights.data()));
+    const cv::Mat kernel(k_seed.height, k_seed.width, CV_32F,
+                         const_cast<float*>(k_seed.weights.data()));
     cv::Mat dst;
     cv::filter2D(src, dst, CV_32F, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
     return to_tone(dst);
@@ -367,8 +399,9 @@ json culling_study(const StudyOptions& o, const Sequence& fly_in) {
   std::fflush(stdout);
   const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
   const int step = o.quick ? 80 : 4;
-  const std::vector<double> thresholds = o.quick ? std::vector<double>{0.0, 1.25, 4.0}
-                                                 : std::vector<double>{0.0, 0.5, 1.0, 1.25, 2.0, 4.0, 8.0};
+  const std::vector<double> thresholds =
+      o.quick ? std::vector<double>{0.0, 1.25, 4.0}
+              : std::vector<double>{0.0, 0.5, 1.0, 1.25, 2.0, 4.0, 8.0};
   ToneCache cache(fly_in.env);
   FrameSpec probe = frame_spec(fly_in.path, fly_in.env, 1);
   sensor_preset("flir", probe.sensor);
@@ -380,7 +413,8 @@ json culling_study(const StudyOptions& o, const Sequence& fly_in) {
     const auto tones = cache.get(spec.conditions, spec.render.curvature);
     const ScanResult full = scan(fly_in.env, *tones, spec, true, 0.0);
     const ToneImage full_filtered = convolve(full.tones.tone, k_seed);
-    json row = {{"frame", f}, {"range_m", glm::length(spec.camera.position)}, {"variants", json::array()}};
+    json row = {
+        {"frame", f}, {"range_m", glm::length(spec.camera.position)}, {"variants", json::array()}};
     for (double t : thresholds) {
       if (t == 0.0) {
         // Threshold 0 is the full model, the reference: timed, its error 0 by definition.
@@ -396,18 +430,23 @@ json culling_study(const StudyOptions& o, const Sequence& fly_in) {
       }
       ScanResult r;
       const double ms = median_ms([&] { r = scan(fly_in.env, *tones, spec, true, t); });
-      row["variants"].push_back({{"threshold_px", t},
-                                 {"ms", ms},
-                                 {"faces_kept", r.stats.kept},
-                                 {"faces_dropped", r.stats.dropped},
-                                 {"rmse", differ(r.tones.tone, full.tones.tone).rmse},
-                                 {"rmse_after_transfer", differ(convolve(r.tones.tone, k_seed), full_filtered).rmse}});
+      row["variants"].push_back(
+          {{"threshold_px", t},
+           {"ms", ms},
+           {"faces_kept", r.stats.kept},
+           {"faces_dropped", r.stats.dropped},
+           {"rmse", differ(r.tones.tone, full.tones.tone).rmse},
+           {"rmse_after_transfer", differ(convolve(r.tones.tone, k_seed), full_filtered).rmse}});
     }
     check(row["variants"].back()["faces_kept"] <= row["variants"].front()["faces_kept"],
           fmt::format("culling frame {}: a higher threshold keeps no more faces", f));
     rows.push_back(row);
   }
-  return {{"sequence", fly_in.path.name}, {"width", w}, {"height", h}, {"thresholds_px", thresholds}, {"frames", rows}};
+  return {{"sequence", fly_in.path.name},
+          {"width", w},
+          {"height", h},
+          {"thresholds_px", thresholds},
+          {"frames", rows}};
 }
 
 // ---------------------------------------------------------------------------------
@@ -425,9 +464,10 @@ json fog_study(const StudyOptions& o, const Sequence& fly_in) {
     const FrameSpec spec = with_resolution(frame_spec(fly_in.path, fly_in.env, f), w, h);
     const auto tones = cache.get(spec.conditions, spec.render.curvature);
     ScanResult exact, linear;
-    const double exact_ms = median_ms([&] { exact = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::exact); });
-    const double linear_ms =
-        median_ms([&] { linear = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::per_span_linear); });
+    const double exact_ms =
+        median_ms([&] { exact = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::exact); });
+    const double linear_ms = median_ms(
+        [&] { linear = scan(fly_in.env, *tones, spec, true, 0.0, FogMode::per_span_linear); });
     const ImageDifference d = differ(linear.tones.tone, exact.tones.tone);
     rows.push_back({{"frame", f},
                     {"half_distance_m", spec.conditions.fog.half_distance},
@@ -445,16 +485,18 @@ Environment tank_scene(int facets) {
   env.objects.push_back({"ground", {}, Layer::terrain});
   {
     SolidBuilder out(env, 0, {}, "ground");
-    out.add_face({dvec3(-400, -400, 0), dvec3(400, -400, 0), dvec3(400, 400, 0), dvec3(-400, 400, 0)},
-                 FourTones{120, 90, 70, 60});
+    out.add_face(
+        {dvec3(-400, -400, 0), dvec3(400, -400, 0), dvec3(400, 400, 0), dvec3(-400, 400, 0)},
+        FourTones{120, 90, 70, 60});
     finish_object(env, 0);
   }
   env.objects.push_back({"tank", {}, Layer::solid});
   {
     SolidBuilder out(env, 1, {}, "tank");
     const dvec2 radial(1.0, 0.0);
-    add_revolution(out, Placement{}, dvec3(0.0), {0, 0, 1}, {1, 0, 0}, {{15.0, 0.0, radial}, {15.0, 14.0, radial}},
-                   facets, 0.0, {FourTones{200, 60, 100, 90}}, FourTones{210, 150, 60, 50});
+    add_revolution(out, Placement{}, dvec3(0.0), {0, 0, 1}, {1, 0, 0},
+                   {{15.0, 0.0, radial}, {15.0, 14.0, radial}}, facets, 0.0,
+                   {FourTones{200, 60, 100, 90}}, FourTones{210, 150, 60, 50});
     finish_object(env, 1);
   }
   return env;
@@ -485,7 +527,9 @@ json curvature_study(const StudyOptions& o) {
       scan(reference_env, scene_tones(reference_env, spec.conditions, true), spec, true).tones.tone;
   json rows = json::array();
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  const std::vector<int> facet_counts = o.quick ? std::vector<int>{8, 64} : std::vector<int>{6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 256};
+  const std::vector<int> facet_counts =
+      o.quick ? std::vector<int>{8, 64}
+              : std::vector<int>{6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 256};
   for (int facets : facet_counts) {
     const Environment env = tank_scene(facets);
     for (bool curvature : {true, false}) {
@@ -500,9 +544,13 @@ json curvature_study(const StudyOptions& o) {
     }
   }
   // With vertex normals the shading is the smooth cylinder's: fewer facets for the same error.
-  check(rows[0]["error"]["rmse"] < rows[1]["error"]["rmse"],
-        "curvature: vertex normals bring a coarse tank nearer the smooth reference than flat facets");
-  return {{"width", w}, {"height", h}, {"reference", "256 facets with vertex normals"}, {"variants", rows}};
+  check(
+      rows[0]["error"]["rmse"] < rows[1]["error"]["rmse"],
+      "curvature: vertex normals bring a coarse tank nearer the smooth reference than flat facets");
+  return {{"width", w},
+          {"height", h},
+          {"reference", "256 facets with vertex normals"},
+          {"variants", rows}};
 }
 
 // ---------------------------------------------------------------------------------
@@ -517,7 +565,8 @@ Environment city_blocks(int n) {
   const double half = n * 15.0 + 100.0;
   {
     SolidBuilder out(env, 0, {}, "ground");
-    out.add_face({dvec3(-half, -half, 0), dvec3(half, -half, 0), dvec3(half, half, 0), dvec3(-half, half, 0)},
+    out.add_face({dvec3(-half, -half, 0), dvec3(half, -half, 0), dvec3(half, half, 0),
+                  dvec3(-half, half, 0)},
                  FourTones{120, 90, 70, 60});
     finish_object(env, 0);
   }
@@ -528,7 +577,8 @@ Environment city_blocks(int n) {
       env.objects.push_back({fmt::format("b{}_{}", i, j), {}, Layer::solid});
       SolidBuilder out(env, id, {}, "building");
       const double top = 8.0 + ((i * 7 + j * 13) % 11) * 3.0;
-      add_box(out, Placement{dvec3((i - n / 2.0) * 30.0, (j - n / 2.0) * 30.0, 0.0), 0.0}, 20, 20, 0, top, roof, walls);
+      add_box(out, Placement{dvec3((i - n / 2.0) * 30.0, (j - n / 2.0) * 30.0, 0.0), 0.0}, 20, 20,
+              0, top, roof, walls);
       finish_object(env, id);
     }
   build_priority(env);
@@ -540,7 +590,8 @@ Environment city_blocks(int n) {
 FrameSpec city_view(int n, int frame, int w, int h) {
   FrameSpec spec;
   const double extent = n * 30.0;
-  spec.camera.position = dvec3(-0.6 * extent - 100.0 + frame, -0.6 * extent - 100.0, 0.55 * extent + 60.0);
+  spec.camera.position =
+      dvec3(-0.6 * extent - 100.0 + frame, -0.6 * extent - 100.0, 0.55 * extent + 60.0);
   const dvec3 u = glm::normalize(dvec3(0.0, 0.0, 0.0) - spec.camera.position);
   const dvec3 v = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
   spec.camera.axes = dmat3(u, v, glm::cross(v, u));
@@ -568,7 +619,8 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   const std::vector<int> thread_counts = cores >= 2 ? std::vector<int>{1, 2} : std::vector<int>{1};
   json faces = json::array();
-  const std::vector<int> sides = o.quick ? std::vector<int>{13, 41} : std::vector<int>{13, 23, 41, 71, 129, 224, 409};
+  const std::vector<int> sides =
+      o.quick ? std::vector<int>{13, 41} : std::vector<int>{13, 23, 41, 71, 129, 224, 409};
   for (int n : sides) {
     const double build_start = now_ms();
     const Environment env = city_blocks(n);
@@ -616,9 +668,10 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
 
   json pixels = json::array();
   using Size = std::pair<int, int>;
-  const std::vector<Size> sizes = o.quick ? std::vector<Size>{{160, 120}, {320, 240}}
-                                          : std::vector<Size>{{320, 240}, {640, 480}, {1280, 720}, {1920, 1080},
-                                                              {2560, 1440}, {3840, 2160}};
+  const std::vector<Size> sizes = o.quick
+                                      ? std::vector<Size>{{160, 120}, {320, 240}}
+                                      : std::vector<Size>{{320, 240},   {640, 480},   {1280, 720},
+                                                          {1920, 1080}, {2560, 1440}, {3840, 2160}};
   ToneCache cache(fly_in.env);
   const int middle = (fly_in.path.frame_count + 1) / 2;
   for (const auto& [w, h] : sizes) {
@@ -683,10 +736,11 @@ int main(int argc, char** argv) {
 
   const Sequence fly_in = load("missile-complex-fly-in.toml");
   const Sequence oil = load("oil-storage-orbit-dusk.toml");
-  json results = {{"machine", {{"cpu", machine_name()}, {"cores", std::thread::hardware_concurrency()}}},
-                  {"date", date},
-                  {"quick", o.quick},
-                  {"repetitions", repetitions}};
+  json results = {
+      {"machine", {{"cpu", machine_name()}, {"cores", std::thread::hardware_concurrency()}}},
+      {"date", date},
+      {"quick", o.quick},
+      {"repetitions", repetitions}};
   // Each section with the load averages before and after it: what else ran on the
   // machine is measured, not assumed.
   auto section = [&](const char* name, const std::function<json()>& run) {
@@ -708,6 +762,7 @@ int main(int argc, char** argv) {
 
   fs::create_directories(o.out);
   std::ofstream(o.out / "results.json") << results.dump(2) << "\n";
-  fmt::print("wrote {} in {:.0f} s\n", (o.out / "results.json").string(), (now_ms() - start) / 1000.0);
+  fmt::print("wrote {} in {:.0f} s\n", (o.out / "results.json").string(),
+             (now_ms() - start) / 1000.0);
   return failures.empty() ? 0 : 1;
 }

@@ -49,8 +49,8 @@ void render(benchmark::State& state, bool with_truth) {
   const std::string file = frame_file_name(spec.frame, f.path.frame_count);
   for (auto _ : state) {
     std::vector<double> coverage;
-    const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt,
-                                             with_truth ? &coverage : nullptr);
+    const RenderedFrame frame =
+        render_frame(f.env, spec, *f.cache, false, std::nullopt, with_truth ? &coverage : nullptr);
     write_frame(f.dir / file, frame.display, ImageFormat::png8, "{}");
     if (with_truth) benchmark::DoNotOptimize(f.truth->write(spec, frame.tones, coverage, file));
   }
@@ -63,8 +63,8 @@ void part(benchmark::State& state, int which) {
   std::vector<double> coverage;
   const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt, &coverage);
   const TruthLegend& legend = f.truth->truth_legend();
-  const FrameTruth truth = frame_truth(f.env, legend, spec.camera, frame.tones.face,
-                                       frame.tones.depth, coverage, 4.0);
+  const FrameTruth truth =
+      frame_truth(f.env, legend, spec.camera, frame.tones.face, frame.tones.depth, coverage, 4.0);
   for (auto _ : state) {
     if (which == 0)
       benchmark::DoNotOptimize(frame_truth(f.env, legend, spec.camera, frame.tones.face,
@@ -79,13 +79,25 @@ void part(benchmark::State& state, int which) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(part, BM_truth_figures/missile-complex/640x480, 0)->Arg(121)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(part, BM_truth_exr/missile-complex/640x480, 1)->Arg(121)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(part, BM_truth_json/missile-complex/640x480, 2)->Arg(121)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(render, BM_render_write/missile-complex/640x480, false)
-    ->Arg(1)->Arg(121)->Arg(240)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(render, BM_render_write_truth/missile-complex/640x480, true)
-    ->Arg(1)->Arg(121)->Arg(240)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_figures / missile - complex / 640x480, 0)
+    ->Arg(121)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_exr / missile - complex / 640x480, 1)
+    ->Arg(121)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_json / missile - complex / 640x480, 2)
+    ->Arg(121)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render, BM_render_write / missile - complex / 640x480, false)
+    ->Arg(1)
+    ->Arg(121)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render, BM_render_write_truth / missile - complex / 640x480, true)
+    ->Arg(1)
+    ->Arg(121)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   keep_freed_frame_buffers();  // as the aeoss command does

@@ -5,13 +5,12 @@
 // BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/..., BM_embree_plain/....
 // Compare as ratios within one run.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
-
-#include <tbb/global_control.h>
 
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
@@ -38,7 +37,8 @@ PathFixture& fixture(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<PathFixture>();
-    slot->path = read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) / "flightpaths" / (name + ".toml"));
+    slot->path = read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) / "flightpaths" /
+                                  (name + ".toml"));
     slot->env = compile_scene(slot->path.scene);
   }
   return *slot;
@@ -87,12 +87,26 @@ void embree_plain(benchmark::State& state, const std::string& name) {
 void register_all() {
   for (const std::string name : {"missile-complex-fly-in", "city-block-approach", "ridge-crest"}) {
     for (int which = 0; which < 3; ++which) {
-      const std::string at = "/" + name + "/" + std::string(which == 0 ? "first" : which == 1 ? "middle" : "last");
-      benchmark::RegisterBenchmark(("BM_frames23" + at).c_str(), frames23, name, true, true)->Arg(which)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_frames23_point" + at).c_str(), frames23, name, false, true)->Arg(which)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_frames23_no_occlusion" + at).c_str(), frames23, name, true, false)->Arg(which)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_embree_1thread" + at).c_str(), embree, name)->Arg(which)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("BM_embree_plain" + at).c_str(), embree_plain, name)->Arg(which)->Unit(benchmark::kMillisecond);
+      const std::string at = "/" + name + "/" +
+                             std::string(which == 0   ? "first"
+                                         : which == 1 ? "middle"
+                                                      : "last");
+      benchmark::RegisterBenchmark(("BM_frames23" + at).c_str(), frames23, name, true, true)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_frames23_point" + at).c_str(), frames23, name, false, true)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_frames23_no_occlusion" + at).c_str(), frames23, name, true,
+                                   false)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_embree_1thread" + at).c_str(), embree, name)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_embree_plain" + at).c_str(), embree_plain, name)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
     }
   }
 }

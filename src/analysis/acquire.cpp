@@ -29,8 +29,8 @@ double resolvable_frequency(double contrast_fog, double noise, double floor,
     const double modulation = contrast_fog * mtf(f);
     if (modulation < floor) return false;
     if (noise <= 0.0) return true;
-    const double bar = f > 0.0 ? std::clamp(d / (2.0 * f), 1.0, std::max(1.0, d * d))
-                               : std::max(1.0, d * d);
+    const double bar =
+        f > 0.0 ? std::clamp(d / (2.0 * f), 1.0, std::max(1.0, d * d)) : std::max(1.0, d * d);
     return modulation * std::sqrt(bar * std::max(1.0, frames)) / noise >= snr_threshold;
   };
   if (!shows(0.0)) return 0.0;
@@ -152,11 +152,10 @@ AcquireSample measure_target(const Environment& env, const TruthLegend& legend,
   if (z.noise_model == NoiseModel::signal_dependent)
     s.noise *= std::sqrt(std::max(0.0, 0.5 * (s.target_tone + s.background_tone)) / 255.0);
   s.snr = s.noise > 0.0 ? s.contrast / s.noise : std::numeric_limits<double>::infinity();
-  s.resolvable_frequency =
-      resolvable_frequency(s.contrast_fog, s.noise, s.floor, s.critical_elements,
-                           model.snr_threshold, model.fps * model.eye_seconds, [&](double f) {
-                             return 0.5 * (kernel_mtf(kernel, f, true) + kernel_mtf(kernel, f, false));
-                           });
+  s.resolvable_frequency = resolvable_frequency(
+      s.contrast_fog, s.noise, s.floor, s.critical_elements, model.snr_threshold,
+      model.fps * model.eye_seconds,
+      [&](double f) { return 0.5 * (kernel_mtf(kernel, f, true) + kernel_mtf(kernel, f, false)); });
   s.cycles = s.critical_elements * s.resolvable_frequency;
   for (int k = 0; k < 3; ++k) s.probability[k] = ttpf(s.cycles, target.n50[k]);
   return s;
@@ -169,7 +168,9 @@ std::optional<std::size_t> first_at_half(const std::vector<AcquireSample>& sampl
 }
 
 namespace {
-nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 nlohmann::json sample_json(const AcquireSample& s) {

@@ -49,7 +49,7 @@ namespace aeoss {
 
 struct AcquireTarget {
   std::string name;
-  std::vector<std::uint32_t> ids;  ///< truth object ids (analysis/truth.hpp)
+  std::vector<std::uint32_t> ids;   ///< truth object ids (analysis/truth.hpp)
   double critical_dimension = 0.0;  ///< metres; 0: √(projected area)
   double n50[3] = {1.0, 4.0, 6.4};  ///< detection, recognition, identification, cycles
 };
@@ -66,7 +66,7 @@ double ttpf(double cycles, double n50);
 struct AcquireSample {
   int frame = 0;
   double time = 0.0;
-  double range = 0.0;               ///< metres
+  double range = 0.0;  ///< metres
   double unoccluded_pixels = 0.0;
   double visible_fraction = 0.0;    ///< of the target's mask pixels over its unoccluded pixels
   std::uint64_t target_pixels = 0;  ///< mask elements
@@ -74,15 +74,15 @@ struct AcquireSample {
   bool truncated = false;
   double critical_m = 0.0;
   double critical_elements = 0.0;
-  double nyquist_cycles = 0.0;  ///< critical_elements / 2
+  double nyquist_cycles = 0.0;                      ///< critical_elements / 2
   double target_tone = 0.0, background_tone = 0.0;  ///< after fog and the transfer function
   double contrast_fog = 0.0;
   double contrast = 0.0;
-  double noise = 0.0;  ///< σ, tone levels
-  double snr = 0.0;    ///< contrast / noise; infinity without noise
-  double floor = 0.0;  ///< one display level, tone levels
-  double resolvable_frequency = 0.0;  ///< cycles per element
-  double cycles = 0.0;                ///< N
+  double noise = 0.0;                       ///< σ, tone levels
+  double snr = 0.0;                         ///< contrast / noise; infinity without noise
+  double floor = 0.0;                       ///< one display level, tone levels
+  double resolvable_frequency = 0.0;        ///< cycles per element
+  double cycles = 0.0;                      ///< N
   double probability[3] = {0.0, 0.0, 0.0};  ///< detection, recognition, identification
 };
 

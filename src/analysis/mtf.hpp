@@ -19,9 +19,9 @@ namespace aeoss {
 double kernel_mtf(const Kernel& kernel, double f, bool horizontal);
 
 struct MtfCurve {
-  std::vector<double> frequency;   ///< cycles per element, 0 … 0.5
-  std::vector<double> horizontal;  ///< MTF at each frequency, across the lines
-  std::vector<double> vertical;    ///< down the lines
+  std::vector<double> frequency;                      ///< cycles per element, 0 … 0.5
+  std::vector<double> horizontal;                     ///< MTF at each frequency, across the lines
+  std::vector<double> vertical;                       ///< down the lines
   double element_mrad_h = 0.0, element_mrad_v = 0.0;  ///< element size, milliradians
   double nyquist_h = 0.0, nyquist_v = 0.0;            ///< MTF at 0.5 cycles per element
   int kernel_width = 1, kernel_height = 1;

@@ -65,8 +65,8 @@ TruthLegend make_legend(const Environment& env) {
       o.id = it->second;
       o.name = name;
       o.category = part.layer == Layer::terrain ? "terrain"
-                   : part.category.empty()       ? "object"
-                                                 : part.category;
+                   : part.category.empty()      ? "object"
+                                                : part.category;
       auto [c, new_class] =
           class_ids.emplace(o.category, static_cast<std::uint32_t>(legend.classes.size() + 1));
       if (new_class) legend.classes.push_back(o.category);
@@ -265,8 +265,8 @@ std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::ui
   for (int x = x0; x <= x1; ++x) {
     // The elements between the box's columns (below it, then above it) are outside.
     if (inside && x > x0 && (y1 + 1 < image.height || y0 > 0)) {
-      counts.push_back(static_cast<std::uint32_t>(
-          static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1) - run_start));
+      counts.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(x - 1) * h +
+                                                  static_cast<std::uint64_t>(y1 + 1) - run_start));
       run_start = static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1);
       inside = false;
     }
@@ -279,7 +279,8 @@ std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::ui
       inside = is;
     }
   }
-  const std::uint64_t after = static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
+  const std::uint64_t after =
+      static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
   if (inside && after < image.size()) {
     counts.push_back(static_cast<std::uint32_t>(after - run_start));
     run_start = after;
@@ -368,8 +369,7 @@ nlohmann::json camera_truth_json(const FrameSpec& spec) {
   // Camera frame: x right (v), y down (−w), z forward (u); columns of the rotation.
   const dvec3 x = c.axes[1], y = -c.axes[2], z = c.axes[0];
   nlohmann::json m = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r)
-    m.push_back({x[r], y[r], z[r], c.position[r]});
+  for (int r = 0; r < 3; ++r) m.push_back({x[r], y[r], z[r], c.position[r]});
   m.push_back({0.0, 0.0, 0.0, 1.0});
   return {{"width", c.width},
           {"height", c.height},

@@ -114,8 +114,8 @@ struct ObjectTruth {
 };
 
 struct FrameTruth {
-  Image<std::uint32_t> object;  ///< truth object id per element (0: nothing)
-  Image<std::uint32_t> category;  ///< class id per element (0: nothing)
+  Image<std::uint32_t> object;       ///< truth object id per element (0: nothing)
+  Image<std::uint32_t> category;     ///< class id per element (0: nothing)
   std::vector<ObjectTruth> objects;  ///< objects in view, by id
 };
 

@@ -155,9 +155,8 @@ nlohmann::json target_report(const AcquireTarget& target, const std::vector<Acqu
                                           {"range", samples[*at].range},
                                           {"cycles", samples[*at].cycles}}
                          : nlohmann::json(nullptr);
-    lines.push_back(at ? fmt::format("{}: {} >= 50 % from frame {} (range {:.0f} m)",
-                                     target.name, tasks[k], samples[*at].frame,
-                                     samples[*at].range)
+    lines.push_back(at ? fmt::format("{}: {} >= 50 % from frame {} (range {:.0f} m)", target.name,
+                                     tasks[k], samples[*at].frame, samples[*at].range)
                        : fmt::format("{}: {} >= 50 %: not reached in the {} frames", target.name,
                                      tasks[k], samples.size()));
   }
@@ -186,23 +185,23 @@ nlohmann::json acquire_json(const AcquireOptions& o, const FlightPath& path, con
   const std::string label =
       fmt::format("{} sensor, {}x{}", s0.sensor.preset.empty() ? "custom" : s0.sensor.preset,
                   s0.camera.width, s0.camera.height);
-  return {
-      {"sequence", path.name},
-      {"flightpath", o.flightpath.string()},
-      {"label", label},
-      {"resolution", {s0.camera.width, s0.camera.height}},
-      {"sensor", sensor_json(s0.sensor)},
-      {"mtf", mtf_json(mtf_curve(make_kernel(s0.sensor.transfer, element_size(s0.camera)),
-                                 element_size(s0.camera)))},
-      {"model",
-       {{"ttpf", "P = x^E / (1 + x^E), x = N / N50, E = 2.7 + 0.7 x"},
-        {"cycles", "N = D * f_r; f_r: lowest f (<= 0.5 cycles/element) where C_fog*MTF(f) < "
-                   "floor or C_fog*MTF(f)*sqrt(n(f)*m)/sigma < k, n(f) = clamp(D/(2f), 1, D^2), "
-                   "m = max(1, fps*eye_seconds)"},
-        {"snr_threshold", model.snr_threshold},
-        {"eye_seconds", model.eye_seconds},
-        {"frames_integrated", std::max(1.0, model.fps * model.eye_seconds)}}},
-      {"targets", std::move(targets)}};
+  return {{"sequence", path.name},
+          {"flightpath", o.flightpath.string()},
+          {"label", label},
+          {"resolution", {s0.camera.width, s0.camera.height}},
+          {"sensor", sensor_json(s0.sensor)},
+          {"mtf", mtf_json(mtf_curve(make_kernel(s0.sensor.transfer, element_size(s0.camera)),
+                                     element_size(s0.camera)))},
+          {"model",
+           {{"ttpf", "P = x^E / (1 + x^E), x = N / N50, E = 2.7 + 0.7 x"},
+            {"cycles",
+             "N = D * f_r; f_r: lowest f (<= 0.5 cycles/element) where C_fog*MTF(f) < "
+             "floor or C_fog*MTF(f)*sqrt(n(f)*m)/sigma < k, n(f) = clamp(D/(2f), 1, D^2), "
+             "m = max(1, fps*eye_seconds)"},
+            {"snr_threshold", model.snr_threshold},
+            {"eye_seconds", model.eye_seconds},
+            {"frames_integrated", std::max(1.0, model.fps * model.eye_seconds)}}},
+          {"targets", std::move(targets)}};
 }
 
 /// acquire.png from acquire.json; a problem is a warning, not a failure.
@@ -255,8 +254,13 @@ AcquireResult run_acquire(const AcquireOptions& o) {
   const AcquireModel model{o.snr_threshold, o.eye_seconds, path.fps};
 
   AcquireResult result;
-  FrameBatch batch({o.out / (o.name ? *o.name : path.name), path.frame_count, ImageFormat::png8,
-                    o.threads, false, o.quiet, {}},
+  FrameBatch batch({o.out / (o.name ? *o.name : path.name),
+                    path.frame_count,
+                    ImageFormat::png8,
+                    o.threads,
+                    false,
+                    o.quiet,
+                    {}},
                    specs);
   result.directory = batch.directory();
   batch.create_folders();

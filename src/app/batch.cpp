@@ -1,9 +1,8 @@
 #include "app/batch.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
-
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -13,9 +12,8 @@
 #include <set>
 #include <string_view>
 
-#include "output/atomic_file.hpp"
-
 #include "core/error.hpp"
+#include "output/atomic_file.hpp"
 #include "sensor/sensor.hpp"
 
 namespace aeoss {
@@ -73,9 +71,7 @@ std::optional<ToneRange> auto_gain_range(const FrameSpec& spec,
 }
 
 // ASCII (non-ASCII characters escaped): a PNG tEXt chunk holds Latin-1 only.
-std::string frame_description(const nlohmann::json& record) {
-  return record.dump(-1, ' ', true);
-}
+std::string frame_description(const nlohmann::json& record) { return record.dump(-1, ' ', true); }
 
 Progress::Progress(std::size_t total, bool quiet)
     : total_(total),
@@ -139,13 +135,27 @@ void append_string(std::string& out, const std::string& text) {
     out.append(text, run, i - run);
     run = i + 1;
     switch (c) {
-      case '\b': out += "\\b"; break;
-      case '\t': out += "\\t"; break;
-      case '\n': out += "\\n"; break;
-      case '\f': out += "\\f"; break;
-      case '\r': out += "\\r"; break;
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
       default: {
         char escaped[8];
         std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
@@ -222,7 +232,8 @@ void append_json(std::string& out, const nlohmann::json& value, int indent) {
     }
     case json::value_t::number_unsigned: {
       char digits[24];
-      const auto end = std::to_chars(digits, digits + sizeof digits, value.get<std::uint64_t>()).ptr;
+      const auto end =
+          std::to_chars(digits, digits + sizeof digits, value.get<std::uint64_t>()).ptr;
       out.append(digits, static_cast<std::size_t>(end - digits));
       return;
     }

@@ -4,6 +4,8 @@
 /// command line chooses, automatic gain's window of frames, frame validity for
 /// `--resume`, the progress line, and the manifest assembled from every frame in the
 /// folder.
+#include <tbb/global_control.h>
+
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -13,8 +15,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <tbb/global_control.h>
 
 #include "app/interrupt.hpp"
 #include "core/frame_spec.hpp"
@@ -95,9 +95,9 @@ struct BatchSettings {
   std::filesystem::path directory;  ///< the sequence's output folder
   int frame_count = 0;              ///< of the whole sequence: sets the digits of file names
   ImageFormat format = ImageFormat::png8;
-  int threads = 0;                  ///< `--threads`; 0: all cores
-  bool resume = false;              ///< `--resume`
-  bool quiet = false;               ///< `--quiet`: no progress line
+  int threads = 0;                      ///< `--threads`; 0: all cores
+  bool resume = false;                  ///< `--resume`
+  bool quiet = false;                   ///< `--quiet`: no progress line
   std::vector<std::string> subfolders;  ///< created beside the frames (`tape`)
 };
 

@@ -89,7 +89,7 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
                   "rays per element (RxR) of the flicker reference (default 12)")
       ->check(CLI::Range(2, 32));
   cmd->add_flag("--antialiased", o.antialiased,
-               "also check the anti-aliased output against Embree at NxN rays per element");
+                "also check the anti-aliased output against Embree at NxN rays per element");
   cmd->add_option("--supersample", o.supersample,
                   "rays per element (NxN) of the --antialiased check (default 4)")
       ->check(CLI::Range(2, 16));
@@ -154,9 +154,8 @@ FrameCheck check_frame(const CrosscheckOptions& o, const Environment& env, const
 }
 
 /// --flicker: frame after frame in order, since each pair needs its predecessor.
-void measure_flicker_of(const CrosscheckOptions& o, const Environment& env,
-                        const RayCaster& caster, const std::vector<FrameSpec>& specs,
-                        CrosscheckSummary& summary) {
+void measure_flicker_of(const CrosscheckOptions& o, const Environment& env, const RayCaster& caster,
+                        const std::vector<FrameSpec>& specs, CrosscheckSummary& summary) {
   FlickerMeter scan_line, scan_line_point, ray, supersampled;
   for (std::size_t done = 0; done < specs.size(); ++done) {
     if (const int signal = InterruptWatch::received())  // the pass's frames so far
@@ -185,8 +184,7 @@ void measure_flicker_of(const CrosscheckOptions& o, const Environment& env,
 void tally(const CrosscheckOptions& o, CrosscheckSummary& summary) {
   for (const FrameCheck& f : summary.frames) {
     accumulate(summary.total, f.comparison);
-    if (summary.lowest_agreement_frame == 0 ||
-        f.comparison.agreement < summary.lowest_agreement) {
+    if (summary.lowest_agreement_frame == 0 || f.comparison.agreement < summary.lowest_agreement) {
       summary.lowest_agreement = f.comparison.agreement;
       summary.lowest_agreement_frame = f.frame;
     }

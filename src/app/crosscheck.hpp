@@ -53,8 +53,8 @@
 #include <vector>
 
 #include "core/frame_spec.hpp"
-#include "raycast/visibility_compare.hpp"
 #include "raycast/flicker.hpp"
+#include "raycast/visibility_compare.hpp"
 
 namespace CLI {
 class App;
@@ -98,7 +98,8 @@ struct CrosscheckSummary {
   ToneDifference tones;
   std::vector<int> below;  ///< frames under --fail-below
   /// With --flicker: scan-line, ray casting at 1 and at N×N rays per element.
-  std::optional<Flicker> scan_line_flicker, scan_line_point_flicker, ray_flicker, supersampled_flicker;
+  std::optional<Flicker> scan_line_flicker, scan_line_point_flicker, ray_flicker,
+      supersampled_flicker;
 };
 
 /// Thrown, after the reports are written, when frames fall under `--fail-below`.

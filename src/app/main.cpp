@@ -1,7 +1,8 @@
 // aeoss: simulated airborne electro-optical sensor displays. `main` only wires the
 // verbs together; each verb's work lives in the aeoss_app library.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 
 #include "app/acquire_verb.hpp"
 #include "app/compare_verb.hpp"

@@ -1,7 +1,8 @@
 #include "app/path.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 
 #include "app/pipeline.hpp"
 #include "flight/flight_path.hpp"
@@ -16,7 +17,8 @@ void setup_path(CLI::App& app, PathOptions& o) {
   cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
   cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: all)");
   auto* csv = cmd->add_flag("--csv", o.csv, "CSV on standard output (the default)");
-  auto* json = cmd->add_flag("--json", o.json, "JSON on standard output, records as in manifest.json");
+  auto* json =
+      cmd->add_flag("--json", o.json, "JSON on standard output, records as in manifest.json");
   csv->excludes(json);
   cmd->add_option("--kml", o.kml, "write the path as a KML gx:Track to FILE");
 }
@@ -31,13 +33,13 @@ std::string csv_text(const std::vector<FrameSpec>& specs) {
   for (const FrameSpec& s : specs) {
     const Camera& c = s.camera;
     const Conditions& k = s.conditions;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.frame,
-                       s.time, s.flight_time, s.geodetic.lat, s.geodetic.lon, s.geodetic.height,
-                       c.position.x, c.position.y, c.position.z, s.attitude.heading, s.attitude.pitch,
-                       s.attitude.roll, 2.0 * std::atan(c.tan_half_h) / degrees,
-                       2.0 * std::atan(c.tan_half_v) / degrees, k.day_night, k.illumination.x,
-                       k.illumination.y, k.illumination.z, k.illumination_strength, k.fog.tone,
-                       k.fog.half_distance, k.sky_tone);
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.frame, s.time,
+        s.flight_time, s.geodetic.lat, s.geodetic.lon, s.geodetic.height, c.position.x,
+        c.position.y, c.position.z, s.attitude.heading, s.attitude.pitch, s.attitude.roll,
+        2.0 * std::atan(c.tan_half_h) / degrees, 2.0 * std::atan(c.tan_half_v) / degrees,
+        k.day_night, k.illumination.x, k.illumination.y, k.illumination.z, k.illumination_strength,
+        k.fog.tone, k.fog.half_distance, k.sky_tone);
   }
   return out;
 }

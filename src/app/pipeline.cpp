@@ -7,12 +7,12 @@
 
 #include "analysis/truth.hpp"
 
-
 namespace aeoss {
 
 namespace {
 double since_ms(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 }  // namespace
 

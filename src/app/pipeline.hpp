@@ -19,12 +19,12 @@ struct StageTimes {
 };
 
 struct RenderedFrame {
-  ToneFrame tones;       ///< Frame 3's output: tone, depth, face id, coverage
+  ToneFrame tones;  ///< Frame 3's output: tone, depth, face id, coverage
   /// The face seen through each element's centre (point-sampled visibility), for the
   /// cross-check; in point-sampled renders the same as `tones.face`.
   FaceIdImage visible;
   DepthImage visible_depth;  ///< distances of `visible`
-  DisplayImage display;  ///< Frame 4's output
+  DisplayImage display;      ///< Frame 4's output
   ViewStats stats;
   StageTimes times;
 };

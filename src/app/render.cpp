@@ -12,9 +12,9 @@
 #include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
 #include "output/output.hpp"
-#include "raycast/visibility_compare.hpp"
 #include "output/tape.hpp"
 #include "raycast/raycast.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "scene/scene.hpp"
 
 namespace aeoss {
@@ -33,7 +33,8 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--preset", o.preset,
                   "sensor preset replacing the flight path's: " + known_preset_names());
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
-  cmd->add_option("--format", o.format, "frame format: " + known_names<ImageFormat>() + " (default: png)");
+  cmd->add_option("--format", o.format,
+                  "frame format: " + known_names<ImageFormat>() + " (default: png)");
   cmd->add_flag("--tape", o.tape, "also write each frame before Frame 4 as OpenEXR into tape/");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
   cmd->add_flag("--count-frames", o.count_frames,
@@ -84,8 +85,7 @@ nlohmann::json crosscheck_json(const Comparison& c, double embree_ms) {
 void print_crosscheck(const FrameBatch& batch, const std::vector<double>& agreement) {
   double worst = 1.0;
   for (std::size_t i : batch.todo()) {
-    fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", batch.specs()[i].frame,
-               agreement[i]);
+    fmt::print("crosscheck frame {:>4}: agreement {:.4f}\n", batch.specs()[i].frame, agreement[i]);
     worst = std::min(worst, agreement[i]);
   }
   fmt::print("crosscheck: lowest agreement {:.4f} over {} frames\n", worst, batch.todo().size());
@@ -116,24 +116,27 @@ struct FrameRenderer {
   ImageFormat format;
   ToneCache& tone_cache;
   const std::map<int, ToneHistogram>& histograms;
-  const RayCaster* caster;        ///< --crosscheck
-  const TruthWriter* truth;       ///< --truth
+  const RayCaster* caster;         ///< --crosscheck
+  const TruthWriter* truth;        ///< --truth
   std::vector<double>& agreement;  ///< per selected frame, with --crosscheck
 
   /// Frames 1–4, the frame file (and tape frame, truth), and the record's per-run fields.
   void operator()(std::size_t i, const FrameSpec& spec, nlohmann::json& record) const {
     std::vector<double> coverage;
-    const RenderedFrame frame = render_frame(env, spec, tone_cache, caster != nullptr,
-                                             auto_gain_range(spec, histograms),
-                                             truth ? &coverage : nullptr);
+    const RenderedFrame frame =
+        render_frame(env, spec, tone_cache, caster != nullptr, auto_gain_range(spec, histograms),
+                     truth ? &coverage : nullptr);
     const auto written = steady_clock::now();
     naming_frame(spec.frame, [&] {
       write_frame(batch.directory() / batch.file(i), frame.display, format,
                   frame_description(record));
       if (o.tape)
         write_tape_frame(tape_path(batch.directory(), spec.frame, path.frame_count),
-                         {spec, {path.name, path.frame_count, path.fps}, frame.tones.tone,
-                          frame.tones.depth, frame.tones.face});
+                         {spec,
+                          {path.name, path.frame_count, path.fps},
+                          frame.tones.tone,
+                          frame.tones.depth,
+                          frame.tones.face});
     });
     if (truth) {
       const auto t0 = steady_clock::now();
@@ -189,8 +192,8 @@ RenderSummary run_render(const RenderOptions& o) {
   batch.create_folders();
   std::unique_ptr<TruthWriter> truth;
   if (o.truth) {
-    truth = std::make_unique<TruthWriter>(env, batch.directory(), path.frame_count,
-                                          o.truth_min_pixels);
+    truth =
+        std::make_unique<TruthWriter>(env, batch.directory(), path.frame_count, o.truth_min_pixels);
     // --resume: a frame whose truth files are missing is rendered again.
     batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
   }

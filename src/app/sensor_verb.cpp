@@ -30,7 +30,8 @@ void setup_sensor(CLI::App& app, SensorOptions& o) {
   cmd->add_option("--preset", o.preset,
                   "sensor preset replacing the recorded settings: " + known_preset_names());
   cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
-  cmd->add_option("--format", o.format, "frame format: " + known_names<ImageFormat>() + " (default: png)");
+  cmd->add_option("--format", o.format,
+                  "frame format: " + known_names<ImageFormat>() + " (default: png)");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
   cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
 }

@@ -44,8 +44,8 @@ bool TruthWriter::has_frame(int frame) const {
 nlohmann::json TruthWriter::write(const FrameSpec& spec, const ToneFrame& frame,
                                   const std::vector<double>& coverage,
                                   const std::string& display_file) const {
-  const FrameTruth truth = frame_truth(env_, legend_, spec.camera, frame.face, frame.depth,
-                                       coverage, min_pixels_);
+  const FrameTruth truth =
+      frame_truth(env_, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
   const std::string stem = truth_stem(spec.frame, frame_count_);
   write_truth_image(folder_ / (stem + ".exr"), {truth.object, truth.category, frame.depth});
   nlohmann::json record = frame_truth_json(spec, legend_, truth, stem + ".exr");
@@ -107,13 +107,12 @@ void TruthWriter::finish(const std::string& sequence) const {
       auto num = [](const nlohmann::json& v) { return v.is_null() ? std::string() : v.dump(); };
       csv << f << ',' << r.at("time").dump() << ',' << id << ',' << o.at("name").get<std::string>()
           << ',' << o.at("class").get<std::string>() << ',' << o.at("class_id").dump() << ','
-          << box[0].dump() << ',' << box[1].dump() << ',' << box[2].dump() << ','
-          << box[3].dump() << ',' << o.at("visible_pixels").dump() << ','
-          << o.at("mask_pixels").dump() << ',' << o.at("unoccluded_pixels").dump() << ','
-          << o.at("visible_fraction").dump() << ',' << (o.at("truncated").get<bool>() ? 1 : 0)
-          << ',' << o.at("range").dump() << ',' << num(o.at("nearest_range")) << ','
-          << o.at("azimuth").dump() << ',' << o.at("elevation").dump() << ','
-          << (below ? 1 : 0) << '\n';
+          << box[0].dump() << ',' << box[1].dump() << ',' << box[2].dump() << ',' << box[3].dump()
+          << ',' << o.at("visible_pixels").dump() << ',' << o.at("mask_pixels").dump() << ','
+          << o.at("unoccluded_pixels").dump() << ',' << o.at("visible_fraction").dump() << ','
+          << (o.at("truncated").get<bool>() ? 1 : 0) << ',' << o.at("range").dump() << ','
+          << num(o.at("nearest_range")) << ',' << o.at("azimuth").dump() << ','
+          << o.at("elevation").dump() << ',' << (below ? 1 : 0) << '\n';
     }
   }
   nlohmann::json categories = nlohmann::json::array();
@@ -123,7 +122,8 @@ void TruthWriter::finish(const std::string& sequence) const {
       {"info",
        {{"description", "aeoss ground truth of " + sequence},
         {"scene", env_.name},
-        {"origin", {{"lat", env_.origin.lat}, {"lon", env_.origin.lon}, {"height", env_.origin.height}}},
+        {"origin",
+         {{"lat", env_.origin.lat}, {"lon", env_.origin.lon}, {"height", env_.origin.height}}},
         {"min_visible_pixels", min_pixels_}}},
       {"images", images},
       {"annotations", annotations},
@@ -145,7 +145,8 @@ ToneFrame frames_one_to_three(const Environment& env, const FrameSpec& spec, Ton
 
 void setup_truth(CLI::App& app, TruthOptions& o) {
   auto* cmd = app.add_subcommand(
-      "truth", "ground truth only (object, class and range images, COCO) into OUT/<sequence>/truth/");
+      "truth",
+      "ground truth only (object, class and range images, COCO) into OUT/<sequence>/truth/");
   cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
   cmd->add_option("--out", o.out, "output folder (default: out)");
   cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: all)");
@@ -178,8 +179,8 @@ void run_truth(const TruthOptions& o) {
   writer.finish(path.name);
   batch.end();
   if (!o.quiet)
-    fmt::print("ground truth of {} frames of {} in {:.1f} s: {}\n", batch.todo().size(),
-               path.name, seconds_since(started), (batch.directory() / "truth").string());
+    fmt::print("ground truth of {} frames of {} in {:.1f} s: {}\n", batch.todo().size(), path.name,
+               seconds_since(started), (batch.directory() / "truth").string());
 }
 
 }  // namespace aeoss

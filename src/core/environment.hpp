@@ -40,10 +40,10 @@ struct Face {
   /// Unit normals of the smooth surface the face approximates, one per corner (the
   /// seed's curvature simulation); empty for a flat-shaded face.
   std::vector<dvec3> vertex_normals;
-  dvec3 normal{0.0};                    ///< unit outward normal
-  double offset = 0.0;                  ///< plane: dot(normal, p) == offset
+  dvec3 normal{0.0};    ///< unit outward normal
+  double offset = 0.0;  ///< plane: dot(normal, p) == offset
   FourTones tones;
-  std::uint32_t object = 0;             ///< index into Environment::objects
+  std::uint32_t object = 0;  ///< index into Environment::objects
 };
 
 struct Object {
@@ -81,10 +81,10 @@ struct Cluster {
 struct PriorityNode {
   dvec3 normal{0.0};
   double offset = 0.0;
-  std::int32_t front = -1;  ///< child node index, or -1
-  std::int32_t back = -1;   ///< child node index, or -1
+  std::int32_t front = -1;              ///< child node index, or -1
+  std::int32_t back = -1;               ///< child node index, or -1
   std::vector<std::uint32_t> clusters;  ///< leaf only
-  dvec3 bounds_min{0.0};  ///< bounds of every cluster under the node
+  dvec3 bounds_min{0.0};                ///< bounds of every cluster under the node
   dvec3 bounds_max{0.0};
   int faces = 0;  ///< faces of every cluster under the node
   int units = 0;  ///< clusters under the node

@@ -16,8 +16,8 @@ namespace aeoss {
 /// The sensor's station point: origin at the sensor, u along the boresight, v to the
 /// right, w up (the seed's convention). Columns of `axes` are u, v, w in ENU.
 struct Camera {
-  dvec3 position{0.0};  ///< ENU metres about the scene origin
-  dmat3 axes{1.0};      ///< columns: u (boresight), v (right), w (up), unit ENU vectors
+  dvec3 position{0.0};      ///< ENU metres about the scene origin
+  dmat3 axes{1.0};          ///< columns: u (boresight), v (right), w (up), unit ENU vectors
   double tan_half_h = 0.0;  ///< tangent of half the horizontal field of view
   double tan_half_v = 0.0;  ///< tangent of half the vertical field of view
   int width = 0;            ///< elements per scan line
@@ -38,11 +38,11 @@ struct Fog {
 };
 
 struct Conditions {
-  double day_night = 1.0;            ///< 1 full day, 0 full night
-  dvec3 illumination{0.0, 0.0, 1.0};  ///< unit ENU vector toward the light
+  double day_night = 1.0;              ///< 1 full day, 0 full night
+  dvec3 illumination{0.0, 0.0, 1.0};   ///< unit ENU vector toward the light
   double illumination_strength = 1.0;  ///< 0 (none) to 1 (full)
   Fog fog;
-  double sky_tone = 0.0;             ///< tone where no face is seen
+  double sky_tone = 0.0;  ///< tone where no face is seen
 };
 
 /// Frame 4 settings (see `src/sensor/sensor.hpp` for what each does and in which order).
@@ -58,9 +58,10 @@ enum class KernelKind {
 
 struct TransferFunction {
   KernelKind kind = KernelKind::weights;
-  int width = 1;                      ///< elements (weights, uniform)
-  int height = 1;                     ///< elements (weights, uniform)
-  std::vector<double> weights{1.0};   ///< row-major, width * height (weights); normalized by their sum
+  int width = 1;   ///< elements (weights, uniform)
+  int height = 1;  ///< elements (weights, uniform)
+  std::vector<double> weights{
+      1.0};  ///< row-major, width * height (weights); normalized by their sum
   double gaussian_width_arcmin = 0.0;   ///< horizontal size of significant return (gaussian)
   double gaussian_height_arcmin = 0.0;  ///< vertical size of significant return (gaussian)
   bool operator==(const TransferFunction&) const = default;
@@ -100,18 +101,18 @@ struct AutoGain {
 };
 
 struct SensorSettings {
-  std::string preset;                     ///< name the settings started from
+  std::string preset;  ///< name the settings started from
   TransferFunction transfer;
-  std::vector<double> line_gains{1.0};    ///< sensitivity pattern, one gain per scan line, repeating
+  std::vector<double> line_gains{1.0};  ///< sensitivity pattern, one gain per scan line, repeating
   std::vector<double> column_gains{1.0};  ///< optional pattern along the columns, repeating
   double noise_percent = 0.0;             ///< standard deviation in % of full scale (255)
   NoiseModel noise_model = NoiseModel::additive;
   NoiseShape noise_shape = NoiseShape::gaussian;
-  double gain = 1.0;                      ///< display = gain * signal + brightness
+  double gain = 1.0;  ///< display = gain * signal + brightness
   double brightness = 0.0;
   AutoGain auto_gain;
   Polarity polarity = Polarity::white_hot;
-  int bits = 8;                           ///< display quantization
+  int bits = 8;  ///< display quantization
   bool operator==(const SensorSettings&) const = default;
 };
 
@@ -142,10 +143,10 @@ struct RenderSettings {
 };
 
 struct FrameSpec {
-  int frame = 1;        ///< 1-based frame number in its sequence
-  double time = 0.0;    ///< seconds from the sequence start
+  int frame = 1;             ///< 1-based frame number in its sequence
+  double time = 0.0;         ///< seconds from the sequence start
   double flight_time = 0.0;  ///< the flight clock (time-lapse: faster than `time`), seconds
-  Geodetic geodetic;    ///< camera position
+  Geodetic geodetic;         ///< camera position
   Camera camera;
   Attitude attitude;
   Conditions conditions;

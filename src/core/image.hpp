@@ -43,12 +43,16 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, T fill = T{})
-      : width(w), height(h), pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), fill) {}
-  Image(int w, int h, Unset) : width(w), height(h), pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {}
+      : width(w),
+        height(h),
+        pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), fill) {}
+  Image(int w, int h, Unset)
+      : width(w), height(h), pixels(static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {}
 
   [[nodiscard]] std::size_t index(int x, int y) const {
     assert(x >= 0 && x < width && y >= 0 && y < height);
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(x);
   }
   T& at(int x, int y) { return pixels[index(x, y)]; }
   const T& at(int x, int y) const { return pixels[index(x, y)]; }
@@ -58,9 +62,9 @@ struct Image {
   bool operator==(const Image&) const = default;
 };
 
-using ToneImage = Image<float>;        ///< tones on the 0–255 scale, float until quantization
-using DepthImage = Image<float>;       ///< distance from the sensor, metres (infinity: nothing hit)
-using FaceIdImage = Image<unsigned>;   ///< face index, or `no_face`
+using ToneImage = Image<float>;       ///< tones on the 0–255 scale, float until quantization
+using DepthImage = Image<float>;      ///< distance from the sensor, metres (infinity: nothing hit)
+using FaceIdImage = Image<unsigned>;  ///< face index, or `no_face`
 
 inline constexpr unsigned no_face = 0xFFFFFFFFu;
 

@@ -1,10 +1,11 @@
 #include "core/toml_reader.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace aeoss {
 
@@ -32,25 +33,28 @@ std::string describe(const Range& r) {
 
 std::string_view type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
-
 
 }  // namespace
 
 TomlTable::TomlTable(std::shared_ptr<const TomlDocument> doc, const toml::table* table,
                      std::string prefix)
-    : doc_(std::move(doc)),
-      table_(table),
-      prefix_(std::move(prefix)),
-      read_(&doc_->read[table]) {}
+    : doc_(std::move(doc)), table_(table), prefix_(std::move(prefix)), read_(&doc_->read[table]) {}
 
 const std::filesystem::path& TomlTable::file() const { return doc_->file; }
 
@@ -235,9 +239,9 @@ TomlTable read_toml_text(std::string_view text, const std::filesystem::path& fil
     doc->root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
-    throw InputError({file.string(), static_cast<int>(src.begin.line),
-                      static_cast<int>(src.begin.column)},
-                     "", "malformed TOML: " + std::string(e.description()));
+    throw InputError(
+        {file.string(), static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)}, "",
+        "malformed TOML: " + std::string(e.description()));
   }
   const toml::table* root = &doc->root;
   return TomlTable(std::move(doc), root, "");

@@ -1,8 +1,8 @@
 #include "flight/flight_path.hpp"
 
-#include <GeographicLib/LocalCartesian.hpp>
 #include <fmt/format.h>
 
+#include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
 
@@ -97,7 +97,8 @@ void read_waypoints(const TomlTable& root, FlightPath& path) {
     wp.position.lat = w.number("lat", {-90.0, 90.0});
     wp.position.lon = w.number("lon", {-180.0, 180.0});
     if (w.has("height") == w.has("height_above_terrain"))
-      throw InputError(wp.where, w.path("height"), "give one of height (ellipsoidal) or height_above_terrain");
+      throw InputError(wp.where, w.path("height"),
+                       "give one of height (ellipsoidal) or height_above_terrain");
     if (w.has("height")) {
       wp.position.height = w.number("height", {-12000.0, 1.0e6});
     } else {
@@ -140,7 +141,8 @@ void read_track_table(const TomlTable& t, FlightPath& path) {
     path.start_utc = track.start_utc;
   }
   if (track.has_attitude && path.pointing == Pointing::keyed && path.attitude.empty())
-    for (const TrackPoint& p : track.points) path.attitude.push_back({p.time, p.attitude, Interpolation::linear, p.where});
+    for (const TrackPoint& p : track.points)
+      path.attitude.push_back({p.time, p.attitude, Interpolation::linear, p.where});
 }
 
 /// Index i such that keys[i].time <= t < keys[i+1].time, and the fraction between them
@@ -175,15 +177,17 @@ class Plan {
       heights_.push_back(h);
     }
     if (path.pointing == Pointing::look_at_point) {
-      enu_.Forward(path.look_at.lat, path.look_at.lon, path.look_at.height, target_.x, target_.y, target_.z);
+      enu_.Forward(path.look_at.lat, path.look_at.lon, path.look_at.height, target_.x, target_.y,
+                   target_.z);
     } else if (path.pointing == Pointing::look_at_object) {
       const auto it = std::find_if(env.objects.begin(), env.objects.end(),
                                    [&](const Object& o) { return o.name == path.look_at_object; });
       if (it == env.objects.end()) {
         std::string names;
         for (const Object& o : env.objects) names += (names.empty() ? "" : ", ") + o.name;
-        throw InputError(path.look_at_where, "camera.look_at.object",
-                         "the scene has no object \"" + path.look_at_object + "\" (it has: " + names + ")");
+        throw InputError(
+            path.look_at_where, "camera.look_at.object",
+            "the scene has no object \"" + path.look_at_object + "\" (it has: " + names + ")");
       }
       target_ = it->centroid;
     }
@@ -222,8 +226,9 @@ dmat3 Plan::pointing(const FrameSpec& spec) const {
     case Pointing::look_at_object: {
       const dvec3 to_target = target_ - at;
       if (!(glm::length(to_target) > 1e-3))
-        throw InputError(path_.look_at_where, "camera.look_at",
-                         "the look-at point is at the camera's position at frame " + std::to_string(spec.frame));
+        throw InputError(
+            path_.look_at_where, "camera.look_at",
+            "the look-at point is at the camera's position at frame " + std::to_string(spec.frame));
       return look_along(to_target);
     }
     case Pointing::along_velocity: {
@@ -238,8 +243,9 @@ dmat3 Plan::pointing(const FrameSpec& spec) const {
         ground = dvec3(d.x, d.y, 0.0);
       }
       if (glm::length(ground) < 1e-6)
-        throw InputError(path_.look_at_where, "camera.along_velocity",
-                         "the camera does not move over the ground at frame " + std::to_string(spec.frame));
+        throw InputError(
+            path_.look_at_where, "camera.along_velocity",
+            "the camera does not move over the ground at frame " + std::to_string(spec.frame));
       double heading = std::atan2(ground.x, ground.y) / degrees;
       return axes_from_attitude({heading, -path_.depression, 0.0});
     }
@@ -321,7 +327,8 @@ RenderSettings read_render_settings(const TomlTable& t) {
   r.occlusion_culling = t.boolean_or("occlusion_culling", r.occlusion_culling);
   const std::string fog = t.string_or("fog", "exact");
   const std::optional<FogMode> mode = value_named<FogMode>(fog);
-  if (!mode) t.fail("fog", "unknown fog mode \"" + fog + "\" (known: " + known_names<FogMode>() + ")");
+  if (!mode)
+    t.fail("fog", "unknown fog mode \"" + fog + "\" (known: " + known_names<FogMode>() + ")");
   r.fog = *mode;
   r.min_object_pixels = t.number_or("min_object_pixels", r.min_object_pixels, {0.0, 1e6});
   t.finish();
@@ -346,7 +353,8 @@ namespace {
 Target read_target(const TomlTable& t) {
   Target target;
   target.where = t.location();
-  if (t.has("object") && t.has("objects")) t.fail("objects", "give either object or objects, not both");
+  if (t.has("object") && t.has("objects"))
+    t.fail("objects", "give either object or objects, not both");
   if (t.has("object"))
     target.objects.push_back({t.string("object"), t.location("object")});
   else if (t.has("objects"))
@@ -391,7 +399,8 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
   path.time_lapse = seq.number_or("time_lapse", 1.0, positive);
   if (seq.has("start")) {
     std::string problem;
-    if (!parse_utc_seconds(seq.string("start"), path.start_utc, problem)) seq.fail("start", problem);
+    if (!parse_utc_seconds(seq.string("start"), path.start_utc, problem))
+      seq.fail("start", problem);
     path.has_start = true;
   }
   const double blend = seq.number_or("blend", -1.0, non_negative);
@@ -428,17 +437,20 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
     path.attitude.push_back(key);
   }
   if (!path.attitude.empty() && path.pointing != Pointing::keyed)
-    throw InputError(path.attitude.front().where, "attitude[1]",
-                     "[[attitude]] keys and camera.look_at or camera.along_velocity exclude each other");
+    throw InputError(
+        path.attitude.front().where, "attitude[1]",
+        "[[attitude]] keys and camera.look_at or camera.along_velocity exclude each other");
   check_times(path.attitude, "attitude");
 
   const bool has_track = root.has("track");
   if (has_track && root.has("waypoint"))
-    throw InputError(root.location("track"), "track", "give either [track] or [[waypoint]] entries, not both");
+    throw InputError(root.location("track"), "track",
+                     "give either [track] or [[waypoint]] entries, not both");
   if (auto track = root.optional_table("track")) read_track_table(*track, path);
   read_waypoints(root, path);
   if (path.waypoints.empty())
-    throw InputError(root.location(), "waypoint", "at least one [[waypoint]] (or a [track]) is needed");
+    throw InputError(root.location(), "waypoint",
+                     "at least one [[waypoint]] (or a [track]) is needed");
   if (!has_track) check_times(path.waypoints, "waypoint");
   if (path.pointing == Pointing::keyed && path.attitude.empty())
     throw InputError(path.look_at_where, "camera",
@@ -462,7 +474,8 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
     path.twilight = sun->number_or("twilight", 6.0, {0.0, 30.0, true});
     sun->finish();
     if (!path.has_start)
-      throw InputError(path.sun_where, "sun", "needs sequence.start, the date and time of the flight clock's zero");
+      throw InputError(path.sun_where, "sun",
+                       "needs sequence.start, the date and time of the flight clock's zero");
   }
 
   for (const TomlTable& c : root.tables("condition")) {
@@ -506,8 +519,7 @@ void check_targets(const FlightPath& path, const Environment& env) {
         return o.name == name.value && o.layer != Layer::terrain;
       });
       if (!found)
-        throw InputError(name.where,
-                         fmt::format("target[{}].objects[{}]", i + 1, j),
+        throw InputError(name.where, fmt::format("target[{}].objects[{}]", i + 1, j),
                          fmt::format("the scene {} has no object \"{}\"", env.name, name.value));
     }
 }
@@ -545,8 +557,9 @@ std::vector<std::string> path_warnings(const FlightPath& path, const Environment
                                 : "track sample " + std::to_string(leg + 1);
     const std::string frames =
         first == last ? fmt::format("frame {}", first) : fmt::format("frames {}–{}", first, last);
-    out.push_back(fmt::format("{}: {}: the camera is below the terrain in {} (at most {:.1f} m below)",
-                              w.where.str(), key, frames, lowest));
+    out.push_back(
+        fmt::format("{}: {}: the camera is below the terrain in {} (at most {:.1f} m below)",
+                    w.where.str(), key, frames, lowest));
     first = 0;
   };
   for (int f = 1; f <= path.frame_count; ++f) {
@@ -563,7 +576,8 @@ std::vector<std::string> path_warnings(const FlightPath& path, const Environment
         lowest = 0.0;
         const auto it = std::upper_bound(path.waypoints.begin(), path.waypoints.end(), t,
                                          [](double v, const Waypoint& w) { return v < w.time; });
-        leg = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - path.waypoints.begin() - 1, 0));
+        leg =
+            static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - path.waypoints.begin() - 1, 0));
       }
       last = f;
       lowest = std::max(lowest, below);

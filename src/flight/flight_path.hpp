@@ -16,7 +16,8 @@
 ///     time_lapse = 1.0                      # optional; flight-clock seconds per sequence second
 ///     start      = "2026-06-21T00:00:00-05:00"  # optional; the flight clock's zero (ISO 8601,
 ///                                           # quoted), needed by [sun]; the KML track's times
-///                                           # (default 2000-01-01T00:00:00Z, or a KML track's first)
+///                                           # (default 2000-01-01T00:00:00Z, or a KML track's
+///                                           first)
 ///     blend      = 2.0                      # optional; flight seconds either side of a
 ///                                           # waypoint over which the legs blend (default:
 ///                                           # half the shorter adjacent leg)
@@ -75,7 +76,8 @@
 ///     fog = { tone = 170, half_distance = 20000.0 }      # half_distance in metres
 ///     illumination = { azimuth = 315.0, elevation = 45.0, strength = 1.0 }
 ///                                           # optional; with [sun] only strength
-///     sky = 170                             # optional tone where no face is seen; default fog tone
+///     sky = 170                             # optional tone where no face is seen; default fog
+///     tone
 ///
 ///     [[target]]                            # optional: what `aeoss acquire` measures
 ///     name = "missile"                      # optional label; default: its first object
@@ -129,9 +131,7 @@ namespace aeoss {
 enum class Interpolation { linear, smooth };
 inline constexpr Named<Interpolation> interpolation_names[] = {{Interpolation::linear, "linear"},
                                                                {Interpolation::smooth, "smooth"}};
-constexpr std::span<const Named<Interpolation>> names(Interpolation) {
-  return interpolation_names;
-}
+constexpr std::span<const Named<Interpolation>> names(Interpolation) { return interpolation_names; }
 
 struct Waypoint {
   double time = 0.0;  ///< flight seconds
@@ -159,8 +159,8 @@ struct ConditionKey {
   double day_night = 1.0;
   double fog_tone = 0.0;
   double fog_half_distance = 0.0;
-  double azimuth = 315.0;    ///< degrees clockwise from north, toward the light
-  double elevation = 45.0;   ///< degrees above the horizon
+  double azimuth = 315.0;   ///< degrees clockwise from north, toward the light
+  double elevation = 45.0;  ///< degrees above the horizon
   double strength = 1.0;
   double sky_tone = 0.0;
   Interpolation interpolation = Interpolation::linear;
@@ -185,9 +185,10 @@ struct FlightPath {
   double fps = 30.0;
   int frame_count = 0;
   std::uint64_t seed = 1;
-  double time_lapse = 1.0;      ///< flight seconds per sequence second
+  double time_lapse = 1.0;  ///< flight seconds per sequence second
   bool has_start = false;
-  double start_utc = 946684800.0;  ///< the flight clock's zero, seconds since 1970 (default 2000-01-01)
+  double start_utc =
+      946684800.0;  ///< the flight clock's zero, seconds since 1970 (default 2000-01-01)
   int width = 0, height = 0;
   double near = 1.0;
 
@@ -200,13 +201,14 @@ struct FlightPath {
   std::vector<FovKey> fov;  ///< one key for a fixed field of view
 
   SensorSchedule sensor;
-  SourceLocation sensor_where;  ///< `[sensor]`'s kernel (or the table): where a Frame 4 check points
+  SourceLocation
+      sensor_where;  ///< `[sensor]`'s kernel (or the table): where a Frame 4 check points
   RenderSettings render;
   std::vector<Waypoint> waypoints;
-  GeodesicPath route;       ///< the horizontal motion through `waypoints`
+  GeodesicPath route;  ///< the horizontal motion through `waypoints`
 
-  bool sun = false;         ///< light and day/night from the solar position
-  double twilight = 6.0;    ///< degrees
+  bool sun = false;       ///< light and day/night from the solar position
+  double twilight = 6.0;  ///< degrees
   SourceLocation sun_where;
   std::vector<ConditionKey> conditions;
   std::vector<Target> targets;

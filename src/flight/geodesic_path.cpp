@@ -50,7 +50,8 @@ Geodetic GeodesicPath::at(double t, const std::vector<double>& heights) const {
   t = std::clamp(t, times_.front(), times_.back());
   // Leg k with times_[k] <= t <= times_[k+1].
   const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-  const std::size_t k = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - times_.begin() - 1, 0)), n - 2);
+  const std::size_t k = std::min(
+      static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - times_.begin() - 1, 0)), n - 2);
 
   const auto on_leg = [&](std::size_t j, double time) {
     const double f = (time - times_[j]) / (times_[j + 1] - times_[j]);
@@ -61,8 +62,10 @@ Geodetic GeodesicPath::at(double t, const std::vector<double>& heights) const {
   };
 
   std::size_t blended = 0;  // the waypoint whose window t lies in; 0: none
-  if (k > 0 && t < times_[k] + tau_[k]) blended = k;
-  else if (k + 2 < n && t > times_[k + 1] - tau_[k + 1]) blended = k + 1;
+  if (k > 0 && t < times_[k] + tau_[k])
+    blended = k;
+  else if (k + 2 < n && t > times_[k + 1] - tau_[k + 1])
+    blended = k + 1;
   if (blended == 0) return on_leg(k, t);
 
   const std::size_t i = blended;

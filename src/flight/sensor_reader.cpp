@@ -103,7 +103,8 @@ SensorSettings read_base(const TomlTable& t) {
   SensorSettings s;
   const std::string preset = t.string("preset");
   if (!sensor_preset(preset, s))
-    t.fail("preset", "unknown sensor preset \"" + preset + "\" (known: " + known_preset_names() + ")");
+    t.fail("preset",
+           "unknown sensor preset \"" + preset + "\" (known: " + known_preset_names() + ")");
   apply_sensor_table(t, s);
   check(t, s);
   return s;

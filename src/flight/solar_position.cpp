@@ -39,7 +39,8 @@ bool parse_utc_seconds(const std::string& text, double& seconds, std::string& pr
   double s = 0.0;
   if (at < text.size() && text[at] == ':') {
     std::size_t end = at + 1;
-    while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.'))
+    while (end < text.size() &&
+           (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.'))
       ++end;
     if (end == at + 1) {
       problem = "seconds missing after the last ':'";
@@ -77,7 +78,8 @@ bool parse_utc_seconds(const std::string& text, double& seconds, std::string& pr
     }
   }
   const auto days = days_from_civil(y, static_cast<unsigned>(mo), static_cast<unsigned>(d));
-  seconds = static_cast<double>(days) * 86400.0 + h * 3600.0 + mi * 60.0 + s - offset_minutes * 60.0;
+  seconds =
+      static_cast<double>(days) * 86400.0 + h * 3600.0 + mi * 60.0 + s - offset_minutes * 60.0;
   return true;
 }
 
@@ -121,31 +123,33 @@ SolarPosition solar_position(double utc_seconds, double lat, double lon) {
                    std::sin(2 * Mr) * (0.019993 - T * 0.000101) + std::sin(3 * Mr) * 0.000289;
   const double omega = (125.04 - 1934.136 * T) * degrees;
   const double lambda = (L0 + C - 0.00569 - 0.00478 * std::sin(omega)) * degrees;  // apparent
-  const double eps0 = 23.0 + (26.0 + (21.448 - T * (46.815 + T * (0.00059 - T * 0.001813))) / 60.0) / 60.0;
+  const double eps0 =
+      23.0 + (26.0 + (21.448 - T * (46.815 + T * (0.00059 - T * 0.001813))) / 60.0) / 60.0;
   const double eps = (eps0 + 0.00256 * std::cos(omega)) * degrees;
   const double decl = std::asin(std::sin(eps) * std::sin(lambda));
 
   const double y = std::tan(eps / 2) * std::tan(eps / 2);
   const double L0r = L0 * degrees;
-  const double eot = 4.0 / degrees *
-                     (y * std::sin(2 * L0r) - 2 * e * std::sin(Mr) +
-                      4 * e * y * std::sin(Mr) * std::cos(2 * L0r) - 0.5 * y * y * std::sin(4 * L0r) -
-                      1.25 * e * e * std::sin(2 * Mr));
+  const double eot =
+      4.0 / degrees *
+      (y * std::sin(2 * L0r) - 2 * e * std::sin(Mr) + 4 * e * y * std::sin(Mr) * std::cos(2 * L0r) -
+       0.5 * y * y * std::sin(4 * L0r) - 1.25 * e * e * std::sin(2 * Mr));
 
   double day_seconds = std::fmod(utc_seconds, 86400.0);
   if (day_seconds < 0) day_seconds += 86400.0;
   const double true_solar_minutes = day_seconds / 60.0 + eot + 4.0 * lon;
   const double hour_angle = (true_solar_minutes / 4.0 - 180.0) * degrees;
   const double phi = lat * degrees;
-  const double sin_el = std::sin(phi) * std::sin(decl) + std::cos(phi) * std::cos(decl) * std::cos(hour_angle);
+  const double sin_el =
+      std::sin(phi) * std::sin(decl) + std::cos(phi) * std::cos(decl) * std::cos(hour_angle);
   SolarPosition p;
   p.declination = decl / degrees;
   p.equation_of_time = eot;
   p.elevation = std::asin(std::clamp(sin_el, -1.0, 1.0)) / degrees;
   // Azimuth from north, clockwise: the sun is south of an observer at local noon north
   // of the declination (hour angle 0 gives 180°).
-  p.azimuth = wrap360(std::atan2(std::sin(hour_angle),
-                                 std::cos(hour_angle) * std::sin(phi) - std::tan(decl) * std::cos(phi)) /
+  p.azimuth = wrap360(std::atan2(std::sin(hour_angle), std::cos(hour_angle) * std::sin(phi) -
+                                                           std::tan(decl) * std::cos(phi)) /
                           degrees +
                       180.0);
   return p;

@@ -55,7 +55,8 @@ std::optional<double> parse_number(const std::string& s) {
 
 void check_range(double v, double lo, double hi, const SourceLocation& at, const std::string& key) {
   if (v < lo || v > hi)
-    throw InputError(at, key, fmt::format("value {} is out of range: must be between {} and {}", v, lo, hi));
+    throw InputError(at, key,
+                     fmt::format("value {} is out of range: must be between {} and {}", v, lo, hi));
 }
 
 void check_increasing(const Track& t) {
@@ -74,7 +75,8 @@ Track read_csv_track(const std::filesystem::path& file) {
   const std::string text = read_file_text(file);
   const std::string name = file.string();
   Track track;
-  constexpr std::array<const char*, 7> names{"time", "lat", "lon", "height", "heading", "pitch", "roll"};
+  constexpr std::array<const char*, 7> names{"time",    "lat",   "lon", "height",
+                                             "heading", "pitch", "roll"};
   std::array<int, 7> index{};
   index.fill(-1);
   bool header = false;
@@ -101,11 +103,15 @@ Track read_csv_track(const std::filesystem::path& file) {
           }
       for (std::size_t k = 0; k < 4; ++k)
         if (index[k] < 0)
-          throw InputError({name, line_no, 1}, names[k],
-                           "missing column (needed: time, lat, lon, height; optional: heading, pitch, roll)");
+          throw InputError(
+              {name, line_no, 1}, names[k],
+              "missing column (needed: time, lat, lon, height; optional: heading, pitch, roll)");
       const int attitude_columns = (index[4] >= 0) + (index[5] >= 0) + (index[6] >= 0);
       if (attitude_columns != 0 && attitude_columns != 3)
-        throw InputError({name, line_no, 1}, index[4] < 0 ? "heading" : index[5] < 0 ? "pitch" : "roll",
+        throw InputError({name, line_no, 1},
+                         index[4] < 0   ? "heading"
+                         : index[5] < 0 ? "pitch"
+                                        : "roll",
                          "missing column: heading, pitch and roll come together");
       track.has_attitude = attitude_columns == 3;
       continue;
@@ -151,7 +157,8 @@ namespace {
 
 /// A small scanner over KML text that knows the line and column of every offset.
 struct KmlText {
-  KmlText(std::string contents, std::string file) : text(std::move(contents)), name(std::move(file)) {
+  KmlText(std::string contents, std::string file)
+      : text(std::move(contents)), name(std::move(file)) {
     line_starts.push_back(0);
     for (std::size_t i = 0; i < text.size(); ++i)
       if (text[i] == '\n') line_starts.push_back(i + 1);
@@ -176,7 +183,8 @@ struct KmlText {
     while (p != std::string::npos && p < to) {
       const std::size_t start = p + open.size();
       const std::size_t end = text.find(close, start);
-      if (end == std::string::npos || end > to) throw InputError(at(p), tag, "element is not closed");
+      if (end == std::string::npos || end > to)
+        throw InputError(at(p), tag, "element is not closed");
       out.emplace_back(text.substr(start, end - start), start);
       p = text.find(open, end);
     }
@@ -204,9 +212,11 @@ std::vector<std::pair<double, int>> numbers_in(const std::string& s) {
 Track read_kml_track(const std::filesystem::path& file) {
   const KmlText kml{read_file_text(file), file.string()};
   const std::size_t begin = kml.text.find("<gx:Track");
-  if (begin == std::string::npos) throw InputError({kml.name}, "gx:Track", "no <gx:Track> in the file");
+  if (begin == std::string::npos)
+    throw InputError({kml.name}, "gx:Track", "no <gx:Track> in the file");
   const std::size_t end = kml.text.find("</gx:Track>", begin);
-  if (end == std::string::npos) throw InputError(kml.at(begin), "gx:Track", "element is not closed");
+  if (end == std::string::npos)
+    throw InputError(kml.at(begin), "gx:Track", "element is not closed");
 
   Track track;
   auto mode = kml.all("altitudeMode", begin, end);
@@ -223,11 +233,13 @@ Track read_kml_track(const std::filesystem::path& file) {
   const auto coords = kml.all("gx:coord", begin, end);
   const auto angles = kml.all("gx:angles", begin, end);
   if (whens.size() != coords.size())
-    throw InputError(kml.at(begin), "gx:Track",
-                     fmt::format("{} <when> but {} <gx:coord> elements", whens.size(), coords.size()));
+    throw InputError(
+        kml.at(begin), "gx:Track",
+        fmt::format("{} <when> but {} <gx:coord> elements", whens.size(), coords.size()));
   if (!angles.empty() && angles.size() != whens.size())
-    throw InputError(kml.at(begin), "gx:angles",
-                     fmt::format("{} <gx:angles> for {} <when> elements", angles.size(), whens.size()));
+    throw InputError(
+        kml.at(begin), "gx:angles",
+        fmt::format("{} <gx:angles> for {} <when> elements", angles.size(), whens.size()));
   track.has_attitude = !angles.empty();
   if (whens.empty()) throw InputError(kml.at(begin), "gx:Track", "the track has no samples");
 
@@ -238,7 +250,8 @@ Track read_kml_track(const std::filesystem::path& file) {
     std::string problem;
     std::string when = whens[i].first;
     while (!when.empty() && std::isspace(static_cast<unsigned char>(when.back()))) when.pop_back();
-    while (!when.empty() && std::isspace(static_cast<unsigned char>(when.front()))) when.erase(0, 1);
+    while (!when.empty() && std::isspace(static_cast<unsigned char>(when.front())))
+      when.erase(0, 1);
     if (!parse_utc_seconds(when, utc, problem)) throw InputError(p.where, "when", problem);
     if (i == 0) {
       track.has_start = true;
@@ -263,7 +276,9 @@ Track read_kml_track(const std::filesystem::path& file) {
       const SourceLocation wa = kml.at(angles[i].second);
       if (a.size() != 3) throw InputError(wa, "gx:angles", "expected \"heading tilt roll\"");
       for (const auto& [v, off] : a)
-        if (std::isnan(v)) throw InputError(kml.at(angles[i].second + static_cast<std::size_t>(off)), "gx:angles", "not a number");
+        if (std::isnan(v))
+          throw InputError(kml.at(angles[i].second + static_cast<std::size_t>(off)), "gx:angles",
+                           "not a number");
       check_range(a[0].first, -360.0, 360.0, wa, "gx:angles heading");
       check_range(a[1].first, -90.0, 90.0, wa, "gx:angles tilt");
       check_range(a[2].first, -180.0, 180.0, wa, "gx:angles roll");
@@ -279,34 +294,44 @@ Track read_track(const std::filesystem::path& file, const SourceLocation& where)
   const std::string ext = lower(file.extension().string());
   if (ext == ".csv") return read_csv_track(file);
   if (ext == ".kml") return read_kml_track(file);
-  throw InputError(where, "track.file", "expected a .csv or .kml file, not \"" + file.string() + "\"");
+  throw InputError(where, "track.file",
+                   "expected a .csv or .kml file, not \"" + file.string() + "\"");
 }
 
 std::string track_kml(const std::string& title, const std::vector<TrackPoint>& points,
                       double start_utc) {
   std::string name;
   for (char c : title) {
-    if (c == '&') name += "&amp;";
-    else if (c == '<') name += "&lt;";
-    else if (c == '>') name += "&gt;";
-    else name += c;
+    if (c == '&')
+      name += "&amp;";
+    else if (c == '<')
+      name += "&lt;";
+    else if (c == '>')
+      name += "&gt;";
+    else
+      name += c;
   }
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<kml xmlns=\"http://www.opengis.net/kml/2.2\" xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n";
+  out +=
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\" "
+      "xmlns:gx=\"http://www.google.com/kml/ext/2.2\">\n";
   out += "<Document>\n<name>" + name + "</name>\n";
-  out += "<Placemark>\n<name>" + name + " (track)</name>\n<gx:Track>\n<altitudeMode>absolute</altitudeMode>\n";
+  out += "<Placemark>\n<name>" + name +
+         " (track)</name>\n<gx:Track>\n<altitudeMode>absolute</altitudeMode>\n";
   for (const TrackPoint& p : points) out += "<when>" + utc_text(start_utc + p.time) + "</when>\n";
   for (const TrackPoint& p : points)
-    out += fmt::format("<gx:coord>{:.10f} {:.10f} {:.4f}</gx:coord>\n", p.position.lon, p.position.lat,
-                       p.position.height);
+    out += fmt::format("<gx:coord>{:.10f} {:.10f} {:.4f}</gx:coord>\n", p.position.lon,
+                       p.position.lat, p.position.height);
   for (const TrackPoint& p : points)
     out += fmt::format("<gx:angles>{:.6f} {:.6f} {:.6f}</gx:angles>\n", p.attitude.heading,
                        p.attitude.pitch, p.attitude.roll);
   out += "</gx:Track>\n</Placemark>\n";
-  out += "<Placemark>\n<name>" + name + " (line)</name>\n<LineString>\n<altitudeMode>absolute</altitudeMode>\n<coordinates>\n";
+  out += "<Placemark>\n<name>" + name +
+         " (line)</name>\n<LineString>\n<altitudeMode>absolute</altitudeMode>\n<coordinates>\n";
   for (const TrackPoint& p : points)
-    out += fmt::format("{:.10f},{:.10f},{:.4f}\n", p.position.lon, p.position.lat, p.position.height);
+    out +=
+        fmt::format("{:.10f},{:.10f},{:.4f}\n", p.position.lon, p.position.lat, p.position.height);
   out += "</coordinates>\n</LineString>\n</Placemark>\n</Document>\n</kml>\n";
   return out;
 }

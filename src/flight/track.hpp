@@ -43,8 +43,8 @@ struct Track {
   std::vector<TrackPoint> points;
   bool above_terrain = false;  ///< heights above the terrain rather than ellipsoidal
   bool has_attitude = false;
-  bool has_start = false;      ///< `start_utc` known (KML)
-  double start_utc = 0.0;      ///< seconds since 1970-01-01T00:00:00Z of the first sample
+  bool has_start = false;  ///< `start_utc` known (KML)
+  double start_utc = 0.0;  ///< seconds since 1970-01-01T00:00:00Z of the first sample
 };
 
 Track read_csv_track(const std::filesystem::path& file);

@@ -115,8 +115,7 @@ void write_atomically(const std::filesystem::path& file,
   throw OutputError(fmt::format("{}: cannot write: {}", file.string(), why));
 }
 
-void write_bytes_atomically(const std::filesystem::path& file, const void* data,
-                            std::size_t size) {
+void write_bytes_atomically(const std::filesystem::path& file, const void* data, std::size_t size) {
   write_atomically(file, [&](CheckedFile& out) { out.write(data, size); });
 }
 
@@ -160,7 +159,8 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
     const long pid = temporary_pid(name);
     // A running process of that id (ours included) may still be writing it.
     if (pid == static_cast<long>(getpid()) ||
-        (pid > 0 && pid <= 4'194'304 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)))
+        (pid > 0 && pid <= 4'194'304 &&
+         (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)))
       continue;
     std::error_code rm;
     std::filesystem::remove(it->path(), rm);

@@ -10,12 +10,13 @@
 /// Temporary names are `.<stem>.<pid>-<n>.tmp<extension>`: hidden (a leading dot) so
 /// that a folder listing or `ffmpeg -i frame_%04d.png` never picks one up, and unique
 /// to the process and call. `remove_stale_temporaries` removes those a killed run left.
+#include <sys/types.h>
+
 #include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
-#include <sys/types.h>
 
 namespace aeoss {
 

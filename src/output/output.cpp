@@ -226,8 +226,7 @@ SensorSettings sensor_from_json(const json& j) {
   SensorSettings z;
   z.preset = j.at("preset").get<std::string>();
   const json& k = j.at("kernel");
-  z.transfer.kind =
-      enum_from<KernelKind>(k.at("kind"));
+  z.transfer.kind = enum_from<KernelKind>(k.at("kind"));
   if (z.transfer.kind == KernelKind::gaussian) {
     z.transfer.gaussian_width_arcmin = k.at("gaussian_arcmin").at(0).get<double>();
     z.transfer.gaussian_height_arcmin = k.at("gaussian_arcmin").at(1).get<double>();

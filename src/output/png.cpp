@@ -16,8 +16,8 @@ struct ContextDeleter {
 
 void check(int error, const char* step) {
   if (error != 0)
-    throw std::runtime_error(std::string("PNG encoding failed (") + step + "): " +
-                             spng_strerror(error));
+    throw std::runtime_error(std::string("PNG encoding failed (") + step +
+                             "): " + spng_strerror(error));
 }
 
 std::vector<unsigned char> encode(const void* samples, std::size_t bytes, int width, int height,
@@ -47,8 +47,7 @@ std::vector<unsigned char> encode(const void* samples, std::size_t bytes, int wi
     text.text = const_cast<char*>(description.data());  // spng copies it, never writes
     check(spng_set_text(ctx.get(), &text, 1), "description");
   }
-  check(spng_encode_image(ctx.get(), samples, bytes, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE),
-        "image");
+  check(spng_encode_image(ctx.get(), samples, bytes, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE), "image");
   std::size_t size = 0;
   int error = 0;
   void* png = spng_get_png_buffer(ctx.get(), &size, &error);

@@ -15,9 +15,9 @@
 namespace aeoss {
 
 struct PngSettings {
-  int level = 1;           ///< zlib level, 0 (store) to 9
-  bool all_filters = false; ///< per-row choice among the five filters; false: none
-  int strategy = 3;        ///< zlib strategy (1 filtered, 2 Huffman only, 3 RLE); -1: libspng's
+  int level = 1;             ///< zlib level, 0 (store) to 9
+  bool all_filters = false;  ///< per-row choice among the five filters; false: none
+  int strategy = 3;          ///< zlib strategy (1 filtered, 2 Huffman only, 3 RLE); -1: libspng's
 };
 
 /// `pixels`: width × height samples, rows top to bottom; 16-bit samples in host order.

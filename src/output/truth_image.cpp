@@ -47,11 +47,12 @@ TruthImage read_truth_image(const std::filesystem::path& file) {
   if (ch_object < 0 || ch_class < 0 || ch_z < 0)
     fail("not a truth image: expected channels object, class, Z");
   TruthImage t{Image<std::uint32_t>(spec.width, spec.height),
-               Image<std::uint32_t>(spec.width, spec.height),
-               DepthImage(spec.width, spec.height)};
+               Image<std::uint32_t>(spec.width, spec.height), DepthImage(spec.width, spec.height)};
   const bool ok =
-      in->read_image(0, 0, ch_object, ch_object + 1, OIIO::TypeDesc::UINT, t.object.pixels.data()) &&
-      in->read_image(0, 0, ch_class, ch_class + 1, OIIO::TypeDesc::UINT, t.category.pixels.data()) &&
+      in->read_image(0, 0, ch_object, ch_object + 1, OIIO::TypeDesc::UINT,
+                     t.object.pixels.data()) &&
+      in->read_image(0, 0, ch_class, ch_class + 1, OIIO::TypeDesc::UINT,
+                     t.category.pixels.data()) &&
       in->read_image(0, 0, ch_z, ch_z + 1, OIIO::TypeDesc::FLOAT, t.range.pixels.data());
   if (!ok) fail("cannot decode truth image: " + in->geterror());
   return t;

@@ -92,7 +92,7 @@ struct Supersampled {
   /// face's sub-samples where the centre ray runs along the plane or meets it behind the
   /// near plane).
   DepthImage depth;
-  ToneImage tone;        ///< the mean of the sub-samples' tones; empty without SampleTones
+  ToneImage tone;  ///< the mean of the sub-samples' tones; empty without SampleTones
 };
 
 enum class RayMode : std::uint8_t {

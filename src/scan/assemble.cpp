@@ -85,8 +85,10 @@ bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& r
   row.full_first = row.full_last = row.first;
   if (ya == y && yb == y + 1) {
     const double inner_l = std::max(la, lb), inner_r = std::min(ra, rb);
-    const int f0 = static_cast<int>(std::clamp(std::ceil(inner_l), 0.0, static_cast<double>(width)));
-    const int f1 = static_cast<int>(std::clamp(std::floor(inner_r), 0.0, static_cast<double>(width)));
+    const int f0 =
+        static_cast<int>(std::clamp(std::ceil(inner_l), 0.0, static_cast<double>(width)));
+    const int f1 =
+        static_cast<int>(std::clamp(std::floor(inner_r), 0.0, static_cast<double>(width)));
     if (f0 < f1) row.full_first = f0, row.full_last = f1;
   }
   // Tones from the cross-section through the element centres (or the band's middle);
@@ -196,8 +198,10 @@ class FrameScanner final : public CoverageQuery {
       : view_(view),
         camera_(camera),
         antialias_(antialias),
-        coverage_(static_cast<std::size_t>(camera.height), CoverageLine(antialias ? 0 : camera.width)),
-        touched_(static_cast<std::size_t>(camera.height), CoverageLine(antialias ? camera.width : 0)),
+        coverage_(static_cast<std::size_t>(camera.height),
+                  CoverageLine(antialias ? 0 : camera.width)),
+        touched_(static_cast<std::size_t>(camera.height),
+                 CoverageLine(antialias ? camera.width : 0)),
         whole_(touched_),
         deferred_(touched_),
         full_(touched_),
@@ -258,8 +262,10 @@ class FrameScanner final : public CoverageQuery {
         const int x = out[k].first;
         const auto e = static_cast<std::size_t>(x);
         next_[k] = none;
-        if (starts_.covered(x)) next_[tail_[e]] = k;
-        else starts_.cover(x), head_[e] = k;
+        if (starts_.covered(x))
+          next_[tail_[e]] = k;
+        else
+          starts_.cover(x), head_[e] = k;
         tail_[e] = k;
       }
       for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
@@ -277,7 +283,8 @@ class FrameScanner final : public CoverageQuery {
     return static_cast<std::size_t>(camera_.width) * static_cast<std::size_t>(camera_.height);
   }
   [[nodiscard]] std::size_t at(int x, int y) const {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(camera_.width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(camera_.width) +
+           static_cast<std::size_t>(x);
   }
 
   /// Prepares polygon p. Its edges go to one store; when the store must grow, every
@@ -289,14 +296,17 @@ class FrameScanner final : public CoverageQuery {
       grown.reserve(std::max(2 * edges_.capacity(), edges_.size() + poly.corners.size() + 256));
       grown.insert(grown.end(), edges_.begin(), edges_.end());
       for (std::size_t q = 0; q < prepared_.size(); ++q)
-        prepared_[q].edges = std::span<const Edge>(grown.data() + edge_first_[q], prepared_[q].edges.size());
+        prepared_[q].edges =
+            std::span<const Edge>(grown.data() + edge_first_[q], prepared_[q].edges.size());
       edges_.swap(grown);
     }
     edge_first_.push_back(edges_.size());
     prepared_.push_back(prepare(poly, edges_));
     const Prepared& pp = prepared_.back();
-    const int y0 = antialias_ ? static_cast<int>(std::floor(pp.ymin)) : static_cast<int>(std::ceil(pp.ymin - 0.5));
-    const int y1 = antialias_ ? static_cast<int>(std::ceil(pp.ymax)) : static_cast<int>(std::ceil(pp.ymax - 0.5));
+    const int y0 = antialias_ ? static_cast<int>(std::floor(pp.ymin))
+                              : static_cast<int>(std::ceil(pp.ymin - 0.5));
+    const int y1 = antialias_ ? static_cast<int>(std::ceil(pp.ymax))
+                              : static_cast<int>(std::ceil(pp.ymax - 0.5));
     line_range_.emplace_back(std::max(0, y0), std::min(camera_.height, y1));
     sections_.emplace_back();
   }
@@ -323,9 +333,9 @@ class FrameScanner final : public CoverageQuery {
       for (std::size_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
         Row row;
         const std::uint32_t p = buckets_[k];
-        const bool touched = antialias_
-                                 ? band_row(prepared_[p], p, y, camera_.width, row, view_.polygons[p].corners, sections_[p])
-                                 : point_row(prepared_[p], p, y, camera_.width, row);
+        const bool touched = antialias_ ? band_row(prepared_[p], p, y, camera_.width, row,
+                                                   view_.polygons[p].corners, sections_[p])
+                                        : point_row(prepared_[p], p, y, camera_.width, row);
         if (touched) rows_.push_back(row);
       }
       if (rows_.empty()) continue;
@@ -348,10 +358,12 @@ class FrameScanner final : public CoverageQuery {
       if (!span.fragment) continue;
       const std::size_t k = at(span.first, y);
       if (weight_[k] < 1.0f) {
-        if (pending_[k] != none && deferred_[y].covered(span.first)) draw(pending_[k], span.first, y);
+        if (pending_[k] != none && deferred_[y].covered(span.first))
+          draw(pending_[k], span.first, y);
         if (pending2_[k] != none) draw(pending2_[k], span.first, y);
       }
-      if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f) span.coverage /= weight_[k];
+      if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f)
+        span.coverage /= weight_[k];
     }
   }
 
@@ -374,14 +386,16 @@ class FrameScanner final : public CoverageQuery {
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       const ProjectedPolygon& poly = view_.polygons[row.polygon];
-      for (int x = coverage_[y].next_free(row.first); x < row.last; x = coverage_[y].next_free(x + 1)) {
+      for (int x = coverage_[y].next_free(row.first); x < row.last;
+           x = coverage_[y].next_free(x + 1)) {
         Best& b = best_[static_cast<std::size_t>(x - lo)];
         if (count_[static_cast<std::size_t>(x - lo)] == 1) {  // no other polygon of the unit here
           b = {static_cast<int>(r), 0.0};
           continue;
         }
         const double u = depth_at(poly, camera_, x, y);
-        if (b.row < 0 || in_front(poly, u, view_.polygons[rows_[static_cast<std::size_t>(b.row)].polygon], b.u))
+        if (b.row < 0 ||
+            in_front(poly, u, view_.polygons[rows_[static_cast<std::size_t>(b.row)].polygon], b.u))
           b = {static_cast<int>(r), u};
       }
     }
@@ -406,8 +420,10 @@ class FrameScanner final : public CoverageQuery {
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
     const std::size_t k = at(x, y);
     if (whole_[y].covered(x)) return;
-    if (!touched_[y].covered(x)) weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
-    else if (weight_[k] >= 1.0f) return;
+    if (!touched_[y].covered(x))
+      weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
+    else if (weight_[k] >= 1.0f)
+      return;
     // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
     // hair short of it (by 1e-13 of an element), and its last column is still its own.
     const bool whole = area >= 1.0 - 1e-9;
@@ -443,7 +459,8 @@ class FrameScanner final : public CoverageQuery {
         const int drawn = std::popcount(samples);
         // The polygon's exact area, reduced by the share of its samples nearer polygons
         // hold; a sliver between samples keeps its area (capped below by what is left).
-        w = drawn > 0 ? static_cast<float>(area) * static_cast<float>(std::popcount(samples & ~mask_[k])) /
+        w = drawn > 0 ? static_cast<float>(area) *
+                            static_cast<float>(std::popcount(samples & ~mask_[k])) /
                             static_cast<float>(drawn)
                       : static_cast<float>(area);
       }
@@ -454,12 +471,15 @@ class FrameScanner final : public CoverageQuery {
     const bool fresh = weight_[k] == 0.0f;
     if (whole) pending_[k] = none, pending2_[k] = none;
     mask_[k] |= samples;
-    if (whole) weight_[k] = 1.0f, whole_[y].cover(x);
-    else weight_[k] += w;
+    if (whole)
+      weight_[k] = 1.0f, whole_[y].cover(x);
+    else
+      weight_[k] += w;
     if (weight_[k] >= 1.0f) full_[y].cover(x);
     if (weight_[k] > 0.0f) touched_[y].cover(x);  // (a share rounding to 0 leaves it untouched)
     if (w <= 0.0f) return;
-    const float tone = std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
+    const float tone =
+        std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
     const bool span = fresh && whole;
     // Whole, previously empty elements next to each other form one span.
     if (span && !out.empty()) {
@@ -491,9 +511,12 @@ class FrameScanner final : public CoverageQuery {
   /// elements wholly inside that nothing touched yet become one span each; elements
   /// partly inside take their area from the polygon clipped to the line (`band`, built
   /// on first use: `built`).
-  void aa_row(const Row& row, int y, int a, int b, BandEdges& band, char& built, std::vector<Span>& out) {
+  void aa_row(const Row& row, int y, int a, int b, BandEdges& band, char& built,
+              std::vector<Span>& out) {
     auto partial = [&](int x) {
-      if (!built) band.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y), built = 1;
+      if (!built)
+        band.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y),
+            built = 1;
       const double area = band.area(x);
       if (area > 0.0) add_fragment(row, x, y, area, out);
     };
@@ -505,7 +528,8 @@ class FrameScanner final : public CoverageQuery {
       // Elements wholly inside: runs not yet touched become one span; elements other
       // polygons cover wholly are skipped; the rest get a whole fragment.
       const int untouched = touched_[y].next_free(x);
-      for (x = whole_[y].next_free(x); x < std::min(untouched, full_last); x = whole_[y].next_free(x + 1))
+      for (x = whole_[y].next_free(x); x < std::min(untouched, full_last);
+           x = whole_[y].next_free(x + 1))
         add_fragment(row, x, y, 1.0, out);
       x = untouched;
       if (x >= full_last) break;
@@ -547,7 +571,8 @@ class FrameScanner final : public CoverageQuery {
     }
     if (!band_built_[r]) {
       band_built_[r] = 1;
-      row_bands_[r].build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y);
+      row_bands_[r].build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_),
+                          y);
     }
     const double area = row_bands_[r].area(x);
     if (area > 0.0) add_fragment(row, x, y, area, out);
@@ -576,7 +601,8 @@ class FrameScanner final : public CoverageQuery {
       }
     std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
       if (a.x != b.x) return a.x < b.x;
-      return in_front(view_.polygons[rows_[a.row].polygon], a.u, view_.polygons[rows_[b.row].polygon], b.u);
+      return in_front(view_.polygons[rows_[a.row].polygon], a.u,
+                      view_.polygons[rows_[b.row].polygon], b.u);
     });
     for (const Entry& e : entries_) aa_element(e.row, e.x, y, out);
   }
@@ -601,8 +627,8 @@ class FrameScanner final : public CoverageQuery {
   const Camera& camera_;
   bool antialias_;
   std::vector<Prepared> prepared_;
-  std::vector<Edge> edges_;                    ///< every prepared polygon's edges
-  std::vector<std::size_t> edge_first_;        ///< per polygon: its first edge in edges_
+  std::vector<Edge> edges_;                      ///< every prepared polygon's edges
+  std::vector<std::size_t> edge_first_;          ///< per polygon: its first edge in edges_
   std::vector<std::pair<int, int>> line_range_;  ///< per polygon: lines [first, second)
   std::vector<std::size_t> bucket_start_, fill_;
   std::vector<std::uint32_t> buckets_;
@@ -614,18 +640,19 @@ class FrameScanner final : public CoverageQuery {
   std::vector<char> band_built_;
   std::vector<CoverageLine> touched_;  ///< AA: per line, elements with a share (weight, mask valid)
   std::vector<CoverageLine> whole_;    ///< AA: elements wholly covered
-  std::vector<CoverageLine> deferred_; ///< AA: elements whose pending polygon's mask was put off
-  std::vector<CoverageLine> full_;     ///< AA: elements no later polygon adds to (weight 1)
-  std::vector<std::uint64_t> mask_;   ///< per element (y · width + x)
+  std::vector<CoverageLine> deferred_;  ///< AA: elements whose pending polygon's mask was put off
+  std::vector<CoverageLine> full_;      ///< AA: elements no later polygon adds to (weight 1)
+  std::vector<std::uint64_t> mask_;     ///< per element (y · width + x)
   std::vector<float> weight_;
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
-  std::vector<std::uint32_t> pending2_; ///< its second, across an edge from the first, mask not yet drawn
+  std::vector<std::uint32_t>
+      pending2_;  ///< its second, across an edge from the first, mask not yet drawn
   std::vector<Row> rows_;
-  std::vector<std::vector<Span>> lines_;  ///< per line, its spans in the order written
-  CoverageLine starts_;                ///< elements where spans start
+  std::vector<std::vector<Span>> lines_;    ///< per line, its spans in the order written
+  CoverageLine starts_;                     ///< elements where spans start
   std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span on the line
-  std::vector<std::uint32_t> next_;    ///< per span of the line: the next starting at its element
+  std::vector<std::uint32_t> next_;  ///< per span of the line: the next starting at its element
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
@@ -638,7 +665,8 @@ VideoAssembler assemble(const View& view, const Camera& camera, bool antialias) 
   if (view.units.empty() && !view.polygons.empty()) {
     View with_units;
     with_units.polygons = view.polygons;
-    for (std::uint32_t p = 0; p < view.polygons.size(); ++p) with_units.units.push_back({p, 1, false});
+    for (std::uint32_t p = 0; p < view.polygons.size(); ++p)
+      with_units.units.push_back({p, 1, false});
     return assemble(with_units, camera, antialias);
   }
   FrameScanner scanner(view, camera, antialias);
@@ -672,7 +700,8 @@ void point_visibility(const VideoAssembler& vas, const View& view, const Camera&
       for (int x = span.first; x < span.first + span.count; ++x) {
         const double sx = ((x + 0.5) * 2.0 / vas.width - 1.0) * camera.tan_half_h;
         face.at(x, y) = poly.face;
-        depth.at(x, y) = static_cast<float>(depth_at(poly, camera, x, y) * std::sqrt(1.0 + sx * sx + sy * sy));
+        depth.at(x, y) =
+            static_cast<float>(depth_at(poly, camera, x, y) * std::sqrt(1.0 + sx * sx + sy * sy));
       }
     }
   }

@@ -73,7 +73,8 @@ std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
       const double r = negated_row_term(e, y, j);
       for (int i = 0; i < samples_per_side; ++i) {
         const double c = column_term(e, x, i);
-        const bool in = e.inside_sign > 0.0 ? (e.tie_inside ? c >= r : c > r) : (e.tie_inside ? c <= r : c < r);
+        const bool in =
+            e.inside_sign > 0.0 ? (e.tie_inside ? c >= r : c > r) : (e.tie_inside ? c <= r : c < r);
         if (in) inside |= std::uint64_t{1} << (j * samples_per_side + i);
       }
     }
@@ -86,7 +87,8 @@ std::uint64_t sample_mask_portable(const Prepared& p, int x, int y) {
 /// One edge's 64 samples with AVX-512: the eight column terms in one register, compared
 /// with each row's term; the eight row masks joined in mask registers.
 template <int predicate>
-__attribute__((target("avx512f,avx512bw"))) inline std::uint64_t edge_samples(__m512d columns, const double* rows) {
+__attribute__((target("avx512f,avx512bw"))) inline std::uint64_t edge_samples(__m512d columns,
+                                                                              const double* rows) {
   const __mmask8 m0 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[0]), predicate);
   const __mmask8 m1 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[1]), predicate);
   const __mmask8 m2 = _mm512_cmp_pd_mask(columns, _mm512_set1_pd(rows[2]), predicate);
@@ -103,25 +105,31 @@ __attribute__((target("avx512f,avx512bw"))) inline std::uint64_t edge_samples(__
 
 /// The same with AVX-512 (the same values, bit for bit; the module is built with
 /// -ffp-contract=off).
-__attribute__((target("avx512f,avx512bw"))) std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y) {
+__attribute__((target("avx512f,avx512bw"))) std::uint64_t sample_mask_avx512(const Prepared& p,
+                                                                             int x, int y) {
   static_assert(samples_per_side == 8, "one register holds a row of samples");
   // Lane i: (i + 0.5) · step, exact.
-  const __m512d offsets = _mm512_set_pd(7.5 * sample_step, 6.5 * sample_step, 5.5 * sample_step, 4.5 * sample_step,
-                                        3.5 * sample_step, 2.5 * sample_step, 1.5 * sample_step, 0.5 * sample_step);
+  const __m512d offsets =
+      _mm512_set_pd(7.5 * sample_step, 6.5 * sample_step, 5.5 * sample_step, 4.5 * sample_step,
+                    3.5 * sample_step, 2.5 * sample_step, 1.5 * sample_step, 0.5 * sample_step);
   const __m512d sx = _mm512_add_pd(_mm512_set1_pd(x), offsets);
   const __m512d sy = _mm512_add_pd(_mm512_set1_pd(y), offsets);
   alignas(64) double rows[samples_per_side];
   std::uint64_t mask = all_samples;
   for (const Edge& e : p.edges) {
-    const __m512d columns = _mm512_mul_pd(_mm512_set1_pd(-(e.y1 - e.y0)), _mm512_sub_pd(sx, _mm512_set1_pd(e.x0)));
+    const __m512d columns =
+        _mm512_mul_pd(_mm512_set1_pd(-(e.y1 - e.y0)), _mm512_sub_pd(sx, _mm512_set1_pd(e.x0)));
     // −(b · (sy − y0)), lane j
-    const __m512d r = _mm512_mul_pd(_mm512_set1_pd(e.x1 - e.x0), _mm512_sub_pd(sy, _mm512_set1_pd(e.y0)));
+    const __m512d r =
+        _mm512_mul_pd(_mm512_set1_pd(e.x1 - e.x0), _mm512_sub_pd(sy, _mm512_set1_pd(e.y0)));
     _mm512_store_pd(rows, _mm512_sub_pd(_mm512_setzero_pd(), r));
     std::uint64_t inside;
     if (e.inside_sign > 0.0)
-      inside = e.tie_inside ? edge_samples<_CMP_GE_OQ>(columns, rows) : edge_samples<_CMP_GT_OQ>(columns, rows);
+      inside = e.tie_inside ? edge_samples<_CMP_GE_OQ>(columns, rows)
+                            : edge_samples<_CMP_GT_OQ>(columns, rows);
     else
-      inside = e.tie_inside ? edge_samples<_CMP_LE_OQ>(columns, rows) : edge_samples<_CMP_LT_OQ>(columns, rows);
+      inside = e.tie_inside ? edge_samples<_CMP_LE_OQ>(columns, rows)
+                            : edge_samples<_CMP_LT_OQ>(columns, rows);
     mask &= inside;
     if (mask == 0) break;
   }
@@ -129,14 +137,15 @@ __attribute__((target("avx512f,avx512bw"))) std::uint64_t sample_mask_avx512(con
 }
 
 std::uint64_t sample_mask(const Prepared& p, int x, int y) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+  static const bool avx512 =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
   return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
 }
 
-
 /// One pass: keeps the side of the line `axis` = limit at or above it (keep_above) or
 /// at or below it. `in` holds n corners and one free slot.
-std::size_t clip_pass(dvec2* in, std::size_t n, int axis, bool keep_above, double limit, dvec2* out) {
+std::size_t clip_pass(dvec2* in, std::size_t n, int axis, bool keep_above, double limit,
+                      dvec2* out) {
   in[n] = in[0];
   std::size_t m = 0;
   bool ia = keep_above ? in[0][axis] >= limit : in[0][axis] <= limit;
@@ -163,7 +172,8 @@ std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBu
   if (n < 3) return 0;
   buffer.band_x0 = buffer.band_x1 = buffer.band[0].x;
   for (std::size_t i = 1; i < n; ++i)
-    buffer.band_x0 = std::min(buffer.band_x0, buffer.band[i].x), buffer.band_x1 = std::max(buffer.band_x1, buffer.band[i].x);
+    buffer.band_x0 = std::min(buffer.band_x0, buffer.band[i].x),
+    buffer.band_x1 = std::max(buffer.band_x1, buffer.band[i].x);
   return n;
 }
 
@@ -172,7 +182,8 @@ double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
   // A pass whose line has every corner on its kept side returns the corners as they
   // are, so it is skipped.
   dvec2* poly = buffer.band;
-  if (n >= 3 && buffer.band_x0 < x) n = clip_pass(poly, n, 0, true, static_cast<double>(x), buffer.work[0]), poly = buffer.work[0];
+  if (n >= 3 && buffer.band_x0 < x)
+    n = clip_pass(poly, n, 0, true, static_cast<double>(x), buffer.work[0]), poly = buffer.work[0];
   if (n >= 3 && buffer.band_x1 > x + 1) {
     dvec2* out = poly == buffer.work[0] ? buffer.work[1] : buffer.work[0];
     n = clip_pass(poly, n, 0, false, static_cast<double>(x + 1), out), poly = out;
@@ -190,8 +201,8 @@ double band_coverage(ClipBuffer& buffer, std::size_t n, int x) {
 bool opposite_sides(const Prepared& a, const Prepared& b) {
   for (const Edge& e : a.edges)
     for (const Edge& f : b.edges)
-      if (e.x0 == f.x0 && e.y0 == f.y0 && e.x1 == f.x1 && e.y1 == f.y1 && e.inside_sign != f.inside_sign &&
-          e.tie_inside != f.tie_inside)
+      if (e.x0 == f.x0 && e.y0 == f.y0 && e.x1 == f.x1 && e.y1 == f.y1 &&
+          e.inside_sign != f.inside_sign && e.tie_inside != f.tie_inside)
         return true;
   return false;
 }
@@ -200,7 +211,8 @@ bool opposite_sides(const Prepared& a, const Prepared& b) {
 
 using namespace scan_detail;
 
-std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y, bool portable) {
+std::uint64_t element_samples(const std::vector<ScreenVertex>& corners, int x, int y,
+                              bool portable) {
   ProjectedPolygon poly;
   poly.corners = corners;
   std::vector<Edge> edges;

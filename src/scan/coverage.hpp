@@ -38,7 +38,7 @@ struct Prepared {
 /// copy of its first corner (one slot more), so no index wraps.
 constexpr std::size_t clip_capacity = 64;
 struct ClipBuffer {
-  dvec2 band[clip_capacity + 1];  ///< the polygon clipped to the line
+  dvec2 band[clip_capacity + 1];        ///< the polygon clipped to the line
   double band_x0 = 0.0, band_x1 = 0.0;  ///< its extent
   dvec2 work[2][clip_capacity + 1];
 };
@@ -94,7 +94,7 @@ class BandEdges {
     for (std::size_t k = 0; k < count_; ++k) {
       const Piece& e = pieces_[k];
       if (e.x1 <= c0 || e.x0 >= c1) continue;
-      const bool cut0 = e.x0 < c0, cut1 = e.x1 > c1;
+      const bool cut0 = e.x0<c0, cut1 = e.x1> c1;
       const double t0 = cut0 ? c0 : e.x0, t1 = cut1 ? c1 : e.x1;
       const double h0 = cut0 ? e.y0 + e.slope * (c0 - e.x0) : e.y0;
       const double h1 = cut1 ? e.y0 + e.slope * (c1 - e.x0) : e.y1;
@@ -108,7 +108,7 @@ class BandEdges {
     double x0, x1;  ///< its extent, x0 < x1
     double y0, y1;  ///< its heights there, from the line's top
     double slope;
-    double sign;    ///< −1 running rightward, +1 leftward
+    double sign;  ///< −1 running rightward, +1 leftward
   };
   Piece pieces_[clip_capacity + 1];
   std::size_t count_ = 0;

@@ -24,8 +24,10 @@ inline float exp2_nonpositive(float x) {
   const float whole = std::floor(x);  // one rounding instruction where the machine has it
   const int i = static_cast<int>(whole);
   const float f = x - whole;
-  const float p = 1.0f + f * (0.693151312f + f * (0.24016445f + f * (0.0557999131f +
-                  f * (0.00901703028f + f * 0.00186713008f))));
+  const float p =
+      1.0f +
+      f * (0.693151312f +
+           f * (0.24016445f + f * (0.0557999131f + f * (0.00901703028f + f * 0.00186713008f))));
   const std::int32_t bits = (i + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
@@ -41,15 +43,16 @@ struct Plane {
 /// What an element's distance and fogged tone along one span depend on.
 struct SpanFog {
   Plane plane;
-  float sx0, dsx, sy;        ///< tangents of the first element's ray; step per element
+  float sx0, dsx, sy;  ///< tangents of the first element's ray; step per element
   float near;
-  float tone, gradient;      ///< before fog
-  float fog_tone, per_metre; ///< F = 2^(−d · per_metre)
+  float tone, gradient;       ///< before fog
+  float fog_tone, per_metre;  ///< F = 2^(−d · per_metre)
 };
 
 /// Distance along the ray (sx, sy) to the plane: u from the plane, at least the near
 /// distance, times the ray's length.
-inline float ray_distance(float nx, float ny, float nz, float offset, float sx, float sy, float near) {
+inline float ray_distance(float nx, float ny, float nz, float offset, float sx, float sy,
+                          float near) {
   const float u = std::max(offset / (nx + ny * sx + nz * sy), near);
   return u * std::sqrt(1.0f + sx * sx + sy * sy);
 }
@@ -57,7 +60,8 @@ inline float ray_distance(float nx, float ny, float nz, float offset, float sx, 
 /// Distance of element i of the span.
 inline float span_distance(const SpanFog& s, int i) {
   const Plane& p = s.plane;
-  return ray_distance(p.nx, p.ny, p.nz, p.offset, s.sx0 + s.dsx * static_cast<float>(i), s.sy, s.near);
+  return ray_distance(p.nx, p.ny, p.nz, p.offset, s.sx0 + s.dsx * static_cast<float>(i), s.sy,
+                      s.near);
 }
 
 /// Floats in the widest vector the loops below are built for (AVX-512).
@@ -83,8 +87,8 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void exact_f
 /// The same with fog exact at the span's ends (n elements), linear in between, for
 /// `run` elements.
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void linear_fog_span(
-    const SpanFog& s, int n, int run, unsigned face_id, float* __restrict tone, float* __restrict depth,
-    unsigned* __restrict face, float* __restrict cover) {
+    const SpanFog& s, int n, int run, unsigned face_id, float* __restrict tone,
+    float* __restrict depth, unsigned* __restrict face, float* __restrict cover) {
   const float f0 = exp2_nonpositive(-span_distance(s, 0) * s.per_metre);
   const float f1 = exp2_nonpositive(-span_distance(s, n - 1) * s.per_metre);
   const float df = (f1 - f0) / static_cast<float>(n - 1);
@@ -126,8 +130,10 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
   const float inf = std::numeric_limits<float>::infinity();
   const int w = vas.width, h = vas.height;
   // Every element is written once below (sky where no span is), so the images start unset.
-  ToneFrame out{ToneImage(w, h, unset), DepthImage(w, h, unset), FaceIdImage(w, h, unset), Image<float>(w, h, unset)};
-  const bool fogged = std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
+  ToneFrame out{ToneImage(w, h, unset), DepthImage(w, h, unset), FaceIdImage(w, h, unset),
+                Image<float>(w, h, unset)};
+  const bool fogged =
+      std::isfinite(conditions.fog.half_distance) && conditions.fog.half_distance > 0.0;
   // F = exp(−k·d) = 2^(−d / half_distance).
   const float per_metre = fogged ? static_cast<float>(1.0 / conditions.fog.half_distance) : 0.0f;
   const auto fog_tone = static_cast<float>(conditions.fog.tone);
@@ -137,7 +143,8 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
   // The tangent of each column's rays, and each polygon's plane.
   std::vector<float> column_sx(static_cast<std::size_t>(w));
   for (int x = 0; x < w; ++x)
-    column_sx[static_cast<std::size_t>(x)] = static_cast<float>(((x + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
+    column_sx[static_cast<std::size_t>(x)] =
+        static_cast<float>(((x + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
   std::vector<Plane> planes;
   planes.reserve(view.polygons.size());
   for (const ProjectedPolygon& poly : view.polygons)
@@ -163,16 +170,18 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     for (const Span& span : spans) {
       if (!span.fragment) continue;
       const Plane& p = planes[span.polygon];
-      fragments.nx[k] = p.nx, fragments.ny[k] = p.ny, fragments.nz[k] = p.nz, fragments.offset[k] = p.offset;
+      fragments.nx[k] = p.nx, fragments.ny[k] = p.ny, fragments.nz[k] = p.nz,
+      fragments.offset[k] = p.offset;
       fragments.sx[k++] = column_sx[static_cast<std::size_t>(span.first)];
     }
     for (; k < padded; ++k) {
-      fragments.nx[k] = fragments.nx[0], fragments.ny[k] = fragments.ny[0], fragments.nz[k] = fragments.nz[0];
+      fragments.nx[k] = fragments.nx[0], fragments.ny[k] = fragments.ny[0],
+      fragments.nz[k] = fragments.nz[0];
       fragments.offset[k] = fragments.offset[0], fragments.sx[k] = fragments.sx[0];
     }
-    fragment_fog(fragments.nx.data(), fragments.ny.data(), fragments.nz.data(), fragments.offset.data(),
-                 fragments.sx.data(), static_cast<int>(padded), sy, near, per_metre, fragments.distance.data(),
-                 fragments.fog.data());
+    fragment_fog(fragments.nx.data(), fragments.ny.data(), fragments.nz.data(),
+                 fragments.offset.data(), fragments.sx.data(), static_cast<int>(padded), sy, near,
+                 per_metre, fragments.distance.data(), fragments.fog.data());
 
     int written = 0;  // elements [0, written) of the line are set
     auto sky_until = [&](int end) {
@@ -212,8 +221,15 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         written = std::max(written, x + 1);
         continue;
       }
-      const SpanFog sf{planes[span.polygon], column_sx[static_cast<std::size_t>(span.first)], dsx, sy, near,
-                       span.tone, span.gradient, fog_tone, per_metre};
+      const SpanFog sf{planes[span.polygon],
+                       column_sx[static_cast<std::size_t>(span.first)],
+                       dsx,
+                       sy,
+                       near,
+                       span.tone,
+                       span.gradient,
+                       fog_tone,
+                       per_metre};
       const int n = span.count, x = span.first;
       // The span's elements, and past them up to a whole number of vectors where the
       // line has room: those elements belong to later spans (or the sky), which write
@@ -221,7 +237,8 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
       const int run = std::min(w - x, (n + vector_floats - 1) / vector_floats * vector_floats);
       const unsigned face_id = view.polygons[span.polygon].face;
       if (fog == FogMode::per_span_linear && n > 1)
-        linear_fog_span(sf, n, run, face_id, tone_row + x, depth_row + x, face_row + x, cover_row + x);
+        linear_fog_span(sf, n, run, face_id, tone_row + x, depth_row + x, face_row + x,
+                        cover_row + x);
       else
         exact_fog_span(sf, run, face_id, tone_row + x, depth_row + x, face_row + x, cover_row + x);
       written = std::max(written, x + n);

@@ -14,8 +14,8 @@
 ///   along it exactly once. This is the mode the Embree cross-check compares.
 /// - anti-aliased: elements wholly inside a polygon are spans of coverage 1; elements
 ///   on its edges get fragments (count 1) whose coverage is the exact area of the
-///   polygon inside the element (within 1e-9 of 1: whole), reduced by what nearer polygons already cover there
-///   as told by 8×8 sub-element sample masks (the A-buffer's rule): two faces sharing
+///   polygon inside the element (within 1e-9 of 1: whole), reduced by what nearer polygons already
+///   cover there as told by 8×8 sub-element sample masks (the A-buffer's rule): two faces sharing
 ///   an edge have complementary masks and areas that sum to 1, so no background
 ///   shows through the seam. An element's coverages never sum to more than 1; the
 ///   rest is sky.
@@ -42,12 +42,12 @@
 namespace aeoss {
 
 struct Span {
-  int first = 0;          ///< first element
-  int count = 0;          ///< elements
-  float tone = 0.0f;      ///< tone of the first element, before fog
-  float gradient = 0.0f;  ///< tone change per element
+  int first = 0;              ///< first element
+  int count = 0;              ///< elements
+  float tone = 0.0f;          ///< tone of the first element, before fog
+  float gradient = 0.0f;      ///< tone change per element
   std::uint32_t polygon = 0;  ///< index into View::polygons
-  float coverage = 1.0f;  ///< share of each element this span covers
+  float coverage = 1.0f;      ///< share of each element this span covers
   /// An edge fragment (count 1): blended with the element's other fragments and the
   /// sky; otherwise the span's elements are wholly its polygon's.
   bool fragment = false;
@@ -68,9 +68,9 @@ struct VideoAssembler {
 
 struct ToneFrame {
   ToneImage tone;
-  DepthImage depth;      ///< distance of the (most-covering) face, metres
-  FaceIdImage face;      ///< the face covering the element's centre (point) or most of it (AA)
-  Image<float> coverage; ///< share of the element covered by faces (0 sky … 1)
+  DepthImage depth;       ///< distance of the (most-covering) face, metres
+  FaceIdImage face;       ///< the face covering the element's centre (point) or most of it (AA)
+  Image<float> coverage;  ///< share of the element covered by faces (0 sky … 1)
 };
 
 VideoAssembler assemble(const View& view, const Camera& camera, bool antialias = false);

@@ -26,7 +26,6 @@ using gdal_support::QuietGdal;
 using gdal_support::register_gdal;
 using gdal_support::TransformDeleter;
 
-
 /// The value of `key` in an OSM `other_tags` hstore text (`"k"=>"v","k2"=>"v2"`).
 std::optional<std::string> hstore_value(const std::string& text, const std::string& key) {
   std::size_t i = 0;

@@ -198,7 +198,8 @@ std::string add_road_strip(SolidBuilder& out, const Placement& place, const std:
   int in_part = 0;
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const double length = glm::length(p[i + 1] - p[i]);
-    const int pieces = grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;  // <= 1e5
+    const int pieces =
+        grid ? std::max(1, static_cast<int>(std::ceil(length / step))) : 1;  // <= 1e5
     for (int k = 0; k < pieces; ++k) {
       if (grid && in_part++ == pieces_per_part) out.begin_part(), in_part = 1;
       const double t0 = static_cast<double>(k) / pieces, t1 = static_cast<double>(k + 1) / pieces;

@@ -52,8 +52,9 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
 /// at bends (the page `road`). Returns why it cannot, adding nothing: a bend sharper than
 /// 120 degrees, or more than `max_road_pieces` pieces; empty when it added the road.
 constexpr double max_road_pieces = 100000.0;
-std::string add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& points,
-                    double width, double lift, double step, const FourTones& surface);
+std::string add_road_strip(SolidBuilder& out, const Placement& place,
+                           const std::vector<dvec2>& points, double width, double lift, double step,
+                           const FourTones& surface);
 
 /// One point of a surface of revolution's profile: `radius` from the axis at `along`
 /// metres along it. `normal` (radial, axial) is the smooth surface's normal there; zero

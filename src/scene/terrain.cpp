@@ -132,9 +132,11 @@ class GridReader {
         fail(header_line_[k], k, "must be within ±10 000 000 m of the scene origin");
     const bool x_centre = header_.count("xllcenter"), y_centre = header_.count("yllcenter");
     if (x_centre == static_cast<bool>(header_.count("xllcorner")))
-      fail(header_end_ + 1, "xllcorner", "grid header needs exactly one of xllcorner and xllcenter");
+      fail(header_end_ + 1, "xllcorner",
+           "grid header needs exactly one of xllcorner and xllcenter");
     if (y_centre == static_cast<bool>(header_.count("yllcorner")))
-      fail(header_end_ + 1, "yllcorner", "grid header needs exactly one of yllcorner and yllcenter");
+      fail(header_end_ + 1, "yllcorner",
+           "grid header needs exactly one of yllcorner and yllcenter");
     f.columns = columns;
     f.rows = rows;
     f.spacing = cellsize;
@@ -229,7 +231,7 @@ namespace {
 /// Row-major indices into a height field's vertices (columns × rows) and its cells
 /// ((columns − 1) × (rows − 1)); (i, j) is column, row, row 0 southern.
 struct GridIndex {
-  int columns, rows;          ///< vertices
+  int columns, rows;            ///< vertices
   int cell_columns, cell_rows;  ///< cells
   explicit GridIndex(const HeightField& f)
       : columns(f.columns), rows(f.rows), cell_columns(f.columns - 1), cell_rows(f.rows - 1) {}
@@ -418,7 +420,8 @@ std::vector<double> flatten(const HeightField& f, const GridIndex& g, const Regi
     for (int i = 0; i < g.columns; ++i)
       if (const int o = r.owner[g.vertex(i, j)]; o >= 0) {
         z[g.vertex(i, j)] = r.planes[static_cast<std::size_t>(o)].at(i, j);
-        largest_shift = std::max(largest_shift, std::abs(z[g.vertex(i, j)] - f.heights[g.vertex(i, j)]));
+        largest_shift =
+            std::max(largest_shift, std::abs(z[g.vertex(i, j)] - f.heights[g.vertex(i, j)]));
       }
   return z;
 }
@@ -522,17 +525,23 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
     // collinear.
     std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
     const double height = mean_height(c);
-    faces.push_back({std::move(c), tones_for(tt, cls(q.i0, q.j0), tri, height),
-                     g.tile(q.i0, q.j0), {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
+    faces.push_back({std::move(c),
+                     tones_for(tt, cls(q.i0, q.j0), tri, height),
+                     g.tile(q.i0, q.j0),
+                     {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
   for (const Block& q : cover.unmerged) {
     const int i = q.i0, j = q.j0;
     const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
                 nw = point(i, j + 1);
     const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
-    faces.push_back({lower, tones_for(tt, cls(i, j), lower, mean_height(lower)), g.tile(i, j),
+    faces.push_back({lower,
+                     tones_for(tt, cls(i, j), lower, mean_height(lower)),
+                     g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::lower}});
-    faces.push_back({upper, tones_for(tt, cls(i, j), upper, mean_height(upper)), g.tile(i, j),
+    faces.push_back({upper,
+                     tones_for(tt, cls(i, j), upper, mean_height(upper)),
+                     g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::upper}});
   }
   return faces;

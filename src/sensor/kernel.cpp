@@ -85,11 +85,11 @@ using ColumnGroup = void (*)(const float* const* rows, const FullSum& f, int c0,
 using ColumnGroups = std::array<ColumnGroup, 8>;
 
 /// Stage 1 over every distinct column, then the sums extended beyond the line's ends.
-void all_columns(const ColumnGroups& groups, const float* const* rows, const FullSum& f,
-                 int width, float* cols, std::size_t stride) {
+void all_columns(const ColumnGroups& groups, const float* const* rows, const FullSum& f, int width,
+                 float* cols, std::size_t stride) {
   for (int c0 = 0; c0 < f.columns; c0 += 8)
-    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](
-        rows, f, c0, width, cols + f.width / 2, stride);
+    groups[static_cast<std::size_t>(std::min(8, f.columns - c0) - 1)](rows, f, c0, width,
+                                                                      cols + f.width / 2, stride);
   extend_columns(cols, stride, f, width);
 }
 
@@ -152,11 +152,16 @@ __attribute__((target("avx512f"))) void columns_avx512(const float* const* rows,
                                                        int c0, int count, float* cols,
                                                        std::size_t stride) {
   switch (N <= 4 ? f.lines : 0) {
-    case 1: return columns_avx512<N, 1>(rows, f, c0, count, cols, stride);
-    case 2: return columns_avx512<N, 2>(rows, f, c0, count, cols, stride);
-    case 3: return columns_avx512<N, 3>(rows, f, c0, count, cols, stride);
-    case 4: return columns_avx512<N, 4>(rows, f, c0, count, cols, stride);
-    default: return columns_avx512<N, 0>(rows, f, c0, count, cols, stride);
+    case 1:
+      return columns_avx512<N, 1>(rows, f, c0, count, cols, stride);
+    case 2:
+      return columns_avx512<N, 2>(rows, f, c0, count, cols, stride);
+    case 3:
+      return columns_avx512<N, 3>(rows, f, c0, count, cols, stride);
+    case 4:
+      return columns_avx512<N, 4>(rows, f, c0, count, cols, stride);
+    default:
+      return columns_avx512<N, 0>(rows, f, c0, count, cols, stride);
   }
 }
 
@@ -213,9 +218,9 @@ __attribute__((target("avx2,fma"))) void columns_avx2(const float* const* rows, 
 __attribute__((target("avx2,fma"))) void direct_line_avx2(const float* const* rows,
                                                           const FullSum& f, int width, float* cols,
                                                           std::size_t stride, float* out) {
-  static constexpr ColumnGroups groups = {
-      &columns_avx2<1>, &columns_avx2<2>, &columns_avx2<3>, &columns_avx2<4>,
-      &columns_avx2<5>, &columns_avx2<6>, &columns_avx2<7>, &columns_avx2<8>};
+  static constexpr ColumnGroups groups = {&columns_avx2<1>, &columns_avx2<2>, &columns_avx2<3>,
+                                          &columns_avx2<4>, &columns_avx2<5>, &columns_avx2<6>,
+                                          &columns_avx2<7>, &columns_avx2<8>};
   all_columns(groups, rows, f, width, cols, stride);
   const auto tap = column_taps(cols, stride, f);
   const int taps = f.width;

@@ -59,11 +59,11 @@ Kernel kernel_from_weights(int width, int height, const std::vector<double>& wei
 /// to right. Exact equality of weights decides; the folding changes the order of
 /// additions, not the weights.
 struct FullSum {
-  int width = 1;    ///< the kernel's
+  int width = 1;  ///< the kernel's
   int height = 1;
   bool fold = false;
-  int lines = 1;    ///< input lines weighted after folding
-  int columns = 1;  ///< distinct columns
+  int lines = 1;               ///< input lines weighted after folding
+  int columns = 1;             ///< distinct columns
   std::vector<float> weights;  ///< lines × columns, row-major
   std::vector<int> column_of;  ///< the distinct column of each kernel column
 };

@@ -141,7 +141,6 @@ template <bool Noise, bool SignalDependent, bool BlackHot>
   }
 }
 
-
 __attribute__((target_clones("avx2", "default"))) void display_line(
     const float* signal, const float* gains, const float* z, int count, float sigma,
     bool signal_dependent, float g, float b, float scale, std::int32_t top, bool black_hot,
@@ -204,9 +203,9 @@ DisplayImage run_frame4(const ToneImage& tones, const SensorSettings& s, const S
         __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
     (avx512 ? display_line_avx512 : display_line)(
         signal.data(), gains.data(), z.empty() ? nullptr : z.data(), tones.width, sigma,
-                 s.noise_model == NoiseModel::signal_dependent, static_cast<float>(gain),
-                 static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot,
-                 out.levels.row(y));
+        s.noise_model == NoiseModel::signal_dependent, static_cast<float>(gain),
+        static_cast<float>(brightness), scale, top, s.polarity == Polarity::black_hot,
+        out.levels.row(y));
   }
   return out;
 }

@@ -69,7 +69,8 @@ void clip(const std::vector<ClipVertex>& in, ClipPlane plane, const Camera& c,
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
   dvec3 corners[8];
   for (int i = 0; i < 8; ++i)
-    corners[i] = to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+    corners[i] =
+        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
   for (ClipPlane plane : clip_planes) {
     bool all_out = true;
     for (const dvec3& c : corners) all_out = all_out && plane(c, camera) < 0.0;
@@ -108,13 +109,14 @@ struct ViewBuilder::Impl {
   ViewOptions options;
   bool tree = false;
   std::vector<ViewCluster> clusters;
-  std::vector<int> tile_of_object;           ///< index into env.tiles, or -1
-  std::vector<std::uint32_t> list;           ///< every cluster, in priority order
+  std::vector<int> tile_of_object;                         ///< index into env.tiles, or -1
+  std::vector<std::uint32_t> list;                         ///< every cluster, in priority order
   std::vector<std::pair<std::size_t, std::size_t>> steps;  ///< ranges of `list`, drawn in turn
-  std::vector<std::pair<std::size_t, std::size_t>> depth_runs;  ///< ranges of `list` to resolve by depth
+  std::vector<std::pair<std::size_t, std::size_t>>
+      depth_runs;  ///< ranges of `list` to resolve by depth
   std::size_t next_step = 0;
-  std::vector<std::size_t> drawn_at;         ///< per drawn cluster: its place in `list`
-  ViewStats tree_stats;                      ///< what the tree walk culled
+  std::vector<std::size_t> drawn_at;  ///< per drawn cluster: its place in `list`
+  ViewStats tree_stats;               ///< what the tree walk culled
   std::vector<std::pair<std::size_t, std::size_t>> order_objects_before;
   bool stats_added = false;
   std::vector<ClipVertex> poly, scratch;
@@ -158,8 +160,9 @@ struct ViewBuilder::Impl {
       for (ViewCluster& c : clusters) {
         if (c.layer == Layer::solid && !env.terrain.empty()) {
           const double base = c.lo.z + 0.01;
-          for (const dvec2& p : {dvec2(c.lo.x, c.lo.y), dvec2(c.hi.x, c.lo.y), dvec2(c.lo.x, c.hi.y),
-                                 dvec2(c.hi.x, c.hi.y), (dvec2(c.lo) + dvec2(c.hi)) / 2.0})
+          for (const dvec2& p :
+               {dvec2(c.lo.x, c.lo.y), dvec2(c.hi.x, c.lo.y), dvec2(c.lo.x, c.hi.y),
+                dvec2(c.hi.x, c.hi.y), (dvec2(c.lo) + dvec2(c.hi)) / 2.0})
             c.sunk = c.sunk || env.terrain.height_at(p.x, p.y) > base;
         }
       }
@@ -191,8 +194,9 @@ struct ViewBuilder::Impl {
       return;
     }
     std::vector<std::uint32_t> own = n.clusters;
-    std::sort(own.begin(), own.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return clusters[a].distance < clusters[b].distance; });
+    std::sort(own.begin(), own.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return clusters[a].distance < clusters[b].distance;
+    });
     for (std::uint32_t c : own) {
       if (c >= clusters.size()) continue;
       clusters[c].leaf = id;
@@ -224,8 +228,8 @@ struct ViewBuilder::Impl {
       while ((1 << levels) < tiles) ++levels;
     }
     struct Item {
-      int region;          // row rank · 3 + column rank
-      std::uint64_t key;   // tiles: quadtree key
+      int region;         // row rank · 3 + column rank
+      std::uint64_t key;  // tiles: quadtree key
       double distance;
       std::uint32_t cluster;
     };
@@ -249,7 +253,8 @@ struct ViewBuilder::Impl {
         }
       } else if (grid) {
         const dvec2 centre = (dvec2(k.lo) + dvec2(k.hi)) / 2.0;
-        region = std::abs(band(centre.y, gy0, gy1) - eye_row) * 3 + std::abs(band(centre.x, gx0, gx1) - eye_col);
+        region = std::abs(band(centre.y, gy0, gy1) - eye_row) * 3 +
+                 std::abs(band(centre.x, gx0, gx1) - eye_col);
       }
       items.push_back({region, key, k.distance, c});
     }
@@ -260,10 +265,12 @@ struct ViewBuilder::Impl {
     for (std::size_t i = 0; i < items.size(); ++i) {
       out.push_back(items[i].cluster);
       const int t = clusters[items[i].cluster].objects.size() == 1
-                        ? tile_of_object[clusters[items[i].cluster].objects[0]] : -1;
+                        ? tile_of_object[clusters[items[i].cluster].objects[0]]
+                        : -1;
       if (t >= 0 || !grid) continue;
       std::size_t j = i;
-      while (j + 1 < items.size() && items[j + 1].region == items[i].region && items[j + 1].key == 0 &&
+      while (j + 1 < items.size() && items[j + 1].region == items[i].region &&
+             items[j + 1].key == 0 &&
              (clusters[items[j + 1].cluster].objects.size() != 1 ||
               tile_of_object[clusters[items[j + 1].cluster].objects[0]] < 0))
         ++j;
@@ -283,8 +290,10 @@ struct ViewBuilder::Impl {
     auto index = [&](double v, double origin, int count) {
       return std::clamp(static_cast<int>(std::floor((v - origin) / f.spacing)), 0, count - 1);
     };
-    const int i0 = index(lo.x, f.west, f.columns), i1 = std::min(f.columns - 1, index(hi.x, f.west, f.columns) + 1);
-    const int j0 = index(lo.y, f.south, f.rows), j1 = std::min(f.rows - 1, index(hi.y, f.south, f.rows) + 1);
+    const int i0 = index(lo.x, f.west, f.columns),
+              i1 = std::min(f.columns - 1, index(hi.x, f.west, f.columns) + 1);
+    const int j0 = index(lo.y, f.south, f.rows),
+              j1 = std::min(f.rows - 1, index(hi.y, f.south, f.rows) + 1);
     double rise = -std::numeric_limits<double>::infinity();
     const double sight_at_reach = base;
     for (int j = j0; j <= j1; ++j)
@@ -311,7 +320,8 @@ struct ViewBuilder::Impl {
       PlanFace pf{&env.faces[f], dvec2(std::numeric_limits<double>::infinity()),
                   dvec2(-std::numeric_limits<double>::infinity())};
       for (const std::uint32_t v : env.faces[f].vertices)
-        pf.lo = glm::min(pf.lo, dvec2(env.vertices[v])), pf.hi = glm::max(pf.hi, dvec2(env.vertices[v]));
+        pf.lo = glm::min(pf.lo, dvec2(env.vertices[v])),
+        pf.hi = glm::max(pf.hi, dvec2(env.vertices[v]));
       out.push_back(pf);
     }
     return out;
@@ -322,7 +332,8 @@ struct ViewBuilder::Impl {
   /// (a road lying on the ground's plane, seen from above it).
   [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) {
     constexpr double eps = 1e-6;
-    if (!(f.normal.z > 0.0) || !(glm::dot(f.normal, camera.position) - f.offset > eps)) return false;
+    if (!(f.normal.z > 0.0) || !(glm::dot(f.normal, camera.position) - f.offset > eps))
+      return false;
     // The answer for the plane last asked of o, kept: o's hiders mostly share the
     // ground's plane.
     if (above_plane_.size() < clusters.size()) above_plane_.resize(clusters.size());
@@ -357,7 +368,8 @@ struct ViewBuilder::Impl {
       if (above_plane(o, face)) continue;
       if (!(std::abs(face.normal.z) > 1e-9)) return std::numeric_limits<double>::infinity();
       for (const dvec2 q : {a, b, dvec2(a.x, b.y), dvec2(b.x, a.y)})
-        top = std::max(top, (face.offset - face.normal.x * q.x - face.normal.y * q.y) / face.normal.z);
+        top = std::max(top,
+                       (face.offset - face.normal.x * q.x - face.normal.y * q.y) / face.normal.z);
       if (top > enough) break;
     }
     return top;
@@ -449,8 +461,9 @@ struct ViewBuilder::Impl {
     std::vector<std::uint32_t> decals;
     for (std::uint32_t c = 0; c < clusters.size(); ++c)
       if (clusters[c].layer == Layer::decal) decals.push_back(c);
-    std::sort(decals.begin(), decals.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return clusters[a].distance < clusters[b].distance; });
+    std::sort(decals.begin(), decals.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return clusters[a].distance < clusters[b].distance;
+    });
     objs.insert(objs.end(), decals.begin(), decals.end());
     return objs;
   }
@@ -469,7 +482,8 @@ struct ViewBuilder::Impl {
     double highest = -std::numeric_limits<double>::infinity();
     for (std::uint32_t t : terrain) highest = std::max(highest, clusters[t].hi.z);
     auto overlaps = [](const ViewCluster& t, dvec2 lo, dvec2 hi) {
-      return t.lo.x <= hi.x + eps && lo.x <= t.hi.x + eps && t.lo.y <= hi.y + eps && lo.y <= t.hi.y + eps;
+      return t.lo.x <= hi.x + eps && lo.x <= t.hi.x + eps && t.lo.y <= hi.y + eps &&
+             lo.y <= t.hi.y + eps;
     };
     const dvec2 eye(camera.position);
     for (std::size_t k = 0; k < objs.size(); ++k) {
@@ -500,13 +514,15 @@ struct ViewBuilder::Impl {
             !overlaps(t, between_lo, between_hi))
           continue;
         // The part of the cluster between the sensor and the object, in plan.
-        const dvec2 part_lo = glm::max(dvec2(t.lo), between_lo), part_hi = glm::min(dvec2(t.hi), between_hi);
+        const dvec2 part_lo = glm::max(dvec2(t.lo), between_lo),
+                    part_hi = glm::min(dvec2(t.hi), between_hi);
         // The lowest a sight line from the sensor to the object (at or above its base)
         // passes over that part: at its far corner from the sensor.
         double sight = base;
         if (eye_z > base && reach > 0.0) {
-          const dvec2 far(std::abs(part_lo.x - eye.x) > std::abs(part_hi.x - eye.x) ? part_lo.x : part_hi.x,
-                          std::abs(part_lo.y - eye.y) > std::abs(part_hi.y - eye.y) ? part_lo.y : part_hi.y);
+          const dvec2 far(
+              std::abs(part_lo.x - eye.x) > std::abs(part_hi.x - eye.x) ? part_lo.x : part_hi.x,
+              std::abs(part_lo.y - eye.y) > std::abs(part_hi.y - eye.y) ? part_lo.y : part_hi.y);
           const double fraction = std::min(1.0, glm::length(far - eye) / reach);
           sight = eye_z + fraction * (base - eye_z);
         }
@@ -524,8 +540,10 @@ struct ViewBuilder::Impl {
         if (top > sight + eps) {
           last_hider[k] = static_cast<long>(p);
           const Face* face = single_face(terrain[p]);
-          if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k]))) planar[k] = 0;
-          else plane_of[k] = face;
+          if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k])))
+            planar[k] = 0;
+          else
+            plane_of[k] = face;
         }
       }
     }
@@ -540,7 +558,8 @@ struct ViewBuilder::Impl {
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const Face* face = plane_of[k];
       if (last_hider[k] < 0 || !planar[k] || !face) continue;
-      if (!(glm::dot(face->normal, camera.position) - face->offset > eps) || face->normal.z <= 0.0) continue;
+      if (!(glm::dot(face->normal, camera.position) - face->offset > eps) || face->normal.z <= 0.0)
+        continue;
       clusters[objs[k]].ground = face;
       last_hider[k] = -1;
     }
@@ -635,7 +654,8 @@ struct ViewBuilder::Impl {
     std::vector<std::size_t> object_at(objs.size()), terrain_at(n);
     std::size_t k = 0;
     for (std::size_t p = 0; p <= n; ++p) {
-      for (; k < objs.size() && place[k] == p; ++k) object_at[k] = list.size(), list.push_back(objs[k]);
+      for (; k < objs.size() && place[k] == p; ++k)
+        object_at[k] = list.size(), list.push_back(objs[k]);
       if (p < n) terrain_at[p] = list.size(), list.push_back(terrain[p]);
     }
     std::vector<std::pair<std::size_t, std::size_t>> ranges;
@@ -643,7 +663,8 @@ struct ViewBuilder::Impl {
       if (last_hider[i] >= static_cast<long>(place[i]))
         depth_runs.push_back({object_at[i], terrain_at[static_cast<std::size_t>(last_hider[i])]});
     for (const auto& [a, b] : terrain_runs) depth_runs.push_back({terrain_at[a], terrain_at[b]});
-    for (const auto& [a, b] : order_objects_before) depth_runs.push_back({object_at[a], object_at[b]});
+    for (const auto& [a, b] : order_objects_before)
+      depth_runs.push_back({object_at[a], object_at[b]});
     ranges = depth_runs;
     // A leaf's clusters are drawn in one step, so that the pairs among them are found.
     std::vector<std::pair<std::size_t, std::size_t>> leaf_range(env.priority.size(), {SIZE_MAX, 0});
@@ -663,7 +684,8 @@ struct ViewBuilder::Impl {
   bool screen_rect(const dvec3& lo, const dvec3& hi, int& x0, int& y0, int& x1, int& y1) const {
     double a = 1e300, b = -1e300, c = 1e300, d = -1e300;
     for (int i = 0; i < 8; ++i) {
-      const dvec3 p = to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+      const dvec3 p =
+          to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
       if (!(p.x >= camera.near)) return false;
       const ScreenVertex s = project(camera, p);
       a = std::min(a, s.x), b = std::max(b, s.x), c = std::min(c, s.y), d = std::max(d, s.y);
@@ -725,7 +747,8 @@ struct ViewBuilder::Impl {
       const double d = glm::dot(ground.normal, p) - ground.offset;
       all_above = all_above && d >= 0.0;
       any_above = any_above || d > 0.0;
-      scratch.push_back({p, corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
+      scratch.push_back(
+          {p, corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
     }
     if (!any_above) return false;
     if (!all_above) {
@@ -763,14 +786,16 @@ struct ViewBuilder::Impl {
     if (!cluster.ground) {
       poly.clear();
       for (std::size_t k = 0; k < face.vertices.size(); ++k)
-        poly.push_back({to_station(camera, env.vertices[face.vertices[k]]),
-                        corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
+        poly.push_back(
+            {to_station(camera, env.vertices[face.vertices[k]]),
+             corner >= 0 ? tones.corner[static_cast<std::size_t>(corner) + k] : tones.face[f]});
     }
     // Planes that keep every corner leave the polygon as it is; at the first plane
     // that does not, a polygon wholly outside it is culled without clipping.
     std::size_t first_cut = std::size(clip_planes);
     bool outside = false;
-    for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes); ++k) {
+    for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes);
+         ++k) {
       std::size_t kept = 0;
       for (const ClipVertex& v : poly) kept += clip_planes[k](v.p, camera) >= 0;
       if (kept < poly.size()) first_cut = k, outside = kept == 0;
@@ -847,7 +872,8 @@ struct ViewBuilder::Impl {
           draw_face(f, o, object, cluster, view);
       }
     }
-    cluster.polygon_count = static_cast<std::uint32_t>(view.polygons.size()) - cluster.first_polygon;
+    cluster.polygon_count =
+        static_cast<std::uint32_t>(view.polygons.size()) - cluster.first_polygon;
     if (cluster.polygon_count == 0) return false;
     drawn.push_back(ci);
     return true;
@@ -861,8 +887,9 @@ struct ViewBuilder::Impl {
       // Sweep over clusters sorted by their left screen edge.
       std::vector<std::size_t> by_x(drawn.size());
       std::iota(by_x.begin(), by_x.end(), std::size_t{0});
-      std::sort(by_x.begin(), by_x.end(),
-                [&](std::size_t a, std::size_t b) { return clusters[drawn[a]].x0 < clusters[drawn[b]].x0; });
+      std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
+        return clusters[drawn[a]].x0 < clusters[drawn[b]].x0;
+      });
       for (std::size_t i = 0; i < by_x.size(); ++i) {
         const ViewCluster& a = clusters[drawn[by_x[i]]];
         for (std::size_t j = i + 1; j < by_x.size(); ++j) {
@@ -875,8 +902,9 @@ struct ViewBuilder::Impl {
           // without the tree, a solid sunk into the terrain is not wholly in front of it.
           const bool unordered = a.layer == Layer::solid && b.layer == Layer::solid &&
                                  (!tree || a.leaf == b.leaf) && depths_overlap;
-          const bool sunk = !tree && depths_overlap && ((a.sunk && b.layer == Layer::terrain) ||
-                                                        (b.sunk && a.layer == Layer::terrain));
+          const bool sunk =
+              !tree && depths_overlap &&
+              ((a.sunk && b.layer == Layer::terrain) || (b.sunk && a.layer == Layer::terrain));
           if (listed || unordered || sunk)
             runs.push_back({std::min(by_x[i], by_x[j]), std::max(by_x[i], by_x[j])});
         }
@@ -904,7 +932,8 @@ struct ViewBuilder::Impl {
       const ViewCluster& c = clusters[drawn[k]];
       if (next_run < runs.size() && runs[next_run].first == k) {
         const ViewCluster& last = clusters[drawn[runs[next_run].second]];
-        view.units.push_back({c.first_polygon, last.first_polygon + last.polygon_count - c.first_polygon, true});
+        view.units.push_back(
+            {c.first_polygon, last.first_polygon + last.polygon_count - c.first_polygon, true});
         ++view.stats.depth_units;
         k = runs[next_run++].second;
         continue;

@@ -24,9 +24,9 @@
 /// Where the list cannot be trusted — two solid clusters no plane separates (same
 /// leaf of the tree, or no tree) that overlap on screen and in depth, a pair the
 /// compiler reported as interpenetrating, or a solid sunk into the terrain (the
-/// terrain is higher than its base somewhere under it) and the terrain — the run of the list from the first to the
-/// last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage resolves
-/// it by comparing depths along the spans.
+/// terrain is higher than its base somewhere under it) and the terrain — the run of the list from
+/// the first to the last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage
+/// resolves it by comparing depths along the spans.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -59,17 +59,17 @@ struct ProjectedPolygon {
 struct PriorityUnit {
   std::uint32_t first = 0;  ///< first polygon
   std::uint32_t count = 0;
-  bool by_depth = false;    ///< resolve its polygons by depth, not by list order
+  bool by_depth = false;  ///< resolve its polygons by depth, not by list order
 };
 
 struct ViewStats {
-  int faces = 0;           ///< faces in the environment
-  int kept = 0;            ///< faces that reach the scan stage
-  int culled_back = 0;     ///< back to the sensor
-  int culled_outside = 0;  ///< nothing left after clipping to the view volume
-  int culled_cluster = 0;  ///< faces of clusters wholly outside the view volume
-  int dropped = 0;         ///< faces of objects below the projected-size threshold
-  int depth_units = 0;     ///< priority units resolved by depth
+  int faces = 0;                 ///< faces in the environment
+  int kept = 0;                  ///< faces that reach the scan stage
+  int culled_back = 0;           ///< back to the sensor
+  int culled_outside = 0;        ///< nothing left after clipping to the view volume
+  int culled_cluster = 0;        ///< faces of clusters wholly outside the view volume
+  int dropped = 0;               ///< faces of objects below the projected-size threshold
+  int depth_units = 0;           ///< priority units resolved by depth
   int culled_cluster_units = 0;  ///< clusters wholly outside the view volume
   int occluded = 0;        ///< faces of clusters wholly behind closed elements (not projected)
   int occluded_units = 0;  ///< clusters wholly behind closed elements

@@ -1,17 +1,17 @@
 // Target acquisition: the probability function, the MTF, pixels across a target,
 // target declarations.
-#include <catch2/catch.hpp>
+#include "analysis/acquire.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 
-#include "analysis/acquire.hpp"
+#include "../test_util.hpp"
 #include "analysis/mtf.hpp"
 #include "app/truth_verb.hpp"
 #include "flight/flight_path.hpp"
 #include "scenes.hpp"
 #include "sensor/kernel.hpp"
-#include "../test_util.hpp"
 
 using namespace aeoss;
 
@@ -42,7 +42,7 @@ TEST_CASE("the MTF of a uniform kernel is the sampled sinc", "[mtf]") {
     CHECK(kernel_mtf(k, f, false) == Approx(sinc(f, 3)).margin(1e-7));
   }
   const MtfCurve c = mtf_curve(k, {0.375, 0.375});
-  CHECK(c.nyquist_h == Approx(0.2).margin(1e-7));        // 1/5
+  CHECK(c.nyquist_h == Approx(0.2).margin(1e-7));  // 1/5
   CHECK(c.nyquist_v == Approx(1.0 / 3.0).margin(1e-7));
   CHECK(c.element_mrad_h == Approx(0.375 / 60.0 * M_PI / 180.0 * 1000.0));
   // The seed's 5×5 weights: below 1 away from zero, 1 at zero.
@@ -133,7 +133,7 @@ fog = { tone = 150, half_distance = 5000.0 }
 
 TEST_CASE("bad target declarations are located errors", "[acquire]") {
   const auto dir = test::scratch_dir("targets");
-  const Environment env = compile_scene(write_path(dir, "") .parent_path() / "scene.toml");
+  const Environment env = compile_scene(write_path(dir, "").parent_path() / "scene.toml");
   {
     const FlightPath ok = read_flight_path(write_path(dir, "[[target]]\nobjects = [\"hall\"]\n"));
     REQUIRE(ok.targets.size() == 1);
@@ -155,8 +155,7 @@ TEST_CASE("bad target declarations are located errors", "[acquire]") {
       CHECK(std::string(e.what()).find("nope") != std::string::npos);
     }
   }
-  for (const auto& [text, key] :
-       std::vector<std::pair<std::string, std::string>>{
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
            {"[[target]]\nobject = \"hall\"\ncritical_dimension = -2.0\n", "critical_dimension"},
            {"[[target]]\nobject = \"hall\"\nn50 = { recognition = -4.0 }\n", "recognition"},
            {"[[target]]\nname = \"t\"\n", "objects"},

@@ -1,18 +1,18 @@
 // Ground truth: object and class images against the tape's face ids, unoccluded pixels
 // against a render of the object alone, occlusion, COCO run-length masks, union areas.
-#include <catch2/catch.hpp>
+#include "analysis/truth.hpp"
 
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "analysis/truth.hpp"
+#include "../test_util.hpp"
 #include "app/render.hpp"
 #include "app/truth_verb.hpp"
 #include "output/tape.hpp"
 #include "output/truth_image.hpp"
 #include "scenes.hpp"
-#include "../test_util.hpp"
 
 using namespace aeoss;
 
@@ -63,7 +63,7 @@ std::uint32_t id_named(const TruthLegend& legend, const std::string& name) {
 TEST_CASE("union area of convex polygons", "[truth]") {
   const std::vector<dvec2> a = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   const std::vector<dvec2> b = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
-  const std::vector<dvec2> c = {{2, 0}, {4, 0}, {4, 2}, {2, 2}};       // shares a's right edge
+  const std::vector<dvec2> c = {{2, 0}, {4, 0}, {4, 2}, {2, 2}};  // shares a's right edge
   const std::vector<dvec2> inner = {{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}};
   std::vector<dvec2> clockwise(b.rbegin(), b.rend());
   CHECK(union_area({a}) == Approx(4.0));
@@ -172,7 +172,8 @@ fog = { tone = 150, half_distance = 5000.0 }
       const std::size_t n = run.get<std::size_t>();
       for (std::size_t k = 0; k < n; ++k, ++at) {
         REQUIRE(at < mask.size());
-        const std::size_t x = at / static_cast<std::size_t>(h), y = at % static_cast<std::size_t>(h);
+        const std::size_t x = at / static_cast<std::size_t>(h),
+                          y = at % static_cast<std::size_t>(h);
         mask[y * static_cast<std::size_t>(w) + x] = inside;
       }
       inside = !inside;
@@ -291,8 +292,8 @@ size = { length = 4, width = 10, height = 4 }
 )");
   const TruthLegend legend = make_legend(env);
   const FrameSpec spec = test::looking_north({0, 0, 2});  // the window ends at east 17.6
-  const Footprint print = footprint(env, legend.objects[id_named(legend, "edge") - 1].parts,
-                                    spec.camera);
+  const Footprint print =
+      footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, spec.camera);
   CHECK(print.truncated);
   // Clipped to the window: the area a render of it (alone in the scene) covers.
   ToneCache cache(env);
@@ -303,8 +304,8 @@ size = { length = 4, width = 10, height = 4 }
   CHECK(print.pixels == Approx(rendered).epsilon(1e-6));
   FrameSpec centred = spec;
   centred.camera.position.x = 18;
-  CHECK_FALSE(footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, centred.camera)
-                  .truncated);
+  CHECK_FALSE(
+      footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, centred.camera).truncated);
 }
 
 TEST_CASE("COCO run-length encoding of a small image", "[truth]") {

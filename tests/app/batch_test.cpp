@@ -1,15 +1,16 @@
+#include "app/batch.hpp"
+
 #include <OpenImageIO/imageio.h>
 
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstring>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "../test_util.hpp"
-#include "app/batch.hpp"
 #include "app/compare_verb.hpp"
 #include "app/pipeline.hpp"
 #include "app/render.hpp"
@@ -298,11 +299,29 @@ TEST_CASE("the streamed manifest has exactly the bytes nlohmann's dump(2) gives"
   // magnitude (fixed and exponent forms, subnormals, -0, NaN and infinity as null),
   // integers at their limits, nested and empty objects and arrays, strings with every
   // escape and with UTF-8 (which nlohmann itself escapes).
-  std::vector<double> floats = {0.0, -0.0, 1.0, -1.5, 0.1, 1.0 / 3.0, 1e-4, 1e-5, 123456789012345.0,
-                                1e15, 1e16, 1e17, 1e21, 1e-300, 5e-324, 2.2250738585072014e-308,
-                                1.7976931348623157e308, std::numeric_limits<double>::quiet_NaN(),
+  std::vector<double> floats = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.5,
+                                0.1,
+                                1.0 / 3.0,
+                                1e-4,
+                                1e-5,
+                                123456789012345.0,
+                                1e15,
+                                1e16,
+                                1e17,
+                                1e21,
+                                1e-300,
+                                5e-324,
+                                2.2250738585072014e-308,
+                                1.7976931348623157e308,
+                                std::numeric_limits<double>::quiet_NaN(),
                                 std::numeric_limits<double>::infinity(),
-                                -std::numeric_limits<double>::infinity(), 30.4700, -86.53, 639.5};
+                                -std::numeric_limits<double>::infinity(),
+                                30.4700,
+                                -86.53,
+                                639.5};
   std::uint64_t bits = 0x9E3779B97F4A7C15ull;
   for (int i = 0; i < 2000; ++i) {  // random bit patterns: every exponent
     bits = bits * 6364136223846793005ull + 1442695040888963407ull;
@@ -319,21 +338,26 @@ TEST_CASE("the streamed manifest has exactly the bytes nlohmann's dump(2) gives"
         {"file", "frame_" + std::to_string(f) + ".png"},
         {"frame", f},
         {"floats", nlohmann::json::array()},
-        {"ints", {std::numeric_limits<std::int64_t>::min(), -1, 0, std::numeric_limits<std::int64_t>::max()}},
+        {"ints",
+         {std::numeric_limits<std::int64_t>::min(), -1, 0,
+          std::numeric_limits<std::int64_t>::max()}},
         {"unsigned", std::numeric_limits<std::uint64_t>::max()},
         {"flags", {true, false, nullptr}},
         {"empty", {{"object", nlohmann::json::object()}, {"array", nlohmann::json::array()}}},
-        {"nested", {{"a", {{"b", {1, {{"c", "d"}}, nlohmann::json::array({nlohmann::json::array()})}}}}}},
+        {"nested",
+         {{"a", {{"b", {1, {{"c", "d"}}, nlohmann::json::array({nlohmann::json::array()})}}}}}},
         {"text", every_byte},
         {"utf8", "h\xC3\xB6he \xE2\x80\x94 \xF0\x9F\x9B\xA9 \x7F"},
         {"quote\"key\\\n", "value\t"},
     };
-    for (std::size_t i = static_cast<std::size_t>(f - 1) * 100; i < floats.size() && i < static_cast<std::size_t>(f) * 100; ++i)
+    for (std::size_t i = static_cast<std::size_t>(f - 1) * 100;
+         i < floats.size() && i < static_cast<std::size_t>(f) * 100; ++i)
       record["floats"].push_back(floats[i]);
     if (f <= 23) record["floats"].push_back(floats[static_cast<std::size_t>(f - 1)]);
     fresh.emplace(f, std::move(record));
   }
-  const nlohmann::json header = {{"sequence", "bytes"}, {"scene", "a \"b\" c"}, {"zeta", {1.5, "x"}}};
+  const nlohmann::json header = {
+      {"sequence", "bytes"}, {"scene", "a \"b\" c"}, {"zeta", {1.5, "x"}}};
   const auto dir = test::scratch_dir("manifest-bytes");
   write_manifest(dir, header, 40, ImageFormat::png8, fresh);
 

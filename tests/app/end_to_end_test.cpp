@@ -1,4 +1,5 @@
 #include <OpenImageIO/imageio.h>
+
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,7 +11,8 @@
 
 using namespace aeoss;
 
-TEST_CASE("render writes numbered, non-constant frames, a manifest and a cross-check", "[app][e2e]") {
+TEST_CASE("render writes numbered, non-constant frames, a manifest and a cross-check",
+          "[app][e2e]") {
   const auto out = test::scratch_dir("e2e");
   RenderOptions o;
   o.flightpath = test::source_dir() / "tests/cases/tiny/fly-in.toml";

@@ -22,8 +22,8 @@ Environment tiled_scene(const dvec3& offset = dvec3(0.0)) {
     for (int j = -10; j < 10; ++j)
       for (int i = -10; i < 10; ++i) {
         const double x0 = i * 50.0, y0 = j * 50.0;
-        out.add_face({offset + dvec3(x0, y0, 0), offset + dvec3(x0 + 50, y0, 0), offset + dvec3(x0 + 50, y0 + 50, 0),
-                      offset + dvec3(x0, y0 + 50, 0)},
+        out.add_face({offset + dvec3(x0, y0, 0), offset + dvec3(x0 + 50, y0, 0),
+                      offset + dvec3(x0 + 50, y0 + 50, 0), offset + dvec3(x0, y0 + 50, 0)},
                      FourTones{120, 90, 70, 60});
       }
     finish_object(env, 0);
@@ -92,7 +92,8 @@ void require_no_crack(const RenderedFrame& aa, const RenderedFrame& point, const
   int checked = 0;
   for (int y = 0; y < c.height; ++y)
     for (int x = 0; x < c.width; ++x) {
-      if (!on_tiles(x, y) || !on_tiles(x + 1, y) || !on_tiles(x, y + 1) || !on_tiles(x + 1, y + 1)) continue;
+      if (!on_tiles(x, y) || !on_tiles(x + 1, y) || !on_tiles(x, y + 1) || !on_tiles(x + 1, y + 1))
+        continue;
       INFO("element " << x << ", " << y);
       REQUIRE(point.tones.face.at(x, y) != no_face);
       REQUIRE(aa.tones.coverage.at(x, y) == Approx(1.0f).margin(1e-4));
@@ -143,11 +144,13 @@ TEST_CASE("a scene 5000 km from its origin renders as it does at the origin", "[
   const auto [aa0, point0] = render_both(near_env, at_origin);
   const auto [aa1, point1] = render_both(far_env, far_away);
   int same = 0;
-  for (std::size_t i = 0; i < point0.tones.face.size(); ++i) same += point0.tones.face.pixels[i] == point1.tones.face.pixels[i];
+  for (std::size_t i = 0; i < point0.tones.face.size(); ++i)
+    same += point0.tones.face.pixels[i] == point1.tones.face.pixels[i];
   CHECK(same >= static_cast<int>(0.999 * static_cast<double>(point0.tones.face.size())));
   double worst = 0.0;
   for (std::size_t i = 0; i < aa0.tones.tone.size(); ++i)
-    worst = std::max(worst, static_cast<double>(std::abs(aa0.tones.tone.pixels[i] - aa1.tones.tone.pixels[i])));
+    worst = std::max(
+        worst, static_cast<double>(std::abs(aa0.tones.tone.pixels[i] - aa1.tones.tone.pixels[i])));
   CHECK(worst < 1.0);
 }
 

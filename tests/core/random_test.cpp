@@ -39,6 +39,6 @@ TEST_CASE("normal draws have mean 0 and deviation 1", "[random]") {
     sum2 += z * z;
   }
   const double mean = sum / n, var = sum2 / n - mean * mean;
-  CHECK(std::abs(mean) < 5.0 / std::sqrt(n));    // 5 standard errors
+  CHECK(std::abs(mean) < 5.0 / std::sqrt(n));  // 5 standard errors
   CHECK(std::abs(var - 1.0) < 5.0 * std::sqrt(2.0 / n));
 }

@@ -33,10 +33,12 @@ TEST_CASE("a missing required key names the table and key", "[toml]") {
 
 TEST_CASE("values out of range name the value's position", "[toml]") {
   const TomlTable root = read_toml_text("a = 1\nlat = 91.5\n", "w.toml");
-  CHECK(error_of([&] { root.number("lat", {-90, 90}); }) ==
-        "w.toml:2:7: lat: value 91.5 is out of range: must be between -90 and 90");
+  CHECK(error_of([&] {
+          root.number("lat", {-90, 90});
+        }) == "w.toml:2:7: lat: value 91.5 is out of range: must be between -90 and 90");
   CHECK(error_of([&] { root.number("a", positive); }).empty());
-  CHECK(error_of([&] { root.string("a"); }) == "w.toml:1:5: a: expected a string, found an integer");
+  CHECK(error_of([&] { root.string("a"); }) ==
+        "w.toml:1:5: a: expected a string, found an integer");
 }
 
 TEST_CASE("malformed TOML and missing files are input errors", "[toml]") {
@@ -55,6 +57,7 @@ TEST_CASE("reads nested tables and arrays of tables with dotted paths", "[toml]"
   CHECK(ws[1].number("t") == 2.0);
   CHECK(ws[1].table("q").number_array("r") == std::vector<double>{1.0, 2.5});
   CHECK(ws[1].path("t") == "w[2].t");
-  CHECK(error_of([&] { ws[1].table("q").number_array("r", {0, 2}); }) ==
-        "a.toml:5:15: w[2].q.r[1]: value 2.5 is out of range: must be between 0 and 2");
+  CHECK(error_of([&] {
+          ws[1].table("q").number_array("r", {0, 2});
+        }) == "a.toml:5:15: w[2].q.r[1]: value 2.5 is out of range: must be between 0 and 2");
 }

@@ -1,9 +1,10 @@
 // Attitude: orthonormal station point axes from every pointing mode and through
 // quaternion interpolation; look-at targets at the image centre.
+#include "flight/attitude.hpp"
+
 #include <catch2/catch.hpp>
 #include <iostream>
 
-#include "flight/attitude.hpp"
 #include "flight_test_util.hpp"
 #include "scene/scene.hpp"
 #include "view/view.hpp"
@@ -44,7 +45,8 @@ TEST_CASE("heading, pitch and roll give the seed's axes and come back", "[flight
       }
 }
 
-TEST_CASE("quaternion interpolation keeps orthonormal frames and meets its keys", "[flight][attitude]") {
+TEST_CASE("quaternion interpolation keeps orthonormal frames and meets its keys",
+          "[flight][attitude]") {
   const std::vector<Attitude> keys{{10, -20, 0}, {200, 40, 90}, {350, -85, -170}, {5, 0, 30}};
   double worst = 0.0;
   for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
@@ -58,7 +60,8 @@ TEST_CASE("quaternion interpolation keeps orthonormal frames and meets its keys"
       worst = std::max(worst, frame_error(m));
       if (i == 0) continue;
       const dquat q0 = quaternion_from_axes(interpolate_axes(a, b, (i - 1) / 100.0));
-      const double step = 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(q0, quaternion_from_axes(m)))));
+      const double step =
+          2.0 * std::acos(std::min(1.0, std::abs(glm::dot(q0, quaternion_from_axes(m)))));
       if (first_step < 0.0) first_step = step;
       CHECK(step == Approx(first_step).epsilon(1e-6));
     }
@@ -91,7 +94,8 @@ TEST_CASE("keyed attitude frames are orthonormal and hit their keys", "[flight][
   CHECK(first_step < 0.05 * mid_step);
 }
 
-TEST_CASE("along the velocity: level heading of the ground track, depressed", "[flight][attitude]") {
+TEST_CASE("along the velocity: level heading of the ground track, depressed",
+          "[flight][attitude]") {
   std::string text = test::header(10.0, 20.0, "along_velocity = { depression = 12.0 }");
   text += test::waypoint(0, 30.0, -86.0, 500) + test::waypoint(20, 30.0, -85.98, 600);
   const FlightPath path = test::path_from("along-velocity", text);
@@ -105,9 +109,10 @@ TEST_CASE("along the velocity: level heading of the ground track, depressed", "[
 }
 
 TEST_CASE("a look-at target lands on the image centre", "[flight][attitude]") {
-  for (const char* name : {"missile-complex-fly-in", "letters-pass", "oil-storage-orbit-dusk", "house-24h",
-                           "oil-storage-survey-log"}) {
-    const FlightPath path = read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
+  for (const char* name : {"missile-complex-fly-in", "letters-pass", "oil-storage-orbit-dusk",
+                           "house-24h", "oil-storage-survey-log"}) {
+    const FlightPath path =
+        read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
     const Environment env = compile_scene(path.scene);
     dvec3 target;
     if (path.pointing == Pointing::look_at_object) {
@@ -122,18 +127,22 @@ TEST_CASE("a look-at target lands on the image centre", "[flight][attitude]") {
       const dvec3 d = to_ecef(path.look_at) - to_ecef(env.origin);
       const double la = env.origin.lat * degrees, lo = env.origin.lon * degrees;
       target = {glm::dot(d, dvec3(-std::sin(lo), std::cos(lo), 0)),
-                glm::dot(d, dvec3(-std::sin(la) * std::cos(lo), -std::sin(la) * std::sin(lo), std::cos(la))),
-                glm::dot(d, dvec3(std::cos(la) * std::cos(lo), std::cos(la) * std::sin(lo), std::sin(la)))};
+                glm::dot(d, dvec3(-std::sin(la) * std::cos(lo), -std::sin(la) * std::sin(lo),
+                                  std::cos(la))),
+                glm::dot(d, dvec3(std::cos(la) * std::cos(lo), std::cos(la) * std::sin(lo),
+                                  std::sin(la)))};
     }
     double worst = 0.0;
     for (const FrameSpec& s : frame_specs(path, env)) {
       const dvec3 st = to_station(s.camera, target);
       REQUIRE(st.x > 0.0);
       const ScreenVertex px = project(s.camera, st);
-      worst = std::max({worst, std::abs(px.x - s.camera.width / 2.0), std::abs(px.y - s.camera.height / 2.0)});
+      worst = std::max(
+          {worst, std::abs(px.x - s.camera.width / 2.0), std::abs(px.y - s.camera.height / 2.0)});
       CHECK(frame_error(s.camera.axes) < 1e-12);
     }
-    std::cout << "figure: " << name << ": look-at target at most " << worst << " px from the image centre\n";
+    std::cout << "figure: " << name << ": look-at target at most " << worst
+              << " px from the image centre\n";
     CHECK(worst <= 0.5);
   }
 }

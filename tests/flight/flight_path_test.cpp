@@ -59,7 +59,8 @@ TEST_CASE("waypoint positions match GeographicLib's ENU about the scene origin",
   CHECK(first.geodetic.lat == 30.4660);
 }
 
-TEST_CASE("frames follow the geodesic between two waypoints and interpolate condition keys", "[flight]") {
+TEST_CASE("frames follow the geodesic between two waypoints and interpolate condition keys",
+          "[flight]") {
   const FlightPath path = read_flight_path(tiny / "fly-in.toml");
   const Environment env = compile_scene(path.scene);
   const FrameSpec mid = frame_spec(path, env, 4);  // t = 1.0 s of 2.0
@@ -82,12 +83,15 @@ TEST_CASE("bad flight paths fail with file:line:column, key and reason", "[fligh
         "f.toml:17:7: waypoint[1].lat: value 95 is out of range: must be between -90 and 90");
   CHECK(error_with("time = 2.0\nlat", "time = 0.0\nlat") ==
         "f.toml:21:1: waypoint[2].time: two keys at the same time");
-  CHECK(error_with("time = 0.0\nlat", "time = 3.0\nlat") ==
-        "f.toml:21:1: waypoint[2].time: times out of order: must increase from one key to the next");
-  CHECK(error_with("preset = \"flir\"", "preset = \"radar\"") ==
-        "f.toml:13:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
+  CHECK(
+      error_with("time = 0.0\nlat", "time = 3.0\nlat") ==
+      "f.toml:21:1: waypoint[2].time: times out of order: must increase from one key to the next");
+  CHECK(
+      error_with("preset = \"flir\"", "preset = \"radar\"") ==
+      "f.toml:13:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
   CHECK(error_with("fps = 3\n", "fps = 3\nfsp = 3\n") == "f.toml:5:1: sequence.fsp: unknown key");
-  CHECK(error_with("duration = 2.0\n", "") == "f.toml:2:1: sequence.duration: required key is missing");
+  CHECK(error_with("duration = 2.0\n", "") ==
+        "f.toml:2:1: sequence.duration: required key is missing");
   CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }",
                    "look_at = { lat = 30.4660, lon = -86.5300, height = 300.0 }") ==
         "f.toml:10:11: camera.look_at: the look-at point is at the camera's position at frame 1");
@@ -98,20 +102,25 @@ TEST_CASE("more bad flight paths fail with their locations", "[flight][errors]")
         "f.toml:5:12: sequence.duration: the sequence has no frames at this fps");
   CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }",
                    "look_at = { object = \"hangar\" }") ==
-        "f.toml:10:11: camera.look_at.object: the scene has no object \"hangar\" (it has: terrain, hall, shed, apron)");
+        "f.toml:10:11: camera.look_at.object: the scene has no object \"hangar\" (it has: terrain, "
+        "hall, shed, apron)");
   CHECK(error_with("look_at = { lat = 30.4700, lon = -86.5300, height = 25.0 }", "") ==
-        "f.toml:7:1: camera: no pointing: give camera.look_at, camera.along_velocity, [[attitude]] keys, "
+        "f.toml:7:1: camera: no pointing: give camera.look_at, camera.along_velocity, [[attitude]] "
+        "keys, "
         "or a [track] with heading, pitch and roll");
   CHECK(error_with("time = 2.0\nlat", "speed = 10.0\ntime = 2.0\nlat") ==
         "f.toml:22:9: waypoint[2].speed: give time or speed, not both");
-  CHECK(error_with("height = 150.0", "height_above_terrain = 150.0\nheight = 150.0") ==
-        "f.toml:21:1: waypoint[2].height: give one of height (ellipsoidal) or height_above_terrain");
+  CHECK(
+      error_with("height = 150.0", "height_above_terrain = 150.0\nheight = 150.0") ==
+      "f.toml:21:1: waypoint[2].height: give one of height (ellipsoidal) or height_above_terrain");
   CHECK(error_with("fps = 3\n", "fps = 3\nstart = \"yesterday\"\n") ==
-        "f.toml:5:9: sequence.start: expected an ISO 8601 date and time such as \"2026-06-21T06:00:00Z\"");
+        "f.toml:5:9: sequence.start: expected an ISO 8601 date and time such as "
+        "\"2026-06-21T06:00:00Z\"");
   CHECK(error_with("[sensor]", "[sun]\n\n[sensor]") ==
         "f.toml:12:1: sun: needs sequence.start, the date and time of the flight clock's zero");
-  CHECK(error_with("day_night = 1.0", "day_night = 1.0\ninterpolation = \"cubic\"") ==
-        "f.toml:30:17: condition[1].interpolation: expected \"linear\" or \"smooth\", not \"cubic\"");
+  CHECK(
+      error_with("day_night = 1.0", "day_night = 1.0\ninterpolation = \"cubic\"") ==
+      "f.toml:30:17: condition[1].interpolation: expected \"linear\" or \"smooth\", not \"cubic\"");
   CHECK(error_with("[sensor]", "[track]\nfile = \"log.csv\"\n\n[sensor]") ==
         "f.toml:12:1: track: give either [track] or [[waypoint]] entries, not both");
 }
@@ -135,14 +144,16 @@ TEST_CASE("a path below the terrain is a warning naming the leg's waypoint", "[f
   const std::string w = warnings[0];
   INFO(w);
   // The camera crosses into the hill on the first leg (waypoint 1 starts at line 18).
-  CHECK(w.find("path.toml:18:1: waypoint[1]: the camera is below the terrain in frames ") != std::string::npos);
+  CHECK(w.find("path.toml:18:1: waypoint[1]: the camera is below the terrain in frames ") !=
+        std::string::npos);
   // Frames are still formed: a warning, not an error.
   CHECK(frame_specs(path, env).size() == 20);
 }
 
 TEST_CASE("a frame's specification does not depend on which other frames are formed", "[flight]") {
   for (const char* name : {"oil-storage-orbit-dusk", "fog-roll-in", "letters-pass"}) {
-    const FlightPath path = read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
+    const FlightPath path =
+        read_flight_path(test::source_dir() / "flightpaths" / (std::string(name) + ".toml"));
     const Environment env = compile_scene(path.scene);
     const auto all = frame_specs(path, env);
     const auto some = frame_specs(path, env, {path.frame_count, 7, 1});
@@ -163,7 +174,8 @@ TEST_CASE("a frame's specification does not depend on which other frames are for
 
 TEST_CASE("the [render] table sets Frames 2 and 3's choices, and checks them", "[flight][render]") {
   const TomlTable root = read_toml_text(
-      "[render]\nantialias = false\nfog = \"per_span_linear\"\nmin_object_pixels = 2.5\n", "r.toml");
+      "[render]\nantialias = false\nfog = \"per_span_linear\"\nmin_object_pixels = 2.5\n",
+      "r.toml");
   const RenderSettings r = read_render_settings(root.table("render"));
   CHECK_FALSE(r.antialias);
   CHECK(r.fog == FogMode::per_span_linear);
@@ -179,6 +191,7 @@ TEST_CASE("the [render] table sets Frames 2 and 3's choices, and checks them", "
   };
   CHECK(error_of("[render]\nfog = \"thick\"\n") ==
         "r.toml:2:7: render.fog: unknown fog mode \"thick\" (known: exact, per_span_linear)");
-  CHECK(error_of("[render]\nantialias = 1\n") == "r.toml:2:13: render.antialias: expected true or false, found an integer");
+  CHECK(error_of("[render]\nantialias = 1\n") ==
+        "r.toml:2:13: render.antialias: expected true or false, found an integer");
   CHECK(error_of("[render]\nalias = true\n") == "r.toml:2:1: render.alias: unknown key");
 }

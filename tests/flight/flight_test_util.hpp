@@ -38,7 +38,8 @@ inline std::string header(double fps, double duration, const std::string& camera
                           const std::string& extra = "") {
   return "[sequence]\nscene = \"unused.toml\"\nfps = " + std::to_string(fps) +
          "\nduration = " + std::to_string(duration) + "\n" + extra +
-         "\n[camera]\nresolution = [160, 120]\nfov = { horizontal = 20.0, vertical = 15.0 }\n" + camera +
+         "\n[camera]\nresolution = [160, 120]\nfov = { horizontal = 20.0, vertical = 15.0 }\n" +
+         camera +
          "\n[sensor]\npreset = \"visual\"\n\n[[condition]]\ntime = 0.0\nday_night = 1.0\n"
          "fog = { tone = 170, half_distance = 20000.0 }\n";
 }

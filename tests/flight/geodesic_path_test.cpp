@@ -1,12 +1,13 @@
 // Positions along the flight path: geodesics (against GeographicLib's direct problem),
 // ENU round trips, continuity at waypoints, and paths across the antimeridian and
 // near a pole.
+#include "flight/geodesic_path.hpp"
+
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 #include <catch2/catch.hpp>
 #include <iostream>
 
-#include "flight/geodesic_path.hpp"
 #include "flight_test_util.hpp"
 
 using namespace aeoss;
@@ -20,7 +21,8 @@ const std::string look_down = "look_at = { lat = 0.0, lon = 0.0, height = -5000.
 struct Steps {
   double largest_step = 0.0;
   double fastest_leg = 0.0;
-  double largest_change = 0.0;  ///< |p[i+1] − 2 p[i] + p[i−1]|: how much one step differs from the next
+  double largest_change =
+      0.0;  ///< |p[i+1] − 2 p[i] + p[i−1]|: how much one step differs from the next
 };
 
 }  // namespace
@@ -73,11 +75,15 @@ dvec3 ecef_at(const GeodesicPath& p, const std::vector<double>& heights, double 
 
 }  // namespace
 
-TEST_CASE("position and velocity are continuous at waypoints and blend edges", "[flight][geodesic]") {
+TEST_CASE("position and velocity are continuous at waypoints and blend edges",
+          "[flight][geodesic]") {
   // Sharp turns and changes of speed and climb: the legs' own velocities differ by
   // tens of metres per second at every waypoint.
-  const std::vector<Geodetic> pts{{30.0, -86.0, 0}, {30.02, -86.0, 0}, {30.02, -85.97, 0},
-                                  {30.0, -85.99, 0}, {30.05, -86.05, 0}};
+  const std::vector<Geodetic> pts{{30.0, -86.0, 0},
+                                  {30.02, -86.0, 0},
+                                  {30.02, -85.97, 0},
+                                  {30.0, -85.99, 0},
+                                  {30.05, -86.05, 0}};
   const std::vector<double> times{0, 20, 30, 60, 75};
   const std::vector<double> heights{500, 900, 800, 300, 1500};
   const GeodesicPath path(times, pts, 4.0);
@@ -106,16 +112,17 @@ TEST_CASE("position and velocity are continuous at waypoints and blend edges", "
     // What an unblended path would do: the legs' velocities at the waypoint.
     const GeodesicPath sharp(times, pts, 0.0);
     const dvec3 p = ecef_at(sharp, heights, times[i]);
-    largest_leg_jump = std::max(largest_leg_jump,
-                                glm::length((ecef_at(sharp, heights, times[i] + h) - p) / h -
-                                            (p - ecef_at(sharp, heights, times[i] - h)) / h));
+    largest_leg_jump =
+        std::max(largest_leg_jump, glm::length((ecef_at(sharp, heights, times[i] + h) - p) / h -
+                                               (p - ecef_at(sharp, heights, times[i] - h)) / h));
   }
-  std::cout << "figure: at waypoints and blend edges, largest position jump " << worst_position * 1e3
-            << " mm (t ± 1 ns), velocity jump by difference quotients " << worst_velocity << " m/s (h = "
-            << h << " s), " << worst_fine << " m/s (h = " << h / 10
-            << " s); without blending the velocity jumps by up to " << largest_leg_jump << " m/s\n";
+  std::cout << "figure: at waypoints and blend edges, largest position jump "
+            << worst_position * 1e3 << " mm (t ± 1 ns), velocity jump by difference quotients "
+            << worst_velocity << " m/s (h = " << h << " s), " << worst_fine
+            << " m/s (h = " << h / 10 << " s); without blending the velocity jumps by up to "
+            << largest_leg_jump << " m/s\n";
   CHECK(worst_fine < 0.2 * worst_velocity);  // shrinks with h: no jump
-  CHECK(largest_leg_jump > 50.0);  // the check below would catch an unblended corner
+  CHECK(largest_leg_jump > 50.0);            // the check below would catch an unblended corner
   CHECK(worst_position < 1e-5);
   CHECK(worst_velocity < 0.05);
 }
@@ -130,11 +137,13 @@ Steps steps_of(const FlightPath& path, const Environment& env) {
     const dvec3 p = to_ecef(specs[i].geodetic), q = to_ecef(specs[i - 1].geodetic);
     s.largest_step = std::max(s.largest_step, glm::length(p - q));
     if (i + 1 < specs.size())
-      s.largest_change = std::max(s.largest_change, glm::length(to_ecef(specs[i + 1].geodetic) - 2.0 * p + q));
+      s.largest_change =
+          std::max(s.largest_change, glm::length(to_ecef(specs[i + 1].geodetic) - 2.0 * p + q));
   }
   for (std::size_t k = 0; k + 1 < path.waypoints.size(); ++k)
-    s.fastest_leg = std::max(s.fastest_leg, path.route.leg_distance(k) /
-                                                (path.waypoints[k + 1].time - path.waypoints[k].time));
+    s.fastest_leg =
+        std::max(s.fastest_leg, path.route.leg_distance(k) /
+                                    (path.waypoints[k + 1].time - path.waypoints[k].time));
   return s;
 }
 
@@ -149,8 +158,9 @@ TEST_CASE("a path across the antimeridian has no jumps", "[flight][geodesic]") {
   const Steps s = steps_of(path, env);
   const double dt = 0.1;
   std::cout << "figure: antimeridian: largest frame-to-frame step " << s.largest_step
-            << " m (fastest leg " << s.fastest_leg * dt << " m per frame), largest change from one step to the next "
-            << s.largest_change << " m\n";
+            << " m (fastest leg " << s.fastest_leg * dt
+            << " m per frame), largest change from one step to the next " << s.largest_change
+            << " m\n";
   // A jump would be a step far beyond the legs' speed, or one step unlike the next.
   CHECK(s.largest_step <= s.fastest_leg * dt * 1.5);
   CHECK(s.largest_change <= 0.05 * s.fastest_leg * dt);
@@ -158,7 +168,8 @@ TEST_CASE("a path across the antimeridian has no jumps", "[flight][geodesic]") {
   // ENU positions are continuous across the meridian too, and within the legs' extent.
   const auto specs = frame_specs(path, env);
   for (std::size_t i = 1; i < specs.size(); ++i)
-    CHECK(glm::length(specs[i].camera.position - specs[i - 1].camera.position) <= s.fastest_leg * dt * 1.5);
+    CHECK(glm::length(specs[i].camera.position - specs[i - 1].camera.position) <=
+          s.fastest_leg * dt * 1.5);
   CHECK(specs.front().geodetic.lon > 179.0);
   CHECK(specs.back().geodetic.lon < -179.0);
 }
@@ -172,14 +183,16 @@ TEST_CASE("a path over the pole has no jumps", "[flight][geodesic]") {
   const Environment env = test::environment_at(90.0, 0.0, 0.0);
   const Steps s = steps_of(path, env);
   std::cout << "figure: near the pole: largest frame-to-frame step " << s.largest_step
-            << " m (fastest leg " << s.fastest_leg * 0.1 << " m per frame), largest change from one step to the next "
-            << s.largest_change << " m\n";
+            << " m (fastest leg " << s.fastest_leg * 0.1
+            << " m per frame), largest change from one step to the next " << s.largest_change
+            << " m\n";
   CHECK(s.largest_step <= s.fastest_leg * 0.1 * 1.5);
   CHECK(s.largest_change <= 0.05 * s.fastest_leg * 0.1);
   CHECK(s.largest_step > 0.0);
 }
 
-TEST_CASE("waypoints given a ground speed take the leg's geodesic length at that speed", "[flight]") {
+TEST_CASE("waypoints given a ground speed take the leg's geodesic length at that speed",
+          "[flight]") {
   std::string text = test::header(1.0, 100.0, look_down);
   text += test::waypoint(0, 30.0, -86.0, 500) +
           "\n[[waypoint]]\nspeed = 50.0\nlat = 30.01\nlon = -86.0\nheight = 500\n";

@@ -23,8 +23,8 @@ TEST_CASE("the house's roof and walls change order of brightness exactly once pe
   // The camera stays still while the day passes.
   CHECK(glm::length(specs.front().camera.position - specs.back().camera.position) == 0.0);
 
-  std::vector<int> sign;       // +1 roof brighter, −1 walls brighter, per frame
-  std::vector<double> local;   // local clock hours (start is local midnight)
+  std::vector<int> sign;      // +1 roof brighter, −1 walls brighter, per frame
+  std::vector<double> local;  // local clock hours (start is local midnight)
   for (const FrameSpec& s : specs) {
     double roof = 0, walls = 0;
     int n_roof = 0, n_walls = 0;
@@ -50,8 +50,9 @@ TEST_CASE("the house's roof and walls change order of brightness exactly once pe
   for (std::size_t i = 1; i < sign.size(); ++i)
     if (sign[i] != sign[i - 1]) changes.push_back(i);
   std::cout << "figure: house time-lapse: order changes at frames";
-  for (auto i : changes) std::cout << " " << specs[i].frame << " (" << local[i] << " h, day/night "
-                                   << specs[i].conditions.day_night << ")";
+  for (auto i : changes)
+    std::cout << " " << specs[i].frame << " (" << local[i] << " h, day/night "
+              << specs[i].conditions.day_night << ")";
   std::cout << "\n";
   REQUIRE(changes.size() == 2);
   CHECK(sign.front() == -1);  // midnight: the walls are brighter

@@ -75,13 +75,14 @@ TEST_CASE("aeoss path is consistent with the frames' manifests", "[app][path]") 
       CHECK(j["seed"] == m["seed"]);
       const auto& row = csv[i + 1];
       CHECK(std::stoi(row[column("frame")]) == m["frame"].get<int>());
-      for (const char* key : {"lat", "lon", "height", "east", "north", "up", "heading", "pitch", "roll",
-                              "fov_horizontal", "fov_vertical"})
+      for (const char* key : {"lat", "lon", "height", "east", "north", "up", "heading", "pitch",
+                              "roll", "fov_horizontal", "fov_vertical"})
         CHECK(std::stod(row[column(key)]) == m["camera"][key].get<double>());
       CHECK(std::stod(row[column("time")]) == m["time"].get<double>());
       CHECK(std::stod(row[column("day_night")]) == m["conditions"]["day_night"].get<double>());
       CHECK(std::stod(row[column("light_up")]) == m["conditions"]["illumination"][2].get<double>());
-      CHECK(std::stod(row[column("fog_half_distance")]) == m["conditions"]["fog"]["half_distance"].get<double>());
+      CHECK(std::stod(row[column("fog_half_distance")]) ==
+            m["conditions"]["fog"]["half_distance"].get<double>());
       CHECK(std::stod(row[column("sky")]) == m["conditions"]["sky"].get<double>());
     }
   }

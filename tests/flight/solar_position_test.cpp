@@ -1,8 +1,8 @@
 // The solar position against Meeus's worked examples and the geometry of local noon.
+#include "flight/solar_position.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include "flight/solar_position.hpp"
 
 using namespace aeoss;
 
@@ -23,16 +23,18 @@ TEST_CASE("dates parse to UTC seconds and print back", "[flight][sun]") {
   CHECK_FALSE(parse_utc_seconds("2026-13-01T00:00Z", s, problem));
 }
 
-TEST_CASE("declination and equation of time match Meeus's examples 25.a and 28.b", "[flight][sun]") {
+TEST_CASE("declination and equation of time match Meeus's examples 25.a and 28.b",
+          "[flight][sun]") {
   double s = 0;
   std::string problem;
   REQUIRE(parse_utc_seconds("1992-10-13T00:00:00Z", s, problem));
   const SolarPosition p = solar_position(s, 0.0, 0.0);
   CHECK(p.declination == Approx(-(7.0 + 47.0 / 60 + 6.0 / 3600)).margin(0.002));  // −7°47′06″
-  CHECK(p.equation_of_time == Approx(13.0 + 42.7 / 60).margin(0.02));            // 13m42.7s
+  CHECK(p.equation_of_time == Approx(13.0 + 42.7 / 60).margin(0.02));             // 13m42.7s
 }
 
-TEST_CASE("at local apparent noon the sun stands due south at 90° − latitude + declination", "[flight][sun]") {
+TEST_CASE("at local apparent noon the sun stands due south at 90° − latitude + declination",
+          "[flight][sun]") {
   double midnight = 0;
   std::string problem;
   REQUIRE(parse_utc_seconds("2026-06-21T00:00:00Z", midnight, problem));

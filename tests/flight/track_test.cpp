@@ -1,9 +1,10 @@
 // CSV and KML imports: a known path written out and read back, and bad files.
+#include "flight/track.hpp"
+
 #include <catch2/catch.hpp>
 #include <iostream>
 
 #include "flight/geodesic_path.hpp"
-#include "flight/track.hpp"
 #include "flight_test_util.hpp"
 
 using namespace aeoss;
@@ -11,8 +12,7 @@ using namespace aeoss;
 namespace {
 
 const std::string known_path = [] {
-  std::string text = test::header(5.0, 40.0, "",
-                                  "start = \"2026-03-01T10:00:00Z\"\n");
+  std::string text = test::header(5.0, 40.0, "", "start = \"2026-03-01T10:00:00Z\"\n");
   text += test::waypoint(0, 30.40, -86.60, 1500) + test::waypoint(15, 30.43, -86.57, 900) +
           test::waypoint(40, 30.45, -86.52, 300);
   text += "\n[[attitude]]\ntime = 0\nheading = 30\npitch = -15\n";
@@ -24,9 +24,9 @@ std::string csv_of(const std::vector<FrameSpec>& specs) {
   std::string out = "# a flight log\nTime, Lat, Lon, Height, Heading, Pitch, Roll, Speed\n";
   char line[256];
   for (const FrameSpec& s : specs) {
-    std::snprintf(line, sizeof line, "%.6f,%.10f,%.10f,%.4f,%.8f,%.8f,%.8f,0\n", 1000.0 + s.flight_time,
-                  s.geodetic.lat, s.geodetic.lon, s.geodetic.height, s.attitude.heading, s.attitude.pitch,
-                  s.attitude.roll);
+    std::snprintf(line, sizeof line, "%.6f,%.10f,%.10f,%.4f,%.8f,%.8f,%.8f,0\n",
+                  1000.0 + s.flight_time, s.geodetic.lat, s.geodetic.lon, s.geodetic.height,
+                  s.attitude.heading, s.attitude.pitch, s.attitude.roll);
     out += line;
   }
   return out;
@@ -48,7 +48,8 @@ std::pair<double, double> round_trip(const std::string& file, const std::string&
   for (std::size_t i = 0; i < specs.size(); ++i) {
     position = std::max(position, glm::length(again[i].camera.position - specs[i].camera.position));
     // The chord between unit vectors: the angle in radians, without acos's loss near 1.
-    angle = std::max(angle, glm::length(again[i].camera.axes[0] - specs[i].camera.axes[0]) / degrees);
+    angle =
+        std::max(angle, glm::length(again[i].camera.axes[0] - specs[i].camera.axes[0]) / degrees);
   }
   return {position, angle};
 }
@@ -67,7 +68,8 @@ TEST_CASE("a KML gx:Track reproduces the path it was written from", "[flight][im
   const FlightPath original = test::path_from("track-known", known_path);
   const Environment env = test::environment_at(30.45, -86.55, 10.0);
   std::vector<TrackPoint> points;
-  for (const FrameSpec& s : frame_specs(original, env)) points.push_back({s.flight_time, s.geodetic, s.attitude, {}});
+  for (const FrameSpec& s : frame_specs(original, env))
+    points.push_back({s.flight_time, s.geodetic, s.attitude, {}});
   const std::string kml = track_kml("known", points, original.start_utc);
   const auto [position, angle] = round_trip("track.kml", kml);
   std::cout << "figure: KML import: largest position difference " << position * 1e3
@@ -118,7 +120,8 @@ std::string csv_error(const std::string& text) {
 
 TEST_CASE("bad CSV logs fail with file:line:column", "[flight][import][errors]") {
   CHECK(csv_error("time,lat,lon\n0,30,-86\n") ==
-        "bad.csv:1:1: height: missing column (needed: time, lat, lon, height; optional: heading, pitch, roll)");
+        "bad.csv:1:1: height: missing column (needed: time, lat, lon, height; optional: heading, "
+        "pitch, roll)");
   CHECK(csv_error("time,lat,lon,height,heading\n0,30,-86,100,5\n") ==
         "bad.csv:1:1: pitch: missing column: heading, pitch and roll come together");
   CHECK(csv_error("time,lat,lon,height\n0,30,-86,100\n1, 30.1,x86,100\n") ==
@@ -136,7 +139,8 @@ TEST_CASE("bad CSV logs fail with file:line:column", "[flight][import][errors]")
 
 TEST_CASE("bad KML tracks fail with file:line:column", "[flight][import][errors]") {
   auto error = [](const std::string& body) {
-    const auto file = test::write_file("kml-errors", "bad.kml", "<kml>\n<gx:Track>\n" + body + "</gx:Track>\n</kml>\n");
+    const auto file = test::write_file("kml-errors", "bad.kml",
+                                       "<kml>\n<gx:Track>\n" + body + "</gx:Track>\n</kml>\n");
     try {
       read_kml_track(file);
     } catch (const InputError& e) {
@@ -149,5 +153,6 @@ TEST_CASE("bad KML tracks fail with file:line:column", "[flight][import][errors]
         "bad.kml:4:17: gx:coord: not a number");
   CHECK(error("<when>2026-01-01</when>\n<gx:coord>-86.5 30 10</gx:coord>\n") ==
         "bad.kml:3:7: when: expected an ISO 8601 date and time such as \"2026-06-21T06:00:00Z\"");
-  CHECK(error("<when>2026-01-01T00:00:00Z</when>\n") == "bad.kml:2:1: gx:Track: 1 <when> but 0 <gx:coord> elements");
+  CHECK(error("<when>2026-01-01T00:00:00Z</when>\n") ==
+        "bad.kml:2:1: gx:Track: 1 <when> but 0 <gx:coord> elements");
 }

@@ -9,12 +9,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
   fuzz::copy_companions();
-  const char* name = bytes.starts_with("<VRT") ? "dem.vrt"
+  const char* name = bytes.starts_with("<VRT")                                  ? "dem.vrt"
                      : bytes.starts_with("ncols") || bytes.starts_with("NCOLS") ? "dem.asc"
-                                                                               : "dem.tif";
+                                                                                : "dem.tif";
   fuzz::write_file(name, bytes);
-  const auto file = fuzz::write_file("scene.toml",
-                                     std::string(R"([scene]
+  const auto file = fuzz::write_file("scene.toml", std::string(R"([scene]
 name = "dem"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
 [terrain]

@@ -8,10 +8,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
-  const char* name = first != std::string_view::npos && bytes[first] == '<' ? "town.osm" : "town.geojson";
+  const char* name =
+      first != std::string_view::npos && bytes[first] == '<' ? "town.osm" : "town.geojson";
   fuzz::write_file(name, bytes);
-  const auto file = fuzz::write_file("scene.toml",
-                                     std::string(R"([scene]
+  const auto file = fuzz::write_file("scene.toml", std::string(R"([scene]
 name = "footprints"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
 [terrain]

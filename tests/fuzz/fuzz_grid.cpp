@@ -13,8 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Grid grid = read_esri_grid(file);
     const HeightField& f = grid.field;
     const double inf = std::numeric_limits<double>::infinity();
-    const double far[] = {f.west, f.south, 0.0, -1e308, 1e308, 2147483647.0, -inf, inf,
-                          std::numeric_limits<double>::quiet_NaN()};
+    const double far[] = {f.west, f.south, 0.0,
+                          -1e308, 1e308,   2147483647.0,
+                          -inf,   inf,     std::numeric_limits<double>::quiet_NaN()};
     double sum = 0.0;
     for (double e : far)
       for (double n : far) sum += f.height_at(e, n);

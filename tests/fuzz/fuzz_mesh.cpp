@@ -19,8 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                      : bytes.starts_with("glTF") ? "model.glb"
                                                  : "model.obj";
   fuzz::write_file(name, bytes);
-  const auto file = fuzz::write_file("scene.toml",
-                                     std::string(R"([scene]
+  const auto file = fuzz::write_file("scene.toml", std::string(R"([scene]
 name = "mesh"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
 [terrain]

@@ -10,6 +10,8 @@
 /// names a file of the scratch folder (the README's promise: one located line). Any other
 /// exception escapes and is a finding, as are sanitizer reports, timeouts and allocations
 /// over libFuzzer's -malloc_limit_mb.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -18,8 +20,6 @@
 #include <fstream>
 #include <string>
 #include <string_view>
-
-#include <unistd.h>
 
 #include "core/error.hpp"
 
@@ -35,7 +35,10 @@ inline const std::filesystem::path& scratch() {
     }
     std::filesystem::path f = base / ("aeoss-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(f);
-    std::atexit([] { std::error_code e; std::filesystem::remove_all(scratch(), e); });
+    std::atexit([] {
+      std::error_code e;
+      std::filesystem::remove_all(scratch(), e);
+    });
     return f;
   }();
   return folder;

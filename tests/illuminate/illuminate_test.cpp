@@ -44,7 +44,8 @@ TEST_CASE("illumination is computed again only when its conditions change", "[il
   Face f;
   f.vertices = {0, 1, 2};
   f.normal = {0, 0, 1};
-  f.vertex_normals = {glm::normalize(dvec3(-1, 0, 1)), glm::normalize(dvec3(1, 0, 1)), dvec3(0, 0, 1)};
+  f.vertex_normals = {glm::normalize(dvec3(-1, 0, 1)), glm::normalize(dvec3(1, 0, 1)),
+                      dvec3(0, 0, 1)};
   f.tones = {200, 100, 50, 40};
   env.faces.push_back(f);
   ToneCache cache(env);

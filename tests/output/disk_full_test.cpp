@@ -19,9 +19,9 @@ using namespace aeoss;
 
 namespace {
 
-std::size_t budget = 0;     // bytes the "disk" still takes
-bool fail_close = false;    // close() reports EIO (as NFS does for a delayed write error)
-std::size_t accepted = 0;   // bytes written by the last run
+std::size_t budget = 0;    // bytes the "disk" still takes
+bool fail_close = false;   // close() reports EIO (as NFS does for a delayed write error)
+std::size_t accepted = 0;  // bytes written by the last run
 
 ssize_t faulty_write(int fd, const void* data, std::size_t size) {
   if (budget == 0) {
@@ -75,18 +75,18 @@ DisplayImage noisy_frame(int bits) {
 
 }  // namespace
 
-TEST_CASE("a write that runs out of room leaves the earlier file and no temporary", "[output][disk-full]") {
+TEST_CASE("a write that runs out of room leaves the earlier file and no temporary",
+          "[output][disk-full]") {
   const auto dir = test::scratch_dir("disk-full");
-  for (ImageFormat format : {ImageFormat::png8, ImageFormat::png16, ImageFormat::tiff, ImageFormat::exr}) {
+  for (ImageFormat format :
+       {ImageFormat::png8, ImageFormat::png16, ImageFormat::tiff, ImageFormat::exr}) {
     const auto file = dir / ("frame_0001" + std::string(extension(format)));
     std::filesystem::remove(file);
     const DisplayImage image = noisy_frame(format == ImageFormat::png8 ? 8 : 16);
     write_frame(file, image, format, "{\"frame\":1}");
     const std::string whole = contents(file);
     REQUIRE(whole.size() > 1000);
-    {
-      std::ofstream(file, std::ios::binary) << "what the user had";
-    }
+    { std::ofstream(file, std::ios::binary) << "what the user had"; }
     // Out of room at the start, after one byte, half-way, one byte short; then a
     // failed close with room for everything.
     for (std::size_t room : {std::size_t{0}, std::size_t{1}, whole.size() / 2, whole.size() - 1}) {
@@ -96,8 +96,8 @@ TEST_CASE("a write that runs out of room leaves the earlier file and no temporar
         write_frame(file, image, format, "{\"frame\":1}");
         FAIL("no error");
       } catch (const OutputError& e) {
-        CHECK_THAT(e.what(), Catch::Contains(file.string()) &&
-                                 Catch::Contains("No space left on device"));
+        CHECK_THAT(e.what(),
+                   Catch::Contains(file.string()) && Catch::Contains("No space left on device"));
       }
       CHECK(accepted == room);
       CHECK(contents(file) == "what the user had");
@@ -133,7 +133,8 @@ TEST_CASE("text written atomically stops cleanly on a full disk", "[output][disk
   CHECK(contents(dir / "manifest.json") == text);
 }
 
-TEST_CASE("libspng's PNG frames decode to exactly the frame's levels and description", "[output][png]") {
+TEST_CASE("libspng's PNG frames decode to exactly the frame's levels and description",
+          "[output][png]") {
   const auto dir = test::scratch_dir("png-pixels");
   for (int bits : {8, 16}) {
     const DisplayImage image = noisy_frame(bits);
@@ -167,8 +168,8 @@ TEST_CASE("temporary names are recognised and stale ones removed", "[output]") {
   CHECK_FALSE(is_temporary_name(".frame_0001.1234-0.tmp.png.keep"));
   const auto dir = test::scratch_dir("stale");
   const std::string mine = ".frame_0002." + std::to_string(getpid()) + "-0.tmp.png";
-  for (const std::string name : {".frame_0001.4194303-7.tmp.png", mine.c_str(), ".keep",
-                                 "frame_0003.png"})
+  for (const std::string name :
+       {".frame_0001.4194303-7.tmp.png", mine.c_str(), ".keep", "frame_0003.png"})
     std::ofstream(dir / name) << "x";
   CHECK(remove_stale_temporaries(dir) == 1);
   CHECK_FALSE(std::filesystem::exists(dir / ".frame_0001.4194303-7.tmp.png"));

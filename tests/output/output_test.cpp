@@ -1,11 +1,11 @@
 #include "output/output.hpp"
-#include "output/rgb_image.hpp"
 
 #include <OpenImageIO/imageio.h>
 
 #include <catch2/catch.hpp>
 
 #include "../test_util.hpp"
+#include "output/rgb_image.hpp"
 
 using namespace aeoss;
 

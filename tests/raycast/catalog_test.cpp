@@ -56,9 +56,9 @@
 #include "core/toml_reader.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
-#include "raycast/visibility_compare.hpp"
 #include "raycast/flicker.hpp"
 #include "raycast/raycast.hpp"
+#include "raycast/visibility_compare.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
 #include "view/view.hpp"
@@ -209,8 +209,7 @@ void check_verdict(const TomlTable& verdict, const Comparison& total, const Envi
   (void)verdict.string_or("summary", "");
   const std::string wrong = verdict.string("wrong");
   INFO(name << ": verdict " << wrong);
-  const bool scan_wrong =
-      total.scan_line_wrong > 0 || (holes_judged && total.scan_line_holes > 0);
+  const bool scan_wrong = total.scan_line_wrong > 0 || (holes_judged && total.scan_line_holes > 0);
   const bool ray_wrong = total.ray_casting_wrong > 0 || total.coplanar > 0 ||
                          (holes_judged && total.ray_casting_holes > 0);
   if (wrong == "scan_line") {
@@ -332,9 +331,10 @@ void check_case(const std::string& name) {
         {"ray", measure_flicker(ray1, reference)},
         {"supersampled", measure_flicker(rayn, reference)}};
     std::map<std::string, double> figures;
-    std::printf("%-24s flicker (tone levels) / blink fraction over %zu static elements "
-                "(reference %dx%d, supersampled %dx%d):",
-                name.c_str(), by_name.at("ray").static_elements, r, r, ns, ns);
+    std::printf(
+        "%-24s flicker (tone levels) / blink fraction over %zu static elements "
+        "(reference %dx%d, supersampled %dx%d):",
+        name.c_str(), by_name.at("ray").static_elements, r, r, ns, ns);
     for (const auto& [method, f] : by_name) {
       std::printf(" %s %.6f / %.7f", method.c_str(), f.flicker, f.blink_fraction);
       figures[method + "_flicker"] = f.flicker;

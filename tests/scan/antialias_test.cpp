@@ -1,6 +1,6 @@
 // Anti-aliased coverage, Gouraud tones and the fog modes, against exact geometry.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
@@ -19,7 +19,8 @@ Camera camera(int w, int h) {
   return c;
 }
 
-ProjectedPolygon polygon(std::vector<ScreenVertex> corners, std::uint32_t face, float tone = 100.0f) {
+ProjectedPolygon polygon(std::vector<ScreenVertex> corners, std::uint32_t face,
+                         float tone = 100.0f) {
   ProjectedPolygon p;
   p.corners = std::move(corners);
   p.face = face;
@@ -34,7 +35,8 @@ std::vector<double> coverage(const VideoAssembler& vas) {
   std::vector<double> c(static_cast<std::size_t>(vas.width * vas.height), 0.0);
   for (int y = 0; y < vas.height; ++y)
     for (const Span& s : vas.line(y))
-      for (int x = s.first; x < s.first + s.count; ++x) c[static_cast<std::size_t>(y * vas.width + x)] += s.coverage;
+      for (int x = s.first; x < s.first + s.count; ++x)
+        c[static_cast<std::size_t>(y * vas.width + x)] += s.coverage;
   return c;
 }
 
@@ -122,7 +124,9 @@ TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[sc
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("a polygon's share of each element is its exact area there, from triangles to thin slivers", "[scan][aa]") {
+TEST_CASE(
+    "a polygon's share of each element is its exact area there, from triangles to thin slivers",
+    "[scan][aa]") {
   // The renderer sums each element's edge trapezoids within the element's column; the
   // reference (clipped_area, above) clips the polygon to the element's square
   // (Sutherland–Hodgman) and takes the shoelace area of what is left. element_coverage,
@@ -174,14 +178,16 @@ TEST_CASE("a polygon's share of each element is its exact area there, from trian
   CHECK(partial > 3000);
 }
 
-TEST_CASE("a face ending a hair short of the window's edge still covers its last column", "[scan][aa]") {
+TEST_CASE("a face ending a hair short of the window's edge still covers its last column",
+          "[scan][aa]") {
   // Clipped to the window, a background face may end 1e-13 of an element short of its
   // edge. In front of it at the last column, a face covers 96 % of element (639, 10) and
   // all of its samples (the uncovered strip lies below the last row of samples). The
   // background must still fill the other 4 %: it covers its last column wholly.
   const double edge = 640.0 - 1e-13;
   View view;
-  view.polygons.push_back(polygon({{600, 10.0}, {640, 10.0}, {640, 10.96}, {600, 10.96}}, 0, 200.0f));
+  view.polygons.push_back(
+      polygon({{600, 10.0}, {640, 10.0}, {640, 10.96}, {600, 10.96}}, 0, 200.0f));
   view.polygons.push_back(polygon({{0, 0}, {edge, 0}, {edge, 20}, {0, 20}}, 1, 50.0f));
   const VideoAssembler vas = assemble(view, camera(640, 20), true);
   double front = 0.0, back = 0.0;
@@ -201,13 +207,15 @@ TEST_CASE("anti-aliased faces sharing edges leave no seam", "[scan][aa][fill]") 
     ring.push_back({centre.x + 20.3 * std::cos(a), centre.y + 17.7 * std::sin(a), 0.0f});
   }
   View fan;
-  for (std::uint32_t i = 0; i < 11; ++i) fan.polygons.push_back(polygon({centre, ring[i], ring[(i + 1) % 11]}, i));
+  for (std::uint32_t i = 0; i < 11; ++i)
+    fan.polygons.push_back(polygon({centre, ring[i], ring[(i + 1) % 11]}, i));
   View whole;
   whole.polygons.push_back(polygon(ring, 0));
   const std::vector<double> parts = coverage(assemble(fan, camera(w, h), true));
   const std::vector<double> union_ = coverage(assemble(whole, camera(w, h), true));
   double worst = 0.0;
-  for (std::size_t i = 0; i < parts.size(); ++i) worst = std::max(worst, std::abs(parts[i] - union_[i]));
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    worst = std::max(worst, std::abs(parts[i] - union_[i]));
   CHECK(worst < 1e-3);  // where masks cover every sample, the fragments are scaled to 1
   // Drawn over a background polygon, the fan's interior shows none of it.
   fan.polygons.push_back(polygon({{0, 0}, {64, 0}, {64, 48}, {0, 48}}, 99, 0.0f));
@@ -216,7 +224,8 @@ TEST_CASE("anti-aliased faces sharing edges leave no seam", "[scan][aa][fill]") 
   const ToneFrame frame = expand(assemble(fan, camera(w, h), true), fan, camera(w, h), c);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (union_[static_cast<std::size_t>(y * w + x)] >= 1.0) REQUIRE(frame.tone.at(x, y) == Approx(100.0f));
+      if (union_[static_cast<std::size_t>(y * w + x)] >= 1.0)
+        REQUIRE(frame.tone.at(x, y) == Approx(100.0f));
 }
 
 TEST_CASE("Gouraud tones interpolate linearly across a triangle", "[scan][curvature]") {
@@ -271,7 +280,8 @@ TEST_CASE("per-span linear fog stays close to exact fog", "[scan][fog]") {
     for (int x = 0; x < 320; x += 29) {
       const double f = f0 + (f1 - f0) * x / 319.0;
       REQUIRE(linear.tone.at(x, y) == Approx(50 + 150 * f).margin(0.01));
-      worst = std::max(worst, static_cast<double>(std::abs(exact.tone.at(x, y) - linear.tone.at(x, y))));
+      worst = std::max(worst,
+                       static_cast<double>(std::abs(exact.tone.at(x, y) - linear.tone.at(x, y))));
     }
   }
   // Exact fog against the formula, element by element.
@@ -279,14 +289,17 @@ TEST_CASE("per-span linear fog stays close to exact fog", "[scan][fog]") {
     const double sy = (1.0 - (y + 0.5) * 2.0 / 240) * 0.5;
     const double sx = ((7 + 0.5) * 2.0 / 320 - 1.0) * 0.5;
     const double d = 100.0 / -sy * std::sqrt(1 + sx * sx + sy * sy);
-    CHECK(exact.tone.at(7, y) == Approx(50 + 150 * std::exp(-std::log(2.0) * d / 300)).margin(0.01));
+    CHECK(exact.tone.at(7, y) ==
+          Approx(50 + 150 * std::exp(-std::log(2.0) * d / 300)).margin(0.01));
   }
   CHECK(worst > 1.0);  // on full-width spans of a ground plane the modes differ by tones
   WARN("per-span linear fog, worst error on a 320x240 ground plane: " << worst << " tones");
 }
 
-TEST_CASE("sub-element sample masks: the half-plane test, complements across a shared edge, one answer on every machine",
-          "[scan][aa]") {
+TEST_CASE(
+    "sub-element sample masks: the half-plane test, complements across a shared edge, one answer "
+    "on every machine",
+    "[scan][aa]") {
   // Random pairs of triangles sharing an edge; corners on a 1/64 grid half the time, so
   // that edges run through samples and the tie rule decides.
   std::uint32_t state = 12345;
@@ -321,13 +334,17 @@ TEST_CASE("sub-element sample masks: the half-plane test, complements across a s
             for (std::size_t k = 0; k < 3; ++k) {
               const ScreenVertex& p = left[k];
               const ScreenVertex& q = left[(k + 1) % 3];
-              const double f = ((q.x - p.x) * (sy - p.y) - (q.y - p.y) * (sx - p.x)) * (side_c > 0 ? 1 : -1);
+              const double f =
+                  ((q.x - p.x) * (sy - p.y) - (q.y - p.y) * (sx - p.x)) * (side_c > 0 ? 1 : -1);
               lo = std::min(lo, f), hi = std::max(hi, f);
             }
             const bool bit = (l >> (j * 8 + i)) & 1u;
-            if (lo > 1e-9) CHECK(bit);
-            else if (lo < -1e-9) CHECK_FALSE(bit);
-            else ++ties;
+            if (lo > 1e-9)
+              CHECK(bit);
+            else if (lo < -1e-9)
+              CHECK_FALSE(bit);
+            else
+              ++ties;
             ++checked;
           }
       }

@@ -18,7 +18,8 @@ Camera test_camera(int w, int h) {
 }
 
 /// A polygon facing the sensor at depth u = depth (plane u = depth).
-ProjectedPolygon screen_polygon(std::vector<ScreenVertex> corners, std::uint32_t face, double depth) {
+ProjectedPolygon screen_polygon(std::vector<ScreenVertex> corners, std::uint32_t face,
+                                double depth) {
   ProjectedPolygon p;
   p.corners = std::move(corners);
   p.face = face;

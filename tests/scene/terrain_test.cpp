@@ -87,7 +87,8 @@ bool crack_free(const Environment& env, const HeightField& f) {
     if (edges.count({e.second, e.first})) continue;
     const auto [ax, ay, az] = e.first;
     const auto [bx, by, bz] = e.second;
-    const bool outer = (ax == bx && (ax == f.west || ax == x1)) || (ay == by && (ay == f.south || ay == y1));
+    const bool outer =
+        (ax == bx && (ax == f.west || ax == x1)) || (ay == by && (ay == f.south || ay == y1));
     if (!outer) return false;
   }
   return true;

@@ -325,8 +325,8 @@ TEST_CASE("Gaussian noise is the normal quantile of its element's 32 bits", "[se
   std::uint32_t x = 12345;
   for (int n = 0; n < 200000; ++n) {
     x = x * 1664525u + 1013904223u;
-    check(x >> (n % 32));                // small values: far into the lower tail
-    check(~(x >> (n % 32)));             // and the upper
+    check(x >> (n % 32));     // small values: far into the lower tail
+    check(~(x >> (n % 32)));  // and the upper
   }
   CHECK(worst < 2.5e-4);
   CHECK(gaussian_noise_value(0) == Approx(-6.3).margin(0.05));

@@ -82,7 +82,8 @@ TEST_CASE("a house sunk into a hillside is resolved by depth with the terrain", 
   int with_house = 0;
   for (const PriorityUnit& u : depth_units(view)) {
     std::set<std::string> names;
-    for (const std::string& n : unit_objects(c.env, view, u)) names.insert(n.substr(0, n.find('#')));
+    for (const std::string& n : unit_objects(c.env, view, u))
+      names.insert(n.substr(0, n.find('#')));
     if (!names.count("house")) continue;
     ++with_house;
     CHECK(names == std::set<std::string>{"house", "terrain"});
@@ -91,7 +92,8 @@ TEST_CASE("a house sunk into a hillside is resolved by depth with the terrain", 
   CHECK(depth_units(view_of(c, false)).empty());
 }
 
-TEST_CASE("missiles standing on a launch pad that spans terrain tiles go before the pad", "[view]") {
+TEST_CASE("missiles standing on a launch pad that spans terrain tiles go before the pad",
+          "[view]") {
   // The fly-in's middle frame: the pad (a decal) lies over several tiles, so its place
   // in the list is before the first of them; the missiles on it, placed by their own
   // first tile, come later. They are moved up before the pad (no terrain between the

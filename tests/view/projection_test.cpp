@@ -18,7 +18,8 @@ struct BoxScene {
     env.objects.push_back({"box", {}, Layer::solid});
     SolidBuilder out(env, 0, {}, "box");
     Placement place;  // heading 0: local x (length) runs north
-    add_box(out, place, 10.0, 20.0, 0.0, 10.0, FourTones{200, 100, 50, 40}, FourTones{150, 90, 60, 50});
+    add_box(out, place, 10.0, 20.0, 0.0, 10.0, FourTones{200, 100, 50, 40},
+            FourTones{150, 90, 60, 50});
     finish_object(env, 0);
     camera.position = {0.0, -105.0, 5.0};
     camera.axes = dmat3(dvec3(0, 1, 0), dvec3(1, 0, 0), dvec3(0, 0, 1));  // u north, v east, w up
@@ -44,12 +45,13 @@ TEST_CASE("vertices project by the tangent formula", "[view]") {
   CHECK(v.y == Approx((1 - 0.05 / 0.15) * 75).epsilon(1e-12));
 }
 
-TEST_CASE("a box at a known place covers the pixel rectangle the tangents predict", "[view][scan]") {
+TEST_CASE("a box at a known place covers the pixel rectangle the tangents predict",
+          "[view][scan]") {
   const BoxScene s;
   Conditions c;
   c.fog.half_distance = 1e9;
   const View view = build_view(s.env, face_tones(s.env, c), s.camera);
-  CHECK(view.stats.kept == 1);          // only the south face is seen
+  CHECK(view.stats.kept == 1);  // only the south face is seen
   CHECK(view.stats.culled_back == 5);
   const ToneFrame frame = expand(assemble(view, s.camera), view, s.camera, c);
   int x0 = 1000, x1 = -1, y0 = 1000, y1 = -1;
@@ -64,7 +66,9 @@ TEST_CASE("a box at a known place covers the pixel rectangle the tangents predic
   CHECK(std::abs(y0 - 50) <= 1);
   CHECK(std::abs(y1 - 99) <= 1);
   // Depth at the centre is the straight-line distance to the face.
-  CHECK(frame.depth.at(100, 75) == Approx(100.0 * std::sqrt(1 + std::pow(0.2 / 200, 2) + std::pow(0.15 / 150, 2))).epsilon(1e-5));
+  CHECK(frame.depth.at(100, 75) ==
+        Approx(100.0 * std::sqrt(1 + std::pow(0.2 / 200, 2) + std::pow(0.15 / 150, 2)))
+            .epsilon(1e-5));
 }
 
 TEST_CASE("faces behind the sensor are clipped away, not projected", "[view]") {

@@ -23,8 +23,7 @@ ModelPage hip_roof_building_page() {
         const FourTones roof = read_tone_group_or(object, "roof", {230, 160, 40, 35});
         const FourTones walls = read_tone_group_or(object, "walls", {150, 100, 150, 140});
         finish_tones(object);
-        add_hip_building(out, place, s.length, s.width, s.eave, s.ridge, ridge_length, roof,
-                         walls);
+        add_hip_building(out, place, s.length, s.width, s.eave, s.ridge, ridge_length, roof, walls);
       }};
 }
 
