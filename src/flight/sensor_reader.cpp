@@ -28,17 +28,7 @@ void read_kernel(const TomlTable& k, TransferFunction& tf) {
     t.kind = KernelKind::weights;
     t.width = static_cast<int>(k.integer("width", side));
     t.height = static_cast<int>(k.integer("height", side));
-    if (t.width % 2 == 0) k.fail("width", "kernel width must be odd");
-    if (t.height % 2 == 0) k.fail("height", "kernel height must be odd");
     t.weights = k.number_array("weights");
-    if (t.weights.size() != static_cast<std::size_t>(t.width * t.height))
-      k.fail("weights",
-             "has " + std::to_string(t.weights.size()) +
-                 " weights, expected width × height = " + std::to_string(t.width * t.height));
-    double sum = 0.0;
-    for (double w : t.weights) sum += w;
-    if (!(sum > 0.0))
-      k.fail("weights", "the weights must have a positive sum (they are normalized by it)");
   } else if (k.has("gaussian")) {
     t.kind = KernelKind::gaussian;
     const std::vector<double> size = k.number_array("gaussian", positive);
@@ -51,12 +41,14 @@ void read_kernel(const TomlTable& k, TransferFunction& tf) {
     const std::vector<double> size = k.number_array("uniform", side);
     if (size.size() != 2) k.fail("uniform", "expected [width, height] in elements");
     for (double v : size)
-      if (v != std::floor(v) || static_cast<int>(v) % 2 == 0)
-        k.fail("uniform", "width and height must be odd integers");
+      if (v != std::floor(v)) k.fail("uniform", "width and height must be whole elements");
     t.width = static_cast<int>(size[0]);
     t.height = static_cast<int>(size[1]);
   }
   k.finish();
+  // The kernel's rules (odd sides, the weights' count and sum) are `kernel_problem`'s.
+  if (const std::optional<KernelProblem> problem = kernel_problem(t, {}))
+    k.fail(problem->key, problem->message);
   tf = t;
 }
 

@@ -296,39 +296,48 @@ int gaussian_support(double size_arcmin, double element_arcmin) {
   return n % 2 == 1 ? n : n + 1;
 }
 
-std::string validate(const TransferFunction& t, ElementSize e) {
+std::optional<KernelProblem> kernel_problem(const TransferFunction& t, ElementSize e) {
+  const std::string sides = "from 1 to " + std::to_string(max_kernel_side);
   switch (t.kind) {
     case KernelKind::weights: {
-      if (!odd_side(t.width) || !odd_side(t.height))
-        return "the transfer-function kernel must have odd width and height (1 to " +
-               std::to_string(max_kernel_side) + ")";
+      if (!odd_side(t.width)) return KernelProblem{"width", "kernel width must be odd, " + sides};
+      if (!odd_side(t.height))
+        return KernelProblem{"height", "kernel height must be odd, " + sides};
       if (t.weights.size() != static_cast<std::size_t>(t.width * t.height))
-        return "the kernel has " + std::to_string(t.weights.size()) + " weights, expected " +
-               std::to_string(t.width * t.height);
+        return KernelProblem{"weights", "has " + std::to_string(t.weights.size()) +
+                                            " weights, expected width × height = " +
+                                            std::to_string(t.width * t.height)};
       for (double w : t.weights)
-        if (!std::isfinite(w)) return "the kernel's weights must be finite";
+        if (!std::isfinite(w)) return KernelProblem{"weights", "the weights must be finite"};
       if (!(std::accumulate(t.weights.begin(), t.weights.end(), 0.0) > 0.0))
-        return "the kernel's weights must have a positive sum";
-      return {};
+        return KernelProblem{"weights",
+                             "the weights must have a positive sum (they are normalized by it)"};
+      return std::nullopt;
     }
     case KernelKind::uniform:
       if (!odd_side(t.width) || !odd_side(t.height))
-        return "a uniform kernel must have odd width and height (1 to " +
-               std::to_string(max_kernel_side) + ")";
-      return {};
+        return KernelProblem{"uniform", "width and height must be odd, " + sides};
+      return std::nullopt;
     case KernelKind::gaussian: {
       if (!(t.gaussian_width_arcmin > 0.0) || !(t.gaussian_height_arcmin > 0.0) ||
           !std::isfinite(t.gaussian_width_arcmin) || !std::isfinite(t.gaussian_height_arcmin))
-        return "a Gaussian's size of significant return must be positive arcminutes";
+        return KernelProblem{"gaussian",
+                             "a Gaussian's size of significant return must be positive arcminutes"};
       if (e.horizontal_arcmin > 0.0 && e.vertical_arcmin > 0.0 &&
           (gaussian_support(t.gaussian_width_arcmin, e.horizontal_arcmin) > max_kernel_side ||
            gaussian_support(t.gaussian_height_arcmin, e.vertical_arcmin) > max_kernel_side))
-        return "the Gaussian covers more than " + std::to_string(max_kernel_side) +
-               " elements at this field of view and resolution";
-      return {};
+        return KernelProblem{"gaussian", "the Gaussian covers more than " +
+                                             std::to_string(max_kernel_side) +
+                                             " elements at this field of view and resolution"};
+      return std::nullopt;
     }
   }
-  return "unknown kernel kind";
+  return KernelProblem{"", "unknown kernel kind"};
+}
+
+std::string validate(const TransferFunction& t, ElementSize e) {
+  const std::optional<KernelProblem> problem = kernel_problem(t, e);
+  return problem ? problem->message : std::string();
 }
 
 Kernel kernel_from_weights(int width, int height, const std::vector<double>& weights) {

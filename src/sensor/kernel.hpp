@@ -16,6 +16,7 @@
 /// are extended by repeating the border element. A kernel that is an outer product
 /// of a column and a row (Gaussian, uniform, and any explicit weights that happen to
 /// be) runs as two one-dimensional passes, the separable fast path.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,18 @@ struct Kernel {
 
 /// Elements a Gaussian of `size_arcmin` covers: the smallest odd count ≥ size / element.
 int gaussian_support(double size_arcmin, double element_arcmin);
+
+/// What is wrong with a transfer function, and the key of its kernel table it concerns
+/// ("width", "height", "weights", "uniform" or "gaussian"). The one place the kernel's
+/// rules are written: readers locate the problem at that key.
+struct KernelProblem {
+  std::string key;
+  std::string message;
+};
+
+/// The kernel's problem for this element size (an element size of 0 checks the form
+/// alone), if it has one.
+std::optional<KernelProblem> kernel_problem(const TransferFunction& transfer, ElementSize element);
 
 /// What is wrong with a transfer function for this element size, or an empty string.
 std::string validate(const TransferFunction& transfer, ElementSize element);

@@ -67,7 +67,7 @@ check bad-set 3 "aeoss: --set 1:1:9: noise: value -5 is out of range: must be at
   render ../cases/tiny/fly-in.toml --set noise=-5
 check bad-set-bits 3 "aeoss: --set 1:1:8: bits: value 17 is out of range: must be between 1 and 16" -- \
   render ../cases/tiny/fly-in.toml --set bits=17
-check bad-set-kernel 3 "aeoss: --set 1:1:17: kernel.width: kernel width must be odd" -- \
+check bad-set-kernel 3 "aeoss: --set 1:1:17: kernel.width: kernel width must be odd, from 1 to 99" -- \
   render ../cases/tiny/fly-in.toml --set 'kernel={width=4,height=1,weights=[1,1,1,1]}'
 check no-tape 3 "" -- sensor bad/no-such-tape
 

@@ -92,7 +92,7 @@ TEST_CASE("bad sensor settings are rejected with their location", "[sensor][read
       "fp.toml:2:10: sensor.preset: unknown sensor preset \"radar\" (known: visual, flir, llltv)");
   CHECK(error_of(
             "[sensor]\npreset = \"flir\"\nkernel = { width = 4, height = 5, weights = [1] }\n") ==
-        "fp.toml:3:20: sensor.kernel.width: kernel width must be odd");
+        "fp.toml:3:20: sensor.kernel.width: kernel width must be odd, from 1 to 99");
   CHECK(error_of("[sensor]\npreset = \"flir\"\nkernel = { width = 3, height = 1, weights = [0, 0, "
                  "0] }\n") ==
         "fp.toml:3:45: sensor.kernel.weights: the weights must have a positive sum (they are "

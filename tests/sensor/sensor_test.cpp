@@ -257,10 +257,10 @@ TEST_CASE("presets and bad settings", "[sensor][errors]") {
   CHECK(s.noise_percent == 0.0);
   CHECK_FALSE(sensor_preset("radar", s));
   s.transfer.width = 4;
-  CHECK(validate(s) == "the transfer-function kernel must have odd width and height (1 to 99)");
+  CHECK(validate(s) == "kernel width must be odd, from 1 to 99");
   REQUIRE(sensor_preset("visual", s));
   s.transfer.weights = {0.0};
-  CHECK(validate(s) == "the kernel's weights must have a positive sum");
+  CHECK(validate(s) == "the weights must have a positive sum (they are normalized by it)");
   REQUIRE(sensor_preset("visual", s));
   s.bits = 17;
   CHECK(validate(s) == "bits must be between 1 and 16");
