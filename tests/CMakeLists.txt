@@ -7,13 +7,17 @@ target_link_libraries(aeoss_catch_main PUBLIC Catch2::Catch2)
 target_compile_definitions(aeoss_catch_main PUBLIC
   AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AEOSS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
 
-# aeoss_test(NAME SOURCES... LIBS libs...)
+# aeoss_test(NAME SOURCES... LIBS libs... [FIXTURES fixtures...]): FIXTURES names ctest
+# fixtures every test case of the executable requires.
 function(aeoss_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;FIXTURES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE aeoss_catch_main aeoss_options ${T_LIBS})
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES ENVIRONMENT "AEOSS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(properties ENVIRONMENT "AEOSS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(T_FIXTURES)
+    list(APPEND properties FIXTURES_REQUIRED "${T_FIXTURES}")
+  endif()
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(core)

@@ -3,13 +3,17 @@
 
 Run from anywhere: /usr/bin/python3 terrain/valley-town/generate.py
 
+With `--tiles DIR` it writes only the two 1-degree tiles (N46E007.dt1 and N46E007.hgt,
+about 2.9 MB each) into DIR. They are not kept in the repository: the tests make them in
+the build folder with this option (the ctest fixture scene.valley_tiles).
+
 Every file is made here from one analytic terrain (a valley running north-south with a
 crest to its east, `height` below) and one generated town, so the formats can be checked
 against each other: heights are metres above the EGM96 geoid.
 
   valley-utm.tif   GeoTIFF, UTM zone 32N (EPSG:32632), 10 m pixels, 6 km x 6 km, Float32
-  N46E007.dt1      DTED level 1 (3 arc-seconds), the whole 1-degree tile, Int16
-  N46E007.hgt      SRTM .hgt (3 arc-seconds), the same tile, Int16
+  N46E007.dt1      DTED level 1 (3 arc-seconds), the whole 1-degree tile, Int16 (--tiles)
+  N46E007.hgt      SRTM .hgt (3 arc-seconds), the same tile, Int16 (--tiles)
   town.geojson     building footprints (polygons, some with courtyards) and roads (lines),
                    WGS84, OSM-style attributes: building, height, building:levels,
                    roof:shape, highway
@@ -26,6 +30,7 @@ import os
 import random
 import struct
 import subprocess
+import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -60,13 +65,17 @@ def run(*args):
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
 
 
-def rasters(tmp):
+def geotiff(tmp):
     # GeoTIFF: 10 m pixels, 6 km square about the origin.
     asc = os.path.join(tmp, "valley.asc")
     write_asc(asc, X0 - 3000, Y0 - 3000, 10, 600, 600, lambda x, y: height(x - X0, y - Y0))
     out = os.path.join(HERE, "valley-utm.tif")
     run("gdal_translate", "-q", "-a_srs", "EPSG:32632", "-ot", "Float32", "-co", "COMPRESS=DEFLATE",
         "-co", "PREDICTOR=3", asc, out)
+    remove_aux(HERE, "valley-utm.tif")
+
+
+def tiles(tmp, folder):
     # The 1-degree tile: the same terrain at 90 m in UTM, warped to 3-arc-second geographic.
     coarse = os.path.join(tmp, "coarse.asc")
     write_asc(coarse, 330000, 5085000, 90, 1230, 1450, lambda x, y: height(x - X0, y - Y0), "%.1f")
@@ -74,12 +83,19 @@ def rasters(tmp):
     h = 1.5 / 3600.0  # half a pixel: DTED and SRTM samples sit on the whole degrees
     run("gdalwarp", "-q", "-s_srs", "EPSG:32632", "-t_srs", "EPSG:4326", "-r", "bilinear",
         "-te", str(7 - h), str(46 - h), str(8 + h), str(47 + h), "-ts", "1201", "1201", coarse, geo)
-    run("gdal_translate", "-q", "-ot", "Int16", "-of", "DTED", geo, os.path.join(HERE, "N46E007.dt1"))
-    run("gdal_translate", "-q", "-ot", "Int16", "-of", "SRTMHGT", geo,
-        os.path.join(HERE, "N46E007.hgt"))
-    for aux in ("N46E007.dt1.aux.xml", "N46E007.hgt.aux.xml", "valley-utm.tif.aux.xml"):
-        if os.path.exists(os.path.join(HERE, aux)):
-            os.remove(os.path.join(HERE, aux))
+    os.makedirs(folder, exist_ok=True)
+    # Written under temporary names and renamed, so a reader never sees half a tile.
+    for name, driver in (("N46E007.dt1", "DTED"), ("N46E007.hgt", "SRTMHGT")):
+        part = os.path.join(tmp, name)
+        run("gdal_translate", "-q", "-ot", "Int16", "-of", driver, geo, part)
+        os.replace(part, os.path.join(folder, name))
+        remove_aux(folder, name)
+
+
+def remove_aux(folder, name):
+    aux = os.path.join(folder, name + ".aux.xml")
+    if os.path.exists(aux):
+        os.remove(aux)
 
 
 def rotated_rect(cx, cy, length, width, angle):
@@ -320,8 +336,14 @@ def tank_obj():
 
 
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--tiles":
+        with tempfile.TemporaryDirectory(dir=os.path.dirname(os.path.abspath(sys.argv[2]))) as tmp:
+            tiles(tmp, sys.argv[2])
+        return
+    if len(sys.argv) != 1:
+        sys.exit("usage: generate.py [--tiles DIR]")
     with tempfile.TemporaryDirectory() as tmp:
-        rasters(tmp)
+        geotiff(tmp)
     vectors()
     write_gltf(os.path.join(HERE, "hangar.gltf"), hangar())
     write_gltf(os.path.join(HERE, "tower.gltf"), tower())

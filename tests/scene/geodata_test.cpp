@@ -23,6 +23,8 @@ using namespace aeoss::test;
 namespace {
 
 const std::filesystem::path valley = source_dir() / "terrain" / "valley-town";
+// The DTED and SRTM tiles of valley-town, made by the ctest fixture scene.valley_tiles.
+const std::filesystem::path valley_tiles = AEOSS_VALLEY_TILES;
 const Geodetic valley_origin{46.5, 7.5, 550.0};
 
 void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
@@ -184,8 +186,8 @@ TEST_CASE("EGM96 heights become ellipsoidal by the geoid's undulation", "[dem]")
 
 TEST_CASE("the shipped DTED, SRTM and GeoTIFF samples agree", "[dem]") {
   DemInfo dted_info, hgt_info, tif_info;
-  DemRequest dted = request(valley / "N46E007.dt1", 1500.0, 30.0);
-  DemRequest hgt = request(valley / "N46E007.hgt", 1500.0, 30.0);
+  DemRequest dted = request(valley_tiles / "N46E007.dt1", 1500.0, 30.0);
+  DemRequest hgt = request(valley_tiles / "N46E007.hgt", 1500.0, 30.0);
   DemRequest tif = request(valley / "valley-utm.tif", 1500.0, 30.0);
   tif.vertical = "egm96";
   const Grid a = load_dem(dted, valley_origin, &dted_info);
@@ -255,7 +257,7 @@ TEST_CASE("a scene names a DEM with located keys", "[dem]") {
       "[scene]\nname = \"d\"\norigin = { lat = 46.5, lon = 7.5, height = 550.0 }\n[terrain]\n"
       "tones = { day_bright = 1, day_dark = 2, night_bright = 3, night_dark = 4 }\n"
       "dem = \"" +
-      (valley / "N46E007.dt1").string() + "\"\n";
+      (valley_tiles / "N46E007.dt1").string() + "\"\n";
   write(dir / "good.toml", head +
                                "extent = { west = -1000.0, east = 1000.0, south = -800.0, "
                                "north = 800.0 }\nspacing = 50.0\n");
