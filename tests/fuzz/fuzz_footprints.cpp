@@ -1,8 +1,7 @@
 // libFuzzer target: the OGR footprint and road reader (scene/footprints.cpp), through a
 // fixed scene whose `[[buildings]] source` names the input: town.osm when the input
 // starts with '<', else town.geojson.
-#include "fuzz_support.hpp"
-#include "scene/scene.hpp"
+#include "fuzz_scene_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace aeoss;
@@ -10,8 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
   const char* name =
       first != std::string_view::npos && bytes[first] == '<' ? "town.osm" : "town.geojson";
-  fuzz::write_file(name, bytes);
-  const auto file = fuzz::write_file("scene.toml", std::string(R"([scene]
+  fuzz::compile_scene_naming(name, bytes, std::string(R"([scene]
 name = "footprints"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
 [terrain]
@@ -24,8 +22,5 @@ default_height = 7.0
 tone_table = [ { value = "industrial", roof = { day_bright = 235, day_dark = 170, night_bright = 45, night_dark = 40 } } ]
 road_widths = [ { highway = "primary", width = 10.0 } ]
 )");
-  fuzz::expect_input_error_or_success([&] { (void)compile_scene_report(file); });
-  std::error_code ec;
-  std::filesystem::remove(fuzz::scratch() / name, ec);
   return 0;
 }

@@ -2,8 +2,7 @@
 // with one `mesh` object whose `file` names the input: model.gltf when it starts with
 // '{', model.glb when it starts with "glTF", else model.obj (beside the companion
 // tank.mtl).
-#include "fuzz_support.hpp"
-#include "scene/scene.hpp"
+#include "fuzz_scene_file.hpp"
 
 // Assimp 5.2 (Debian 12) leaks the meshes its OBJ importer had built when it rejects a
 // file part-way ("OBJ: vertex index out of range": regressions/mesh/assimp-obj-leak);
@@ -14,12 +13,10 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libassimp.so
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
-  fuzz::copy_companions();
   const char* name = bytes.starts_with("{")      ? "model.gltf"
                      : bytes.starts_with("glTF") ? "model.glb"
                                                  : "model.obj";
-  fuzz::write_file(name, bytes);
-  const auto file = fuzz::write_file("scene.toml", std::string(R"([scene]
+  fuzz::compile_scene_naming(name, bytes, std::string(R"([scene]
 name = "mesh"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
 [terrain]
@@ -32,8 +29,5 @@ file = ")") + name + R"("
 at = { east = 10.0, north = -20.0 }
 heading = 10.0
 )");
-  fuzz::expect_input_error_or_success([&] { (void)compile_scene_report(file); });
-  std::error_code ec;
-  std::filesystem::remove(fuzz::scratch() / name, ec);
   return 0;
 }

@@ -73,8 +73,6 @@ inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
 
 /// Runs `read`; an `InputError` is the expected outcome for bad input and must be one
 /// line naming a file of the scratch folder.
-/// Compiles a scene file written into the scratch folder (beside the companions).
-void compile_scene_text(std::string_view scene_toml);
 
 template <class Read>
 int expect_input_error_or_success(Read&& read) {
