@@ -92,11 +92,8 @@ void setup_acquire(CLI::App& app, AcquireOptions& o) {
   cmd->add_option("--out", o.out, "output folder (default: out)");
   cmd->add_option("--name", o.name, "folder name under OUT (default: the sequence's name)");
   cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: all)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--preset", o.preset,
-                  "sensor preset replacing the flight path's: " + known_preset_names());
-  cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
+  add_threads_option(*cmd, o.threads);
+  add_sensor_options(*cmd, o.preset, o.sets, "the flight path's");
   cmd->add_option("--resolution", o.resolution,
                   "WxH: the camera's resolution at the same field of view");
   cmd->add_option("--snr-threshold", o.snr_threshold,
@@ -106,7 +103,7 @@ void setup_acquire(CLI::App& app, AcquireOptions& o) {
                   "the eye's integration time, seconds (default 0.1)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("!--no-chart", o.chart, "do not draw acquire.png");
-  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  add_quiet_flag(*cmd, o.quiet);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -36,6 +37,22 @@ SensorSettings SensorChoice::settings_for(const SensorSettings& from_input, cons
   if (const std::string problem = validate(s, element_size(spec.camera)); !problem.empty())
     throw InputError(where, "sensor", fmt::format("frame {}: {}", spec.frame, problem));
   return s;
+}
+
+void add_threads_option(CLI::App& cmd, int& threads) {
+  cmd.add_option("--threads", threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+void add_sensor_options(CLI::App& cmd, std::optional<std::string>& preset,
+                        std::vector<std::string>& sets, const std::string& replacing) {
+  cmd.add_option("--preset", preset,
+                 "sensor preset replacing " + replacing + ": " + known_preset_names());
+  cmd.add_option("--set", sets, "sensor setting key=value (any [sensor] key; repeatable)");
+}
+
+void add_quiet_flag(CLI::App& cmd, bool& quiet) {
+  cmd.add_flag("--quiet", quiet, "print nothing but errors");
 }
 
 std::function<std::string(const std::string&)> unsigned_integer_check() {

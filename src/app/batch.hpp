@@ -22,6 +22,10 @@
 #include "output/output.hpp"
 #include "sensor/auto_gain.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace aeoss {
 
 /// `--preset NAME` (replaces the sensor settings the input gives, keys and all) and
@@ -36,6 +40,16 @@ struct SensorChoice {
   [[nodiscard]] SensorSettings settings_for(const SensorSettings& from_input, const FrameSpec& spec,
                                             const SourceLocation& where) const;
 };
+
+/// The options every frame-batch verb spells the same way, added to its subcommand:
+/// `--threads N` (0: every core) ...
+void add_threads_option(CLI::App& cmd, int& threads);
+/// ... `--preset NAME` (a sensor preset replacing `replacing`, e.g. "the flight path's")
+/// and `--set key=value` (repeatable), the two inputs of `SensorChoice` ...
+void add_sensor_options(CLI::App& cmd, std::optional<std::string>& preset,
+                        std::vector<std::string>& sets, const std::string& replacing);
+/// ... and `--quiet`.
+void add_quiet_flag(CLI::App& cmd, bool& quiet);
 
 /// A CLI11 check that a value is digits only (CLI11 alone turns "-1" into 2^64 − 1
 /// for an unsigned option).

@@ -80,8 +80,7 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
                   "fail (exit 1) if any frame's agreement is below this fraction")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--diff-images", o.diff_images, "write a false-colour difference PNG per frame");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(*cmd, o.threads);
   cmd->add_option("--flicker", o.flicker,
                   "also measure flicker: scan-line, 1 ray and NxN rays per element")
       ->check(CLI::Range(1, 16));
@@ -93,7 +92,7 @@ void setup_crosscheck(CLI::App& app, CrosscheckOptions& o) {
   cmd->add_option("--supersample", o.supersample,
                   "rays per element (NxN) of the --antialiased check (default 4)")
       ->check(CLI::Range(2, 16));
-  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  add_quiet_flag(*cmd, o.quiet);
 }
 
 std::string crosscheck_csv_header() {

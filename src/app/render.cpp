@@ -26,13 +26,10 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--out", o.out, "output folder (default: out)");
   cmd->add_option("--frames", o.frames,
                   "frames to render: 1-100, 1-100x5, 7,9,20-30 (default: all)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(*cmd, o.threads);
   cmd->add_option("--seed", o.seed, "noise seed (default: the flight path's)")
       ->check(unsigned_integer_check());
-  cmd->add_option("--preset", o.preset,
-                  "sensor preset replacing the flight path's: " + known_preset_names());
-  cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
+  add_sensor_options(*cmd, o.preset, o.sets, "the flight path's");
   cmd->add_option("--format", o.format,
                   "frame format: " + known_names<ImageFormat>() + " (default: png)");
   cmd->add_flag("--tape", o.tape, "also write each frame before Frame 4 as OpenEXR into tape/");
@@ -41,7 +38,7 @@ void setup_render(CLI::App& app, RenderOptions& o) {
                 "print the number of frames selected and write nothing");
   cmd->add_flag("--crosscheck", o.crosscheck,
                 "cast one Embree ray per element and report face-id agreement");
-  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  add_quiet_flag(*cmd, o.quiet);
   cmd->add_flag("--truth", o.truth,
                 "also write the ground truth (object, class, range images; COCO) into truth/");
   cmd->add_option("--truth-min-pixels", o.truth_min_pixels,

@@ -25,15 +25,12 @@ void setup_sensor(CLI::App& app, SensorOptions& o) {
                   "sequence name to write (default: <sequence>-<preset> or <sequence>-sensor)");
   cmd->add_option("--frames", o.frames,
                   "frames: 1-100, 1-100x5, 7,9,20-30 (default: every frame on the tape)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--preset", o.preset,
-                  "sensor preset replacing the recorded settings: " + known_preset_names());
-  cmd->add_option("--set", o.sets, "sensor setting key=value (any [sensor] key; repeatable)");
+  add_threads_option(*cmd, o.threads);
+  add_sensor_options(*cmd, o.preset, o.sets, "the recorded settings");
   cmd->add_option("--format", o.format,
                   "frame format: " + known_names<ImageFormat>() + " (default: png)");
   cmd->add_flag("--resume", o.resume, "skip frames already written and valid");
-  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  add_quiet_flag(*cmd, o.quiet);
 }
 
 namespace {

@@ -150,12 +150,11 @@ void setup_truth(CLI::App& app, TruthOptions& o) {
   cmd->add_option("flightpath", o.flightpath, "flight-path file (flightpaths/*.toml)")->required();
   cmd->add_option("--out", o.out, "output folder (default: out)");
   cmd->add_option("--frames", o.frames, "frames: 1-100, 1-100x5, 7,9,20-30 (default: all)");
-  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(*cmd, o.threads);
   cmd->add_option("--min-pixels", o.min_pixels,
                   "visible pixels under which an object is marked below_threshold (default 4)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--quiet", o.quiet, "print nothing but errors");
+  add_quiet_flag(*cmd, o.quiet);
 }
 
 void run_truth(const TruthOptions& o) {
