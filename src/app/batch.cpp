@@ -312,9 +312,10 @@ class JsonStream {
 }  // namespace
 
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
-                    ImageFormat format, const std::map<int, nlohmann::json>& fresh) {
+                    ImageFormat format, const std::vector<int>& fresh,
+                    const std::function<nlohmann::json(int frame)>& record_of) {
   std::vector<int> frames = frames_present(dir, frame_count, format);
-  for (const auto& [f, record] : fresh) frames.push_back(f);
+  frames.insert(frames.end(), fresh.begin(), fresh.end());
   std::sort(frames.begin(), frames.end());
   frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
   header["frame_count"] = frame_count;
@@ -339,18 +340,16 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
       }
       std::size_t count = 0;
       for (int f : frames) {
-        nlohmann::json embedded;
-        const nlohmann::json* record = nullptr;
-        if (auto it = fresh.find(f); it != fresh.end()) {
-          record = &it->second;
+        nlohmann::json record;
+        if (std::binary_search(fresh.begin(), fresh.end(), f)) {
+          record = record_of(f);
         } else {
-          embedded = nlohmann::json::parse(
+          record = nlohmann::json::parse(
               read_description(dir / frame_file_name(f, frame_count, format)), nullptr, false);
-          if (embedded.is_discarded() || !embedded.is_object()) continue;
-          record = &embedded;
+          if (record.is_discarded() || !record.is_object()) continue;
         }
         out.text(count == 0 ? "[\n    " : ",\n    ");
-        out.value(*record, 4);
+        out.value(record, 4);
         ++count;
       }
       out.text(count == 0 ? "[]" : "\n  ]");
@@ -359,6 +358,14 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
     out.text("\n}\n");
     out.flush();
   });
+}
+
+void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
+                    ImageFormat format, const std::map<int, nlohmann::json>& fresh) {
+  std::vector<int> frames;
+  for (const auto& entry : fresh) frames.push_back(entry.first);
+  write_manifest(dir, std::move(header), frame_count, format, frames,
+                 [&](int frame) { return fresh.at(frame); });
 }
 
 void naming_frame(int frame, const std::function<void()>& write) {
@@ -380,10 +387,8 @@ FrameBatch::FrameBatch(BatchSettings settings, std::vector<FrameSpec> specs)
     : settings_(std::move(settings)), specs_(std::move(specs)) {
   const std::size_t n = specs_.size();
   files_.resize(n);
-  records_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     files_[i] = frame_file_name(specs_[i].frame, settings_.frame_count, settings_.format);
-    records_[i] = frame_record(specs_[i], files_[i]);
     todo_.push_back(i);
   }
   if (settings_.threads > 0)
@@ -395,9 +400,10 @@ void FrameBatch::skip_done(const std::function<bool(const FrameSpec&)>& also_don
   std::vector<std::size_t> todo;
   for (std::size_t i : todo_) {
     const FrameSpec& spec = specs_[i];
-    const bool done = frame_is_valid(settings_.directory / files_[i], spec.camera.width,
-                                     spec.camera.height, frame_description(records_[i])) &&
-                      (!also_done || also_done(spec));
+    const bool done =
+        frame_is_valid(settings_.directory / files_[i], spec.camera.width, spec.camera.height,
+                       frame_description(frame_record(spec, files_[i]))) &&
+        (!also_done || also_done(spec));
     if (!done) todo.push_back(i);
   }
   todo_ = std::move(todo);
@@ -445,10 +451,13 @@ std::map<int, ToneHistogram> FrameBatch::auto_gain_histograms(
 void FrameBatch::run(const FrameWork& work) {
   Progress progress(todo_.size(), settings_.quiet);
   complete_.assign(todo_.size(), 0);
+  records_ = std::make_unique<Spool>(settings_.directory, todo_.size());
   tbb::parallel_for(std::size_t{0}, todo_.size(), [&](std::size_t t) {
     if (InterruptWatch::received()) return;  // frames in flight finish; no new ones start
     const std::size_t i = todo_[t];
-    work(i, specs_[i], records_[i]);
+    nlohmann::json record = frame_record(specs_[i], files_[i]);
+    work(i, specs_[i], record);
+    naming_frame(specs_[i].frame, [&] { records_->put(t, record.dump()); });
     complete_[t] = 1;
     progress.frame_done();
   });
@@ -463,11 +472,17 @@ std::vector<int> FrameBatch::completed() const {
 }
 
 void FrameBatch::write_manifest(const nlohmann::json& header) const {
-  std::map<int, nlohmann::json> fresh;
-  for (std::size_t t = 0; t < complete_.size(); ++t)
-    if (complete_[t]) fresh.emplace(specs_[todo_[t]].frame, records_[todo_[t]]);
-  aeoss::write_manifest(settings_.directory, header, settings_.frame_count, settings_.format,
-                        fresh);
+  std::vector<int> fresh;  // frame numbers, and where each one's record is
+  std::map<int, std::size_t> slot;
+  for (std::size_t t = 0; t < complete_.size(); ++t) {
+    if (!complete_[t]) continue;
+    fresh.push_back(specs_[todo_[t]].frame);
+    slot.emplace(fresh.back(), t);
+  }
+  std::sort(fresh.begin(), fresh.end());
+  aeoss::write_manifest(
+      settings_.directory, header, settings_.frame_count, settings_.format, fresh,
+      [&](int frame) { return nlohmann::json::parse(records_->get(slot.at(frame))); });
 }
 
 void FrameBatch::end() const {

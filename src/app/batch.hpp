@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "core/frame_spec.hpp"
 #include "flight/sensor_reader.hpp"
 #include "output/output.hpp"
+#include "output/spool.hpp"
 #include "sensor/auto_gain.hpp"
 
 namespace CLI {
@@ -91,6 +93,11 @@ class Progress {
 /// `timings_ms`, `crosscheck`) are only in the records of frames this run wrote.
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::map<int, nlohmann::json>& fresh);
+/// The same, with the fresh records read one at a time as they are written out:
+/// `fresh` lists the frames (sorted) and `record_of(frame)` gives each one's record.
+void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
+                    ImageFormat format, const std::vector<int>& fresh,
+                    const std::function<nlohmann::json(int frame)>& record_of);
 
 /// The frame numbers of the files `frame_<digits><ext>` in `dir` named exactly as
 /// `frame_file_name` names a frame of this sequence, sorted.
@@ -119,9 +126,11 @@ struct BatchSettings {
 /// over frames; the verb supplies only what it does to one frame. In order:
 ///
 /// 1. Constructed once every input is read and checked (nothing is written before):
-///    names each frame's file (`frame_file_name`) and its manifest record
-///    (`frame_record`), limits the threads, and from then on watches SIGINT and
-///    SIGTERM (app/interrupt.hpp).
+///    names each frame's file (`frame_file_name`), limits the threads, and from then on
+///    watches SIGINT and SIGTERM (app/interrupt.hpp). Each frame's manifest record
+///    (`frame_record`) is made when it is needed, and once the frame is complete it is
+///    kept in a spool file (output/spool.hpp) until the manifest is written, so that
+///    memory does not grow with the number of frames.
 /// 2. `skip_done` (`--resume` only): frames whose file is valid (`frame_is_valid`: it
 ///    decodes, has the size and embeds the record) and that `also_done` accepts are
 ///    not run again.
@@ -172,8 +181,9 @@ class FrameBatch {
   BatchSettings settings_;
   std::vector<FrameSpec> specs_;
   std::vector<std::string> files_;
-  std::vector<nlohmann::json> records_;
   std::vector<std::size_t> todo_;
+  /// The records of the frames this run completed, per entry of todo_, out of memory.
+  std::unique_ptr<Spool> records_;
   std::vector<char> complete_;  ///< per entry of todo_
   std::optional<tbb::global_control> thread_limit_;
   InterruptWatch interrupt_watch_;

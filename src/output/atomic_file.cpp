@@ -26,12 +26,6 @@ const FileCalls* calls = &real_calls;
 
 constexpr std::string_view temporary_marker = ".tmp";
 
-std::filesystem::path temporary_beside(const std::filesystem::path& file) {
-  static std::atomic<unsigned> counter{0};
-  return file.parent_path() / fmt::format(".{}.{}-{}{}{}", file.stem().string(), getpid(),
-                                          counter++, temporary_marker, file.extension().string());
-}
-
 [[noreturn]] void fail_with_errno(const char* what) {
   throw std::runtime_error(fmt::format("{}: {}", what, std::strerror(errno)));
 }
@@ -39,6 +33,12 @@ std::filesystem::path temporary_beside(const std::filesystem::path& file) {
 constexpr std::size_t buffer_size = 1 << 16;
 
 }  // namespace
+
+std::filesystem::path temporary_beside(const std::filesystem::path& file) {
+  static std::atomic<unsigned> counter{0};
+  return file.parent_path() / fmt::format(".{}.{}-{}{}{}", file.stem().string(), getpid(),
+                                          counter++, temporary_marker, file.extension().string());
+}
 
 const FileCalls& file_calls() { return *calls; }
 void set_file_calls(const FileCalls* replacement) {

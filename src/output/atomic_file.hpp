@@ -58,6 +58,9 @@ void write_atomically(const std::filesystem::path& file,
 /// Writes `file` atomically with these bytes.
 void write_bytes_atomically(const std::filesystem::path& file, const void* data, std::size_t size);
 
+/// A fresh temporary name beside `file` in that pattern (`.<stem>.<pid>-<n>.tmp<ext>`).
+std::filesystem::path temporary_beside(const std::filesystem::path& file);
+
 /// True for a name this code gives temporary files (`.frame_0001.1234-5.tmp.png`).
 bool is_temporary_name(std::string_view name);
 /// Removes every temporary file of that pattern in `folder` whose process is not running
