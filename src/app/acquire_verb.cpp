@@ -232,7 +232,7 @@ AcquireResult run_acquire(const AcquireOptions& o) {
   const SensorChoice choice(o.preset, o.sets);
   const auto [width, height] = resolution_option(o.resolution);
   const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
+  const Environment env = compile_flight_scene(path);
   if (path.targets.empty())
     throw InputError({o.flightpath.string()}, "target",
                      "no [[target]] table: aeoss acquire needs at least one");

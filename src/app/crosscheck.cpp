@@ -333,7 +333,7 @@ void print_summary(const CrosscheckOptions& o, const FlightPath& path, const Env
 CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   // Read and check everything before anything is written.
   const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
+  const Environment env = compile_flight_scene(path);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   if (o.flicker > 0 && o.flicker_reference <= o.flicker)
     throw InputError({"--flicker-reference"}, std::to_string(o.flicker_reference),

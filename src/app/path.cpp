@@ -48,7 +48,7 @@ std::string csv_text(const std::vector<FrameSpec>& specs) {
 
 PathOutput path_output(const PathOptions& o) {
   const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
+  const Environment env = compile_flight_scene(path);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   const std::vector<FrameSpec> specs = frame_specs(path, env, selected);
 

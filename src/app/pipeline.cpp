@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
 #include "analysis/truth.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
 
 namespace aeoss {
 
@@ -15,6 +18,13 @@ double since_ms(std::chrono::steady_clock::time_point start) {
       .count();
 }
 }  // namespace
+
+Environment compile_flight_scene(const FlightPath& path) {
+  if (std::error_code ec; !std::filesystem::is_regular_file(path.scene, ec))
+    throw InputError(path.scene_where, "sequence.scene",
+                     "cannot open scene file " + path.scene.string());
+  return compile_scene(path.scene);
+}
 
 ViewOptions view_options(const FrameSpec& spec) {
   ViewOptions o;

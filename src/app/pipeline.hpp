@@ -7,6 +7,7 @@
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
 #include "scan/scan.hpp"
 #include "sensor/sensor.hpp"
@@ -46,6 +47,10 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec,
 /// The view options a frame's settings ask for: the projected-size threshold defaults
 /// to a quarter of the transfer function's width (a detail that small is blurred away).
 ViewOptions view_options(const FrameSpec& spec);
+
+/// The flight path's scene, compiled (`compile_scene`); a scene file that cannot be
+/// opened is an `InputError` at the flight file's `sequence.scene`.
+Environment compile_flight_scene(const FlightPath& path);
 
 /// Parses a frame selection in the render-farm syntax: `1-100`, `1-100x5` (every 5th),
 /// `7,9,20-30`, or `all`; frames beyond `frame_count` are an error. Returns sorted,

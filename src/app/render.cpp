@@ -165,7 +165,7 @@ RenderSummary run_render(const RenderOptions& o) {
   const ImageFormat format = image_format_option(o.format);
   const SensorChoice choice(o.preset, o.sets);
   const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
+  const Environment env = compile_flight_scene(path);
   check_targets(path, env);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   if (o.count_frames) {

@@ -160,7 +160,7 @@ void setup_truth(CLI::App& app, TruthOptions& o) {
 void run_truth(const TruthOptions& o) {
   const auto started = steady_clock::now();
   const FlightPath path = read_flight_path(o.flightpath);
-  const Environment env = compile_scene(path.scene);
+  const Environment env = compile_flight_scene(path);
   check_targets(path, env);
   const std::vector<int> selected = select_frames(o.frames, path.frame_count);
   FrameBatch batch(

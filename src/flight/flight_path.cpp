@@ -120,6 +120,8 @@ void read_waypoints(const TomlTable& root, FlightPath& path) {
 void read_track_table(const TomlTable& t, FlightPath& path) {
   const SourceLocation where = t.location("file");
   const std::filesystem::path file = path.file.parent_path() / t.string("file");
+  if (std::error_code ec; !std::filesystem::is_regular_file(file, ec))
+    t.fail("file", "cannot open track file " + file.string());
   const std::string height = t.string_or("height", "ellipsoidal");
   if (height != "ellipsoidal" && height != "above_terrain")
     t.fail("height", "expected \"ellipsoidal\" or \"above_terrain\", not \"" + height + "\"");
@@ -389,6 +391,7 @@ FlightPath read_flight_path(const std::filesystem::path& file) {
   const std::string scene = seq.string("scene");
   if (scene.empty()) seq.fail("scene", "must name a scene file");
   path.scene = file.parent_path() / scene;
+  path.scene_where = seq.location("scene");
   path.fps = seq.number("fps", {0.0, 1000.0, true});
   const double duration = seq.number("duration", positive);
   const double frames = std::round(duration * path.fps);

@@ -182,6 +182,7 @@ struct FlightPath {
   std::filesystem::path file;
   std::string name;
   std::filesystem::path scene;  ///< resolved against the flight file's folder
+  SourceLocation scene_where;   ///< where the flight file names it (`sequence.scene`)
   double fps = 30.0;
   int frame_count = 0;
   std::uint64_t seed = 1;

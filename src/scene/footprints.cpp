@@ -275,6 +275,14 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         warn("PROJ cannot take it to WGS84");
         continue;
       }
+      // A longitude or latitude out of range (or not a number) has no place on the
+      // ellipsoid: GeographicLib would give NaN for it.
+      OGREnvelope box;
+      g->getEnvelope(&box);
+      if (!(box.MinX >= -180.0 && box.MaxX <= 180.0 && box.MinY >= -90.0 && box.MaxY <= 90.0)) {
+        warn("a point outside longitude -180 to 180 or latitude -90 to 90 degrees");
+        continue;
+      }
       // ENU (east, north) of a WGS84 point on the terrain: placed at the origin's height,
       // then again at the ground's geodetic height there (the horizontal lean of height).
       auto to_enu = [&](double lon, double lat) {

@@ -215,6 +215,38 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   }
 }
 
+TEST_CASE("a footprint with a point off the globe is skipped with a warning", "[footprints]") {
+  const auto dir = scratch_dir("footprints-off-globe");
+  // WGS84 degrees. Feature 2 has one corner at latitude 146.5 and feature 3 one at
+  // longitude 187.5: neither has a place on the ellipsoid. Feature 1 is a good square.
+  auto square = [](int id, double lat, double lon) {
+    std::ostringstream f;
+    f.precision(10);
+    f << "{\"type\":\"Feature\",\"id\":" << id
+      << ",\"properties\":{\"building\":\"yes\"},\"geometry\":{\"type\":\"Polygon\","
+         "\"coordinates\":[[["
+      << 7.5 << "," << 46.5 << "],[" << 7.5001 << "," << 46.5 << "],[" << lon << "," << lat << "],["
+      << 7.5 << "," << 46.5001 << "],[" << 7.5 << "," << 46.5 << "]]]}}";
+    return f.str();
+  };
+  write(dir / "town.geojson", "{\"type\":\"FeatureCollection\",\"features\":[" +
+                                  square(1, 46.5001, 7.5001) + "," + square(2, 146.5, 7.5001) +
+                                  "," + square(3, 46.5001, 187.5) + "]}");
+  write(dir / "scene.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\n"));
+  const CompiledScene compiled = compile_scene_report(dir / "scene.toml");
+  CHECK(objects(compiled.env, "town:1").size() == 1);
+  for (const char* id : {"2", "3"}) {
+    INFO(id);
+    CHECK(objects(compiled.env, std::string("town:") + id).empty());
+    bool found = false;
+    for (const std::string& w : compiled.report.warnings)
+      found |= w.find(std::string("town.geojson: feature ") + id +
+                      ": a point outside longitude -180 to 180 or latitude -90 to 90 degrees") !=
+               std::string::npos;
+    CHECK(found);
+  }
+}
+
 TEST_CASE("a building stands on its lowest ground point", "[footprints]") {
   const auto dir = scratch_dir("footprints-slope");
   // Ground rising 0.1 m per metre east, the grid centred on the origin.
