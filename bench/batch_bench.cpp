@@ -149,8 +149,10 @@ BENCHMARK(BM_png_level)
     ->Unit(benchmark::kMillisecond);
 
 /// `aeoss render` of the fly-in's first 120 frames (640×480, FLIR) on 2 threads, reading,
-/// compiling, rendering, writing and the manifest: counter `frames_per_s`.
+/// compiling, rendering, writing and the manifest, with the allocator settings of
+/// `aeoss` (core/memory.hpp): counter `frames_per_s`.
 void BM_render_end_to_end(benchmark::State& state) {
+  keep_freed_frame_buffers();  // as aeoss's main does
   const auto dir = scratch("render");
   RenderOptions o;
   o.flightpath = source / "flightpaths/missile-complex-fly-in.toml";
