@@ -15,8 +15,8 @@ namespace aeoss {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& folder, const std::string& what) {
-  throw OutputError(fmt::format("{}: record spool: {}: {}", folder.string(), what,
-                                std::strerror(errno)));
+  throw OutputError(
+      fmt::format("{}: record spool: {}: {}", folder.string(), what, std::strerror(errno)));
 }
 
 }  // namespace
@@ -72,8 +72,8 @@ std::string Spool::get(std::size_t slot) const {
   std::string text(e.size, '\0');
   std::size_t done = 0;
   while (done < text.size()) {
-    const ssize_t n = ::pread(fd_, text.data() + done, text.size() - done,
-                              static_cast<off_t>(e.offset + done));
+    const ssize_t n =
+        ::pread(fd_, text.data() + done, text.size() - done, static_cast<off_t>(e.offset + done));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       if (n == 0) errno = EIO;

@@ -1,5 +1,7 @@
 // The record spool (output/spool.hpp): what is put comes back by slot, from any thread,
 // and the spool leaves no file behind in its folder, even while it is in use.
+#include "output/spool.hpp"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
@@ -8,7 +10,6 @@
 
 #include "../test_util.hpp"
 #include "core/error.hpp"
-#include "output/spool.hpp"
 
 using namespace aeoss;
 
