@@ -80,6 +80,7 @@ void SolidBuilder::add_face(const std::vector<dvec3>& corners, const FourTones& 
   face.tones = tones;
   const std::uint32_t object = parts_.back();
   face.object = object;
+  face.vertices.reserve(corners.size());
   for (const dvec3& c : corners) {
     const auto [it, added] =
         shared_.try_emplace({c.x, c.y, c.z}, static_cast<std::uint32_t>(env_.vertices.size()));
