@@ -66,7 +66,7 @@ struct Section {
 };
 
 bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& row,
-              const std::vector<ScreenVertex>& corners, Section& last) {
+              std::span<const ScreenVertex> corners, Section& last) {
   const double ya = std::max<double>(y, p.ymin), yb = std::min<double>(y + 1, p.ymax);
   if (!(ya < yb)) return false;
   double la, ra, lb, rb;

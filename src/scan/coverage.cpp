@@ -162,7 +162,7 @@ std::size_t clip_pass(dvec2* in, std::size_t n, int axis, bool keep_above, doubl
 
 /// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
 /// 3: nothing of it on the line).
-std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBuffer& buffer) {
+std::size_t clip_to_band(std::span<const ScreenVertex> corners, int y, ClipBuffer& buffer) {
   std::size_t n = corners.size();
   if (n + 4 > clip_capacity) return 0;
   dvec2* in = buffer.work[0];

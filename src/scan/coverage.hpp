@@ -53,7 +53,7 @@ std::uint64_t sample_mask(const Prepared& p, int x, int y);
 
 /// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
 /// 3: nothing of it on the line).
-std::size_t clip_to_band(const std::vector<ScreenVertex>& corners, int y, ClipBuffer& buffer);
+std::size_t clip_to_band(std::span<const ScreenVertex> corners, int y, ClipBuffer& buffer);
 
 /// Whether the two polygons share an edge (the same endpoints) and lie on its two
 /// sides: then no sample is in both masks (the edge's test is the same in both, its

@@ -735,6 +735,14 @@ struct ViewBuilder::Impl {
     std::sort(face_order.begin(), face_order.end());
   }
 
+  /// Whether some corner of the face lies above the ground plane (`cut_to_ground` keeps
+  /// something of it).
+  [[nodiscard]] bool above_ground(const Face& face, const Face& ground) const {
+    for (const std::uint32_t v : face.vertices)
+      if (glm::dot(ground.normal, env.vertices[v]) - ground.offset > 0.0) return true;
+    return false;
+  }
+
   /// The face's corners cut to the part above the ground plane, into `poly`; false when
   /// nothing is above it.
   bool cut_to_ground(std::uint32_t f, const Face& ground) {
@@ -773,13 +781,17 @@ struct ViewBuilder::Impl {
 
   void draw_face(std::uint32_t f, std::uint32_t o, const Object& object, ViewCluster& cluster,
                  View& view) {
-    if (cluster.ground && !cut_to_ground(f, *cluster.ground)) {
-      ++view.stats.culled_outside;
-      return;
-    }
     const Face& face = env.faces[f];
     if (glm::dot(face.normal, camera.position) - face.offset <= 0.0) {
-      ++view.stats.culled_back;
+      // A back face wholly under the ground counts as cut away by it.
+      if (cluster.ground && !above_ground(face, *cluster.ground))
+        ++view.stats.culled_outside;
+      else
+        ++view.stats.culled_back;
+      return;
+    }
+    if (cluster.ground && !cut_to_ground(f, *cluster.ground)) {
+      ++view.stats.culled_outside;
       return;
     }
     const int corner = f < tones.corner_first.size() ? tones.corner_first[f] : -1;
@@ -810,7 +822,7 @@ struct ViewBuilder::Impl {
       ++view.stats.culled_outside;
       return;
     }
-    ProjectedPolygon out;
+    ProjectedPolygon& out = view.polygons.emplace_back();
     out.face = f;
     out.object = o;
     out.layer = object.layer;
@@ -827,7 +839,6 @@ struct ViewBuilder::Impl {
     out.normal = {glm::dot(face.normal, camera.axes[0]), glm::dot(face.normal, camera.axes[1]),
                   glm::dot(face.normal, camera.axes[2])};
     out.offset = face.offset - glm::dot(face.normal, camera.position);
-    view.polygons.push_back(std::move(out));
     ++view.stats.kept;
   }
 

@@ -27,8 +27,11 @@
 /// terrain is higher than its base somewhere under it) and the terrain — the run of the list from
 /// the first to the last of them becomes one `PriorityUnit` marked `by_depth`: the scan stage
 /// resolves it by comparing depths along the spans.
+#include <algorithm>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/environment.hpp"
@@ -43,8 +46,88 @@ struct ScreenVertex {
   float tone = 0.0f;  ///< corner tone (equal to the face tone on flat faces)
 };
 
+/// A polygon's corners, in order: up to `inline_capacity` held in place (a face of a few
+/// corners, clipped, needs no allocation), more on the heap.
+class Corners {
+ public:
+  static constexpr std::size_t inline_capacity = 8;
+
+  Corners() = default;
+  Corners(std::initializer_list<ScreenVertex> list) { assign(list.begin(), list.size()); }
+  Corners(const std::vector<ScreenVertex>& list) { assign(list.data(), list.size()); }
+  Corners(const Corners& other) { assign(other.data(), other.size()); }
+  Corners(Corners&& other) noexcept { take(other); }
+  Corners& operator=(const Corners& other) {
+    if (this != &other) assign(other.data(), other.size());
+    return *this;
+  }
+  Corners& operator=(Corners&& other) noexcept {
+    if (this != &other) take(other);
+    return *this;
+  }
+  Corners& operator=(const std::vector<ScreenVertex>& list) {
+    assign(list.data(), list.size());
+    return *this;
+  }
+  ~Corners() = default;
+
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  [[nodiscard]] const ScreenVertex* data() const {
+    return size_ <= inline_capacity ? local_ : heap_.data();
+  }
+  [[nodiscard]] ScreenVertex* data() { return size_ <= inline_capacity ? local_ : heap_.data(); }
+  [[nodiscard]] const ScreenVertex* begin() const { return data(); }
+  [[nodiscard]] const ScreenVertex* end() const { return data() + size_; }
+  [[nodiscard]] ScreenVertex* begin() { return data(); }
+  [[nodiscard]] ScreenVertex* end() { return data() + size_; }
+  [[nodiscard]] const ScreenVertex& operator[](std::size_t i) const { return data()[i]; }
+  [[nodiscard]] ScreenVertex& operator[](std::size_t i) { return data()[i]; }
+  [[nodiscard]] const ScreenVertex& front() const { return data()[0]; }
+  [[nodiscard]] const ScreenVertex& back() const { return data()[size_ - 1]; }
+  operator std::span<const ScreenVertex>() const { return {data(), size_}; }
+
+  void clear() {
+    heap_.clear();
+    size_ = 0;
+  }
+  void push_back(const ScreenVertex& v) {
+    if (size_ < inline_capacity) {
+      local_[size_++] = v;
+      return;
+    }
+    if (size_ == inline_capacity) heap_.assign(local_, local_ + inline_capacity);
+    heap_.push_back(v);
+    ++size_;
+  }
+
+ private:
+  void assign(const ScreenVertex* first, std::size_t n) {
+    heap_.clear();
+    if (n <= inline_capacity)
+      std::copy(first, first + n, local_);
+    else
+      heap_.assign(first, first + n);
+    size_ = n;
+  }
+  void take(Corners& other) {
+    size_ = other.size_;
+    if (size_ <= inline_capacity) {
+      heap_.clear();
+      std::copy(other.local_, other.local_ + size_, local_);
+    } else {
+      heap_ = std::move(other.heap_);
+    }
+    other.clear();
+  }
+
+  ScreenVertex local_[inline_capacity];
+  std::vector<ScreenVertex> heap_;  ///< every corner, when there are more than fit in place
+  std::size_t size_ = 0;
+};
+
 struct ProjectedPolygon {
-  std::vector<ScreenVertex> corners;  ///< convex, in order
+  Corners corners;  ///< convex, in order
   std::uint32_t face = 0;
   std::uint32_t object = 0;
   Layer layer = Layer::solid;
