@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
-#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -311,8 +310,9 @@ struct ViewBuilder::Impl {
     const Face* face;
     dvec2 lo, hi;
   };
-  std::map<std::uint32_t, std::vector<PlanFace>> plan_faces_;  ///< per terrain cluster, when asked
+  std::vector<std::vector<PlanFace>> plan_faces_;  ///< per cluster (terrain only, when asked)
   const std::vector<PlanFace>& plan_faces(std::uint32_t c) {
+    if (plan_faces_.size() < clusters.size()) plan_faces_.resize(clusters.size());
     std::vector<PlanFace>& out = plan_faces_[c];
     if (!out.empty()) return out;
     const Object& object = env.objects[clusters[c].objects[0]];
@@ -340,6 +340,14 @@ struct ViewBuilder::Impl {
     AbovePlane& last = above_plane_[o.id];
     if (last.face && same_plane(*last.face, f)) return last.above;
     last = {&f, true};
+    // The cluster's bounds hold its corners: where their lowest point lies above the
+    // plane by more than the rounding of the sums below, so does every corner.
+    double lowest = -f.offset, scale = std::abs(f.offset);
+    for (int axis = 0; axis < 3; ++axis) {
+      lowest += f.normal[axis] * (f.normal[axis] >= 0.0 ? o.lo[axis] : o.hi[axis]);
+      scale += std::abs(f.normal[axis]) * std::max(std::abs(o.lo[axis]), std::abs(o.hi[axis]));
+    }
+    if (lowest - 16.0 * std::numeric_limits<double>::epsilon() * scale >= -eps) return true;
     for (const std::uint32_t id : o.objects) {
       const Object& object = env.objects[id];
       for (std::uint32_t k = object.first_face; k < object.first_face + object.face_count; ++k)
@@ -481,7 +489,17 @@ struct ViewBuilder::Impl {
     constexpr double eps = terrain_eps;
     double highest = -std::numeric_limits<double>::infinity();
     for (std::uint32_t t : terrain) highest = std::max(highest, clusters[t].hi.z);
-    auto overlaps = [](const ViewCluster& t, dvec2 lo, dvec2 hi) {
+    // The terrain clusters' bounds side by side, for the loops over them per object.
+    struct Box {
+      dvec2 lo, hi;
+      double top;
+    };
+    std::vector<Box> boxes(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      const ViewCluster& t = clusters[terrain[p]];
+      boxes[p] = {dvec2(t.lo), dvec2(t.hi), t.hi.z};
+    }
+    auto overlaps = [](const Box& t, dvec2 lo, dvec2 hi) {
       return t.lo.x <= hi.x + eps && lo.x <= t.hi.x + eps && t.lo.y <= hi.y + eps &&
              lo.y <= t.hi.y + eps;
     };
@@ -490,13 +508,15 @@ struct ViewBuilder::Impl {
       const ViewCluster& o = clusters[objs[k]];
       const dvec2 lo(o.lo), hi(o.hi);
       // Terrain after the last cluster under the object comes after everything of the
-      // terrain between the sensor and the object, in the terrain's order: it hides none.
+      // terrain between the sensor and the object, in the terrain's order: it hides none
+      // (and lies under none of the object), so the loop below ends there.
       std::size_t last_under = n;
       for (std::size_t p = n; p-- > 0;)
-        if (overlaps(clusters[terrain[p]], lo, hi)) {
+        if (overlaps(boxes[p], lo, hi)) {
           last_under = p;
           break;
         }
+      const std::size_t end = last_under < n ? last_under + 1 : n;
       const double base = std::min(camera.position.z, o.lo.z);
       const bool can_hide = highest > base + eps;
       const dvec2 between_lo = glm::min(lo, eye), between_hi = glm::max(hi, eye);
@@ -504,18 +524,15 @@ struct ViewBuilder::Impl {
       // the sensor's height towards the base no faster than over that distance.
       const double reach = glm::length(glm::max(glm::max(lo - eye, eye - hi), dvec2(0.0)));
       const double eye_z = camera.position.z;
-      for (std::size_t p = 0; p < n; ++p) {
-        const ViewCluster& t = clusters[terrain[p]];
+      for (std::size_t p = 0; p < end; ++p) {
+        const Box& t = boxes[p];
         if (overlaps(t, lo, hi)) {
           several[k] = several[k] || place[k] != n;
           place[k] = std::min(place[k], p);
         }
-        if (!can_hide || (last_under < n && p > last_under) || !(t.hi.z > base + eps) ||
-            !overlaps(t, between_lo, between_hi))
-          continue;
+        if (!can_hide || !(t.top > base + eps) || !overlaps(t, between_lo, between_hi)) continue;
         // The part of the cluster between the sensor and the object, in plan.
-        const dvec2 part_lo = glm::max(dvec2(t.lo), between_lo),
-                    part_hi = glm::min(dvec2(t.hi), between_hi);
+        const dvec2 part_lo = glm::max(t.lo, between_lo), part_hi = glm::min(t.hi, between_hi);
         // The lowest a sight line from the sensor to the object (at or above its base)
         // passes over that part: at its far corner from the sensor.
         double sight = base;
@@ -529,9 +546,11 @@ struct ViewBuilder::Impl {
         // The highest its ground rises there (not for a grid tile of several faces, which
         // its heights answer below): over each face whose bounds meet the part, its
         // plane's highest over their common rectangle.
-        double top = t.hi.z;
-        if (t.objects.size() == 1 && (tile_of_object[t.objects[0]] < 0 || single_face(terrain[p])))
-          top = std::min(t.hi.z, planes_top(terrain[p], part_lo, part_hi, sight + eps, o));
+        const ViewCluster& tc = clusters[terrain[p]];
+        double top = t.top;
+        if (tc.objects.size() == 1 &&
+            (tile_of_object[tc.objects[0]] < 0 || single_face(terrain[p])))
+          top = std::min(t.top, planes_top(terrain[p], part_lo, part_hi, sight + eps, o));
         // A grid tile that may rise above that: its heights, each against the sight line's
         // lowest at its own distance from the sensor.
         if (top > sight + eps && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
