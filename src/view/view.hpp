@@ -46,11 +46,11 @@ struct ScreenVertex {
   float tone = 0.0f;  ///< corner tone (equal to the face tone on flat faces)
 };
 
-/// A polygon's corners, in order: up to `inline_capacity` held in place (a face of a few
-/// corners, clipped, needs no allocation), more on the heap.
+/// A polygon's corners, in order: up to `inline_capacity` held in place (a triangle or a
+/// quadrilateral needs no allocation), more on the heap.
 class Corners {
  public:
-  static constexpr std::size_t inline_capacity = 8;
+  static constexpr std::size_t inline_capacity = 4;
 
   Corners() = default;
   Corners(std::initializer_list<ScreenVertex> list) { assign(list.begin(), list.size()); }
