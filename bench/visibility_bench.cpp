@@ -3,6 +3,7 @@
 // with occlusion culling on and off, beside Embree on the same frames (the cross-check's
 // caster, and plain Embree: coherent 16-ray packets, default scene flags):
 // BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/..., BM_embree_plain/....
+// BM_priority_order/... times the priority order alone (the ViewBuilder's construction).
 // Compare as ratios within one run.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -64,6 +65,17 @@ void frames23(benchmark::State& state, const std::string& name, bool antialias, 
   }
 }
 
+/// The priority order alone: what ViewBuilder does before the first step is drawn.
+void priority_order(benchmark::State& state, const std::string& name) {
+  PathFixture& f = fixture(name);
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
+  const SceneTones tones = scene_tones(f.env, spec.conditions);
+  for (auto _ : state) {
+    ViewBuilder builder(f.env, tones, spec.camera, ViewOptions{});
+    benchmark::DoNotOptimize(&builder);
+  }
+}
+
 void embree(benchmark::State& state, const std::string& name) {
   const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   PathFixture& f = fixture(name);
@@ -99,6 +111,9 @@ void register_all() {
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_frames23_no_occlusion" + at).c_str(), frames23, name, true,
                                    false)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_priority_order" + at).c_str(), priority_order, name)
           ->Arg(which)
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_embree_1thread" + at).c_str(), embree, name)
