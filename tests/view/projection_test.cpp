@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <span>
+#include <vector>
 
 #include "illuminate/illuminate.hpp"
 #include "scan/scan.hpp"
@@ -117,4 +119,55 @@ TEST_CASE("objects below the projected-size threshold are dropped and counted", 
   CHECK(far.stats.dropped == 6);
   o.min_object_pixels = 5.0;
   CHECK(build_view(s.env, std::vector<float>(6, 1.0f), s.camera, o).stats.kept == 1);
+}
+
+TEST_CASE("Corners keep every corner, in place and on the heap, through copies and moves") {
+  // Bit-exact comparison of a Corners with the corners pushed so far, by every accessor.
+  auto same = [](const Corners& c, const std::vector<ScreenVertex>& expected) {
+    REQUIRE(c.size() == expected.size());
+    REQUIRE(c.empty() == expected.empty());
+    const std::span<const ScreenVertex> s = c;
+    REQUIRE(s.size() == expected.size());
+    std::size_t k = 0;
+    for (const ScreenVertex& v : c) {
+      REQUIRE(v.x == expected[k].x);
+      REQUIRE(v.y == expected[k].y);
+      REQUIRE(v.tone == expected[k].tone);
+      REQUIRE(c[k].x == expected[k].x);
+      REQUIRE(s[k].y == expected[k].y);
+      ++k;
+    }
+    REQUIRE(k == expected.size());
+  };
+  std::vector<ScreenVertex> expected;
+  Corners c;
+  same(c, expected);
+  for (int i = 0; i < 3 * static_cast<int>(Corners::inline_capacity); ++i) {
+    const ScreenVertex v{0.5 + 1.25 * i, 100.0 - 2.5 * i, static_cast<float>(i) + 0.25f};
+    c.push_back(v);
+    expected.push_back(v);
+    same(c, expected);
+    Corners copy(c);
+    same(copy, expected);
+    Corners moved(std::move(copy));
+    same(moved, expected);
+    Corners assigned;
+    assigned.push_back({-1.0, -1.0, -1.0f});
+    assigned = moved;
+    same(assigned, expected);
+    Corners move_assigned;
+    for (int k = 0; k < 2 * static_cast<int>(Corners::inline_capacity); ++k)
+      move_assigned.push_back({-2.0, -2.0, -2.0f});
+    move_assigned = std::move(assigned);
+    same(move_assigned, expected);
+    const Corners from_vector = expected;
+    same(from_vector, expected);
+    Corners vector_assigned;
+    vector_assigned = expected;
+    same(vector_assigned, expected);
+  }
+  c.clear();
+  same(c, {});
+  c.push_back(expected[5]);
+  same(c, {expected[5]});
 }
