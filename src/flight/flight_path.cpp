@@ -120,8 +120,6 @@ void read_waypoints(const TomlTable& root, FlightPath& path) {
 void read_track_table(const TomlTable& t, FlightPath& path) {
   const SourceLocation where = t.location("file");
   const std::filesystem::path file = path.file.parent_path() / t.string("file");
-  if (std::error_code ec; !std::filesystem::is_regular_file(file, ec))
-    t.fail("file", "cannot open track file " + file.string());
   const std::string height = t.string_or("height", "ellipsoidal");
   if (height != "ellipsoidal" && height != "above_terrain")
     t.fail("height", "expected \"ellipsoidal\" or \"above_terrain\", not \"" + height + "\"");

@@ -291,6 +291,8 @@ Track read_kml_track(const std::filesystem::path& file) {
 }
 
 Track read_track(const std::filesystem::path& file, const SourceLocation& where) {
+  if (std::error_code ec; !std::filesystem::is_regular_file(file, ec))
+    throw InputError(where, "track.file", "cannot open track file " + file.string());
   const std::string ext = lower(file.extension().string());
   if (ext == ".csv") return read_csv_track(file);
   if (ext == ".kml") return read_kml_track(file);

@@ -49,7 +49,8 @@ struct Track {
 
 Track read_csv_track(const std::filesystem::path& file);
 Track read_kml_track(const std::filesystem::path& file);
-/// By extension: `.csv` or `.kml`; anything else is an InputError at `where`.
+/// By extension: `.csv` or `.kml`; a file that cannot be opened, or any other extension,
+/// is an InputError at `where` (key `track.file`).
 Track read_track(const std::filesystem::path& file, const SourceLocation& where);
 
 /// A KML document with one placemark holding a `gx:Track` (absolute, i.e. ellipsoidal
