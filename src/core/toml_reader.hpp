@@ -79,19 +79,39 @@ class TomlTable {
 
   /// The file this table was read from.
   const std::filesystem::path& file() const;
+  /// How many pieces toml++ parsed the document in (1 unless it was large; see
+  /// `toml_piece_starts`).
+  std::size_t pieces() const;
 
  private:
-  friend TomlTable read_toml_text(std::string_view text, const std::filesystem::path& file);
-  TomlTable(std::shared_ptr<const TomlDocument> doc, const toml::table* table, std::string prefix);
+  friend TomlTable read_toml_text_in_pieces(std::string_view text,
+                                            const std::filesystem::path& file,
+                                            std::size_t min_piece_bytes);
+  TomlTable(std::shared_ptr<const TomlDocument> doc, const toml::table* table, std::string prefix,
+            int line_offset);
   const toml::node* get(std::string_view key) const;
   const toml::node& require(std::string_view key) const;
   double checked(std::string_view key, double value, Range range) const;
+  /// Lines to add to toml++'s line of node n (this table's or a later piece's).
+  int lines_before(const toml::node* n) const;
+  SourceLocation where(const toml::node& n) const;
 
   std::shared_ptr<const TomlDocument> doc_;
   const toml::table* table_;
   std::string prefix_;
-  std::set<std::string, std::less<>>* read_;  ///< keys read, shared by every view of this table
+  int line_offset_;  ///< lines before the piece of the document this table was parsed from
 };
+
+/// Where `read_toml_text` cuts a large text into pieces that toml++ parses one by one:
+/// the byte offsets of the pieces after the first, each a top-level `[[key]]` header
+/// line at least `min_piece_bytes` after the last cut, whose piece names no other root
+/// table. Empty when the text is not cut. (toml++ 3.3 checks each dotted key's parent
+/// against every dotted table made so far in the document, which is quadratic in the
+/// number of objects.)
+std::vector<std::size_t> toml_piece_starts(std::string_view text, std::size_t min_piece_bytes);
+/// Parses text as `read_toml_text` does, cutting it where `toml_piece_starts` says.
+TomlTable read_toml_text_in_pieces(std::string_view text, const std::filesystem::path& file,
+                                   std::size_t min_piece_bytes);
 
 /// A whole file's bytes; a missing or unreadable file is an `InputError` ("cannot open file").
 std::string read_file_text(const std::filesystem::path& file);
