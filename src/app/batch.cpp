@@ -313,7 +313,7 @@ class JsonStream {
 
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::vector<int>& fresh,
-                    const std::function<nlohmann::json(int frame)>& record_of) {
+                    const std::function<std::string(int frame)>& record_text_of) {
   std::vector<int> frames = frames_present(dir, frame_count, format);
   frames.insert(frames.end(), fresh.begin(), fresh.end());
   std::sort(frames.begin(), frames.end());
@@ -340,16 +340,16 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
       }
       std::size_t count = 0;
       for (int f : frames) {
-        nlohmann::json record;
         if (std::binary_search(fresh.begin(), fresh.end(), f)) {
-          record = record_of(f);
+          out.text(count == 0 ? "[\n    " : ",\n    ");
+          out.text(record_text_of(f));
         } else {
-          record = nlohmann::json::parse(
+          const nlohmann::json record = nlohmann::json::parse(
               read_description(dir / frame_file_name(f, frame_count, format)), nullptr, false);
           if (record.is_discarded() || !record.is_object()) continue;
+          out.text(count == 0 ? "[\n    " : ",\n    ");
+          out.value(record, 4);
         }
-        out.text(count == 0 ? "[\n    " : ",\n    ");
-        out.value(record, 4);
         ++count;
       }
       out.text(count == 0 ? "[]" : "\n  ]");
@@ -365,7 +365,13 @@ void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int
   std::vector<int> frames;
   for (const auto& entry : fresh) frames.push_back(entry.first);
   write_manifest(dir, std::move(header), frame_count, format, frames,
-                 [&](int frame) { return fresh.at(frame); });
+                 [&](int frame) { return manifest_record_text(fresh.at(frame)); });
+}
+
+std::string manifest_record_text(const nlohmann::json& record) {
+  std::string text;
+  append_json(text, record, 4);
+  return text;
 }
 
 void naming_frame(int frame, const std::function<void()>& write) {
@@ -457,7 +463,7 @@ void FrameBatch::run(const FrameWork& work) {
     const std::size_t i = todo_[t];
     nlohmann::json record = frame_record(specs_[i], files_[i]);
     work(i, specs_[i], record);
-    naming_frame(specs_[i].frame, [&] { records_->put(t, record.dump()); });
+    naming_frame(specs_[i].frame, [&] { records_->put(t, manifest_record_text(record)); });
     complete_[t] = 1;
     progress.frame_done();
   });
@@ -480,9 +486,8 @@ void FrameBatch::write_manifest(const nlohmann::json& header) const {
     slot.emplace(fresh.back(), t);
   }
   std::sort(fresh.begin(), fresh.end());
-  aeoss::write_manifest(
-      settings_.directory, header, settings_.frame_count, settings_.format, fresh,
-      [&](int frame) { return nlohmann::json::parse(records_->get(slot.at(frame))); });
+  aeoss::write_manifest(settings_.directory, header, settings_.frame_count, settings_.format, fresh,
+                        [&](int frame) { return records_->get(slot.at(frame)); });
 }
 
 void FrameBatch::end() const {

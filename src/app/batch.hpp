@@ -94,10 +94,13 @@ class Progress {
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::map<int, nlohmann::json>& fresh);
 /// The same, with the fresh records read one at a time as they are written out:
-/// `fresh` lists the frames (sorted) and `record_of(frame)` gives each one's record.
+/// `fresh` lists the frames (sorted) and `record_text_of(frame)` gives each one's
+/// record as `manifest_record_text` writes it.
 void write_manifest(const std::filesystem::path& dir, nlohmann::json header, int frame_count,
                     ImageFormat format, const std::vector<int>& fresh,
-                    const std::function<nlohmann::json(int frame)>& record_of);
+                    const std::function<std::string(int frame)>& record_text_of);
+/// A frame's record as it stands in the manifest (indented for its place in `frames`).
+std::string manifest_record_text(const nlohmann::json& record);
 
 /// The frame numbers of the files `frame_<digits><ext>` in `dir` named exactly as
 /// `frame_file_name` names a frame of this sequence, sorted.

@@ -82,8 +82,11 @@ TEST_CASE("FrameBatch: resume skips valid frames, redo puts skipped ones back", 
   render_all(batch, t.env);
   CHECK(batch.completed() == std::vector<int>{2, 4});
   batch.write_manifest({{"sequence", "tiny"}});
-  std::ifstream in(dir / "manifest.json");
-  const auto m = nlohmann::json::parse(in);
+  std::ifstream in(dir / "manifest.json", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto m = nlohmann::json::parse(bytes);
+  // Records kept as text until the manifest is written stand in it as dump(2) puts them.
+  CHECK(bytes == m.dump(2) + "\n");
   REQUIRE(m["frames"].size() == 4);
   CHECK(m["frames_present"] == 4);
   // The per-run fields only in the records of frames this run wrote.
