@@ -7,16 +7,17 @@
 # does not end a long run; shorter runs (CI), and any run with AEOSS_FUZZ_FORK=0, stop at
 # the first. Every run appends a line to build-fuzz/logs/summary.tsv (UTC time, target,
 # seconds asked, CPU seconds, executions, coverage, exit status).
-# Targets: scene flight_path grid csv_track kml_track dem footprints mesh.
-# New inputs go to build-fuzz/corpus/<target>/ (seeded from tests/fuzz/corpus/<target>/
-# and tests/fuzz/regressions/<target>/); a finding is written to
-# build-fuzz/findings/<target>/ and makes the script exit 1. Prints, per target, the CPU
-# seconds (user + system, from /usr/bin/time), libFuzzer's executions and its coverage.
+# Targets: scene flight_path grid csv_track kml_track dem footprints mesh toml.
+# New inputs go to build-fuzz/corpus/<target>/ (seeded from tests/fuzz/corpus/<target>/,
+# for toml the scene and flight-path corpora, and tests/fuzz/regressions/<target>/); a
+# finding is written to build-fuzz/findings/<target>/ and makes the script exit 1. Prints,
+# per target, the CPU seconds (user + system, from /usr/bin/time), libFuzzer's executions
+# and its coverage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
-all=(scene flight_path grid csv_track kml_track dem footprints mesh)
+all=(scene flight_path grid csv_track kml_track dem footprints mesh toml)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 
@@ -29,6 +30,8 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=0
 for t in "${targets[@]}"; do
   work=build-fuzz/corpus/$t findings=build-fuzz/findings/$t log=build-fuzz/logs/$t.log
+  seeds=("tests/fuzz/corpus/$t")  # the TOML reader's pieces: the scenes and flight paths
+  [ "$t" != toml ] || seeds=(tests/fuzz/corpus/scene tests/fuzz/corpus/flight_path)
   mkdir -p "$work" "$findings" build-fuzz/logs
   # -timeout: one input over 30 s (wall clock: at nice 19 on a busy machine an input can
   # wait seconds for a core) is a finding; -malloc_limit_mb: so is one allocation
@@ -42,7 +45,7 @@ for t in "${targets[@]}"; do
     nice -n 19 "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=30 \
       -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 "${mode[@]}" \
       -dict="tests/fuzz/dict/$t.dict" -artifact_prefix="$findings/" \
-      "$work" "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" >"$log" 2>&1 || status=$?
+      "$work" "${seeds[@]}" "tests/fuzz/regressions/$t" >"$log" 2>&1 || status=$?
   # The last line: /usr/bin/time writes "Command exited with non-zero status N" before it.
   read -r _ user sys < <(tail -n 1 "build-fuzz/logs/$t.time") || true
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

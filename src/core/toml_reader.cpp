@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -132,6 +133,40 @@ SourceLocation TomlTable::where(const toml::node& n) const {
 const std::filesystem::path& TomlTable::file() const { return doc_->file; }
 
 std::size_t TomlTable::pieces() const { return doc_->pieces; }
+
+std::string TomlTable::document_listing() const {
+  std::ostringstream out;
+  auto at = [&](const toml::source_region& src, int lines) {
+    out << " @" << src.begin.line + static_cast<unsigned>(lines) << ":" << src.begin.column;
+  };
+  std::function<void(const toml::node&, const std::string&, int)> walk =
+      [&](const toml::node& n, const std::string& path, int lines) {
+        if (const auto it = doc_->piece_lines.find(&n); it != doc_->piece_lines.end())
+          lines = it->second;
+        out << path;
+        at(n.source(), lines);
+        if (const toml::table* t = n.as_table()) {
+          out << (t->is_inline() ? " {inline}\n" : " {}\n");
+          for (const auto& [k, v] : *t) {
+            out << "key " << path << "." << k.str();
+            const auto it = doc_->piece_lines.find(&v);  // a key stands in its value's piece
+            at(k.source(), it != doc_->piece_lines.end() ? it->second : lines);
+            out << "\n";
+            walk(v, path + "." + std::string(k.str()), lines);
+          }
+        } else if (const toml::array* a = n.as_array()) {
+          out << " []\n";
+          for (std::size_t i = 0; i < a->size(); ++i)
+            walk((*a)[i], path + "[" + std::to_string(i) + "]", lines);
+        } else {
+          out << " " << type_name(n) << " ";
+          n.visit([&](const auto& v) { out << v; });
+          out << "\n";
+        }
+      };
+  walk(doc_->root, "", 0);
+  return out.str();
+}
 
 std::string TomlTable::path(std::string_view key) const {
   if (prefix_.empty()) return std::string(key);

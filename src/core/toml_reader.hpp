@@ -82,6 +82,9 @@ class TomlTable {
   /// How many pieces toml++ parsed the document in (1 unless it was large; see
   /// `toml_piece_starts`).
   std::size_t pieces() const;
+  /// The whole document, one line per key and value with its line and column, in key
+  /// order (for tests: a document read in pieces lists as the same text read whole).
+  std::string document_listing() const;
 
  private:
   friend TomlTable read_toml_text_in_pieces(std::string_view text,

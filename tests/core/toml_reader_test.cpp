@@ -122,6 +122,7 @@ TEST_CASE("a document read in pieces reads as the whole, positions included", "[
   const TomlTable cut = read_toml_text_in_pieces(text, "p.toml", 64);
   CHECK(whole.pieces() == 1);
   CHECK(cut.pieces() > 40);
+  CHECK(cut.document_listing() == whole.document_listing());
   const auto a = whole.tables("object"), b = cut.tables("object");
   REQUIRE(a.size() == 120);
   REQUIRE(b.size() == 120);
