@@ -3,7 +3,12 @@
 // `--truth` (the per-object coverage, the exact unoccluded areas, the masks, the truth
 // EXR and JSON). Both in one run, on one thread, at frames 1, 121 and 240:
 //   build/bench/truth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// CPU times are the process's (every thread, user and system: the kernel's copy of the
+// written bytes counts). BM_truth_cost alternates a plain and a --truth frame in each
+// iteration and reports counters plain_ms, truth_ms (process CPU per frame) and
+// cost_pct = 100 (truth / plain − 1); with repetitions, read the median row.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <filesystem>
 #include <memory>
@@ -56,7 +61,38 @@ void render(benchmark::State& state, bool with_truth) {
   }
 }
 
-/// The parts of --truth alone: 0 the figures (frame_truth), 1 the EXR, 2 the JSON record.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+/// A plain frame, then the same frame with --truth, in every iteration: the ratio of
+/// their CPU times within one run.
+void cost(benchmark::State& state) {
+  Fixture& f = fixture();
+  const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
+  const std::string file = frame_file_name(spec.frame, f.path.frame_count);
+  double plain = 0.0, truth = 0.0;
+  for (auto _ : state) {
+    for (const bool with_truth : {false, true}) {
+      const double t0 = process_cpu_ms();
+      std::vector<double> coverage;
+      const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt,
+                                               with_truth ? &coverage : nullptr);
+      write_frame(f.dir / file, frame.display, ImageFormat::png8, "{}");
+      if (with_truth) benchmark::DoNotOptimize(f.truth->write(spec, frame.tones, coverage, file));
+      (with_truth ? truth : plain) += process_cpu_ms() - t0;
+    }
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["plain_ms"] = plain / n;
+  state.counters["truth_ms"] = truth / n;
+  state.counters["cost_pct"] = 100.0 * (truth / plain - 1.0);
+}
+
+/// The parts of --truth alone: 0 the figures (frame_truth), 1 the EXR (second argument:
+/// the TruthCompression; counter `bytes`, the file's size), 2 the JSON record.
 void part(benchmark::State& state, int which) {
   Fixture& f = fixture();
   const FrameSpec spec = frame_spec(f.path, f.env, static_cast<int>(state.range(0)));
@@ -65,38 +101,55 @@ void part(benchmark::State& state, int which) {
   const TruthLegend& legend = f.truth->truth_legend();
   const FrameTruth truth =
       frame_truth(f.env, legend, spec.camera, frame.tones.face, frame.tones.depth, coverage, 4.0);
+  const auto compression = static_cast<TruthCompression>(state.range(1));
   for (auto _ : state) {
     if (which == 0)
       benchmark::DoNotOptimize(frame_truth(f.env, legend, spec.camera, frame.tones.face,
                                            frame.tones.depth, coverage, 4.0));
     if (which == 1)
-      write_truth_image(f.dir / "t.exr", {truth.object, truth.category, frame.tones.depth});
+      write_truth_image(f.dir / "t.exr", truth.object, truth.category, frame.tones.depth,
+                        compression);
     if (which == 2)
       write_text_atomically(f.dir / "t.json",
                             frame_truth_json(spec, legend, truth, "t.exr").dump() + "\n");
   }
+  if (which == 1)
+    state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(f.dir / "t.exr"));
 }
 
 }  // namespace
 
-BENCHMARK_CAPTURE(part, BM_truth_figures / missile - complex / 640x480, 0)
+BENCHMARK(cost)
+    ->Name("BM_truth_cost/missile-complex/640x480")
+    ->Arg(1)
     ->Arg(121)
+    ->Arg(240)
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(part, BM_truth_figures / missile - complex / 640x480, 0)
+    ->Args({121, 0})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+// Second argument: none, rle, zips, zip, piz (the table in docs/ground-truth.md).
 BENCHMARK_CAPTURE(part, BM_truth_exr / missile - complex / 640x480, 1)
-    ->Arg(121)
+    ->ArgsProduct({{121}, {0, 1, 2, 3, 4}})
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(part, BM_truth_json / missile - complex / 640x480, 2)
-    ->Arg(121)
+    ->Args({121, 0})
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render, BM_render_write / missile - complex / 640x480, false)
     ->Arg(1)
     ->Arg(121)
     ->Arg(240)
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render, BM_render_write_truth / missile - complex / 640x480, true)
     ->Arg(1)
     ->Arg(121)
     ->Arg(240)
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {

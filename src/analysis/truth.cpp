@@ -118,7 +118,10 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   // Counter-clockwise (positive area) copies with their bounds; degenerate ones dropped.
   struct Poly {
     std::vector<dvec2> p;
-    std::vector<double> length;  ///< of each edge
+    /// Each edge's line as unit inward normal n and offset: n·x − offset is the signed
+    /// distance of x from the line, positive inside (n zero for a zero-length edge).
+    std::vector<dvec2> normal;
+    std::vector<double> offset;
     dvec2 lo, hi;
   };
   std::vector<Poly> polys;
@@ -130,8 +133,11 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     q.p = p;
     if (a < 0.0) std::reverse(q.p.begin(), q.p.end());
     for (std::size_t k = 0; k < q.p.size(); ++k) {
-      const dvec2 g = q.p[(k + 1) % q.p.size()] - q.p[k];
-      q.length.push_back(std::sqrt(g.x * g.x + g.y * g.y));
+      const dvec2 c = q.p[k], g = q.p[(k + 1) % q.p.size()] - c;
+      const double length = std::sqrt(g.x * g.x + g.y * g.y);
+      const dvec2 n = length > 0.0 ? dvec2(-g.y, g.x) / length : dvec2(0.0);
+      q.normal.push_back(n);
+      q.offset.push_back(glm::dot(n, c));
     }
     q.lo = q.hi = q.p.front();
     for (const dvec2& v : q.p) {
@@ -140,6 +146,18 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     }
     polys.push_back(std::move(q));
   }
+  // The bounds densely, ordered by their left side: an edge's candidates are a prefix.
+  struct Bounds {
+    double lo_x, hi_x, lo_y, hi_y;
+    std::size_t index;
+  };
+  std::vector<Bounds> by_left;
+  by_left.reserve(polys.size());
+  for (std::size_t i = 0; i < polys.size(); ++i)
+    by_left.push_back({polys[i].lo.x, polys[i].hi.x, polys[i].lo.y, polys[i].hi.y, i});
+  std::sort(by_left.begin(), by_left.end(), [](const Bounds& l, const Bounds& r) {
+    return l.lo_x < r.lo_x || (l.lo_x == r.lo_x && l.index < r.index);
+  });
   // Distances below this (pixels) are rounding: points on a line, edges on one line.
   constexpr double tolerance = 1e-7;
   double area2 = 0.0;
@@ -152,23 +170,24 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
       if (d.x == 0.0 && d.y == 0.0) continue;
       const dvec2 lo = glm::min(a, b) - tolerance, hi = glm::max(a, b) + tolerance;
       covered.clear();
-      for (std::size_t pj = 0; pj < polys.size(); ++pj) {
-        if (pj == qi) continue;
+      for (const Bounds& box : by_left) {
+        if (box.lo_x > hi.x) break;  // the rest start further right
+        const std::size_t pj = box.index;
+        if (pj == qi || box.hi_x < lo.x || box.hi_y < lo.y || box.lo_y > hi.y) continue;
         const Poly& p = polys[pj];
-        if (p.hi.x < lo.x || p.lo.x > hi.x || p.hi.y < lo.y || p.lo.y > hi.y) continue;
         // The part of a + t·d, t in [0, 1], inside p (closed), half plane by half plane.
         double t0 = 0.0, t1 = 1.0;
         for (std::size_t k = 0; k < p.p.size() && t0 < t1; ++k) {
-          const dvec2 c = p.p[k], g = p.p[(k + 1) % p.p.size()] - c;
-          const double length = p.length[k];
-          if (length == 0.0) continue;
+          const dvec2 n = p.normal[k];
+          if (n.x == 0.0 && n.y == 0.0) continue;
           // Signed distances of a and b from the edge's line, positive inside.
-          const double fa = cross(g, a - c) / length, fb = cross(g, b - c) / length;
+          const double fa = glm::dot(n, a) - p.offset[k], fb = glm::dot(n, b) - p.offset[k];
           if (std::abs(fa) <= tolerance && std::abs(fb) <= tolerance) {
             // On this edge's line: opposite directions put the two polygons on opposite
             // sides (inside the union); the same direction on one side, and the edge
-            // then counts once, for the polygon listed first.
-            const bool same_direction = glm::dot(g, d) > 0.0;
+            // then counts once, for the polygon listed first. The edge's direction is
+            // the normal turned clockwise: (n.y, −n.x).
+            const bool same_direction = n.y * d.x - n.x * d.y > 0.0;
             if (same_direction && pj > qi) t1 = t0;
             continue;
           }
@@ -298,8 +317,10 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
                        const FaceIdImage& face, const DepthImage& depth,
                        const std::vector<double>& coverage, double min_visible_pixels) {
   FrameTruth out;
-  id_images(legend, face, out.object, out.category);
-  // The mask of every object in one pass: bounds, count, nearest range.
+  out.object = Image<std::uint32_t>(face.width, face.height, unset);
+  out.category = Image<std::uint32_t>(face.width, face.height, unset);
+  // The images and the mask of every object in one pass over runs of one face (the
+  // ids are looked up once per run): bounds, count, nearest range.
   struct Mask {
     int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1,
         y1 = -1;
@@ -307,15 +328,19 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
     double nearest = std::numeric_limits<double>::infinity();
   };
   std::vector<Mask> masks(legend.objects.size() + 1);
-  for (int y = 0; y < out.object.height; ++y) {
-    const std::uint32_t* row = out.object.row(y);
+  for (int y = 0; y < face.height; ++y) {
+    const unsigned* faces = face.row(y);
+    std::uint32_t* object = out.object.row(y);
+    std::uint32_t* category = out.category.row(y);
     const float* d = depth.row(y);
-    // A run of one id at a time: bounds once per run.
-    for (int x = 0; x < out.object.width;) {
-      const std::uint32_t id = row[x];
+    for (int x = 0; x < face.width;) {
+      const unsigned f = faces[x];
       const int start = x;
       float nearest = d[x];
-      for (++x; x < out.object.width && row[x] == id; ++x) nearest = std::min(nearest, d[x]);
+      for (++x; x < face.width && faces[x] == f; ++x) nearest = std::min(nearest, d[x]);
+      const std::uint32_t id = f == no_face ? 0u : legend.id_of_face[f];
+      std::fill(object + start, object + x, id);
+      std::fill(category + start, category + x, f == no_face ? 0u : legend.class_of_face[f]);
       Mask& m = masks[id];
       m.x0 = std::min(m.x0, start);
       m.x1 = std::max(m.x1, x - 1);

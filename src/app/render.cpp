@@ -44,6 +44,7 @@ void setup_render(CLI::App& app, RenderOptions& o) {
   cmd->add_option("--truth-min-pixels", o.truth_min_pixels,
                   "visible pixels under which an object is marked below_threshold (default 4)")
       ->check(CLI::NonNegativeNumber);
+  add_truth_compression_option(*cmd, "--truth-compression", o.truth_compression);
 }
 
 namespace {
@@ -189,8 +190,8 @@ RenderSummary run_render(const RenderOptions& o) {
   batch.create_folders();
   std::unique_ptr<TruthWriter> truth;
   if (o.truth) {
-    truth =
-        std::make_unique<TruthWriter>(env, batch.directory(), path.frame_count, o.truth_min_pixels);
+    truth = std::make_unique<TruthWriter>(env, batch.directory(), path.frame_count,
+                                          o.truth_min_pixels, o.truth_compression);
     // --resume: a frame whose truth files are missing is rendered again.
     batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
   }

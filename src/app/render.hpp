@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "output/truth_image.hpp"
+
 namespace CLI {
 class App;
 }
@@ -51,6 +53,7 @@ struct RenderOptions {
   bool count_frames = false;          ///< print the number of selected frames, write nothing
   bool truth = false;                 ///< also write the ground truth (app/truth_verb.hpp)
   double truth_min_pixels = 4.0;      ///< visible pixels under which an object is marked
+  TruthCompression truth_compression = default_truth_compression;  ///< of the truth EXR
 };
 
 struct RenderSummary {

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -26,12 +27,13 @@ std::string truth_stem(int frame, int frame_count) {
 }  // namespace
 
 TruthWriter::TruthWriter(const Environment& env, const std::filesystem::path& directory,
-                         int frame_count, double min_visible_pixels)
+                         int frame_count, double min_visible_pixels, TruthCompression compression)
     : env_(env),
       legend_(make_legend(env)),
       folder_(directory / "truth"),
       frame_count_(frame_count),
-      min_pixels_(min_visible_pixels) {
+      min_pixels_(min_visible_pixels),
+      compression_(compression) {
   create_output_folder(folder_);
 }
 
@@ -47,7 +49,8 @@ nlohmann::json TruthWriter::write(const FrameSpec& spec, const ToneFrame& frame,
   const FrameTruth truth =
       frame_truth(env_, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
   const std::string stem = truth_stem(spec.frame, frame_count_);
-  write_truth_image(folder_ / (stem + ".exr"), {truth.object, truth.category, frame.depth});
+  write_truth_image(folder_ / (stem + ".exr"), truth.object, truth.category, frame.depth,
+                    compression_);
   nlohmann::json record = frame_truth_json(spec, legend_, truth, stem + ".exr");
   record["file"] = display_file;
   write_text_atomically(folder_ / (stem + ".json"), record.dump() + "\n");
@@ -134,6 +137,23 @@ void TruthWriter::finish(const std::string& sequence) const {
   write_text_atomically(folder_ / "objects.csv", csv.str());
 }
 
+void add_truth_compression_option(CLI::App& command, const std::string& name,
+                                  TruthCompression& compression) {
+  static const std::map<std::string, TruthCompression> names = {{"none", TruthCompression::none},
+                                                                {"rle", TruthCompression::rle},
+                                                                {"zips", TruthCompression::zips},
+                                                                {"zip", TruthCompression::zip},
+                                                                {"piz", TruthCompression::piz}};
+  std::vector<std::string> known;
+  for (const auto& [n, c] : names) known.push_back(n);
+  command
+      .add_option_function<std::string>(
+          name, [&compression](const std::string& value) { compression = names.at(value); },
+          "truth EXR compression, all lossless: none (default, least CPU), rle, zips, zip, "
+          "piz (smallest); see docs/ground-truth.md")
+      ->check(CLI::IsMember(known));
+}
+
 ToneFrame frames_one_to_three(const Environment& env, const FrameSpec& spec, ToneCache& cache,
                               std::vector<double>& coverage) {
   const std::shared_ptr<const SceneTones> tones = cache.get(spec.conditions, spec.render.curvature);
@@ -154,6 +174,7 @@ void setup_truth(CLI::App& app, TruthOptions& o) {
   cmd->add_option("--min-pixels", o.min_pixels,
                   "visible pixels under which an object is marked below_threshold (default 4)")
       ->check(CLI::NonNegativeNumber);
+  add_truth_compression_option(*cmd, "--compression", o.compression);
   add_quiet_flag(*cmd, o.quiet);
 }
 
@@ -167,7 +188,7 @@ void run_truth(const TruthOptions& o) {
       {o.out / path.name, path.frame_count, ImageFormat::png8, o.threads, false, o.quiet, {}},
       frame_specs(path, env, selected));
   batch.create_folders();
-  const TruthWriter writer(env, batch.directory(), path.frame_count, o.min_pixels);
+  const TruthWriter writer(env, batch.directory(), path.frame_count, o.min_pixels, o.compression);
   ToneCache cache(env);
   batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
     std::vector<double> coverage;

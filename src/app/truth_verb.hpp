@@ -28,6 +28,7 @@
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
 #include "illuminate/illuminate.hpp"
+#include "output/truth_image.hpp"
 #include "scan/scan.hpp"
 
 namespace CLI {
@@ -39,11 +40,15 @@ namespace aeoss {
 /// Visible pixels under which an object is marked `below_threshold` (default).
 inline constexpr double default_truth_min_pixels = 4.0;
 
+/// Adds `name` (`--truth-compression`, `--compression`): none, rle, zips, zip or piz.
+void add_truth_compression_option(CLI::App& command, const std::string& name,
+                                  TruthCompression& compression);
+
 class TruthWriter {
  public:
   /// `directory` is the sequence folder; creates `truth/` in it.
   TruthWriter(const Environment& env, const std::filesystem::path& directory, int frame_count,
-              double min_visible_pixels);
+              double min_visible_pixels, TruthCompression compression = default_truth_compression);
   /// One frame's truth files; thread-safe. Returns the manifest record's `truth` entry.
   nlohmann::json write(const FrameSpec& spec, const ToneFrame& frame,
                        const std::vector<double>& coverage, const std::string& display_file) const;
@@ -60,6 +65,7 @@ class TruthWriter {
   std::filesystem::path folder_;
   int frame_count_;
   double min_pixels_;
+  TruthCompression compression_;
 };
 
 /// Frames 1–3 of one frame (illumination, view, scan), with the per-object coverage.
@@ -72,6 +78,7 @@ struct TruthOptions {
   std::string frames = "all";
   int threads = 0;
   double min_pixels = default_truth_min_pixels;
+  TruthCompression compression = default_truth_compression;
   bool quiet = false;
 };
 

@@ -57,8 +57,11 @@ CheckedFile::~CheckedFile() {
 }
 
 void CheckedFile::flush() {
-  const char* p = buffer_.data();
-  std::size_t left = buffer_.size();
+  write_through(buffer_.data(), buffer_.size());
+  buffer_.clear();
+}
+
+void CheckedFile::write_through(const char* p, std::size_t left) {
   while (left > 0) {
     const ssize_t n = calls->write(fd_, p, left);
     if (n < 0 && errno == EINTR) continue;
@@ -71,15 +74,13 @@ void CheckedFile::flush() {
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  buffer_.clear();
 }
 
 void CheckedFile::write(const void* data, std::size_t size) {
   const char* p = static_cast<const char*>(data);
   if (buffer_.size() + size > buffer_size) flush();
   if (size >= buffer_size) {
-    buffer_.assign(p, size);  // one large write straight through
-    flush();
+    write_through(p, size);  // one large write straight from the caller's bytes, no copy
     return;
   }
   buffer_.append(p, size);

@@ -48,6 +48,7 @@ class CheckedFile {
 
  private:
   void flush();
+  void write_through(const char* data, std::size_t size);
   int fd_ = -1;
   std::string buffer_;
 };

@@ -1,32 +1,96 @@
 #include "output/truth_image.hpp"
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenImageIO/imageio.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <vector>
 
 #include "core/error.hpp"
 #include "output/atomic_file.hpp"
-#include "output/oiio_encode.hpp"
 
 namespace aeoss {
 
-void write_truth_image(const std::filesystem::path& file, const TruthImage& t) {
-  const int w = t.object.width, h = t.object.height;
-  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = {"object", "class", "Z"};
-  spec.channelformats = {OIIO::TypeDesc::UINT, OIIO::TypeDesc::UINT, OIIO::TypeDesc::FLOAT};
-  spec.z_channel = 2;
-  spec.attribute("compression", "zip:1");
-  spec.attribute("DateTime", "");  // no wall-clock stamp: deterministic files
-  struct Pixel {
-    std::uint32_t object, category;
-    float z;
-  };
-  static_assert(sizeof(Pixel) == 12);
-  std::vector<Pixel> pixels(t.object.size());
-  for (std::size_t i = 0; i < pixels.size(); ++i)
-    pixels[i] = {t.object.pixels[i], t.category.pixels[i], t.range.pixels[i]};
-  // Encoded in memory, then one checked atomic write (a full disk is seen).
-  const std::vector<unsigned char> bytes =
-      encode_with_oiio(file, spec, OIIO::TypeDesc::UNKNOWN, pixels.data());
+namespace {
+
+/// OpenEXR's output stream into a byte buffer kept per thread (a frame's few MB are
+/// not allocated, faulted in and freed again for every frame).
+class MemoryStream final : public Imf::OStream {
+ public:
+  explicit MemoryStream(std::vector<char>& bytes) : Imf::OStream("memory"), bytes_(bytes) {
+    bytes_.clear();
+  }
+  void write(const char c[], int n) override {
+    const auto count = static_cast<std::size_t>(n);
+    if (at_ + count > bytes_.size()) bytes_.resize(at_ + count);
+    std::memcpy(bytes_.data() + at_, c, count);
+    at_ += count;
+  }
+  std::uint64_t tellp() override { return at_; }
+  void seekp(std::uint64_t position) override { at_ = static_cast<std::size_t>(position); }
+
+ private:
+  std::vector<char>& bytes_;
+  std::size_t at_ = 0;
+};
+
+Imf::Compression exr_compression(TruthCompression c) {
+  switch (c) {
+    case TruthCompression::none:
+      return Imf::NO_COMPRESSION;
+    case TruthCompression::rle:
+      return Imf::RLE_COMPRESSION;
+    case TruthCompression::zips:
+      return Imf::ZIPS_COMPRESSION;
+    case TruthCompression::zip:
+      return Imf::ZIP_COMPRESSION;
+    case TruthCompression::piz:
+      return Imf::PIZ_COMPRESSION;
+  }
+  return Imf::NO_COMPRESSION;
+}
+
+}  // namespace
+
+void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
+                       const Image<std::uint32_t>& category, const DepthImage& range,
+                       TruthCompression compression) {
+  const int w = object.width, h = object.height;
+  if (category.width != w || category.height != h || range.width != w || range.height != h)
+    throw std::logic_error("write_truth_image: images of different sizes");
+  thread_local std::vector<char> bytes;
+  try {
+    Imf::Header header(w, h);
+    header.compression() = exr_compression(compression);
+    header.zipCompressionLevel() = 1;
+    header.channels().insert("object", Imf::Channel(Imf::UINT));
+    header.channels().insert("class", Imf::Channel(Imf::UINT));
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    // Slices straight from the images: no interleaved copy.
+    auto slice = [&](Imf::PixelType type, const void* data, std::size_t size) {
+      return Imf::Slice(type, static_cast<char*>(const_cast<void*>(data)), size,
+                        size * static_cast<std::size_t>(w));
+    };
+    Imf::FrameBuffer frame;
+    frame.insert("object", slice(Imf::UINT, object.pixels.data(), sizeof(std::uint32_t)));
+    frame.insert("class", slice(Imf::UINT, category.pixels.data(), sizeof(std::uint32_t)));
+    frame.insert("Z", slice(Imf::FLOAT, range.pixels.data(), sizeof(float)));
+    MemoryStream stream(bytes);
+    {
+      // No OpenEXR worker threads: frames are already written in parallel.
+      Imf::OutputFile out(stream, header, 0);
+      out.setFrameBuffer(frame);
+      out.writePixels(h);
+    }  // the line offset table is written at the close
+    bytes.resize(static_cast<std::size_t>(stream.tellp()));
+  } catch (const std::exception& e) {
+    throw OutputError(file.string() + ": cannot encode the truth image: " + e.what());
+  }
   write_bytes_atomically(file, bytes.data(), bytes.size());
 }
 

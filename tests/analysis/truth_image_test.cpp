@@ -1,0 +1,104 @@
+// The truth EXR: what is written decodes to exactly the images in memory, bit for bit,
+// for every compression, read back by OpenEXR itself and by read_truth_image.
+#include "output/truth_image.hpp"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfCompressionAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+#include "../test_util.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+std::uint32_t bits(float f) {
+  std::uint32_t b = 0;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+std::string bytes_of(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST_CASE("the truth EXR decodes to exactly the ids and ranges written", "[truth]") {
+  // 37 × 23: neither a multiple of zip's 16 lines nor of a word; ids up to 2^32 − 1;
+  // ranges with infinity, zero, a denormal and neighbouring floats.
+  const int w = 37, h = 23;
+  TruthImage t{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
+  std::uint32_t state = 12345;
+  for (std::size_t i = 0; i < t.object.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const std::size_t run = i / 5;  // runs, as in a frame, and noise between them
+    t.object.pixels[i] = run % 3 == 0 ? 0u
+                                      : (run % 7 == 1 ? 0xFFFFFFFFu - state % 4
+                                                      : static_cast<std::uint32_t>(run % 11));
+    t.category.pixels[i] = run % 3 == 0 ? 0u : 70000u + static_cast<std::uint32_t>(i % 3);
+    const float r = 100.0f + static_cast<float>(i) * 0.37f + static_cast<float>(state % 1000);
+    t.range.pixels[i] = t.object.pixels[i] == 0u ? std::numeric_limits<float>::infinity() : r;
+  }
+  t.range.pixels[1] = 0.0f;
+  t.range.pixels[2] = std::numeric_limits<float>::denorm_min();
+  t.range.pixels[3] = std::nextafter(1000.0f, 2000.0f);
+  const auto dir = test::scratch_dir("truth-image");
+  const std::pair<TruthCompression, Imf::Compression> all[] = {
+      {TruthCompression::none, Imf::NO_COMPRESSION},
+      {TruthCompression::rle, Imf::RLE_COMPRESSION},
+      {TruthCompression::zips, Imf::ZIPS_COMPRESSION},
+      {TruthCompression::zip, Imf::ZIP_COMPRESSION},
+      {TruthCompression::piz, Imf::PIZ_COMPRESSION}};
+  for (const auto& [compression, exr] : all) {
+    const auto file = (dir / std::to_string(static_cast<int>(exr))).replace_extension(".exr");
+    write_truth_image(file, t, compression);
+    // OpenEXR's own reader: the channels, their types, the compression, the pixels.
+    Imf::InputFile in(file.c_str());
+    REQUIRE(in.header().compression() == exr);
+    const Imf::ChannelList& channels = in.header().channels();
+    REQUIRE(channels.findChannel("object") != nullptr);
+    REQUIRE(channels.findChannel("class") != nullptr);
+    REQUIRE(channels.findChannel("Z") != nullptr);
+    CHECK(channels.findChannel("object")->type == Imf::UINT);
+    CHECK(channels.findChannel("class")->type == Imf::UINT);
+    CHECK(channels.findChannel("Z")->type == Imf::FLOAT);
+    const Imath::Box2i window = in.header().dataWindow();
+    REQUIRE(window.min.x == 0);
+    REQUIRE(window.min.y == 0);
+    REQUIRE(window.max.x == w - 1);
+    REQUIRE(window.max.y == h - 1);
+    std::vector<std::uint32_t> object(t.object.size()), category(t.object.size());
+    std::vector<float> range(t.object.size());
+    Imf::FrameBuffer frame;
+    const std::size_t row = sizeof(std::uint32_t) * static_cast<std::size_t>(w);
+    frame.insert("object", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(object.data()), 4, row));
+    frame.insert("class", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(category.data()), 4, row));
+    frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(range.data()), 4, row));
+    in.setFrameBuffer(frame);
+    in.readPixels(0, h - 1);
+    const TruthImage back = read_truth_image(file);
+    for (std::size_t i = 0; i < t.object.size(); ++i) {
+      REQUIRE(object[i] == t.object.pixels[i]);
+      REQUIRE(category[i] == t.category.pixels[i]);
+      REQUIRE(bits(range[i]) == bits(t.range.pixels[i]));
+      REQUIRE(back.object.pixels[i] == t.object.pixels[i]);
+      REQUIRE(back.category.pixels[i] == t.category.pixels[i]);
+      REQUIRE(bits(back.range.pixels[i]) == bits(t.range.pixels[i]));
+    }
+    // Equal images, equal bytes (no time stamp).
+    const auto again = dir / "again.exr";
+    write_truth_image(again, t, compression);
+    CHECK(bytes_of(again) == bytes_of(file));
+  }
+  std::filesystem::remove_all(dir);
+}
