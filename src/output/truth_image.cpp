@@ -18,13 +18,15 @@ namespace aeoss {
 
 namespace {
 
+/// Bytes not zeroed when the buffer grows: every one is written before it is read.
+using Bytes = std::vector<char, DefaultInitAllocator<char>>;
+
 /// OpenEXR's output stream into a byte buffer kept per thread (a frame's few MB are
-/// not allocated, faulted in and freed again for every frame).
+/// not allocated, faulted in and freed again for every frame). The buffer's size is
+/// the furthest byte written: OpenEXR seeks back to fill in the line offset table.
 class MemoryStream final : public Imf::OStream {
  public:
-  explicit MemoryStream(std::vector<char>& bytes) : Imf::OStream("memory"), bytes_(bytes) {
-    bytes_.clear();
-  }
+  explicit MemoryStream(Bytes& bytes) : Imf::OStream("memory"), bytes_(bytes) { bytes_.clear(); }
   void write(const char c[], int n) override {
     const auto count = static_cast<std::size_t>(n);
     if (at_ + count > bytes_.size()) bytes_.resize(at_ + count);
@@ -35,7 +37,7 @@ class MemoryStream final : public Imf::OStream {
   void seekp(std::uint64_t position) override { at_ = static_cast<std::size_t>(position); }
 
  private:
-  std::vector<char>& bytes_;
+  Bytes& bytes_;
   std::size_t at_ = 0;
 };
 
@@ -63,7 +65,7 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
   const int w = object.width, h = object.height;
   if (category.width != w || category.height != h || range.width != w || range.height != h)
     throw std::logic_error("write_truth_image: images of different sizes");
-  thread_local std::vector<char> bytes;
+  thread_local Bytes bytes;
   try {
     Imf::Header header(w, h);
     header.compression() = exr_compression(compression);
@@ -87,7 +89,6 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
       out.setFrameBuffer(frame);
       out.writePixels(h);
     }  // the line offset table is written at the close
-    bytes.resize(static_cast<std::size_t>(stream.tellp()));
   } catch (const std::exception& e) {
     throw OutputError(file.string() + ": cannot encode the truth image: " + e.what());
   }

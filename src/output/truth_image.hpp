@@ -6,10 +6,10 @@
 /// Written with OpenEXR into memory, then atomically like every output; no time stamp
 /// or other varying attribute, so equal images give equal bytes.
 ///
-/// Compression: lossless only. The default, `none`, was chosen by measurement (the
-/// table in docs/ground-truth.md): every compression OpenEXR offers costs more CPU per
-/// frame than rendering the frame (zip 18 ms, piz 19 ms, rle 6 ms against none 0.6 ms
-/// for a 640×480 frame), while the cost of `--truth` must stay a small part of the render.
+/// Compression: lossless only. The default, `none`, was chosen by measurement
+/// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): at 640×480 zip,
+/// zips and piz cost 25–30 ms of CPU a frame and rle 7 ms, against 1.5 ms for none and
+/// 7 ms for rendering and writing the frame itself.
 #include <cstdint>
 #include <filesystem>
 
