@@ -5,8 +5,8 @@
 //   build/bench/truth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // CPU times are the process's (every thread, user and system: the kernel's copy of the
 // written bytes counts). BM_truth_cost alternates a plain and a --truth frame in each
-// iteration and reports counters plain_ms, truth_ms (process CPU per frame) and
-// cost_pct = 100 (truth / plain − 1); with repetitions, read the median row.
+// iteration and reports counters plain_ms, truth_ms (process CPU per frame), ratio =
+// truth / plain and cost_pct = 100 (ratio − 1); with repetitions, read the median row.
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -88,6 +88,7 @@ void cost(benchmark::State& state) {
   const auto n = static_cast<double>(state.iterations());
   state.counters["plain_ms"] = plain / n;
   state.counters["truth_ms"] = truth / n;
+  state.counters["ratio"] = truth / plain;
   state.counters["cost_pct"] = 100.0 * (truth / plain - 1.0);
 }
 
