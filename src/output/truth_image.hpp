@@ -1,9 +1,15 @@
 #pragma once
 /// The ground-truth image of a frame (`truth/frame_0001.exr`, see analysis/truth.hpp):
-/// one OpenEXR file, losslessly compressed (ZIP), with channels `object` (uint32, the
-/// truth object id; 0 where nothing is seen), `class` (uint32, the class id; 0 where
-/// nothing is seen) and `Z` (float, the range in metres from the sensor; infinity
-/// where nothing is seen). Written atomically, like every output.
+/// one scan-line OpenEXR file with channels `object` (uint32, the truth object id; 0
+/// where nothing is seen), `class` (uint32, the class id; 0 where nothing is seen) and
+/// `Z` (float, the range in metres from the sensor; infinity where nothing is seen).
+/// Written with OpenEXR into memory, then atomically like every output; no time stamp
+/// or other varying attribute, so equal images give equal bytes.
+///
+/// Compression: lossless only. The default, `none`, was chosen by measurement
+/// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): at 640×480 zip,
+/// zips and piz cost 25–30 ms of CPU a frame and rle 7 ms, against 1.5 ms for none and
+/// 7 ms for rendering and writing the frame itself.
 #include <cstdint>
 #include <filesystem>
 
@@ -17,8 +23,19 @@ struct TruthImage {
   DepthImage range;
 };
 
-void write_truth_image(const std::filesystem::path& file, const TruthImage& image);
-/// Reads one back; throws `InputError` naming the file.
+/// OpenEXR's lossless compressions (zip and zips at zlib level 1).
+enum class TruthCompression { none, rle, zips, zip, piz };
+constexpr TruthCompression default_truth_compression = TruthCompression::none;
+
+/// Writes the three images (equal sizes) as one truth EXR.
+void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
+                       const Image<std::uint32_t>& category, const DepthImage& range,
+                       TruthCompression compression = default_truth_compression);
+inline void write_truth_image(const std::filesystem::path& file, const TruthImage& image,
+                              TruthCompression compression = default_truth_compression) {
+  write_truth_image(file, image.object, image.category, image.range, compression);
+}
+/// Reads one back (any compression); throws `InputError` naming the file.
 TruthImage read_truth_image(const std::filesystem::path& file);
 
 }  // namespace aeoss
