@@ -280,11 +280,14 @@ struct ViewBuilder::Impl {
     return out;
   }
 
-  /// The most the grid's surface over cells meeting [lo, hi] rises above the lowest
-  /// sight line from the sensor (at height eye_z) falling to `base` over `reach`: above 0,
-  /// it may hide what stands there.
-  [[nodiscard]] double grid_rise(const dvec2& lo, const dvec2& hi, const dvec2& eye, double eye_z,
-                                 double base, double reach) const {
+  /// Whether the grid's surface over cells meeting [lo, hi] may hide what stands there:
+  /// whether its most above the lowest sight line from the sensor (at height eye_z)
+  /// falling to `base` over `reach`, added to `sight`, exceeds `sight` + `eps`. Rounding
+  /// is monotone, so that holds of the most exactly when it holds of some grid point: the
+  /// scan stops at the first, and starts at the corner farthest from the sensor, where
+  /// sight lines run lowest.
+  [[nodiscard]] bool grid_rises(const dvec2& lo, const dvec2& hi, const dvec2& eye, double eye_z,
+                                double base, double reach, double sight, double eps) const {
     const HeightField& f = env.terrain;
     auto index = [&](double v, double origin, int count) {
       return std::clamp(static_cast<int>(std::floor((v - origin) / f.spacing)), 0, count - 1);
@@ -293,16 +296,23 @@ struct ViewBuilder::Impl {
               i1 = std::min(f.columns - 1, index(hi.x, f.west, f.columns) + 1);
     const int j0 = index(lo.y, f.south, f.rows),
               j1 = std::min(f.rows - 1, index(hi.y, f.south, f.rows) + 1);
-    double rise = -std::numeric_limits<double>::infinity();
-    const double sight_at_reach = base;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
+    if (i0 > i1 || j0 > j1) return false;
+    const double enough = sight + eps;
+    // Farthest first: from the column and row of [i0, i1] × [j0, j1] away from the sensor.
+    const bool west_first = eye.x > f.west + 0.5 * (i0 + i1) * f.spacing;
+    const bool south_first = eye.y > f.south + 0.5 * (j0 + j1) * f.spacing;
+    for (int jj = 0; jj <= j1 - j0; ++jj) {
+      const int j = south_first ? j0 + jj : j1 - jj;
+      for (int ii = 0; ii <= i1 - i0; ++ii) {
+        const int i = west_first ? i0 + ii : i1 - ii;
         const dvec2 p(f.west + i * f.spacing, f.south + j * f.spacing);
         const double fraction = std::min(1.0, glm::length(p - eye) / reach);
-        const double sight = eye_z + fraction * (sight_at_reach - eye_z);
-        rise = std::max(rise, f.heights[static_cast<std::size_t>(j) * f.columns + i] - sight);
+        const double line = eye_z + fraction * (base - eye_z);
+        if (f.heights[static_cast<std::size_t>(j) * f.columns + i] - line + sight > enough)
+          return true;
       }
-    return rise;
+    }
+    return false;
   }
 
   /// A terrain cluster's faces, each with its bounds in plan (built on first use).
@@ -553,10 +563,11 @@ struct ViewBuilder::Impl {
           top = std::min(t.top, planes_top(terrain[p], part_lo, part_hi, sight + eps, o));
         // A grid tile that may rise above that: its heights, each against the sight line's
         // lowest at its own distance from the sensor.
-        if (top > sight + eps && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
+        bool rises = top > sight + eps;
+        if (rises && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
             clusters[terrain[p]].objects.size() == 1 && eye_z > base && reach > 0.0)
-          top = grid_rise(part_lo, part_hi, eye, eye_z, base, reach) + sight;
-        if (top > sight + eps) {
+          rises = grid_rises(part_lo, part_hi, eye, eye_z, base, reach, sight, eps);
+        if (rises) {
           last_hider[k] = static_cast<long>(p);
           const Face* face = single_face(terrain[p]);
           if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k])))
