@@ -70,6 +70,10 @@ struct Cluster {
   dvec3 centroid{0.0};
   dvec3 bounds_min{0.0};
   dvec3 bounds_max{0.0};
+  /// The distinct corners of its objects' faces (indices into Environment::vertices),
+  /// lowest first (by up, then by index): whether every corner lies above a plane that
+  /// faces up is mostly settled by the first.
+  std::vector<std::uint32_t> corners;
 };
 
 /// One node of the tree of separating planes over clusters (the seed's PRIF). A node

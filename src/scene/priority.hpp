@@ -17,8 +17,8 @@
 
 namespace aeoss {
 
-/// Fills `env.clusters` (one per object), each object's `cluster`, `env.priority` and
-/// `env.unseparated`.
+/// Fills `env.clusters` (one per object, with its corners), each object's `cluster`,
+/// `env.priority` and `env.unseparated`.
 void build_priority(Environment& env);
 
 /// Whether some plane (a face plane of either cluster, or an axis-aligned plane)

@@ -339,17 +339,13 @@ struct ViewBuilder::Impl {
 
   /// Whether the sensor and every corner of cluster o lie on the upper side of face f's
   /// plane (or in it): then no sight line to o crosses the plane, and f hides none of o
-  /// (a road lying on the ground's plane, seen from above it).
-  [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) {
+  /// (a road lying on the ground's plane, seen from above it). Exact for every plane
+  /// asked, in any order: the corners are the compiler's (`Cluster::corners`, lowest
+  /// first, so a solid sunk into the ground is answered by its first).
+  [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) const {
     constexpr double eps = 1e-6;
     if (!(f.normal.z > 0.0) || !(glm::dot(f.normal, camera.position) - f.offset > eps))
       return false;
-    // The answer for the plane last asked of o, kept: o's hiders mostly share the
-    // ground's plane.
-    if (above_plane_.size() < clusters.size()) above_plane_.resize(clusters.size());
-    AbovePlane& last = above_plane_[o.id];
-    if (last.face && same_plane(*last.face, f)) return last.above;
-    last = {&f, true};
     // The cluster's bounds hold its corners: where their lowest point lies above the
     // plane by more than the rounding of the sums below, so does every corner.
     double lowest = -f.offset, scale = std::abs(f.offset);
@@ -358,19 +354,10 @@ struct ViewBuilder::Impl {
       scale += std::abs(f.normal[axis]) * std::max(std::abs(o.lo[axis]), std::abs(o.hi[axis]));
     }
     if (lowest - 16.0 * std::numeric_limits<double>::epsilon() * scale >= -eps) return true;
-    for (const std::uint32_t id : o.objects) {
-      const Object& object = env.objects[id];
-      for (std::uint32_t k = object.first_face; k < object.first_face + object.face_count; ++k)
-        for (const std::uint32_t v : env.faces[k].vertices)
-          if (glm::dot(f.normal, env.vertices[v]) - f.offset < -eps) return last.above = false;
-    }
+    for (const std::uint32_t v : env.clusters[o.id].corners)
+      if (glm::dot(f.normal, env.vertices[v]) - f.offset < -eps) return false;
     return true;
   }
-  struct AbovePlane {
-    const Face* face = nullptr;
-    bool above = false;
-  };
-  std::vector<AbovePlane> above_plane_;  ///< per cluster: `above_plane`'s last answer
 
   /// The highest the faces of terrain cluster c that may hide part of o rise over the
   /// rectangle [lo, hi] in plan: each face whose bounds meet it and that o does not lie

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <limits>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "scene_checks.hpp"
@@ -157,6 +158,33 @@ TEST_CASE("the separating-plane tree orders clusters as the exact depth order do
     }
     CHECK(compared > 200);
   }
+}
+
+TEST_CASE("each cluster holds its faces' distinct corners, lowest first", "[scene][priority]") {
+  std::mt19937_64 rng(77);
+  // Solids of several shapes, one sunk into the ground, a decal and the terrain.
+  std::string text = random_scene(rng, 12);
+  text += "[[object]]\nmodel = \"pad\"\nname = \"p\"\nat = { east = 0.0, north = 260.0 }\n"
+          "size = { length = 30.0, width = 20.0 }\n"
+          "[[object]]\nmodel = \"box_building\"\nname = \"sunk\"\nat = { east = 40.0, north "
+          "= 260.0 }\nheight = -0.3\nsize = { length = 8.0, width = 6.0, height = 5.0 }\n";
+  const Environment env = compile_text(text);
+  REQUIRE(env.clusters.size() == env.objects.size());
+  int corners = 0;
+  for (const Cluster& c : env.clusters) {
+    std::set<std::uint32_t> expected;  // by brute force over the faces
+    for (const std::uint32_t o : c.objects)
+      for (std::uint32_t f = env.objects[o].first_face;
+           f < env.objects[o].first_face + env.objects[o].face_count; ++f)
+        expected.insert(env.faces[f].vertices.begin(), env.faces[f].vertices.end());
+    INFO("cluster " << c.name);
+    CHECK(std::set<std::uint32_t>(c.corners.begin(), c.corners.end()) == expected);
+    CHECK(c.corners.size() == expected.size());
+    for (std::size_t k = 1; k < c.corners.size(); ++k)
+      CHECK(env.vertices[c.corners[k - 1]].z <= env.vertices[c.corners[k]].z);
+    corners += static_cast<int>(c.corners.size());
+  }
+  CHECK(corners > 200);
 }
 
 TEST_CASE("interpenetrating objects are reported by name and location and still render",
