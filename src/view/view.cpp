@@ -414,6 +414,23 @@ struct ViewBuilder::Impl {
     return true;
   }
 
+  /// The bounds in plan of a set of solids (empty: lo > hi), grown as solids join it.
+  struct PlanBox {
+    dvec2 lo{std::numeric_limits<double>::infinity()};
+    dvec2 hi{-std::numeric_limits<double>::infinity()};
+    void add(const Bounds& b) {
+      if (b.solid) lo = glm::min(lo, dvec2(b.lo)), hi = glm::max(hi, dvec2(b.hi));
+    }
+  };
+
+  /// Whether `may_hide` is false for o and every solid within `set`: its test in plan
+  /// fails for the set's bounds, so it fails for each of them.
+  [[nodiscard]] bool none_may_hide(const PlanBox& set, const Bounds& o) const {
+    const dvec3& eye = camera.position;
+    return set.lo.x > std::max(o.hi.x, eye.x) || std::min(o.lo.x, eye.x) > set.hi.x ||
+           set.lo.y > std::max(o.hi.y, eye.y) || std::min(o.lo.y, eye.y) > set.hi.y;
+  }
+
   /// Objects `objs` (in the tree's order, decals last) at their terrain places: a solid
   /// placed after an object over several terrain clusters that comes before it in the
   /// tree's order and may hide it (a missile on a launch pad that spans tiles) is moved
@@ -427,20 +444,35 @@ struct ViewBuilder::Impl {
                           std::size_t places) const {
     std::vector<Bounds> box(objs.size());
     for (std::size_t k = 0; k < objs.size(); ++k) box[k] = bounds_of(objs[k]);
-    // The objects at each place, in the tree's order.
+    // The objects at each place, in the tree's order, and the bounds of its solids (grown
+    // as objects join, kept as objects leave): a place whose solids' bounds none may hide
+    // is passed over whole.
     std::vector<std::vector<std::uint32_t>> at(places + 1);
-    for (std::uint32_t k = 0; k < objs.size(); ++k) at[place[k]].push_back(k);
+    std::vector<PlanBox> at_box(places + 1);
+    for (std::uint32_t k = 0; k < objs.size(); ++k)
+      at[place[k]].push_back(k), at_box[place[k]].add(box[k]);
+    std::vector<std::uint32_t> candidates;
     for (std::size_t j = 0; j < objs.size(); ++j) {
       if (!several[j] || clusters[objs[j]].layer == Layer::terrain) continue;
-      // Candidates come before j in the tree's order but after it in the list.
-      for (std::uint32_t m = 0; m < j; ++m) {
-        if (place[m] <= place[j] || last_hider[m] >= static_cast<long>(place[j]) ||
-            !may_hide(box[m], box[j]))
-          continue;
+      // Candidates come before j in the tree's order but after it in the list. Only a
+      // candidate's own move changes its place, so they are found first, then moved in
+      // the tree's order.
+      candidates.clear();
+      for (std::size_t p = place[j] + 1; p <= places; ++p) {
+        if (none_may_hide(at_box[p], box[j])) continue;
+        for (const std::uint32_t m : at[p]) {
+          if (m >= j) break;
+          if (last_hider[m] < static_cast<long>(place[j]) && may_hide(box[m], box[j]))
+            candidates.push_back(m);
+        }
+      }
+      std::sort(candidates.begin(), candidates.end());
+      for (const std::uint32_t m : candidates) {
         // The objects m would move in front of: those after j's place, up to its own
         // (before it in the tree's order).
         bool safe = true;
-        for (std::size_t p = place[j] + 1; p <= place[m] && safe; ++p)
+        for (std::size_t p = place[j] + 1; p <= place[m] && safe; ++p) {
+          if (none_may_hide(at_box[p], box[m])) continue;
           for (const std::uint32_t i : at[p]) {
             if (i >= m) break;
             if (may_hide(box[i], box[m])) {
@@ -448,11 +480,13 @@ struct ViewBuilder::Impl {
               break;
             }
           }
+        }
         if (!safe) continue;
         std::vector<std::uint32_t>& from = at[place[m]];
         from.erase(std::find(from.begin(), from.end(), m));
         std::vector<std::uint32_t>& to = at[place[j]];
         to.insert(std::lower_bound(to.begin(), to.end(), m), m);
+        at_box[place[j]].add(box[m]);
         place[m] = place[j];
       }
     }
@@ -606,14 +640,31 @@ struct ViewBuilder::Impl {
       order_objects_before.clear();
       std::vector<Bounds> box(sorted.size());
       for (std::size_t k = 0; k < sorted.size(); ++k) box[k] = bounds_of(sorted[k]);
+      // Each place's run of the sorted list and its solids' bounds: the scan from the end
+      // passes over a run whose solids' bounds none may hide whole. Within j's own place,
+      // the stable sort keeps the first order, so only later places can hold one that
+      // moved past j.
+      std::vector<std::size_t> run_end;  // per run: one past its last entry
+      std::vector<PlanBox> run_box;
+      std::vector<std::size_t> run_of(sorted.size());
+      for (std::size_t k = 0; k < sorted.size(); ++k) {
+        if (k == 0 || sorted_place[k] != sorted_place[k - 1])
+          run_end.push_back(k), run_box.emplace_back();
+        run_end.back() = k + 1;
+        run_box.back().add(box[k]);
+        run_of[k] = run_end.size() - 1;
+      }
       for (std::size_t j = 0; j < sorted.size(); ++j) {
         if (!sorted_several[j] || clusters[sorted[j]].layer == Layer::terrain) continue;
         std::size_t last = j;
-        for (std::size_t m = sorted.size(); m-- > j + 1;)
-          if (rank[m] < rank[j] && may_hide(box[m], box[j])) {
-            last = m;
-            break;
-          }
+        for (std::size_t r = run_end.size(); r-- > run_of[j] + 1 && last == j;) {
+          if (none_may_hide(run_box[r], box[j])) continue;
+          for (std::size_t m = run_end[r]; m-- > run_end[r - 1];)
+            if (rank[m] < rank[j] && may_hide(box[m], box[j])) {
+              last = m;
+              break;
+            }
+        }
         if (last > j) order_objects_before.push_back({j, last});
       }
       objs = std::move(sorted), place = std::move(sorted_place);
