@@ -82,7 +82,7 @@ bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
 struct ViewCluster {
   std::uint32_t id = 0;
   Layer layer = Layer::solid;
-  std::vector<std::uint32_t> objects;
+  std::span<const std::uint32_t> objects;  ///< the environment's (or `ViewBuilder::Impl::own`)
   dvec3 lo{0.0}, hi{0.0}, centroid{0.0};
   bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
   int leaf = -1;      ///< tree node that holds it
@@ -120,6 +120,7 @@ struct ViewBuilder::Impl {
   bool stats_added = false;
   std::vector<ClipVertex> poly, scratch;
   std::vector<std::uint32_t> objects, leaf, drawn;
+  std::vector<std::uint32_t> own;  ///< without the environment's clusters: object o at o
   std::vector<std::pair<std::uint64_t, std::uint32_t>> face_order;
   std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
   double pixels_per_tangent = 0.0;
@@ -134,9 +135,12 @@ struct ViewBuilder::Impl {
       if (env.tiles[t].object < env.objects.size())
         tile_of_object[env.tiles[t].object] = static_cast<int>(t);
     if (env.clusters.empty()) {
+      own.resize(env.objects.size());
+      std::iota(own.begin(), own.end(), 0u);
       for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
         const Object& obj = env.objects[o];
-        clusters.push_back({o, obj.layer, {o}, obj.bounds_min, obj.bounds_max, obj.centroid});
+        clusters.push_back({o, obj.layer, {&own[o], 1}, obj.bounds_min, obj.bounds_max,
+                            obj.centroid});
       }
     } else {
       for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
@@ -192,11 +196,11 @@ struct ViewBuilder::Impl {
       walk_tree(front ? n.back : n.front, out);
       return;
     }
-    std::vector<std::uint32_t> own = n.clusters;
-    std::sort(own.begin(), own.end(), [&](std::uint32_t a, std::uint32_t b) {
+    leaf.assign(n.clusters.begin(), n.clusters.end());
+    std::sort(leaf.begin(), leaf.end(), [&](std::uint32_t a, std::uint32_t b) {
       return clusters[a].distance < clusters[b].distance;
     });
-    for (std::uint32_t c : own) {
+    for (std::uint32_t c : leaf) {
       if (c >= clusters.size()) continue;
       clusters[c].leaf = id;
       out.push_back(c);
@@ -925,7 +929,7 @@ struct ViewBuilder::Impl {
       return false;
     }
     cluster.first_polygon = static_cast<std::uint32_t>(view.polygons.size());
-    objects = cluster.objects;
+    objects.assign(cluster.objects.begin(), cluster.objects.end());
     std::sort(objects.begin(), objects.end(), [&](std::uint32_t a, std::uint32_t b) {
       return glm::length(env.objects[a].centroid - camera.position) <
              glm::length(env.objects[b].centroid - camera.position);
