@@ -270,8 +270,7 @@ void build_priority(Environment& env) {
     c.bounds_min = obj.bounds_min;
     c.bounds_max = obj.bounds_max;
     for (std::uint32_t f = obj.first_face; f < obj.first_face + obj.face_count; ++f)
-      c.corners.insert(c.corners.end(), env.faces[f].vertices.begin(),
-                       env.faces[f].vertices.end());
+      c.corners.insert(c.corners.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
     std::sort(c.corners.begin(), c.corners.end());
     c.corners.erase(std::unique(c.corners.begin(), c.corners.end()), c.corners.end());
     std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {

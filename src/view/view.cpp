@@ -139,8 +139,8 @@ struct ViewBuilder::Impl {
       std::iota(own.begin(), own.end(), 0u);
       for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
         const Object& obj = env.objects[o];
-        clusters.push_back({o, obj.layer, {&own[o], 1}, obj.bounds_min, obj.bounds_max,
-                            obj.centroid});
+        clusters.push_back(
+            {o, obj.layer, {&own[o], 1}, obj.bounds_min, obj.bounds_max, obj.centroid});
       }
     } else {
       for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {

@@ -164,10 +164,11 @@ TEST_CASE("each cluster holds its faces' distinct corners, lowest first", "[scen
   std::mt19937_64 rng(77);
   // Solids of several shapes, one sunk into the ground, a decal and the terrain.
   std::string text = random_scene(rng, 12);
-  text += "[[object]]\nmodel = \"pad\"\nname = \"p\"\nat = { east = 0.0, north = 260.0 }\n"
-          "size = { length = 30.0, width = 20.0 }\n"
-          "[[object]]\nmodel = \"box_building\"\nname = \"sunk\"\nat = { east = 40.0, north "
-          "= 260.0 }\nheight = -0.3\nsize = { length = 8.0, width = 6.0, height = 5.0 }\n";
+  text +=
+      "[[object]]\nmodel = \"pad\"\nname = \"p\"\nat = { east = 0.0, north = 260.0 }\n"
+      "size = { length = 30.0, width = 20.0 }\n"
+      "[[object]]\nmodel = \"box_building\"\nname = \"sunk\"\nat = { east = 40.0, north "
+      "= 260.0 }\nheight = -0.3\nsize = { length = 8.0, width = 6.0, height = 5.0 }\n";
   const Environment env = compile_text(text);
   REQUIRE(env.clusters.size() == env.objects.size());
   int corners = 0;
