@@ -82,7 +82,7 @@ bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
 struct ViewCluster {
   std::uint32_t id = 0;
   Layer layer = Layer::solid;
-  std::vector<std::uint32_t> objects;
+  std::span<const std::uint32_t> objects;  ///< the environment's (or `ViewBuilder::Impl::own`)
   dvec3 lo{0.0}, hi{0.0}, centroid{0.0};
   bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
   int leaf = -1;      ///< tree node that holds it
@@ -120,6 +120,7 @@ struct ViewBuilder::Impl {
   bool stats_added = false;
   std::vector<ClipVertex> poly, scratch;
   std::vector<std::uint32_t> objects, leaf, drawn;
+  std::vector<std::uint32_t> own;  ///< without the environment's clusters: object o at o
   std::vector<std::pair<std::uint64_t, std::uint32_t>> face_order;
   std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
   double pixels_per_tangent = 0.0;
@@ -134,9 +135,12 @@ struct ViewBuilder::Impl {
       if (env.tiles[t].object < env.objects.size())
         tile_of_object[env.tiles[t].object] = static_cast<int>(t);
     if (env.clusters.empty()) {
+      own.resize(env.objects.size());
+      std::iota(own.begin(), own.end(), 0u);
       for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
         const Object& obj = env.objects[o];
-        clusters.push_back({o, obj.layer, {o}, obj.bounds_min, obj.bounds_max, obj.centroid});
+        clusters.push_back(
+            {o, obj.layer, {&own[o], 1}, obj.bounds_min, obj.bounds_max, obj.centroid});
       }
     } else {
       for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
@@ -192,11 +196,11 @@ struct ViewBuilder::Impl {
       walk_tree(front ? n.back : n.front, out);
       return;
     }
-    std::vector<std::uint32_t> own = n.clusters;
-    std::sort(own.begin(), own.end(), [&](std::uint32_t a, std::uint32_t b) {
+    leaf.assign(n.clusters.begin(), n.clusters.end());
+    std::sort(leaf.begin(), leaf.end(), [&](std::uint32_t a, std::uint32_t b) {
       return clusters[a].distance < clusters[b].distance;
     });
-    for (std::uint32_t c : own) {
+    for (std::uint32_t c : leaf) {
       if (c >= clusters.size()) continue;
       clusters[c].leaf = id;
       out.push_back(c);
@@ -280,11 +284,14 @@ struct ViewBuilder::Impl {
     return out;
   }
 
-  /// The most the grid's surface over cells meeting [lo, hi] rises above the lowest
-  /// sight line from the sensor (at height eye_z) falling to `base` over `reach`: above 0,
-  /// it may hide what stands there.
-  [[nodiscard]] double grid_rise(const dvec2& lo, const dvec2& hi, const dvec2& eye, double eye_z,
-                                 double base, double reach) const {
+  /// Whether the grid's surface over cells meeting [lo, hi] may hide what stands there:
+  /// whether its most above the lowest sight line from the sensor (at height eye_z)
+  /// falling to `base` over `reach`, added to `sight`, exceeds `sight` + `eps`. Rounding
+  /// is monotone, so that holds of the most exactly when it holds of some grid point: the
+  /// scan stops at the first, and starts at the corner farthest from the sensor, where
+  /// sight lines run lowest.
+  [[nodiscard]] bool grid_rises(const dvec2& lo, const dvec2& hi, const dvec2& eye, double eye_z,
+                                double base, double reach, double sight, double eps) const {
     const HeightField& f = env.terrain;
     auto index = [&](double v, double origin, int count) {
       return std::clamp(static_cast<int>(std::floor((v - origin) / f.spacing)), 0, count - 1);
@@ -293,16 +300,23 @@ struct ViewBuilder::Impl {
               i1 = std::min(f.columns - 1, index(hi.x, f.west, f.columns) + 1);
     const int j0 = index(lo.y, f.south, f.rows),
               j1 = std::min(f.rows - 1, index(hi.y, f.south, f.rows) + 1);
-    double rise = -std::numeric_limits<double>::infinity();
-    const double sight_at_reach = base;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
+    if (i0 > i1 || j0 > j1) return false;
+    const double enough = sight + eps;
+    // Farthest first: from the column and row of [i0, i1] × [j0, j1] away from the sensor.
+    const bool west_first = eye.x > f.west + 0.5 * (i0 + i1) * f.spacing;
+    const bool south_first = eye.y > f.south + 0.5 * (j0 + j1) * f.spacing;
+    for (int jj = 0; jj <= j1 - j0; ++jj) {
+      const int j = south_first ? j0 + jj : j1 - jj;
+      for (int ii = 0; ii <= i1 - i0; ++ii) {
+        const int i = west_first ? i0 + ii : i1 - ii;
         const dvec2 p(f.west + i * f.spacing, f.south + j * f.spacing);
         const double fraction = std::min(1.0, glm::length(p - eye) / reach);
-        const double sight = eye_z + fraction * (sight_at_reach - eye_z);
-        rise = std::max(rise, f.heights[static_cast<std::size_t>(j) * f.columns + i] - sight);
+        const double line = eye_z + fraction * (base - eye_z);
+        if (f.heights[static_cast<std::size_t>(j) * f.columns + i] - line + sight > enough)
+          return true;
       }
-    return rise;
+    }
+    return false;
   }
 
   /// A terrain cluster's faces, each with its bounds in plan (built on first use).
@@ -329,17 +343,13 @@ struct ViewBuilder::Impl {
 
   /// Whether the sensor and every corner of cluster o lie on the upper side of face f's
   /// plane (or in it): then no sight line to o crosses the plane, and f hides none of o
-  /// (a road lying on the ground's plane, seen from above it).
-  [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) {
+  /// (a road lying on the ground's plane, seen from above it). Exact for every plane
+  /// asked, in any order: the corners are the compiler's (`Cluster::corners`, lowest
+  /// first, so a solid sunk into the ground is answered by its first).
+  [[nodiscard]] bool above_plane(const ViewCluster& o, const Face& f) const {
     constexpr double eps = 1e-6;
     if (!(f.normal.z > 0.0) || !(glm::dot(f.normal, camera.position) - f.offset > eps))
       return false;
-    // The answer for the plane last asked of o, kept: o's hiders mostly share the
-    // ground's plane.
-    if (above_plane_.size() < clusters.size()) above_plane_.resize(clusters.size());
-    AbovePlane& last = above_plane_[o.id];
-    if (last.face && same_plane(*last.face, f)) return last.above;
-    last = {&f, true};
     // The cluster's bounds hold its corners: where their lowest point lies above the
     // plane by more than the rounding of the sums below, so does every corner.
     double lowest = -f.offset, scale = std::abs(f.offset);
@@ -348,19 +358,10 @@ struct ViewBuilder::Impl {
       scale += std::abs(f.normal[axis]) * std::max(std::abs(o.lo[axis]), std::abs(o.hi[axis]));
     }
     if (lowest - 16.0 * std::numeric_limits<double>::epsilon() * scale >= -eps) return true;
-    for (const std::uint32_t id : o.objects) {
-      const Object& object = env.objects[id];
-      for (std::uint32_t k = object.first_face; k < object.first_face + object.face_count; ++k)
-        for (const std::uint32_t v : env.faces[k].vertices)
-          if (glm::dot(f.normal, env.vertices[v]) - f.offset < -eps) return last.above = false;
-    }
+    for (const std::uint32_t v : env.clusters[o.id].corners)
+      if (glm::dot(f.normal, env.vertices[v]) - f.offset < -eps) return false;
     return true;
   }
-  struct AbovePlane {
-    const Face* face = nullptr;
-    bool above = false;
-  };
-  std::vector<AbovePlane> above_plane_;  ///< per cluster: `above_plane`'s last answer
 
   /// The highest the faces of terrain cluster c that may hide part of o rise over the
   /// rectangle [lo, hi] in plan: each face whose bounds meet it and that o does not lie
@@ -417,6 +418,23 @@ struct ViewBuilder::Impl {
     return true;
   }
 
+  /// The bounds in plan of a set of solids (empty: lo > hi), grown as solids join it.
+  struct PlanBox {
+    dvec2 lo{std::numeric_limits<double>::infinity()};
+    dvec2 hi{-std::numeric_limits<double>::infinity()};
+    void add(const Bounds& b) {
+      if (b.solid) lo = glm::min(lo, dvec2(b.lo)), hi = glm::max(hi, dvec2(b.hi));
+    }
+  };
+
+  /// Whether `may_hide` is false for o and every solid within `set`: its test in plan
+  /// fails for the set's bounds, so it fails for each of them.
+  [[nodiscard]] bool none_may_hide(const PlanBox& set, const Bounds& o) const {
+    const dvec3& eye = camera.position;
+    return set.lo.x > std::max(o.hi.x, eye.x) || std::min(o.lo.x, eye.x) > set.hi.x ||
+           set.lo.y > std::max(o.hi.y, eye.y) || std::min(o.lo.y, eye.y) > set.hi.y;
+  }
+
   /// Objects `objs` (in the tree's order, decals last) at their terrain places: a solid
   /// placed after an object over several terrain clusters that comes before it in the
   /// tree's order and may hide it (a missile on a launch pad that spans tiles) is moved
@@ -430,20 +448,35 @@ struct ViewBuilder::Impl {
                           std::size_t places) const {
     std::vector<Bounds> box(objs.size());
     for (std::size_t k = 0; k < objs.size(); ++k) box[k] = bounds_of(objs[k]);
-    // The objects at each place, in the tree's order.
+    // The objects at each place, in the tree's order, and the bounds of its solids (grown
+    // as objects join, kept as objects leave): a place whose solids' bounds none may hide
+    // is passed over whole.
     std::vector<std::vector<std::uint32_t>> at(places + 1);
-    for (std::uint32_t k = 0; k < objs.size(); ++k) at[place[k]].push_back(k);
+    std::vector<PlanBox> at_box(places + 1);
+    for (std::uint32_t k = 0; k < objs.size(); ++k)
+      at[place[k]].push_back(k), at_box[place[k]].add(box[k]);
+    std::vector<std::uint32_t> candidates;
     for (std::size_t j = 0; j < objs.size(); ++j) {
       if (!several[j] || clusters[objs[j]].layer == Layer::terrain) continue;
-      // Candidates come before j in the tree's order but after it in the list.
-      for (std::uint32_t m = 0; m < j; ++m) {
-        if (place[m] <= place[j] || last_hider[m] >= static_cast<long>(place[j]) ||
-            !may_hide(box[m], box[j]))
-          continue;
+      // Candidates come before j in the tree's order but after it in the list. Only a
+      // candidate's own move changes its place, so they are found first, then moved in
+      // the tree's order.
+      candidates.clear();
+      for (std::size_t p = place[j] + 1; p <= places; ++p) {
+        if (none_may_hide(at_box[p], box[j])) continue;
+        for (const std::uint32_t m : at[p]) {
+          if (m >= j) break;
+          if (last_hider[m] < static_cast<long>(place[j]) && may_hide(box[m], box[j]))
+            candidates.push_back(m);
+        }
+      }
+      std::sort(candidates.begin(), candidates.end());
+      for (const std::uint32_t m : candidates) {
         // The objects m would move in front of: those after j's place, up to its own
         // (before it in the tree's order).
         bool safe = true;
-        for (std::size_t p = place[j] + 1; p <= place[m] && safe; ++p)
+        for (std::size_t p = place[j] + 1; p <= place[m] && safe; ++p) {
+          if (none_may_hide(at_box[p], box[m])) continue;
           for (const std::uint32_t i : at[p]) {
             if (i >= m) break;
             if (may_hide(box[i], box[m])) {
@@ -451,11 +484,13 @@ struct ViewBuilder::Impl {
               break;
             }
           }
+        }
         if (!safe) continue;
         std::vector<std::uint32_t>& from = at[place[m]];
         from.erase(std::find(from.begin(), from.end(), m));
         std::vector<std::uint32_t>& to = at[place[j]];
         to.insert(std::lower_bound(to.begin(), to.end(), m), m);
+        at_box[place[j]].add(box[m]);
         place[m] = place[j];
       }
     }
@@ -553,10 +588,11 @@ struct ViewBuilder::Impl {
           top = std::min(t.top, planes_top(terrain[p], part_lo, part_hi, sight + eps, o));
         // A grid tile that may rise above that: its heights, each against the sight line's
         // lowest at its own distance from the sensor.
-        if (top > sight + eps && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
+        bool rises = top > sight + eps;
+        if (rises && tile_of_object[clusters[terrain[p]].objects[0]] >= 0 &&
             clusters[terrain[p]].objects.size() == 1 && eye_z > base && reach > 0.0)
-          top = grid_rise(part_lo, part_hi, eye, eye_z, base, reach) + sight;
-        if (top > sight + eps) {
+          rises = grid_rises(part_lo, part_hi, eye, eye_z, base, reach, sight, eps);
+        if (rises) {
           last_hider[k] = static_cast<long>(p);
           const Face* face = single_face(terrain[p]);
           if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k])))
@@ -608,14 +644,31 @@ struct ViewBuilder::Impl {
       order_objects_before.clear();
       std::vector<Bounds> box(sorted.size());
       for (std::size_t k = 0; k < sorted.size(); ++k) box[k] = bounds_of(sorted[k]);
+      // Each place's run of the sorted list and its solids' bounds: the scan from the end
+      // passes over a run whose solids' bounds none may hide whole. Within j's own place,
+      // the stable sort keeps the first order, so only later places can hold one that
+      // moved past j.
+      std::vector<std::size_t> run_end;  // per run: one past its last entry
+      std::vector<PlanBox> run_box;
+      std::vector<std::size_t> run_of(sorted.size());
+      for (std::size_t k = 0; k < sorted.size(); ++k) {
+        if (k == 0 || sorted_place[k] != sorted_place[k - 1])
+          run_end.push_back(k), run_box.emplace_back();
+        run_end.back() = k + 1;
+        run_box.back().add(box[k]);
+        run_of[k] = run_end.size() - 1;
+      }
       for (std::size_t j = 0; j < sorted.size(); ++j) {
         if (!sorted_several[j] || clusters[sorted[j]].layer == Layer::terrain) continue;
         std::size_t last = j;
-        for (std::size_t m = sorted.size(); m-- > j + 1;)
-          if (rank[m] < rank[j] && may_hide(box[m], box[j])) {
-            last = m;
-            break;
-          }
+        for (std::size_t r = run_end.size(); r-- > run_of[j] + 1 && last == j;) {
+          if (none_may_hide(run_box[r], box[j])) continue;
+          for (std::size_t m = run_end[r]; m-- > run_end[r - 1];)
+            if (rank[m] < rank[j] && may_hide(box[m], box[j])) {
+              last = m;
+              break;
+            }
+        }
         if (last > j) order_objects_before.push_back({j, last});
       }
       objs = std::move(sorted), place = std::move(sorted_place);
@@ -876,7 +929,7 @@ struct ViewBuilder::Impl {
       return false;
     }
     cluster.first_polygon = static_cast<std::uint32_t>(view.polygons.size());
-    objects = cluster.objects;
+    objects.assign(cluster.objects.begin(), cluster.objects.end());
     std::sort(objects.begin(), objects.end(), [&](std::uint32_t a, std::uint32_t b) {
       return glm::length(env.objects[a].centroid - camera.position) <
              glm::length(env.objects[b].centroid - camera.position);
