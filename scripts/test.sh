@@ -14,6 +14,6 @@ bash scripts/build.sh release
 bash scripts/build.sh sanitize
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure -j "$(nproc)")
-# The libFuzzer targets, 10 s each (8 targets; with the clang-14 build of the libraries
+# The libFuzzer targets, 10 s each (9 targets; with the clang-14 build of the libraries
 # they need: see docs/fuzzing.md for the time this step takes). A finding fails the run.
 bash scripts/fuzz.sh 10
