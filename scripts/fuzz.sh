@@ -30,9 +30,13 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=0
 for t in "${targets[@]}"; do
   work=build-fuzz/corpus/$t findings=build-fuzz/findings/$t log=build-fuzz/logs/$t.log
-  seeds=("tests/fuzz/corpus/$t")  # the TOML reader's pieces: the scenes and flight paths
-  [ "$t" != toml ] || seeds=(tests/fuzz/corpus/scene tests/fuzz/corpus/flight_path)
+  seeds=("tests/fuzz/corpus/$t") dict=tests/fuzz/dict/$t.dict
   mkdir -p "$work" "$findings" build-fuzz/logs
+  if [ "$t" = toml ]; then  # the TOML reader's pieces: seeded with scenes and flight paths
+    seeds=(tests/fuzz/corpus/scene tests/fuzz/corpus/flight_path)
+    dict=build-fuzz/dict-toml.dict
+    cat tests/fuzz/dict/toml.dict tests/fuzz/dict/scene.dict >"$dict"
+  fi
   # -timeout: one input over 30 s (wall clock: at nice 19 on a busy machine an input can
   # wait seconds for a core) is a finding; -malloc_limit_mb: so is one allocation
   # over 1 GiB; -rss_limit_mb: so is a process over 2 GiB.
@@ -44,7 +48,7 @@ for t in "${targets[@]}"; do
   /usr/bin/time -f "cpu %U %S" -o "build-fuzz/logs/$t.time" \
     nice -n 19 "build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=30 \
       -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 "${mode[@]}" \
-      -dict="tests/fuzz/dict/$t.dict" -artifact_prefix="$findings/" \
+      -dict="$dict" -artifact_prefix="$findings/" \
       "$work" "${seeds[@]}" "tests/fuzz/regressions/$t" >"$log" 2>&1 || status=$?
   # The last line: /usr/bin/time writes "Command exited with non-zero status N" before it.
   read -r _ user sys < <(tail -n 1 "build-fuzz/logs/$t.time") || true

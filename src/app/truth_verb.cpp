@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -139,16 +140,15 @@ void TruthWriter::finish(const std::string& sequence) const {
 
 void add_truth_compression_option(CLI::App& command, const std::string& name,
                                   TruthCompression& compression) {
-  static const std::map<std::string, TruthCompression> names = {{"none", TruthCompression::none},
-                                                                {"rle", TruthCompression::rle},
-                                                                {"zips", TruthCompression::zips},
-                                                                {"zip", TruthCompression::zip},
-                                                                {"piz", TruthCompression::piz}};
-  std::vector<std::string> known;
-  for (const auto& [n, c] : names) known.push_back(n);
+  std::vector<std::string> known;  // sorted, as CLI11 lists them in its message
+  for (const auto& entry : names(TruthCompression{})) known.emplace_back(entry.name);
+  std::sort(known.begin(), known.end());
   command
       .add_option_function<std::string>(
-          name, [&compression](const std::string& value) { compression = names.at(value); },
+          name,
+          [&compression](const std::string& value) {
+            compression = *value_named<TruthCompression>(value);
+          },
           "truth EXR compression, all lossless: none (default, least CPU), rle, zips, zip, "
           "piz (smallest); see docs/ground-truth.md")
       ->check(CLI::IsMember(known));

@@ -509,16 +509,18 @@ std::vector<std::size_t> toml_piece_starts(std::string_view text, std::size_t mi
       pieces.push_back({h.offset, {h.first}});
       continue;
     }
+    if (pieces.size() == 1) continue;  // the first piece may hold anything
+    if (h.simple) {                    // a `[[key]]` opens its key in the current piece
+      if (!opened(pieces.back(), h.first)) pieces.back().opened.push_back(h.first);
+      continue;
+    }
     while (pieces.size() > 1 && (h.first.empty() || !opened(pieces.back(), h.first))) {
-      if (h.simple) break;  // a `[[key]]` opens its key in the current piece
       Piece last = std::move(pieces.back());
       pieces.pop_back();
       if (pieces.size() > 1)
         pieces.back().opened.insert(pieces.back().opened.end(), last.opened.begin(),
                                     last.opened.end());
     }
-    if (h.simple && pieces.size() > 1 && !opened(pieces.back(), h.first))
-      pieces.back().opened.push_back(h.first);
   }
   std::vector<std::size_t> starts;
   for (std::size_t k = 1; k < pieces.size(); ++k) starts.push_back(pieces[k].start);

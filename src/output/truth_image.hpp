@@ -12,8 +12,10 @@
 /// 7 ms for rendering and writing the frame itself.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 
 #include "core/image.hpp"
+#include "core/named.hpp"
 
 namespace aeoss {
 
@@ -26,6 +28,15 @@ struct TruthImage {
 /// OpenEXR's lossless compressions (zip and zips at zlib level 1).
 enum class TruthCompression { none, rle, zips, zip, piz };
 constexpr TruthCompression default_truth_compression = TruthCompression::none;
+inline constexpr Named<TruthCompression> truth_compression_names[] = {
+    {TruthCompression::none, "none"},
+    {TruthCompression::rle, "rle"},
+    {TruthCompression::zips, "zips"},
+    {TruthCompression::zip, "zip"},
+    {TruthCompression::piz, "piz"}};
+constexpr std::span<const Named<TruthCompression>> names(TruthCompression) {
+  return truth_compression_names;
+}
 
 /// Writes the three images (equal sizes) as one truth EXR.
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
