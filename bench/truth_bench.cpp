@@ -57,7 +57,8 @@ void render(benchmark::State& state, bool with_truth) {
     const RenderedFrame frame =
         render_frame(f.env, spec, *f.cache, false, std::nullopt, with_truth ? &coverage : nullptr);
     write_frame(f.dir / file, frame.display, ImageFormat::png8, "{}");
-    if (with_truth) benchmark::DoNotOptimize(f.truth->write(spec, frame.tones, coverage, file));
+    if (with_truth)
+      benchmark::DoNotOptimize(f.truth->write(f.env, spec, frame.tones, coverage, file));
   }
 }
 
@@ -81,7 +82,8 @@ void cost(benchmark::State& state) {
       const RenderedFrame frame = render_frame(f.env, spec, *f.cache, false, std::nullopt,
                                                with_truth ? &coverage : nullptr);
       write_frame(f.dir / file, frame.display, ImageFormat::png8, "{}");
-      if (with_truth) benchmark::DoNotOptimize(f.truth->write(spec, frame.tones, coverage, file));
+      if (with_truth)
+        benchmark::DoNotOptimize(f.truth->write(f.env, spec, frame.tones, coverage, file));
       (with_truth ? truth : plain) += process_cpu_ms() - t0;
     }
   }

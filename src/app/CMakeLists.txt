@@ -1,4 +1,4 @@
-add_library(aeoss_app STATIC pipeline.cpp batch.cpp interrupt.cpp render.cpp compile.cpp path.cpp crosscheck.cpp
+add_library(aeoss_app STATIC pipeline.cpp frame_terrain.cpp batch.cpp interrupt.cpp render.cpp compile.cpp path.cpp crosscheck.cpp
             sensor_verb.cpp video.cpp compare_verb.cpp truth_verb.cpp acquire_verb.cpp)
 target_link_libraries(aeoss_app
   PUBLIC aeoss_scene aeoss_flight aeoss_illuminate aeoss_view aeoss_scan aeoss_sensor

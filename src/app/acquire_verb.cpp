@@ -10,6 +10,7 @@
 
 #include "analysis/mtf.hpp"
 #include "app/batch.hpp"
+#include "app/frame_terrain.hpp"
 #include "app/pipeline.hpp"
 #include "app/truth_verb.hpp"
 #include "flight/flight_path.hpp"
@@ -263,12 +264,15 @@ AcquireResult run_acquire(const AcquireOptions& o) {
   batch.create_folders();
   result.samples.assign(targets.size(), std::vector<AcquireSample>(specs.size()));
   ToneCache cache(env);
+  FrameEnvironments frames(env);
   batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
+    const FrameEnvironments::Lease frame_env = frames.lease();
+    const Environment& at = frame_env->at(spec.camera);
     std::vector<double> coverage;
-    const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
+    const ToneFrame frame = frames_one_to_three(at, spec, frame_env->tones(cache), coverage);
     for (std::size_t t = 0; t < targets.size(); ++t)
       result.samples[t][i] =
-          measure_target(env, legend, targets[t], spec, frame.tone, frame.face, model);
+          measure_target(at, legend, targets[t], spec, frame.tone, frame.face, model);
   });
   batch.end();  // interrupted: no report of a part of the frames
 

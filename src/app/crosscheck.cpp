@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/batch.hpp"
+#include "app/frame_terrain.hpp"
 #include "app/pipeline.hpp"
 #include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
@@ -153,13 +154,19 @@ FrameCheck check_frame(const CrosscheckOptions& o, const Environment& env, const
 }
 
 /// --flicker: frame after frame in order, since each pair needs its predecessor.
-void measure_flicker_of(const CrosscheckOptions& o, const Environment& env, const RayCaster& caster,
-                        const std::vector<FrameSpec>& specs, CrosscheckSummary& summary) {
+void measure_flicker_of(const CrosscheckOptions& o, const Environment& base,
+                        const RayCaster& base_caster, const std::vector<FrameSpec>& specs,
+                        CrosscheckSummary& summary) {
   FlickerMeter scan_line, scan_line_point, ray, supersampled;
+  FrameEnvironment frame_env(base);
   for (std::size_t done = 0; done < specs.size(); ++done) {
     if (const int signal = InterruptWatch::received())  // the pass's frames so far
       throw Interrupted(signal, done, specs.size());
     const FrameSpec& spec = specs[done];
+    const Environment& env = frame_env.at(spec.camera);
+    std::optional<RayCaster> own;
+    if (&env != &base) own.emplace(env, default_anchor(base));
+    const RayCaster& caster = own ? *own : base_caster;
     const RenderedFrame frame = render_frame(env, spec);
     FrameSpec point_spec = spec;
     point_spec.render.antialias = false;
@@ -348,9 +355,16 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
   batch.create_folders();
   summary.frames.resize(batch.specs().size());
   ToneCache tone_cache(env);
+  FrameEnvironments frame_envs(env);
   batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
     const auto diff_image = summary.directory / diff_file_name(spec.frame, path.frame_count);
-    summary.frames[i] = check_frame(o, env, caster, tone_cache, spec, diff_image);
+    // A per-frame terrain (app/frame_terrain.hpp) is cast against itself.
+    const FrameEnvironments::Lease frame_env = frame_envs.lease();
+    const Environment& at = frame_env->at(spec.camera);
+    std::optional<RayCaster> own;
+    if (&at != &env) own.emplace(at, default_anchor(env));
+    summary.frames[i] =
+        check_frame(o, at, own ? *own : caster, frame_env->tones(tone_cache), spec, diff_image);
   });
   batch.end();  // interrupted: no report of a part of the frames
   if (o.flicker > 0) measure_flicker_of(o, env, caster, batch.specs(), summary);

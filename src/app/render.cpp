@@ -5,8 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 #include "app/batch.hpp"
+#include "app/frame_terrain.hpp"
 #include "app/pipeline.hpp"
 #include "app/truth_verb.hpp"
 #include "core/stopwatch.hpp"
@@ -50,10 +52,12 @@ void setup_render(CLI::App& app, RenderOptions& o) {
 namespace {
 
 /// Frames 1–3 of a frame automatic gain needs, reduced to its tone histogram.
-ToneHistogram tone_histogram_of(const FlightPath& path, const Environment& env, int frame) {
+ToneHistogram tone_histogram_of(const FlightPath& path, FrameEnvironments& frames,
+                                const Environment& env, int frame) {
   FrameSpec spec = frame_spec(path, env, frame);
   sensor_preset("visual", spec.sensor);  // Frame 4 plays no part in the tones
-  return tone_histogram(render_frame(env, spec).tones.tone);
+  const FrameEnvironments::Lease frame_env = frames.lease();
+  return tone_histogram(render_frame(frame_env->at(spec.camera), spec).tones.tone);
 }
 
 nlohmann::json faces_json(const ViewStats& s) {
@@ -113,6 +117,7 @@ struct FrameRenderer {
   const FrameBatch& batch;
   ImageFormat format;
   ToneCache& tone_cache;
+  FrameEnvironments& frames;  ///< the per-frame terrain, when it has levels
   const std::map<int, ToneHistogram>& histograms;
   const RayCaster* caster;         ///< --crosscheck
   const TruthWriter* truth;        ///< --truth
@@ -120,10 +125,12 @@ struct FrameRenderer {
 
   /// Frames 1–4, the frame file (and tape frame, truth), and the record's per-run fields.
   void operator()(std::size_t i, const FrameSpec& spec, nlohmann::json& record) const {
+    const FrameEnvironments::Lease frame_env = frames.lease();
+    const Environment& at = frame_env->at(spec.camera);
     std::vector<double> coverage;
     const RenderedFrame frame =
-        render_frame(env, spec, tone_cache, caster != nullptr, auto_gain_range(spec, histograms),
-                     truth ? &coverage : nullptr);
+        render_frame(at, spec, frame_env->tones(tone_cache), caster != nullptr,
+                     auto_gain_range(spec, histograms), truth ? &coverage : nullptr);
     const auto written = steady_clock::now();
     naming_frame(spec.frame, [&] {
       write_frame(batch.directory() / batch.file(i), frame.display, format,
@@ -138,7 +145,7 @@ struct FrameRenderer {
     });
     if (truth) {
       const auto t0 = steady_clock::now();
-      record["truth"] = truth->write(spec, frame.tones, coverage, batch.file(i));
+      record["truth"] = truth->write(at, spec, frame.tones, coverage, batch.file(i));
       record["truth"]["ms"] = ms_since(t0);
     }
     record["faces"] = faces_json(frame.stats);
@@ -148,10 +155,13 @@ struct FrameRenderer {
                             {"sensor", frame.times.sensor_ms},
                             {"write", ms_since(written)}};
     if (caster) {
+      // A per-frame terrain is cast against itself (its Embree scene is built per frame).
+      std::optional<RayCaster> own;
+      if (&at != &env) own.emplace(at, default_anchor(env));
       const auto t0 = steady_clock::now();
-      const Visibility seen = caster->cast(spec.camera);
+      const Visibility seen = (own ? *own : *caster).cast(spec.camera);
       const double ms = ms_since(t0);
-      const Comparison c = compare_visibility(env, frame.visible, frame.visible_depth, seen);
+      const Comparison c = compare_visibility(at, frame.visible, frame.visible_depth, seen);
       agreement[i] = c.agreement;
       record["crosscheck"] = crosscheck_json(c, ms);
     }
@@ -196,10 +206,11 @@ RenderSummary run_render(const RenderOptions& o) {
     batch.redo([&](const FrameSpec& spec) { return !truth->has_frame(spec.frame); });
   }
   ToneCache tone_cache(env);
+  FrameEnvironments frames(env);
   const std::map<int, ToneHistogram> histograms =
-      batch.auto_gain_histograms([&](int f) { return tone_histogram_of(path, env, f); });
+      batch.auto_gain_histograms([&](int f) { return tone_histogram_of(path, frames, env, f); });
   std::vector<double> agreement(caster ? n : 0, 0.0);
-  batch.run(FrameRenderer{o, path, env, batch, format, tone_cache, histograms, caster.get(),
+  batch.run(FrameRenderer{o, path, env, batch, format, tone_cache, frames, histograms, caster.get(),
                           truth.get(), agreement});
 
   nlohmann::json header = {{"sequence", path.name},

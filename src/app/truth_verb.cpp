@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/batch.hpp"
+#include "app/frame_terrain.hpp"
 #include "app/pipeline.hpp"
 #include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
@@ -44,11 +45,11 @@ bool TruthWriter::has_frame(int frame) const {
          std::filesystem::exists(folder_ / (stem + ".json"));
 }
 
-nlohmann::json TruthWriter::write(const FrameSpec& spec, const ToneFrame& frame,
-                                  const std::vector<double>& coverage,
+nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
+                                  const ToneFrame& frame, const std::vector<double>& coverage,
                                   const std::string& display_file) const {
   const FrameTruth truth =
-      frame_truth(env_, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
+      frame_truth(env, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
   const std::string stem = truth_stem(spec.frame, frame_count_);
   write_truth_image(folder_ / (stem + ".exr"), truth.object, truth.category, frame.depth,
                     compression_);
@@ -190,10 +191,13 @@ void run_truth(const TruthOptions& o) {
   batch.create_folders();
   const TruthWriter writer(env, batch.directory(), path.frame_count, o.min_pixels, o.compression);
   ToneCache cache(env);
+  FrameEnvironments frames(env);
   batch.run([&](std::size_t i, const FrameSpec& spec, nlohmann::json&) {
+    const FrameEnvironments::Lease frame_env = frames.lease();
+    const Environment& at = frame_env->at(spec.camera);
     std::vector<double> coverage;
-    const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
-    writer.write(spec, frame, coverage, batch.file(i));
+    const ToneFrame frame = frames_one_to_three(at, spec, frame_env->tones(cache), coverage);
+    writer.write(at, spec, frame, coverage, batch.file(i));
   });
   // Interrupted: the legend, COCO file and table still list every complete frame.
   writer.finish(path.name);

@@ -49,8 +49,10 @@ class TruthWriter {
   /// `directory` is the sequence folder; creates `truth/` in it.
   TruthWriter(const Environment& env, const std::filesystem::path& directory, int frame_count,
               double min_visible_pixels, TruthCompression compression = default_truth_compression);
-  /// One frame's truth files; thread-safe. Returns the manifest record's `truth` entry.
-  nlohmann::json write(const FrameSpec& spec, const ToneFrame& frame,
+  /// One frame's truth files; thread-safe. `env` is the frame's (the compiled scene, or
+  /// its per-frame terrain: app/frame_terrain.hpp). Returns the manifest record's
+  /// `truth` entry.
+  nlohmann::json write(const Environment& env, const FrameSpec& spec, const ToneFrame& frame,
                        const std::vector<double>& coverage, const std::string& display_file) const;
   /// True when the frame's truth files are there (for `--resume`).
   [[nodiscard]] bool has_frame(int frame) const;

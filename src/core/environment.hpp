@@ -7,6 +7,7 @@
 /// Faces are convex planar polygons, wound counter-clockwise seen from outside, so
 /// that `normal` points out of the solid: `dot(normal, p) == offset` on the plane.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -143,6 +144,8 @@ struct TerrainTile {
   std::vector<TerrainBlock> blocks;
 };
 
+struct TerrainLevels;
+
 struct Environment {
   std::string name;
   Geodetic origin;
@@ -157,6 +160,10 @@ struct Environment {
   std::vector<UnseparatedPair> unseparated;
   /// The terrain grid's tiles (empty without a grid); `terrain` gives their cells' place.
   std::vector<TerrainTile> tiles;
+  /// Set: the terrain has levels of detail (scene/terrain_levels.hpp). Its objects,
+  /// faces and vertices are the last ones, here at each tile's coarsest level; a frame
+  /// replaces them with the levels its viewpoint asks for (app/frame_terrain.hpp).
+  std::shared_ptr<const TerrainLevels> levels;
 };
 
 }  // namespace aeoss

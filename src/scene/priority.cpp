@@ -254,6 +254,26 @@ bool separable(const Environment& env, std::uint32_t a, std::uint32_t b) {
   return false;
 }
 
+Cluster object_cluster(const Environment& env, std::uint32_t object) {
+  const Object& obj = env.objects[object];
+  Cluster c;
+  c.name = obj.name;
+  c.objects = {object};
+  c.layer = obj.layer;
+  c.centroid = obj.centroid;
+  c.bounds_min = obj.bounds_min;
+  c.bounds_max = obj.bounds_max;
+  for (std::uint32_t f = obj.first_face; f < obj.first_face + obj.face_count; ++f)
+    c.corners.insert(c.corners.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
+  std::sort(c.corners.begin(), c.corners.end());
+  c.corners.erase(std::unique(c.corners.begin(), c.corners.end()), c.corners.end());
+  std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return env.vertices[a].z < env.vertices[b].z;
+  });
+  c.corners.shrink_to_fit();
+  return c;
+}
+
 void build_priority(Environment& env) {
   env.clusters.clear();
   env.priority.clear();
@@ -262,23 +282,8 @@ void build_priority(Environment& env) {
   for (std::uint32_t o = 0; o < env.objects.size(); ++o) {
     Object& obj = env.objects[o];
     obj.cluster = static_cast<std::uint32_t>(env.clusters.size());
-    Cluster c;
-    c.name = obj.name;
-    c.objects = {o};
-    c.layer = obj.layer;
-    c.centroid = obj.centroid;
-    c.bounds_min = obj.bounds_min;
-    c.bounds_max = obj.bounds_max;
-    for (std::uint32_t f = obj.first_face; f < obj.first_face + obj.face_count; ++f)
-      c.corners.insert(c.corners.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
-    std::sort(c.corners.begin(), c.corners.end());
-    c.corners.erase(std::unique(c.corners.begin(), c.corners.end()), c.corners.end());
-    std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return env.vertices[a].z < env.vertices[b].z;
-    });
-    c.corners.shrink_to_fit();
     if (obj.layer == Layer::solid) all.push_back(obj.cluster);
-    env.clusters.push_back(std::move(c));
+    env.clusters.push_back(object_cluster(env, o));
   }
   if (all.empty()) return;
   Builder b(env);

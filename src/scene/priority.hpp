@@ -21,6 +21,9 @@ namespace aeoss {
 /// `env.priority` and `env.unseparated`.
 void build_priority(Environment& env);
 
+/// The cluster of one object alone (its name, layer, bounds and distinct corners).
+Cluster object_cluster(const Environment& env, std::uint32_t object);
+
 /// Whether some plane (a face plane of either cluster, or an axis-aligned plane)
 /// separates the two clusters' vertices.
 bool separable(const Environment& env, std::uint32_t a, std::uint32_t b);

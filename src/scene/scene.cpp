@@ -3,6 +3,8 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <unordered_map>
 
 #include "scene/dem.hpp"
@@ -10,6 +12,7 @@
 #include "scene/model_book.hpp"
 #include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
+#include "scene/terrain_levels.hpp"
 
 namespace aeoss {
 
@@ -40,9 +43,16 @@ Grid read_grid_key(const TomlTable& terrain, std::string_view key) {
 /// ran out of memory after the output folder existed.
 constexpr Range terrain_extent{0.0, 2.0e7, true};
 
-void add_terrain(Environment& env, CompileReport& report, const TomlTable& terrain) {
+/// Terrain with levels (`error_px`) is compiled after every object: its faces are
+/// the last in the Environment, so that each frame can replace them.
+struct PendingLevels {
+  std::shared_ptr<TerrainLevels> levels;
+  SourceLocation where;
+};
+
+std::optional<PendingLevels> add_terrain(Environment& env, CompileReport& report,
+                                         const TomlTable& terrain) {
   const FourTones tones = read_tones(terrain.table("tones"));
-  const auto id = static_cast<std::uint32_t>(env.objects.size());
   if (!terrain.has("grid") && !terrain.has("dem")) {
     const TomlTable size = terrain.table("size");
     const double east = size.number("east", terrain_extent);
@@ -53,7 +63,7 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
     const double e = east / 2, n = north / 2;
     out.add_face({{-e, -n, 0.0}, {e, -n, 0.0}, {e, n, 0.0}, {-e, n, 0.0}}, tones);
     out.finish();
-    return;
+    return std::nullopt;
   }
 
   if (terrain.has("grid") && terrain.has("dem"))
@@ -70,7 +80,12 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
       terrain.fail("heights", "must be \"relative\" or \"ellipsoidal\"");
     }
   }
+  const bool levels = terrain.has("error_px");
+  if (levels && terrain.has("tolerance"))
+    terrain.fail("tolerance",
+                 "the terrain has levels (`error_px`): give `tolerance` or `error_px`");
   const double tolerance = terrain.number_or("tolerance", 0.05, {0.0, 10.0});
+  const double error_px = terrain.number_or("error_px", 0.5, {0.0, 100.0, true});
 
   TerrainTones tt;
   tt.tones = tones;
@@ -114,6 +129,31 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
     band.finish();
   }
   const std::optional<TomlTable> size = terrain.optional_table("size");
+  if (levels) {
+    if (grid.field.columns < 2 || grid.field.rows < 2)
+      terrain.fail("error_px", "terrain levels need a grid of at least 2 x 2 points");
+    auto built = std::make_shared<TerrainLevels>(build_terrain_levels(grid.field, tt, error_px));
+    if (size) {
+      const double east = size->number("east", terrain_extent);
+      const double north = size->number("north", terrain_extent);
+      size->finish();
+      if (!level_edge(grid.field))
+        terrain.fail("size",
+                     "a surround of terrain with levels (`error_px`) needs a level grid "
+                     "edge");
+      std::vector<TerrainFace> probe;
+      std::string why;
+      if (!add_surround(grid.field, east, north, tones, probe, why)) terrain.fail("size", why);
+      built->surround = dvec2(east, north);
+      built->surround_tones = tones;
+    }
+    terrain.finish();
+    report.has_grid = true;
+    report.terrain.cells = (grid.field.columns - 1) * (grid.field.rows - 1);
+    report.terrain.unmerged_faces = 2 * report.terrain.cells;
+    env.terrain = std::move(grid.field);
+    return PendingLevels{std::move(built), terrain.location()};
+  }
   std::vector<TerrainFace> faces =
       terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
   if (size) {
@@ -125,28 +165,9 @@ void add_terrain(Environment& env, CompileReport& report, const TomlTable& terra
   }
   terrain.finish();
   report.has_grid = true;
-  // One object per grid tile, its faces in the order of their blocks; the surround's
-  // faces one object each.
-  std::stable_sort(faces.begin(), faces.end(), [](const TerrainFace& a, const TerrainFace& b) {
-    return static_cast<unsigned>(a.tile) < static_cast<unsigned>(b.tile);
-  });
-  SolidBuilder out(env, "terrain", Layer::terrain, terrain.location(), "terrain");
-  std::vector<TerrainTile> tiles;
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    const TerrainFace& face = faces[k];
-    const bool new_part = k > 0 && (face.tile != faces[k - 1].tile || face.tile < 0);
-    if (new_part) out.begin_part();
-    if (face.tile >= 0) {
-      if (tiles.empty() || new_part || k == 0) tiles.emplace_back();
-      tiles.back().blocks.push_back(face.block);
-    }
-    out.add_face(face.corners, face.tones);
-  }
-  const std::vector<std::uint32_t> parts = out.finish();
-  for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t].object = parts[t];
-  env.tiles = std::move(tiles);
-  (void)id;
+  append_terrain_objects(env, std::move(faces), terrain.location());
   env.terrain = std::move(grid.field);
+  return std::nullopt;
 }
 
 /// The names of `env.objects`, kept up to date as objects are added: each name is
@@ -228,7 +249,7 @@ CompiledScene compile_scene_report(const TomlTable& root) {
   scene.finish();
   const GeographicLib::LocalCartesian enu(env.origin.lat, env.origin.lon, env.origin.height);
 
-  add_terrain(env, report, root.table("terrain"));
+  const std::optional<PendingLevels> levels = add_terrain(env, report, root.table("terrain"));
   const std::vector<TomlTable> objects = root.tables("object");
   ObjectNames names;
   for (const TomlTable& object : objects) add_object(env, report, enu, object, names);
@@ -244,6 +265,15 @@ CompiledScene compile_scene_report(const TomlTable& root) {
   }
   root.finish();
   report.scene_objects = static_cast<int>(objects.size());
+  if (levels) {
+    TerrainLevels& l = *levels->levels;
+    l.first_vertex = static_cast<std::uint32_t>(env.vertices.size());
+    l.first_face = static_cast<std::uint32_t>(env.faces.size());
+    std::vector<TerrainFace> faces = level_faces(env.terrain, l, coarsest_levels(l));
+    report.terrain.faces = static_cast<int>(faces.size());
+    l.first_object = append_terrain_objects(env, std::move(faces), levels->where);
+    env.levels = levels->levels;
+  }
 
   build_priority(env);
   report.priority_nodes = static_cast<int>(env.priority.size());

@@ -480,9 +480,10 @@ Cover cover_with_squares(const GridIndex& g, const std::vector<int>& region, std
   return out;
 }
 
-/// A face's tones: steep, then a listed class, then a height band, then the default.
-FourTones tones_for(const TerrainTones& tt, int cell_class, const std::vector<dvec3>& corners,
-                    double centroid_height) {
+}  // namespace
+
+FourTones terrain_tones_for(const TerrainTones& tt, int cell_class,
+                            const std::vector<dvec3>& corners, double centroid_height) {
   const double steep_cos = std::cos(tt.steep_slope * degrees);
   const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
   if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
@@ -493,6 +494,8 @@ FourTones tones_for(const TerrainTones& tt, int cell_class, const std::vector<dv
     if (centroid_height > above) band = &tones;
   return *band;
 }
+
+namespace {
 
 double mean_height(const std::vector<dvec3>& c) {
   double sum = 0.0;
@@ -526,7 +529,7 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
     std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
     const double height = mean_height(c);
     faces.push_back({std::move(c),
-                     tones_for(tt, cls(q.i0, q.j0), tri, height),
+                     terrain_tones_for(tt, cls(q.i0, q.j0), tri, height),
                      g.tile(q.i0, q.j0),
                      {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
@@ -536,11 +539,11 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
                 nw = point(i, j + 1);
     const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
     faces.push_back({lower,
-                     tones_for(tt, cls(i, j), lower, mean_height(lower)),
+                     terrain_tones_for(tt, cls(i, j), lower, mean_height(lower)),
                      g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::lower}});
     faces.push_back({upper,
-                     tones_for(tt, cls(i, j), upper, mean_height(upper)),
+                     terrain_tones_for(tt, cls(i, j), upper, mean_height(upper)),
                      g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::upper}});
   }

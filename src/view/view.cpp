@@ -64,20 +64,6 @@ void clip(const std::vector<ClipVertex>& in, ClipPlane plane, const Camera& c,
   }
 }
 
-/// True when the box [lo, hi] (ENU) lies wholly outside one plane of the view volume.
-bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
-  dvec3 corners[8];
-  for (int i = 0; i < 8; ++i)
-    corners[i] =
-        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-  for (ClipPlane plane : clip_planes) {
-    bool all_out = true;
-    for (const dvec3& c : corners) all_out = all_out && plane(c, camera) < 0.0;
-    if (all_out) return true;
-  }
-  return false;
-}
-
 /// The clusters the view orders; an environment without clusters has one per object.
 struct ViewCluster {
   std::uint32_t id = 0;
@@ -99,6 +85,19 @@ struct ViewCluster {
 }  // namespace view_internal
 
 using namespace view_internal;
+
+bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
+  dvec3 corners[8];
+  for (int i = 0; i < 8; ++i)
+    corners[i] =
+        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  for (ClipPlane plane : clip_planes) {
+    bool all_out = true;
+    for (const dvec3& c : corners) all_out = all_out && plane(c, camera) < 0.0;
+    if (all_out) return true;
+  }
+  return false;
+}
 
 /// Frame 2, lazily: the tree is walked front to back, one leaf at a time.
 struct ViewBuilder::Impl {

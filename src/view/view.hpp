@@ -207,6 +207,10 @@ class ViewBuilder {
   std::unique_ptr<Impl> impl_;
 };
 
+/// True when the box [lo, hi] (ENU) lies wholly outside one plane of the view volume
+/// (the near plane or a side of the field of view).
+bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi);
+
 /// The whole priority list, without occlusion culling.
 View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
                 const ViewOptions& options = {});

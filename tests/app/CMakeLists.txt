@@ -1,5 +1,5 @@
 aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp crosscheck_test.cpp
-           batch_test.cpp named_choices_test.cpp frame_batch_test.cpp LIBS aeoss_app CLI11::CLI11 OpenImageIO::OpenImageIO)
+           batch_test.cpp named_choices_test.cpp frame_batch_test.cpp terrain_levels_test.cpp LIBS aeoss_app CLI11::CLI11 OpenImageIO::OpenImageIO)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.

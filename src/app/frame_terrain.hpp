@@ -1,0 +1,76 @@
+#pragma once
+/// The terrain a frame is drawn from, when the scene's terrain has levels
+/// (`[terrain] error_px`, scene/terrain_levels.hpp).
+///
+/// Each frame picks per tile the coarsest level whose height error, seen from the
+/// sensor at the tile's nearest point, spans at most `error_px` elements. The bound on
+/// elements per radian is the projection's largest: `width / (2 tan(h/2))` times
+/// 1 + tan²(h/2) + tan²(v/2), at the frame's corner. A tile wholly outside the field
+/// of view takes its coarsest level. Everything downstream (Frames 2 and 3, the tape,
+/// the ground truth, the ray-casting cross-check) sees the same per-frame terrain.
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "core/environment.hpp"
+#include "core/frame_spec.hpp"
+#include "illuminate/illuminate.hpp"
+
+namespace aeoss {
+
+/// Per tile of `env.levels`, the level this camera asks for.
+std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camera& camera);
+
+/// Replaces the terrain of `env` (the last objects, see `Environment::levels`) with the
+/// tiles at `tile_levels`. The objects keep their indices.
+void set_terrain_levels(Environment& env, const std::vector<std::uint8_t>& tile_levels);
+
+/// The environment of one frame at a time: the compiled scene itself without levels,
+/// else a copy whose terrain follows the camera (rebuilt only when the selection
+/// changes). Not thread-safe; see `FrameEnvironments`.
+class FrameEnvironment {
+ public:
+  explicit FrameEnvironment(const Environment& base) : base_(base) {}
+  const Environment& at(const Camera& camera);
+  /// The tiles' levels of the environment `at` last returned (empty without levels).
+  [[nodiscard]] const std::vector<std::uint8_t>& levels() const { return levels_; }
+  /// A tone cache for the environment `at` last returned: `shared` without levels.
+  ToneCache& tones(ToneCache& shared);
+
+ private:
+  const Environment& base_;
+  std::optional<Environment> own_;
+  std::vector<std::uint8_t> levels_;
+  std::unique_ptr<ToneCache> tones_;
+};
+
+/// Frame environments for concurrent frames: each `lease` takes one no other thread
+/// holds (making one if needed) until the lease ends.
+class FrameEnvironments {
+ public:
+  explicit FrameEnvironments(const Environment& base) : base_(base) {}
+  class Lease {
+   public:
+    Lease(FrameEnvironments& pool, std::unique_ptr<FrameEnvironment> frame)
+        : pool_(pool), frame_(std::move(frame)) {}
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    ~Lease();
+    FrameEnvironment& operator*() const { return *frame_; }
+    FrameEnvironment* operator->() const { return frame_.get(); }
+
+   private:
+    FrameEnvironments& pool_;
+    std::unique_ptr<FrameEnvironment> frame_;
+  };
+  Lease lease();
+
+ private:
+  const Environment& base_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<FrameEnvironment>> free_;
+};
+
+}  // namespace aeoss

@@ -1,0 +1,333 @@
+// Terrain detail by screen-space error (scene/terrain_levels.hpp, app/frame_terrain.hpp):
+// every level's faces stay within the tile's stated height error of the grid, tiles of
+// different levels meet without a crack, each frame takes the coarsest level its
+// viewpoint allows, and a frame's terrain does not depend on the frames before it.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <tuple>
+
+#include "../test_util.hpp"
+#include "app/frame_terrain.hpp"
+#include "core/error.hpp"
+#include "scene/scene.hpp"
+#include "scene/terrain_levels.hpp"
+#include "view/view.hpp"
+
+using namespace aeoss;
+
+namespace {
+
+/// A rough grid of 70 × 53 points (5 × 4 tiles; the last column of tiles is 5 cells wide
+/// and the last row 4 cells tall), 10 m spacing: hills plus seeded noise.
+HeightField rough_field() {
+  HeightField f;
+  f.west = -345.0;
+  f.south = -260.0;
+  f.spacing = 10.0;
+  f.columns = 70;
+  f.rows = 53;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-1.5, 1.5);
+  for (int j = 0; j < f.rows; ++j)
+    for (int i = 0; i < f.columns; ++i)
+      f.heights.push_back(30.0 * std::sin(i / 9.0) * std::cos(j / 7.0) + 0.2 * i + noise(rng));
+  return f;
+}
+
+double at(const HeightField& f, int i, int j) {
+  return f.heights[static_cast<std::size_t>(j) * static_cast<std::size_t>(f.columns) +
+                   static_cast<std::size_t>(i)];
+}
+
+/// The height of the plane through a triangle's corners at (x, y), and whether (x, y)
+/// lies inside the triangle in plan (edges included).
+bool on_triangle(const dvec3& a, const dvec3& b, const dvec3& c, double x, double y, double& z) {
+  auto edge = [](const dvec3& p, const dvec3& q, double px, double py) {
+    return (q.x - p.x) * (py - p.y) - (q.y - p.y) * (px - p.x);
+  };
+  const double e0 = edge(a, b, x, y), e1 = edge(b, c, x, y), e2 = edge(c, a, x, y);
+  const double tol = 1e-9;
+  if (e0 < -tol || e1 < -tol || e2 < -tol) return false;
+  const double area = edge(a, b, c.x, c.y);
+  if (std::abs(area) < 1e-9) return false;  // collinear corners
+  z = (e1 * a.z + e2 * b.z + e0 * c.z) / area;
+  return true;
+}
+
+struct Box {
+  int i0, j0, i1, j1;
+};
+Box box_of(const HeightField& f, int tiles_east, int t) {
+  const int i0 = t % tiles_east * 16, j0 = t / tiles_east * 16;
+  return {i0, j0, std::min(i0 + 16, f.columns - 1), std::min(j0 + 16, f.rows - 1)};
+}
+
+Camera camera_at(const dvec3& position, double heading_deg, double down_deg) {
+  Camera c;
+  c.position = position;
+  const double h = heading_deg * 3.14159265358979 / 180.0, d = down_deg * 3.14159265358979 / 180.0;
+  const dvec3 u(std::sin(h) * std::cos(d), std::cos(h) * std::cos(d), -std::sin(d));
+  const dvec3 v(std::cos(h), -std::sin(h), 0.0);
+  c.axes = dmat3(u, v, glm::cross(v, u));
+  c.tan_half_h = std::tan(20.0 * 3.14159265358979 / 180.0);
+  c.tan_half_v = c.tan_half_h * 0.75;
+  c.width = 640;
+  c.height = 480;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("every level's faces lie within the tile's stated error of the grid", "[levels]") {
+  const HeightField f = rough_field();
+  const TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
+  REQUIRE(l.tiles_east == 5);
+  REQUIRE(l.tiles_north == 4);
+  CHECK(l.coarsest[0] == 4);  // a whole tile
+  CHECK(l.coarsest[4] == 0);  // 5 cells wide
+  CHECK(l.coarsest[15] == 2);  // 16 × 4 cells
+  int pitched = 0, exact = 0;
+  for (int level = 0; level <= terrain_coarsest_level; ++level) {
+    std::vector<std::uint8_t> levels(static_cast<std::size_t>(l.tiles()));
+    for (int t = 0; t < l.tiles(); ++t)
+      levels[static_cast<std::size_t>(t)] =
+          static_cast<std::uint8_t>(std::min<int>(level, l.coarsest[static_cast<std::size_t>(t)]));
+    const std::vector<TerrainFace> faces = level_faces(f, l, levels);
+    for (int t = 0; t < l.tiles(); ++t) {
+      const Box b = box_of(f, l.tiles_east, t);
+      const int used = levels[static_cast<std::size_t>(t)];
+      // A side toward a coarser tile follows that tile's edge: the bound adds its error.
+      const int ti = t % l.tiles_east, tj = t / l.tiles_east;
+      double neighbour = 0.0;
+      for (const auto& [di, dj] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        const int ni = ti + di, nj = tj + dj;
+        if (ni < 0 || nj < 0 || ni >= l.tiles_east || nj >= l.tiles_north) continue;
+        const int n = nj * l.tiles_east + ni;
+        if (levels[static_cast<std::size_t>(n)] > used)
+          neighbour = std::max(neighbour, l.tile_error(n, levels[static_cast<std::size_t>(n)]));
+      }
+      const double bound = l.tile_error(t, used) + neighbour;
+      double worst = 0.0;
+      for (int j = b.j0; j <= b.j1; ++j)
+        for (int i = b.i0; i <= b.i1; ++i) {
+          const double x = f.west + i * f.spacing, y = f.south + j * f.spacing;
+          bool found = false;
+          for (const TerrainFace& face : faces) {
+            if (face.tile != t) continue;
+            // A fan from the first corner (extra corners where a neighbour is finer lie
+            // on the edges).
+            for (std::size_t k = 1; k + 1 < face.corners.size(); ++k) {
+              double z = 0.0;
+              if (!on_triangle(face.corners[0], face.corners[k], face.corners[k + 1], x, y, z))
+                continue;
+              found = true;
+              worst = std::max(worst, std::abs(at(f, i, j) - z));
+              CHECK(std::abs(at(f, i, j) - z) <= bound + 1e-9);
+            }
+          }
+          REQUIRE(found);
+        }
+      // The stated error is the largest (or a finer level's, kept monotone), not a loose
+      // bound: float rounding only (a tile beside a coarser one is checked against the sum).
+      if (neighbour == 0.0) {
+        const double finer = used > 0 ? l.tile_error(t, used - 1) : 0.0;
+        CHECK(l.tile_error(t, used) <= std::max(worst, finer) * (1 + 1e-6) + 1e-9);
+        ++exact;
+      }
+      if (used > 0) ++pitched;
+      if (used > 0) CHECK(l.tile_error(t, used) >= l.tile_error(t, used - 1));
+    }
+  }
+  CHECK(pitched > 0);
+  CHECK(exact > 40);
+}
+
+TEST_CASE("tiles of different levels meet without a crack", "[levels]") {
+  const HeightField f = rough_field();
+  const TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
+  const double east = f.west + (f.columns - 1) * f.spacing,
+               north = f.south + (f.rows - 1) * f.spacing;
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::uint8_t> levels(static_cast<std::size_t>(l.tiles()));
+    for (auto& v : levels) v = static_cast<std::uint8_t>(rng() % 5);
+    const std::vector<TerrainFace> faces = level_faces(f, l, levels);
+    using Point = std::tuple<double, double, double>;
+    std::map<std::pair<Point, Point>, int> edges;
+    double area = 0.0;
+    for (const TerrainFace& face : faces) {
+      const std::size_t n = face.corners.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
+        ++edges[{{p.x, p.y, p.z}, {q.x, q.y, q.z}}];
+        area += (p.x * q.y - q.x * p.y) / 2.0;
+      }
+      // Planar: every corner on the plane (Newell's normal).
+      dvec3 normal(0.0);
+      for (std::size_t k = 0; k < n; ++k) {
+        const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
+        normal += dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x),
+                        (p.x - q.x) * (p.y + q.y));
+      }
+      normal = glm::normalize(normal);
+      for (const dvec3& c : face.corners)
+        CHECK(std::abs(glm::dot(normal, c - face.corners[0])) < 1e-9);
+    }
+    int open = 0;
+    for (const auto& [edge, count] : edges) {
+      CHECK(count == 1);
+      const auto& [p, q] = edge;
+      const bool boundary = (std::get<0>(p) == std::get<0>(q) &&
+                             (std::get<0>(p) == f.west || std::get<0>(p) == east)) ||
+                            (std::get<1>(p) == std::get<1>(q) &&
+                             (std::get<1>(p) == f.south || std::get<1>(p) == north));
+      if (!boundary && !edges.contains({q, p})) ++open;
+    }
+    CHECK(open == 0);
+    // Nothing overlaps and nothing is missing: the faces cover the grid once.
+    CHECK(area == Approx((east - f.west) * (north - f.south)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("each tile takes the coarsest level whose error spans at most error_px", "[levels]") {
+  Environment env;
+  env.terrain = rough_field();
+  const HeightField& f = env.terrain;
+  auto levels = std::make_shared<TerrainLevels>(build_terrain_levels(f, TerrainTones{}, 0.5));
+  env.levels = levels;
+  const TerrainLevels& l = *levels;
+  // Sensors along an approach from 40 km out (the noise's 2–3 m error per level spans
+  // half an element only from about 5 km), at three heights, looking at the grid.
+  int finer = 0, coarser = 0, levels_seen[5] = {};
+  for (int step = 0; step < 40; ++step)
+    for (const double up : {20.0, 300.0, 2000.0}) {
+  const double out = 40000.0 * std::pow(0.93, step);
+  const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
+  const Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
+  const double per_radian = camera.width / (2.0 * camera.tan_half_h) *
+                            (1.0 + camera.tan_half_h * camera.tan_half_h +
+                             camera.tan_half_v * camera.tan_half_v);
+  const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+  REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
+  for (int t = 0; t < l.tiles(); ++t) {
+    const Box b = box_of(f, l.tiles_east, t);
+    const int level = chosen[static_cast<std::size_t>(t)];
+    ++levels_seen[level];
+    double lo = 1e300, hi = -1e300;
+    for (int j = b.j0; j <= b.j1; ++j)
+      for (int i = b.i0; i <= b.i1; ++i) lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
+    const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
+    const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
+    const double d = glm::length(glm::max(glm::max(blo - camera.position, camera.position - bhi),
+                                          dvec3(0.0)));
+    // A tile out of view takes its coarsest level.
+    if (box_outside(camera, blo, bhi)) {
+      CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
+      continue;
+    }
+    if (level > 0) CHECK(l.tile_error(t, level) * per_radian <= 0.5 * d * (1 + 1e-9));
+    if (level < l.coarsest[static_cast<std::size_t>(t)]) {
+      CHECK(l.tile_error(t, level + 1) * per_radian > 0.5 * d * (1 - 1e-9));
+      ++finer;
+    } else {
+      ++coarser;
+    }
+  }
+    }
+  CHECK(finer > 100);  // near tiles are finer than their coarsest
+  CHECK(coarser > 100);
+  for (const int seen : levels_seen) CHECK(seen > 20);
+  // From farther back along the same sight line, no tile is finer.
+  const Camera camera = camera_at({-300.0, -400.0, 60.0}, 30.0, 10.0);
+  const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+  const Camera back = camera_at(camera.position - 2000.0 * camera.axes[0], 30.0, 10.0);
+  const std::vector<std::uint8_t> far = select_tile_levels(env, back);
+  int compared = 0;
+  for (int t = 0; t < l.tiles(); ++t)
+    if (chosen[static_cast<std::size_t>(t)] < l.coarsest[static_cast<std::size_t>(t)]) {
+      CHECK(far[static_cast<std::size_t>(t)] >= chosen[static_cast<std::size_t>(t)]);
+      ++compared;
+    }
+  CHECK(compared > 0);
+}
+
+TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
+  const std::filesystem::path dir = test::scratch_dir("levels");
+  const HeightField f = rough_field();
+  {
+    std::ofstream grid(dir / "ground.asc");
+    grid.precision(17);
+    grid << "ncols " << f.columns << "\nnrows " << f.rows << "\nxllcenter " << f.west
+         << "\nyllcenter " << f.south << "\ncellsize " << f.spacing << "\n";
+    for (int j = f.rows - 1; j >= 0; --j) {
+      for (int i = 0; i < f.columns; ++i) grid << (i ? " " : "") << at(f, i, j);
+      grid << "\n";
+    }
+    std::ofstream scene(dir / "scene.toml");
+    scene << "[scene]\nname = \"levels\"\norigin = { lat = 30.0, lon = -86.0, height = 5.0 }\n"
+             "[terrain]\ngrid = \"ground.asc\"\nerror_px = 0.5\n"
+             "tones = { day_bright = 120, day_dark = 90, night_bright = 70, night_dark = 60 }\n"
+             "[[object]]\nmodel = \"box_building\"\nname = \"hall\"\nat = { east = 0.0, north = 0.0 }\n"
+             "size = { length = 30.0, width = 20.0, height = 12.0 }\n"
+             "tones.roof = { day_bright = 200, day_dark = 150, night_bright = 60, night_dark = 50 }\n"
+             "tones.walls = { day_bright = 180, day_dark = 120, night_bright = 60, night_dark = 50 }\n";
+  }
+  const Environment base = compile_scene(dir / "scene.toml");
+  REQUIRE(base.levels);
+  // The terrain is compiled after the hall: its objects are the last ones.
+  CHECK(base.objects.front().name == "hall");
+  CHECK(base.levels->first_object == 1);
+  const Camera near = camera_at({-300.0, -400.0, 40.0}, 30.0, 8.0);
+  const Camera other = camera_at({200.0, -300.0, 80.0}, -20.0, 15.0);
+  FrameEnvironment fresh(base), used(base);
+  const Environment& a = fresh.at(near);
+  used.at(other);
+  const Environment& b = used.at(near);
+  CHECK(fresh.levels() != coarsest_levels(*base.levels));
+  REQUIRE(a.faces.size() == b.faces.size());
+  REQUIRE(a.vertices.size() == b.vertices.size());
+  CHECK(a.vertices == b.vertices);
+  for (std::size_t k = 0; k < a.faces.size(); ++k) {
+    CHECK(a.faces[k].vertices == b.faces[k].vertices);
+    CHECK(a.faces[k].object == b.faces[k].object);
+  }
+  // The objects keep their indices and names; each face belongs to its object's range.
+  REQUIRE(a.objects.size() == base.objects.size());
+  REQUIRE(a.clusters.size() == a.objects.size());
+  for (std::uint32_t o = 0; o < a.objects.size(); ++o) {
+    CHECK(a.objects[o].name == base.objects[o].name);
+    CHECK(a.objects[o].cluster == o);
+    for (std::uint32_t k = 0; k < a.objects[o].face_count; ++k)
+      CHECK(a.faces[a.objects[o].first_face + k].object == o);
+  }
+  CHECK(a.faces.size() > base.faces.size());  // finer near the sensor
+  // The hall is unchanged.
+  CHECK(a.objects[0].first_face == base.objects[0].first_face);
+  CHECK(a.objects[0].face_count == base.objects[0].face_count);
+}
+
+TEST_CASE("terrain levels reject what they cannot do, at the key", "[levels]") {
+  const std::filesystem::path dir = test::scratch_dir("levels-bad");
+  {
+    std::ofstream grid(dir / "ground.asc");
+    grid << "ncols 3\nnrows 3\nxllcenter 0\nyllcenter 0\ncellsize 10\n0 1 2\n1 2 3\n2 3 4\n";
+  }
+  auto compile = [&](const std::string& extra) {
+    std::ofstream scene(dir / "scene.toml");
+    scene << "[scene]\nname = \"bad\"\norigin = { lat = 30.0, lon = -86.0, height = 5.0 }\n"
+             "[terrain]\ngrid = \"ground.asc\"\n"
+             "tones = { day_bright = 120, day_dark = 90, night_bright = 70, night_dark = 60 }\n"
+          << extra;
+    scene.close();
+    return compile_scene(dir / "scene.toml");
+  };
+  CHECK_THROWS_WITH(compile("error_px = 0.5\ntolerance = 0.1\n"),
+                    Catch::Contains("scene.toml:8:") && Catch::Contains("terrain.tolerance"));
+  CHECK_THROWS_WITH(compile("error_px = 0.0\n"), Catch::Contains("error_px"));
+  CHECK_THROWS_WITH(compile("error_px = 0.5\nsize = { east = 1000.0, north = 1000.0 }\n"),
+                    Catch::Contains("size") && Catch::Contains("level grid edge"));
+  CHECK_NOTHROW(compile("error_px = 0.5\n"));
+}
