@@ -4,6 +4,8 @@
 // caster, and plain Embree: coherent 16-ray packets, default scene flags):
 // BM_frames23[_point][_no_occlusion]/<path>/<frame>, BM_embree_1thread/..., BM_embree_plain/....
 // BM_priority_order/... times the priority order alone (the ViewBuilder's construction).
+// A path over terrain with levels (valley-wide-low-pass) is drawn from each frame's own
+// terrain; BM_frame_terrain/... times building it (selection and faces).
 // Compare as ratios within one run.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -13,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "app/frame_terrain.hpp"
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
 #include "illuminate/illuminate.hpp"
@@ -20,6 +23,7 @@
 #include "raycast/raycast.hpp"
 #include "scan/scan.hpp"
 #include "scene/scene.hpp"
+#include "scene/terrain_levels.hpp"
 #include "view/view.hpp"
 
 namespace {
@@ -31,6 +35,11 @@ struct PathFixture {
   Environment env;
   std::unique_ptr<RayCaster> caster;
   std::unique_ptr<PacketCaster> plain;
+  /// With terrain levels: the first, middle and last frames' environments, and the
+  /// casters on them.
+  std::map<int, std::unique_ptr<FrameEnvironment>> frames;
+  std::map<int, std::unique_ptr<RayCaster>> frame_casters;
+  std::map<int, std::unique_ptr<PacketCaster>> frame_plain;
 };
 
 PathFixture& fixture(const std::string& name) {
@@ -49,14 +58,25 @@ int frame_of(const PathFixture& f, int which) {
   return which == 0 ? 1 : which == 1 ? (f.path.frame_count + 1) / 2 : f.path.frame_count;
 }
 
+/// The environment frame `which` is drawn from: the scene's, or with terrain levels the
+/// frame's own (app/frame_terrain.hpp).
+const Environment& env_of(PathFixture& f, int which, const Camera& camera) {
+  if (!f.env.levels) return f.env;
+  auto& slot = f.frames[which];
+  if (!slot) slot = std::make_unique<FrameEnvironment>(f.env);
+  return slot->at(camera);
+}
+
 void frames23(benchmark::State& state, const std::string& name, bool antialias, bool occlusion) {
   const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   PathFixture& f = fixture(name);
-  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
-  const SceneTones tones = scene_tones(f.env, spec.conditions);
+  const int which = static_cast<int>(state.range(0));
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
+  const Environment& env = env_of(f, which, spec.camera);
+  const SceneTones tones = scene_tones(env, spec.conditions);
   ViewOptions options;
   for (auto _ : state) {
-    const VisibleFrame v = render_visible(f.env, tones, spec.camera, options, antialias, occlusion);
+    const VisibleFrame v = render_visible(env, tones, spec.camera, options, antialias, occlusion);
     benchmark::DoNotOptimize(expand(v.vas, v.view, spec.camera, spec.conditions));
     state.counters["faces_drawn"] = v.view.stats.kept;
     state.counters["faces_occluded"] = v.view.stats.occluded;
@@ -68,10 +88,12 @@ void frames23(benchmark::State& state, const std::string& name, bool antialias, 
 /// The priority order alone: what ViewBuilder does before the first step is drawn.
 void priority_order(benchmark::State& state, const std::string& name) {
   PathFixture& f = fixture(name);
-  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
-  const SceneTones tones = scene_tones(f.env, spec.conditions);
+  const int which = static_cast<int>(state.range(0));
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
+  const Environment& env = env_of(f, which, spec.camera);
+  const SceneTones tones = scene_tones(env, spec.conditions);
   for (auto _ : state) {
-    ViewBuilder builder(f.env, tones, spec.camera, ViewOptions{});
+    ViewBuilder builder(env, tones, spec.camera, ViewOptions{});
     benchmark::DoNotOptimize(&builder);
   }
 }
@@ -79,25 +101,58 @@ void priority_order(benchmark::State& state, const std::string& name) {
 void embree(benchmark::State& state, const std::string& name) {
   const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   PathFixture& f = fixture(name);
-  if (!f.caster) f.caster = std::make_unique<RayCaster>(f.env);
-  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
-  for (auto _ : state) benchmark::DoNotOptimize(f.caster->cast(spec.camera));
+  const int which = static_cast<int>(state.range(0));
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
+  const Environment& env = env_of(f, which, spec.camera);
+  std::unique_ptr<RayCaster>& caster = env.levels ? f.frame_casters[which] : f.caster;
+  if (!caster) caster = std::make_unique<RayCaster>(env);
+  for (auto _ : state) benchmark::DoNotOptimize(caster->cast(spec.camera));
 }
 
 void embree_plain(benchmark::State& state, const std::string& name) {
   PathFixture& f = fixture(name);
-  if (!f.plain) f.plain = std::make_unique<PacketCaster>(f.env);
-  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, static_cast<int>(state.range(0))));
+  const int which = static_cast<int>(state.range(0));
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
+  const Environment& env = env_of(f, which, spec.camera);
+  std::unique_ptr<PacketCaster>& plain = env.levels ? f.frame_plain[which] : f.plain;
+  if (!plain) plain = std::make_unique<PacketCaster>(env);
   FaceIdImage face;
   DepthImage depth;
   for (auto _ : state) {
-    f.plain->cast(spec.camera, face, depth);
+    plain->cast(spec.camera, face, depth);
     benchmark::DoNotOptimize(face.pixels.data());
   }
 }
 
+/// A frame's terrain with levels: the selection and the rebuild of the terrain's faces,
+/// objects and clusters, from any previous state (what a frame costs before Frame 2).
+void frame_terrain(benchmark::State& state, const std::string& name) {
+  PathFixture& f = fixture(name);
+  const int which = static_cast<int>(state.range(0));
+  const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
+  Environment env = f.env;
+  for (auto _ : state) {
+    const std::vector<std::uint8_t> levels = select_tile_levels(env, spec.camera);
+    set_terrain_levels(env, levels);
+    benchmark::DoNotOptimize(env.faces.data());
+  }
+  state.counters["terrain_faces"] = static_cast<double>(env.faces.size() - env.levels->first_face);
+  state.counters["tiles"] = env.levels->tiles();
+}
+
 void register_all() {
-  for (const std::string name : {"missile-complex-fly-in", "city-block-approach", "ridge-crest"}) {
+  for (const std::string name : {"valley-wide-low-pass"})
+    for (int which = 0; which < 3; ++which)
+      benchmark::RegisterBenchmark(("BM_frame_terrain/" + name + "/" +
+                                    std::string(which == 0   ? "first"
+                                                : which == 1 ? "middle"
+                                                             : "last"))
+                                       .c_str(),
+                                   frame_terrain, name)
+          ->Arg(which)
+          ->Unit(benchmark::kMillisecond);
+  for (const std::string name :
+       {"missile-complex-fly-in", "city-block-approach", "ridge-crest", "valley-wide-low-pass"}) {
     for (int which = 0; which < 3; ++which) {
       const std::string at = "/" + name + "/" +
                              std::string(which == 0   ? "first"

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "scene/priority.hpp"
 #include "scene/terrain_levels.hpp"
 #include "view/view.hpp"
 
@@ -27,9 +26,8 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
                    std::min(f.south + (tj + 1) * tile, north_edge),
                    l.high[static_cast<std::size_t>(t)]);
     if (box_outside(camera, lo, hi)) continue;
-    const double distance = glm::length(glm::max(glm::max(lo - camera.position,
-                                                          camera.position - hi),
-                                                 dvec3(0.0)));
+    const double distance =
+        glm::length(glm::max(glm::max(lo - camera.position, camera.position - hi), dvec3(0.0)));
     int level = l.coarsest[static_cast<std::size_t>(t)];
     while (level > 0 && !(l.tile_error(t, level) * elements_per_radian <= l.error_px * distance))
       --level;
@@ -39,21 +37,7 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
 }
 
 void set_terrain_levels(Environment& env, const std::vector<std::uint8_t>& tile_levels) {
-  if (!env.levels) throw std::logic_error("set_terrain_levels: the terrain has no levels");
-  const TerrainLevels& l = *env.levels;
-  const std::size_t objects = env.objects.size();
-  const SourceLocation where = env.objects.at(l.first_object).where;
-  env.vertices.resize(l.first_vertex);
-  env.faces.resize(l.first_face);
-  env.objects.resize(l.first_object);
-  env.clusters.resize(l.first_object);  // one cluster per object, at its index
-  append_terrain_objects(env, level_faces(env.terrain, l, tile_levels), where);
-  if (env.objects.size() != objects)
-    throw std::logic_error("set_terrain_levels: the terrain's object count changed");
-  for (auto o = l.first_object; o < env.objects.size(); ++o) {
-    env.objects[o].cluster = o;
-    env.clusters.push_back(object_cluster(env, o));
-  }
+  replace_terrain_faces(env, tile_levels);
 }
 
 const Environment& FrameEnvironment::at(const Camera& camera) {

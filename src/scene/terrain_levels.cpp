@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
+#include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
 
 namespace aeoss {
@@ -92,8 +94,8 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
       if (level <= coarsest)
         for (int j = b.j0; j <= b.j1; ++j)
           for (int i = b.i0; i <= b.i1; ++i)
-            worst = std::max(
-                worst, std::abs(grid_height(f, i, j) - level_height(f, l, t, level, i, j)));
+            worst = std::max(worst,
+                             std::abs(grid_height(f, i, j) - level_height(f, l, t, level, i, j)));
       // Rounded up: the stored error never understates the computed one.
       l.error[static_cast<std::size_t>(t) * 5 + static_cast<std::size_t>(level)] =
           std::nextafter(static_cast<float>(worst), 1e30f);
@@ -104,22 +106,25 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
 
 std::vector<std::uint8_t> coarsest_levels(const TerrainLevels& levels) { return levels.coarsest; }
 
-std::vector<TerrainFace> level_faces(const HeightField& f, const TerrainLevels& l,
-                                     const std::vector<std::uint8_t>& tile_levels) {
+void for_each_level_face(const HeightField& f, const TerrainLevels& l,
+                         const std::vector<std::uint8_t>& tile_levels,
+                         const std::function<void(TerrainFace&)>& emit) {
   if (tile_levels.size() != static_cast<std::size_t>(l.tiles()))
     throw std::invalid_argument("level_faces: one level per tile");
   auto step_of = [&](int ti, int tj) {
     return 1 << std::min(tile_levels[static_cast<std::size_t>(tj * l.tiles_east + ti)],
                          l.coarsest[static_cast<std::size_t>(tj * l.tiles_east + ti)]);
   };
-  std::vector<TerrainFace> faces;
+  // Faces on the grid's edge, for the surround's corners.
+  std::vector<TerrainFace> edge;
+  TerrainFace face;
   const TerrainTones& tt = l.tones;
   const int cell_columns = f.columns - 1;
   auto cell_class = [&](int i, int j) {
-    return tt.cell_class.empty()
-               ? 0
-               : tt.cell_class[static_cast<std::size_t>(j) * static_cast<std::size_t>(cell_columns) +
-                               static_cast<std::size_t>(i)];
+    return tt.cell_class.empty() ? 0
+                                 : tt.cell_class[static_cast<std::size_t>(j) *
+                                                     static_cast<std::size_t>(cell_columns) +
+                                                 static_cast<std::size_t>(i)];
   };
   for (int t = 0; t < l.tiles(); ++t) {
     const TileBox b = tile_box(f, l, t);
@@ -171,22 +176,111 @@ std::vector<TerrainFace> level_faces(const HeightField& f, const TerrainLevels& 
         if (ci == b.i0 && west_fine < s)
           for (int j = cj + s - west_fine; j > cj; j -= west_fine)
             upper.emplace_back(x(ci), y(j), along(j, b.j0, s, column(ci)));
-        const FourTones lower_tones = terrain_tones_for(
-            tt, cell_class(ci + 2 * s / 3, cj + s / 3), {sw, se, ne}, (sw.z + se.z + ne.z) / 3.0);
-        const FourTones upper_tones = terrain_tones_for(
-            tt, cell_class(ci + s / 3, cj + 2 * s / 3), {sw, ne, nw}, (sw.z + ne.z + nw.z) / 3.0);
-        faces.push_back(
-            {std::move(lower), lower_tones, t, {ci, cj, s, TerrainBlock::Part::lower}});
-        faces.push_back(
-            {std::move(upper), upper_tones, t, {ci, cj, s, TerrainBlock::Part::upper}});
+        const FourTones lower_tones = terrain_tones_for(tt, cell_class(ci + 2 * s / 3, cj + s / 3),
+                                                        {sw, se, ne}, (sw.z + se.z + ne.z) / 3.0);
+        const FourTones upper_tones = terrain_tones_for(tt, cell_class(ci + s / 3, cj + 2 * s / 3),
+                                                        {sw, ne, nw}, (sw.z + ne.z + nw.z) / 3.0);
+        const bool on_edge = cj == 0 || ci == 0 || cj + s == f.rows - 1 || ci + s == f.columns - 1;
+        for (const bool is_lower : {true, false}) {
+          face.corners.swap(is_lower ? lower : upper);
+          face.tones = is_lower ? lower_tones : upper_tones;
+          face.tile = t;
+          face.block = {ci, cj, s,
+                        is_lower ? TerrainBlock::Part::lower : TerrainBlock::Part::upper};
+          if (l.surround && on_edge) edge.push_back(face);
+          emit(face);
+        }
       }
   }
   if (l.surround) {
+    const std::size_t grid_faces = edge.size();
     std::string why;
-    if (!add_surround(f, l.surround->x, l.surround->y, l.surround_tones, faces, why))
+    if (!add_surround(f, l.surround->x, l.surround->y, l.surround_tones, edge, why))
       throw std::invalid_argument(why);
+    for (std::size_t k = grid_faces; k < edge.size(); ++k) emit(edge[k]);
   }
+}
+
+std::vector<TerrainFace> level_faces(const HeightField& f, const TerrainLevels& l,
+                                     const std::vector<std::uint8_t>& tile_levels) {
+  std::vector<TerrainFace> faces;
+  for_each_level_face(f, l, tile_levels, [&](TerrainFace& face) { faces.push_back(face); });
   return faces;
+}
+
+void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& tile_levels) {
+  if (!env.levels) throw std::logic_error("replace_terrain_faces: the terrain has no levels");
+  const TerrainLevels& l = *env.levels;
+  const HeightField& f = env.terrain;
+  const auto tiles = static_cast<std::uint32_t>(l.tiles());
+  if (env.tiles.size() != tiles)
+    throw std::logic_error("replace_terrain_faces: one terrain object per tile");
+  env.vertices.resize(l.first_vertex);
+  env.faces.resize(l.first_face);
+  // Each tile's corners are grid points (a tile has one corner per grid point), so they
+  // are shared by their place in the tile; the surround's faces share within each face.
+  constexpr int side = terrain_tile_cells + 1;
+  std::vector<std::uint32_t> slot(side * side);
+  std::uint32_t object = l.first_object;
+  int current = -2;
+  auto close = [&] {
+    if (current == -2) return;
+    finish_object(env, object);
+    env.clusters[object] = object_cluster(env, object);
+    ++object;
+  };
+  for_each_level_face(f, l, tile_levels, [&](TerrainFace& face) {
+    if (face.tile != current || face.tile < 0) {
+      close();
+      if (object >= env.objects.size())
+        throw std::logic_error("replace_terrain_faces: the terrain's object count changed");
+      current = face.tile;
+      env.objects[object].first_face = static_cast<std::uint32_t>(env.faces.size());
+      env.objects[object].face_count = 0;
+      if (face.tile >= 0) env.tiles[static_cast<std::size_t>(face.tile)].blocks.clear();
+      std::fill(slot.begin(), slot.end(), ~0u);
+    }
+    Face out;
+    // As SolidBuilder::add_face: Newell's normal, the plane through the corners' mean.
+    dvec3 n(0.0), centre(0.0);
+    const std::size_t count = face.corners.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const dvec3& a = face.corners[k];
+      const dvec3& b = face.corners[(k + 1) % count];
+      n += dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+      centre += a;
+    }
+    out.normal = n / glm::length(n);
+    out.offset = glm::dot(out.normal, centre / static_cast<double>(count));
+    out.tones = face.tones;
+    out.object = object;
+    out.vertices.reserve(count);
+    const TerrainTile* tile =
+        face.tile >= 0 ? &env.tiles[static_cast<std::size_t>(face.tile)] : nullptr;
+    for (const dvec3& c : face.corners) {
+      std::uint32_t* shared = nullptr;
+      if (tile) {
+        const int i = static_cast<int>(std::lround((c.x - f.west) / f.spacing)) -
+                      face.tile % l.tiles_east * terrain_tile_cells;
+        const int j = static_cast<int>(std::lround((c.y - f.south) / f.spacing)) -
+                      face.tile / l.tiles_east * terrain_tile_cells;
+        shared = &slot[static_cast<std::size_t>(j * side + i)];
+      }
+      if (!shared || *shared == ~0u) {
+        if (shared) *shared = static_cast<std::uint32_t>(env.vertices.size());
+        out.vertices.push_back(static_cast<std::uint32_t>(env.vertices.size()));
+        env.vertices.push_back(c);
+      } else {
+        out.vertices.push_back(*shared);
+      }
+    }
+    env.faces.push_back(std::move(out));
+    ++env.objects[object].face_count;
+    if (face.tile >= 0) env.tiles[static_cast<std::size_t>(face.tile)].blocks.push_back(face.block);
+  });
+  close();
+  if (object != env.objects.size())
+    throw std::logic_error("replace_terrain_faces: the terrain's object count changed");
 }
 
 std::uint32_t append_terrain_objects(Environment& env, std::vector<TerrainFace> faces,

@@ -22,6 +22,7 @@
 /// Tones are chosen as for the merged terrain (`terrain.hpp`): steep, then the class of
 /// the cell under the triangle's centroid, then a height band.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -76,6 +77,17 @@ std::vector<std::uint8_t> coarsest_levels(const TerrainLevels& levels);
 /// if any. Faces are grouped by tile, in tile order.
 std::vector<TerrainFace> level_faces(const HeightField& field, const TerrainLevels& levels,
                                      const std::vector<std::uint8_t>& tile_levels);
+
+/// The same faces one at a time, in the same order (`emit` may take the corners).
+void for_each_level_face(const HeightField& field, const TerrainLevels& levels,
+                         const std::vector<std::uint8_t>& tile_levels,
+                         const std::function<void(TerrainFace&)>& emit);
+
+/// Replaces the terrain of `env` (with `env.levels`: its last objects, one per tile, then
+/// one per surround face) by the tiles at `tile_levels`, in place: the objects keep their
+/// indices, names and clusters' places. Throws std::logic_error if the terrain's object
+/// count would change.
+void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& tile_levels);
 
 /// Appends the terrain faces as the compiler does: one object per grid tile (its
 /// faces in block order) and one per face outside the grid; sets `env.tiles`. Returns

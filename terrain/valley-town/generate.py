@@ -11,7 +11,7 @@ Every file is made here from one analytic terrain (a valley running north-south 
 crest to its east, `height` below) and one generated town, so the formats can be checked
 against each other: heights are metres above the EGM96 geoid.
 
-  valley-utm.tif   GeoTIFF, UTM zone 32N (EPSG:32632), 10 m pixels, 6 km x 6 km, Float32
+  valley-utm.tif   GeoTIFF, UTM zone 32N (EPSG:32632), 10 m pixels, 10.4 km x 10.4 km, Float32
   N46E007.dt1      DTED level 1 (3 arc-seconds), the whole 1-degree tile, Int16 (--tiles)
   N46E007.hgt      SRTM .hgt (3 arc-seconds), the same tile, Int16 (--tiles)
   town.geojson     building footprints (polygons, some with courtyards) and roads (lines),
@@ -66,9 +66,10 @@ def run(*args):
 
 
 def geotiff(tmp):
-    # GeoTIFF: 10 m pixels, 6 km square about the origin.
+    # GeoTIFF: 10 m pixels, 10.4 km square about the origin (enough for a 10 km x 10 km
+    # ENU extent, which UTM north meets 1.1 degrees off: terrain/valley-wide).
     asc = os.path.join(tmp, "valley.asc")
-    write_asc(asc, X0 - 3000, Y0 - 3000, 10, 600, 600, lambda x, y: height(x - X0, y - Y0))
+    write_asc(asc, X0 - 5200, Y0 - 5200, 10, 1040, 1040, lambda x, y: height(x - X0, y - Y0))
     out = os.path.join(HERE, "valley-utm.tif")
     run("gdal_translate", "-q", "-a_srs", "EPSG:32632", "-ot", "Float32", "-co", "COMPRESS=DEFLATE",
         "-co", "PREDICTOR=3", asc, out)

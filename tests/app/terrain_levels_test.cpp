@@ -2,6 +2,8 @@
 // every level's faces stay within the tile's stated height error of the grid, tiles of
 // different levels meet without a crack, each frame takes the coarsest level its
 // viewpoint allows, and a frame's terrain does not depend on the frames before it.
+#include "scene/terrain_levels.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -13,7 +15,6 @@
 #include "app/frame_terrain.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
-#include "scene/terrain_levels.hpp"
 #include "view/view.hpp"
 
 using namespace aeoss;
@@ -86,8 +87,8 @@ TEST_CASE("every level's faces lie within the tile's stated error of the grid", 
   const TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
   REQUIRE(l.tiles_east == 5);
   REQUIRE(l.tiles_north == 4);
-  CHECK(l.coarsest[0] == 4);  // a whole tile
-  CHECK(l.coarsest[4] == 0);  // 5 cells wide
+  CHECK(l.coarsest[0] == 4);   // a whole tile
+  CHECK(l.coarsest[4] == 0);   // 5 cells wide
   CHECK(l.coarsest[15] == 2);  // 16 × 4 cells
   int pitched = 0, exact = 0;
   for (int level = 0; level <= terrain_coarsest_level; ++level) {
@@ -169,8 +170,8 @@ TEST_CASE("tiles of different levels meet without a crack", "[levels]") {
       dvec3 normal(0.0);
       for (std::size_t k = 0; k < n; ++k) {
         const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
-        normal += dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x),
-                        (p.x - q.x) * (p.y + q.y));
+        normal +=
+            dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x), (p.x - q.x) * (p.y + q.y));
       }
       normal = glm::normalize(normal);
       for (const dvec3& c : face.corners)
@@ -204,38 +205,39 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
   int finer = 0, coarser = 0, levels_seen[5] = {};
   for (int step = 0; step < 40; ++step)
     for (const double up : {20.0, 300.0, 2000.0}) {
-  const double out = 40000.0 * std::pow(0.93, step);
-  const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
-  const Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
-  const double per_radian = camera.width / (2.0 * camera.tan_half_h) *
-                            (1.0 + camera.tan_half_h * camera.tan_half_h +
-                             camera.tan_half_v * camera.tan_half_v);
-  const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
-  REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
-  for (int t = 0; t < l.tiles(); ++t) {
-    const Box b = box_of(f, l.tiles_east, t);
-    const int level = chosen[static_cast<std::size_t>(t)];
-    ++levels_seen[level];
-    double lo = 1e300, hi = -1e300;
-    for (int j = b.j0; j <= b.j1; ++j)
-      for (int i = b.i0; i <= b.i1; ++i) lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
-    const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
-    const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
-    const double d = glm::length(glm::max(glm::max(blo - camera.position, camera.position - bhi),
-                                          dvec3(0.0)));
-    // A tile out of view takes its coarsest level.
-    if (box_outside(camera, blo, bhi)) {
-      CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
-      continue;
-    }
-    if (level > 0) CHECK(l.tile_error(t, level) * per_radian <= 0.5 * d * (1 + 1e-9));
-    if (level < l.coarsest[static_cast<std::size_t>(t)]) {
-      CHECK(l.tile_error(t, level + 1) * per_radian > 0.5 * d * (1 - 1e-9));
-      ++finer;
-    } else {
-      ++coarser;
-    }
-  }
+      const double out = 40000.0 * std::pow(0.93, step);
+      const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
+      const Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
+      const double per_radian =
+          camera.width / (2.0 * camera.tan_half_h) *
+          (1.0 + camera.tan_half_h * camera.tan_half_h + camera.tan_half_v * camera.tan_half_v);
+      const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+      REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
+      for (int t = 0; t < l.tiles(); ++t) {
+        const Box b = box_of(f, l.tiles_east, t);
+        const int level = chosen[static_cast<std::size_t>(t)];
+        ++levels_seen[level];
+        double lo = 1e300, hi = -1e300;
+        for (int j = b.j0; j <= b.j1; ++j)
+          for (int i = b.i0; i <= b.i1; ++i)
+            lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
+        const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
+        const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
+        const double d = glm::length(
+            glm::max(glm::max(blo - camera.position, camera.position - bhi), dvec3(0.0)));
+        // A tile out of view takes its coarsest level.
+        if (box_outside(camera, blo, bhi)) {
+          CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
+          continue;
+        }
+        if (level > 0) CHECK(l.tile_error(t, level) * per_radian <= 0.5 * d * (1 + 1e-9));
+        if (level < l.coarsest[static_cast<std::size_t>(t)]) {
+          CHECK(l.tile_error(t, level + 1) * per_radian > 0.5 * d * (1 - 1e-9));
+          ++finer;
+        } else {
+          ++coarser;
+        }
+      }
     }
   CHECK(finer > 100);  // near tiles are finer than their coarsest
   CHECK(coarser > 100);
@@ -267,13 +269,16 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
       grid << "\n";
     }
     std::ofstream scene(dir / "scene.toml");
-    scene << "[scene]\nname = \"levels\"\norigin = { lat = 30.0, lon = -86.0, height = 5.0 }\n"
-             "[terrain]\ngrid = \"ground.asc\"\nerror_px = 0.5\n"
-             "tones = { day_bright = 120, day_dark = 90, night_bright = 70, night_dark = 60 }\n"
-             "[[object]]\nmodel = \"box_building\"\nname = \"hall\"\nat = { east = 0.0, north = 0.0 }\n"
-             "size = { length = 30.0, width = 20.0, height = 12.0 }\n"
-             "tones.roof = { day_bright = 200, day_dark = 150, night_bright = 60, night_dark = 50 }\n"
-             "tones.walls = { day_bright = 180, day_dark = 120, night_bright = 60, night_dark = 50 }\n";
+    scene
+        << "[scene]\nname = \"levels\"\norigin = { lat = 30.0, lon = -86.0, height = 5.0 }\n"
+           "[terrain]\ngrid = \"ground.asc\"\nerror_px = 0.5\n"
+           "tones = { day_bright = 120, day_dark = 90, night_bright = 70, night_dark = 60 }\n"
+           "[[object]]\nmodel = \"box_building\"\nname = \"hall\"\nat = { east = 0.0, north = 0.0 "
+           "}\n"
+           "size = { length = 30.0, width = 20.0, height = 12.0 }\n"
+           "tones.roof = { day_bright = 200, day_dark = 150, night_bright = 60, night_dark = 50 }\n"
+           "tones.walls = { day_bright = 180, day_dark = 120, night_bright = 60, night_dark = 50 "
+           "}\n";
   }
   const Environment base = compile_scene(dir / "scene.toml");
   REQUIRE(base.levels);

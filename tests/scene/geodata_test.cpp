@@ -279,13 +279,15 @@ TEST_CASE("a scene names a DEM with located keys", "[dem]") {
 TEST_CASE("a VRT mosaic of tiles reads as the raster it was cut from", "[dem]") {
   const auto dir = scratch_dir("dem-vrt");
   const std::string tif = (valley / "valley-utm.tif").string();
-  run("gdal_translate -q -srcwin 0 0 300 600 " + tif + " " + (dir / "west.tif").string());
-  run("gdal_translate -q -srcwin 300 0 300 600 " + tif + " " + (dir / "east.tif").string());
+  // A 6 km window about the origin (pixel 220, 220 on), and its two halves.
+  run("gdal_translate -q -srcwin 220 220 600 600 " + tif + " " + (dir / "whole.tif").string());
+  run("gdal_translate -q -srcwin 220 220 300 600 " + tif + " " + (dir / "west.tif").string());
+  run("gdal_translate -q -srcwin 520 220 300 600 " + tif + " " + (dir / "east.tif").string());
   run("gdalbuildvrt -q " + (dir / "both.vrt").string() + " " + (dir / "west.tif").string() + " " +
       (dir / "east.tif").string());
   DemInfo info;
   // The extent straddles the tiles' seam, 97 m west of the origin.
-  const Grid a = load_dem(request(valley / "valley-utm.tif", 1000.0), valley_origin);
+  const Grid a = load_dem(request(dir / "whole.tif", 1000.0), valley_origin);
   const Grid b = load_dem(request(dir / "both.vrt", 1000.0), valley_origin, &info);
   CHECK(info.driver == "VRT");
   CHECK(info.vertical == "ellipsoid");  // GeoTIFF tiles: no geoid by default
