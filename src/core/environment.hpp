@@ -7,6 +7,7 @@
 /// Faces are convex planar polygons, wound counter-clockwise seen from outside, so
 /// that `normal` points out of the solid: `dot(normal, p) == offset` on the plane.
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -102,6 +103,48 @@ struct UnseparatedPair {
   std::uint32_t b = 0;
 };
 
+/// The heights of a grid: a vector of doubles whose copies share one buffer until one
+/// of them is changed, so that a frame's environment (a copy of the compiled scene,
+/// app/frame_terrain.hpp) does not copy the grid. Reading never copies; writing through
+/// a shared copy first makes it its own.
+class GridHeights {
+ public:
+  GridHeights() = default;
+  GridHeights(std::initializer_list<double> values)
+      : data_(std::make_shared<std::vector<double>>(values)) {}
+  GridHeights& operator=(std::initializer_list<double> values) {
+    data_ = std::make_shared<std::vector<double>>(values);
+    return *this;
+  }
+  [[nodiscard]] std::size_t size() const { return data_ ? data_->size() : 0; }
+  [[nodiscard]] bool empty() const { return size() == 0; }
+  const double& operator[](std::size_t i) const { return (*data_)[i]; }
+  double& operator[](std::size_t i) { return own()[i]; }
+  [[nodiscard]] std::vector<double>::const_iterator begin() const { return values().begin(); }
+  [[nodiscard]] std::vector<double>::const_iterator end() const { return values().end(); }
+  std::vector<double>::iterator begin() { return own().begin(); }
+  std::vector<double>::iterator end() { return own().end(); }
+  void assign(std::size_t n, double value) { own().assign(n, value); }
+  void resize(std::size_t n) { own().resize(n); }
+  void push_back(double value) { own().push_back(value); }
+  [[nodiscard]] const std::vector<double>& values() const {
+    static const std::vector<double> none;
+    return data_ ? *data_ : none;
+  }
+  operator const std::vector<double>&() const { return values(); }  // NOLINT: a vector's reader
+  bool operator==(const GridHeights& other) const { return values() == other.values(); }
+
+ private:
+  std::vector<double>& own() {
+    if (!data_)
+      data_ = std::make_shared<std::vector<double>>();
+    else if (data_.use_count() > 1)
+      data_ = std::make_shared<std::vector<double>>(*data_);
+    return *data_;
+  }
+  std::shared_ptr<std::vector<double>> data_;
+};
+
 /// Terrain heights on a regular grid in the ENU frame (metres above the origin's
 /// height), for placing objects and flight-path points above the terrain. Row 0 is the
 /// southern row; `heights[row * columns + column]` is at
@@ -112,7 +155,7 @@ struct HeightField {
   double spacing = 1.0;
   int columns = 0;
   int rows = 0;
-  std::vector<double> heights;
+  GridHeights heights;
 
   [[nodiscard]] bool empty() const { return heights.empty(); }
   /// Bilinear height at (east, north), clamped to the grid's edge; 0 when empty.
