@@ -3,7 +3,7 @@
 // the same run, so that ratios between variants are meaningful. Writes
 // OUT/results.json; scripts/study_charts.py turns it into charts and docs/performance.md.
 //
-//   aeoss_study [--out DIR] [--quick] [--repetitions N]
+//   aeoss_study [--out DIR] [--quick] [--repetitions N] [--only SECTION]
 //
 // Sections (the keys of results.json):
 //  - visibility: scan-line point-sampled and anti-aliased, Embree at 1, 4 and 16 rays
@@ -27,6 +27,13 @@
 //    point-sampled visibility alone against one Embree ray per element (the
 //    cross-check's caster and plain packets, raycast/packet_cast.hpp), the anti-aliased
 //    tone image against Embree at 4×4 rays per element with tones.
+//  - terrain: terrain levels of detail (scene/terrain_levels.hpp) on rough generated
+//    height fields, 10 m spacing: against the grid's size (0.1 M to 11 M cells) the cost
+//    of building the levels, of a frame's terrain and of Frames 2+3 along a low pass
+//    (the full grid, every cell drawn, beside it while it fits), and against error_px
+//    on the 0.3 M grid the error of the levels against the full grid (tone RMSE, the
+//    largest shift of the skyline in elements) and the pop when tiles change level (the
+//    same view drawn with the previous frame's levels and with its own).
 //  - load: the load averages before and after each section.
 //
 // Times are medians of `--repetitions` runs, milliseconds, one frame on one thread
@@ -55,6 +62,7 @@
 
 #include "analysis/image_difference.hpp"
 #include "analysis/oiio_convolve.hpp"
+#include "app/frame_terrain.hpp"
 #include "app/pipeline.hpp"
 #include "core/memory.hpp"
 #include "flight/flight_path.hpp"
@@ -66,6 +74,7 @@
 #include "scene/priority.hpp"
 #include "scene/scene.hpp"
 #include "scene/solid_builder.hpp"
+#include "scene/terrain_levels.hpp"
 #include "sensor/kernel.hpp"
 #include "sensor/sensor.hpp"
 #include "view/view.hpp"
@@ -78,6 +87,7 @@ namespace fs = std::filesystem;
 
 struct StudyOptions {
   fs::path out = "out/study";
+  std::string only;  ///< one section alone (for its own figures; the page needs them all)
   bool quick = false;
   int repetitions = 5;
 };
@@ -691,6 +701,231 @@ json scaling_study(const StudyOptions& o, const Sequence& fly_in) {
   return {{"faces", faces}, {"pixels", pixels}, {"threads", thread_counts}, {"cores", cores}};
 }
 
+// ---------------------------------------------------------------------------------
+// 7. Terrain levels of detail.
+
+/// A rough height field of points × points at 10 m spacing about the origin: two broad
+/// hill systems (200 m at 8 km, 80 m at 3 km) and ten octaves of ridged noise from 6 km
+/// down to 12 m, amplitude 0.026 · wavelength^0.8 metres (fixed phases): slopes of about
+/// 0.1 per octave at the finest, so that every level has error to show.
+HeightField rough_terrain(int points) {
+  HeightField f;
+  f.spacing = 10.0;
+  f.columns = f.rows = points;
+  f.west = f.south = -0.5 * (points - 1) * f.spacing;
+  struct Octave {
+    double kx, ky, phase, amplitude;
+  };
+  std::vector<Octave> octaves;
+  std::uint32_t seed = 12345u;
+  auto next = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / static_cast<double>(1u << 24);
+  };
+  for (int k = 0; k < 10; ++k) {
+    const double wavelength = 6000.0 / std::pow(2.0, k);
+    const double angle = next() * 6.283185307179586;
+    const double w = 6.283185307179586 / wavelength;
+    octaves.push_back({w * std::cos(angle), w * std::sin(angle), next() * 6.283185307179586,
+                       0.026 * std::pow(wavelength, 0.8)});
+  }
+  f.heights.resize(static_cast<std::size_t>(points) * static_cast<std::size_t>(points));
+  for (int j = 0; j < points; ++j)
+    for (int i = 0; i < points; ++i) {
+      const double x = f.west + i * f.spacing, y = f.south + j * f.spacing;
+      double h = 200.0 * std::sin(x / 1273.0) * std::cos(y / 1100.0) +
+                 80.0 * std::sin(x / 477.0 + 1.0) * std::sin(y / 520.0);
+      for (const Octave& o : octaves)
+        h += o.amplitude * std::abs(std::sin(o.kx * x + o.ky * y + o.phase));
+      f.heights[static_cast<std::size_t>(j) * static_cast<std::size_t>(points) +
+                static_cast<std::size_t>(i)] = h;
+    }
+  return f;
+}
+
+/// A scene of the terrain alone with levels, as the Object Compiler makes it.
+Environment levelled_terrain(HeightField f, double error_px) {
+  Environment env;
+  TerrainTones tones;
+  tones.tones = FourTones{120, 90, 70, 60};
+  tones.steep_slope = 25.0;
+  tones.steep_tones = FourTones{150, 105, 60, 50};
+  auto levels = std::make_shared<TerrainLevels>(build_terrain_levels(f, tones, error_px));
+  env.terrain = std::move(f);
+  append_terrain_objects(env, level_faces(env.terrain, *levels, coarsest_levels(*levels)), {});
+  env.levels = levels;
+  build_priority(env);
+  return env;
+}
+
+/// Frame k of n of a low pass over the terrain: 100 m above the ground under the sensor,
+/// northward along the middle, 8° down, 40°×30°, from 40 % of the way south of the
+/// centre to 30 % north of it.
+FrameSpec low_pass(const Environment& env, int k, int n, int w, int h) {
+  const HeightField& f = env.terrain;
+  const double extent = (f.rows - 1) * f.spacing;
+  FrameSpec spec;
+  const double y = -0.4 * extent + 0.7 * extent * k / std::max(1, n - 1);
+  spec.camera.position = dvec3(0.0, y, f.height_at(0.0, y) + 100.0);
+  const double down = 8.0 * degrees;
+  const dvec3 u(0.0, std::cos(down), -std::sin(down));
+  const dvec3 v(1.0, 0.0, 0.0);
+  spec.camera.axes = dmat3(u, v, glm::cross(v, u));
+  spec.camera.tan_half_h = std::tan(20.0 * degrees);
+  spec.camera.width = w;
+  spec.camera.height = h;
+  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
+  spec.camera.near = 1.0;
+  spec.conditions.illumination = glm::normalize(dvec3(0.5, -0.4, 0.7));
+  spec.conditions.fog = {165.0, 6000.0};
+  spec.conditions.sky_tone = 165.0;
+  return spec;
+}
+
+/// Per column, the first row from the top that is not sky; the largest difference
+/// between two frames (elements).
+int skyline_shift(const FaceIdImage& a, const FaceIdImage& b) {
+  int worst = 0;
+  for (int x = 0; x < a.width; ++x) {
+    auto top = [&](const FaceIdImage& img) {
+      for (int y = 0; y < img.height; ++y)
+        if (img.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) +
+                       static_cast<std::size_t>(x)] != no_face)
+          return y;
+      return img.height;
+    };
+    worst = std::max(worst, std::abs(top(a) - top(b)));
+  }
+  return worst;
+}
+
+json terrain_study(const StudyOptions& o) {
+  fmt::print("terrain ...\n");
+  std::fflush(stdout);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const int w = o.quick ? 160 : 640, h = o.quick ? 120 : 480;
+  const int frames = o.quick ? 2 : 5;
+  // Grid sizes in points per side: 0.1, 0.3, 1, 3 and 11 M cells.
+  const std::vector<int> sides =
+      o.quick ? std::vector<int>{101, 201} : std::vector<int>{317, 548, 1001, 1733, 3334};
+  const int full_up_to = o.quick ? 201 : 548;  // the full grid drawn beside the levels
+  json sizes = json::array();
+  for (int side : sides) {
+    HeightField f = rough_terrain(side);
+    const double t0 = now_ms();
+    Environment env = levelled_terrain(std::move(f), 0.5);
+    const double build_ms = now_ms() - t0;
+    const std::size_t cells =
+        static_cast<std::size_t>(side - 1) * static_cast<std::size_t>(side - 1);
+    fmt::print("  {} cells: levels built in {:.0f} ms\n", cells, build_ms);
+    double terrain_ms = 0, aa_ms = 0, point_ms = 0, full_aa_ms = 0, plain_ms = 0, faces = 0,
+           drawn = 0;
+    Environment frame = env;
+    std::optional<Environment> full;
+    if (side <= full_up_to) {
+      full = env;
+      set_terrain_levels(*full, std::vector<std::uint8_t>(env.levels->coarsest.size(), 0));
+    }
+    for (int k = 0; k < frames; ++k) {
+      const FrameSpec spec = low_pass(env, k, frames, w, h);
+      terrain_ms +=
+          median_ms([&] { set_terrain_levels(frame, select_tile_levels(frame, spec.camera)); });
+      const SceneTones tones = scene_tones(frame, spec.conditions);
+      ScanResult r;
+      aa_ms += median_ms([&] { r = scan(frame, tones, spec, true); });
+      point_ms += median_ms([&] { (void)scan(frame, tones, spec, false); });
+      faces += static_cast<double>(frame.faces.size());
+      drawn += r.stats.kept;
+      const PacketCaster plain(frame);
+      FaceIdImage face;
+      DepthImage depth;
+      plain_ms += median_ms([&] { plain.cast(spec.camera, face, depth); });
+      if (full) {
+        const SceneTones full_tones = scene_tones(*full, spec.conditions);
+        full_aa_ms += median_ms([&] { (void)scan(*full, full_tones, spec, true); });
+      }
+    }
+    json row = {{"cells", cells},
+                {"build_ms", build_ms},
+                {"frame_terrain_ms", terrain_ms / frames},
+                {"frames23_ms", aa_ms / frames},
+                {"frames23_point_ms", point_ms / frames},
+                {"embree_plain_ms", plain_ms / frames},
+                {"terrain_faces", faces / frames},
+                {"faces_drawn", drawn / frames}};
+    if (full) {
+      row["full_grid_frames23_ms"] = full_aa_ms / frames;
+      row["full_grid_faces"] = full->faces.size();
+    }
+    sizes.push_back(row);
+  }
+
+  // Accuracy against error_px on the 0.3 M grid (0.04 M with --quick).
+  Environment base = levelled_terrain(rough_terrain(o.quick ? 201 : 548), 0.5);
+  Environment full = base;
+  set_terrain_levels(full, std::vector<std::uint8_t>(base.levels->coarsest.size(), 0));
+  const int pass = o.quick ? 3 : 12;
+  std::vector<ToneFrame> reference;
+  for (int k = 0; k < pass; ++k) {
+    const FrameSpec spec = low_pass(base, k, pass, w, h);
+    reference.push_back(scan(full, scene_tones(full, spec.conditions), spec, true).tones);
+  }
+  json sweep = json::array();
+  for (const double px : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+    Environment env = base;
+    auto levels = std::make_shared<TerrainLevels>(*base.levels);
+    levels->error_px = px;
+    env.levels = levels;
+    double worst_rmse = 0, sum_rmse = 0, ms = 0, faces = 0, pop_rmse = 0, pop_max = 0;
+    int shift = 0;
+    std::vector<std::uint8_t> previous;
+    for (int k = 0; k < pass; ++k) {
+      const FrameSpec spec = low_pass(env, k, pass, w, h);
+      const std::vector<std::uint8_t> chosen = select_tile_levels(env, spec.camera);
+      set_terrain_levels(env, chosen);
+      const SceneTones tones = scene_tones(env, spec.conditions);
+      ScanResult r;
+      ms += median_ms([&] { r = scan(env, tones, spec, true); });
+      faces += r.stats.kept;
+      const ImageDifference d = differ(r.tones.tone, reference[static_cast<std::size_t>(k)].tone);
+      worst_rmse = std::max(worst_rmse, d.rmse);
+      sum_rmse += d.rmse;
+      shift =
+          std::max(shift, skyline_shift(r.tones.face, reference[static_cast<std::size_t>(k)].face));
+      if (!previous.empty()) {
+        // The same view with the previous frame's levels: the change levels alone make.
+        set_terrain_levels(env, previous);
+        const ToneFrame before = scan(env, scene_tones(env, spec.conditions), spec, true).tones;
+        const ImageDifference pop = differ(r.tones.tone, before.tone);
+        pop_rmse = std::max(pop_rmse, pop.rmse);
+        pop_max = std::max(pop_max, pop.max_difference);
+      }
+      previous = chosen;
+    }
+    sweep.push_back({{"error_px", px},
+                     {"frames23_ms", ms / pass},
+                     {"faces_drawn", faces / pass},
+                     {"rmse_mean", sum_rmse / pass},
+                     {"rmse_worst", worst_rmse},
+                     {"skyline_shift_px", shift},
+                     {"pop_rmse_worst", pop_rmse},
+                     {"pop_max_difference", pop_max}});
+  }
+  // What must hold anywhere: a larger error allowance never draws more faces.
+  for (std::size_t i = 1; i < sweep.size(); ++i)
+    check(sweep[i]["faces_drawn"].get<double>() <= sweep[i - 1]["faces_drawn"].get<double>(),
+          "terrain: a larger error_px draws no more faces");
+  return {{"sizes", sizes},
+          {"sweep", sweep},
+          {"sweep_cells", static_cast<std::size_t>(full.terrain.columns - 1) *
+                              static_cast<std::size_t>(full.terrain.rows - 1)},
+          {"full_grid_faces", full.faces.size()},
+          {"width", w},
+          {"height", h},
+          {"frames", frames},
+          {"pass_frames", pass}};
+}
+
 /// The 1-, 5- and 15-minute load averages (/proc/loadavg); empty where unreadable.
 json load_average() {
   std::ifstream in("/proc/loadavg");
@@ -721,10 +956,13 @@ int main(int argc, char** argv) {
       o.quick = true;
     } else if (a == "--out" && i + 1 < argc) {
       o.out = argv[++i];
+    } else if (a == "--only" && i + 1 < argc) {
+      o.only = argv[++i];
     } else if (a == "--repetitions" && i + 1 < argc) {
       o.repetitions = std::max(1, std::atoi(argv[++i]));
     } else {
-      fmt::print(stderr, "usage: aeoss_study [--out DIR] [--quick] [--repetitions N]\n");
+      fmt::print(stderr,
+                 "usage: aeoss_study [--out DIR] [--quick] [--repetitions N] [--only SECTION]\n");
       return 2;
     }
   }
@@ -744,6 +982,7 @@ int main(int argc, char** argv) {
   // Each section with the load averages before and after it: what else ran on the
   // machine is measured, not assumed.
   auto section = [&](const char* name, const std::function<json()>& run) {
+    if (!o.only.empty() && o.only != name) return;
     const json before = load_average();
     const double t0 = now_ms();
     results[name] = run();
@@ -757,6 +996,7 @@ int main(int argc, char** argv) {
   section("fog", [&] { return fog_study(o, fly_in); });
   section("curvature", [&] { return curvature_study(o); });
   section("scaling", [&] { return scaling_study(o, fly_in); });
+  section("terrain", [&] { return terrain_study(o); });
   results["seconds"] = (now_ms() - start) / 1000.0;
   results["failed_checks"] = failures;
 

@@ -204,6 +204,46 @@ def scaling_chart(r, charts):
     return save(fig, r, charts, "scaling.png"), slopes
 
 
+def terrain_chart(r, charts):
+    t = r["terrain"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    slopes = {}
+    xs = [z["cells"] for z in t["sizes"]]
+    for key, label, style in (("frames23_ms", "Frames 2+3, anti-aliased, levels", "-"),
+                              ("frames23_point_ms", "Frames 2+3, point sampled, levels", "-"),
+                              ("frame_terrain_ms", "the frame's terrain (selection and faces)", ":"),
+                              ("embree_plain_ms", "plain Embree, 16-ray packets, levels", "--")):
+        ys = [z[key] for z in t["sizes"]]
+        k = fit_slope(xs, ys)
+        slopes["terrain_" + key] = k
+        a1.plot(xs, ys, marker="o", linestyle=style, label=f"{label} (slope {k:.2f})")
+    full = [z for z in t["sizes"] if "full_grid_frames23_ms" in z]
+    if full:
+        a1.plot([z["cells"] for z in full], [z["full_grid_frames23_ms"] for z in full], marker="x",
+                linestyle="-.", label="Frames 2+3, anti-aliased, every cell")
+    a1.set_xscale("log")
+    a1.set_yscale("log")
+    a1.set_xlabel("grid cells (10 m spacing, log scale)")
+    a1.set_ylabel("time per frame (ms, log scale)")
+    a1.set_title(f"Terrain levels against grid size, {t['width']}×{t['height']}, error_px 0.5")
+    a1.legend(fontsize=7)
+    a1.grid(True, which="both", alpha=0.3)
+    sw = t["sweep"]
+    a2.plot([v["frames23_ms"] for v in sw], [v["rmse_worst"] for v in sw], marker="o",
+            label="worst tone RMSE against every cell")
+    a2.plot([v["frames23_ms"] for v in sw], [v["pop_rmse_worst"] for v in sw], marker="s",
+            linestyle="--", label="worst pop (RMSE, same view, previous levels)")
+    for v in sw:
+        a2.annotate(f"{v['error_px']:g} px", (v["frames23_ms"], v["rmse_worst"]), fontsize=7,
+                    textcoords="offset points", xytext=(4, 4))
+    a2.set_xlabel("Frames 2+3, anti-aliased (ms per frame)")
+    a2.set_ylabel("tone RMSE (0–255)")
+    a2.set_title(f"error_px swept: {t['sweep_cells']} cells, {t['pass_frames']} frames")
+    a2.legend(fontsize=7)
+    a2.grid(True, alpha=0.3)
+    return save(fig, r, charts, "terrain.png"), slopes
+
+
 def culling_note(c):
     kept = [sum(f["variants"][i]["faces_kept"] for f in c["frames"]) for i in range(len(c["thresholds_px"]))]
     first = next((th for th, k in zip(c["thresholds_px"], kept) if k < kept[0]), None)
@@ -475,6 +515,40 @@ def page(r, charts_rel, slopes):
     for p in s["pixels"]:
         L.append(f"| {p['width']}×{p['height']} | " + " | ".join(fmt_ms(p[f'frame_ms_{x}_threads']) for x in th) + " |")
     L.append("")
+    if "terrain" in r:
+        t = r["terrain"]
+        L.append("## 6. Terrain levels of detail\n")
+        L.append(f"![terrain]({charts_rel}/terrain.png)\n")
+        L.append("Generated rough height fields at 10 m spacing (broad hills and ten octaves of ridged noise), "
+                 "drawn with terrain levels (`error_px`, scene/terrain_levels.hpp) along a low pass: 100 m above "
+                 f"the ground, 8° down, 40°×30°, {t['frames']} frames from 40 % of the grid south of its centre to "
+                 "30 % north of it, one thread. \"Frame's terrain\" is selecting the levels and building the "
+                 "frame's faces (before Frame 2); plain Embree casts the same per-frame terrain. \"Every cell\" "
+                 "draws the full grid (two triangles per cell) where it fits in the study. Fitted log-log slopes "
+                 "against cells: " + ", ".join(f"{k[len('terrain_'):].replace('_', ' ')} {v:.2f}"
+                                               for k, v in slopes.items() if k.startswith("terrain_")) + ".\n")
+        L.append("| cells | levels built ms | frame's terrain ms | terrain faces | drawn | Frames 2+3 AA ms | "
+                 "point ms | plain Embree ms | every cell: faces | every cell: AA ms |")
+        L.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for z in t["sizes"]:
+            L.append(f"| {z['cells']} | {z['build_ms']:.0f} | {fmt_ms(z['frame_terrain_ms'])} | "
+                     f"{z['terrain_faces']:.0f} | {z['faces_drawn']:.0f} | {fmt_ms(z['frames23_ms'])} | "
+                     f"{fmt_ms(z['frames23_point_ms'])} | {fmt_ms(z['embree_plain_ms'])} | "
+                     f"{z.get('full_grid_faces', '')} | "
+                     f"{fmt_ms(z['full_grid_frames23_ms']) if 'full_grid_frames23_ms' in z else ''} |")
+        L.append("")
+        L.append(f"Against `error_px` on the {t['sweep_cells']}-cell grid, {t['pass_frames']} frames of the pass: "
+                 f"the error of the levels against every cell drawn ({t['full_grid_faces']} faces), the largest "
+                 "shift of the skyline (per column, the first element from the top that is not sky), and the pop: "
+                 "each frame drawn with its own levels against the same view drawn with the previous frame's.\n")
+        L.append("| error_px | faces drawn | Frames 2+3 AA ms | mean RMSE | worst RMSE | skyline shift px | "
+                 "worst pop RMSE | largest pop |")
+        L.append("|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for v in t["sweep"]:
+            L.append(f"| {v['error_px']:g} | {v['faces_drawn']:.0f} | {fmt_ms(v['frames23_ms'])} | "
+                     f"{v['rmse_mean']:.3f} | {v['rmse_worst']:.3f} | {v['skyline_shift_px']} | "
+                     f"{v['pop_rmse_worst']:.3f} | {v['pop_max_difference']:.1f} |")
+        L.append("")
     if r.get("failed_checks"):
         L.append("**Checks that failed in this run:** " + "; ".join(r["failed_checks"]) + "\n")
     L.append(f"The whole study took {r['seconds']:.0f} s.\n")
@@ -499,6 +573,10 @@ def main():
                detail_chart(r, a.charts)]
     path, slopes = scaling_chart(r, a.charts)
     written.append(path)
+    if "terrain" in r:
+        path, terrain_slopes = terrain_chart(r, a.charts)
+        written.append(path)
+        slopes.update(terrain_slopes)
     rel = os.path.relpath(a.charts, os.path.dirname(os.path.abspath(a.doc)))
     text = page(r, rel, slopes)
     with open(a.doc, "w") as f:
@@ -506,7 +584,7 @@ def main():
     if a.check or a.check_structure:
         missing = [p for p in written if not os.path.getsize(p)]
         for section in ("three most important findings", "Visibility", "Transfer function", "culling",
-                        "Fog and curvature", "Scaling"):
+                        "Fog and curvature", "Scaling") + (("Terrain levels",) if "terrain" in r else ()):
             if section not in text:
                 missing.append(section)
         for p in written:
