@@ -17,7 +17,13 @@
 ///     grid      = "ground.asc"        # path relative to this file
 ///     heights   = "relative"          # grid values are metres above the origin's height
 ///                                     # ("relative", default) or ellipsoidal ("ellipsoidal")
-///     tolerance = 0.05                # merge tolerance, metres, 0..10 (default 0.05)
+///     tolerance = 0.05                # merge tolerance, metres, 0..10 (default 0.05), or
+///     error_px  = 0.5                 # levels of detail instead: each frame draws each
+///                                     # 16-cell tile at the coarsest level whose height
+///                                     # error spans at most this many elements, 0..100
+///                                     # (scene/terrain_levels.hpp; the terrain is then
+///                                     # compiled after the objects, and a surround needs
+///                                     # a level grid edge)
 ///     size      = { east = 30000.0, north = 30000.0 }  # optional surround out to this
 ///                                     # rectangle: flat at a level edge's height, else sloping
 ///                                     # to the edge's mean height (see terrain.hpp)
@@ -35,7 +41,8 @@
 ///     vertical  = "egm96"             # "egm96", "egm2008" or "ellipsoid" (default by format)
 ///     extent    = { west = -5000.0, east = 5000.0, south = -5000.0, north = 5000.0 }
 ///     spacing   = 10.0                # ENU grid spacing, metres (default: the DEM's pixel)
-///                                     # (tolerance, size, tones, steep, bands as for a grid)
+///                                     # (tolerance or error_px, size, tones, steep, bands
+///                                     # as for a grid)
 ///
 ///     [[buildings]]                   # footprints and roads from vector data (footprints.hpp)
 ///     source    = "town.osm"          # GeoJSON, OSM XML/PBF, shapefile, GeoPackage, ...
