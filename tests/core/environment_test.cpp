@@ -30,3 +30,25 @@ TEST_CASE("height_at clamps far and non-finite points to the grid's edge", "[env
   CHECK(f.height_at(-1e308, 0.0) == 4.0);
   CHECK(f.height_at(1e308, -1e308) == 3.0);
 }
+
+TEST_CASE("a grid's copies share its heights until one of them changes", "[environment]") {
+  HeightField a;
+  a.columns = 3, a.rows = 1;
+  a.heights = {1.0, 2.0, 3.0};
+  const HeightField b = a;  // a frame's environment copies the scene's
+  CHECK(b.heights.values().data() == a.heights.values().data());
+  HeightField c = a;
+  c.heights[1] = 20.0;  // writing through a shared copy makes it its own
+  CHECK(c.heights.values().data() != a.heights.values().data());
+  CHECK(a.heights[1] == 2.0);
+  CHECK(b.heights[1] == 2.0);
+  CHECK(c.heights[1] == 20.0);
+  for (double& h : a.heights) h += 1.0;  // and so does iterating to write
+  CHECK(b.heights[0] == 1.0);
+  CHECK(a.heights[0] == 2.0);
+  CHECK(a.heights == HeightField{0, 0, 1, 3, 1, {2.0, 3.0, 4.0}}.heights);
+  HeightField empty;
+  CHECK(empty.heights.empty());
+  empty.heights.push_back(5.0);
+  CHECK(empty.heights.size() == 1);
+}
