@@ -82,7 +82,7 @@ AcquireSample measure_target(const Environment& env, const TruthLegend& legend,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const unsigned f = face.at(x, y);
-      if (f == no_face || !is_target[legend.id_of_face[f]]) continue;
+      if (f == no_face || !is_target[legend.id_of(env, f)]) continue;
       mask[face.index(x, y)] = 1;
       ++s.target_pixels;
       x0 = std::min(x0, x);

@@ -82,13 +82,6 @@ TruthLegend make_legend(const Environment& env) {
     o.bounds_max = glm::max(o.bounds_max, part.bounds_max);
     legend.id_of_part[i] = it->second;
   }
-  legend.id_of_face.resize(env.faces.size());
-  legend.class_of_face.resize(env.faces.size());
-  for (std::size_t f = 0; f < env.faces.size(); ++f) {
-    const std::uint32_t id = legend.id_of_part[env.faces[f].object];
-    legend.id_of_face[f] = id;
-    legend.class_of_face[f] = legend.objects[id - 1].class_id;
-  }
   return legend;
 }
 
@@ -262,14 +255,14 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
   return out;
 }
 
-void id_images(const TruthLegend& legend, const FaceIdImage& face, Image<std::uint32_t>& object,
-               Image<std::uint32_t>& category) {
+void id_images(const Environment& env, const TruthLegend& legend, const FaceIdImage& face,
+               Image<std::uint32_t>& object, Image<std::uint32_t>& category) {
   object = Image<std::uint32_t>(face.width, face.height, unset);
   category = Image<std::uint32_t>(face.width, face.height, unset);
   for (std::size_t i = 0; i < face.size(); ++i) {
     const unsigned f = face.pixels[i];
-    object.pixels[i] = f == no_face ? 0u : legend.id_of_face[f];
-    category.pixels[i] = f == no_face ? 0u : legend.class_of_face[f];
+    object.pixels[i] = f == no_face ? 0u : legend.id_of(env, f);
+    category.pixels[i] = f == no_face ? 0u : legend.class_of(env, f);
   }
 }
 
@@ -338,9 +331,10 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       const int start = x;
       float nearest = d[x];
       for (++x; x < face.width && faces[x] == f; ++x) nearest = std::min(nearest, d[x]);
-      const std::uint32_t id = f == no_face ? 0u : legend.id_of_face[f];
+      const std::uint32_t id = f == no_face ? 0u : legend.id_of(env, f);
       std::fill(object + start, object + x, id);
-      std::fill(category + start, category + x, f == no_face ? 0u : legend.class_of_face[f]);
+      std::fill(category + start, category + x,
+                f == no_face ? 0u : legend.objects[id - 1].class_id);
       Mask& m = masks[id];
       m.x0 = std::min(m.x0, start);
       m.x1 = std::max(m.x1, x - 1);

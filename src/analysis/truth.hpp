@@ -66,11 +66,18 @@ struct TruthObject {
 };
 
 struct TruthLegend {
-  std::vector<TruthObject> objects;          ///< objects[id - 1]
-  std::vector<std::string> classes;          ///< classes[class_id - 1]
-  std::vector<std::uint32_t> id_of_part;     ///< per Environment object: its truth id
-  std::vector<std::uint32_t> id_of_face;     ///< per face: its truth object id
-  std::vector<std::uint32_t> class_of_face;  ///< per face: its class id
+  std::vector<TruthObject> objects;       ///< objects[id - 1]
+  std::vector<std::string> classes;       ///< classes[class_id - 1]
+  std::vector<std::uint32_t> id_of_part;  ///< per Environment object: its truth id
+  /// The truth id of the object face `f` of `env` is part of: `env` is the legend's
+  /// environment or a frame's (app/frame_terrain.hpp), whose objects are the same but
+  /// whose terrain faces are its own.
+  [[nodiscard]] std::uint32_t id_of(const Environment& env, unsigned f) const {
+    return id_of_part[env.faces[f].object];
+  }
+  [[nodiscard]] std::uint32_t class_of(const Environment& env, unsigned f) const {
+    return objects[id_of(env, f) - 1].class_id;
+  }
 };
 
 TruthLegend make_legend(const Environment& env);
@@ -120,8 +127,8 @@ struct FrameTruth {
 };
 
 /// The object and class images from a face-id image.
-void id_images(const TruthLegend& legend, const FaceIdImage& face, Image<std::uint32_t>& object,
-               Image<std::uint32_t>& category);
+void id_images(const Environment& env, const TruthLegend& legend, const FaceIdImage& face,
+               Image<std::uint32_t>& object, Image<std::uint32_t>& category);
 
 /// COCO uncompressed RLE of the elements equal to `id`, column-major, starting with
 /// the outside run (which may be 0).

@@ -12,7 +12,9 @@
 #include <tuple>
 
 #include "../test_util.hpp"
+#include "analysis/truth.hpp"
 #include "app/frame_terrain.hpp"
+#include "app/truth_verb.hpp"
 #include "core/error.hpp"
 #include "scene/scene.hpp"
 #include "view/view.hpp"
@@ -312,6 +314,30 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
   // The hall is unchanged.
   CHECK(a.objects[0].first_face == base.objects[0].first_face);
   CHECK(a.objects[0].face_count == base.objects[0].face_count);
+
+  // The ground truth of a frame drawn from its own terrain: the legend is the scene's,
+  // the faces the frame's (more of them than the scene has).
+  FrameSpec spec;
+  spec.camera = near;
+  ToneCache cache(a);
+  std::vector<double> coverage;
+  const ToneFrame frame = frames_one_to_three(a, spec, cache, coverage);
+  const TruthLegend legend = make_legend(base);
+  const FrameTruth truth =
+      frame_truth(a, legend, spec.camera, frame.face, frame.depth, coverage, 4.0);
+  int beyond = 0, hall = 0;
+  for (std::size_t i = 0; i < frame.face.size(); ++i) {
+    const unsigned id = frame.face.pixels[i];
+    if (id == no_face) continue;
+    beyond += id >= base.faces.size() ? 1 : 0;
+    const Object& object = a.objects[a.faces[id].object];
+    hall += object.name == "hall" ? 1 : 0;
+    REQUIRE(truth.object.pixels[i] == legend.id_of_part[a.faces[id].object]);
+    CHECK(legend.classes[truth.category.pixels[i] - 1] ==
+          (object.layer == Layer::terrain ? "terrain" : "building"));
+  }
+  CHECK(beyond > 0);
+  CHECK(hall > 0);
 }
 
 TEST_CASE("terrain levels reject what they cannot do, at the key", "[levels]") {
