@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "scene/terrain_levels.hpp"
+
 namespace aeoss {
 
 void setup_compile(CLI::App& app, CompileOptions& o) {
@@ -52,6 +54,10 @@ std::string compile_summary(const CompiledScene& scene, bool json) {
         {"reduction", t.faces > 0 ? static_cast<double>(t.unmerged_faces) / t.faces : 0.0},
         {"tolerance", t.tolerance},
         {"largest_shift", t.largest_shift}};
+    if (env.levels)
+      j["terrain"]["levels"] = {{"error_px", env.levels->error_px},
+                                {"tiles", env.levels->tiles()},
+                                {"coarsest_faces", t.faces}};
   }
   j["notes"] = r.notes;
   j["warnings"] = r.warnings;
@@ -69,7 +75,12 @@ std::string compile_summary(const CompiledScene& scene, bool json) {
       "  clusters  {}; priority tree {} nodes: {} separating planes, {} leaves; {} unseparated "
       "pairs\n",
       env.clusters.size(), r.priority_nodes, r.separating_planes, r.leaves, env.unseparated.size());
-  if (r.has_grid) {
+  if (r.has_grid && env.levels) {
+    s += fmt::format(
+        "  terrain   {} cells in {} tiles with levels of detail (error_px {}): {} faces at the "
+        "coarsest levels; each frame draws its own\n",
+        r.terrain.cells, env.levels->tiles(), env.levels->error_px, r.terrain.faces);
+  } else if (r.has_grid) {
     const TerrainStats& t = r.terrain;
     s += fmt::format(
         "  terrain   {} cells: {} faces instead of {} ({:.1f}x fewer) in {} planar regions; "
