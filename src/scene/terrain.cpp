@@ -482,10 +482,10 @@ Cover cover_with_squares(const GridIndex& g, const std::vector<int>& region, std
 
 }  // namespace
 
-FourTones terrain_tones_for(const TerrainTones& tt, int cell_class,
-                            const std::vector<dvec3>& corners, double centroid_height) {
-  const double steep_cos = std::cos(tt.steep_slope * degrees);
-  const dvec3 n = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
+FourTones terrain_tones_for(const TerrainTones& tt, double steep_cos, int cell_class,
+                            const dvec3& a, const dvec3& b, const dvec3& c,
+                            double centroid_height) {
+  const dvec3 n = glm::normalize(glm::cross(b - a, c - a));
   if (tt.steep_slope < 90.0 && n.z < steep_cos) return tt.steep_tones;
   for (std::size_t k = 0; k < tt.classes.size(); ++k)
     if (tt.classes[k] == cell_class) return tt.class_tones[k];
@@ -512,6 +512,7 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
     return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
   };
   auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(i, j)]; };
+  const double steep_cos = std::cos(tt.steep_slope * degrees);
   std::vector<TerrainFace> faces;
   for (const Block& q : cover.squares) {
     const int i1 = q.i0 + q.size, j1 = q.j0 + q.size;
@@ -528,10 +529,11 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
     // collinear.
     std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
     const double height = mean_height(c);
-    faces.push_back({std::move(c),
-                     terrain_tones_for(tt, cls(q.i0, q.j0), tri, height),
-                     g.tile(q.i0, q.j0),
-                     {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
+    faces.push_back(
+        {std::move(c),
+         terrain_tones_for(tt, steep_cos, cls(q.i0, q.j0), tri[0], tri[1], tri[2], height),
+         g.tile(q.i0, q.j0),
+         {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
   for (const Block& q : cover.unmerged) {
     const int i = q.i0, j = q.j0;
@@ -539,11 +541,11 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
                 nw = point(i, j + 1);
     const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
     faces.push_back({lower,
-                     terrain_tones_for(tt, cls(i, j), lower, mean_height(lower)),
+                     terrain_tones_for(tt, steep_cos, cls(i, j), sw, se, ne, mean_height(lower)),
                      g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::lower}});
     faces.push_back({upper,
-                     terrain_tones_for(tt, cls(i, j), upper, mean_height(upper)),
+                     terrain_tones_for(tt, steep_cos, cls(i, j), sw, ne, nw, mean_height(upper)),
                      g.tile(i, j),
                      {i, j, 1, TerrainBlock::Part::upper}});
   }

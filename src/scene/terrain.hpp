@@ -60,11 +60,11 @@ struct TerrainTones {
   std::vector<std::pair<double, FourTones>> bands;
 };
 
-/// A terrain face's tones: `steep_tones` when its slope (from its first three corners)
-/// exceeds `steep_slope`, then its cell's class, then the highest band under
-/// `centroid_height`, then `tones`.
-FourTones terrain_tones_for(const TerrainTones& tt, int cell_class,
-                            const std::vector<dvec3>& corners, double centroid_height);
+/// A terrain face's tones: `steep_tones` when its slope (from three of its corners,
+/// counter-clockwise) exceeds `steep_slope` (`steep_cos` = cos(steep_slope)), then its
+/// cell's class, then the highest band under `centroid_height`, then `tones`.
+FourTones terrain_tones_for(const TerrainTones& tt, double steep_cos, int cell_class,
+                            const dvec3& a, const dvec3& b, const dvec3& c, double centroid_height);
 
 /// A corner polygon of the terrain surface, counter-clockwise from above, ENU metres.
 struct TerrainFace {

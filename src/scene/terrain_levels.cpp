@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
 
 namespace aeoss {
@@ -118,7 +117,9 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
   // Faces on the grid's edge, for the surround's corners.
   std::vector<TerrainFace> edge;
   TerrainFace face;
+  std::vector<dvec3> lower, upper;  // a square's two triangles, kept across squares
   const TerrainTones& tt = l.tones;
+  const double steep_cos = std::cos(tt.steep_slope * degrees);
   const int cell_columns = f.columns - 1;
   auto cell_class = [&](int i, int j) {
     return tt.cell_class.empty() ? 0
@@ -159,7 +160,7 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
       for (int ci = b.i0; ci < b.i1; ci += s) {
         const dvec3 sw = point(ci, cj), se = point(ci + s, cj), ne = point(ci + s, cj + s),
                     nw = point(ci, cj + s);
-        std::vector<dvec3> lower{sw};
+        lower.assign({sw});
         if (cj == b.j0 && south_fine < s)
           for (int i = ci + south_fine; i < ci + s; i += south_fine)
             lower.emplace_back(x(i), y(cj), along(i, b.i0, s, row(cj)));
@@ -168,7 +169,7 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
           for (int j = cj + east_fine; j < cj + s; j += east_fine)
             lower.emplace_back(x(ci + s), y(j), along(j, b.j0, s, column(ci + s)));
         lower.push_back(ne);
-        std::vector<dvec3> upper{sw, ne};
+        upper.assign({sw, ne});
         if (cj + s == b.j1 && north_fine < s)
           for (int i = ci + s - north_fine; i > ci; i -= north_fine)
             upper.emplace_back(x(i), y(cj + s), along(i, b.i0, s, row(cj + s)));
@@ -176,13 +177,16 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
         if (ci == b.i0 && west_fine < s)
           for (int j = cj + s - west_fine; j > cj; j -= west_fine)
             upper.emplace_back(x(ci), y(j), along(j, b.j0, s, column(ci)));
-        const FourTones lower_tones = terrain_tones_for(tt, cell_class(ci + 2 * s / 3, cj + s / 3),
-                                                        {sw, se, ne}, (sw.z + se.z + ne.z) / 3.0);
-        const FourTones upper_tones = terrain_tones_for(tt, cell_class(ci + s / 3, cj + 2 * s / 3),
-                                                        {sw, ne, nw}, (sw.z + ne.z + nw.z) / 3.0);
+        const FourTones lower_tones =
+            terrain_tones_for(tt, steep_cos, cell_class(ci + 2 * s / 3, cj + s / 3), sw, se, ne,
+                              (sw.z + se.z + ne.z) / 3.0);
+        const FourTones upper_tones =
+            terrain_tones_for(tt, steep_cos, cell_class(ci + s / 3, cj + 2 * s / 3), sw, ne, nw,
+                              (sw.z + ne.z + nw.z) / 3.0);
         const bool on_edge = cj == 0 || ci == 0 || cj + s == f.rows - 1 || ci + s == f.columns - 1;
         for (const bool is_lower : {true, false}) {
-          face.corners.swap(is_lower ? lower : upper);
+          const std::vector<dvec3>& corners = is_lower ? lower : upper;
+          face.corners.assign(corners.begin(), corners.end());
           face.tones = is_lower ? lower_tones : upper_tones;
           face.tile = t;
           face.block = {ci, cj, s,
@@ -215,18 +219,40 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
   const auto tiles = static_cast<std::uint32_t>(l.tiles());
   if (env.tiles.size() != tiles)
     throw std::logic_error("replace_terrain_faces: one terrain object per tile");
+  // The faces are written over the previous frame's, keeping their lists' storage.
   env.vertices.resize(l.first_vertex);
-  env.faces.resize(l.first_face);
+  std::size_t next_face = l.first_face;
   // Each tile's corners are grid points (a tile has one corner per grid point), so they
   // are shared by their place in the tile; the surround's faces share within each face.
+  // An object's distinct corners are therefore the vertices added since it began.
   constexpr int side = terrain_tile_cells + 1;
   std::vector<std::uint32_t> slot(side * side);
   std::uint32_t object = l.first_object;
+  std::uint32_t object_vertex = l.first_vertex;
   int current = -2;
   auto close = [&] {
     if (current == -2) return;
-    finish_object(env, object);
-    env.clusters[object] = object_cluster(env, object);
+    // As finish_object and object_cluster, over the object's own vertices in order.
+    Object& o = env.objects[object];
+    Cluster& c = env.clusters[object];
+    const auto end = static_cast<std::uint32_t>(env.vertices.size());
+    dvec3 sum(0.0);
+    o.bounds_min = o.bounds_max = env.vertices[object_vertex];
+    c.corners.resize(end - object_vertex);
+    for (std::uint32_t v = object_vertex; v < end; ++v) {
+      const dvec3& p = env.vertices[v];
+      o.bounds_min = glm::min(o.bounds_min, p);
+      o.bounds_max = glm::max(o.bounds_max, p);
+      sum += p;
+      c.corners[v - object_vertex] = v;
+    }
+    o.centroid = sum / static_cast<double>(end - object_vertex);
+    std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return env.vertices[a].z < env.vertices[b].z;
+    });
+    c.centroid = o.centroid;
+    c.bounds_min = o.bounds_min;
+    c.bounds_max = o.bounds_max;
     ++object;
   };
   for_each_level_face(f, l, tile_levels, [&](TerrainFace& face) {
@@ -235,12 +261,16 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
       if (object >= env.objects.size())
         throw std::logic_error("replace_terrain_faces: the terrain's object count changed");
       current = face.tile;
-      env.objects[object].first_face = static_cast<std::uint32_t>(env.faces.size());
+      object_vertex = static_cast<std::uint32_t>(env.vertices.size());
+      env.objects[object].first_face = static_cast<std::uint32_t>(next_face);
       env.objects[object].face_count = 0;
       if (face.tile >= 0) env.tiles[static_cast<std::size_t>(face.tile)].blocks.clear();
       std::fill(slot.begin(), slot.end(), ~0u);
     }
-    Face out;
+    Face& out = next_face < env.faces.size() ? env.faces[next_face] : env.faces.emplace_back();
+    ++next_face;
+    out.vertices.clear();
+    out.vertex_normals.clear();
     // As SolidBuilder::add_face: Newell's normal, the plane through the corners' mean.
     dvec3 n(0.0), centre(0.0);
     const std::size_t count = face.corners.size();
@@ -254,7 +284,6 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
     out.offset = glm::dot(out.normal, centre / static_cast<double>(count));
     out.tones = face.tones;
     out.object = object;
-    out.vertices.reserve(count);
     const TerrainTile* tile =
         face.tile >= 0 ? &env.tiles[static_cast<std::size_t>(face.tile)] : nullptr;
     for (const dvec3& c : face.corners) {
@@ -274,11 +303,11 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
         out.vertices.push_back(*shared);
       }
     }
-    env.faces.push_back(std::move(out));
     ++env.objects[object].face_count;
     if (face.tile >= 0) env.tiles[static_cast<std::size_t>(face.tile)].blocks.push_back(face.block);
   });
   close();
+  env.faces.resize(next_face);
   if (object != env.objects.size())
     throw std::logic_error("replace_terrain_faces: the terrain's object count changed");
 }

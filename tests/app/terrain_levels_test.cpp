@@ -16,7 +16,9 @@
 #include "app/frame_terrain.hpp"
 #include "app/truth_verb.hpp"
 #include "core/error.hpp"
+#include "scene/priority.hpp"
 #include "scene/scene.hpp"
+#include "scene/solid_builder.hpp"
 #include "view/view.hpp"
 
 using namespace aeoss;
@@ -304,7 +306,17 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
   // The objects keep their indices and names; each face belongs to its object's range.
   REQUIRE(a.objects.size() == base.objects.size());
   REQUIRE(a.clusters.size() == a.objects.size());
+  Environment check = a;  // bounds, centroids and clusters as the compiler makes them
   for (std::uint32_t o = 0; o < a.objects.size(); ++o) {
+    finish_object(check, o);
+    CHECK(a.objects[o].bounds_min == check.objects[o].bounds_min);
+    CHECK(a.objects[o].bounds_max == check.objects[o].bounds_max);
+    CHECK(a.objects[o].centroid == check.objects[o].centroid);
+    const Cluster expected = object_cluster(a, o);
+    CHECK(a.clusters[o].corners == expected.corners);
+    CHECK(a.clusters[o].centroid == expected.centroid);
+    CHECK(a.clusters[o].bounds_min == expected.bounds_min);
+    CHECK(a.clusters[o].bounds_max == expected.bounds_max);
     CHECK(a.objects[o].name == base.objects[o].name);
     CHECK(a.objects[o].cluster == o);
     for (std::uint32_t k = 0; k < a.objects[o].face_count; ++k)
