@@ -149,6 +149,16 @@ FrameSpec with_resolution(FrameSpec spec, int width, int height) {
   return spec;
 }
 
+/// A camera's field and raster: `half_h` the horizontal half-angle (radians), the
+/// vertical following the aspect ratio; `near` metres.
+void set_raster(Camera& camera, double half_h, int width, int height, double near) {
+  camera.tan_half_h = std::tan(half_h);
+  camera.width = width;
+  camera.height = height;
+  camera.tan_half_v = camera.tan_half_h * height / width;
+  camera.near = near;
+}
+
 /// Frames 2+3 with explicit choices; the tone image and what the view stage kept.
 struct ScanResult {
   ToneFrame tones;
@@ -522,11 +532,7 @@ json curvature_study(const StudyOptions& o) {
   const dvec3 u = glm::normalize(at - spec.camera.position);
   const dvec3 v = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
   spec.camera.axes = dmat3(u, v, glm::cross(v, u));
-  spec.camera.tan_half_h = std::tan(20.0 * degrees / 2);
-  spec.camera.width = w;
-  spec.camera.height = h;
-  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
-  spec.camera.near = 0.5;
+  set_raster(spec.camera, 20.0 * degrees / 2, w, h, 0.5);
   // Light from the south-east, low, so the wall's shading runs round the tank.
   spec.conditions.illumination = glm::normalize(dvec3(0.6, -0.5, 0.4));
   spec.conditions.fog = {150.0, 1e9};
@@ -605,11 +611,7 @@ FrameSpec city_view(int n, int frame, int w, int h) {
   const dvec3 u = glm::normalize(dvec3(0.0, 0.0, 0.0) - spec.camera.position);
   const dvec3 v = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
   spec.camera.axes = dmat3(u, v, glm::cross(v, u));
-  spec.camera.tan_half_h = std::tan(50.0 * degrees / 2);
-  spec.camera.width = w;
-  spec.camera.height = h;
-  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
-  spec.camera.near = 1.0;
+  set_raster(spec.camera, 50.0 * degrees / 2, w, h, 1.0);
   spec.conditions.illumination = glm::normalize(dvec3(0.5, -0.4, 0.7));
   spec.conditions.fog = {170.0, 20000.0};
   spec.conditions.sky_tone = 170.0;
@@ -771,11 +773,7 @@ FrameSpec low_pass(const Environment& env, int k, int n, int w, int h) {
   const dvec3 u(0.0, std::cos(down), -std::sin(down));
   const dvec3 v(1.0, 0.0, 0.0);
   spec.camera.axes = dmat3(u, v, glm::cross(v, u));
-  spec.camera.tan_half_h = std::tan(20.0 * degrees);
-  spec.camera.width = w;
-  spec.camera.height = h;
-  spec.camera.tan_half_v = spec.camera.tan_half_h * h / w;
-  spec.camera.near = 1.0;
+  set_raster(spec.camera, 20.0 * degrees, w, h, 1.0);
   spec.conditions.illumination = glm::normalize(dvec3(0.5, -0.4, 0.7));
   spec.conditions.fog = {165.0, 6000.0};
   spec.conditions.sky_tone = 165.0;

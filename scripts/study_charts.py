@@ -27,6 +27,16 @@ def footer(fig, r):
              fontsize=7, color="0.35")
 
 
+def log_log(ax, xlabel, title):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("time per frame (ms, log scale)")
+    ax.set_title(title)
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+
+
 def save(fig, r, charts, name):
     footer(fig, r)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
@@ -180,13 +190,8 @@ def scaling_chart(r, charts):
         k = fit_slope(xs, ys)
         slopes["faces_" + key] = k
         a1.plot(xs, ys, marker="s", linestyle=style, label=f"{label} (slope {k:.2f})")
-    a1.set_xscale("log")
-    a1.set_yscale("log")
-    a1.set_xlabel("faces in the generated city (log scale)")
-    a1.set_ylabel("time per frame (ms, log scale)")
-    a1.set_title(f"Against faces, {s['faces'][0]['width']}×{s['faces'][0]['height']}")
-    a1.legend(fontsize=7)
-    a1.grid(True, which="both", alpha=0.3)
+    log_log(a1, "faces in the generated city (log scale)",
+            f"Against faces, {s['faces'][0]['width']}×{s['faces'][0]['height']}")
     for th in s["threads"]:
         key = f"frame_ms_{th}_threads"
         xs = [p["pixels"] for p in s["pixels"]]
@@ -194,13 +199,7 @@ def scaling_chart(r, charts):
         k = fit_slope(xs, ys)
         slopes[f"pixels_{th}"] = k
         a2.plot(xs, ys, marker="o", label=f"whole pipeline, {th} thread{'s' if th > 1 else ''} (slope {k:.2f})")
-    a2.set_xscale("log")
-    a2.set_yscale("log")
-    a2.set_xlabel("pixels per frame (log scale)")
-    a2.set_ylabel("time per frame (ms, log scale)")
-    a2.set_title("Against pixels: fly-in middle frame")
-    a2.legend(fontsize=7)
-    a2.grid(True, which="both", alpha=0.3)
+    log_log(a2, "pixels per frame (log scale)", "Against pixels: fly-in middle frame")
     return save(fig, r, charts, "scaling.png"), slopes
 
 
@@ -221,13 +220,8 @@ def terrain_chart(r, charts):
     if full:
         a1.plot([z["cells"] for z in full], [z["full_grid_frames23_ms"] for z in full], marker="x",
                 linestyle="-.", label="Frames 2+3, anti-aliased, every cell")
-    a1.set_xscale("log")
-    a1.set_yscale("log")
-    a1.set_xlabel("grid cells (10 m spacing, log scale)")
-    a1.set_ylabel("time per frame (ms, log scale)")
-    a1.set_title(f"Terrain levels against grid size, {t['width']}×{t['height']}, error_px 0.5")
-    a1.legend(fontsize=7)
-    a1.grid(True, which="both", alpha=0.3)
+    log_log(a1, "grid cells (10 m spacing, log scale)",
+            f"Terrain levels against grid size, {t['width']}×{t['height']}, error_px 0.5")
     sw = t["sweep"]
     a2.plot([v["frames23_ms"] for v in sw], [v["rmse_worst"] for v in sw], marker="o",
             label="worst tone RMSE against every cell")
