@@ -754,8 +754,7 @@ Environment levelled_terrain(HeightField f, double error_px) {
   tones.steep_tones = FourTones{150, 105, 60, 50};
   auto levels = std::make_shared<TerrainLevels>(build_terrain_levels(f, tones, error_px));
   env.terrain = std::move(f);
-  append_terrain_objects(env, level_faces(env.terrain, *levels, coarsest_levels(*levels)), {});
-  env.levels = levels;
+  append_terrain_levels(env, std::move(levels), {});
   build_priority(env);
   return env;
 }
@@ -822,12 +821,12 @@ json terrain_study(const StudyOptions& o) {
     std::optional<Environment> full;
     if (side <= full_up_to) {
       full = env;
-      set_terrain_levels(*full, std::vector<std::uint8_t>(env.levels->coarsest.size(), 0));
+      replace_terrain_faces(*full, std::vector<std::uint8_t>(env.levels->coarsest.size(), 0));
     }
     for (int k = 0; k < frames; ++k) {
       const FrameSpec spec = low_pass(env, k, frames, w, h);
       terrain_ms +=
-          median_ms([&] { set_terrain_levels(frame, select_tile_levels(frame, spec.camera)); });
+          median_ms([&] { replace_terrain_faces(frame, select_tile_levels(frame, spec.camera)); });
       const SceneTones tones = scene_tones(frame, spec.conditions);
       ScanResult r;
       aa_ms += median_ms([&] { r = scan(frame, tones, spec, true); });
@@ -861,7 +860,7 @@ json terrain_study(const StudyOptions& o) {
   // Accuracy against error_px on the 0.3 M grid (0.04 M with --quick).
   Environment base = levelled_terrain(rough_terrain(o.quick ? 201 : 548), 0.5);
   Environment full = base;
-  set_terrain_levels(full, std::vector<std::uint8_t>(base.levels->coarsest.size(), 0));
+  replace_terrain_faces(full, std::vector<std::uint8_t>(base.levels->coarsest.size(), 0));
   const int pass = o.quick ? 3 : 12;
   std::vector<ToneFrame> reference;
   for (int k = 0; k < pass; ++k) {
@@ -880,7 +879,7 @@ json terrain_study(const StudyOptions& o) {
     for (int k = 0; k < pass; ++k) {
       const FrameSpec spec = low_pass(env, k, pass, w, h);
       const std::vector<std::uint8_t> chosen = select_tile_levels(env, spec.camera);
-      set_terrain_levels(env, chosen);
+      replace_terrain_faces(env, chosen);
       const SceneTones tones = scene_tones(env, spec.conditions);
       ScanResult r;
       ms += median_ms([&] { r = scan(env, tones, spec, true); });
@@ -892,7 +891,7 @@ json terrain_study(const StudyOptions& o) {
           std::max(shift, skyline_shift(r.tones.face, reference[static_cast<std::size_t>(k)].face));
       if (!previous.empty()) {
         // The same view with the previous frame's levels: the change levels alone make.
-        set_terrain_levels(env, previous);
+        replace_terrain_faces(env, previous);
         const ToneFrame before = scan(env, scene_tones(env, spec.conditions), spec, true).tones;
         const ImageDifference pop = differ(r.tones.tone, before.tone);
         pop_rmse = std::max(pop_rmse, pop.rmse);

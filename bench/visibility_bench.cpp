@@ -38,7 +38,6 @@ struct PathFixture {
   /// With terrain levels: the first, middle and last frames' environments, and the
   /// casters on them.
   std::map<int, std::unique_ptr<FrameEnvironment>> frames;
-  std::map<int, std::unique_ptr<RayCaster>> frame_casters;
   std::map<int, std::unique_ptr<PacketCaster>> frame_plain;
 };
 
@@ -103,10 +102,10 @@ void embree(benchmark::State& state, const std::string& name) {
   PathFixture& f = fixture(name);
   const int which = static_cast<int>(state.range(0));
   const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
-  const Environment& env = env_of(f, which, spec.camera);
-  std::unique_ptr<RayCaster>& caster = env.levels ? f.frame_casters[which] : f.caster;
-  if (!caster) caster = std::make_unique<RayCaster>(env);
-  for (auto _ : state) benchmark::DoNotOptimize(caster->cast(spec.camera));
+  env_of(f, which, spec.camera);
+  if (!f.caster) f.caster = std::make_unique<RayCaster>(f.env);
+  const RayCaster& caster = f.env.levels ? f.frames[which]->caster(*f.caster) : *f.caster;
+  for (auto _ : state) benchmark::DoNotOptimize(caster.cast(spec.camera));
 }
 
 void embree_plain(benchmark::State& state, const std::string& name) {
@@ -133,7 +132,7 @@ void frame_terrain(benchmark::State& state, const std::string& name) {
   Environment env = f.env;
   for (auto _ : state) {
     const std::vector<std::uint8_t> levels = select_tile_levels(env, spec.camera);
-    set_terrain_levels(env, levels);
+    replace_terrain_faces(env, levels);
     benchmark::DoNotOptimize(env.faces.data());
   }
   state.counters["terrain_faces"] = static_cast<double>(env.faces.size() - env.levels->first_face);

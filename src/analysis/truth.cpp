@@ -255,17 +255,6 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
   return out;
 }
 
-void id_images(const Environment& env, const TruthLegend& legend, const FaceIdImage& face,
-               Image<std::uint32_t>& object, Image<std::uint32_t>& category) {
-  object = Image<std::uint32_t>(face.width, face.height, unset);
-  category = Image<std::uint32_t>(face.width, face.height, unset);
-  for (std::size_t i = 0; i < face.size(); ++i) {
-    const unsigned f = face.pixels[i];
-    object.pixels[i] = f == no_face ? 0u : legend.id_of(env, f);
-    category.pixels[i] = f == no_face ? 0u : legend.class_of(env, f);
-  }
-}
-
 namespace {
 /// COCO RLE of `id` within the box [x0, x1] × [y0, y1] that holds all of its elements.
 std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::uint32_t id, int x0,

@@ -75,9 +75,6 @@ struct TruthLegend {
   [[nodiscard]] std::uint32_t id_of(const Environment& env, unsigned f) const {
     return id_of_part[env.faces[f].object];
   }
-  [[nodiscard]] std::uint32_t class_of(const Environment& env, unsigned f) const {
-    return objects[id_of(env, f) - 1].class_id;
-  }
 };
 
 TruthLegend make_legend(const Environment& env);
@@ -125,10 +122,6 @@ struct FrameTruth {
   Image<std::uint32_t> category;     ///< class id per element (0: nothing)
   std::vector<ObjectTruth> objects;  ///< objects in view, by id
 };
-
-/// The object and class images from a face-id image.
-void id_images(const Environment& env, const TruthLegend& legend, const FaceIdImage& face,
-               Image<std::uint32_t>& object, Image<std::uint32_t>& category);
 
 /// COCO uncompressed RLE of the elements equal to `id`, column-major, starting with
 /// the outside run (which may be 0).

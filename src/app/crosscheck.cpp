@@ -164,9 +164,7 @@ void measure_flicker_of(const CrosscheckOptions& o, const Environment& base,
       throw Interrupted(signal, done, specs.size());
     const FrameSpec& spec = specs[done];
     const Environment& env = frame_env.at(spec.camera);
-    std::optional<RayCaster> own;
-    if (&env != &base) own.emplace(env, default_anchor(base));
-    const RayCaster& caster = own ? *own : base_caster;
+    const RayCaster& caster = frame_env.caster(base_caster);
     const RenderedFrame frame = render_frame(env, spec);
     FrameSpec point_spec = spec;
     point_spec.render.antialias = false;
@@ -361,10 +359,8 @@ CrosscheckSummary run_crosscheck(const CrosscheckOptions& o) {
     // A per-frame terrain (app/frame_terrain.hpp) is cast against itself.
     const FrameEnvironments::Lease frame_env = frame_envs.lease();
     const Environment& at = frame_env->at(spec.camera);
-    std::optional<RayCaster> own;
-    if (&at != &env) own.emplace(at, default_anchor(env));
-    summary.frames[i] =
-        check_frame(o, at, own ? *own : caster, frame_env->tones(tone_cache), spec, diff_image);
+    summary.frames[i] = check_frame(o, at, frame_env->caster(caster), frame_env->tones(tone_cache),
+                                    spec, diff_image);
   });
   batch.end();  // interrupted: no report of a part of the frames
   if (o.flicker > 0) measure_flicker_of(o, env, caster, batch.specs(), summary);

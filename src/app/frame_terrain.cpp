@@ -36,21 +36,18 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
   return out;
 }
 
-void set_terrain_levels(Environment& env, const std::vector<std::uint8_t>& tile_levels) {
-  replace_terrain_faces(env, tile_levels);
-}
-
 const Environment& FrameEnvironment::at(const Camera& camera) {
   if (!base_.levels) return base_;
   std::vector<std::uint8_t> levels = select_tile_levels(base_, camera);
   if (!own_) {
     own_.emplace(base_);
-    levels_ = coarsest_levels(*base_.levels);
+    levels_ = base_.levels->coarsest;
   }
   if (levels != levels_) {
-    set_terrain_levels(*own_, levels);
+    replace_terrain_faces(*own_, levels);
     levels_ = std::move(levels);
     tones_.reset();
+    caster_.reset();
   }
   return *own_;
 }
@@ -59,6 +56,12 @@ ToneCache& FrameEnvironment::tones(ToneCache& shared) {
   if (!own_) return shared;
   if (!tones_) tones_ = std::make_unique<ToneCache>(*own_);
   return *tones_;
+}
+
+const RayCaster& FrameEnvironment::caster(const RayCaster& shared) {
+  if (!own_) return shared;
+  if (!caster_) caster_ = std::make_unique<RayCaster>(*own_, default_anchor(base_));
+  return *caster_;
 }
 
 FrameEnvironments::Lease::~Lease() {

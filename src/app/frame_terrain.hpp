@@ -17,15 +17,12 @@
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
 #include "illuminate/illuminate.hpp"
+#include "raycast/raycast.hpp"
 
 namespace aeoss {
 
 /// Per tile of `env.levels`, the level this camera asks for.
 std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camera& camera);
-
-/// Replaces the terrain of `env` (the last objects, see `Environment::levels`) with the
-/// tiles at `tile_levels`. The objects keep their indices.
-void set_terrain_levels(Environment& env, const std::vector<std::uint8_t>& tile_levels);
 
 /// The environment of one frame at a time: the compiled scene itself without levels,
 /// else a copy whose terrain follows the camera (rebuilt only when the selection
@@ -38,12 +35,16 @@ class FrameEnvironment {
   [[nodiscard]] const std::vector<std::uint8_t>& levels() const { return levels_; }
   /// A tone cache for the environment `at` last returned: `shared` without levels.
   ToneCache& tones(ToneCache& shared);
+  /// Embree's scene of the environment `at` last returned (built once per terrain,
+  /// anchored as `shared`'s): `shared` without levels.
+  const RayCaster& caster(const RayCaster& shared);
 
  private:
   const Environment& base_;
   std::optional<Environment> own_;
   std::vector<std::uint8_t> levels_;
   std::unique_ptr<ToneCache> tones_;
+  std::unique_ptr<RayCaster> caster_;
 };
 
 /// Frame environments for concurrent frames: each `lease` takes one no other thread

@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <memory>
-#include <optional>
 
 #include "app/batch.hpp"
 #include "app/frame_terrain.hpp"
@@ -155,11 +154,9 @@ struct FrameRenderer {
                             {"sensor", frame.times.sensor_ms},
                             {"write", ms_since(written)}};
     if (caster) {
-      // A per-frame terrain is cast against itself (its Embree scene is built per frame).
-      std::optional<RayCaster> own;
-      if (&at != &env) own.emplace(at, default_anchor(env));
+      const RayCaster& frame_caster = frame_env->caster(*caster);  // the frame's terrain
       const auto t0 = steady_clock::now();
-      const Visibility seen = (own ? *own : *caster).cast(spec.camera);
+      const Visibility seen = frame_caster.cast(spec.camera);
       const double ms = ms_since(t0);
       const Comparison c = compare_visibility(at, frame.visible, frame.visible_depth, seen);
       agreement[i] = c.agreement;

@@ -267,11 +267,15 @@ Cluster object_cluster(const Environment& env, std::uint32_t object) {
     c.corners.insert(c.corners.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
   std::sort(c.corners.begin(), c.corners.end());
   c.corners.erase(std::unique(c.corners.begin(), c.corners.end()), c.corners.end());
-  std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return env.vertices[a].z < env.vertices[b].z;
-  });
+  lowest_first(env, c.corners);
   c.corners.shrink_to_fit();
   return c;
+}
+
+void lowest_first(const Environment& env, std::vector<std::uint32_t>& corners) {
+  std::stable_sort(corners.begin(), corners.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return env.vertices[a].z < env.vertices[b].z;
+  });
 }
 
 void build_priority(Environment& env) {

@@ -24,6 +24,10 @@ void build_priority(Environment& env);
 /// The cluster of one object alone (its name, layer, bounds and distinct corners).
 Cluster object_cluster(const Environment& env, std::uint32_t object);
 
+/// Orders distinct corners (ascending indices) as a cluster keeps them: lowest first, by
+/// up, then by index.
+void lowest_first(const Environment& env, std::vector<std::uint32_t>& corners);
+
 /// Whether some plane (a face plane of either cluster, or an axis-aligned plane)
 /// separates the two clusters' vertices.
 bool separable(const Environment& env, std::uint32_t a, std::uint32_t b);

@@ -85,7 +85,7 @@ std::optional<PendingLevels> add_terrain(Environment& env, CompileReport& report
     terrain.fail("tolerance",
                  "the terrain has levels (`error_px`): give `tolerance` or `error_px`");
   const double tolerance = terrain.number_or("tolerance", 0.05, {0.0, 10.0});
-  const double error_px = terrain.number_or("error_px", 0.5, {0.0, 100.0, true});
+  const double error_px = levels ? terrain.number("error_px", {0.0, 100.0, true}) : 0.0;
 
   TerrainTones tt;
   tt.tones = tones;
@@ -128,23 +128,26 @@ std::optional<PendingLevels> add_terrain(Environment& env, CompileReport& report
     tt.bands.emplace_back(above, read_tones(band.table("tones")));
     band.finish();
   }
-  const std::optional<TomlTable> size = terrain.optional_table("size");
+  std::optional<dvec2> surround;  // east, north
+  if (const std::optional<TomlTable> size = terrain.optional_table("size")) {
+    surround = dvec2(size->number("east", terrain_extent), size->number("north", terrain_extent));
+    size->finish();
+  }
   if (levels) {
     if (grid.field.columns < 2 || grid.field.rows < 2)
       terrain.fail("error_px", "terrain levels need a grid of at least 2 x 2 points");
     auto built = std::make_shared<TerrainLevels>(build_terrain_levels(grid.field, tt, error_px));
-    if (size) {
-      const double east = size->number("east", terrain_extent);
-      const double north = size->number("north", terrain_extent);
-      size->finish();
+    if (surround) {
       if (!level_edge(grid.field))
         terrain.fail("size",
                      "a surround of terrain with levels (`error_px`) needs a level grid "
                      "edge");
-      std::vector<TerrainFace> probe;
+      // Whether the surround contains the grid, asked now rather than in the first frame.
+      std::vector<TerrainFace> none;
       std::string why;
-      if (!add_surround(grid.field, east, north, tones, probe, why)) terrain.fail("size", why);
-      built->surround = dvec2(east, north);
+      if (!add_surround(grid.field, surround->x, surround->y, tones, none, why))
+        terrain.fail("size", why);
+      built->surround = surround;
       built->surround_tones = tones;
     }
     terrain.finish();
@@ -155,14 +158,10 @@ std::optional<PendingLevels> add_terrain(Environment& env, CompileReport& report
     return PendingLevels{std::move(built), terrain.location()};
   }
   std::vector<TerrainFace> faces =
-      terrain_faces(grid.field, tt, tolerance, size && level_edge(grid.field), report.terrain);
-  if (size) {
-    const double east = size->number("east", terrain_extent);
-    const double north = size->number("north", terrain_extent);
-    size->finish();
-    std::string why;
-    if (!add_surround(grid.field, east, north, tones, faces, why)) terrain.fail("size", why);
-  }
+      terrain_faces(grid.field, tt, tolerance, surround && level_edge(grid.field), report.terrain);
+  if (std::string why;
+      surround && !add_surround(grid.field, surround->x, surround->y, tones, faces, why))
+    terrain.fail("size", why);
   terrain.finish();
   report.has_grid = true;
   append_terrain_objects(env, std::move(faces), terrain.location());
@@ -265,15 +264,9 @@ CompiledScene compile_scene_report(const TomlTable& root) {
   }
   root.finish();
   report.scene_objects = static_cast<int>(objects.size());
-  if (levels) {
-    TerrainLevels& l = *levels->levels;
-    l.first_vertex = static_cast<std::uint32_t>(env.vertices.size());
-    l.first_face = static_cast<std::uint32_t>(env.faces.size());
-    std::vector<TerrainFace> faces = level_faces(env.terrain, l, coarsest_levels(l));
-    report.terrain.faces = static_cast<int>(faces.size());
-    l.first_object = append_terrain_objects(env, std::move(faces), levels->where);
-    env.levels = levels->levels;
-  }
+  if (levels)
+    report.terrain.faces =
+        static_cast<int>(append_terrain_levels(env, levels->levels, levels->where));
 
   build_priority(env);
   report.priority_nodes = static_cast<int>(env.priority.size());

@@ -108,15 +108,20 @@ void finish_object(Environment& env, std::uint32_t object) {
     seen.insert(seen.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  bound_object(obj, env.vertices, seen);
+}
+
+void bound_object(Object& obj, const std::vector<dvec3>& vertices,
+                  const std::vector<std::uint32_t>& corners) {
   dvec3 sum(0.0);
-  for (std::size_t i = 0; i < seen.size(); ++i) {
-    const dvec3& p = env.vertices[seen[i]];
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const dvec3& p = vertices[corners[i]];
     if (i == 0) obj.bounds_min = obj.bounds_max = p;
     obj.bounds_min = glm::min(obj.bounds_min, p);
     obj.bounds_max = glm::max(obj.bounds_max, p);
     sum += p;
   }
-  obj.centroid = seen.empty() ? dvec3(0.0) : sum / static_cast<double>(seen.size());
+  obj.centroid = corners.empty() ? dvec3(0.0) : sum / static_cast<double>(corners.size());
 }
 
 }  // namespace aeoss

@@ -67,4 +67,9 @@ class SolidBuilder {
 /// face range [first_face, first_face + face_count).
 void finish_object(Environment& env, std::uint32_t object);
 
+/// Fills in an object's centroid and bounds from its distinct vertices `corners`
+/// (indices into `vertices`, ascending).
+void bound_object(Object& object, const std::vector<dvec3>& vertices,
+                  const std::vector<std::uint32_t>& corners);
+
 }  // namespace aeoss

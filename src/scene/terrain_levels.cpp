@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "scene/priority.hpp"
 #include "scene/solid_builder.hpp"
 
 namespace aeoss {
@@ -42,8 +44,8 @@ double along(int pos, int start, int step, At at) {
   return ha + (hb - ha) * t;
 }
 
-}  // namespace
-
+/// The height of level `level`'s surface of tile `tile` at grid point (i, j) in the
+/// tile, without any neighbour's adjustment.
 double level_height(const HeightField& f, const TerrainLevels& l, int tile, int level, int i,
                     int j) {
   const TileBox b = tile_box(f, l, tile);
@@ -56,6 +58,8 @@ double level_height(const HeightField& f, const TerrainLevels& l, int tile, int 
   if (u >= v) return sw + u * (se - sw) + v * (ne - se);  // the south-east triangle
   return sw + u * (ne - nw) + v * (nw - sw);
 }
+
+}  // namespace
 
 TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& tones,
                                    double error_px) {
@@ -102,8 +106,6 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
   }
   return l;
 }
-
-std::vector<std::uint8_t> coarsest_levels(const TerrainLevels& levels) { return levels.coarsest; }
 
 void for_each_level_face(const HeightField& f, const TerrainLevels& l,
                          const std::vector<std::uint8_t>& tile_levels,
@@ -224,7 +226,6 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
   std::size_t next_face = l.first_face;
   // Each tile's corners are grid points (a tile has one corner per grid point), so they
   // are shared by their place in the tile; the surround's faces share within each face.
-  // An object's distinct corners are therefore the vertices added since it began.
   constexpr int side = terrain_tile_cells + 1;
   std::vector<std::uint32_t> slot(side * side);
   std::uint32_t object = l.first_object;
@@ -232,24 +233,14 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
   int current = -2;
   auto close = [&] {
     if (current == -2) return;
-    // As finish_object and object_cluster, over the object's own vertices in order.
+    // As finish_object and object_cluster: the object's distinct vertices are those
+    // added since it began.
     Object& o = env.objects[object];
     Cluster& c = env.clusters[object];
-    const auto end = static_cast<std::uint32_t>(env.vertices.size());
-    dvec3 sum(0.0);
-    o.bounds_min = o.bounds_max = env.vertices[object_vertex];
-    c.corners.resize(end - object_vertex);
-    for (std::uint32_t v = object_vertex; v < end; ++v) {
-      const dvec3& p = env.vertices[v];
-      o.bounds_min = glm::min(o.bounds_min, p);
-      o.bounds_max = glm::max(o.bounds_max, p);
-      sum += p;
-      c.corners[v - object_vertex] = v;
-    }
-    o.centroid = sum / static_cast<double>(end - object_vertex);
-    std::stable_sort(c.corners.begin(), c.corners.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return env.vertices[a].z < env.vertices[b].z;
-    });
+    c.corners.resize(env.vertices.size() - object_vertex);
+    std::iota(c.corners.begin(), c.corners.end(), object_vertex);
+    bound_object(o, env.vertices, c.corners);
+    lowest_first(env, c.corners);
     c.centroid = o.centroid;
     c.bounds_min = o.bounds_min;
     c.bounds_max = o.bounds_max;
@@ -284,11 +275,9 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
     out.offset = glm::dot(out.normal, centre / static_cast<double>(count));
     out.tones = face.tones;
     out.object = object;
-    const TerrainTile* tile =
-        face.tile >= 0 ? &env.tiles[static_cast<std::size_t>(face.tile)] : nullptr;
     for (const dvec3& c : face.corners) {
       std::uint32_t* shared = nullptr;
-      if (tile) {
+      if (face.tile >= 0) {
         const int i = static_cast<int>(std::lround((c.x - f.west) / f.spacing)) -
                       face.tile % l.tiles_east * terrain_tile_cells;
         const int j = static_cast<int>(std::lround((c.y - f.south) / f.spacing)) -
@@ -336,6 +325,17 @@ std::uint32_t append_terrain_objects(Environment& env, std::vector<TerrainFace> 
   for (std::size_t t = 0; t < tiles.size(); ++t) tiles[t].object = parts[t];
   env.tiles = std::move(tiles);
   return first;
+}
+
+std::size_t append_terrain_levels(Environment& env, std::shared_ptr<TerrainLevels> levels,
+                                  const SourceLocation& where) {
+  levels->first_vertex = static_cast<std::uint32_t>(env.vertices.size());
+  levels->first_face = static_cast<std::uint32_t>(env.faces.size());
+  std::vector<TerrainFace> faces = level_faces(env.terrain, *levels, levels->coarsest);
+  const std::size_t count = faces.size();
+  levels->first_object = append_terrain_objects(env, std::move(faces), where);
+  env.levels = std::move(levels);
+  return count;
 }
 
 }  // namespace aeoss

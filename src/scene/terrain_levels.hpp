@@ -64,14 +64,6 @@ struct TerrainLevels {
 TerrainLevels build_terrain_levels(const HeightField& field, const TerrainTones& tones,
                                    double error_px);
 
-/// The height of level `level`'s surface of tile `tile` at grid point (i, j) in the
-/// tile, without any neighbour's adjustment (for tests and the error).
-double level_height(const HeightField& field, const TerrainLevels& levels, int tile, int level,
-                    int i, int j);
-
-/// Each tile at its coarsest level: the terrain independent of any viewpoint.
-std::vector<std::uint8_t> coarsest_levels(const TerrainLevels& levels);
-
 /// The faces of the tiles at `tile_levels` (one per tile, each at most its coarsest),
 /// crack-free where levels differ, each with its tile and block; then the surround's,
 /// if any. Faces are grouped by tile, in tile order.
@@ -94,5 +86,12 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
 /// the first object added.
 std::uint32_t append_terrain_objects(Environment& env, std::vector<TerrainFace> faces,
                                      const SourceLocation& where);
+
+/// Appends terrain with levels after every other object, each tile at its coarsest level
+/// (`TerrainLevels::coarsest`: the terrain independent of any viewpoint), records where
+/// it starts and sets `env.levels`; `env.terrain` must hold the grid. Returns the faces
+/// added.
+std::size_t append_terrain_levels(Environment& env, std::shared_ptr<TerrainLevels> levels,
+                                  const SourceLocation& where);
 
 }  // namespace aeoss

@@ -295,7 +295,7 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
   const Environment& a = fresh.at(near);
   used.at(other);
   const Environment& b = used.at(near);
-  CHECK(fresh.levels() != coarsest_levels(*base.levels));
+  CHECK(fresh.levels() != base.levels->coarsest);
   REQUIRE(a.faces.size() == b.faces.size());
   REQUIRE(a.vertices.size() == b.vertices.size());
   CHECK(a.vertices == b.vertices);
