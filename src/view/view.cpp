@@ -154,7 +154,9 @@ struct ViewBuilder::Impl {
     if (!env.clusters.empty())
       for (const UnseparatedPair& p : env.unseparated)
         unseparated.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
-    if (tree) {
+    // Terrain tiles take the quadtree's order whether or not there are solids (and so a
+    // tree) to merge with them.
+    if (tree || (options.priority_tree && !env.clusters.empty() && !env.tiles.empty())) {
       order_with_terrain();
     } else {
       // Without the tree: by layer, then by distance; solids sunk into the terrain are

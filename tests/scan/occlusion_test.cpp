@@ -66,3 +66,11 @@ TEST_CASE("occlusion culling changes no element over the ridge, and skips what i
   CHECK(check_path("flightpaths/ridge-crest.toml", {1, 90, 180}) > 1000);
   check_path("tests/cases/ridge-hides-hall/flight.toml", {1, 2, 3});
 }
+
+TEST_CASE("occlusion culling changes no element over terrain alone, and skips what hills hide",
+          "[scan][occlusion]") {
+  // No solids, so no priority tree: the terrain's tiles still go front to back in the
+  // quadtree's order, one step each, so that nearer hills can hide farther tiles (drawn
+  // as compiled: each tile at its coarsest level).
+  CHECK(check_path("flightpaths/valley-wide-low-pass.toml", {1, 95, 190}) > 100);
+}
