@@ -21,9 +21,7 @@ namespace {
 
 using gdal_support::QuietGdal;
 using gdal_support::register_gdal;
-using gdal_support::TransformDeleter;
-
-using Transform = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
+using gdal_support::Transform;
 
 Transform make_transform(const OGRSpatialReference& from, const OGRSpatialReference& to,
                          bool ballpark) {
@@ -133,12 +131,16 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   }
   horizontal.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   const OGRSpatialReference wgs84 = crs("EPSG:4326");
-  const Transform to_raster = make_transform(wgs84, horizontal, true);
-  const Transform from_raster = make_transform(horizontal, wgs84, true);
+  bool ballpark_to = false, ballpark_from = false;
+  const Transform to_raster = gdal_support::transform_between(wgs84, horizontal, ballpark_to);
+  const Transform from_raster = gdal_support::transform_between(horizontal, wgs84, ballpark_from);
   const char* crs_name = horizontal.GetName();
   if (!to_raster || !from_raster)
     fail(std::string("PROJ cannot transform between WGS84 and its CRS \"") +
          (crs_name ? crs_name : "?") + "\"" + QuietGdal::last());
+  if ((ballpark_to || ballpark_from) && info)
+    info->warnings.push_back(request.where.str() + ": dem: " + name + ": " +
+                             gdal_support::ballpark_warning(horizontal));
 
   // The vertical reference: the user's, else the raster's own, else by format.
   const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
@@ -456,7 +458,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info) 
   return grid;
 }
 
-Grid read_dem_terrain(const TomlTable& terrain, const Geodetic& origin) {
+Grid read_dem_terrain(const TomlTable& terrain, const Geodetic& origin, DemInfo* info) {
   DemRequest request;
   const std::filesystem::path p(terrain.string("dem"));
   request.file = p.is_absolute() ? p : terrain.file().parent_path() / p;
@@ -484,7 +486,7 @@ Grid read_dem_terrain(const TomlTable& terrain, const Geodetic& origin) {
   }
   request.spacing = terrain.number_or("spacing", 0.0, {0.01, 100000.0});
   request.lattice = static_cast<int>(terrain.integer_or("lattice", 0, {1.0, 4096.0}));
-  return load_dem(request, origin);
+  return load_dem(request, origin, info);
 }
 
 }  // namespace aeoss

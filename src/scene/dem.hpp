@@ -38,6 +38,11 @@
 /// EGM2008 (`us_nga_egm08_25.tif`): `vertical = "egm2008"` is then an error naming the
 /// missing grid, never a silent zero undulation.
 ///
+/// Horizontal datum. The raster's CRS goes to WGS84 by PROJ's accurate transformation.
+/// Where PROJ has none (a CRS on a datum it knows no shift for), its ballpark one is used,
+/// which takes the two datums as the same and can put the terrain hundreds of metres
+/// off: that is a warning at `dem` (`DemInfo::warnings`, the compile report's warnings).
+///
 /// Errors (`InputError` at the `dem` key, naming the DEM file): a file GDAL cannot open as
 /// a raster (missing, truncated, not a raster), no georeferencing or no CRS, a CRS that
 /// PROJ cannot take to WGS84, an extent the DEM does not cover (naming the missing sides),
@@ -48,6 +53,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/environment.hpp"
 #include "core/toml_reader.hpp"
@@ -76,6 +82,7 @@ struct DemInfo {
   std::string vertical;  ///< the vertical reference used
   int lattice = 0;       ///< the lattice step used
   int raster_columns = 0, raster_rows = 0;  ///< the whole raster
+  std::vector<std::string> warnings;        ///< what loads but may be off (`file:line:column: ...`)
 };
 
 /// Samples the DEM onto a regular ENU grid about `origin`. Throws `InputError`.
@@ -83,7 +90,7 @@ Grid load_dem(const DemRequest& request, const Geodetic& origin, DemInfo* info =
 
 /// Reads `dem`, `vertical`, `extent`, `spacing` and `lattice` from a `[terrain]` table and
 /// loads the DEM (the table's other keys are left to the caller).
-Grid read_dem_terrain(const TomlTable& terrain, const Geodetic& origin);
+Grid read_dem_terrain(const TomlTable& terrain, const Geodetic& origin, DemInfo* info = nullptr);
 
 /// The geoid's height above the WGS84 ellipsoid at a point (metres), for `vertical`
 /// "egm96" or "egm2008", through PROJ. Throws std::runtime_error when PROJ lacks the grid.

@@ -24,7 +24,6 @@ namespace {
 
 using gdal_support::QuietGdal;
 using gdal_support::register_gdal;
-using gdal_support::TransformDeleter;
 
 /// The value of `key` in an OSM `other_tags` hstore text (`"k"=>"v","k2"=>"v2"`).
 std::optional<std::string> hstore_value(const std::string& text, const std::string& key) {
@@ -229,7 +228,11 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
   wgs84.importFromEPSG(4326);
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   const GeographicLib::LocalCartesian enu(env.origin.lat, env.origin.lon, env.origin.height);
-  const std::string stem = file.stem().string();
+  // Names start with the file's stem; an OSM PBF file's is that of its XML twin
+  // ("town.osm.pbf": "town").
+  std::string stem = file.stem().string();
+  if (file.extension() == ".pbf" && std::filesystem::path(stem).extension() == ".osm")
+    stem = std::filesystem::path(stem).stem().string();
   const HeightField& ground = env.terrain;
   std::set<std::string> used_names;
   for (const Object& o : env.objects) used_names.insert(o.name);
@@ -241,9 +244,13 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
       fail("layer \"" + std::string(layer->GetName()) + "\" has no coordinate reference system");
     OGRSpatialReference source(*srs);
     source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    const std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> to_wgs84(
-        OGRCreateCoordinateTransformation(&source, &wgs84));
+    bool ballpark = false;
+    const gdal_support::Transform to_wgs84 =
+        gdal_support::transform_between(source, wgs84, ballpark);
     if (!to_wgs84) fail("PROJ cannot take its CRS to WGS84" + QuietGdal::last());
+    if (ballpark)
+      report.warnings.push_back(where.str() + ": " + name + ": layer \"" + layer->GetName() +
+                                "\": " + gdal_support::ballpark_warning(source));
     const bool layer_has_building = layer->GetLayerDefn()->GetFieldIndex("building") >= 0 ||
                                     layer->GetLayerDefn()->GetFieldIndex("other_tags") >= 0;
     layer->ResetReading();
@@ -565,7 +572,7 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                            " buildings with a pitched roof:shape on a footprint that is not a "
                            "rectangle got flat roofs");
   if (report.buildings + report.roads == 0)
-    fail(features_seen == 0 ? "has no features (empty layers)"
+    fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +
                                   " features, " + std::to_string(report.skipped) + " skipped)");
   return report;

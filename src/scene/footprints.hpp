@@ -47,7 +47,12 @@
 /// the file and the feature's id (`osm_id`/`osm_way_id`, else an `id` field, else OGR's
 /// feature id), and that feature is skipped. A file GDAL cannot open, a layer that does
 /// not exist, no CRS, or a file with no building or road at all is an `InputError` at the
-/// `source` key.
+/// `source` key. A layer whose CRS PROJ can take to WGS84 only by its ballpark
+/// transformation (no known datum shift: positions may be hundreds of metres off) is read,
+/// with one warning naming the file and the layer.
+///
+/// Objects are named `<stem>:<feature id>`, the stem of `town.osm.pbf` being `town`, as
+/// that of its XML twin `town.osm` is.
 #include <string>
 #include <vector>
 

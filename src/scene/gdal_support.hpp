@@ -38,5 +38,32 @@ struct TransformDeleter {
     OGRCoordinateTransformation::DestroyCT(t);
   }
 };
+using Transform = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
+
+/// PROJ's transform from `from` to `to`: an accurate one where PROJ has one; else its
+/// ballpark one (the two datums taken as the same, which can put points hundreds of
+/// metres off), with `ballpark` set; null when PROJ has neither.
+inline Transform transform_between(const OGRSpatialReference& from, const OGRSpatialReference& to,
+                                   bool& ballpark) {
+  for (const bool allowed : {false, true}) {
+    OGRCoordinateTransformationOptions options;
+    options.SetBallparkAllowed(allowed);
+    if (Transform t{OGRCreateCoordinateTransformation(&from, &to, options)}) {
+      ballpark = allowed;
+      return t;
+    }
+  }
+  ballpark = false;
+  return nullptr;
+}
+
+/// The warning for a ballpark transform between a file's CRS and WGS84.
+inline std::string ballpark_warning(const OGRSpatialReference& crs) {
+  const char* name = crs.GetName();
+  return std::string("PROJ knows no accurate transformation between its CRS \"") +
+         (name ? name : "?") +
+         "\" and WGS84, so positions use a ballpark one that ignores the datum shift (they "
+         "may be hundreds of metres off): give the file a CRS with a known datum";
+}
 
 }  // namespace aeoss::gdal_support

@@ -70,7 +70,9 @@ std::optional<PendingLevels> add_terrain(Environment& env, CompileReport& report
     terrain.fail("dem", "give `grid` or `dem`, not both");
   Grid grid;
   if (terrain.has("dem")) {
-    grid = read_dem_terrain(terrain, env.origin);  // ENU heights above the origin (dem.hpp)
+    DemInfo info;
+    grid = read_dem_terrain(terrain, env.origin, &info);  // ENU heights above the origin (dem.hpp)
+    report.warnings.insert(report.warnings.end(), info.warnings.begin(), info.warnings.end());
   } else {
     grid = read_grid_key(terrain, "grid");
     const std::string heights = terrain.string_or("heights", "relative");

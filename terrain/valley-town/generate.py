@@ -18,6 +18,7 @@ against each other: heights are metres above the EGM96 geoid.
                    WGS84, OSM-style attributes: building, height, building:levels,
                    roof:shape, highway
   town.osm         the same town as OpenStreetMap XML (ways, multipolygon relations)
+  town.osm.pbf     the same town as OpenStreetMap PBF (dense nodes, ways, relations)
   hangar.gltf      a U-shaped hangar (non-convex closed mesh), glTF 2.0, materials
                    "roof" and "walls"
   tower.gltf       an octagonal control tower (convex closed mesh), glTF 2.0
@@ -32,6 +33,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 X0, Y0 = 385000.0, 5150700.0  # UTM 32N near 46.5 N, 7.5 E: the scene's origin
@@ -233,6 +235,92 @@ def vectors():
                 f.write(f'    <member type="way" ref="{w}" role="{role}"/>\n')
             f.write(tags(props) + "  </relation>\n")
         f.write("</osm>\n")
+    write_pbf(os.path.join(HERE, "town.osm.pbf"), osm_nodes, osm_ways, osm_relations)
+
+
+# OpenStreetMap PBF (https://wiki.openstreetmap.org/wiki/PBF_Format): protocol buffers
+# written by hand, field numbers from the format's osmformat.proto and fileformat.proto.
+def varint(n):
+    out = bytearray()
+    while True:
+        b = n & 0x7F
+        n >>= 7
+        out.append(b | (0x80 if n else 0))
+        if not n:
+            return bytes(out)
+
+
+def zigzag(n):
+    return (n << 1) ^ (n >> 63)
+
+
+def field_bytes(number, data):  # wire type 2: length-delimited
+    return varint(number << 3 | 2) + varint(len(data)) + data
+
+
+def field_varint(number, value):  # wire type 0
+    return varint(number << 3) + varint(value)
+
+
+def packed(number, values, signed=False):  # nothing for no values (readers reject it)
+    if not values:
+        return b""
+    return field_bytes(number, b"".join(varint(zigzag(v) if signed else v) for v in values))
+
+
+def deltas(values):
+    return [v - p for v, p in zip(values, [0] + values[:-1])]
+
+
+def blob(kind, message):
+    body = field_varint(2, len(message)) + field_bytes(3, zlib.compress(message, 9))
+    header = field_bytes(1, kind.encode()) + field_varint(3, len(body))
+    return struct.pack(">I", len(header)) + header + body
+
+
+def write_pbf(path, nodes, ways, relations):
+    """Nodes (id, (lon, lat)), ways (id, node ids, tags), relations (id, way ids, tags; the
+    first way outer, the rest inner) as one OSMHeader and one OSMData block. Coordinates
+    at a granularity of 10 nanodegrees: the XML's eight decimals exactly."""
+    strings = [""]
+    index = {"": 0}
+
+    def sid(text):
+        if text not in index:
+            index[text] = len(strings)
+            strings.append(text)
+        return index[text]
+
+    granularity = 10
+    ids = [i for i, _ in nodes]
+    lats = [round(lat * 1e9 / granularity) for _, (lon, lat) in nodes]
+    lons = [round(lon * 1e9 / granularity) for _, (lon, lat) in nodes]
+    dense = (packed(1, deltas(ids), True) + packed(8, deltas(lats), True) +
+             packed(9, deltas(lons), True))
+    groups = [field_bytes(2, dense)]
+    way_messages = b""
+    for i, refs, props in ways:
+        keys = [sid(k) for k in props]
+        vals = [sid(str(v)) for v in props.values()]
+        way_messages += field_bytes(3, field_varint(1, i) + packed(2, keys) + packed(3, vals) +
+                                    packed(8, deltas(refs), True))
+    groups.append(way_messages)
+    rel_messages = b""
+    for i, members, props in relations:
+        keys = [sid(k) for k in props]
+        vals = [sid(str(v)) for v in props.values()]
+        roles = [sid("outer" if k == 0 else "inner") for k in range(len(members))]
+        rel_messages += field_bytes(4, field_varint(1, i) + packed(2, keys) + packed(3, vals) +
+                                    packed(8, roles) + packed(9, deltas(members), True) +
+                                    packed(10, [1] * len(members)))
+    groups.append(rel_messages)
+    table = b"".join(field_bytes(1, s.encode()) for s in strings)
+    block = field_bytes(1, table) + b"".join(field_bytes(2, g) for g in groups)
+    block += field_varint(17, granularity)
+    header = (field_bytes(4, b"OsmSchema-V0.6") + field_bytes(4, b"DenseNodes") +
+              field_bytes(16, b"generate.py"))
+    with open(path, "wb") as f:
+        f.write(blob("OSMHeader", header) + blob("OSMData", block))
 
 
 def write_gltf(path, primitives):

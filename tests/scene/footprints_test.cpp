@@ -290,6 +290,70 @@ TEST_CASE("the shipped OSM and GeoJSON towns are the same town", "[footprints]")
   CHECK(worst < 0.01);
 }
 
+TEST_CASE("the shipped OSM PBF town is the OSM XML town", "[footprints]") {
+  // The same nodes, ways and relations in the two encodings: the same buildings and
+  // roads, vertex for vertex. The PBF holds the XML's coordinates exactly (at 10
+  // nanodegrees: its eight decimals), but GDAL's OSM reader keeps nodes at 1e-7 degrees
+  // and takes the eighth decimal of the two encodings to neighbouring steps (46.49594085
+  // becomes 46.4959408 from the XML, 46.4959409 from the PBF): 1.1 cm at most, 2 cm
+  // allowed.
+  const auto dir = scratch_dir("footprints-pbf");
+  for (const char* f : {"town.osm", "town.osm.pbf"}) std::filesystem::copy(valley / f, dir / f);
+  write(dir / "xml.toml", flat_scene("[[buildings]]\nsource = \"town.osm\"\n"));
+  write(dir / "pbf.toml", flat_scene("[[buildings]]\nsource = \"town.osm.pbf\"\n"));
+  const Environment xml = compile_scene(dir / "xml.toml");
+  const Environment pbf = compile_scene(dir / "pbf.toml");
+  CHECK(xml.objects.size() > 300);
+  REQUIRE(pbf.objects.size() == xml.objects.size());
+  REQUIRE(pbf.vertices.size() == xml.vertices.size());
+  REQUIRE(pbf.faces.size() == xml.faces.size());
+  double worst_solid = 0.0, worst_decal = 0.0;
+  int solids = 0, decals = 0;
+  for (std::size_t o = 0; o < xml.objects.size(); ++o) {
+    const Object& a = xml.objects[o];
+    const Object& b = pbf.objects[o];
+    CHECK(b.name == a.name);  // "town:<id>" from both files
+    CHECK(b.layer == a.layer);
+    CHECK(b.face_count == a.face_count);
+    (a.layer == Layer::decal ? decals : solids) += 1;
+    double& worst = a.layer == Layer::decal ? worst_decal : worst_solid;
+    for (std::uint32_t f = a.first_face; f < a.first_face + a.face_count; ++f)
+      for (const std::uint32_t v : xml.faces[f].vertices)
+        worst = std::max(worst, glm::length(pbf.vertices[v] - xml.vertices[v]));
+  }
+  CHECK(solids > 300);
+  CHECK(decals >= 19);
+  CHECK(worst_solid < 0.02);
+  CHECK(worst_decal < 0.02);
+}
+
+TEST_CASE("footprints in a CRS PROJ can only ballpark load with a located warning",
+          "[footprints]") {
+  const auto dir = scratch_dir("footprints-ballpark");
+  write(dir / "utm.geojson",
+        collection({utm_feature(1, "\"building\":\"yes\"", rect(0.0, 0.0, 12.0, 8.0))}));
+  // The same numbers labelled UTM 32N on the International 1924 ellipsoid with no datum.
+  run("ogr2ogr -f GPKG " + (dir / "nodatum.gpkg").string() + " " + (dir / "utm.geojson").string() +
+      " -a_srs '+proj=utm +zone=32 +ellps=intl +units=m +no_defs' 2>&1");
+  write(dir / "a.toml", flat_scene("[[buildings]]\nsource = \"utm.geojson\"\n"));
+  write(dir / "b.toml", flat_scene("[[buildings]]\nsource = \"nodatum.gpkg\"\n"));
+  auto ballpark_warnings = [](const CompiledScene& c) {
+    std::vector<std::string> out;
+    for (const std::string& w : c.report.warnings)
+      if (w.find("ballpark") != std::string::npos) out.push_back(w);
+    return out;
+  };
+  const CompiledScene accurate = compile_scene_report(dir / "a.toml");
+  const CompiledScene ballpark = compile_scene_report(dir / "b.toml");
+  CHECK(ballpark_warnings(accurate).empty());
+  const std::vector<std::string> w = ballpark_warnings(ballpark);
+  REQUIRE(w.size() == 1);
+  INFO(w[0]);
+  CHECK(w[0].find("b.toml:8:10: ") != std::string::npos);
+  CHECK(w[0].find("nodatum.gpkg") != std::string::npos);
+  CHECK(ballpark.env.objects.size() == accurate.env.objects.size());
+}
+
 TEST_CASE("bad footprint files are located errors", "[footprints]") {
   const auto dir = scratch_dir("footprints-bad");
   auto err = [&](const std::string& file, const std::string& extra = "") {
@@ -303,6 +367,18 @@ TEST_CASE("bad footprint files are located errors", "[footprints]") {
         collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}).substr(0, 150));
   CHECK(err("cut.geojson").find("cut.geojson: GDAL cannot open it") != std::string::npos);
   CHECK(err("none.geojson").find("cannot open vector file") != std::string::npos);
+  {
+    // A truncated OSM PBF (the shipped town's first 6 000 of 10 122 bytes): GDAL opens it
+    // but cannot parse its data block, so no feature is read (the error adds GDAL's word).
+    std::ifstream in(valley / "town.osm.pbf", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(bytes.size() > 6000);
+    std::ofstream(dir / "cut.osm.pbf", std::ios::binary) << bytes.substr(0, 6000);
+    const std::string e = err("cut.osm.pbf");
+    INFO(e);
+    CHECK(e.find("scene.toml:8:10: buildings[1].source: ") != std::string::npos);
+    CHECK(e.find("cut.osm.pbf: has no features") != std::string::npos);
+  }
   write(dir / "ok.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}));
   CHECK(err("ok.geojson", "layers = \"roads\"\n").find("has no layer \"roads\"") !=
         std::string::npos);

@@ -251,6 +251,25 @@ TEST_CASE("bad elevation models are located errors", "[dem]") {
   has(err(request(dir / "hole.tif")), "no-data height at pixel");
 }
 
+TEST_CASE("a DEM whose CRS PROJ can only ballpark loads with a located warning", "[dem]") {
+  const auto dir = scratch_dir("dem-ballpark");
+  // UTM 32N on the International 1924 ellipsoid with no datum: PROJ has no accurate
+  // transformation to WGS84, only its ballpark one (the datums taken as the same).
+  write_geotiff(dir / "nodatum.tif", "+proj=utm +zone=32 +ellps=intl +units=m +no_defs", X0 - 1500,
+                Y0 + 1500, 10.0, 300, 300, plane);
+  write_geotiff(dir / "wgs84.tif", "EPSG:32632", X0 - 1500, Y0 + 1500, 10.0, 300, 300, plane);
+  DemInfo ballpark, accurate;
+  load_dem(request(dir / "nodatum.tif"), valley_origin, &ballpark);
+  load_dem(request(dir / "wgs84.tif"), valley_origin, &accurate);
+  CHECK(accurate.warnings.empty());
+  REQUIRE(ballpark.warnings.size() == 1);
+  const std::string& w = ballpark.warnings[0];
+  INFO(w);
+  CHECK(w.rfind("scene.toml:7:1: dem: ", 0) == 0);
+  CHECK(w.find("nodatum.tif") != std::string::npos);
+  CHECK(w.find("ballpark") != std::string::npos);
+}
+
 TEST_CASE("a scene names a DEM with located keys", "[dem]") {
   const auto dir = scratch_dir("dem-scene");
   const std::string head =
