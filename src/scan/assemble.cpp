@@ -513,7 +513,12 @@ class FrameScanner final : public CoverageQuery {
   /// on first use: `built`).
   void aa_row(const Row& row, int y, int a, int b, BandEdges& band, char& built,
               std::vector<Span>& out) {
+    // Elements no later polygon adds to (`full_`) are passed over: add_fragment would
+    // return at once, so their areas are not computed (behind nearer buildings, most of
+    // a hidden polygon's edge elements are such).
+    const CoverageLine& closed = full_[static_cast<std::size_t>(y)];
     auto partial = [&](int x) {
+      if (closed.covered(x)) return;
       if (!built)
         band.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y),
             built = 1;
@@ -569,6 +574,7 @@ class FrameScanner final : public CoverageQuery {
       add_fragment(row, x, y, 1.0, out);
       return;
     }
+    if (full_[static_cast<std::size_t>(y)].covered(x)) return;  // as in aa_row
     if (!band_built_[r]) {
       band_built_[r] = 1;
       row_bands_[r].build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_),
