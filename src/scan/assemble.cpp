@@ -308,31 +308,48 @@ class FrameScanner final : public CoverageQuery {
     const int y1 = antialias_ ? static_cast<int>(std::ceil(pp.ymax))
                               : static_cast<int>(std::ceil(pp.ymax - 0.5));
     line_range_.emplace_back(std::max(0, y0), std::min(camera_.height, y1));
+    double xmin = poly.corners.empty() ? 0.0 : poly.corners[0].x, xmax = xmin;
+    for (const ScreenVertex& c : poly.corners)
+      xmin = std::min(xmin, c.x), xmax = std::max(xmax, c.x);
+    const auto w = static_cast<double>(camera_.width);
+    column_range_.emplace_back(static_cast<int>(std::clamp(std::floor(xmin), 0.0, w)),
+                               static_cast<int>(std::clamp(std::ceil(xmax), 0.0, w)));
     sections_.emplace_back();
   }
 
   /// Scans one unit: its polygons bucketed by the lines they touch, in priority order.
   void scan_unit(const PriorityUnit& unit) {
-    int ylo = camera_.height, yhi = 0;
+    // A polygon whose box on screen is closed (no later polygon adds to any element of
+    // it) would add nothing: it is passed over, its lines left unscanned.
+    open_.clear();
     for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+      if (!closed(column_range_[p].first, line_range_[p].first, column_range_[p].second,
+                  line_range_[p].second))
+        open_.push_back(p);
+    int ylo = camera_.height, yhi = 0;
+    for (const std::uint32_t p : open_)
       ylo = std::min(ylo, line_range_[p].first), yhi = std::max(yhi, line_range_[p].second);
     if (ylo >= yhi) return;
     bucket_start_.assign(static_cast<std::size_t>(yhi - ylo) + 1, 0);
-    for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+    for (const std::uint32_t p : open_)
       for (int y = line_range_[p].first; y < line_range_[p].second; ++y)
         ++bucket_start_[static_cast<std::size_t>(y - ylo) + 1];
     for (std::size_t k = 1; k < bucket_start_.size(); ++k) bucket_start_[k] += bucket_start_[k - 1];
     buckets_.resize(bucket_start_.back());
     fill_.assign(bucket_start_.begin(), bucket_start_.end() - 1);
-    for (std::uint32_t p = unit.first; p < unit.first + unit.count; ++p)
+    for (const std::uint32_t p : open_)
       for (int y = line_range_[p].first; y < line_range_[p].second; ++y)
         buckets_[fill_[static_cast<std::size_t>(y - ylo)]++] = p;
     for (int y = ylo; y < yhi; ++y) {
       const auto b = static_cast<std::size_t>(y - ylo);
       rows_.clear();
+      // Nor is a polygon on a line where its columns are all closed.
+      const CoverageLine& closed_line =
+          (antialias_ ? full_ : coverage_)[static_cast<std::size_t>(y)];
       for (std::size_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
         Row row;
         const std::uint32_t p = buckets_[k];
+        if (closed_line.next_free(column_range_[p].first) >= column_range_[p].second) continue;
         const bool touched = antialias_ ? band_row(prepared_[p], p, y, camera_.width, row,
                                                    view_.polygons[p].corners, sections_[p])
                                         : point_row(prepared_[p], p, y, camera_.width, row);
@@ -633,11 +650,13 @@ class FrameScanner final : public CoverageQuery {
   const Camera& camera_;
   bool antialias_;
   std::vector<Prepared> prepared_;
-  std::vector<Edge> edges_;                      ///< every prepared polygon's edges
-  std::vector<std::size_t> edge_first_;          ///< per polygon: its first edge in edges_
-  std::vector<std::pair<int, int>> line_range_;  ///< per polygon: lines [first, second)
+  std::vector<Edge> edges_;                        ///< every prepared polygon's edges
+  std::vector<std::size_t> edge_first_;            ///< per polygon: its first edge in edges_
+  std::vector<std::pair<int, int>> line_range_;    ///< per polygon: lines [first, second)
+  std::vector<std::pair<int, int>> column_range_;  ///< per polygon: columns it can touch
   std::vector<std::size_t> bucket_start_, fill_;
   std::vector<std::uint32_t> buckets_;
+  std::vector<std::uint32_t> open_;     ///< the unit's polygons not wholly behind closed elements
   std::vector<CoverageLine> coverage_;  ///< point: per line, elements assigned
   ClipBuffer clip_;
   std::vector<Section> sections_;  ///< AA: per polygon, its extent at the bottom of its last line
