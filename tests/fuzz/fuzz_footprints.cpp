@@ -1,14 +1,17 @@
 // libFuzzer target: the OGR footprint and road reader (scene/footprints.cpp), through a
-// fixed scene whose `[[buildings]] source` names the input: town.osm when the input
-// starts with '<', else town.geojson.
+// fixed scene whose `[[buildings]] source` names the input: town.osm.pbf when the input
+// starts as an OSM PBF file does (a blob header of type "OSMHeader" after its 4-byte
+// length), town.osm when it starts with '<', else town.geojson.
 #include "fuzz_scene_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
-  const char* name =
-      first != std::string_view::npos && bytes[first] == '<' ? "town.osm" : "town.geojson";
+  const bool pbf = bytes.size() >= 15 && bytes.substr(4, 11) == "\x0a\x09OSMHeader";
+  const char* name = pbf                                                      ? "town.osm.pbf"
+                     : first != std::string_view::npos && bytes[first] == '<' ? "town.osm"
+                                                                              : "town.geojson";
   fuzz::compile_scene_naming(name, bytes, std::string(R"([scene]
 name = "footprints"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }
