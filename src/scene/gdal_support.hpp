@@ -45,11 +45,17 @@ using Transform = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>
 /// metres off), with `ballpark` set; null when PROJ has neither.
 inline Transform transform_between(const OGRSpatialReference& from, const OGRSpatialReference& to,
                                    bool& ballpark) {
+  // The refused first try's message is no error of the file's: where the second try
+  // succeeds, the message from before is put back.
+  const CPLErr type = CPLGetLastErrorType();
+  const CPLErrorNum number = CPLGetLastErrorNo();
+  const std::string message = CPLGetLastErrorMsg();
   for (const bool allowed : {false, true}) {
     OGRCoordinateTransformationOptions options;
     options.SetBallparkAllowed(allowed);
     if (Transform t{OGRCreateCoordinateTransformation(&from, &to, options)}) {
       ballpark = allowed;
+      if (allowed) CPLErrorSetState(type, number, message.c_str());
       return t;
     }
   }

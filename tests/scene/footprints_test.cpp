@@ -377,7 +377,7 @@ TEST_CASE("bad footprint files are located errors", "[footprints]") {
     const std::string e = err("cut.osm.pbf");
     INFO(e);
     CHECK(e.find("scene.toml:8:10: buildings[1].source: ") != std::string::npos);
-    CHECK(e.find("cut.osm.pbf: has no features") != std::string::npos);
+    CHECK(e.find("cut.osm.pbf: has no features (empty layers): ") != std::string::npos);
   }
   write(dir / "ok.geojson", collection({utm_feature(1, "\"building\":\"yes\"", rect(0, 0, 9, 9))}));
   CHECK(err("ok.geojson", "layers = \"roads\"\n").find("has no layer \"roads\"") !=
