@@ -531,8 +531,8 @@ class FrameScanner final : public CoverageQuery {
   void aa_row(const Row& row, int y, int a, int b, BandEdges& band, char& built,
               std::vector<Span>& out) {
     // Elements no later polygon adds to (`full_`) are passed over: add_fragment would
-    // return at once, so their areas are not computed (behind nearer buildings, most of
-    // a hidden polygon's edge elements are such).
+    // return at once, so their areas are not computed (in the city approach's middle
+    // frame, 211 000 of the 304 000 edge elements asked for).
     const CoverageLine& closed = full_[static_cast<std::size_t>(y)];
     auto partial = [&](int x) {
       if (closed.covered(x)) return;

@@ -19,16 +19,10 @@ namespace aeoss {
 
 namespace {
 
+using gdal_support::make_transform;
 using gdal_support::QuietGdal;
 using gdal_support::register_gdal;
 using gdal_support::Transform;
-
-Transform make_transform(const OGRSpatialReference& from, const OGRSpatialReference& to,
-                         bool ballpark) {
-  OGRCoordinateTransformationOptions options;
-  options.SetBallparkAllowed(ballpark);
-  return Transform(OGRCreateCoordinateTransformation(&from, &to, options));
-}
 
 /// A CRS from "EPSG:...", longitude before latitude (x, y) whatever the authority says.
 OGRSpatialReference crs(const char* definition) {

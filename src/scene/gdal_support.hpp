@@ -40,9 +40,18 @@ struct TransformDeleter {
 };
 using Transform = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
 
+/// PROJ's transform from `from` to `to`, with or without its ballpark fallback (the two
+/// datums taken as the same); null when PROJ has none.
+inline Transform make_transform(const OGRSpatialReference& from, const OGRSpatialReference& to,
+                                bool ballpark_allowed) {
+  OGRCoordinateTransformationOptions options;
+  options.SetBallparkAllowed(ballpark_allowed);
+  return Transform(OGRCreateCoordinateTransformation(&from, &to, options));
+}
+
 /// PROJ's transform from `from` to `to`: an accurate one where PROJ has one; else its
-/// ballpark one (the two datums taken as the same, which can put points hundreds of
-/// metres off), with `ballpark` set; null when PROJ has neither.
+/// ballpark one (which can put points hundreds of metres off), with `ballpark` set; null
+/// when PROJ has neither.
 inline Transform transform_between(const OGRSpatialReference& from, const OGRSpatialReference& to,
                                    bool& ballpark) {
   // The refused first try's message is no error of the file's: where the second try
@@ -50,17 +59,11 @@ inline Transform transform_between(const OGRSpatialReference& from, const OGRSpa
   const CPLErr type = CPLGetLastErrorType();
   const CPLErrorNum number = CPLGetLastErrorNo();
   const std::string message = CPLGetLastErrorMsg();
-  for (const bool allowed : {false, true}) {
-    OGRCoordinateTransformationOptions options;
-    options.SetBallparkAllowed(allowed);
-    if (Transform t{OGRCreateCoordinateTransformation(&from, &to, options)}) {
-      ballpark = allowed;
-      if (allowed) CPLErrorSetState(type, number, message.c_str());
-      return t;
-    }
-  }
   ballpark = false;
-  return nullptr;
+  if (Transform accurate = make_transform(from, to, false)) return accurate;
+  Transform rough = make_transform(from, to, true);
+  if (rough) ballpark = true, CPLErrorSetState(type, number, message.c_str());
+  return rough;
 }
 
 /// The warning for a ballpark transform between a file's CRS and WGS84.

@@ -8,10 +8,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace aeoss;
   const std::string_view bytes = fuzz::as_text(data, size);
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
-  const bool pbf = bytes.size() >= 15 && bytes.substr(4, 11) == "\x0a\x09OSMHeader";
-  const char* name = pbf                                                      ? "town.osm.pbf"
-                     : first != std::string_view::npos && bytes[first] == '<' ? "town.osm"
-                                                                              : "town.geojson";
+  const char* name = "town.geojson";
+  if (bytes.size() >= 15 && bytes.substr(4, 11) == "\x0a\x09OSMHeader")
+    name = "town.osm.pbf";
+  else if (first != std::string_view::npos && bytes[first] == '<')
+    name = "town.osm";
   fuzz::compile_scene_naming(name, bytes, std::string(R"([scene]
 name = "footprints"
 origin = { lat = 46.5, lon = 7.5, height = 550.0 }

@@ -107,6 +107,14 @@ std::vector<dvec2> rect(double x, double y, double l, double w) {
   return {{x, y}, {x + l, y}, {x + l, y + w}, {x, y + w}};
 }
 
+/// A flat scene whose buildings come from the shipped valley-town file `file` (copied
+/// into `dir`), compiled.
+Environment shipped_town(const std::filesystem::path& dir, const std::string& file) {
+  std::filesystem::copy(valley / file, dir / file);
+  write(dir / (file + ".toml"), flat_scene("[[buildings]]\nsource = \"" + file + "\"\n"));
+  return compile_scene(dir / (file + ".toml"));
+}
+
 }  // namespace
 
 TEST_CASE("footprint corners land where PROJ puts them, in any format", "[footprints]") {
@@ -274,11 +282,8 @@ TEST_CASE("a building stands on its lowest ground point", "[footprints]") {
 
 TEST_CASE("the shipped OSM and GeoJSON towns are the same town", "[footprints]") {
   const auto dir = scratch_dir("footprints-osm");
-  for (const char* f : {"town.geojson", "town.osm"}) std::filesystem::copy(valley / f, dir / f);
-  write(dir / "a.toml", flat_scene("[[buildings]]\nsource = \"town.geojson\"\n"));
-  write(dir / "b.toml", flat_scene("[[buildings]]\nsource = \"town.osm\"\n"));
-  const Environment a = compile_scene(dir / "a.toml");
-  const Environment b = compile_scene(dir / "b.toml");
+  const Environment a = shipped_town(dir, "town.geojson");
+  const Environment b = shipped_town(dir, "town.osm");
   CHECK(a.objects.size() > 300);
   CHECK(a.objects.size() == b.objects.size());
   CHECK(a.faces.size() == b.faces.size());
@@ -298,11 +303,8 @@ TEST_CASE("the shipped OSM PBF town is the OSM XML town", "[footprints]") {
   // becomes 46.4959408 from the XML, 46.4959409 from the PBF): 1.1 cm at most, 2 cm
   // allowed.
   const auto dir = scratch_dir("footprints-pbf");
-  for (const char* f : {"town.osm", "town.osm.pbf"}) std::filesystem::copy(valley / f, dir / f);
-  write(dir / "xml.toml", flat_scene("[[buildings]]\nsource = \"town.osm\"\n"));
-  write(dir / "pbf.toml", flat_scene("[[buildings]]\nsource = \"town.osm.pbf\"\n"));
-  const Environment xml = compile_scene(dir / "xml.toml");
-  const Environment pbf = compile_scene(dir / "pbf.toml");
+  const Environment xml = shipped_town(dir, "town.osm");
+  const Environment pbf = shipped_town(dir, "town.osm.pbf");
   CHECK(xml.objects.size() > 300);
   REQUIRE(pbf.objects.size() == xml.objects.size());
   REQUIRE(pbf.vertices.size() == xml.vertices.size());
