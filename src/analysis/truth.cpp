@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include "scan/scan.hpp"
 #include "view/view.hpp"
@@ -151,6 +153,49 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   std::sort(by_left.begin(), by_left.end(), [](const Bounds& l, const Bounds& r) {
     return l.lo_x < r.lo_x || (l.lo_x == r.lo_x && l.index < r.index);
   });
+  // The furthest right side among the first k: the boxes before the first whose value
+  // reaches an edge's left end all lie left of the edge, and are not visited.
+  std::vector<double> reach(by_left.size());
+  for (std::size_t k = 0; k < by_left.size(); ++k)
+    reach[k] =
+        std::max(k > 0 ? reach[k - 1] : -std::numeric_limits<double>::infinity(), by_left[k].hi_x);
+  // An edge another polygon has reversed (the same two corners, as adjacent faces of a
+  // solid share them) lies inside that polygon, on its boundary, on the other side: the
+  // loop below would find it covered and add nothing for it. Such edges are found at
+  // once by sorting, and passed over (of a solid's front faces, every edge but the
+  // silhouette's).
+  struct Directed {
+    double x0, y0, x1, y1;  ///< the lesser corner first
+    bool forward;           ///< the edge runs from (x0, y0) to (x1, y1)
+    std::uint32_t poly, edge;
+  };
+  std::vector<Directed> directed;
+  std::vector<std::size_t> first_edge;  // per polygon, its first edge's place in `shared`
+  for (std::size_t qi = 0; qi < polys.size(); ++qi) {
+    const std::vector<dvec2>& p = polys[qi].p;
+    first_edge.push_back(directed.size());
+    for (std::size_t e = 0; e < p.size(); ++e) {
+      dvec2 a = p[e], b = p[(e + 1) % p.size()];
+      const bool forward = a.x < b.x || (a.x == b.x && a.y < b.y);
+      if (!forward) std::swap(a, b);
+      directed.push_back({a.x, a.y, b.x, b.y, forward, static_cast<std::uint32_t>(qi),
+                          static_cast<std::uint32_t>(e)});
+    }
+  }
+  std::vector<char> shared(directed.size(), 0);
+  auto corners = [](const Directed& d) { return std::tie(d.x0, d.y0, d.x1, d.y1); };
+  std::sort(directed.begin(), directed.end(),
+            [&](const Directed& l, const Directed& r) { return corners(l) < corners(r); });
+  for (std::size_t i = 0; i < directed.size();) {
+    std::size_t j = i;
+    bool forward = false, backward = false;
+    for (; j < directed.size() && corners(directed[j]) == corners(directed[i]); ++j)
+      (directed[j].forward ? forward : backward) = true;
+    if (forward && backward)
+      for (std::size_t k = i; k < j; ++k)
+        shared[first_edge[directed[k].poly] + directed[k].edge] = 1;
+    i = j;
+  }
   // Distances below this (pixels) are rounding: points on a line, edges on one line.
   constexpr double tolerance = 1e-7;
   double area2 = 0.0;
@@ -158,12 +203,16 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   for (std::size_t qi = 0; qi < polys.size(); ++qi) {
     const Poly& q = polys[qi];
     for (std::size_t e = 0; e < q.p.size(); ++e) {
+      if (shared[first_edge[qi] + e]) continue;
       const dvec2 a = q.p[e], b = q.p[(e + 1) % q.p.size()];
       const dvec2 d = b - a;
       if (d.x == 0.0 && d.y == 0.0) continue;
       const dvec2 lo = glm::min(a, b) - tolerance, hi = glm::max(a, b) + tolerance;
       covered.clear();
-      for (const Bounds& box : by_left) {
+      const auto first = static_cast<std::size_t>(
+          std::lower_bound(reach.begin(), reach.end(), lo.x) - reach.begin());
+      for (std::size_t c = first; c < by_left.size(); ++c) {
+        const Bounds& box = by_left[c];
         if (box.lo_x > hi.x) break;  // the rest start further right
         const std::size_t pj = box.index;
         if (pj == qi || box.hi_x < lo.x || box.hi_y < lo.y || box.lo_y > hi.y) continue;

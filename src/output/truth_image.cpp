@@ -7,8 +7,10 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenImageIO/imageio.h>
 
+#include <bit>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -57,6 +59,70 @@ Imf::Compression exr_compression(TruthCompression c) {
   return Imf::NO_COMPRESSION;
 }
 
+/// The file without compression, byte for byte as OpenEXR 3 writes it (the test
+/// compares the two), built straight from the images: OpenEXR's element-by-element copy
+/// out of the frame buffer took more time than the rest of the write. Layout: the magic
+/// number and version 2 (single-part scan lines, short names); the header's attributes
+/// in name order, then a 0 byte; one 64-bit offset per line; each line a chunk of its y,
+/// its byte count and its rows of the channels in name order (Z, class, object).
+/// Little-endian throughout, as the machine's own order (checked where it is called).
+void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
+                         const DepthImage& range, Bytes& out) {
+  const int w = object.width, h = object.height;
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  out.clear();
+  auto put = [&](const void* data, std::size_t size) {
+    const auto* c = static_cast<const char*>(data);
+    out.insert(out.end(), c, c + size);
+  };
+  auto put_i32 = [&](std::int32_t v) { put(&v, 4); };
+  auto put_name = [&](std::string_view s) { put(s.data(), s.size()), out.push_back('\0'); };
+  auto attribute = [&](std::string_view name, std::string_view type, std::int32_t size) {
+    put_name(name), put_name(type), put_i32(size);
+  };
+  const unsigned char magic[] = {0x76, 0x2f, 0x31, 0x01};
+  put(magic, 4), put_i32(2);
+  // chlist: per channel its name, pixel type (0 uint, 2 float), pLinear and three
+  // reserved bytes, x and y sampling; then a 0 byte.
+  const std::pair<std::string_view, std::int32_t> channels[] = {
+      {"Z", 2}, {"class", 0}, {"object", 0}};
+  std::int32_t list = 1;
+  for (const auto& c : channels) list += static_cast<std::int32_t>(c.first.size()) + 1 + 16;
+  attribute("channels", "chlist", list);
+  for (const auto& [name, type] : channels) {
+    put_name(name), put_i32(type), put_i32(0), put_i32(1), put_i32(1);
+  }
+  out.push_back('\0');
+  attribute("compression", "compression", 1), out.push_back('\0');  // NO_COMPRESSION
+  for (const std::string_view window : {"dataWindow", "displayWindow"}) {
+    attribute(window, "box2i", 16), put_i32(0), put_i32(0), put_i32(w - 1), put_i32(h - 1);
+  }
+  attribute("lineOrder", "lineOrder", 1), out.push_back('\0');  // INCREASING_Y
+  const float one = 1.0f, zero = 0.0f;
+  attribute("pixelAspectRatio", "float", 4), put(&one, 4);
+  attribute("screenWindowCenter", "v2f", 8), put(&zero, 4), put(&zero, 4);
+  attribute("screenWindowWidth", "float", 4), put(&one, 4);
+  out.push_back('\0');
+  const std::size_t table = out.size();
+  const std::size_t chunk = 8 + 3 * row;
+  const auto lines = static_cast<std::size_t>(h);
+  out.resize(table + 8 * lines + chunk * lines);
+  char* at = out.data() + table;
+  for (std::size_t y = 0; y < lines; ++y) {
+    const std::uint64_t offset = table + 8 * lines + chunk * y;
+    std::memcpy(at + 8 * y, &offset, 8);
+  }
+  at += 8 * lines;
+  const auto size = static_cast<std::int32_t>(3 * row);
+  for (int y = 0; y < h; ++y, at += chunk) {
+    std::memcpy(at, &y, 4);
+    std::memcpy(at + 4, &size, 4);
+    std::memcpy(at + 8, range.row(y), row);
+    std::memcpy(at + 8 + row, category.row(y), row);
+    std::memcpy(at + 8 + 2 * row, object.row(y), row);
+  }
+}
+
 }  // namespace
 
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
@@ -66,6 +132,11 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
   if (category.width != w || category.height != h || range.width != w || range.height != h)
     throw std::logic_error("write_truth_image: images of different sizes");
   thread_local Bytes bytes;
+  if (compression == TruthCompression::none && std::endian::native == std::endian::little) {
+    encode_uncompressed(object, category, range, bytes);
+    write_bytes_atomically(file, bytes.data(), bytes.size());
+    return;
+  }
   try {
     Imf::Header header(w, h);
     header.compression() = exr_compression(compression);

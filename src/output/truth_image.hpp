@@ -3,13 +3,14 @@
 /// one scan-line OpenEXR file with channels `object` (uint32, the truth object id; 0
 /// where nothing is seen), `class` (uint32, the class id; 0 where nothing is seen) and
 /// `Z` (float, the range in metres from the sensor; infinity where nothing is seen).
-/// Written with OpenEXR into memory, then atomically like every output; no time stamp
+/// Built in memory (without compression, directly: the same bytes OpenEXR writes; with
+/// compression, by OpenEXR), then written atomically like every output; no time stamp
 /// or other varying attribute, so equal images give equal bytes.
 ///
 /// Compression: lossless only. The default, `none`, was chosen by measurement
 /// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): at 640×480 zip,
-/// zips and piz cost 25–30 ms of CPU a frame and rle 7 ms, against 1.5 ms for none and
-/// 7 ms for rendering and writing the frame itself.
+/// zips and piz cost 20–37 ms of CPU a frame and rle 8 ms, against 0.9 ms for none and
+/// 6–9 ms for rendering and writing the frame itself.
 #include <cstdint>
 #include <filesystem>
 #include <span>

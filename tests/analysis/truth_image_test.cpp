@@ -7,6 +7,7 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
 
 #include <catch2/catch.hpp>
 #include <cstring>
@@ -99,6 +100,47 @@ TEST_CASE("the truth EXR decodes to exactly the ids and ranges written", "[truth
     const auto again = dir / "again.exr";
     write_truth_image(again, t, compression);
     CHECK(bytes_of(again) == bytes_of(file));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the truth EXR without compression is the file OpenEXR writes, byte for byte",
+          "[truth]") {
+  // The uncompressed file is built without OpenEXR; OpenEXR's own writer, given the same
+  // channels, gives the expected bytes. Sizes: one element, odd ones, a frame's.
+  const auto dir = test::scratch_dir("truth-image-bytes");
+  for (const auto& [w, h] :
+       {std::pair{1, 1}, std::pair{37, 23}, std::pair{5, 300}, std::pair{640, 480}}) {
+    TruthImage t{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
+    for (std::size_t i = 0; i < t.object.size(); ++i) {
+      t.object.pixels[i] = static_cast<std::uint32_t>(i * 2654435761u);
+      t.category.pixels[i] = static_cast<std::uint32_t>(i % 7);
+      t.range.pixels[i] = 0.25f * static_cast<float>(i) + 1.0f;
+    }
+    const auto ours = dir / "ours.exr", theirs = dir / "theirs.exr";
+    write_truth_image(ours, t, TruthCompression::none);
+    {
+      Imf::Header header(w, h);
+      header.compression() = Imf::NO_COMPRESSION;
+      header.channels().insert("object", Imf::Channel(Imf::UINT));
+      header.channels().insert("class", Imf::Channel(Imf::UINT));
+      header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+      const std::size_t row = 4 * static_cast<std::size_t>(w);
+      Imf::FrameBuffer frame;
+      frame.insert("object",
+                   Imf::Slice(Imf::UINT, reinterpret_cast<char*>(t.object.pixels.data()), 4, row));
+      frame.insert("class", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(t.category.pixels.data()),
+                                       4, row));
+      frame.insert("Z",
+                   Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(t.range.pixels.data()), 4, row));
+      Imf::OutputFile out(theirs.c_str(), header, 0);
+      out.setFrameBuffer(frame);
+      out.writePixels(h);
+    }
+    INFO(w << " x " << h);
+    const std::string a = bytes_of(ours), b = bytes_of(theirs);
+    REQUIRE(a.size() == b.size());
+    CHECK(a == b);
   }
   std::filesystem::remove_all(dir);
 }

@@ -2,7 +2,9 @@
 // against a render of the object alone, occlusion, COCO run-length masks, union areas.
 #include "analysis/truth.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -75,6 +77,35 @@ TEST_CASE("union area of convex polygons", "[truth]") {
   CHECK(union_area({a, b, c, inner, a}) == Approx(4.0 + 4.0 + 3.0 - 1.0));
   // A triangle of area 2 over a square's corner, overlapping it by [1, 2]².
   CHECK(union_area({a, {{1, 1}, {3, 1}, {1, 3}}}) == Approx(4.0 + 2.0 - 1.0));
+}
+
+TEST_CASE("union area of polygons that share edges, as a solid's faces do", "[truth]") {
+  // A 4 × 4 grid of unit squares, alternately wound: every inner edge is shared.
+  std::vector<std::vector<dvec2>> grid;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      std::vector<dvec2> q = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+      if ((i + j) % 2) std::reverse(q.begin(), q.end());
+      grid.push_back(q);
+    }
+  CHECK(union_area(grid) == Approx(16.0));
+  // A regular hexagon of radius 2 as a fan of six triangles about its centre.
+  std::vector<std::vector<dvec2>> fan;
+  const double r = 2.0, pi = std::acos(-1.0);
+  for (int k = 0; k < 6; ++k)
+    fan.push_back({{0.0, 0.0},
+                   {r * std::cos(k * pi / 3), r * std::sin(k * pi / 3)},
+                   {r * std::cos((k + 1) * pi / 3), r * std::sin((k + 1) * pi / 3)}});
+  CHECK(union_area(fan) == Approx(1.5 * std::sqrt(3.0) * r * r));
+  // A square over the grid's corner, across its shared edges: [3, 5]² adds 3.
+  grid.push_back({{3, 3}, {5, 3}, {5, 5}, {3, 5}});
+  CHECK(union_area(grid) == Approx(19.0));
+  // The same square twice (edges in the same direction, not shared) counts once.
+  grid.push_back({{3, 3}, {5, 3}, {5, 5}, {3, 5}});
+  CHECK(union_area(grid) == Approx(19.0));
+  // Two squares meeting along half an edge: nothing is shared exactly, area 2.
+  CHECK(union_area({{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{1, 0.5}, {2, 0.5}, {2, 1.5}, {1, 1.5}}}) ==
+        Approx(2.0));
 }
 
 TEST_CASE("object and class images follow the tape's face ids through face -> object", "[truth]") {
