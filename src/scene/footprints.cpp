@@ -504,7 +504,11 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         const bool pitched =
             roof_shape == "gabled" || roof_shape == "hipped" || roof_shape == "pyramidal";
         const bool pitch_it = pitched && rectangle;
-        if (pitched && !rectangle) ++flat_instead;
+        // Any other convex outline may carry a hipped or pyramidal roof.
+        const bool hip_convex = !pitch_it &&
+                                (roof_shape == "hipped" || roof_shape == "pyramidal") &&
+                                holes.empty() && pieces.size() == 1;
+        if (pitched && !pitch_it && !hip_convex) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
         if (pitch_it) {
@@ -517,9 +521,13 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           width = std::min(s0, s1);
           for (const dvec2& p : outline) centre += p / 4.0;
         }
-        double rise = pitch_it ? (roof_height_value ? *roof_height_value
-                                                    : width / 2 * std::tan(pitch * degrees))
-                               : 0.0;
+        double rise = 0.0;
+        if (pitch_it || hip_convex)
+          rise = roof_height_value
+                     ? *roof_height_value
+                     : (pitch_it ? width / 2
+                                 : hipped_convex_reach(pieces[0], roof_shape == "pyramidal")) *
+                           std::tan(pitch * degrees);
         double top = 0, eave = 0;  // metres above the lowest ground point
         if (height_value) {
           top = *height_value;
@@ -551,6 +559,12 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                              roof_shape == "hipped" ? std::max(length - width, 0.0) : 0.0,
                              tones.roof, tones.walls);
           report.parts += 1;
+        } else if (hip_convex && rise > 1e-3) {
+          place.at = dvec3(0.0, 0.0, base);
+          place.heading = 90.0;
+          add_hipped_convex(out, place, pieces[0], eave + sink, rise, roof_shape == "pyramidal",
+                            tones.roof, tones.walls);
+          report.parts += 1;
         } else {
           // Placement with heading 90: local x east, y north, z up from `base`.
           place.at = dvec3(0.0, 0.0, base);
@@ -569,8 +583,9 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
   }
   if (flat_instead > 0)
     report.notes.push_back(where.str() + ": " + name + ": " + std::to_string(flat_instead) +
-                           " buildings with a pitched roof:shape on a footprint that is not a "
-                           "rectangle got flat roofs");
+                           " buildings got flat roofs for their pitched roof:shape: gabled on "
+                           "a footprint that is not a rectangle, or hipped or pyramidal on one "
+                           "that is not convex");
   if (report.buildings + report.roads == 0)
     fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +

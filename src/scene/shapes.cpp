@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace aeoss {
 
@@ -157,6 +158,144 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
   }
   out.add_face({p(x, -y, eave), p(x, y, eave), p(r, 0, ridge)}, roof);
   out.add_face({p(-x, y, eave), p(-x, -y, eave), p(-r, 0, ridge)}, roof);
+}
+
+namespace {
+
+/// A convex outline without corners on a straight line between their neighbours.
+std::vector<dvec2> strict_corners(std::vector<dvec2> outline) {
+  for (bool dropped = true; dropped && outline.size() > 3;) {
+    dropped = false;
+    for (std::size_t i = 0; i < outline.size() && outline.size() > 3; ++i) {
+      const dvec2 a = outline[(i + outline.size() - 1) % outline.size()], b = outline[i],
+                  c = outline[(i + 1) % outline.size()];
+      const dvec2 u = b - a, v = c - b;
+      if (std::abs(u.x * v.y - u.y * v.x) <= 1e-9 * glm::length(u) * glm::length(v)) {
+        outline.erase(outline.begin() + static_cast<std::ptrdiff_t>(i));
+        dropped = true;
+      }
+    }
+  }
+  return outline;
+}
+
+/// The hipped roof's faces over a convex outline (counter-clockwise, strict corners):
+/// face i is where side i's line is the nearest, the outline cut by the half planes
+/// d_i <= d_j, with d_k the distance inward from side k's line. Its corners keep the
+/// outline's own corners exactly where they survive.
+struct HipFaces {
+  std::vector<dvec2> normal;  ///< per side, its unit inward normal
+  std::vector<std::vector<dvec2>> faces;
+  double reach = 0.0;  ///< the largest d over the faces' corners
+};
+
+HipFaces hip_faces(const std::vector<dvec2>& outline) {
+  HipFaces out;
+  const std::size_t n = outline.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2 d = glm::normalize(outline[(i + 1) % n] - outline[i]);
+    out.normal.emplace_back(-d.y, d.x);
+  }
+  auto distance = [&](std::size_t k, const dvec2& p) {
+    return glm::dot(out.normal[k], p - outline[k]);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<dvec2> face = outline;
+    for (std::size_t j = 0; j < n && face.size() >= 3; ++j) {
+      if (j == i) continue;
+      // Keep where d_j − d_i >= 0 (Sutherland–Hodgman against one half plane).
+      auto keep = [&](const dvec2& p) { return distance(j, p) - distance(i, p); };
+      std::vector<dvec2> cut;
+      for (std::size_t k = 0; k < face.size(); ++k) {
+        const dvec2 a = face[k], b = face[(k + 1) % face.size()];
+        const double fa = keep(a), fb = keep(b);
+        if (fa >= 0.0) cut.push_back(a);
+        if ((fa >= 0.0) != (fb >= 0.0)) cut.push_back(a + (b - a) * (fa / (fa - fb)));
+      }
+      face.swap(cut);
+    }
+    for (const dvec2& p : face) out.reach = std::max(out.reach, distance(i, p));
+    out.faces.push_back(std::move(face));
+  }
+  return out;
+}
+
+dvec2 centroid_of(const std::vector<dvec2>& outline) {
+  dvec2 c(0.0);
+  double a2 = 0.0;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const dvec2 p = outline[i] - outline[0], q = outline[(i + 1) % outline.size()] - outline[0];
+    const double w = p.x * q.y - p.y * q.x;
+    c += (p + q) * w;
+    a2 += w;
+  }
+  return outline[0] + c / (3.0 * a2);
+}
+
+double nearest_side(const std::vector<dvec2>& outline, const dvec2& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const dvec2 a = outline[i], e = glm::normalize(outline[(i + 1) % outline.size()] - a);
+    d = std::min(d, glm::dot(dvec2(-e.y, e.x), p - a));
+  }
+  return d;
+}
+
+}  // namespace
+
+double hipped_convex_reach(std::vector<dvec2> outline, bool pyramidal) {
+  outline = strict_corners(std::move(outline));
+  return pyramidal ? nearest_side(outline, centroid_of(outline)) : hip_faces(outline).reach;
+}
+
+void add_hipped_convex(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
+                       double eave, double rise, bool pyramidal, const FourTones& roof,
+                       const FourTones& walls) {
+  outline = strict_corners(std::move(outline));
+  const std::size_t n = outline.size();
+  auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
+  std::vector<dvec3> floor;
+  for (std::size_t i = n; i-- > 0;) floor.push_back(p(outline[i], 0.0));
+  out.add_face(floor, walls);
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2 a = outline[i], b = outline[(i + 1) % n];
+    out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
+  }
+  if (pyramidal) {
+    const dvec3 apex = p(centroid_of(outline), eave + rise);
+    for (std::size_t i = 0; i < n; ++i)
+      out.add_face({p(outline[i], eave), p(outline[(i + 1) % n], eave), apex}, roof);
+    return;
+  }
+  const HipFaces hip = hip_faces(outline);
+  const double slope = rise / hip.reach;
+  // Corners met by several faces are computed once per face: within rounding they are
+  // one point, taken as the first met (the outline's corners first, at the eave), so
+  // that the faces share them exactly; the height is the lower envelope's there.
+  std::vector<dvec2> corners(outline);
+  std::vector<double> height(n, eave);
+  auto corner = [&](const dvec2& q) {
+    for (std::size_t k = 0; k < corners.size(); ++k)
+      if (glm::length(corners[k] - q) <= 1e-7) return k;
+    corners.push_back(q);
+    height.push_back(eave + slope * std::max(0.0, nearest_side(outline, q)));
+    return corners.size() - 1;
+  };
+  for (const std::vector<dvec2>& face : hip.faces) {
+    std::vector<std::size_t> ring;
+    for (const dvec2& q : face) {
+      const std::size_t k = corner(q);
+      if (ring.empty() || ring.back() != k) ring.push_back(k);
+    }
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    if (ring.size() < 3) continue;  // a side whose face shrank to a point or a line
+    std::vector<dvec2> flat;
+    for (std::size_t k : ring) flat.push_back(corners[k]);
+    if (!(std::abs(twice_signed_area(flat)) > 1e-9)) continue;
+    std::vector<dvec3> lifted;
+    for (std::size_t k : ring) lifted.push_back(p(corners[k], height[k]));
+    out.add_face(lifted, roof);
+  }
 }
 
 std::string add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& p,

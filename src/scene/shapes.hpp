@@ -47,6 +47,23 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
                       double eave, double ridge, double ridge_length, const FourTones& roof,
                       const FourTones& walls);
 
+/// A convex footprint `outline` (local x, y, counter-clockwise) under a hipped roof,
+/// for footprints that are not rectangles: walls from z = 0 to `eave`, and over each
+/// side a roof face rising inward, every face at one slope. The roof's height at a point
+/// is `eave` + slope × its distance to the nearest side's line: over a convex outline the
+/// lower envelope of the sides' planes, whose faces meet along the outline's straight
+/// skeleton (on a rectangle, `add_hip_building` with a ridge length − width long). The
+/// slope puts the top `rise` above the eave. `pyramidal`: the roof faces are triangles to
+/// one apex, `rise` above the eave over the outline's centroid. One convex solid; a
+/// corner on a straight line between its neighbours is dropped.
+void add_hipped_convex(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
+                       double eave, double rise, bool pyramidal, const FourTones& roof,
+                       const FourTones& walls);
+/// The rise of `add_hipped_convex`'s roof per unit of slope: the largest distance from
+/// a point of the outline to its nearest side (hipped), or the centroid's distance to
+/// its nearest side (pyramidal). A roof pitched at angle a rises tan(a) times this.
+double hipped_convex_reach(std::vector<dvec2> outline, bool pyramidal);
+
 /// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
 /// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred
 /// at bends (the page `road`). Returns why it cannot, adding nothing: a bend sharper than

@@ -166,6 +166,12 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
             utm_feature(6, "\"building\":\"yes\"", {{300, 0}, {310, 10}, {310, 0}, {300, 10}}),
             utm_feature(8, "\"building\":\"yes\"", {{400, 0}, {410, 0}, {410, 0}, {410, 10}}),
             utm_feature(9, "\"building\":\"yes\"", rect(500, 0, 10, 10), rect(520, 0, 4, 4)),
+            utm_feature(71, "\"building\":\"house\",\"roof:shape\":\"hipped\"",
+                        {{600, 0}, {616, 0}, {612, 9}, {603, 9}}),
+            utm_feature(72, "\"building\":\"house\",\"roof:shape\":\"pyramidal\"",
+                        {{700, 0}, {710, 0}, {714, 8}, {705, 14}, {696, 8}}),
+            utm_feature(73, "\"building\":\"house\",\"roof:shape\":\"hipped\"",
+                        {{800, 0}, {820, 0}, {820, 8}, {808, 8}, {808, 20}, {800, 20}}),
         }));
   write(dir / "scene.toml",
         flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
@@ -184,6 +190,22 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   REQUIRE(hipped.size() == 1);
   CHECK(hipped[0]->face_count == 9);
   CHECK(max_z(hipped) == Approx(6.0).margin(1e-9));
+  // Hipped on a trapezoid, pyramidal on a pentagon: one convex solid each, walls and
+  // one roof face per side, the top at the default 6 m. Hipped on an L (73): flat, in a note.
+  for (const auto& [id, faces] : {std::pair{"town:71", 9u}, std::pair{"town:72", 11u}}) {
+    INFO(id);
+    const auto roofed = objects(env, id);
+    REQUIRE(roofed.size() == 1);
+    CHECK(roofed[0]->face_count == faces);
+    CHECK(max_z(roofed) == Approx(6.0).margin(1e-9));
+  }
+  CHECK(objects(env, "town:73").size() == 2);
+  CHECK(max_z(objects(env, "town:73")) == Approx(6.0).margin(1e-9));
+  bool noted = false;
+  for (const std::string& n : compiled.report.notes)
+    noted |=
+        n.find(": 1 buildings got flat roofs for their pitched roof:shape") != std::string::npos;
+  CHECK(noted);
   // The L: two convex parts, 5 m, in the retail tones.
   const auto ell_parts = objects(env, "town:3");
   CHECK(ell_parts.size() == 2);
