@@ -504,11 +504,14 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         const bool pitched =
             roof_shape == "gabled" || roof_shape == "hipped" || roof_shape == "pyramidal";
         const bool pitch_it = pitched && rectangle;
-        // Any other convex outline may carry a hipped or pyramidal roof.
-        const bool hip_convex = !pitch_it &&
-                                (roof_shape == "hipped" || roof_shape == "pyramidal") &&
-                                holes.empty() && pieces.size() == 1;
-        if (pitched && !pitch_it && !hip_convex) ++flat_instead;
+        // Any other convex outline may carry a hipped or pyramidal roof, and one of four
+        // corners a gabled roof.
+        const ConvexRoof convex_kind = roof_shape == "gabled"      ? ConvexRoof::gabled
+                                       : roof_shape == "pyramidal" ? ConvexRoof::pyramidal
+                                                                   : ConvexRoof::hipped;
+        const bool roof_convex = pitched && !pitch_it && holes.empty() && pieces.size() == 1 &&
+                                 convex_roof_fits(pieces[0], convex_kind);
+        if (pitched && !pitch_it && !roof_convex) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
         if (pitch_it) {
@@ -522,11 +525,10 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           for (const dvec2& p : outline) centre += p / 4.0;
         }
         double rise = 0.0;
-        if (pitch_it || hip_convex)
+        if (pitch_it || roof_convex)
           rise = roof_height_value
                      ? *roof_height_value
-                     : (pitch_it ? width / 2
-                                 : hipped_convex_reach(pieces[0], roof_shape == "pyramidal")) *
+                     : (pitch_it ? width / 2 : convex_roof_reach(pieces[0], convex_kind)) *
                            std::tan(pitch * degrees);
         double top = 0, eave = 0;  // metres above the lowest ground point
         if (height_value) {
@@ -559,11 +561,11 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                              roof_shape == "hipped" ? std::max(length - width, 0.0) : 0.0,
                              tones.roof, tones.walls);
           report.parts += 1;
-        } else if (hip_convex && rise > 1e-3) {
+        } else if (roof_convex && rise > 1e-3) {
           place.at = dvec3(0.0, 0.0, base);
           place.heading = 90.0;
-          add_hipped_convex(out, place, pieces[0], eave + sink, rise, roof_shape == "pyramidal",
-                            tones.roof, tones.walls);
+          add_convex_roof_building(out, place, pieces[0], convex_kind, eave + sink, rise,
+                                   tones.roof, tones.walls);
           report.parts += 1;
         } else {
           // Placement with heading 90: local x east, y north, z up from `base`.
@@ -584,8 +586,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
   if (flat_instead > 0)
     report.notes.push_back(where.str() + ": " + name + ": " + std::to_string(flat_instead) +
                            " buildings got flat roofs for their pitched roof:shape: gabled on "
-                           "a footprint that is not a rectangle, or hipped or pyramidal on one "
-                           "that is not convex");
+                           "a footprint that is not convex with four corners, or hipped or "
+                           "pyramidal on one that is not convex");
   if (report.buildings + report.roads == 0)
     fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +

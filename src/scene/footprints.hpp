@@ -32,9 +32,11 @@
 /// rectangular footprint (four corners within 3 degrees of square; the ridge along the
 /// longer side; rise from `roof:height`, else half the width x tan(roof_pitch), at most
 /// half the height); `hipped` and `pyramidal` also on any other convex footprint without
-/// holes (shapes.hpp's `add_hipped_convex`: every roof face at one slope; rise from
-/// `roof:height`, else `hipped_convex_reach` x tan(roof_pitch), at most half the height);
-/// pitched roofs on other footprints are flat, and counted in a note.
+/// holes, and `gabled` on any other convex one of four corners (shapes.hpp's
+/// `add_convex_roof_building`: every roof face at one slope, a gabled roof's faces over the
+/// longer pair of opposite sides; rise from `roof:height`, else `convex_roof_reach` x
+/// tan(roof_pitch), at most half the height); pitched roofs on other footprints are
+/// flat, and counted in a note.
 /// Its base is the lowest ground under the footprint (its corners, points every half grid
 /// spacing along its edges and the grid nodes inside), less `sink`; the roof's height is
 /// measured from that lowest point, so walls reach into rising ground and no slope shows

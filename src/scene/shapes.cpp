@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 namespace aeoss {
 
@@ -179,18 +180,19 @@ std::vector<dvec2> strict_corners(std::vector<dvec2> outline) {
   return outline;
 }
 
-/// The hipped roof's faces over a convex outline (counter-clockwise, strict corners):
-/// face i is where side i's line is the nearest, the outline cut by the half planes
-/// d_i <= d_j, with d_k the distance inward from side k's line. Its corners keep the
-/// outline's own corners exactly where they survive.
-struct HipFaces {
+/// The roof's faces over a convex outline (counter-clockwise, strict corners), one per
+/// roofed side (`roofed[i]`): face i is where side i's line is the nearest of the roofed
+/// sides', the outline cut by the half planes d_i <= d_j, with d_k the distance inward
+/// from side k's line. Its corners keep the outline's own where they survive.
+struct RoofFaces {
   std::vector<dvec2> normal;  ///< per side, its unit inward normal
+  std::vector<std::size_t> side;
   std::vector<std::vector<dvec2>> faces;
   double reach = 0.0;  ///< the largest d over the faces' corners
 };
 
-HipFaces hip_faces(const std::vector<dvec2>& outline) {
-  HipFaces out;
+RoofFaces roof_faces(const std::vector<dvec2>& outline, const std::vector<char>& roofed) {
+  RoofFaces out;
   const std::size_t n = outline.size();
   for (std::size_t i = 0; i < n; ++i) {
     const dvec2 d = glm::normalize(outline[(i + 1) % n] - outline[i]);
@@ -200,9 +202,10 @@ HipFaces hip_faces(const std::vector<dvec2>& outline) {
     return glm::dot(out.normal[k], p - outline[k]);
   };
   for (std::size_t i = 0; i < n; ++i) {
+    if (!roofed[i]) continue;
     std::vector<dvec2> face = outline;
     for (std::size_t j = 0; j < n && face.size() >= 3; ++j) {
-      if (j == i) continue;
+      if (j == i || !roofed[j]) continue;
       // Keep where d_j − d_i >= 0 (Sutherland–Hodgman against one half plane).
       auto keep = [&](const dvec2& p) { return distance(j, p) - distance(i, p); };
       std::vector<dvec2> cut;
@@ -215,6 +218,7 @@ HipFaces hip_faces(const std::vector<dvec2>& outline) {
       face.swap(cut);
     }
     for (const dvec2& p : face) out.reach = std::max(out.reach, distance(i, p));
+    out.side.push_back(i);
     out.faces.push_back(std::move(face));
   }
   return out;
@@ -232,66 +236,114 @@ dvec2 centroid_of(const std::vector<dvec2>& outline) {
   return outline[0] + c / (3.0 * a2);
 }
 
-double nearest_side(const std::vector<dvec2>& outline, const dvec2& p) {
+/// The distance from p to the nearest roofed side's line (every side when `roofed` is
+/// empty).
+double nearest_side(const std::vector<dvec2>& outline, const dvec2& p,
+                    const std::vector<char>& roofed = {}) {
   double d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < outline.size(); ++i) {
+    if (!roofed.empty() && !roofed[i]) continue;
     const dvec2 a = outline[i], e = glm::normalize(outline[(i + 1) % outline.size()] - a);
     d = std::min(d, glm::dot(dvec2(-e.y, e.x), p - a));
   }
   return d;
 }
 
-}  // namespace
-
-double hipped_convex_reach(std::vector<dvec2> outline, bool pyramidal) {
-  outline = strict_corners(std::move(outline));
-  return pyramidal ? nearest_side(outline, centroid_of(outline)) : hip_faces(outline).reach;
+/// Which sides carry the roof: every side, or (gabled) the longer pair of opposite ones.
+std::vector<char> roofed_sides(const std::vector<dvec2>& outline, ConvexRoof kind) {
+  std::vector<char> roofed(outline.size(), 1);
+  if (kind == ConvexRoof::gabled) {
+    if (outline.size() != 4)
+      throw std::logic_error("add_convex_roof_building: a gabled outline needs four corners");
+    auto side = [&](std::size_t i) { return glm::length(outline[(i + 1) % 4] - outline[i]); };
+    const std::size_t first = side(0) + side(2) >= side(1) + side(3) ? 0 : 1;
+    roofed = {0, 0, 0, 0};
+    roofed[first] = roofed[first + 2] = 1;
+  }
+  return roofed;
 }
 
-void add_hipped_convex(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
-                       double eave, double rise, bool pyramidal, const FourTones& roof,
-                       const FourTones& walls) {
+}  // namespace
+
+bool convex_roof_fits(std::vector<dvec2> outline, ConvexRoof kind) {
+  return kind != ConvexRoof::gabled || strict_corners(std::move(outline)).size() == 4;
+}
+
+double convex_roof_reach(std::vector<dvec2> outline, ConvexRoof kind) {
+  outline = strict_corners(std::move(outline));
+  if (kind == ConvexRoof::pyramidal) return nearest_side(outline, centroid_of(outline));
+  return roof_faces(outline, roofed_sides(outline, kind)).reach;
+}
+
+void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
+                              ConvexRoof kind, double eave, double rise, const FourTones& roof,
+                              const FourTones& walls) {
   outline = strict_corners(std::move(outline));
   const std::size_t n = outline.size();
   auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
   std::vector<dvec3> floor;
   for (std::size_t i = n; i-- > 0;) floor.push_back(p(outline[i], 0.0));
   out.add_face(floor, walls);
-  for (std::size_t i = 0; i < n; ++i) {
-    const dvec2 a = outline[i], b = outline[(i + 1) % n];
-    out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
-  }
-  if (pyramidal) {
+  if (kind == ConvexRoof::pyramidal) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const dvec2 a = outline[i], b = outline[(i + 1) % n];
+      out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
+    }
     const dvec3 apex = p(centroid_of(outline), eave + rise);
     for (std::size_t i = 0; i < n; ++i)
       out.add_face({p(outline[i], eave), p(outline[(i + 1) % n], eave), apex}, roof);
     return;
   }
-  const HipFaces hip = hip_faces(outline);
-  const double slope = rise / hip.reach;
+  const std::vector<char> roofed = roofed_sides(outline, kind);
+  const RoofFaces faces = roof_faces(outline, roofed);
+  const double slope = rise / faces.reach;
   // Corners met by several faces are computed once per face: within rounding they are
-  // one point, taken as the first met (the outline's corners first, at the eave), so
-  // that the faces share them exactly; the height is the lower envelope's there.
-  std::vector<dvec2> corners(outline);
-  std::vector<double> height(n, eave);
+  // one point, taken as the first met (the outline's corners first), so that the faces
+  // share them exactly; the height is the lower envelope's there.
+  std::vector<dvec2> corners;
+  std::vector<double> height;
   auto corner = [&](const dvec2& q) {
     for (std::size_t k = 0; k < corners.size(); ++k)
       if (glm::length(corners[k] - q) <= 1e-7) return k;
     corners.push_back(q);
-    height.push_back(eave + slope * std::max(0.0, nearest_side(outline, q)));
+    height.push_back(eave + slope * std::max(0.0, nearest_side(outline, q, roofed)));
     return corners.size() - 1;
   };
-  for (const std::vector<dvec2>& face : hip.faces) {
+  // The outline's corners are at the eave: each ends a roofed side (d = 0 there, but for
+  // rounding).
+  for (const dvec2& q : outline) corners.push_back(q), height.push_back(eave);
+  std::vector<std::vector<std::size_t>> rings;
+  for (const std::vector<dvec2>& face : faces.faces) {
     std::vector<std::size_t> ring;
     for (const dvec2& q : face) {
       const std::size_t k = corner(q);
       if (ring.empty() || ring.back() != k) ring.push_back(k);
     }
     while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
-    if (ring.size() < 3) continue;  // a side whose face shrank to a point or a line
     std::vector<dvec2> flat;
     for (std::size_t k : ring) flat.push_back(corners[k]);
-    if (!(std::abs(twice_signed_area(flat)) > 1e-9)) continue;
+    // A side whose face shrank to a point or a line has none.
+    if (ring.size() >= 3 && std::abs(twice_signed_area(flat)) > 1e-9) rings.push_back(ring);
+  }
+  // Walls: under a roofed side to the eave; a gable up to the roof, through every roof
+  // corner on its side, from its second corner back to its first.
+  for (std::size_t i = 0; i < n; ++i) {
+    const dvec2 a = outline[i], b = outline[(i + 1) % n];
+    std::vector<dvec3> wall = {p(a, 0.0), p(b, 0.0)};
+    std::vector<std::pair<double, std::size_t>> top;  // (along the side from b, corner)
+    const double length = glm::length(b - a);
+    const dvec2 e = (b - a) / length;
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const dvec2 d = corners[k] - a;
+      const double t = glm::dot(d, e);
+      if (std::abs(e.x * d.y - e.y * d.x) <= 1e-7 && t >= -1e-7 && t <= length + 1e-7)
+        top.emplace_back(length - t, k);
+    }
+    std::sort(top.begin(), top.end());
+    for (const auto& [along, k] : top) wall.push_back(p(corners[k], height[k]));
+    out.add_face(wall, walls);
+  }
+  for (const std::vector<std::size_t>& ring : rings) {
     std::vector<dvec3> lifted;
     for (std::size_t k : ring) lifted.push_back(p(corners[k], height[k]));
     out.add_face(lifted, roof);

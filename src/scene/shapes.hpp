@@ -47,22 +47,31 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
                       double eave, double ridge, double ridge_length, const FourTones& roof,
                       const FourTones& walls);
 
-/// A convex footprint `outline` (local x, y, counter-clockwise) under a hipped roof,
-/// for footprints that are not rectangles: walls from z = 0 to `eave`, and over each
-/// side a roof face rising inward, every face at one slope. The roof's height at a point
-/// is `eave` + slope × its distance to the nearest side's line: over a convex outline the
-/// lower envelope of the sides' planes, whose faces meet along the outline's straight
-/// skeleton (on a rectangle, `add_hip_building` with a ridge length − width long). The
-/// slope puts the top `rise` above the eave. `pyramidal`: the roof faces are triangles to
-/// one apex, `rise` above the eave over the outline's centroid. One convex solid; a
-/// corner on a straight line between its neighbours is dropped.
-void add_hipped_convex(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
-                       double eave, double rise, bool pyramidal, const FourTones& roof,
-                       const FourTones& walls);
-/// The rise of `add_hipped_convex`'s roof per unit of slope: the largest distance from
-/// a point of the outline to its nearest side (hipped), or the centroid's distance to
-/// its nearest side (pyramidal). A roof pitched at angle a rises tan(a) times this.
-double hipped_convex_reach(std::vector<dvec2> outline, bool pyramidal);
+/// Pitched roofs over a convex footprint that is not a rectangle (`add_convex_roof_building`).
+///  - hipped: a roof face over every side;
+///  - pyramidal: triangles from every side to one apex over the outline's centroid;
+///  - gabled (four corners only): roof faces over the longer pair of opposite sides, and
+///    the other two sides' walls rise to the roof as gables.
+/// Every roof face has one slope. Over a point the roof (hipped, gabled) is `eave` + slope
+/// × the point's distance to the nearest roofed side's line: the lower envelope of those
+/// sides' planes, convex over a convex outline, whose faces meet along the outline's
+/// straight skeleton (on a rectangle, `add_hip_building` with a ridge length − width long,
+/// and `add_gable_building`).
+enum class ConvexRoof { hipped, pyramidal, gabled };
+
+/// Whether the roof fits the outline: always, but gabled only on four corners (after
+/// dropping those on a straight line between their neighbours).
+bool convex_roof_fits(std::vector<dvec2> outline, ConvexRoof kind);
+/// The outline (local x, y, counter-clockwise; for gabled four corners) under such a
+/// roof: walls from z = 0 to `eave`, the roof's top `rise` above the eave. One convex
+/// solid; a corner on a straight line between its neighbours is dropped first.
+void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
+                              ConvexRoof kind, double eave, double rise, const FourTones& roof,
+                              const FourTones& walls);
+/// The roof's rise per unit of slope: the largest distance from a point of the outline to
+/// its nearest roofed side (hipped, gabled), or the centroid's distance to its nearest
+/// side (pyramidal). A roof pitched at angle a rises tan(a) times this.
+double convex_roof_reach(std::vector<dvec2> outline, ConvexRoof kind);
 
 /// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
 /// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred

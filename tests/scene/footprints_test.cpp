@@ -172,6 +172,10 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
                         {{700, 0}, {710, 0}, {714, 8}, {705, 14}, {696, 8}}),
             utm_feature(73, "\"building\":\"house\",\"roof:shape\":\"hipped\"",
                         {{800, 0}, {820, 0}, {820, 8}, {808, 8}, {808, 20}, {800, 20}}),
+            utm_feature(74, "\"building\":\"house\",\"roof:shape\":\"gabled\"",
+                        {{900, 0}, {916, 1}, {915, 9}, {901, 8}}),
+            utm_feature(75, "\"building\":\"house\",\"roof:shape\":\"gabled\"",
+                        {{950, 0}, {960, 0}, {964, 8}, {955, 14}, {946, 8}}),
         }));
   write(dir / "scene.toml",
         flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
@@ -192,7 +196,9 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   CHECK(max_z(hipped) == Approx(6.0).margin(1e-9));
   // Hipped on a trapezoid, pyramidal on a pentagon: one convex solid each, walls and
   // one roof face per side, the top at the default 6 m. Hipped on an L (73): flat, in a note.
-  for (const auto& [id, faces] : {std::pair{"town:71", 9u}, std::pair{"town:72", 11u}}) {
+  // Gabled on a skewed quadrilateral (74): 7 faces; on the pentagon (75): flat.
+  for (const auto& [id, faces] :
+       {std::pair{"town:71", 9u}, std::pair{"town:72", 11u}, std::pair{"town:74", 7u}}) {
     INFO(id);
     const auto roofed = objects(env, id);
     REQUIRE(roofed.size() == 1);
@@ -200,11 +206,13 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
     CHECK(max_z(roofed) == Approx(6.0).margin(1e-9));
   }
   CHECK(objects(env, "town:73").size() == 2);
+  CHECK(objects(env, "town:75").size() == 1);
+  CHECK(objects(env, "town:75")[0]->face_count == 7);  // a flat pentagonal prism
   CHECK(max_z(objects(env, "town:73")) == Approx(6.0).margin(1e-9));
   bool noted = false;
   for (const std::string& n : compiled.report.notes)
     noted |=
-        n.find(": 1 buildings got flat roofs for their pitched roof:shape") != std::string::npos;
+        n.find(": 2 buildings got flat roofs for their pitched roof:shape") != std::string::npos;
   CHECK(noted);
   // The L: two convex parts, 5 m, in the retail tones.
   const auto ell_parts = objects(env, "town:3");
@@ -445,6 +453,8 @@ TEST_CASE("meshes: a convex mesh is one solid, a non-convex one convex patches",
   bool noted = false;
   for (const std::string& n : compiled.report.notes)
     noted |= n.find("convex patches") != std::string::npos;
+  INFO(compiled.report.notes.size());
+  for (const std::string& n : compiled.report.notes) UNSCOPED_INFO(n);
   CHECK(noted);
   // Scale 2 and heading 90: the file's 40 m along x (east at heading 0) runs 80 m south.
   double lo = 1e300, hi = -1e300;

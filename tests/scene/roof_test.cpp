@@ -1,5 +1,5 @@
-// Hipped and pyramidal roofs over convex footprints that are not rectangles
-// (shapes.hpp's add_hipped_convex), against the rectangle's hand-built hip roof and
+// Hipped, pyramidal and gabled roofs over convex footprints that are not rectangles
+// (shapes.hpp's add_convex_roof_building), against the rectangle's hand-built hip roof and
 // against the roof's definition: eave + slope × the distance to the nearest side.
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -79,10 +79,11 @@ double roof_at(const Environment& env, const dvec2& p) {
 TEST_CASE("a hipped convex roof on a rectangle is the hand-built hip roof", "[roof]") {
   // 20 x 10, eave 4, rise 3: the ridge is 20 − 10 = 10 long, at 7.
   const std::vector<dvec2> rect = {{-10, -5}, {10, -5}, {10, 5}, {-10, 5}};
-  CHECK(hipped_convex_reach(rect, false) == Approx(5.0));
-  CHECK(hipped_convex_reach(rect, true) == Approx(5.0));
+  CHECK(convex_roof_reach(rect, ConvexRoof::hipped) == Approx(5.0));
+  CHECK(convex_roof_reach(rect, ConvexRoof::pyramidal) == Approx(5.0));
   const Environment general = built([&](SolidBuilder& out, const Placement& place) {
-    add_hipped_convex(out, place, rect, 4.0, 3.0, false, roof_tones, wall_tones);
+    add_convex_roof_building(out, place, rect, ConvexRoof::hipped, 4.0, 3.0, roof_tones,
+                             wall_tones);
   });
   const Environment hand = built([&](SolidBuilder& out, const Placement& place) {
     Placement along = place;
@@ -93,7 +94,8 @@ TEST_CASE("a hipped convex roof on a rectangle is the hand-built hip roof", "[ro
   CHECK(faces_of(general) == faces_of(hand));
   // Pyramidal: four triangles to the centre, as the hand-built roof with no ridge.
   const Environment pyramid = built([&](SolidBuilder& out, const Placement& place) {
-    add_hipped_convex(out, place, rect, 4.0, 3.0, true, roof_tones, wall_tones);
+    add_convex_roof_building(out, place, rect, ConvexRoof::pyramidal, 4.0, 3.0, roof_tones,
+                             wall_tones);
   });
   const Environment hand_pyramid = built([&](SolidBuilder& out, const Placement& place) {
     add_hip_building(out, place, 20.0, 10.0, 4.0, 7.0, 0.0, roof_tones, wall_tones);
@@ -104,7 +106,8 @@ TEST_CASE("a hipped convex roof on a rectangle is the hand-built hip roof", "[ro
 TEST_CASE("a hipped convex roof is the lower envelope of its sides' planes", "[roof]") {
   const double pi = std::acos(-1.0);
   std::vector<dvec2> hexagon;
-  for (int k = 0; k < 6; ++k) hexagon.push_back({8.0 * std::cos(k * pi / 3), 8.0 * std::sin(k * pi / 3)});
+  for (int k = 0; k < 6; ++k)
+    hexagon.push_back({8.0 * std::cos(k * pi / 3), 8.0 * std::sin(k * pi / 3)});
   // A trapezoid, a skewed quadrilateral, a pentagon with a corner on a straight side
   // (dropped), and the hexagon.
   const std::vector<std::vector<dvec2>> outlines = {
@@ -117,7 +120,8 @@ TEST_CASE("a hipped convex roof is the lower envelope of its sides' planes", "[r
     const std::vector<dvec2>& outline = outlines[s];
     const double eave = 5.0, rise = 4.0;
     const Environment env = built([&](SolidBuilder& out, const Placement& place) {
-      add_hipped_convex(out, place, outline, eave, rise, false, roof_tones, wall_tones);
+      add_convex_roof_building(out, place, outline, ConvexRoof::hipped, eave, rise, roof_tones,
+                               wall_tones);
     });
     REQUIRE(env.objects.size() == 1);
     CHECK(closed(env, 0));
@@ -132,9 +136,9 @@ TEST_CASE("a hipped convex roof is the lower envelope of its sides' planes", "[r
         reach = std::max(reach, nearest_side(outline, p));
       }
     // (the grid's step is under 0.07 m, so the grid's best is within that of the reach)
-    CHECK(hipped_convex_reach(outline, false) >= reach - 1e-9);
-    CHECK(hipped_convex_reach(outline, false) <= reach + 0.07);
-    const double slope = rise / hipped_convex_reach(outline, false);
+    CHECK(convex_roof_reach(outline, ConvexRoof::hipped) >= reach - 1e-9);
+    CHECK(convex_roof_reach(outline, ConvexRoof::hipped) <= reach + 0.07);
+    const double slope = rise / convex_roof_reach(outline, ConvexRoof::hipped);
     double top = 0.0;
     for (const dvec3& v : env.vertices) top = std::max(top, v.z);
     CHECK(top == Approx(eave + rise).margin(1e-9));
@@ -152,9 +156,10 @@ TEST_CASE("a hipped convex roof is the lower envelope of its sides' planes", "[r
   }
   // The hexagon's roof is a hexagonal pyramid: its apex over the centre, the reach the
   // apothem 8 cos 30°.
-  CHECK(hipped_convex_reach(hexagon, false) == Approx(8.0 * std::cos(pi / 6)));
+  CHECK(convex_roof_reach(hexagon, ConvexRoof::hipped) == Approx(8.0 * std::cos(pi / 6)));
   const Environment hex = built([&](SolidBuilder& out, const Placement& place) {
-    add_hipped_convex(out, place, hexagon, 5.0, 4.0, false, roof_tones, wall_tones);
+    add_convex_roof_building(out, place, hexagon, ConvexRoof::hipped, 5.0, 4.0, roof_tones,
+                             wall_tones);
   });
   CHECK(hex.faces.size() == 1 + 6 + 6);
   CHECK(roof_at(hex, {0.0, 0.0}) == Approx(9.0).margin(1e-9));
@@ -166,9 +171,11 @@ TEST_CASE("a pyramidal convex roof meets at one apex over the centroid", "[roof]
   const double cy = 12.0 * (30.0 + 2.0 * 16.0) / (3.0 * 46.0);
   // Its distance to the slanted side through (0, 0) and (7, 12).
   const double to_slant = (12.0 * 15.0 - 7.0 * cy) / std::hypot(7.0, 12.0);
-  CHECK(hipped_convex_reach(trapezoid, true) == Approx(std::min({cy, 12.0 - cy, to_slant})));
+  CHECK(convex_roof_reach(trapezoid, ConvexRoof::pyramidal) ==
+        Approx(std::min({cy, 12.0 - cy, to_slant})));
   const Environment env = built([&](SolidBuilder& out, const Placement& place) {
-    add_hipped_convex(out, place, trapezoid, 3.0, 2.5, true, roof_tones, wall_tones);
+    add_convex_roof_building(out, place, trapezoid, ConvexRoof::pyramidal, 3.0, 2.5, roof_tones,
+                             wall_tones);
   });
   CHECK(closed(env, 0));
   CHECK(convex_outward(env, 0));
@@ -182,4 +189,67 @@ TEST_CASE("a pyramidal convex roof meets at one apex over the centroid", "[roof]
       CHECK(v.z == Approx(5.5));
     }
   CHECK(apex == 1);
+}
+
+TEST_CASE("a gabled convex roof: the hand-built gable on a rectangle, an envelope elsewhere",
+          "[roof]") {
+  // On a rectangle 20 x 10 (the ridge along the 20 m sides), the hand-built gable roof.
+  const std::vector<dvec2> rect = {{-10, -5}, {10, -5}, {10, 5}, {-10, 5}};
+  CHECK(convex_roof_reach(rect, ConvexRoof::gabled) == Approx(5.0));
+  const Environment general = built([&](SolidBuilder& out, const Placement& place) {
+    add_convex_roof_building(out, place, rect, ConvexRoof::gabled, 4.0, 3.0, roof_tones,
+                             wall_tones);
+  });
+  const Environment hand = built([&](SolidBuilder& out, const Placement& place) {
+    add_gable_building(out, place, 20.0, 10.0, 4.0, 7.0, roof_tones, wall_tones);
+  });
+  CHECK(general.faces.size() == 7);
+  CHECK(faces_of(general) == faces_of(hand));
+  // Started at a short side, the ridge still runs along the long sides.
+  const std::vector<dvec2> turned = {{10, -5}, {10, 5}, {-10, 5}, {-10, -5}};
+  const Environment again = built([&](SolidBuilder& out, const Placement& place) {
+    add_convex_roof_building(out, place, turned, ConvexRoof::gabled, 4.0, 3.0, roof_tones,
+                             wall_tones);
+  });
+  CHECK(faces_of(again) == faces_of(hand));
+  // A skewed quadrilateral: the roof over each point is the eave + slope × the distance
+  // to the nearer of the two long sides (the first and third here), and the two short
+  // sides' walls are gables up to it.
+  const std::vector<dvec2> quad = {{0, 0}, {24, 2}, {22, 11}, {1, 9}};
+  auto long_side = [&](const dvec2& p) {
+    double d = 1e300;
+    for (std::size_t i : {0u, 2u}) {
+      const dvec2 a = quad[i], e = glm::normalize(quad[(i + 1) % 4] - a);
+      d = std::min(d, e.x * (p.y - a.y) - e.y * (p.x - a.x));
+    }
+    return d;
+  };
+  const double eave = 3.0, rise = 2.0;
+  const Environment env = built([&](SolidBuilder& out, const Placement& place) {
+    add_convex_roof_building(out, place, quad, ConvexRoof::gabled, eave, rise, roof_tones,
+                             wall_tones);
+  });
+  CHECK(closed(env, 0));
+  CHECK(convex_outward(env, 0));
+  int roofs = 0, gables = 0;
+  for (const Face& f : env.faces) {
+    roofs += f.tones.day_bright == roof_tones.day_bright;
+    gables += std::abs(f.normal.z) < 1e-12 && f.vertices.size() == 5;
+  }
+  CHECK(roofs == 2);
+  CHECK(gables == 2);
+  const double slope = rise / convex_roof_reach(quad, ConvexRoof::gabled);
+  int inside = 0;
+  for (int i = 1; i < 40; ++i)
+    for (int j = 1; j < 40; ++j) {
+      const dvec2 p(24.0 * i / 40.0, 11.0 * j / 40.0);
+      if (nearest_side(quad, p) <= 1e-6) continue;
+      ++inside;
+      CHECK(roof_at(env, p) == Approx(eave + slope * long_side(p)).margin(1e-6));
+    }
+  CHECK(inside > 100);
+  // Gabled needs four corners; a fifth on a straight side is dropped first.
+  CHECK(!convex_roof_fits({{0, 0}, {10, 0}, {12, 6}, {5, 10}, {-2, 6}}, ConvexRoof::gabled));
+  CHECK(convex_roof_fits({{0, 0}, {5, 0}, {10, 0}, {10, 6}, {0, 6}}, ConvexRoof::gabled));
+  CHECK(convex_roof_fits({{0, 0}, {10, 0}, {12, 6}, {5, 10}, {-2, 6}}, ConvexRoof::hipped));
 }
