@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 #include <system_error>
 
@@ -31,6 +33,28 @@ constexpr std::string_view temporary_marker = ".tmp";
 }
 
 constexpr std::size_t buffer_size = 1 << 16;
+
+/// The streamed files written last, oldest first; the oldest's pages are dropped when
+/// more than `streamed_kept` are listed.
+constexpr std::size_t streamed_kept = 8;
+std::mutex streamed_mutex;
+std::deque<std::filesystem::path> streamed;
+
+void streamed_file_written(const std::filesystem::path& file) {
+  std::filesystem::path oldest;
+  {
+    const std::lock_guard<std::mutex> lock(streamed_mutex);
+    streamed.push_back(file);
+    if (streamed.size() <= streamed_kept) return;
+    oldest = std::move(streamed.front());
+    streamed.pop_front();
+  }
+  // Advice only: a file gone or renamed over since is no matter.
+  const int fd = ::open(oldest.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+  ::close(fd);
+}
 
 }  // namespace
 
@@ -73,6 +97,7 @@ void CheckedFile::write_through(const char* p, std::size_t left) {
     }
     p += n;
     left -= static_cast<std::size_t>(n);
+    written_ += static_cast<std::size_t>(n);
   }
 }
 
@@ -88,6 +113,9 @@ void CheckedFile::write(const void* data, std::size_t size) {
 
 void CheckedFile::close() {
   flush();
+  // A large file's write-back starts now (advice: an error here is the close's or
+  // nobody's).
+  if (written_ >= streamed_file_bytes) ::sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
   const int fd = fd_;
   fd_ = -1;
   if (calls->close(fd) != 0) fail_with_errno("close failed");
@@ -97,11 +125,12 @@ void write_atomically(const std::filesystem::path& file,
                       const std::function<void(CheckedFile&)>& fill) {
   const std::filesystem::path tmp = temporary_beside(file);
   std::string why;
-  bool created = false;
+  bool created = false, streamed_out = false;
   try {
     CheckedFile out(tmp);
     created = true;
     fill(out);
+    streamed_out = out.bytes_written() >= streamed_file_bytes;
     out.close();
   } catch (const std::exception& e) {
     why = e.what();
@@ -109,7 +138,10 @@ void write_atomically(const std::filesystem::path& file,
   std::error_code ec;
   if (why.empty()) {
     std::filesystem::rename(tmp, file, ec);
-    if (!ec) return;
+    if (!ec) {
+      if (streamed_out) streamed_file_written(file);
+      return;
+    }
     why = "cannot rename the temporary file: " + ec.message();
   }
   if (created) std::filesystem::remove(tmp, ec);

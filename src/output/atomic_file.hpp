@@ -45,13 +45,25 @@ class CheckedFile {
   void write(std::string_view text) { write(text.data(), text.size()); }
   /// Writes what is buffered and closes; throws when either fails.
   void close();
+  /// Bytes written so far, buffered ones included.
+  [[nodiscard]] std::size_t bytes_written() const { return written_ + buffer_.size(); }
 
  private:
   void flush();
   void write_through(const char* data, std::size_t size);
   int fd_ = -1;
   std::string buffer_;
+  std::size_t written_ = 0;  ///< bytes written through to the file
 };
+
+/// Large files (`streamed_file_bytes` or more) are streamed to the disk: their write-back
+/// starts as they are closed, and once 8 more such files have been written, the
+/// cached pages of the first are dropped (they are clean by then; pages still being
+/// written are left to the kernel). New page-cache pages cost far more to fill than
+/// pages the cache has just given back: writing a 3.7 MB file into a new name took 3.9 ms
+/// of CPU on the 2-core VM this was measured on, against 0.8 ms when the cache reused
+/// freed pages (docs/ground-truth.md). Nothing written changes.
+constexpr std::size_t streamed_file_bytes = std::size_t{1} << 20;
 
 /// Writes `file` atomically from what `fill` writes into the temporary file.
 void write_atomically(const std::filesystem::path& file,

@@ -2,6 +2,9 @@
 // system calls are replaced by ones that run out of room after a budget of bytes.
 #include <OpenImageIO/imageio.h>
 #include <fcntl.h>
+#include <linux/magic.h>
+#include <sys/mman.h>
+#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -176,4 +179,58 @@ TEST_CASE("temporary names are recognised and stale ones removed", "[output]") {
   CHECK(std::filesystem::exists(dir / mine));  // this process is alive: not stale
   CHECK(std::filesystem::exists(dir / ".keep"));
   CHECK(std::filesystem::exists(dir / "frame_0003.png"));
+}
+
+namespace {
+/// Pages of `file` in the page cache, and its pages in all (mincore over a mapping).
+std::pair<std::size_t, std::size_t> cached_pages(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY);
+  REQUIRE(fd >= 0);
+  const auto size = static_cast<std::size_t>(std::filesystem::file_size(file));
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  REQUIRE(map != MAP_FAILED);
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  std::vector<unsigned char> in((size + page - 1) / page);
+  REQUIRE(::mincore(map, size, in.data()) == 0);
+  ::munmap(map, size);
+  std::size_t cached = 0;
+  for (unsigned char c : in) cached += c & 1u;
+  return {cached, in.size()};
+}
+}  // namespace
+
+TEST_CASE("large files are streamed: a file's cached pages are dropped some files later",
+          "[output]") {
+  const auto dir = test::scratch_dir("streamed");
+  struct statfs fs {};
+  REQUIRE(::statfs(dir.c_str(), &fs) == 0);
+  if (fs.f_type == TMPFS_MAGIC) {
+    WARN("the scratch folder is on tmpfs, whose pages are never dropped: not checked");
+    return;
+  }
+  const std::vector<char> bytes(streamed_file_bytes, 'x');
+  // Below the size, and at it: the first stays cached, the second is dropped once it is
+  // written back (made sure of here) and `streamed_kept` (8) more have been written.
+  const std::vector<char> small(streamed_file_bytes - 1, 'y');
+  write_bytes_atomically(dir / "small.bin", small.data(), small.size());
+  write_bytes_atomically(dir / "first.bin", bytes.data(), bytes.size());
+  for (const char* name : {"small.bin", "first.bin"}) {
+    const int fd = ::open((dir / name).c_str(), O_RDONLY);
+    REQUIRE(fd >= 0);
+    REQUIRE(::fsync(fd) == 0);
+    ::close(fd);
+  }
+  CHECK(cached_pages(dir / "first.bin").first == cached_pages(dir / "first.bin").second);
+  for (int k = 0; k < 7; ++k)
+    write_bytes_atomically(dir / ("next" + std::to_string(k) + ".bin"), bytes.data(), bytes.size());
+  CHECK(cached_pages(dir / "first.bin").first > 0);  // seven later files: still kept
+  write_bytes_atomically(dir / "eighth.bin", bytes.data(), bytes.size());
+  CHECK(cached_pages(dir / "first.bin").first == 0);
+  CHECK(cached_pages(dir / "small.bin").first == cached_pages(dir / "small.bin").second);
+  // What was written is what is read.
+  std::ifstream in(dir / "first.bin", std::ios::binary);
+  const std::string back{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CHECK(back == std::string(bytes.begin(), bytes.end()));
+  std::filesystem::remove_all(dir);
 }
