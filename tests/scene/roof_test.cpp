@@ -253,3 +253,53 @@ TEST_CASE("a gabled convex roof: the hand-built gable on a rectangle, an envelop
   CHECK(convex_roof_fits({{0, 0}, {5, 0}, {10, 0}, {10, 6}, {0, 6}}, ConvexRoof::gabled));
   CHECK(convex_roof_fits({{0, 0}, {10, 0}, {12, 6}, {5, 10}, {-2, 6}}, ConvexRoof::hipped));
 }
+
+TEST_CASE("random convex footprints: every roof is a closed convex solid", "[roof]") {
+  // Corners at sorted random angles on ellipses of every size and up to 40:1 across,
+  // three to forty of them; rises from a hair to 25 m (steep on the slivers).
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / static_cast<double>(1ull << 53);
+  };
+  const double pi = std::acos(-1.0);
+  int built_count = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 3 + static_cast<int>(uniform() * 38);
+    const double a = 0.5 + uniform() * 200.0, b = a / (1.0 + uniform() * 39.0);
+    const double turn = uniform() * pi;
+    std::vector<double> angles;
+    for (int k = 0; k < n; ++k) angles.push_back(uniform() * 2.0 * pi);
+    std::sort(angles.begin(), angles.end());
+    std::vector<dvec2> outline;
+    for (double t : angles) {
+      const dvec2 e(a * std::cos(t), b * std::sin(t));
+      const dvec2 p(e.x * std::cos(turn) - e.y * std::sin(turn),
+                    e.x * std::sin(turn) + e.y * std::cos(turn));
+      // Corners closer than a millimetre are one (footprints reject repeated corners).
+      if (outline.empty() ||
+          (glm::length(p - outline.back()) > 1e-3 && glm::length(p - outline.front()) > 1e-3))
+        outline.push_back(p);
+    }
+    if (outline.size() < 3 || std::abs(twice_signed_area(outline)) < 1e-6) continue;
+    const double rise = 0.01 + uniform() * 25.0;
+    for (const ConvexRoof kind : {ConvexRoof::hipped, ConvexRoof::pyramidal, ConvexRoof::gabled}) {
+      if (!convex_roof_fits(outline, kind)) continue;
+      INFO("trial " << trial << " kind " << static_cast<int>(kind) << " corners " << outline.size()
+                    << " a " << a << " b " << b << " rise " << rise);
+      Environment env;
+      REQUIRE_NOTHROW(env = built([&](SolidBuilder& out, const Placement& place) {
+                        add_convex_roof_building(out, place, outline, kind, 3.0, rise, roof_tones,
+                                                 wall_tones);
+                      }));
+      REQUIRE(env.objects.size() == 1);
+      CHECK(closed(env, 0));
+      CHECK(convex_outward(env, 0));
+      double top = 0.0;
+      for (const dvec3& v : env.vertices) top = std::max(top, v.z);
+      CHECK(top == Approx(3.0 + rise).margin(1e-6));
+      ++built_count;
+    }
+  }
+  CHECK(built_count > 1000);
+}
