@@ -67,7 +67,7 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
     const VisibleFrame points = render_visible(env, *tones, spec.camera, view_options(spec), false,
                                                spec.render.occlusion_culling);
     point_visibility(points.vas, points.view, spec.camera, out.visible, out.visible_depth);
-  } else {
+  } else if (visibility) {
     out.visible = out.tones.face;
     out.visible_depth = out.tones.depth;
   }

@@ -22,7 +22,8 @@ struct StageTimes {
 struct RenderedFrame {
   ToneFrame tones;  ///< Frame 3's output: tone, depth, face id, coverage
   /// The face seen through each element's centre (point-sampled visibility), for the
-  /// cross-check; in point-sampled renders the same as `tones.face`.
+  /// cross-check; in point-sampled renders the same as `tones.face`. Empty (0 × 0)
+  /// unless `render_frame` was asked for visibility.
   FaceIdImage visible;
   DepthImage visible_depth;  ///< distances of `visible`
   DisplayImage display;      ///< Frame 4's output
@@ -32,7 +33,8 @@ struct RenderedFrame {
 
 /// Illumination → Frame 2 → Frame 3 → Frame 4 for one frame. `tones` caches the
 /// illumination across frames (computed again only when its conditions change);
-/// `visibility` asks for point-sampled face ids when the render is anti-aliased;
+/// `visibility` asks for the point-sampled face ids and depths (`visible`; rendered again
+/// point sampled when the render is anti-aliased);
 /// `auto_range` is the smoothed tone range for automatic gain (see
 /// sensor/auto_gain.hpp) — without it a frame with automatic gain uses its own range;
 /// `coverage`, when given, receives the anti-aliased coverage of each Environment
