@@ -210,6 +210,20 @@ TEST_CASE("large files are streamed: a file's cached pages are dropped some file
     return;
   }
   const std::vector<char> bytes(streamed_file_bytes, 'x');
+  {
+    // The control: a file system that ignores the advice (some overlays) is not checked.
+    const auto control = dir / "control.bin";
+    std::ofstream(control, std::ios::binary).write(bytes.data(), 4096 * 4);
+    const int fd = ::open(control.c_str(), O_RDONLY);
+    REQUIRE(fd >= 0);
+    REQUIRE(::fsync(fd) == 0);
+    ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    ::close(fd);
+    if (cached_pages(control).first > 0) {
+      WARN("this file system keeps pages it is advised to drop: not checked");
+      return;
+    }
+  }
   // Below the size, and at it: the first stays cached, the second is dropped once it is
   // written back (made sure of here) and `streamed_kept` (8) more have been written.
   const std::vector<char> small(streamed_file_bytes - 1, 'y');
