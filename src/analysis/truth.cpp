@@ -24,21 +24,6 @@ double signed_area(const std::vector<dvec2>& p) {
   return 0.5 * a;
 }
 
-/// Sutherland–Hodgman against the half space f(p) >= 0, f linear.
-template <class F>
-std::vector<dvec3> clip(const std::vector<dvec3>& in, F f) {
-  std::vector<dvec3> out;
-  if (in.empty()) return out;
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const dvec3& a = in[i];
-    const dvec3& b = in[(i + 1) % in.size()];
-    const double fa = f(a), fb = f(b);
-    if (fa >= 0.0) out.push_back(a);
-    if ((fa >= 0.0) != (fb >= 0.0)) out.push_back(a + (b - a) * (fa / (fa - fb)));
-  }
-  return out;
-}
-
 const char* layer_name(Layer l) {
   switch (l) {
     case Layer::solid:
@@ -280,7 +265,8 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
         corners.push_back({glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)});
       }
       // Station point coordinates (u, v, w): near plane, then the four window planes.
-      std::vector<dvec3> s = clip(corners, [&](const dvec3& p) { return p.x - camera.near; });
+      std::vector<dvec3> s =
+          clip_half_space(corners, [&](const dvec3& p) { return p.x - camera.near; });
       if (s.size() < 3) continue;
       if (std::any_of(corners.begin(), corners.end(),
                       [&](const dvec3& p) { return p.x < camera.near; }))
@@ -288,10 +274,10 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
       for (const dvec3& p : s)
         if (std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12))
           out.truncated = true;
-      s = clip(s, [&](const dvec3& p) { return p.x * th - p.y; });
-      s = clip(s, [&](const dvec3& p) { return p.x * th + p.y; });
-      s = clip(s, [&](const dvec3& p) { return p.x * tv - p.z; });
-      s = clip(s, [&](const dvec3& p) { return p.x * tv + p.z; });
+      s = clip_half_space(s, [&](const dvec3& p) { return p.x * th - p.y; });
+      s = clip_half_space(s, [&](const dvec3& p) { return p.x * th + p.y; });
+      s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv - p.z; });
+      s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv + p.z; });
       if (s.size() < 3) continue;
       std::vector<dvec2> screen;
       for (const dvec3& p : s)

@@ -115,7 +115,7 @@ void CheckedFile::close() {
   flush();
   // A large file's write-back starts now (advice: an error here is the close's or
   // nobody's).
-  if (written_ >= streamed_file_bytes) ::sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
+  if (streamed()) ::sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);
   const int fd = fd_;
   fd_ = -1;
   if (calls->close(fd) != 0) fail_with_errno("close failed");
@@ -130,7 +130,7 @@ void write_atomically(const std::filesystem::path& file,
     CheckedFile out(tmp);
     created = true;
     fill(out);
-    streamed_out = out.bytes_written() >= streamed_file_bytes;
+    streamed_out = out.streamed();
     out.close();
   } catch (const std::exception& e) {
     why = e.what();

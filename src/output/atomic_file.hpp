@@ -32,6 +32,16 @@ const FileCalls& file_calls();
 /// Replaces the calls (`nullptr`: the real ones again). For tests; not thread-safe.
 void set_file_calls(const FileCalls* calls);
 
+/// Large files (`streamed_file_bytes` or more) are streamed to the disk: their write-back
+/// starts as they are closed, and once 8 more such files have been written, the
+/// cached pages of the first are dropped (they are clean by then; pages still being
+/// written are left to the kernel). New page-cache pages cost far more to fill than
+/// pages the cache has just given back: writing a 3.7 MB file into a new name took 3.77 ms
+/// of CPU on the 2-core VM this was measured on, against 0.87 ms when each file replaced
+/// the last and 0.71 ms streamed (bench/page_cache_write.py, docs/ground-truth.md). Nothing written
+/// changes.
+constexpr std::size_t streamed_file_bytes = std::size_t{1} << 20;
+
 /// A file being written: buffered, every write and the close checked. A failure
 /// throws `std::runtime_error` with the system's reason (`No space left on device`).
 class CheckedFile {
@@ -45,8 +55,8 @@ class CheckedFile {
   void write(std::string_view text) { write(text.data(), text.size()); }
   /// Writes what is buffered and closes; throws when either fails.
   void close();
-  /// Bytes written so far, buffered ones included.
-  [[nodiscard]] std::size_t bytes_written() const { return written_ + buffer_.size(); }
+  /// Whether the file is large enough to be streamed (buffered bytes included).
+  [[nodiscard]] bool streamed() const { return written_ + buffer_.size() >= streamed_file_bytes; }
 
  private:
   void flush();
@@ -55,15 +65,6 @@ class CheckedFile {
   std::string buffer_;
   std::size_t written_ = 0;  ///< bytes written through to the file
 };
-
-/// Large files (`streamed_file_bytes` or more) are streamed to the disk: their write-back
-/// starts as they are closed, and once 8 more such files have been written, the
-/// cached pages of the first are dropped (they are clean by then; pages still being
-/// written are left to the kernel). New page-cache pages cost far more to fill than
-/// pages the cache has just given back: writing a 3.7 MB file into a new name took 3.9 ms
-/// of CPU on the 2-core VM this was measured on, against 0.8 ms when the cache reused
-/// freed pages (docs/ground-truth.md). Nothing written changes.
-constexpr std::size_t streamed_file_bytes = std::size_t{1} << 20;
 
 /// Writes `file` atomically from what `fill` writes into the temporary file.
 void write_atomically(const std::filesystem::path& file,

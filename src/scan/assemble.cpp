@@ -308,12 +308,9 @@ class FrameScanner final : public CoverageQuery {
     const int y1 = antialias_ ? static_cast<int>(std::ceil(pp.ymax))
                               : static_cast<int>(std::ceil(pp.ymax - 0.5));
     line_range_.emplace_back(std::max(0, y0), std::min(camera_.height, y1));
-    double xmin = poly.corners.empty() ? 0.0 : poly.corners[0].x, xmax = xmin;
-    for (const ScreenVertex& c : poly.corners)
-      xmin = std::min(xmin, c.x), xmax = std::max(xmax, c.x);
     const auto w = static_cast<double>(camera_.width);
-    column_range_.emplace_back(static_cast<int>(std::clamp(std::floor(xmin), 0.0, w)),
-                               static_cast<int>(std::clamp(std::ceil(xmax), 0.0, w)));
+    column_range_.emplace_back(static_cast<int>(std::clamp(std::floor(pp.xmin), 0.0, w)),
+                               static_cast<int>(std::clamp(std::ceil(pp.xmax), 0.0, w)));
     sections_.emplace_back();
   }
 

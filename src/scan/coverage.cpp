@@ -30,11 +30,13 @@ Prepared prepare(const ProjectedPolygon& poly, std::vector<Edge>& store) {
   // Flat faces carry their face tone at every corner: gradient 0.
   auto tone = [&](const ScreenVertex& v) { return poly.smooth ? v.tone : poly.tone; };
   p.ymin = p.ymax = c[0].y;
+  p.xmin = p.xmax = c[0].x;
   p.tmin = p.tmax = tone(c[0]);
   for (std::size_t i = 0; i < n; ++i) {
     const ScreenVertex& a = c[i];
     const ScreenVertex& b = c[i + 1 < n ? i + 1 : 0];
     p.ymin = std::min(p.ymin, a.y), p.ymax = std::max(p.ymax, a.y);
+    p.xmin = std::min(p.xmin, a.x), p.xmax = std::max(p.xmax, a.x);
     p.tmin = std::min(p.tmin, tone(a)), p.tmax = std::max(p.tmax, tone(a));
     if (a.x == b.x && a.y == b.y) continue;
     const bool forward = std::tie(a.y, a.x) <= std::tie(b.y, b.x);

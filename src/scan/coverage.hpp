@@ -28,6 +28,7 @@ struct Edge {
 struct Prepared {
   std::span<const Edge> edges;
   double ymin = 0.0, ymax = 0.0;
+  double xmin = 0.0, xmax = 0.0;
   float tmin = 0.0f, tmax = 0.0f;
 };
 

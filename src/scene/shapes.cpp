@@ -180,48 +180,49 @@ std::vector<dvec2> strict_corners(std::vector<dvec2> outline) {
   return outline;
 }
 
-/// The roof's faces over a convex outline (counter-clockwise, strict corners), one per
-/// roofed side (`roofed[i]`): face i is where side i's line is the nearest of the roofed
-/// sides', the outline cut by the half planes d_i <= d_j, with d_k the distance inward
-/// from side k's line. Its corners keep the outline's own where they survive.
-struct RoofFaces {
-  std::vector<dvec2> normal;  ///< per side, its unit inward normal
-  std::vector<std::size_t> side;
-  std::vector<std::vector<dvec2>> faces;
-  double reach = 0.0;  ///< the largest d over the faces' corners
-};
-
-RoofFaces roof_faces(const std::vector<dvec2>& outline, const std::vector<char>& roofed) {
-  RoofFaces out;
-  const std::size_t n = outline.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const dvec2 d = glm::normalize(outline[(i + 1) % n] - outline[i]);
-    out.normal.emplace_back(-d.y, d.x);
+/// Each side's unit inward normal (counter-clockwise outline): d_k(p) = n_k · (p − corner
+/// k) is p's distance inward from side k's line.
+std::vector<dvec2> inward_normals(const std::vector<dvec2>& outline) {
+  std::vector<dvec2> normal;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const dvec2 d = glm::normalize(outline[(i + 1) % outline.size()] - outline[i]);
+    normal.emplace_back(-d.y, d.x);
   }
+  return normal;
+}
+
+/// The distance from p to the nearest roofed side's line.
+double nearest_side(const std::vector<dvec2>& outline, const std::vector<dvec2>& normal,
+                    const std::vector<char>& roofed, const dvec2& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < outline.size(); ++k)
+    if (roofed[k]) d = std::min(d, glm::dot(normal[k], p - outline[k]));
+  return d;
+}
+
+/// The roof's faces over a convex outline (counter-clockwise, strict corners), one per
+/// roofed side: face i is where side i's line is the nearest of the roofed sides', the
+/// outline cut by the half planes d_i <= d_j. Its corners keep the outline's own where
+/// they survive. `reach`: the largest d over the faces' corners.
+std::vector<std::vector<dvec2>> roof_faces(const std::vector<dvec2>& outline,
+                                           const std::vector<dvec2>& normal,
+                                           const std::vector<char>& roofed, double& reach) {
   auto distance = [&](std::size_t k, const dvec2& p) {
-    return glm::dot(out.normal[k], p - outline[k]);
+    return glm::dot(normal[k], p - outline[k]);
   };
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<std::vector<dvec2>> faces;
+  reach = 0.0;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
     if (!roofed[i]) continue;
     std::vector<dvec2> face = outline;
-    for (std::size_t j = 0; j < n && face.size() >= 3; ++j) {
-      if (j == i || !roofed[j]) continue;
-      // Keep where d_j − d_i >= 0 (Sutherland–Hodgman against one half plane).
-      auto keep = [&](const dvec2& p) { return distance(j, p) - distance(i, p); };
-      std::vector<dvec2> cut;
-      for (std::size_t k = 0; k < face.size(); ++k) {
-        const dvec2 a = face[k], b = face[(k + 1) % face.size()];
-        const double fa = keep(a), fb = keep(b);
-        if (fa >= 0.0) cut.push_back(a);
-        if ((fa >= 0.0) != (fb >= 0.0)) cut.push_back(a + (b - a) * (fa / (fa - fb)));
-      }
-      face.swap(cut);
-    }
-    for (const dvec2& p : face) out.reach = std::max(out.reach, distance(i, p));
-    out.side.push_back(i);
-    out.faces.push_back(std::move(face));
+    for (std::size_t j = 0; j < outline.size() && face.size() >= 3; ++j)
+      if (j != i && roofed[j])
+        face =
+            clip_half_space(face, [&](const dvec2& p) { return distance(j, p) - distance(i, p); });
+    for (const dvec2& p : face) reach = std::max(reach, distance(i, p));
+    faces.push_back(std::move(face));
   }
-  return out;
+  return faces;
 }
 
 dvec2 centroid_of(const std::vector<dvec2>& outline) {
@@ -234,19 +235,6 @@ dvec2 centroid_of(const std::vector<dvec2>& outline) {
     a2 += w;
   }
   return outline[0] + c / (3.0 * a2);
-}
-
-/// The distance from p to the nearest roofed side's line (every side when `roofed` is
-/// empty).
-double nearest_side(const std::vector<dvec2>& outline, const dvec2& p,
-                    const std::vector<char>& roofed = {}) {
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < outline.size(); ++i) {
-    if (!roofed.empty() && !roofed[i]) continue;
-    const dvec2 a = outline[i], e = glm::normalize(outline[(i + 1) % outline.size()] - a);
-    d = std::min(d, glm::dot(dvec2(-e.y, e.x), p - a));
-  }
-  return d;
 }
 
 /// Which sides carry the roof: every side, or (gabled) the longer pair of opposite ones.
@@ -271,8 +259,13 @@ bool convex_roof_fits(std::vector<dvec2> outline, ConvexRoof kind) {
 
 double convex_roof_reach(std::vector<dvec2> outline, ConvexRoof kind) {
   outline = strict_corners(std::move(outline));
-  if (kind == ConvexRoof::pyramidal) return nearest_side(outline, centroid_of(outline));
-  return roof_faces(outline, roofed_sides(outline, kind)).reach;
+  const std::vector<dvec2> normal = inward_normals(outline);
+  if (kind == ConvexRoof::pyramidal)
+    return nearest_side(outline, normal, std::vector<char>(outline.size(), 1),
+                        centroid_of(outline));
+  double reach = 0.0;
+  roof_faces(outline, normal, roofed_sides(outline, kind), reach);
+  return reach;
 }
 
 void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::vector<dvec2> outline,
@@ -284,46 +277,39 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
   std::vector<dvec3> floor;
   for (std::size_t i = n; i-- > 0;) floor.push_back(p(outline[i], 0.0));
   out.add_face(floor, walls);
-  if (kind == ConvexRoof::pyramidal) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const dvec2 a = outline[i], b = outline[(i + 1) % n];
-      out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
-    }
-    const dvec3 apex = p(centroid_of(outline), eave + rise);
-    for (std::size_t i = 0; i < n; ++i)
-      out.add_face({p(outline[i], eave), p(outline[(i + 1) % n], eave), apex}, roof);
-    return;
-  }
-  const std::vector<char> roofed = roofed_sides(outline, kind);
-  const RoofFaces faces = roof_faces(outline, roofed);
-  const double slope = rise / faces.reach;
-  // Corners met by several faces are computed once per face: within rounding they are
-  // one point, taken as the first met (the outline's corners first), so that the faces
-  // share them exactly; the height is the lower envelope's there.
-  std::vector<dvec2> corners;
-  std::vector<double> height;
-  auto corner = [&](const dvec2& q) {
-    for (std::size_t k = 0; k < corners.size(); ++k)
-      if (glm::length(corners[k] - q) <= 1e-7) return k;
-    corners.push_back(q);
-    height.push_back(eave + slope * std::max(0.0, nearest_side(outline, q, roofed)));
-    return corners.size() - 1;
-  };
-  // The outline's corners are at the eave: each ends a roofed side (d = 0 there, but for
-  // rounding).
-  for (const dvec2& q : outline) corners.push_back(q), height.push_back(eave);
+  // The roof's corners, the outline's first, at the eave: each ends a roofed side (d = 0
+  // there, but for rounding). A pyramid has no others.
+  std::vector<dvec2> corners(outline);
+  std::vector<double> height(n, eave);
   std::vector<std::vector<std::size_t>> rings;
-  for (const std::vector<dvec2>& face : faces.faces) {
-    std::vector<std::size_t> ring;
-    for (const dvec2& q : face) {
-      const std::size_t k = corner(q);
-      if (ring.empty() || ring.back() != k) ring.push_back(k);
+  if (kind != ConvexRoof::pyramidal) {
+    const std::vector<dvec2> normal = inward_normals(outline);
+    const std::vector<char> roofed = roofed_sides(outline, kind);
+    double reach = 0.0;
+    const std::vector<std::vector<dvec2>> faces = roof_faces(outline, normal, roofed, reach);
+    const double slope = rise / reach;
+    // Corners met by several faces are computed once per face: within rounding they are
+    // one point, taken as the first met, so that the faces share them exactly; the
+    // height is the lower envelope's there.
+    auto corner = [&](const dvec2& q) {
+      for (std::size_t k = 0; k < corners.size(); ++k)
+        if (glm::length(corners[k] - q) <= 1e-7) return k;
+      corners.push_back(q);
+      height.push_back(eave + slope * std::max(0.0, nearest_side(outline, normal, roofed, q)));
+      return corners.size() - 1;
+    };
+    for (const std::vector<dvec2>& face : faces) {
+      std::vector<std::size_t> ring;
+      for (const dvec2& q : face) {
+        const std::size_t k = corner(q);
+        if (ring.empty() || ring.back() != k) ring.push_back(k);
+      }
+      while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+      std::vector<dvec2> flat;
+      for (std::size_t k : ring) flat.push_back(corners[k]);
+      // A side whose face shrank to a point or a line has none.
+      if (ring.size() >= 3 && std::abs(twice_signed_area(flat)) > 1e-9) rings.push_back(ring);
     }
-    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
-    std::vector<dvec2> flat;
-    for (std::size_t k : ring) flat.push_back(corners[k]);
-    // A side whose face shrank to a point or a line has none.
-    if (ring.size() >= 3 && std::abs(twice_signed_area(flat)) > 1e-9) rings.push_back(ring);
   }
   // Walls: under a roofed side to the eave; a gable up to the roof, through every roof
   // corner on its side, from its second corner back to its first.
@@ -342,6 +328,11 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
     std::sort(top.begin(), top.end());
     for (const auto& [along, k] : top) wall.push_back(p(corners[k], height[k]));
     out.add_face(wall, walls);
+  }
+  if (kind == ConvexRoof::pyramidal) {
+    const dvec3 apex = p(centroid_of(outline), eave + rise);
+    for (std::size_t i = 0; i < n; ++i)
+      out.add_face({p(outline[i], eave), p(outline[(i + 1) % n], eave), apex}, roof);
   }
   for (const std::vector<std::size_t>& ring : rings) {
     std::vector<dvec3> lifted;
