@@ -34,7 +34,7 @@ endif()
 # (scripts/study.sh runs it in full and writes docs/performance.md; tests/study runs it
 # reduced).
 add_executable(aeoss_study study.cpp)
-target_link_libraries(aeoss_study PRIVATE aeoss_app aeoss_options OpenCV::core_imgproc TBB::tbb)
+target_link_libraries(aeoss_study PRIVATE aeoss_app aeoss_oiio_peer aeoss_options OpenCV::core_imgproc TBB::tbb)
 target_compile_definitions(aeoss_study PRIVATE AEOSS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The Object Compiler: compile time and peak memory of the city block.

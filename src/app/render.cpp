@@ -12,6 +12,7 @@
 #include "app/truth_verb.hpp"
 #include "core/stopwatch.hpp"
 #include "flight/flight_path.hpp"
+#include "output/image_codec.hpp"
 #include "output/output.hpp"
 #include "output/tape.hpp"
 #include "raycast/raycast.hpp"
@@ -186,6 +187,10 @@ RenderSummary run_render(const RenderOptions& o) {
       fmt::print(stderr, "aeoss: warning: {}\n", warning);
   std::unique_ptr<RayCaster> caster;
   if (o.crosscheck) caster = std::make_unique<RayCaster>(env);
+
+  // Frames other than PNG, the tape and the resume's checks go through the image codec:
+  // its module is loaded now, before anything is written, so that it cannot fail later.
+  if (format_entry(format).extension != ".png" || o.tape || o.resume) (void)codec::image_codec();
 
   const std::size_t n = specs.size();
   FrameBatch batch({o.out / path.name, path.frame_count, format, o.threads, o.resume, o.quiet,

@@ -1,7 +1,5 @@
 #include "output/output.hpp"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -11,7 +9,7 @@
 #include <system_error>
 
 #include "output/atomic_file.hpp"
-#include "output/oiio_encode.hpp"
+#include "output/image_encode.hpp"
 #include "output/png.hpp"
 
 namespace aeoss {
@@ -77,7 +75,7 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
                  const std::string& description) {
   const ImageFormatEntry& entry = format_entry(format);
   const int w = image.levels.width, h = image.levels.height;
-  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  codec::Sample type = codec::Sample::uint8;
   std::vector<std::uint8_t> u8;
   std::vector<std::uint16_t> u16;
   std::vector<float> f32;
@@ -89,13 +87,13 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
       data = u8.data();
       break;
     case SampleType::uint16:
-      type = OIIO::TypeDesc::UINT16;
+      type = codec::Sample::uint16;
       u16.resize(image.levels.size());
       for (std::size_t i = 0; i < u16.size(); ++i) u16[i] = image.display16(i);
       data = u16.data();
       break;
     case SampleType::float32: {
-      type = OIIO::TypeDesc::FLOAT;
+      type = codec::Sample::float32;
       f32.resize(image.levels.size());
       const auto top = static_cast<float>((1u << image.bits) - 1u);
       for (std::size_t i = 0; i < f32.size(); ++i)
@@ -115,31 +113,22 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
     write_bytes_atomically(file, png.data(), png.size());
     return;
   }
-  OIIO::ImageSpec spec(w, h, 1, type);
-  spec.channelnames = {"Y"};
-  if (!description.empty()) spec.attribute("ImageDescription", description);
+  codec::Layout layout{w, h, {"Y"}, {type}, -1, {}};
+  if (!description.empty()) layout.attributes.push_back({"ImageDescription", description});
   // OpenImageIO stamps TIFF and EXR files with the wall-clock time unless DateTime is
   // given; an empty one keeps a file a function of its frame alone (deterministic).
-  spec.attribute("DateTime", "");
-  spec.attribute("compression", entry.compression);
-  const std::vector<unsigned char> bytes = encode_with_oiio(file, spec, type, data);
+  layout.attributes.push_back({"DateTime", ""});
+  layout.attributes.push_back({"compression", std::string(entry.compression)});
+  const std::vector<unsigned char> bytes = encode_image(file, layout, data);
   write_bytes_atomically(file, bytes.data(), bytes.size());
 }
 
-std::vector<unsigned char> encode_with_oiio(const std::filesystem::path& file,
-                                            const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
-                                            const void* data) {
-  // Encoded in memory, so that writing the file is one checked write (OpenImageIO's own
-  // file writes do not all report a full disk).
+std::vector<unsigned char> encode_image(const std::filesystem::path& file,
+                                        const codec::Layout& layout, const void* pixels) {
   std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput memory(bytes);
-  auto out = OIIO::ImageOutput::create(file.string());
-  bool ok = out && out->set_ioproxy(&memory) && out->open(file.string(), spec) &&
-            out->write_image(type, data);
-  if (out) ok = out->close() && ok;
-  // libtiff reports a harmless Exif-directory message on every file; only `ok` counts.
-  const std::string why = out ? out->geterror() : OIIO::geterror();
-  if (!ok) throw OutputError(fmt::format("{}: cannot write: {}", file.string(), why));
+  std::string why;
+  if (!codec::image_codec().encode(file.string(), layout, pixels, bytes, why))
+    throw OutputError(fmt::format("{}: cannot write: {}", file.string(), why));
   return bytes;
 }
 
@@ -158,40 +147,32 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
 }
 
 std::string read_description(const std::filesystem::path& file) {
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) {
-    (void)OIIO::geterror();
-    return {};
-  }
-  return in->spec().get_string_attribute("ImageDescription");
+  std::string why;
+  const auto in = codec::image_codec().open(file.string(), why);
+  return in ? in->text("ImageDescription") : std::string();
 }
 
 bool frame_is_valid(const std::filesystem::path& file, int width, int height,
                     const std::string& description) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return false;
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) {
-    (void)OIIO::geterror();
-    return false;
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width != width || spec.height != height || spec.nchannels != 1) return false;
-  if (spec.get_string_attribute("ImageDescription") != description) return false;
+  std::string why;
+  const auto in = codec::image_codec().open(file.string(), why);
+  if (!in) return false;
+  if (in->width() != width || in->height() != height || in->channels().size() != 1) return false;
+  if (in->text("ImageDescription") != description) return false;
   // Decode every pixel: a truncated or corrupt file fails here.
   std::vector<float> pixels(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-  const bool ok = in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, pixels.data());
-  if (!ok) (void)in->geterror();
-  return ok;
+  return in->read(0, 1, codec::Sample::float32, pixels.data(), why);
 }
 
 Image<float> read_grey(const std::filesystem::path& file) {
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) throw InputError({file.string()}, "", "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  Image<float> image(spec.width, spec.height);
-  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throw InputError({file.string()}, "", "cannot decode image: " + in->geterror());
+  std::string why;
+  const auto in = codec::image_codec().open(file.string(), why);
+  if (!in) throw InputError({file.string()}, "", "cannot read image: " + why);
+  Image<float> image(in->width(), in->height());
+  if (!in->read(0, 1, codec::Sample::float32, image.pixels.data(), why))
+    throw InputError({file.string()}, "", "cannot decode image: " + why);
   // Integer formats read as 0–1; an EXR display frame is stored as 0–1 too.
   for (float& v : image.pixels) v *= 255.0f;
   return image;

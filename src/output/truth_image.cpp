@@ -5,7 +5,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <OpenImageIO/imageio.h>
 
 #include <bit>
 #include <cstring>
@@ -15,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "output/atomic_file.hpp"
+#include "output/image_codec.hpp"
 
 namespace aeoss {
 
@@ -168,29 +168,28 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
 
 TruthImage read_truth_image(const std::filesystem::path& file) {
   auto fail = [&](const std::string& what) { throw InputError({file.string()}, "", what); };
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) fail("cannot read truth image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels != 3) fail("not a truth image: expected channels object, class, Z");
+  std::string why;
+  const auto in = codec::image_codec().open(file.string(), why);
+  if (!in) fail("cannot read truth image: " + why);
+  const std::vector<std::string>& channels = in->channels();
+  if (channels.size() != 3) fail("not a truth image: expected channels object, class, Z");
   // OpenEXR stores channels sorted by name; find each by its name.
   int ch_object = -1, ch_class = -1, ch_z = -1;
   for (int c = 0; c < 3; ++c) {
-    const std::string& n = spec.channelnames[static_cast<std::size_t>(c)];
+    const std::string& n = channels[static_cast<std::size_t>(c)];
     if (n == "object") ch_object = c;
     if (n == "class") ch_class = c;
     if (n == "Z") ch_z = c;
   }
   if (ch_object < 0 || ch_class < 0 || ch_z < 0)
     fail("not a truth image: expected channels object, class, Z");
-  TruthImage t{Image<std::uint32_t>(spec.width, spec.height),
-               Image<std::uint32_t>(spec.width, spec.height), DepthImage(spec.width, spec.height)};
-  const bool ok =
-      in->read_image(0, 0, ch_object, ch_object + 1, OIIO::TypeDesc::UINT,
-                     t.object.pixels.data()) &&
-      in->read_image(0, 0, ch_class, ch_class + 1, OIIO::TypeDesc::UINT,
-                     t.category.pixels.data()) &&
-      in->read_image(0, 0, ch_z, ch_z + 1, OIIO::TypeDesc::FLOAT, t.range.pixels.data());
-  if (!ok) fail("cannot decode truth image: " + in->geterror());
+  const int w = in->width(), h = in->height();
+  TruthImage t{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
+  using codec::Sample;
+  const bool ok = in->read(ch_object, ch_object + 1, Sample::uint32, t.object.pixels.data(), why) &&
+                  in->read(ch_class, ch_class + 1, Sample::uint32, t.category.pixels.data(), why) &&
+                  in->read(ch_z, ch_z + 1, Sample::float32, t.range.pixels.data(), why);
+  if (!ok) fail("cannot decode truth image: " + why);
   return t;
 }
 

@@ -1,5 +1,5 @@
 aeoss_test(app_test SOURCES end_to_end_test.cpp frames_test.cpp hard_cases_test.cpp crosscheck_test.cpp
-           batch_test.cpp named_choices_test.cpp frame_batch_test.cpp terrain_levels_test.cpp LIBS aeoss_app CLI11::CLI11 OpenImageIO::OpenImageIO)
+           batch_test.cpp named_choices_test.cpp frame_batch_test.cpp terrain_levels_test.cpp LIBS aeoss_app CLI11::CLI11)
 
 # The command line: bad input gives one line naming file:line:column and the key, exit
 # code 3, and no output folder.
@@ -46,3 +46,7 @@ set_tests_properties(cli.disk_full PROPERTIES SKIP_RETURN_CODE 77)
 # its exit code, nothing on stdout, nothing written.
 add_test(NAME cli.bad_input_catalog
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalog.py $<TARGET_FILE:aeoss>)
+
+# OpenImageIO and its module are loaded by a run that uses them, not by a PNG render.
+add_test(NAME cli.image_codec_on_use
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_codec_test.sh $<TARGET_FILE:aeoss> ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,5 @@
 #include "app/batch.hpp"
 
-#include <OpenImageIO/imageio.h>
-
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstring>
@@ -18,6 +16,7 @@
 #include "app/video.hpp"
 #include "core/error.hpp"
 #include "flight/flight_path.hpp"
+#include "output/image_codec.hpp"
 #include "output/output.hpp"
 #include "output/tape.hpp"
 #include "scene/scene.hpp"
@@ -79,11 +78,12 @@ TEST_CASE("the tape holds Frame 3's tones, depth, face ids and the exact frame s
     CHECK(t.depth == frame.tones.depth);
     CHECK(t.face == frame.tones.face);
   }
-  auto in = OIIO::ImageInput::open((dir / "tape/frame_0002.exr").string());
+  std::string why;
+  auto in = codec::image_codec().open((dir / "tape/frame_0002.exr").string(), why);
   REQUIRE(in);
-  CHECK(in->spec().channelformat(2) == OIIO::TypeDesc::UINT);
-  CHECK(in->spec().get_float_attribute("aeoss:time") == Approx(1.0 / 3.0));
-  CHECK(in->spec().get_float_attribute("aeoss:lat") == Approx(30.4663).margin(1e-3));
+  CHECK(in->format(2) == codec::Sample::uint32);
+  CHECK(in->number("aeoss:time") == Approx(1.0 / 3.0));
+  CHECK(in->number("aeoss:lat") == Approx(30.4663).margin(1e-3));
 }
 
 TEST_CASE("Frame 4 from the tape gives the same bytes as rendering from scratch", "[app][tape]") {

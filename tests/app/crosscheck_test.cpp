@@ -1,7 +1,5 @@
 #include "app/crosscheck.hpp"
 
-#include <OpenImageIO/imageio.h>
-
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +7,7 @@
 
 #include "../test_util.hpp"
 #include "flight/flight_path.hpp"
+#include "output/image_codec.hpp"
 
 using namespace aeoss;
 
@@ -73,10 +72,11 @@ TEST_CASE("crosscheck writes a CSV row per frame and a JSON summary", "[app][cro
     CHECK(f.comparison.interior_disagreement == 0);
     CHECK(f.embree_ms > 0.0);
   }
-  auto png = OIIO::ImageInput::open((s.directory / "crosscheck_0001.png").string());
+  std::string why;
+  auto png = codec::image_codec().open((s.directory / "crosscheck_0001.png").string(), why);
   REQUIRE(png);
-  CHECK(png->spec().width == 160);
-  CHECK(png->spec().nchannels == 3);
+  CHECK(png->width() == 160);
+  CHECK(png->channels().size() == 3);
 }
 
 TEST_CASE("crosscheck reports are the same for any thread count and frame split",

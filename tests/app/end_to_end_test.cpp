@@ -1,4 +1,3 @@
-#include <OpenImageIO/imageio.h>
 
 #include <catch2/catch.hpp>
 #include <fstream>
@@ -8,6 +7,7 @@
 #include "../test_util.hpp"
 #include "app/render.hpp"
 #include "core/error.hpp"
+#include "output/image_codec.hpp"
 
 using namespace aeoss;
 
@@ -25,12 +25,13 @@ TEST_CASE("render writes numbered, non-constant frames, a manifest and a cross-c
   for (int f = 1; f <= 6; ++f) {
     const auto file = summary.directory / ("frame_000" + std::to_string(f) + ".png");
     REQUIRE(std::filesystem::exists(file));
-    auto in = OIIO::ImageInput::open(file.string());
+    std::string why;
+    auto in = codec::image_codec().open(file.string(), why);
     REQUIRE(in);
-    CHECK(in->spec().width == 160);
-    CHECK(in->spec().height == 120);
+    CHECK(in->width() == 160);
+    CHECK(in->height() == 120);
     std::vector<std::uint8_t> px(160 * 120);
-    REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, px.data()));
+    REQUIRE(in->read(0, 1, codec::Sample::uint8, px.data(), why));
     const std::set<std::uint8_t> values(px.begin(), px.end());
     CHECK(values.size() > 20);
   }
