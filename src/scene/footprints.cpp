@@ -511,7 +511,13 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                                                                    : ConvexRoof::hipped;
         const bool roof_convex = pitched && !pitch_it && holes.empty() && pieces.size() == 1 &&
                                  convex_roof_fits(pieces[0], convex_kind);
-        if (pitched && !pitch_it && !roof_convex) ++flat_instead;
+        // A hipped roof over any other outline without holes, from its straight skeleton
+        // (up to 200 corners: the skeleton's cost is cubic in them).
+        std::optional<StraightSkeleton> skeleton;
+        if (roof_shape == "hipped" && !pitch_it && !roof_convex && holes.empty() &&
+            outline.size() <= 200)
+          skeleton = straight_skeleton(outline);
+        if (pitched && !pitch_it && !roof_convex && !skeleton) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
         if (pitch_it) {
@@ -525,11 +531,12 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           for (const dvec2& p : outline) centre += p / 4.0;
         }
         double rise = 0.0;
-        if (pitch_it || roof_convex)
-          rise = roof_height_value
-                     ? *roof_height_value
-                     : (pitch_it ? width / 2 : convex_roof_reach(pieces[0], convex_kind)) *
-                           std::tan(pitch * degrees);
+        if (pitch_it || roof_convex || skeleton)
+          rise = roof_height_value ? *roof_height_value
+                                   : (pitch_it      ? width / 2
+                                      : roof_convex ? convex_roof_reach(pieces[0], convex_kind)
+                                                    : skeleton->reach) *
+                                         std::tan(pitch * degrees);
         double top = 0, eave = 0;  // metres above the lowest ground point
         if (height_value) {
           top = *height_value;
@@ -567,6 +574,11 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           add_convex_roof_building(out, place, pieces[0], convex_kind, eave + sink, rise,
                                    tones.roof, tones.walls);
           report.parts += 1;
+        } else if (skeleton && rise > 1e-3) {
+          place.at = dvec3(0.0, 0.0, base);
+          place.heading = 90.0;
+          report.parts += add_skeleton_roof_building(out, place, outline, *skeleton, eave + sink,
+                                                     rise, tones.roof, tones.walls);
         } else {
           // Placement with heading 90: local x east, y north, z up from `base`.
           place.at = dvec3(0.0, 0.0, base);
@@ -585,9 +597,12 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
   }
   if (flat_instead > 0)
     report.notes.push_back(where.str() + ": " + name + ": " + std::to_string(flat_instead) +
-                           " buildings got flat roofs for their pitched roof:shape: gabled on "
-                           "a footprint that is not convex with four corners, or hipped or "
-                           "pyramidal on one that is not convex");
+                           (flat_instead == 1 ? " building got a flat roof for its"
+                                              : " buildings got flat roofs for their") +
+                           " pitched roof:shape: gabled on "
+                           "a footprint that is not convex with four corners, pyramidal on "
+                           "one that is not convex, or hipped on one with holes or more than "
+                           "200 corners");
   if (report.buildings + report.roads == 0)
     fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +

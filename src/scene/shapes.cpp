@@ -163,7 +163,8 @@ void add_hip_building(SolidBuilder& out, const Placement& place, double length, 
 
 namespace {
 
-/// A convex outline without corners on a straight line between their neighbours.
+/// An outline without corners on a straight line between their neighbours (nor the tips
+/// of spikes of no width).
 std::vector<dvec2> strict_corners(std::vector<dvec2> outline) {
   for (bool dropped = true; dropped && outline.size() > 3;) {
     dropped = false;
@@ -339,6 +340,57 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
     for (std::size_t k : ring) lifted.push_back(p(corners[k], height[k]));
     out.add_face(lifted, roof);
   }
+}
+
+int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
+                               const std::vector<dvec2>& outline, const StraightSkeleton& skeleton,
+                               double eave, double rise, const FourTones& roof,
+                               const FourTones& walls) {
+  const double slope = skeleton.reach > 0.0 ? rise / skeleton.reach : 0.0;
+  auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
+  dvec2 lo = outline[0], hi = outline[0];
+  for (const dvec2& q : outline) {
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  // A piece narrower than 1e-4 of the outline's size (2 mm across a 20 m house) is left
+  // out: its plane would be found from points all but on one line.
+  const double sliver = 1e-4 * glm::length(hi - lo);
+  int parts = 0;
+  for (const SkeletonFace& face : skeleton.faces) {
+    if (face.points.size() < 3) continue;
+    // Corners on a straight line between their neighbours (several events along one
+    // ridge) are dropped before the face is cut; a sliver of a face is left out.
+    const std::vector<dvec2> corners = strict_corners(face.points);
+    if (corners.size() < 3 || twice_signed_area(corners) <= 1e-9) continue;
+    auto height = [&](const dvec2& q) {
+      return eave + slope * std::max(0.0, skeleton_depth(outline, face, q));
+    };
+    for (const std::vector<dvec2>& piece : convex_pieces(corners)) {
+      double longest = 0.0;
+      for (std::size_t i = 0; i < piece.size(); ++i)
+        longest = std::max(longest, glm::length(piece[(i + 1) % piece.size()] - piece[i]));
+      if (twice_signed_area(piece) <= 2.0 * sliver * longest) continue;
+      if (parts > 0) out.begin_part();
+      ++parts;
+      const std::size_t n = piece.size();
+      std::vector<dvec3> floor, top;
+      for (std::size_t i = n; i-- > 0;) floor.push_back(p(piece[i], 0.0));
+      for (const dvec2& q : piece) top.push_back(p(q, height(q)));
+      out.add_face(floor, walls);
+      // Walls on the outline only: a piece's other sides stand against its neighbours,
+      // under their shared roof edge, where nothing can see them. (Drawn, they would
+      // show through the anti-aliased edge elements of the nearer piece in front.)
+      for (std::size_t i = 0; i < n; ++i) {
+        const dvec2 a = piece[i], b = piece[(i + 1) % n];
+        if (skeleton_depth(outline, face, a) > sliver || skeleton_depth(outline, face, b) > sliver)
+          continue;
+        out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
+      }
+      out.add_face(top, roof);
+    }
+  }
+  return parts;
 }
 
 std::string add_road_strip(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& p,

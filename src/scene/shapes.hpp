@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "scene/model_book.hpp"
+#include "scene/skeleton.hpp"
 
 namespace aeoss {
 
@@ -72,6 +73,17 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
 /// its nearest roofed side (hipped, gabled), or the centroid's distance to its nearest
 /// side (pyramidal). A roof pitched at angle a rises tan(a) times this.
 double convex_roof_reach(std::vector<dvec2> outline, ConvexRoof kind);
+
+/// A hipped roof over any simple outline (local x, y, counter-clockwise) from its
+/// straight skeleton (`skeleton`, scene/skeleton.hpp): every face at the slope `rise` /
+/// `skeleton.reach`, so the deepest point is `rise` above the eave. Each face is cut into
+/// convex pieces, each a part of its own: its roof, its floor at z = 0 and, where it
+/// meets the outline, its wall up to `eave` (the sides where pieces meet have no wall:
+/// nothing sees them). Returns the parts added.
+int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
+                               const std::vector<dvec2>& outline, const StraightSkeleton& skeleton,
+                               double eave, double rise, const FourTones& roof,
+                               const FourTones& walls);
 
 /// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
 /// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred

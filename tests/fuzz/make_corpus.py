@@ -84,6 +84,7 @@ add("dem", read(os.path.join(data, "small.tif")))
 add("footprints", read(os.path.join(data, "fp.geojson")))
 add("footprints", read(os.path.join(data, "fp.osm")))
 add("footprints", read(os.path.join(root, "terrain", "valley-town", "town.osm.pbf")))
+add("footprints", read(os.path.join(root, "tests", "cases", "hipped-footprints", "houses.geojson")))
 
 # Small rasters of the same ground in the other forms the DEM target writes.
 with tempfile.TemporaryDirectory() as tmp:

@@ -82,7 +82,8 @@ const std::vector<std::string> catalog = {"pole-through-roof",
                                           "edge-on",
                                           "narrow-fov",
                                           "wide-fov",
-                                          "nonconvex-mesh"};
+                                          "nonconvex-mesh",
+                                          "hipped-footprints"};
 
 bool has_nan(const Image<float>& img) {
   for (float v : img.pixels)
@@ -451,3 +452,4 @@ CATALOG_CASE("edge-on")
 CATALOG_CASE("narrow-fov")
 CATALOG_CASE("wide-fov")
 CATALOG_CASE("nonconvex-mesh")
+CATALOG_CASE("hipped-footprints")

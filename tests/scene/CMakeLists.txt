@@ -1,5 +1,5 @@
 aeoss_test(scene_test SOURCES scene_test.cpp models_test.cpp polyhedron_test.cpp terrain_test.cpp priority_test.cpp
-           roof_test.cpp LIBS aeoss_scene)
+           roof_test.cpp skeleton_test.cpp LIBS aeoss_scene)
 
 # `aeoss compile` on the shipped scenes and on bad inputs (exit code 3, file:line:column).
 add_test(NAME scene.compile_cli

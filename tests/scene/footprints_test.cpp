@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 
 #include "../test_util.hpp"
@@ -195,8 +196,8 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   CHECK(hipped[0]->face_count == 9);
   CHECK(max_z(hipped) == Approx(6.0).margin(1e-9));
   // Hipped on a trapezoid, pyramidal on a pentagon: one convex solid each, walls and
-  // one roof face per side, the top at the default 6 m. Hipped on an L (73): flat, in a note.
-  // Gabled on a skewed quadrilateral (74): 7 faces; on the pentagon (75): flat.
+  // one roof face per side, the top at the default 6 m. Gabled on a skewed quadrilateral
+  // (74): 7 faces; on the pentagon (75): flat, in a note.
   for (const auto& [id, faces] :
        {std::pair{"town:71", 9u}, std::pair{"town:72", 11u}, std::pair{"town:74", 7u}}) {
     INFO(id);
@@ -205,14 +206,31 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
     CHECK(roofed[0]->face_count == faces);
     CHECK(max_z(roofed) == Approx(6.0).margin(1e-9));
   }
-  CHECK(objects(env, "town:73").size() == 2);
+  // Hipped on an L with arms 8 m wide (73), from its straight skeleton: one convex part
+  // under each of its six faces (floor, roof and the one wall on the outline; none where
+  // parts meet), and every ridge 4 m in, so that each corner is at the sink, the eave or
+  // the top.
+  const auto ell_roof = objects(env, "town:73");
+  CHECK(ell_roof.size() == 6);
+  std::uint32_t ell_faces = 0;
+  std::set<long> heights;
+  for (const Object* o : ell_roof) {
+    ell_faces += o->face_count;
+    for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f)
+      for (std::uint32_t v : env.faces[f].vertices)
+        heights.insert(std::lround((env.vertices[v].z - o->bounds_min.z) * 1e4));
+  }
+  CHECK(ell_faces == 6 * 3);
+  REQUIRE(heights.size() == 3);
+  // 6 m to the top, 4 m x tan 30 of it the roof (UTM's scale factor: 0.03 % off).
+  CHECK(static_cast<double>(*std::next(heights.begin())) * 1e-4 ==
+        Approx(6.5 - 4.0 * std::tan(30.0 * degrees)).margin(2e-3));
+  CHECK(max_z(ell_roof) == Approx(6.0).margin(1e-9));
   CHECK(objects(env, "town:75").size() == 1);
   CHECK(objects(env, "town:75")[0]->face_count == 7);  // a flat pentagonal prism
-  CHECK(max_z(objects(env, "town:73")) == Approx(6.0).margin(1e-9));
   bool noted = false;
   for (const std::string& n : compiled.report.notes)
-    noted |=
-        n.find(": 2 buildings got flat roofs for their pitched roof:shape") != std::string::npos;
+    noted |= n.find(": 1 building got a flat roof for its pitched roof:shape") != std::string::npos;
   CHECK(noted);
   // The L: two convex parts, 5 m, in the retail tones.
   const auto ell_parts = objects(env, "town:3");
