@@ -583,10 +583,7 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
           // Placement with heading 90: local x east, y north, z up from `base`.
           place.at = dvec3(0.0, 0.0, base);
           place.heading = 90.0;
-          for (const std::vector<dvec2>& piece : pieces) {
-            add_prism(out, place, piece, 0.0, top + sink, tones.roof, tones.walls);
-            out.begin_part();
-          }
+          add_split_prism(out, place, shapes[s], pieces, 0.0, top + sink, tones.roof, tones.walls);
           report.parts += static_cast<int>(pieces.size());
         }
         out.finish();

@@ -65,6 +65,53 @@ void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec
                 side_tones);
 }
 
+void add_split_prism(SolidBuilder& out, const Placement& place,
+                     const std::vector<std::vector<dvec2>>& rings,
+                     const std::vector<std::vector<dvec2>>& pieces, double base, double top,
+                     const FourTones& top_tones, const FourTones& side_tones) {
+  dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const std::vector<dvec2>& ring : rings)
+    for (const dvec2& q : ring) {
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+  const double tolerance = 1e-9 * glm::length(hi - lo);
+  // Whether segment a-b lies along a side of one of the rings.
+  auto on_rings = [&](const dvec2& a, const dvec2& b) {
+    for (const std::vector<dvec2>& ring : rings)
+      for (std::size_t i = 0; i < ring.size(); ++i) {
+        const dvec2 c = ring[i], d = ring[(i + 1) % ring.size()];
+        const double length = glm::length(d - c);
+        const dvec2 e = (d - c) / length;
+        auto along = [&](const dvec2& q) {
+          const dvec2 r = q - c;
+          const double t = glm::dot(r, e);
+          return std::abs(e.x * r.y - e.y * r.x) <= tolerance && t >= -tolerance &&
+                 t <= length + tolerance;
+        };
+        if (along(a) && along(b)) return true;
+      }
+    return false;
+  };
+  auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
+  for (std::vector<dvec2> piece : pieces) {
+    if (twice_signed_area(piece) < 0.0) std::reverse(piece.begin(), piece.end());
+    const std::size_t n = piece.size();
+    std::vector<dvec3> cap;
+    for (const dvec2& q : piece) cap.push_back(p(q, top));
+    out.add_face(cap, top_tones);
+    cap.clear();
+    for (std::size_t i = n; i-- > 0;) cap.push_back(p(piece[i], base));
+    out.add_face(cap, side_tones);
+    for (std::size_t i = 0; i < n; ++i) {
+      const dvec2& a = piece[i];
+      const dvec2& b = piece[(i + 1) % n];
+      if (on_rings(a, b)) out.add_face({p(a, base), p(b, base), p(b, top), p(a, top)}, side_tones);
+    }
+    out.begin_part();
+  }
+}
+
 void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base, const dvec3& axis,
                     const dvec3& across, const std::vector<ProfilePoint>& profile, int facets,
                     double phase, const std::vector<FourTones>& band_tones,

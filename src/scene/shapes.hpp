@@ -74,6 +74,17 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
 /// side (pyramidal). A roof pitched at angle a rises tan(a) times this.
 double convex_roof_reach(std::vector<dvec2> outline, ConvexRoof kind);
 
+/// A polygon split into convex `pieces` (`convex_pieces` of the outline, or of the
+/// outline joined to its holes) extruded upward from `base` to `top`, each piece a part
+/// of its own (`begin_part` after each). A piece has walls only where its side lies on
+/// one of `rings` (the outline and its holes): where pieces meet there is none, since
+/// nothing sees it there (drawn, it would show through the anti-aliased edge elements of
+/// the nearer piece).
+void add_split_prism(SolidBuilder& out, const Placement& place,
+                     const std::vector<std::vector<dvec2>>& rings,
+                     const std::vector<std::vector<dvec2>>& pieces, double base, double top,
+                     const FourTones& top_tones, const FourTones& side_tones);
+
 /// A hipped roof over any simple outline (local x, y, counter-clockwise) from its
 /// straight skeleton (`skeleton`, scene/skeleton.hpp): every face at the slope `rise` /
 /// `skeleton.reach`, so the deepest point is `rise` above the eave. Each face is cut into

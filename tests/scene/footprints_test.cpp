@@ -11,6 +11,7 @@
 
 #include "../test_util.hpp"
 #include "scene/scene.hpp"
+#include "scene_checks.hpp"
 
 using namespace aeoss;
 using namespace aeoss::test;
@@ -43,6 +44,13 @@ std::vector<const Object*> objects(const Environment& env, const std::string& pr
   std::vector<const Object*> out;
   for (const Object& o : env.objects)
     if (o.name.rfind(prefix, 0) == 0) out.push_back(&o);
+  return out;
+}
+
+/// The objects' indices, for the checks of scene_checks.hpp.
+std::vector<std::uint32_t> indices(const Environment& env, const std::vector<const Object*>& objs) {
+  std::vector<std::uint32_t> out;
+  for (const Object* o : objs) out.push_back(static_cast<std::uint32_t>(o - env.objects.data()));
   return out;
 }
 
@@ -221,6 +229,9 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
         heights.insert(std::lround((env.vertices[v].z - o->bounds_min.z) * 1e4));
   }
   CHECK(ell_faces == 6 * 3);
+  // Watertight, to 10 micrometres: the faces' planes meet at nodes the projected L, a
+  // micrometre off square, puts that far apart (1.7e-6 m in depth here).
+  CHECK(closed_together(env, indices(env, ell_roof), 1e-5));
   REQUIRE(heights.size() == 3);
   // 6 m to the top, 4 m x tan 30 of it the roof (UTM's scale factor: 0.03 % off).
   CHECK(static_cast<double>(*std::next(heights.begin())) * 1e-4 ==
@@ -235,11 +246,13 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   // The L: two convex parts, 5 m, in the retail tones.
   const auto ell_parts = objects(env, "town:3");
   CHECK(ell_parts.size() == 2);
+  CHECK(closed_together(env, indices(env, ell_parts)));
   CHECK(max_z(ell_parts) == Approx(5.0).margin(1e-9));
   CHECK(env.faces[ell_parts[0]->first_face].tones.day_bright == 77.0f);
   // The courtyard: parts whose tops cover the outline less the hole (900 - 100 m2).
   const auto yard = objects(env, "town:4");
   CHECK(yard.size() >= 4);
+  CHECK(closed_together(env, indices(env, yard)));  // walls on the outline and the hole only
   double roof_area = 0.0;
   for (const Object* o : yard)
     for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f) {

@@ -236,7 +236,11 @@ TEST_CASE("prism: a non-convex outline is split into convex parts and reported",
                      "s.toml"));
   const auto parts = parts_of(c.env, "m");
   CHECK(parts.size() == 2);
-  check_solid(c.env, parts);
+  // Each part convex; together closed, with no wall where the two meet (6 + 1 + 1 faces
+  // for the L's walls, top and floor, over the two parts).
+  for (std::uint32_t o : parts) CHECK(convex_outward(c.env, o));
+  CHECK(closed_together(c.env, parts));
+  CHECK(face_count(c.env, parts) == 6 + 2 * 2);
   REQUIRE(c.report.notes.size() == 1);
   CHECK(c.report.notes[0].find("split into 2 convex parts") != std::string::npos);
   // Area is kept: the top faces' areas add up to the L's 500 m^2.

@@ -62,6 +62,29 @@ inline bool closed(const Environment& env, std::uint32_t object) {
   return true;
 }
 
+/// The parts together are closed: every directed edge of their faces meets its reverse
+/// in another face of theirs (by position, within `tolerance` metres), once. Parts that
+/// share a side without a face there, as the pieces of a split outline do, pass; a crack
+/// or a missing face does not.
+inline bool closed_together(const Environment& env, const std::vector<std::uint32_t>& parts,
+                            double tolerance = 1e-6) {
+  std::vector<std::pair<dvec3, dvec3>> edges;
+  for (std::uint32_t o : parts)
+    for (std::uint32_t f = env.objects[o].first_face;
+         f < env.objects[o].first_face + env.objects[o].face_count; ++f) {
+      const auto& v = env.faces[f].vertices;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        edges.emplace_back(env.vertices[v[i]], env.vertices[v[(i + 1) % v.size()]]);
+    }
+  auto same = [&](const dvec3& a, const dvec3& b) { return glm::length(a - b) <= tolerance; };
+  for (const auto& [a, b] : edges) {
+    int reverse = 0;
+    for (const auto& [c, d] : edges) reverse += same(a, d) && same(b, c);
+    if (reverse != 1) return false;
+  }
+  return true;
+}
+
 /// Every vertex of the object lies on or behind every face's plane: convex, with the
 /// normals outward. Also checks each face is planar and its normal a unit vector.
 inline bool convex_outward(const Environment& env, std::uint32_t object) {

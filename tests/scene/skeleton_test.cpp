@@ -28,10 +28,9 @@ double segment_distance(const dvec2& p, const dvec2& a, const dvec2& b) {
 
 /// The L-infinity distance from p to an axis-parallel segment.
 double chebyshev_distance(const dvec2& p, const dvec2& a, const dvec2& b) {
-  auto gap = [](double x, double lo, double hi) {
-    return x < lo ? lo - x : x > hi ? x - hi : 0.0;
-  };
-  if (a.y == b.y) return std::max(std::abs(p.y - a.y), gap(p.x, std::min(a.x, b.x), std::max(a.x, b.x)));
+  auto gap = [](double x, double lo, double hi) { return x < lo ? lo - x : x > hi ? x - hi : 0.0; };
+  if (a.y == b.y)
+    return std::max(std::abs(p.y - a.y), gap(p.x, std::min(a.x, b.x), std::max(a.x, b.x)));
   return std::max(std::abs(p.x - a.x), gap(p.y, std::min(a.y, b.y), std::max(a.y, b.y)));
 }
 
@@ -65,15 +64,24 @@ std::vector<dvec2> orthogonal(int kind, std::mt19937& rng) {
     case 0:  // L
       return {{0, 0}, {a + b, 0}, {a + b, c}, {a, c}, {a, c + d}, {0, c + d}};
     case 1:  // T
-      return {{a, 0}, {a + b, 0}, {a + b, c}, {a + b + d, c}, {a + b + d, c + e},
-              {0, c + e}, {0, c}, {a, c}};
+      return {{a, 0},     {a + b, 0}, {a + b, c}, {a + b + d, c}, {a + b + d, c + e},
+              {0, c + e}, {0, c},     {a, c}};
     case 2:  // U
-      return {{0, 0}, {a + b + c, 0}, {a + b + c, d + e}, {a + b, d + e}, {a + b, d},
-              {a, d}, {a, d + e}, {0, d + e}};
+      return {{0, 0},     {a + b + c, 0}, {a + b + c, d + e}, {a + b, d + e},
+              {a + b, d}, {a, d},         {a, d + e},         {0, d + e}};
     case 3:  // plus
-      return {{a, 0}, {a + b, 0}, {a + b, c}, {a + b + d, c}, {a + b + d, c + e},
-              {a + b, c + e}, {a + b, c + e + f}, {a, c + e + f}, {a, c + e}, {0, c + e},
-              {0, c}, {a, c}};
+      return {{a, 0},
+              {a + b, 0},
+              {a + b, c},
+              {a + b + d, c},
+              {a + b + d, c + e},
+              {a + b, c + e},
+              {a + b, c + e + f},
+              {a, c + e + f},
+              {a, c + e},
+              {0, c + e},
+              {0, c},
+              {a, c}};
     default: {  // a staircase of four steps
       std::vector<dvec2> p{{0, 0}};
       double x = 0, y = 0;
@@ -175,9 +183,10 @@ TEST_CASE("straight skeleton of convex outlines: depth is the distance to the ne
   }
 }
 
-TEST_CASE("straight skeleton of orthogonal outlines: depth is the L-infinity distance to the "
-          "outline",
-          "[scene][skeleton]") {
+TEST_CASE(
+    "straight skeleton of orthogonal outlines: depth is the L-infinity distance to the "
+    "outline",
+    "[scene][skeleton]") {
   // For an outline of axis-parallel sides, moving the sides inward at unit speed is
   // eroding it by a square: a point is reached when the largest square about it that
   // fits has half-side its depth.
@@ -202,9 +211,10 @@ TEST_CASE("straight skeleton of orthogonal outlines: depth is the L-infinity dis
   }
 }
 
-TEST_CASE("straight skeleton of star-shaped outlines: one continuous roof, never deeper than "
-          "the distance to the outline",
-          "[scene][skeleton]") {
+TEST_CASE(
+    "straight skeleton of star-shaped outlines: one continuous roof, never deeper than "
+    "the distance to the outline",
+    "[scene][skeleton]") {
   std::mt19937 rng(3);
   int built = 0;
   const int trials = 400;
@@ -225,7 +235,8 @@ TEST_CASE("straight skeleton of star-shaped outlines: one continuous roof, never
         CHECK(h <= boundary + 1e-7);
         for (const SkeletonFace& g : sk->faces)
           for (const dvec2& r : g.points)
-            if (glm::length(r - q) < 1e-9) CHECK(skeleton_depth(poly, g, r) == Approx(h).margin(1e-7));
+            if (glm::length(r - q) < 1e-9)
+              CHECK(skeleton_depth(poly, g, r) == Approx(h).margin(1e-7));
       }
   }
   CHECK(built == trials);

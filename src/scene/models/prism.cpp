@@ -39,10 +39,7 @@ ModelPage prism_page() {
             if (pieces.size() > 1)
               out.note("non-convex outline split into " + std::to_string(pieces.size()) +
                        " convex parts");
-            for (const auto& piece : pieces) {
-              add_prism(out, place, piece, base, base + height, top, sides);
-              out.begin_part();
-            }
+            add_split_prism(out, place, {outline}, pieces, base, base + height, top, sides);
           }};
 }
 
