@@ -511,12 +511,13 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                                                                    : ConvexRoof::hipped;
         const bool roof_convex = pitched && !pitch_it && holes.empty() && pieces.size() == 1 &&
                                  convex_roof_fits(pieces[0], convex_kind);
-        // A hipped roof over any other outline without holes, from its straight skeleton
-        // (up to 200 corners: the skeleton's cost is cubic in them).
+        // A hipped roof over any other outline, holes and all, from its straight
+        // skeleton (up to 200 corners: the skeleton's cost is cubic in them).
         std::optional<StraightSkeleton> skeleton;
-        if (roof_shape == "hipped" && !pitch_it && !roof_convex && holes.empty() &&
-            outline.size() <= 200)
-          skeleton = straight_skeleton(outline);
+        std::size_t corners = 0;
+        for (const std::vector<dvec2>& ring : shapes[s]) corners += ring.size();
+        if (roof_shape == "hipped" && !pitch_it && !roof_convex && corners <= 200)
+          skeleton = straight_skeleton(outline, holes);
         if (pitched && !pitch_it && !roof_convex && !skeleton) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
@@ -598,8 +599,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
                                               : " buildings got flat roofs for their") +
                            " pitched roof:shape: gabled on "
                            "a footprint that is not convex with four corners, pyramidal on "
-                           "one that is not convex, or hipped on one with holes or more than "
-                           "200 corners");
+                           "one that is not convex, or hipped on one of more than 200 "
+                           "corners");
   if (report.buildings + report.roads == 0)
     fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +

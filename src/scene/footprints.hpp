@@ -35,8 +35,8 @@
 /// holes, and `gabled` on any other convex one of four corners (shapes.hpp's
 /// `add_convex_roof_building`: every roof face at one slope, a gabled roof's faces over the
 /// longer pair of opposite sides; rise from `roof:height`, else `convex_roof_reach` x
-/// tan(roof_pitch), at most half the height); `hipped` also on any other footprint without
-/// holes of at most 200 corners, from its straight skeleton (skeleton.hpp,
+/// tan(roof_pitch), at most half the height); `hipped` also on any other footprint of at
+/// most 200 corners, holes included, from its straight skeleton (skeleton.hpp,
 /// `add_skeleton_roof_building`: rise from `roof:height`, else the skeleton's reach x
 /// tan(roof_pitch), at most half the height); pitched roofs on other footprints are
 /// flat, and counted in a note.

@@ -411,7 +411,7 @@ int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
     const std::vector<dvec2> corners = strict_corners(face.points);
     if (corners.size() < 3 || twice_signed_area(corners) <= 1e-9) continue;
     auto height = [&](const dvec2& q) {
-      return eave + slope * std::max(0.0, skeleton_depth(outline, face, q));
+      return eave + slope * std::max(0.0, skeleton_depth(face, q));
     };
     for (const std::vector<dvec2>& piece : convex_pieces(corners)) {
       double longest = 0.0;
@@ -430,8 +430,7 @@ int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
       // show through the anti-aliased edge elements of the nearer piece in front.)
       for (std::size_t i = 0; i < n; ++i) {
         const dvec2 a = piece[i], b = piece[(i + 1) % n];
-        if (skeleton_depth(outline, face, a) > sliver || skeleton_depth(outline, face, b) > sliver)
-          continue;
+        if (skeleton_depth(face, a) > sliver || skeleton_depth(face, b) > sliver) continue;
         out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
       }
       out.add_face(top, roof);

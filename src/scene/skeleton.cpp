@@ -20,7 +20,6 @@ struct Corner {
   std::size_t left = 0, right = 0;
   std::size_t node = 0;  ///< the skeleton node it set out from
   std::size_t prev = 0, next = 0;
-  std::size_t loop = 0;  ///< which closed wavefront it is on
   bool active = true;
 };
 
@@ -31,30 +30,40 @@ struct Arc {
 
 class Wavefront {
  public:
-  explicit Wavefront(const std::vector<dvec2>& polygon) : polygon_(polygon), n_(polygon.size()) {
-    dvec2 lo = polygon[0], hi = polygon[0];
-    for (const dvec2& p : polygon) {
+  /// The rings: the outline counter-clockwise, then its holes clockwise.
+  explicit Wavefront(const std::vector<std::vector<dvec2>>& rings) {
+    for (const std::vector<dvec2>& ring : rings) {
+      const std::size_t first = points_.size(), n = ring.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        points_.push_back(ring[i]);
+        ring_next_.push_back(first + (i + 1) % n);
+        ring_prev_.push_back(first + (i + n - 1) % n);
+      }
+      whole_ += twice_signed_area(ring);
+    }
+    n_ = points_.size();
+    dvec2 lo = points_[0], hi = points_[0];
+    for (const dvec2& p : points_) {
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
     eps_ = 1e-9 * std::max(1.0, glm::length(hi - lo));
     for (std::size_t i = 0; i < n_; ++i) {
-      const dvec2 d = glm::normalize(polygon[(i + 1) % n_] - polygon[i]);
+      const dvec2 d = glm::normalize(points_[ring_next_[i]] - points_[i]);
       dir_.push_back(d);
       normal_.emplace_back(-d.y, d.x);
     }
     for (std::size_t i = 0; i < n_; ++i) {
       Corner c;
-      c.pos = polygon[i];
-      c.left = (i + n_ - 1) % n_;
+      c.pos = points_[i];
+      c.left = ring_prev_[i];
       c.right = i;
       c.vel = velocity(c.left, c.right);
-      c.node = add_node(polygon[i]);
-      c.prev = (i + n_ - 1) % n_;
-      c.next = (i + 1) % n_;
+      c.node = add_node(points_[i]);
+      c.prev = ring_prev_[i];
+      c.next = ring_next_[i];
       corners_.push_back(c);
     }
-    relabel();
   }
 
   /// Runs every event; false when the wavefront does not collapse consistently.
@@ -101,8 +110,8 @@ class Wavefront {
       for (std::size_t i = 0; i < arcs_.size(); ++i)
         if (arcs_[i].face1 == k || arcs_[i].face2 == k) arcs.push_back(i);
       std::vector<char> used(arcs.size(), 0);
-      std::vector<dvec2> points{polygon_[k], polygon_[(k + 1) % n_]};
-      std::size_t at = (k + 1) % n_;
+      std::vector<dvec2> points{points_[k], points_[ring_next_[k]]};
+      std::size_t at = ring_next_[k];
       for (std::size_t guard = 0; at != k; ++guard) {
         if (guard > arcs.size()) return std::nullopt;
         bool moved = false;
@@ -124,10 +133,9 @@ class Wavefront {
       const double area = twice_signed_area(face);
       if (area < -eps_ * eps_) return std::nullopt;
       total += area;
-      out.faces.push_back({k, std::move(face)});
+      out.faces.push_back({k, points_[k], points_[ring_next_[k]], std::move(face)});
     }
-    const double whole = twice_signed_area(polygon_);
-    if (std::abs(total - whole) > 1e-6 * whole) return std::nullopt;
+    if (std::abs(total - whole_) > 1e-6 * whole_) return std::nullopt;
     return out;
   }
 
@@ -152,21 +160,6 @@ class Wavefront {
   std::size_t add_node(const dvec2& p) {
     nodes_.push_back(p);
     return nodes_.size() - 1;
-  }
-
-  void relabel() {
-    for (Corner& c : corners_) c.loop = std::numeric_limits<std::size_t>::max();
-    std::size_t label = 0;
-    for (std::size_t i = 0; i < corners_.size(); ++i) {
-      if (!corners_[i].active || corners_[i].loop != std::numeric_limits<std::size_t>::max())
-        continue;
-      std::size_t j = i;
-      do {
-        corners_[j].loop = label;
-        j = corners_[j].next;
-      } while (j != i && corners_[j].loop == std::numeric_limits<std::size_t>::max());
-      ++label;
-    }
   }
 
   Event earliest() const {
@@ -195,10 +188,13 @@ class Wavefront {
       if (turn > 1e-12 || (turn >= -1e-12 && glm::dot(dir_[v.left], dir_[v.right]) < 0)) continue;
       for (std::size_t j = 0; j < corners_.size(); ++j) {
         const Corner& a = corners_[j];
-        if (!a.active || a.loop != v.loop || j == i || a.next == i) continue;  // its own sides
+        // Not its own sides. Any other side may be met, of its own wavefront or of
+        // another (a hole's, or the outline's): the earliest event of all is always one
+        // inside a single part of the shrinking polygon.
+        if (!a.active || j == i || a.next == i) continue;
         const Corner& b = corners_[a.next];
         const std::size_t e = a.right;
-        const double gap = glm::dot(normal_[e], v.pos - polygon_[e]) - time_;
+        const double gap = glm::dot(normal_[e], v.pos - points_[e]) - time_;
         const double closing = 1.0 - glm::dot(normal_[e], v.vel);
         if (gap < -eps_ || closing <= 1e-12) continue;
         const double tau = std::max(0.0, gap) / closing;
@@ -264,12 +260,8 @@ class Wavefront {
     const std::size_t left = corners_[i].left, right = corners_[j].right;
     retire(i, node);
     retire(j, node);
-    if (prev == j) {  // the wavefront was these two corners alone
-      relabel();
-      return;
-    }
+    if (prev == j) return;  // the wavefront was these two corners alone
     const std::size_t u = add_corner(x, node, left, right, prev, next);
-    relabel();
     close_if_flat(u);
   }
 
@@ -279,16 +271,20 @@ class Wavefront {
     const std::size_t b = corners_[a].next, e = corners_[a].right;
     const std::size_t prev = corners_[v].prev, next = corners_[v].next;
     const std::size_t left = corners_[v].left, right = corners_[v].right;
+    // Into a side of its own wavefront, the corner splits it in two; into a side of
+    // another (a hole's, or the outline's), it joins the two into one. The links are
+    // the same either way.
     retire(v, node);
     const std::size_t u1 = add_corner(x, node, left, e, prev, b);
     const std::size_t u2 = add_corner(x, node, e, right, a, next);
-    relabel();
     close_if_flat(u1);
     close_if_flat(u2);
   }
 
-  const std::vector<dvec2>& polygon_;
-  std::size_t n_;
+  std::vector<dvec2> points_;  ///< every ring's corners, one after the other
+  std::vector<std::size_t> ring_next_, ring_prev_;
+  double whole_ = 0.0;  ///< twice the polygon's area, its holes taken out
+  std::size_t n_ = 0;
   double eps_ = 1e-9;
   double time_ = 0.0;
   std::vector<dvec2> dir_, normal_;
@@ -299,17 +295,22 @@ class Wavefront {
 
 }  // namespace
 
-std::optional<StraightSkeleton> straight_skeleton(const std::vector<dvec2>& polygon) {
+std::optional<StraightSkeleton> straight_skeleton(const std::vector<dvec2>& polygon,
+                                                  const std::vector<std::vector<dvec2>>& holes) {
   if (polygon.size() < 3 || twice_signed_area(polygon) <= 0.0) return std::nullopt;
-  Wavefront w(polygon);
+  std::vector<std::vector<dvec2>> rings{polygon};
+  for (const std::vector<dvec2>& hole : holes) {
+    if (hole.size() < 3 || twice_signed_area(hole) >= 0.0) return std::nullopt;
+    rings.push_back(hole);
+  }
+  Wavefront w(rings);
   if (!w.run()) return std::nullopt;
   return w.faces();
 }
 
-double skeleton_depth(const std::vector<dvec2>& polygon, const SkeletonFace& face, const dvec2& p) {
-  const dvec2 a = polygon[face.side], b = polygon[(face.side + 1) % polygon.size()];
-  const dvec2 d = glm::normalize(b - a);
-  return glm::dot(dvec2(-d.y, d.x), p - a);
+double skeleton_depth(const SkeletonFace& face, const dvec2& p) {
+  const dvec2 d = glm::normalize(face.b - face.a);
+  return glm::dot(dvec2(-d.y, d.x), p - face.a);
 }
 
 }  // namespace aeoss

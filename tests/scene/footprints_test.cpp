@@ -185,6 +185,8 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
                         {{900, 0}, {916, 1}, {915, 9}, {901, 8}}),
             utm_feature(75, "\"building\":\"house\",\"roof:shape\":\"gabled\"",
                         {{950, 0}, {960, 0}, {964, 8}, {955, 14}, {946, 8}}),
+            utm_feature(76, "\"building\":\"house\",\"roof:shape\":\"hipped\"",
+                        rect(1000, 0, 30, 30), rect(1010, 10, 10, 10)),
         }));
   write(dir / "scene.toml",
         flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
@@ -237,6 +239,20 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   CHECK(static_cast<double>(*std::next(heights.begin())) * 1e-4 ==
         Approx(6.5 - 4.0 * std::tan(30.0 * degrees)).margin(2e-3));
   CHECK(max_z(ell_roof) == Approx(6.0).margin(1e-9));
+  // Hipped over a courtyard (76): a ring 10 m wide, its ridge 5 m in all round, from the
+  // skeleton of the outline and its hole: four faces from the outside, four from the
+  // courtyard, one part each.
+  const auto yard_roof = objects(env, "town:76");
+  CHECK(yard_roof.size() == 8);
+  std::set<long> yard_heights;
+  for (const Object* o : yard_roof)
+    for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f)
+      for (std::uint32_t v : env.faces[f].vertices)
+        yard_heights.insert(std::lround((env.vertices[v].z - o->bounds_min.z) * 1e4));
+  REQUIRE(yard_heights.size() == 3);
+  CHECK(static_cast<double>(*std::next(yard_heights.begin())) * 1e-4 ==
+        Approx(6.5 - 5.0 * std::tan(30.0 * degrees)).margin(2e-3));
+  CHECK(closed_together(env, indices(env, yard_roof), 1e-5));
   CHECK(objects(env, "town:75").size() == 1);
   CHECK(objects(env, "town:75")[0]->face_count == 7);  // a flat pentagonal prism
   bool noted = false;

@@ -35,10 +35,9 @@ double chebyshev_distance(const dvec2& p, const dvec2& a, const dvec2& b) {
 }
 
 /// The roof depth at p: the depth in the face that holds it (nullopt: none holds it).
-std::optional<double> depth_at(const std::vector<dvec2>& polygon, const StraightSkeleton& s,
-                               const dvec2& p) {
+std::optional<double> depth_at(const StraightSkeleton& s, const dvec2& p) {
   for (const SkeletonFace& f : s.faces)
-    if (f.points.size() >= 3 && inside(f.points, p)) return skeleton_depth(polygon, f, p);
+    if (f.points.size() >= 3 && inside(f.points, p)) return skeleton_depth(f, p);
   return std::nullopt;
 }
 
@@ -176,7 +175,7 @@ TEST_CASE("straight skeleton of convex outlines: depth is the distance to the ne
         nearest = std::min(nearest, glm::dot(dvec2(-d.y, d.x), p - poly[i]));
       }
       deepest = std::max(deepest, nearest);
-      const auto depth = depth_at(poly, *sk, p);
+      const auto depth = depth_at(*sk, p);
       if (depth) CHECK(*depth == Approx(nearest).margin(1e-9));
     }
     CHECK(sk->reach >= deepest - 1e-9);
@@ -202,7 +201,7 @@ TEST_CASE(
       double expected = 1e300;
       for (std::size_t i = 0; i < poly.size(); ++i)
         expected = std::min(expected, chebyshev_distance(p, poly[i], poly[(i + 1) % poly.size()]));
-      const auto depth = depth_at(poly, *sk, p);
+      const auto depth = depth_at(*sk, p);
       if (!depth) continue;
       ++found;
       CHECK(*depth == Approx(expected).margin(1e-9));
@@ -227,7 +226,7 @@ TEST_CASE(
     // Where faces share a corner, their planes agree: the roof has no step.
     for (const SkeletonFace& f : sk->faces)
       for (const dvec2& q : f.points) {
-        const double h = skeleton_depth(poly, f, q);
+        const double h = skeleton_depth(f, q);
         CHECK(h >= -1e-9);
         double boundary = 1e300;
         for (std::size_t i = 0; i < poly.size(); ++i)
@@ -235,9 +234,89 @@ TEST_CASE(
         CHECK(h <= boundary + 1e-7);
         for (const SkeletonFace& g : sk->faces)
           for (const dvec2& r : g.points)
-            if (glm::length(r - q) < 1e-9)
-              CHECK(skeleton_depth(poly, g, r) == Approx(h).margin(1e-7));
+            if (glm::length(r - q) < 1e-9) CHECK(skeleton_depth(g, r) == Approx(h).margin(1e-7));
       }
   }
   CHECK(built == trials);
+}
+
+TEST_CASE(
+    "straight skeleton with holes: depth is the L-infinity distance to the outline or a "
+    "hole; the roof continuous",
+    "[scene][skeleton]") {
+  // Courtyards: a rectangle with one or two rectangular holes (clockwise), placed at
+  // random; for axis-parallel sides the depth is the L-infinity distance to the nearest
+  // side of any ring, holes included.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto rect_cw = [](double x0, double y0, double x1, double y1) {
+    return std::vector<dvec2>{{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}};
+  };
+  int built = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double w = 20 + 30 * u(rng), h = 20 + 30 * u(rng);
+    const std::vector<dvec2> outline{{0, 0}, {w, 0}, {w, h}, {0, h}};
+    std::vector<std::vector<dvec2>> holes;
+    // One hole, or two side by side, each at least 2 from the outline and each other.
+    const int count = 1 + trial % 2;
+    const double slot = (w - 2.0) / count;
+    for (int k = 0; k < count; ++k) {
+      const double x0 = 2.0 + k * slot + u(rng) * (slot - 6.0) * 0.5;
+      const double x1 = x0 + 2.0 + u(rng) * (2.0 + k * slot + slot - 2.0 - x0 - 2.0);
+      const double y0 = 2.0 + u(rng) * (h - 8.0) * 0.5;
+      const double y1 = y0 + 2.0 + u(rng) * (h - 2.0 - y0 - 2.0);
+      holes.push_back(rect_cw(x0, y0, x1, y1));
+    }
+    INFO("trial " << trial);
+    const auto sk = straight_skeleton(outline, holes);
+    REQUIRE(sk);
+    ++built;
+    std::vector<std::vector<dvec2>> rings{outline};
+    rings.insert(rings.end(), holes.begin(), holes.end());
+    int found = 0;
+    for (int k = 0; k < 40; ++k) {
+      dvec2 p = random_inside(outline, rng);
+      bool in_hole = false;
+      for (const auto& hole : holes) in_hole |= inside(hole, p);
+      if (in_hole) continue;
+      double expected = 1e300;
+      for (const auto& ring : rings)
+        for (std::size_t i = 0; i < ring.size(); ++i)
+          expected =
+              std::min(expected, chebyshev_distance(p, ring[i], ring[(i + 1) % ring.size()]));
+      const auto depth = depth_at(*sk, p);
+      if (!depth) continue;
+      ++found;
+      CHECK(*depth == Approx(expected).margin(1e-9));
+    }
+    CHECK(found > 0);
+    // One face per side of every ring.
+    CHECK(sk->faces.size() == 4 + 4 * holes.size());
+  }
+  CHECK(built == 300);
+
+  // A hexagon with a triangular hole, off centre: faces that share a corner agree on
+  // its depth, and none is deeper than the distance to the nearest ring.
+  std::vector<dvec2> hexagon;  // counter-clockwise
+  for (int k = 0; k < 6; ++k)
+    hexagon.emplace_back(20 * std::cos(k * pi / 3), 20 * std::sin(k * pi / 3));
+  std::vector<dvec2> triangle{{-2, 2}, {6, -3}, {-4, -5}};  // clockwise
+  const auto sk = straight_skeleton(hexagon, {triangle});
+  REQUIRE(sk);
+  CHECK(sk->faces.size() == 9);
+  for (const SkeletonFace& f : sk->faces)
+    for (const dvec2& q : f.points) {
+      const double h = skeleton_depth(f, q);
+      double boundary = 1e300;
+      for (const std::vector<dvec2>* ring : {&hexagon, &triangle})
+        for (std::size_t i = 0; i < ring->size(); ++i)
+          boundary =
+              std::min(boundary, segment_distance(q, (*ring)[i], (*ring)[(i + 1) % ring->size()]));
+      CHECK(h <= boundary + 1e-7);
+      for (const SkeletonFace& g : sk->faces)
+        for (const dvec2& r : g.points)
+          if (glm::length(r - q) < 1e-9) CHECK(skeleton_depth(g, r) == Approx(h).margin(1e-7));
+    }
+  // A hole wound the wrong way is refused.
+  CHECK(!straight_skeleton(hexagon, {{{-2, 2}, {-4, -5}, {6, -3}}}));
 }

@@ -9,8 +9,11 @@
 ///     tones.sides = { ... }  # sides and bottom (default 150/100/150/140)
 ///
 /// A non-convex outline is split into convex pieces (ear clipping, then Hertel–Mehlhorn
-/// merging), each its own part, and the split is reported. A self-intersecting outline
-/// is an error.
+/// merging), each its own part, and the split is reported. The pieces have walls only on
+/// the outline: where two meet, no one sees a wall, and drawn it showed in the
+/// anti-aliased edge elements of the nearer piece (on `valley-town-low-pass`, every 40th
+/// frame against 4×4 rays per element: tone RMSE 0.637 with those walls, 0.583 without;
+/// largest difference 47.5 and 29.9 levels). A self-intersecting outline is an error.
 #include "scene/shapes.hpp"
 
 namespace aeoss {
