@@ -39,7 +39,8 @@ double twice_signed_area(const std::vector<dvec2>& p) {
 
 void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origin, const dvec3& e1,
                    const dvec3& e2, std::vector<dvec2> outline, double near, double far,
-                   const FourTones& cap_tones, const FourTones& side_tones) {
+                   const FourTones& cap_tones, const FourTones& side_tones,
+                   const std::function<bool(const dvec2&, const dvec2&)>& walled) {
   if (twice_signed_area(outline) < 0.0) std::reverse(outline.begin(), outline.end());
   const dvec3 e3 = glm::cross(e1, e2);
   auto p = [&](const dvec2& q, double d) {
@@ -55,7 +56,8 @@ void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origi
   for (std::size_t i = 0; i < n; ++i) {
     const dvec2& a = outline[i];
     const dvec2& b = outline[(i + 1) % n];
-    out.add_face({p(a, near), p(b, near), p(b, far), p(a, far)}, side_tones);
+    if (!walled || walled(a, b))
+      out.add_face({p(a, near), p(b, near), p(b, far), p(a, far)}, side_tones);
   }
 }
 
@@ -93,21 +95,9 @@ void add_split_prism(SolidBuilder& out, const Placement& place,
       }
     return false;
   };
-  auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
-  for (std::vector<dvec2> piece : pieces) {
-    if (twice_signed_area(piece) < 0.0) std::reverse(piece.begin(), piece.end());
-    const std::size_t n = piece.size();
-    std::vector<dvec3> cap;
-    for (const dvec2& q : piece) cap.push_back(p(q, top));
-    out.add_face(cap, top_tones);
-    cap.clear();
-    for (std::size_t i = n; i-- > 0;) cap.push_back(p(piece[i], base));
-    out.add_face(cap, side_tones);
-    for (std::size_t i = 0; i < n; ++i) {
-      const dvec2& a = piece[i];
-      const dvec2& b = piece[(i + 1) % n];
-      if (on_rings(a, b)) out.add_face({p(a, base), p(b, base), p(b, top), p(a, top)}, side_tones);
-    }
+  for (const std::vector<dvec2>& piece : pieces) {
+    add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 1, 0}, piece, base, top, top_tones,
+                  side_tones, on_rings);
     out.begin_part();
   }
 }

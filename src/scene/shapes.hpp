@@ -1,6 +1,7 @@
 #pragma once
 /// Convex building blocks shared by the model book's pages, all in an object's local
 /// frame (x along the heading, y left, z up; metres) and wound outward.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,12 @@ void add_block(SolidBuilder& out, const Placement& place, const dvec3& lo, const
 
 /// A convex polygon (`outline`, 2D points in the plane spanned by `e1`, `e2` about
 /// `origin`, either winding) extruded along e1 x e2 from `near` to `far`: the cap at
-/// `far` in `cap_tones`, the other cap and the sides in `side_tones`.
+/// `far` in `cap_tones`, the other cap and the sides in `side_tones`. With `walled`, only
+/// the sides a-b for which it is true have a face.
 void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origin, const dvec3& e1,
                    const dvec3& e2, std::vector<dvec2> outline, double near, double far,
-                   const FourTones& cap_tones, const FourTones& side_tones);
+                   const FourTones& cap_tones, const FourTones& side_tones,
+                   const std::function<bool(const dvec2&, const dvec2&)>& walled = {});
 
 /// A convex polygon in local (x, y) extruded upward from `base` to `top`.
 void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec2>& outline,
