@@ -512,12 +512,15 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         const bool roof_convex = pitched && !pitch_it && holes.empty() && pieces.size() == 1 &&
                                  convex_roof_fits(pieces[0], convex_kind);
         // A hipped roof over any other outline, holes and all, from its straight
-        // skeleton (up to 200 corners: the skeleton's cost is cubic in them).
+        // skeleton (up to 200 corners: the skeleton's cost is cubic in them); gabled, the
+        // same with a gable at the end of each wing (none: flat, in the note).
         std::optional<StraightSkeleton> skeleton;
         std::size_t corners = 0;
         for (const std::vector<dvec2>& ring : shapes[s]) corners += ring.size();
-        if (roof_shape == "hipped" && !pitch_it && !roof_convex && corners <= 200)
+        if ((roof_shape == "hipped" || roof_shape == "gabled") && !pitch_it && !roof_convex &&
+            corners <= 200)
           skeleton = straight_skeleton(outline, holes);
+        if (skeleton && roof_shape == "gabled" && make_gables(*skeleton) == 0) skeleton.reset();
         if (pitched && !pitch_it && !roof_convex && !skeleton) ++flat_instead;
         double length = 0, width = 0;
         dvec2 along(1, 0), centre(0);
@@ -597,10 +600,10 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
     report.notes.push_back(where.str() + ": " + name + ": " + std::to_string(flat_instead) +
                            (flat_instead == 1 ? " building got a flat roof for its"
                                               : " buildings got flat roofs for their") +
-                           " pitched roof:shape: gabled on "
-                           "a footprint that is not convex with four corners, pyramidal on "
-                           "one that is not convex, or hipped on one of more than 200 "
-                           "corners");
+                           " pitched roof:shape: pyramidal on a "
+                           "footprint that is not convex, gabled on one without the end of a "
+                           "wing (a side between two of opposite direction), or either on "
+                           "one of more than 200 corners");
   if (report.buildings + report.roads == 0)
     fail(features_seen == 0 ? "has no features (empty layers)" + QuietGdal::last()
                             : "has no usable building or road (" + std::to_string(features_seen) +

@@ -38,7 +38,8 @@
 /// tan(roof_pitch), at most half the height); `hipped` also on any other footprint of at
 /// most 200 corners, holes included, from its straight skeleton (skeleton.hpp,
 /// `add_skeleton_roof_building`: rise from `roof:height`, else the skeleton's reach x
-/// tan(roof_pitch), at most half the height); pitched roofs on other footprints are
+/// tan(roof_pitch), at most half the height), and `gabled` the same with a gable at each
+/// wing's end (`make_gables`; none found: flat); pitched roofs on other footprints are
 /// flat, and counted in a note.
 /// Its base is the lowest ground under the footprint (its corners, points every half grid
 /// spacing along its edges and the grid nodes inside), less `sink`; the roof's height is

@@ -67,6 +67,27 @@ void add_prism(SolidBuilder& out, const Placement& place, const std::vector<dvec
                 side_tones);
 }
 
+namespace {
+
+/// Whether segment a-b lies along one of `sides`, within `tolerance`.
+bool along_sides(const std::vector<std::pair<dvec2, dvec2>>& sides, const dvec2& a, const dvec2& b,
+                 double tolerance) {
+  for (const auto& [c, d] : sides) {
+    const double length = glm::length(d - c);
+    const dvec2 e = (d - c) / length;
+    auto along = [&](const dvec2& q) {
+      const dvec2 r = q - c;
+      const double t = glm::dot(r, e);
+      return std::abs(e.x * r.y - e.y * r.x) <= tolerance && t >= -tolerance &&
+             t <= length + tolerance;
+    };
+    if (along(a) && along(b)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void add_split_prism(SolidBuilder& out, const Placement& place,
                      const std::vector<std::vector<dvec2>>& rings,
                      const std::vector<std::vector<dvec2>>& pieces, double base, double top,
@@ -78,22 +99,12 @@ void add_split_prism(SolidBuilder& out, const Placement& place,
       hi = glm::max(hi, q);
     }
   const double tolerance = 1e-9 * glm::length(hi - lo);
-  // Whether segment a-b lies along a side of one of the rings.
+  std::vector<std::pair<dvec2, dvec2>> sides;
+  for (const std::vector<dvec2>& ring : rings)
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      sides.emplace_back(ring[i], ring[(i + 1) % ring.size()]);
   auto on_rings = [&](const dvec2& a, const dvec2& b) {
-    for (const std::vector<dvec2>& ring : rings)
-      for (std::size_t i = 0; i < ring.size(); ++i) {
-        const dvec2 c = ring[i], d = ring[(i + 1) % ring.size()];
-        const double length = glm::length(d - c);
-        const dvec2 e = (d - c) / length;
-        auto along = [&](const dvec2& q) {
-          const dvec2 r = q - c;
-          const double t = glm::dot(r, e);
-          return std::abs(e.x * r.y - e.y * r.x) <= tolerance && t >= -tolerance &&
-                 t <= length + tolerance;
-        };
-        if (along(a) && along(b)) return true;
-      }
-    return false;
+    return along_sides(sides, a, b, tolerance);
   };
   for (const std::vector<dvec2>& piece : pieces) {
     add_extrusion(out, place, dvec3(0.0), {1, 0, 0}, {0, 1, 0}, piece, base, top, top_tones,
@@ -415,13 +426,14 @@ int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
       for (std::size_t i = n; i-- > 0;) floor.push_back(p(piece[i], 0.0));
       for (const dvec2& q : piece) top.push_back(p(q, height(q)));
       out.add_face(floor, walls);
-      // Walls on the outline only: a piece's other sides stand against its neighbours,
-      // under their shared roof edge, where nothing can see them. (Drawn, they would
-      // show through the anti-aliased edge elements of the nearer piece in front.)
+      // Walls on the outline only, up to the roof (the eave, or a gable's slope): a
+      // piece's other sides stand against its neighbours, under their shared roof edge,
+      // where nothing can see them. (Drawn, they would show through the anti-aliased
+      // edge elements of the nearer piece in front.)
       for (std::size_t i = 0; i < n; ++i) {
         const dvec2 a = piece[i], b = piece[(i + 1) % n];
-        if (skeleton_depth(face, a) > sliver || skeleton_depth(face, b) > sliver) continue;
-        out.add_face({p(a, 0.0), p(b, 0.0), p(b, eave), p(a, eave)}, walls);
+        if (!along_sides(skeleton.sides, a, b, 1e-5 * sliver)) continue;
+        out.add_face({p(a, 0.0), p(b, 0.0), p(b, height(b)), p(a, height(a))}, walls);
       }
       out.add_face(top, roof);
     }

@@ -133,7 +133,9 @@ class Wavefront {
       const double area = twice_signed_area(face);
       if (area < -eps_ * eps_) return std::nullopt;
       total += area;
-      out.faces.push_back({k, points_[k], points_[ring_next_[k]], std::move(face)});
+      out.faces.push_back(
+          {k, ring_prev_[k], ring_next_[k], points_[k], points_[ring_next_[k]], std::move(face)});
+      out.sides.emplace_back(points_[k], points_[ring_next_[k]]);
     }
     if (std::abs(total - whole_) > 1e-6 * whole_) return std::nullopt;
     return out;
@@ -306,6 +308,60 @@ std::optional<StraightSkeleton> straight_skeleton(const std::vector<dvec2>& poly
   Wavefront w(rings);
   if (!w.run()) return std::nullopt;
   return w.faces();
+}
+
+int make_gables(StraightSkeleton& skeleton) {
+  std::vector<SkeletonFace>& faces = skeleton.faces;
+  dvec2 lo = faces.front().a, hi = lo;
+  for (const SkeletonFace& f : faces)
+    for (const dvec2& q : f.points) {
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+  const double tolerance = 1e-9 * std::max(1.0, glm::length(hi - lo));
+  auto face_of = [&](std::size_t side) -> SkeletonFace* {
+    for (SkeletonFace& f : faces)
+      if (f.side == side) return &f;
+    return nullptr;
+  };
+  std::vector<std::size_t> gables;
+  for (const SkeletonFace& end : faces) {
+    if (end.points.size() != 3) continue;
+    const SkeletonFace* before = face_of(end.before);
+    const SkeletonFace* after = face_of(end.after);
+    if (before == nullptr || after == nullptr || before == &end || after == &end) continue;
+    const dvec2 d_before = glm::normalize(before->b - before->a);
+    const dvec2 d_after = glm::normalize(after->b - after->a);
+    if (glm::dot(d_before, d_after) > -1.0 + 1e-9) continue;  // not a wing's two sides
+    // The apex is the ridge's end only if just the two faces beside it share it.
+    const dvec2 apex = end.points[2];
+    int sharing = 0;
+    for (const SkeletonFace& f : faces)
+      for (const dvec2& q : f.points) sharing += glm::length(q - apex) <= tolerance;
+    if (sharing != 3) continue;
+    // Where the ridge meets the side's line: between its corners, or no gable.
+    const dvec2 d = glm::normalize(end.b - end.a), n(-d.y, d.x);
+    const dvec2 x = apex - glm::dot(n, apex - end.a) / glm::dot(n, d_before) * d_before;
+    const double t = glm::dot(d, x - end.a);
+    if (t <= tolerance || t >= glm::length(end.b - end.a) - tolerance) continue;
+    gables.push_back(end.side);
+  }
+  for (std::size_t side : gables) {
+    SkeletonFace& end = *face_of(side);
+    const dvec2 apex = end.points[2];
+    const dvec2 d = glm::normalize(end.b - end.a), n(-d.y, d.x);
+    const dvec2 ridge = glm::normalize(face_of(end.before)->b - face_of(end.before)->a);
+    // Along the ridge (parallel to the wing's sides) out to the side's line.
+    const dvec2 x = apex - glm::dot(n, apex - end.a) / glm::dot(n, ridge) * ridge;
+    for (std::size_t beside : {end.before, end.after})
+      for (dvec2& q : face_of(beside)->points)
+        if (glm::length(q - apex) <= tolerance) q = x;
+    end.points.clear();
+  }
+  faces.erase(std::remove_if(faces.begin(), faces.end(),
+                             [](const SkeletonFace& f) { return f.points.empty(); }),
+              faces.end());
+  return static_cast<int>(gables.size());
 }
 
 double skeleton_depth(const SkeletonFace& face, const dvec2& p) {

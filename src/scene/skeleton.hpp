@@ -15,6 +15,7 @@
 /// so the cost is cubic in the corners: meant for building footprints (tens of corners).
 #include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/math.hpp"
@@ -22,14 +23,17 @@
 namespace aeoss {
 
 struct SkeletonFace {
-  std::size_t side = 0;       ///< the side's index over the outline's sides, then each hole's
+  std::size_t side = 0;    ///< the side's index over the outline's sides, then each hole's
+  std::size_t before = 0;  ///< the side before it on its ring, and the one after
+  std::size_t after = 0;
   dvec2 a, b;                 ///< the side, from corner a to corner b
   std::vector<dvec2> points;  ///< counter-clockwise, starting with a and b
 };
 
 struct StraightSkeleton {
-  std::vector<SkeletonFace> faces;  ///< one per side, in side order
-  double reach = 0.0;               ///< the latest event's time: the largest depth inside
+  std::vector<SkeletonFace> faces;             ///< one per side, in side order (none for a gable)
+  std::vector<std::pair<dvec2, dvec2>> sides;  ///< every ring's sides, in that order
+  double reach = 0.0;  ///< the latest event's time: the largest depth inside
 };
 
 /// The skeleton of a simple polygon, counter-clockwise, with holes inside it, each
@@ -38,6 +42,12 @@ struct StraightSkeleton {
 /// up to its area less the holes').
 std::optional<StraightSkeleton> straight_skeleton(
     const std::vector<dvec2>& polygon, const std::vector<std::vector<dvec2>>& holes = {});
+
+/// Gables at the ends of wings, for a gabled roof: a side whose face is a triangle, between
+/// two sides that run in opposite directions, becomes a gable. Its face is dropped, and
+/// the triangle's apex (the ridge's end) moves along the ridge to the side's line, so that
+/// the two faces beside it run out to the side. Returns how many sides became gables.
+int make_gables(StraightSkeleton& skeleton);
 
 /// The depth of a point inside face `face`: its distance from the face's side's line.
 double skeleton_depth(const SkeletonFace& face, const dvec2& p);

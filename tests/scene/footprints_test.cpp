@@ -187,6 +187,8 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
                         {{950, 0}, {960, 0}, {964, 8}, {955, 14}, {946, 8}}),
             utm_feature(76, "\"building\":\"house\",\"roof:shape\":\"hipped\"",
                         rect(1000, 0, 30, 30), rect(1010, 10, 10, 10)),
+            utm_feature(77, "\"building\":\"house\",\"roof:shape\":\"gabled\"",
+                        {{1100, 0}, {1120, 0}, {1120, 8}, {1108, 8}, {1108, 20}, {1100, 20}}),
         }));
   write(dir / "scene.toml",
         flat_scene("[[buildings]]\nsource = \"town.geojson\"\nsink = 0.5\n"
@@ -253,6 +255,22 @@ TEST_CASE("footprints: heights, roofs, non-convex outlines, holes and slopes", "
   CHECK(static_cast<double>(*std::next(yard_heights.begin())) * 1e-4 ==
         Approx(6.5 - 5.0 * std::tan(30.0 * degrees)).margin(2e-3));
   CHECK(closed_together(env, indices(env, yard_roof), 1e-5));
+  // Gabled on the same L (77): its two wing ends become gables, so four parts are left,
+  // the gable walls rise to the ridge, and the parts still close together.
+  const auto gabled_ell = objects(env, "town:77");
+  CHECK(gabled_ell.size() == 4);
+  CHECK(max_z(gabled_ell) == Approx(6.0).margin(1e-9));
+  CHECK(closed_together(env, indices(env, gabled_ell), 1e-5));
+  int gable_walls = 0;  // walls whose top reaches the ridge
+  for (const Object* o : gabled_ell)
+    for (std::uint32_t f = o->first_face; f < o->first_face + o->face_count; ++f) {
+      const Face& face = env.faces[f];
+      if (std::abs(face.normal.z) > 1e-6) continue;
+      double top = -1e300;
+      for (std::uint32_t v : face.vertices) top = std::max(top, env.vertices[v].z);
+      gable_walls += std::abs(top - o->bounds_max.z) < 1e-6;
+    }
+  CHECK(gable_walls == 4);  // each gable in two halves, one per part beside it
   CHECK(objects(env, "town:75").size() == 1);
   CHECK(objects(env, "town:75")[0]->face_count == 7);  // a flat pentagonal prism
   bool noted = false;

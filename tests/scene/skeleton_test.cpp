@@ -320,3 +320,69 @@ TEST_CASE(
   // A hole wound the wrong way is refused.
   CHECK(!straight_skeleton(hexagon, {{{-2, 2}, {-4, -5}, {6, -3}}}));
 }
+
+TEST_CASE("gables at the ends of wings: the ridge runs out to the end walls", "[scene][skeleton]") {
+  // The 10 x 4 rectangle: both short sides become gables, and the long sides' faces are
+  // rectangles up to the ridge, which now runs the whole length at depth 2.
+  std::vector<dvec2> rect{{0, 0}, {10, 0}, {10, 4}, {0, 4}};
+  auto sk = straight_skeleton(rect);
+  REQUIRE(sk);
+  CHECK(make_gables(*sk) == 2);
+  REQUIRE(sk->faces.size() == 2);
+  CHECK(sk->faces[0].side == 0);
+  CHECK(sk->faces[1].side == 2);
+  const std::vector<dvec2> bottom{{0, 0}, {10, 0}, {10, 2}, {0, 2}};
+  REQUIRE(sk->faces[0].points.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) CHECK(glm::length(sk->faces[0].points[k] - bottom[k]) < 1e-9);
+  CHECK(sk->sides.size() == 4);  // every side, gables too, for the walls
+
+  // An L with 4 m arms: its two wing ends become gables; the inner corner's valley stays.
+  std::vector<dvec2> ell{{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}};
+  sk = straight_skeleton(ell);
+  REQUIRE(sk);
+  CHECK(make_gables(*sk) == 2);
+  REQUIRE(sk->faces.size() == 4);
+  const std::vector<dvec2> inner{{10, 4}, {4, 4}, {2, 2}, {10, 2}};
+  REQUIRE(sk->faces[1].side == 2);
+  REQUIRE(sk->faces[1].points.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) CHECK(glm::length(sk->faces[1].points[k] - inner[k]) < 1e-9);
+  // Every face keeps its plane: each corner's depth is its distance from the face's side.
+  for (const SkeletonFace& f : sk->faces)
+    for (const dvec2& q : f.points) CHECK(skeleton_depth(f, q) <= 2.0 + 1e-9);
+
+  // The orthogonal outlines: wing ends as counted by hand (T 3, U 2, plus 4, L 2), and
+  // every face still tiles: the faces' areas add up to the outline's.
+  std::mt19937 rng(21);
+  const int expected[] = {2, 3, 2, 4};
+  int all_ends[4] = {0, 0, 0, 0};
+  for (int trial = 0; trial < 200; ++trial) {
+    const int kind = trial % 4;
+    const std::vector<dvec2> poly = orthogonal(kind, rng);
+    auto s = straight_skeleton(poly);
+    INFO("trial " << trial << ", kind " << kind);
+    REQUIRE(s);
+    const int gables = make_gables(*s);
+    // A wing shorter than it is wide ends in a hip against the other wing, not a gable:
+    // count only what the random sizes allow, but never more than the wing ends.
+    CHECK(gables <= expected[kind]);
+    all_ends[kind] += gables == expected[kind];
+    double area = 0.0;
+    for (const SkeletonFace& f : s->faces) area += twice_signed_area(f.points);
+    // Each gable took its triangle's area: what the faces lost, the gables' halves
+    // between the two faces beside them gained.
+    CHECK(area == Approx(twice_signed_area(poly)).epsilon(1e-9));
+    CHECK(s->faces.size() == poly.size() - static_cast<std::size_t>(gables));
+  }
+  // Of the 50 outlines of each kind, most have every wing end a gable.
+  for (int kind = 0; kind < 4; ++kind) {
+    INFO("kind " << kind << ": " << all_ends[kind] << " of 50 with every wing end a gable");
+    CHECK(all_ends[kind] >= 40);  // measured: 50, 43, 50 and 49
+  }
+
+  // No wing, no gable: a convex pentagon's faces stay as they are.
+  std::vector<dvec2> pentagon{{0, 0}, {10, 0}, {14, 8}, {5, 14}, {-4, 8}};
+  sk = straight_skeleton(pentagon);
+  REQUIRE(sk);
+  CHECK(make_gables(*sk) == 0);
+  CHECK(sk->faces.size() == 5);
+}
