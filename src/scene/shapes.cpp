@@ -72,7 +72,9 @@ namespace {
 /// Whether segment a-b lies along one of `sides`, within `tolerance`.
 bool along_sides(const std::vector<std::pair<dvec2, dvec2>>& sides, const dvec2& a, const dvec2& b,
                  double tolerance) {
-  for (const auto& [c, d] : sides) {
+  for (const std::pair<dvec2, dvec2>& side : sides) {
+    // (Named copies: clang 14 cannot capture structured bindings in the lambda below.)
+    const dvec2 c = side.first, d = side.second;
     const double length = glm::length(d - c);
     const dvec2 e = (d - c) / length;
     auto along = [&](const dvec2& q) {
