@@ -35,8 +35,10 @@ const Codec& load() {
       why += fmt::format("{}: not found; ", path.string());
       continue;
     }
-    // Never closed: the codec lives as long as the process.
-    void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    // Never closed: the codec lives as long as the process. Functions are bound on first
+    // call, as they were when the executable linked OpenImageIO: binding all of its
+    // libraries' at once (RTLD_NOW) cost a TIFF render more.
+    void* module = dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL);
     if (module == nullptr) {
       const char* e = dlerror();
       why += fmt::format("{}: {}; ", path.string(), e ? e : "dlopen failed");
