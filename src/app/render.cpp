@@ -190,7 +190,7 @@ RenderSummary run_render(const RenderOptions& o) {
 
   // Frames other than PNG, the tape and the resume's checks go through the image codec:
   // its module is loaded now, before anything is written, so that it cannot fail later.
-  if (format_entry(format).extension != ".png" || o.tape || o.resume) (void)codec::image_codec();
+  if (uses_image_codec(format) || o.tape || o.resume) (void)codec::image_codec();
 
   const std::size_t n = specs.size();
   FrameBatch batch({o.out / path.name, path.frame_count, format, o.threads, o.resume, o.quiet,

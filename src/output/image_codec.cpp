@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
-#include <atomic>
 #include <filesystem>
 #include <system_error>
 
@@ -12,8 +11,6 @@
 namespace aeoss::codec {
 
 namespace {
-
-std::atomic<bool> loaded{false};
 
 /// Where the module is looked for: where the build put it, then beside the running
 /// executable (a build tree or an installed tree moved elsewhere).
@@ -50,7 +47,6 @@ const Codec& load() {
       why += fmt::format("{}: no entry point aeoss_image_codec_entry; ", path.string());
       continue;
     }
-    loaded = true;
     return *entry();
   }
   if (why.size() >= 2) why.resize(why.size() - 2);
@@ -63,7 +59,5 @@ const Codec& image_codec() {
   static const Codec& codec = load();
   return codec;
 }
-
-bool image_codec_loaded() { return loaded; }
 
 }  // namespace aeoss::codec

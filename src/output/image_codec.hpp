@@ -22,11 +22,6 @@ namespace aeoss::codec {
 /// A channel's sample type, in the file and in memory.
 enum class Sample : std::uint8_t { uint8, uint16, uint32, float32 };
 
-/// Bytes per sample.
-constexpr std::size_t sample_bytes(Sample s) {
-  return s == Sample::uint8 ? 1 : s == Sample::uint16 ? 2 : 4;
-}
-
 /// An attribute of the file's header: text, or a number when `is_number`.
 struct Attribute {
   std::string name;
@@ -80,9 +75,6 @@ class Codec {
 /// The codec, its module loaded on the first call (thread-safe). Throws an `OutputError`
 /// naming the module when it cannot be loaded.
 const Codec& image_codec();
-
-/// Whether the module has been loaded by this process (for tests and diagnostics).
-bool image_codec_loaded();
 
 }  // namespace aeoss::codec
 

@@ -71,6 +71,8 @@ std::optional<int> frame_number_of(const std::string& name, std::string_view onl
   return frame;
 }
 
+bool uses_image_codec(ImageFormat format) { return format_entry(format).extension != ".png"; }
+
 void write_frame(const std::filesystem::path& file, const DisplayImage& image, ImageFormat format,
                  const std::string& description) {
   const ImageFormatEntry& entry = format_entry(format);
@@ -102,7 +104,7 @@ void write_frame(const std::filesystem::path& file, const DisplayImage& image, I
       break;
     }
   }
-  if (entry.extension == ".png") {
+  if (!uses_image_codec(format)) {
     std::vector<unsigned char> png;
     try {
       png = entry.sample == SampleType::uint8 ? encode_png(u8.data(), w, h, description)

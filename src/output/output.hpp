@@ -51,6 +51,9 @@ inline constexpr ImageFormatEntry image_formats[] = {
 constexpr std::span<const ImageFormatEntry> names(ImageFormat) { return image_formats; }
 /// The format's row of the table.
 const ImageFormatEntry& format_entry(ImageFormat format);
+/// Whether frames of the format are encoded by the image codec (OpenImageIO, loaded on
+/// use: output/image_codec.hpp); PNG frames are encoded by libspng.
+bool uses_image_codec(ImageFormat format);
 
 /// `png` (8-bit), `png16`, `tiff` (16-bit), `exr`; nullopt for anything else.
 std::optional<ImageFormat> parse_image_format(std::string_view name);

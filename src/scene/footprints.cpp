@@ -512,7 +512,7 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         const bool roof_convex = pitched && !pitch_it && holes.empty() && pieces.size() == 1 &&
                                  convex_roof_fits(pieces[0], convex_kind);
         // A hipped roof over any other outline, holes and all, from its straight
-        // skeleton (up to 200 corners: the skeleton's cost is cubic in them); gabled, the
+        // skeleton (up to 200 corners: 10 ms at 200, see skeleton.hpp); gabled, the
         // same with a gable at the end of each wing (none: flat, in the note).
         std::optional<StraightSkeleton> skeleton;
         std::size_t corners = 0;
@@ -581,8 +581,8 @@ FootprintReport add_footprints(Environment& env, const TomlTable& table) {
         } else if (skeleton && rise > 1e-3) {
           place.at = dvec3(0.0, 0.0, base);
           place.heading = 90.0;
-          report.parts += add_skeleton_roof_building(out, place, outline, *skeleton, eave + sink,
-                                                     rise, tones.roof, tones.walls);
+          report.parts += add_skeleton_roof_building(out, place, *skeleton, eave + sink, rise,
+                                                     tones.roof, tones.walls);
         } else {
           // Placement with heading 90: local x east, y north, z up from `base`.
           place.at = dvec3(0.0, 0.0, base);

@@ -37,6 +37,15 @@ double twice_signed_area(const std::vector<dvec2>& p) {
   return a;
 }
 
+double diagonal(const std::vector<dvec2>& points) {
+  dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const dvec2& q : points) {
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  return points.empty() ? 0.0 : glm::length(hi - lo);
+}
+
 void add_extrusion(SolidBuilder& out, const Placement& place, const dvec3& origin, const dvec3& e1,
                    const dvec3& e2, std::vector<dvec2> outline, double near, double far,
                    const FourTones& cap_tones, const FourTones& side_tones,
@@ -94,13 +103,7 @@ void add_split_prism(SolidBuilder& out, const Placement& place,
                      const std::vector<std::vector<dvec2>>& rings,
                      const std::vector<std::vector<dvec2>>& pieces, double base, double top,
                      const FourTones& top_tones, const FourTones& side_tones) {
-  dvec2 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-  for (const std::vector<dvec2>& ring : rings)
-    for (const dvec2& q : ring) {
-      lo = glm::min(lo, q);
-      hi = glm::max(hi, q);
-    }
-  const double tolerance = 1e-9 * glm::length(hi - lo);
+  const double tolerance = 1e-9 * diagonal(rings.front());  // the holes lie inside
   std::vector<std::pair<dvec2, dvec2>> sides;
   for (const std::vector<dvec2>& ring : rings)
     for (std::size_t i = 0; i < ring.size(); ++i)
@@ -393,19 +396,14 @@ void add_convex_roof_building(SolidBuilder& out, const Placement& place, std::ve
 }
 
 int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
-                               const std::vector<dvec2>& outline, const StraightSkeleton& skeleton,
-                               double eave, double rise, const FourTones& roof,
-                               const FourTones& walls) {
+                               const StraightSkeleton& skeleton, double eave, double rise,
+                               const FourTones& roof, const FourTones& walls) {
   const double slope = skeleton.reach > 0.0 ? rise / skeleton.reach : 0.0;
   auto p = [&](const dvec2& q, double z) { return place.to_enu({q.x, q.y, z}); };
-  dvec2 lo = outline[0], hi = outline[0];
-  for (const dvec2& q : outline) {
-    lo = glm::min(lo, q);
-    hi = glm::max(hi, q);
-  }
   // A piece narrower than 1e-4 of the outline's size (2 mm across a 20 m house) is left
   // out: its plane would be found from points all but on one line.
-  const double sliver = 1e-4 * glm::length(hi - lo);
+  const double sliver = 1e-4 * skeleton.size;
+  const double on_side = 1e-9 * skeleton.size;  // a piece's side along the outline
   int parts = 0;
   for (const SkeletonFace& face : skeleton.faces) {
     if (face.points.size() < 3) continue;
@@ -434,7 +432,7 @@ int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
       // edge elements of the nearer piece in front.)
       for (std::size_t i = 0; i < n; ++i) {
         const dvec2 a = piece[i], b = piece[(i + 1) % n];
-        if (!along_sides(skeleton.sides, a, b, 1e-5 * sliver)) continue;
+        if (!along_sides(skeleton.sides, a, b, on_side)) continue;
         out.add_face({p(a, 0.0), p(b, 0.0), p(b, height(b)), p(a, height(a))}, walls);
       }
       out.add_face(top, roof);

@@ -88,16 +88,15 @@ void add_split_prism(SolidBuilder& out, const Placement& place,
                      const std::vector<std::vector<dvec2>>& pieces, double base, double top,
                      const FourTones& top_tones, const FourTones& side_tones);
 
-/// A hipped roof over any simple outline (local x, y, counter-clockwise) from its
-/// straight skeleton (`skeleton`, scene/skeleton.hpp): every face at the slope `rise` /
+/// A hipped roof over an outline (local x, y) from its straight skeleton (`skeleton`,
+/// scene/skeleton.hpp): every face at the slope `rise` /
 /// `skeleton.reach`, so the deepest point is `rise` above the eave. Each face is cut into
 /// convex pieces, each a part of its own: its roof, its floor at z = 0 and, where it
 /// meets the outline, its wall up to `eave` (the sides where pieces meet have no wall:
 /// nothing sees them). Returns the parts added.
 int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
-                               const std::vector<dvec2>& outline, const StraightSkeleton& skeleton,
-                               double eave, double rise, const FourTones& roof,
-                               const FourTones& walls);
+                               const StraightSkeleton& skeleton, double eave, double rise,
+                               const FourTones& roof, const FourTones& walls);
 
 /// A road surface (decal) `width` wide along local (x, y) points (no two consecutive
 /// ones equal), `lift` above the terrain, in pieces at most `step` long on a grid, mitred
@@ -130,6 +129,8 @@ void add_revolution(SolidBuilder& out, const Placement& place, const dvec3& base
 
 /// Twice the signed area of a 2D polygon (positive: counter-clockwise).
 double twice_signed_area(const std::vector<dvec2>& polygon);
+/// The length of the diagonal of the points' bounding box: their size, for tolerances.
+double diagonal(const std::vector<dvec2>& points);
 /// Splits a simple polygon (either winding, no repeated corners) into convex pieces,
 /// counter-clockwise: ear clipping, then Hertel–Mehlhorn merging of the triangles.
 /// Returns an empty list when the polygon is not simple.

@@ -42,12 +42,8 @@ class Wavefront {
       whole_ += twice_signed_area(ring);
     }
     n_ = points_.size();
-    dvec2 lo = points_[0], hi = points_[0];
-    for (const dvec2& p : points_) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-    eps_ = 1e-9 * std::max(1.0, glm::length(hi - lo));
+    size_ = diagonal(rings.front());  // the holes lie inside
+    eps_ = 1e-9 * std::max(1.0, size_);
     for (std::size_t i = 0; i < n_; ++i) {
       const dvec2 d = glm::normalize(points_[ring_next_[i]] - points_[i]);
       dir_.push_back(d);
@@ -88,6 +84,7 @@ class Wavefront {
   std::optional<StraightSkeleton> faces() const {
     StraightSkeleton out;
     out.reach = time_;
+    out.size = size_;
     // Nodes closer than 1e-6 of the outline's size are one: events that would coincide
     // on an exact outline come apart by rounding. Each node is replaced by the first
     // close to it. (Those a footprint stored in degrees puts micrometres apart stay
@@ -286,6 +283,7 @@ class Wavefront {
   std::vector<dvec2> points_;  ///< every ring's corners, one after the other
   std::vector<std::size_t> ring_next_, ring_prev_;
   double whole_ = 0.0;  ///< twice the polygon's area, its holes taken out
+  double size_ = 0.0;   ///< the outline's diagonal
   std::size_t n_ = 0;
   double eps_ = 1e-9;
   double time_ = 0.0;
@@ -312,19 +310,17 @@ std::optional<StraightSkeleton> straight_skeleton(const std::vector<dvec2>& poly
 
 int make_gables(StraightSkeleton& skeleton) {
   std::vector<SkeletonFace>& faces = skeleton.faces;
-  dvec2 lo = faces.front().a, hi = lo;
-  for (const SkeletonFace& f : faces)
-    for (const dvec2& q : f.points) {
-      lo = glm::min(lo, q);
-      hi = glm::max(hi, q);
-    }
-  const double tolerance = 1e-9 * std::max(1.0, glm::length(hi - lo));
+  const double tolerance = 1e-9 * std::max(1.0, skeleton.size);
   auto face_of = [&](std::size_t side) -> SkeletonFace* {
     for (SkeletonFace& f : faces)
       if (f.side == side) return &f;
     return nullptr;
   };
-  std::vector<std::size_t> gables;
+  struct Gable {
+    std::size_t side;
+    dvec2 apex, end;  ///< the ridge's end, and where it moves to on the side
+  };
+  std::vector<Gable> gables;
   for (const SkeletonFace& end : faces) {
     if (end.points.size() != 3) continue;
     const SkeletonFace* before = face_of(end.before);
@@ -339,23 +335,19 @@ int make_gables(StraightSkeleton& skeleton) {
     for (const SkeletonFace& f : faces)
       for (const dvec2& q : f.points) sharing += glm::length(q - apex) <= tolerance;
     if (sharing != 3) continue;
-    // Where the ridge meets the side's line: between its corners, or no gable.
+    // Along the ridge (parallel to the wing's sides) out to the side's line: between the
+    // side's corners, or no gable.
     const dvec2 d = glm::normalize(end.b - end.a), n(-d.y, d.x);
     const dvec2 x = apex - glm::dot(n, apex - end.a) / glm::dot(n, d_before) * d_before;
     const double t = glm::dot(d, x - end.a);
     if (t <= tolerance || t >= glm::length(end.b - end.a) - tolerance) continue;
-    gables.push_back(end.side);
+    gables.push_back({end.side, apex, x});
   }
-  for (std::size_t side : gables) {
-    SkeletonFace& end = *face_of(side);
-    const dvec2 apex = end.points[2];
-    const dvec2 d = glm::normalize(end.b - end.a), n(-d.y, d.x);
-    const dvec2 ridge = glm::normalize(face_of(end.before)->b - face_of(end.before)->a);
-    // Along the ridge (parallel to the wing's sides) out to the side's line.
-    const dvec2 x = apex - glm::dot(n, apex - end.a) / glm::dot(n, ridge) * ridge;
+  for (const Gable& g : gables) {
+    SkeletonFace& end = *face_of(g.side);
     for (std::size_t beside : {end.before, end.after})
       for (dvec2& q : face_of(beside)->points)
-        if (glm::length(q - apex) <= tolerance) q = x;
+        if (glm::length(q - g.apex) <= tolerance) q = g.end;
     end.points.clear();
   }
   faces.erase(std::remove_if(faces.begin(), faces.end(),

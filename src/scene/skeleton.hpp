@@ -11,8 +11,10 @@
 /// Aurenhammer, Alberts and Gärtner, "A novel type of skeleton for polygons", J. UCS
 /// 1(12), 1995).
 ///
-/// The events are found one at a time, the earliest first, over every corner and side,
-/// so the cost is cubic in the corners: meant for building footprints (tens of corners).
+/// The events are found one at a time, the earliest first, each by trying every corner
+/// against every side: meant for building footprints, of tens of corners. On random
+/// star-shaped outlines (Release, this project's 2-core box) it took 0.011 ms at 10
+/// corners, 0.30 ms at 50 and 10.4 ms at 200.
 #include <cstddef>
 #include <optional>
 #include <utility>
@@ -34,6 +36,7 @@ struct StraightSkeleton {
   std::vector<SkeletonFace> faces;             ///< one per side, in side order (none for a gable)
   std::vector<std::pair<dvec2, dvec2>> sides;  ///< every ring's sides, in that order
   double reach = 0.0;  ///< the latest event's time: the largest depth inside
+  double size = 0.0;   ///< the outline's `diagonal` (shapes.hpp), for tolerances
 };
 
 /// The skeleton of a simple polygon, counter-clockwise, with holes inside it, each

@@ -84,7 +84,6 @@ std::vector<dvec2> orthogonal(int kind, std::mt19937& rng) {
     default: {  // a staircase of four steps
       std::vector<dvec2> p{{0, 0}};
       double x = 0, y = 0;
-      std::vector<dvec2> top;
       for (int k = 0; k < 4; ++k) {
         x += u(rng);
         p.emplace_back(x, y);
