@@ -157,13 +157,32 @@ class CoverageLine {
   std::vector<std::uint64_t> words_;
 };
 
-/// Depth along the boresight where element (x, y)'s centre ray meets the polygon's plane.
-double depth_at(const ProjectedPolygon& poly, const Camera& camera, int x, int y) {
-  const double sx = ((x + 0.5) * 2.0 / camera.width - 1.0) * camera.tan_half_h;
-  const double sy = (1.0 - (y + 0.5) * 2.0 / camera.height) * camera.tan_half_v;
+/// Depth along the boresight where the ray through screen point (px, py) meets the
+/// polygon's plane.
+double depth_at_point(const ProjectedPolygon& poly, const Camera& camera, double px, double py) {
+  const double sx = (px * 2.0 / camera.width - 1.0) * camera.tan_half_h;
+  const double sy = (1.0 - py * 2.0 / camera.height) * camera.tan_half_v;
   const double denom = poly.normal.x + poly.normal.y * sx + poly.normal.z * sy;
   const double u = denom != 0.0 ? poly.offset / denom : camera.near;
   return u >= camera.near ? u : camera.near;
+}
+
+/// Depth along the boresight where element (x, y)'s centre ray meets the polygon's plane.
+double depth_at(const ProjectedPolygon& poly, const Camera& camera, int x, int y) {
+  return depth_at_point(poly, camera, x + 0.5, y + 0.5);
+}
+
+/// The mean position, in the element's own coordinates ([0, 1]²), of the samples of a
+/// non-empty mask (bit j·8 + i for sample (i, j)). Inside the convex hull of those
+/// samples, so inside every convex polygon that holds them all.
+dvec2 mask_centre(std::uint64_t mask) {
+  int count = 0, si = 0, sj = 0;
+  for (; mask != 0; mask &= mask - 1) {
+    const int bit = std::countr_zero(mask);
+    si += bit % samples_per_side, sj += bit / samples_per_side, ++count;
+  }
+  return {(si / static_cast<double>(count) + 0.5) / samples_per_side,
+          (sj / static_cast<double>(count) + 0.5) / samples_per_side};
 }
 
 /// Whether polygon a, at depth ua, is in front of b at ub: nearer, or within a small
@@ -619,12 +638,27 @@ class FrameScanner final : public CoverageQuery {
         entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
         ++x;
       }
-    std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
-      if (a.x != b.x) return a.x < b.x;
-      return in_front(view_.polygons[rows_[a.row].polygon], a.u,
-                      view_.polygons[rows_[b.row].polygon], b.u);
-    });
-    for (const Entry& e : entries_) aa_element(e.row, e.x, y, out);
+    // Each element's rows front to back. Two polygons are compared where both are: at
+    // the mean of the samples they share. At the element's centre, outside one of them,
+    // their planes may cross between it and where they overlap (a face hidden behind a
+    // nearer one, meeting it along an edge through the element, is nearer beyond that
+    // edge). Polygons sharing no sample are compared at the centre. The order is found
+    // by insertion, which needs no transitive comparison.
+    std::stable_sort(entries_.begin(), entries_.end(),
+                     [](const Entry& a, const Entry& b) { return a.x < b.x; });
+    for (std::size_t first = 0; first < entries_.size();) {
+      std::size_t end = first + 1;
+      while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
+      const int x = entries_[first].x;
+      if (end - first > 1)
+        for (std::size_t i = first; i < end; ++i)
+          entries_[i].samples = sample_mask(prepared_[rows_[entries_[i].row].polygon], x, y);
+      for (std::size_t i = first + 1; i < end; ++i)
+        for (std::size_t j = i; j > first && nearer(entries_[j], entries_[j - 1], y); --j)
+          std::swap(entries_[j], entries_[j - 1]);
+      for (std::size_t i = first; i < end; ++i) aa_element(entries_[i].row, x, y, out);
+      first = end;
+    }
   }
 
   struct PairAnswer {
@@ -639,9 +673,22 @@ class FrameScanner final : public CoverageQuery {
   };
   struct Entry {
     int x;
-    double u;
+    double u;  ///< depth at the element's centre
     std::size_t row;
+    std::uint64_t samples = 0;  ///< the row's polygon's samples of the element
   };
+
+  /// Whether entry a (of an element of line y) is in front of entry b: compared at the
+  /// mean of their common samples, else at the element's centre.
+  [[nodiscard]] bool nearer(const Entry& a, const Entry& b, int y) const {
+    const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
+    const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
+    const std::uint64_t common = a.samples & b.samples;
+    if (common == 0 || common == all_samples) return in_front(pa, a.u, pb, b.u);
+    const dvec2 c = mask_centre(common);
+    return in_front(pa, depth_at_point(pa, camera_, a.x + c.x, y + c.y), pb,
+                    depth_at_point(pb, camera_, a.x + c.x, y + c.y));
+  }
 
   const View& view_;
   const Camera& camera_;

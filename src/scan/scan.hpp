@@ -23,7 +23,11 @@
 /// Priority units marked `by_depth` (clusters the priority list cannot order) are
 /// resolved by depth: among the unit's polygons each element goes to the nearest one
 /// at the element's centre, so spans split where the polygons' depths cross (the
-/// effect of Watkins' scan-line algorithm, at element resolution).
+/// effect of Watkins' scan-line algorithm, at element resolution). Anti-aliased, an
+/// element several of them touch takes their fragments front to back, two polygons
+/// compared at the mean of the samples both hold (at the centre if they share none or
+/// all): the centre may lie outside one of them, beyond an edge where their planes
+/// cross, as with a face hidden behind a nearer one that meets it along that edge.
 ///
 /// `expand` turns the VAS into images, as the seed's video generation does: the tone
 /// listed for the first element, incremented by the gradient for each next element.

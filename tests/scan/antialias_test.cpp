@@ -352,3 +352,73 @@ TEST_CASE(
   CHECK(checked > 100000);
   CHECK(ties > 0);
 }
+
+namespace {
+
+/// A polygon from corners in station coordinates (x along the boresight, y right, z up):
+/// projected as the view stage projects, with its plane dot(normal, p) = offset.
+ProjectedPolygon station_polygon(const Camera& c, const std::vector<dvec3>& corners,
+                                 std::uint32_t face, float tone) {
+  ProjectedPolygon p;
+  for (const dvec3& q : corners) p.corners.push_back(project(c, q));
+  p.face = face;
+  p.tone = tone;
+  p.normal = glm::normalize(glm::cross(corners[1] - corners[0], corners[2] - corners[0]));
+  if (p.normal.x > 0.0) p.normal = -p.normal;  // facing the sensor
+  p.offset = glm::dot(p.normal, corners[0]);
+  return p;
+}
+
+/// Each polygon's coverage of element (x, y).
+std::vector<double> shares(const VideoAssembler& vas, std::size_t polygons, int x, int y) {
+  std::vector<double> out(polygons, 0.0);
+  for (const Span& s : vas.line(y))
+    if (s.first <= x && x < s.first + s.count) out[s.polygon] += s.coverage;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "a face hidden behind a nearer one that meets it along an edge takes none of an element "
+    "the edge crosses, resolved by depth",
+    "[scan][aa][depth]") {
+  // Two planes meet along a horizontal line L, 10 m ahead, seen on screen at row 4.75. A
+  // slopes down towards the sensor, W (a wall behind it) away from it: below L on screen
+  // both are there and A is the nearer; above L, outside both, W's plane is the nearer.
+  // Element (4, 4)'s centre lies above L, its lowest quarter below.
+  const Camera c = camera(8, 8);
+  const double zl = -(4.75 / 4.0 - 1.0) * 0.5 * 10.0;  // L's height: row 4.75
+  const dvec3 l0(10.0, -4.0, zl), l1(10.0, 4.0, zl);
+  const ProjectedPolygon a =
+      station_polygon(c, {l0, l1, {8.0, 4.0, zl - 2.0}, {8.0, -4.0, zl - 2.0}}, 1, 200.0f);
+  const ProjectedPolygon w =
+      station_polygon(c, {l1, l0, {12.0, -4.0, zl - 2.0}, {12.0, 4.0, zl - 2.0}}, 2, 50.0f);
+  // The geometry as stated: at the element's centre W's plane is the nearer, inside A's
+  // part of the element A's.
+  auto depth = [&](const ProjectedPolygon& p, double px, double py) {
+    const double sx = (px * 2.0 / c.width - 1.0) * c.tan_half_h;
+    const double sy = (1.0 - py * 2.0 / c.height) * c.tan_half_v;
+    return p.offset / (p.normal.x + p.normal.y * sx + p.normal.z * sy);
+  };
+  REQUIRE(depth(w, 4.5, 4.5) < depth(a, 4.5, 4.5));
+  REQUIRE(depth(a, 4.5, 4.9) < depth(w, 4.5, 4.9));
+  std::vector<dvec2> plan_a;
+  for (const ScreenVertex& v : a.corners) plan_a.emplace_back(v.x, v.y);
+  for (const bool w_first : {false, true}) {
+    CAPTURE(w_first);
+    View view;
+    view.polygons = w_first ? std::vector<ProjectedPolygon>{w, a} : std::vector{a, w};
+    view.units.push_back({0, 2, true});
+    const VideoAssembler vas = assemble(view, c, true);
+    const std::size_t ia = w_first ? 1 : 0, iw = 1 - ia;
+    for (const int y : {4, 5}) {
+      CAPTURE(y);
+      const std::vector<double> s = shares(vas, 2, 4, y);
+      // A's exact area of the element (an independent clip), and nothing of W.
+      CHECK(s[ia] == Approx(clipped_area(plan_a, 4, y)).margin(1e-6));
+      CHECK(s[iw] == 0.0);
+    }
+    CHECK(shares(vas, 2, 4, 4)[ia] == Approx(0.25).margin(1e-6));
+  }
+}

@@ -10,10 +10,11 @@
 ///
 /// A non-convex outline is split into convex pieces (ear clipping, then Hertel–Mehlhorn
 /// merging), each its own part, and the split is reported. The pieces have walls only on
-/// the outline: where two meet, no one sees a wall, and drawn it showed in the
-/// anti-aliased edge elements of the nearer piece (on `valley-town-low-pass`, every 40th
-/// frame against 4×4 rays per element: tone RMSE 0.637 with those walls, 0.583 without;
-/// largest difference 47.5 and 29.9 levels). A self-intersecting outline is an error.
+/// the outline: where two meet, no one sees a wall. (Such walls once showed in the
+/// anti-aliased edge elements of the nearer piece: on `valley-town-low-pass`, every 40th
+/// frame against 4×4 rays per element, tone RMSE 0.637 with them and 0.583 without. Since
+/// the scan compares faces resolved by depth where they overlap, 0.557 and 0.556.) A
+/// self-intersecting outline is an error.
 #include "scene/shapes.hpp"
 
 namespace aeoss {
