@@ -450,7 +450,11 @@ class FrameScanner final : public CoverageQuery {
   /// Adds a polygon's share of element (x, y): `area` of it inside (1: wholly inside).
   /// Sample masks are needed only where two polygons share an element partly, so they
   /// are computed then: the first partial polygon of an element is kept pending.
-  void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out) {
+  /// `hidden`: those of its samples that polygons of its own unit hold in front of it,
+  /// where their depths cross inside the element (aa_by_depth); its share is then what
+  /// its samples leave uncovered, and only the samples it shows join the element's mask.
+  void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out,
+                    std::uint64_t hidden = 0) {
     const std::size_t k = at(x, y);
     if (whole_[y].covered(x)) return;
     if (!touched_[y].covered(x))
@@ -459,10 +463,21 @@ class FrameScanner final : public CoverageQuery {
       return;
     // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
     // hair short of it (by 1e-13 of an element), and its last column is still its own.
-    const bool whole = area >= 1.0 - 1e-9;
+    const bool whole = area >= 1.0 - 1e-9 && hidden == 0;
     std::uint64_t samples = all_samples;
     float w;
-    if (whole) {
+    if (hidden != 0) {
+      if (pending_[k] != none) draw(pending_[k], x, y);
+      if (pending2_[k] != none) draw(pending2_[k], x, y);
+      samples = sample_mask(prepared_[row.polygon], x, y);
+      const int drawn = std::popcount(samples);
+      w = drawn > 0 ? static_cast<float>(area) *
+                          static_cast<float>(std::popcount(samples & ~mask_[k] & ~hidden)) /
+                          static_cast<float>(drawn)
+                    : static_cast<float>(area);
+      w = std::min(w, 1.0f - weight_[k]);
+      samples &= ~hidden;
+    } else if (whole) {
       w = 1.0f - weight_[k];
     } else if (weight_[k] == 0.0f) {
       w = static_cast<float>(area);  // nothing nearer here: the exact area
@@ -601,10 +616,10 @@ class FrameScanner final : public CoverageQuery {
 
   /// Row r's share of element x: whole inside its full range, else its area from the
   /// edges of its polygon clipped to the line (the same sums as `aa_row`'s).
-  void aa_element(std::size_t r, int x, int y, std::vector<Span>& out) {
+  void aa_element(std::size_t r, int x, int y, std::vector<Span>& out, std::uint64_t hidden) {
     const Row& row = rows_[r];
     if (x >= row.full_first && x < row.full_last) {
-      add_fragment(row, x, y, 1.0, out);
+      add_fragment(row, x, y, 1.0, out, hidden);
       return;
     }
     if (full_[static_cast<std::size_t>(y)].covered(x)) return;  // as in aa_row
@@ -614,7 +629,7 @@ class FrameScanner final : public CoverageQuery {
                           y);
     }
     const double area = row_bands_[r].area(x);
-    if (area > 0.0) add_fragment(row, x, y, area, out);
+    if (area > 0.0) add_fragment(row, x, y, area, out, hidden);
   }
 
   void aa_by_depth(int y, std::vector<Span>& out) {
@@ -656,7 +671,24 @@ class FrameScanner final : public CoverageQuery {
       for (std::size_t i = first + 1; i < end; ++i)
         for (std::size_t j = i; j > first && nearer(entries_[j], entries_[j - 1], y); --j)
           std::swap(entries_[j], entries_[j - 1]);
-      for (std::size_t i = first; i < end; ++i) aa_element(entries_[i].row, x, y, out);
+      // Where two of them cross inside their common samples, no order is right: each
+      // sample goes to the nearest polygon holding it.
+      bool crossing = false;
+      for (std::size_t i = first; i < end && !crossing; ++i)
+        for (std::size_t j = i + 1; j < end && !crossing; ++j)
+          crossing = crosses(entries_[i], entries_[j], y);
+      for (std::size_t i = first; i < end; ++i) entries_[i].hidden = 0;
+      if (crossing)
+        for (std::size_t i = first; i < end; ++i)
+          for (std::size_t j = i + 1; j < end; ++j) {
+            const std::uint64_t common = entries_[i].samples & entries_[j].samples;
+            if (common == 0) continue;
+            const std::uint64_t i_front = front_samples(entries_[i], entries_[j], common, y);
+            entries_[j].hidden |= i_front;
+            entries_[i].hidden |= common & ~i_front;
+          }
+      for (std::size_t i = first; i < end; ++i)
+        aa_element(entries_[i].row, x, y, out, entries_[i].hidden);
       first = end;
     }
   }
@@ -676,7 +708,52 @@ class FrameScanner final : public CoverageQuery {
     double u;  ///< depth at the element's centre
     std::size_t row;
     std::uint64_t samples = 0;  ///< the row's polygon's samples of the element
+    std::uint64_t hidden = 0;   ///< of those, the ones nearer polygons of the unit hold
   };
+
+  /// Of the samples `common` to entries a and b (of an element of line y), those where
+  /// a is in front of b.
+  [[nodiscard]] std::uint64_t front_samples(const Entry& a, const Entry& b, std::uint64_t common,
+                                            int y) const {
+    const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
+    const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
+    std::uint64_t out = 0;
+    for (std::uint64_t m = common; m != 0; m &= m - 1) {
+      const int bit = std::countr_zero(m);
+      const double px = a.x + (bit % samples_per_side + 0.5) / samples_per_side;
+      const double py = y + (bit / samples_per_side + 0.5) / samples_per_side;
+      if (in_front(pa, depth_at_point(pa, camera_, px, py), pb,
+                   depth_at_point(pb, camera_, px, py)))
+        out |= std::uint64_t{1} << bit;
+    }
+    return out;
+  }
+
+  /// Whether entries a and b change places inside their common samples: the nearer at
+  /// the corners of those samples' box differ. (Where neither is clamped to the near
+  /// plane, which is the nearer at a sample is the sign of a function linear on the
+  /// screen, the difference of the planes' inverse depths, so the box's corners decide.)
+  [[nodiscard]] bool crosses(const Entry& a, const Entry& b, int y) const {
+    const std::uint64_t common = a.samples & b.samples;
+    if (common == 0 || std::popcount(common) < 2) return false;
+    int i0 = samples_per_side, i1 = -1, j0 = samples_per_side, j1 = -1;
+    for (std::uint64_t m = common; m != 0; m &= m - 1) {
+      const int bit = std::countr_zero(m);
+      i0 = std::min(i0, bit % samples_per_side), i1 = std::max(i1, bit % samples_per_side);
+      j0 = std::min(j0, bit / samples_per_side), j1 = std::max(j1, bit / samples_per_side);
+    }
+    const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
+    const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
+    int fronts = 0;
+    for (const int i : {i0, i1})
+      for (const int j : {j0, j1}) {
+        const double px = a.x + (i + 0.5) / samples_per_side;
+        const double py = y + (j + 0.5) / samples_per_side;
+        fronts += in_front(pa, depth_at_point(pa, camera_, px, py), pb,
+                           depth_at_point(pb, camera_, px, py));
+      }
+    return fronts != 0 && fronts != 4;
+  }
 
   /// Whether entry a (of an element of line y) is in front of entry b: compared at the
   /// mean of their common samples, else at the element's centre.

@@ -28,6 +28,9 @@
 /// compared at the mean of the samples both hold (at the centre if they share none or
 /// all): the centre may lie outside one of them, beyond an edge where their planes
 /// cross, as with a face hidden behind a nearer one that meets it along that edge.
+/// Where two change places inside their common samples (a solid through the ground, or
+/// through another), no order is right: each sample goes to the nearest polygon holding
+/// it, and each polygon's share is its area times the part of its samples it shows.
 ///
 /// `expand` turns the VAS into images, as the seed's video generation does: the tone
 /// listed for the first element, incremented by the gradient for each next element.

@@ -422,3 +422,37 @@ TEST_CASE(
     CHECK(shares(vas, 2, 4, 4)[ia] == Approx(0.25).margin(1e-6));
   }
 }
+
+TEST_CASE("two faces crossing inside an element, resolved by depth, share it by their samples",
+          "[scan][aa][depth]") {
+  // A: the plane u = 10 facing the sensor. B: a vertical plane through the line y = y0 on
+  // it, turned so that it lies behind A to the right of that line and in front of it to
+  // the left. The line is seen at column 4.3, through element (4, 4). Both cover the
+  // element wholly.
+  const Camera c = camera(8, 8);
+  const double y0 = ((4.3 / 4.0) - 1.0) * 0.5 * 10.0;
+  const ProjectedPolygon a = station_polygon(
+      c, {{10.0, -4.0, -4.0}, {10.0, 4.0, -4.0}, {10.0, 4.0, 4.0}, {10.0, -4.0, 4.0}}, 1, 200.0f);
+  auto on_b = [&](double y, double z) { return dvec3(10.0 + 2.0 * (y - y0), y, z); };
+  const ProjectedPolygon b =
+      station_polygon(c, {on_b(-1.0, -4.0), on_b(2.0, -4.0), on_b(2.0, 4.0), on_b(-1.0, 4.0)}, 2,
+                      50.0f);
+  // Each sample goes to the nearer face: A holds the columns of samples right of 4.3.
+  int right = 0;
+  for (int i = 0; i < 8; ++i) right += 4.0 + (i + 0.5) / 8.0 > 4.3;
+  REQUIRE(right == 6);
+  for (const bool b_first : {false, true}) {
+    CAPTURE(b_first);
+    View view;
+    view.polygons = b_first ? std::vector<ProjectedPolygon>{b, a} : std::vector{a, b};
+    view.units.push_back({0, 2, true});
+    const VideoAssembler vas = assemble(view, c, true);
+    const std::size_t ia = b_first ? 1 : 0, ib = 1 - ia;
+    const std::vector<double> s = shares(vas, 2, 4, 4);
+    CHECK(s[ia] == Approx(right / 8.0).margin(1e-6));
+    CHECK(s[ib] == Approx(1.0 - right / 8.0).margin(1e-6));
+    // Away from the line each element is wholly the nearer face's.
+    CHECK(shares(vas, 2, 6, 4)[ia] == Approx(1.0));
+    CHECK(shares(vas, 2, 3, 4)[ib] == Approx(1.0));
+  }
+}
