@@ -434,9 +434,8 @@ TEST_CASE("two faces crossing inside an element, resolved by depth, share it by 
   const ProjectedPolygon a = station_polygon(
       c, {{10.0, -4.0, -4.0}, {10.0, 4.0, -4.0}, {10.0, 4.0, 4.0}, {10.0, -4.0, 4.0}}, 1, 200.0f);
   auto on_b = [&](double y, double z) { return dvec3(10.0 + 2.0 * (y - y0), y, z); };
-  const ProjectedPolygon b =
-      station_polygon(c, {on_b(-1.0, -4.0), on_b(2.0, -4.0), on_b(2.0, 4.0), on_b(-1.0, 4.0)}, 2,
-                      50.0f);
+  const ProjectedPolygon b = station_polygon(
+      c, {on_b(-1.0, -4.0), on_b(2.0, -4.0), on_b(2.0, 4.0), on_b(-1.0, 4.0)}, 2, 50.0f);
   // Each sample goes to the nearer face: A holds the columns of samples right of 4.3.
   int right = 0;
   for (int i = 0; i < 8; ++i) right += 4.0 + (i + 0.5) / 8.0 > 4.3;
