@@ -1,6 +1,7 @@
 // The Video Assembler (scan.hpp): the line scanner and a frame's priority units, front
 // to back, into spans; element coverage comes from coverage.hpp.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -172,17 +173,43 @@ double depth_at(const ProjectedPolygon& poly, const Camera& camera, int x, int y
   return depth_at_point(poly, camera, x + 0.5, y + 0.5);
 }
 
+/// Per byte of a sample mask (one row of samples): how many samples it holds, and the
+/// sum of their columns.
+struct RowSums {
+  std::array<std::uint8_t, 256> count{}, columns{};
+  constexpr RowSums() {
+    for (int b = 0; b < 256; ++b)
+      for (int i = 0; i < samples_per_side; ++i)
+        if ((b >> i) & 1)
+          ++count[static_cast<std::size_t>(b)],
+              columns[static_cast<std::size_t>(b)] += static_cast<std::uint8_t>(i);
+  }
+};
+constexpr RowSums row_sums;
+
 /// The mean position, in the element's own coordinates ([0, 1]²), of the samples of a
 /// non-empty mask (bit j·8 + i for sample (i, j)). Inside the convex hull of those
 /// samples, so inside every convex polygon that holds them all.
 dvec2 mask_centre(std::uint64_t mask) {
   int count = 0, si = 0, sj = 0;
-  for (; mask != 0; mask &= mask - 1) {
-    const int bit = std::countr_zero(mask);
-    si += bit % samples_per_side, sj += bit / samples_per_side, ++count;
+  for (int j = 0; j < samples_per_side; ++j) {
+    const auto row = static_cast<std::size_t>((mask >> (samples_per_side * j)) & 0xFFu);
+    count += row_sums.count[row], si += row_sums.columns[row], sj += j * row_sums.count[row];
   }
   return {(si / static_cast<double>(count) + 0.5) / samples_per_side,
           (sj / static_cast<double>(count) + 0.5) / samples_per_side};
+}
+
+/// The columns and rows [i0, i1] × [j0, j1] of the box around a non-empty mask's samples.
+void mask_box(std::uint64_t mask, int& i0, int& i1, int& j0, int& j1) {
+  j0 = std::countr_zero(mask) / samples_per_side;
+  j1 = (63 - std::countl_zero(mask)) / samples_per_side;
+  std::uint64_t columns = mask | mask >> 32;
+  columns |= columns >> 16;
+  columns |= columns >> 8;
+  const auto row = static_cast<std::uint8_t>(columns & 0xFFu);
+  i0 = std::countr_zero(row);
+  i1 = 7 - std::countl_zero(row);
 }
 
 /// Whether polygon a, at depth ua, is in front of b at ub: nearer, or within a small
@@ -321,6 +348,13 @@ class FrameScanner final : public CoverageQuery {
     }
     edge_first_.push_back(edges_.size());
     prepared_.push_back(prepare(poly, edges_));
+    // The inverse of its plane's depth, linear on the screen: (nx + ny·sx + nz·sy) / offset.
+    const double scale = 1.0 / poly.offset;
+    inverse_.emplace_back(
+        (poly.normal.x - poly.normal.y * camera_.tan_half_h + poly.normal.z * camera_.tan_half_v) *
+            scale,
+        2.0 * poly.normal.y * camera_.tan_half_h / camera_.width * scale,
+        -2.0 * poly.normal.z * camera_.tan_half_v / camera_.height * scale);
     const Prepared& pp = prepared_.back();
     const int y0 = antialias_ ? static_cast<int>(std::floor(pp.ymin))
                               : static_cast<int>(std::ceil(pp.ymin - 0.5));
@@ -469,7 +503,7 @@ class FrameScanner final : public CoverageQuery {
     if (hidden != 0) {
       if (pending_[k] != none) draw(pending_[k], x, y);
       if (pending2_[k] != none) draw(pending2_[k], x, y);
-      samples = sample_mask(prepared_[row.polygon], x, y);
+      samples = mask_of(row.polygon, x, y);
       const int drawn = std::popcount(samples);
       w = drawn > 0 ? static_cast<float>(area) *
                           static_cast<float>(std::popcount(samples & ~mask_[k] & ~hidden)) /
@@ -503,7 +537,7 @@ class FrameScanner final : public CoverageQuery {
         pending2_[k] = row.polygon;
         samples = 0;
       } else {
-        samples = sample_mask(prepared_[row.polygon], x, y);
+        samples = mask_of(row.polygon, x, y);
         const int drawn = std::popcount(samples);
         // The polygon's exact area, reduced by the share of its samples nearer polygons
         // hold; a sliver between samples keeps its area (capped below by what is left).
@@ -543,8 +577,17 @@ class FrameScanner final : public CoverageQuery {
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
   /// is pending no longer.
   void draw(std::uint32_t& pending, int x, int y) {
-    mask_[at(x, y)] |= sample_mask(prepared_[pending], x, y);
+    mask_[at(x, y)] |= mask_of(pending, x, y);
     pending = none;
+  }
+
+  /// Polygon p's sample mask of element (x, y): from the entries of the element
+  /// aa_by_depth is drawing, which hold theirs, else computed.
+  [[nodiscard]] std::uint64_t mask_of(std::uint32_t p, int x, int y) const {
+    if (x == known_x_ && y == known_y_)
+      for (const Entry& e : known_)
+        if (e.masked && rows_[e.row].polygon == p) return e.samples;
+    return sample_mask(prepared_[p], x, y);
   }
 
   /// opposite_sides of two polygons, remembered: along a shared edge the same two meet
@@ -653,42 +696,38 @@ class FrameScanner final : public CoverageQuery {
         entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
         ++x;
       }
-    // Each element's rows front to back. Two polygons are compared where both are: at
-    // the mean of the samples they share. At the element's centre, outside one of them,
-    // their planes may cross between it and where they overlap (a face hidden behind a
-    // nearer one, meeting it along an edge through the element, is nearer beyond that
-    // edge). Polygons sharing no sample are compared at the centre. The order is found
-    // by insertion, which needs no transitive comparison.
-    std::stable_sort(entries_.begin(), entries_.end(),
-                     [](const Entry& a, const Entry& b) { return a.x < b.x; });
+    // Each element's rows front to back, by their depths at its centre.
+    std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
+      if (a.x != b.x) return a.x < b.x;
+      return in_front(view_.polygons[rows_[a.row].polygon], a.u,
+                      view_.polygons[rows_[b.row].polygon], b.u);
+    });
     for (std::size_t first = 0; first < entries_.size();) {
       std::size_t end = first + 1;
       while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
       const int x = entries_[first].x;
-      if (end - first > 1)
-        for (std::size_t i = first; i < end; ++i)
-          entries_[i].samples = sample_mask(prepared_[rows_[entries_[i].row].polygon], x, y);
-      for (std::size_t i = first + 1; i < end; ++i)
-        for (std::size_t j = i; j > first && nearer(entries_[j], entries_[j - 1], y); --j)
-          std::swap(entries_[j], entries_[j - 1]);
-      // Where two of them cross inside their common samples, no order is right: each
-      // sample goes to the nearest polygon holding it.
+      // Where no two of them change places inside the element, the order at its centre
+      // holds all over it. Where two do, the centre may lie beyond the line where they
+      // cross (a face hidden behind a nearer one, meeting it along an edge through the
+      // element, is the nearer beyond that edge; a wall entering the ground): those two
+      // are told which of their common samples the other holds in front of them, and
+      // the rest keeps the order at the centre, which holds for each pair of the rest.
+      // (Two on the two sides of an edge they share hold no sample in common.)
       bool crossing = false;
-      for (std::size_t i = first; i < end && !crossing; ++i)
-        for (std::size_t j = i + 1; j < end && !crossing; ++j)
-          crossing = crosses(entries_[i], entries_[j], y);
-      for (std::size_t i = first; i < end; ++i) entries_[i].hidden = 0;
-      if (crossing)
-        for (std::size_t i = first; i < end; ++i)
-          for (std::size_t j = i + 1; j < end; ++j) {
-            const std::uint64_t common = entries_[i].samples & entries_[j].samples;
-            if (common == 0) continue;
-            const std::uint64_t i_front = front_samples(entries_[i], entries_[j], common, y);
-            entries_[j].hidden |= i_front;
-            entries_[i].hidden |= common & ~i_front;
-          }
+      for (std::size_t i = first; i < end; ++i) entries_[i].masked = false;
       for (std::size_t i = first; i < end; ++i)
-        aa_element(entries_[i].row, x, y, out, entries_[i].hidden);
+        for (std::size_t j = i + 1; j < end; ++j)
+          if (order_over(entries_[i], entries_[j], x, x + 1.0, y, y + 1.0) == 0 &&
+              !across_edge(rows_[entries_[i].row].polygon, rows_[entries_[j].row].polygon)) {
+            resolve_samples(entries_[i], entries_[j], x, y);
+            crossing = true;
+          }
+      if (crossing)
+        known_ = std::span<const Entry>(entries_.data() + first, end - first), known_x_ = x,
+        known_y_ = y;
+      for (std::size_t i = first; i < end; ++i)
+        aa_element(entries_[i].row, x, y, out, entries_[i].masked ? entries_[i].hidden : 0);
+      known_x_ = -1;
       first = end;
     }
   }
@@ -709,7 +748,26 @@ class FrameScanner final : public CoverageQuery {
     std::size_t row;
     std::uint64_t samples = 0;  ///< the row's polygon's samples of the element
     std::uint64_t hidden = 0;   ///< of those, the ones nearer polygons of the unit hold
+    bool masked = false;        ///< samples and hidden set (resolve_samples)
   };
+
+  /// Entries a and b of element (x, y), which change places inside it: each told which
+  /// of their common samples the other holds in front of it (`hidden`), over the box
+  /// of those samples where one is in front all over it, else sample by sample.
+  void resolve_samples(Entry& a, Entry& b, int x, int y) {
+    for (Entry* e : {&a, &b})
+      if (!e->masked)
+        e->samples = sample_mask(prepared_[rows_[e->row].polygon], x, y), e->hidden = 0,
+        e->masked = true;
+    const std::uint64_t common = a.samples & b.samples;
+    if (common == 0) return;
+    const int order = pair_order(a, b, y);
+    const std::uint64_t a_front = order > 0   ? common
+                                  : order < 0 ? 0
+                                              : front_samples(a, b, common, y);
+    b.hidden |= a_front;
+    a.hidden |= common & ~a_front;
+  }
 
   /// Of the samples `common` to entries a and b (of an element of line y), those where
   /// a is in front of b.
@@ -729,49 +787,61 @@ class FrameScanner final : public CoverageQuery {
     return out;
   }
 
-  /// Whether entries a and b change places inside their common samples: the nearer at
-  /// the corners of those samples' box differ. (Where neither is clamped to the near
-  /// plane, which is the nearer at a sample is the sign of a function linear on the
-  /// screen, the difference of the planes' inverse depths, so the box's corners decide.)
-  [[nodiscard]] bool crosses(const Entry& a, const Entry& b, int y) const {
+  /// Which of entries a and b (of an element of line y) is in front over their common
+  /// samples: +1 a, −1 b, 0 where they change places among them (over the box of
+  /// those samples; within in_front's tolerance of each other there, its answer at
+  /// their mean).
+  [[nodiscard]] int pair_order(const Entry& a, const Entry& b, int y) const {
     const std::uint64_t common = a.samples & b.samples;
-    if (common == 0 || std::popcount(common) < 2) return false;
-    int i0 = samples_per_side, i1 = -1, j0 = samples_per_side, j1 = -1;
-    for (std::uint64_t m = common; m != 0; m &= m - 1) {
-      const int bit = std::countr_zero(m);
-      i0 = std::min(i0, bit % samples_per_side), i1 = std::max(i1, bit % samples_per_side);
-      j0 = std::min(j0, bit / samples_per_side), j1 = std::max(j1, bit / samples_per_side);
-    }
+    if (common == 0) return 1;  // nothing shared: either order
     const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
     const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
-    int fronts = 0;
-    for (const int i : {i0, i1})
-      for (const int j : {j0, j1}) {
-        const double px = a.x + (i + 0.5) / samples_per_side;
-        const double py = y + (j + 0.5) / samples_per_side;
-        fronts += in_front(pa, depth_at_point(pa, camera_, px, py), pb,
-                           depth_at_point(pb, camera_, px, py));
-      }
-    return fronts != 0 && fronts != 4;
+    auto at_mean = [&] {
+      const dvec2 c = mask_centre(common);
+      return in_front(pa, depth_at_point(pa, camera_, a.x + c.x, y + c.y), pb,
+                      depth_at_point(pb, camera_, a.x + c.x, y + c.y))
+                 ? 1
+                 : -1;
+    };
+    if ((common & (common - 1)) == 0) return at_mean();  // one sample
+    int i0, i1, j0, j1;
+    mask_box(common, i0, i1, j0, j1);
+    const int order =
+        order_over(a, b, a.x + (i0 + 0.5) / samples_per_side, a.x + (i1 + 0.5) / samples_per_side,
+                   y + (j0 + 0.5) / samples_per_side, y + (j1 + 0.5) / samples_per_side);
+    return order == 2 ? at_mean() : order;
   }
 
-  /// Whether entry a (of an element of line y) is in front of entry b: compared at the
-  /// mean of their common samples, else at the element's centre.
-  [[nodiscard]] bool nearer(const Entry& a, const Entry& b, int y) const {
-    const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
-    const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
-    const std::uint64_t common = a.samples & b.samples;
-    if (common == 0 || common == all_samples) return in_front(pa, a.u, pb, b.u);
-    const dvec2 c = mask_centre(common);
-    return in_front(pa, depth_at_point(pa, camera_, a.x + c.x, y + c.y), pb,
-                    depth_at_point(pb, camera_, a.x + c.x, y + c.y));
+  /// Which of entries a and b is in front over the screen's box [x0, x1] × [y0, y1]:
+  /// +1 a, −1 b, 0 where they change places inside it, 2 where they are within
+  /// in_front's tolerance of each other all over it (its answer then holds at any one
+  /// point). The inverse of a plane's depth is linear on the screen, so its difference
+  /// is largest and smallest at the box's corners.
+  [[nodiscard]] int order_over(const Entry& a, const Entry& b, double x0, double x1, double y0,
+                               double y1) const {
+    const dvec3& ia = inverse_[rows_[a.row].polygon];
+    const dvec3& ib = inverse_[rows_[b.row].polygon];
+    const dvec3 d = ia - ib;  // a is the nearer where d's function is > 0
+    const double lo = d.x + std::min(d.y * x0, d.y * x1) + std::min(d.z * y0, d.z * y1);
+    const double hi = d.x + std::max(d.y * x0, d.y * x1) + std::max(d.z * y0, d.z * y1);
+    const double xm = (x0 + x1) / 2, ym = (y0 + y1) / 2;
+    const double tolerance = 1e-5 * std::max(std::abs(ia.x + ia.y * xm + ia.z * ym),
+                                             std::abs(ib.x + ib.y * xm + ib.z * ym));
+    if (lo > tolerance) return 1;
+    if (hi < -tolerance) return -1;
+    if (lo >= -tolerance && hi <= tolerance) return 2;
+    return 0;
   }
+
+  std::span<const Entry> known_;  ///< the entries of element (known_x_, known_y_), masks drawn
+  int known_x_ = -1, known_y_ = -1;
 
   const View& view_;
   const Camera& camera_;
   bool antialias_;
   std::vector<Prepared> prepared_;
-  std::vector<Edge> edges_;                        ///< every prepared polygon's edges
+  std::vector<dvec3> inverse_;  ///< per polygon: 1 / depth = x + y · px + z · py on the screen
+  std::vector<Edge> edges_;     ///< every prepared polygon's edges
   std::vector<std::size_t> edge_first_;            ///< per polygon: its first edge in edges_
   std::vector<std::pair<int, int>> line_range_;    ///< per polygon: lines [first, second)
   std::vector<std::pair<int, int>> column_range_;  ///< per polygon: columns it can touch

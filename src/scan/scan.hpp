@@ -24,13 +24,12 @@
 /// resolved by depth: among the unit's polygons each element goes to the nearest one
 /// at the element's centre, so spans split where the polygons' depths cross (the
 /// effect of Watkins' scan-line algorithm, at element resolution). Anti-aliased, an
-/// element several of them touch takes their fragments front to back, two polygons
-/// compared at the mean of the samples both hold (at the centre if they share none or
-/// all): the centre may lie outside one of them, beyond an edge where their planes
-/// cross, as with a face hidden behind a nearer one that meets it along that edge.
-/// Where two change places inside their common samples (a solid through the ground, or
-/// through another), no order is right: each sample goes to the nearest polygon holding
-/// it, and each polygon's share is its area times the part of its samples it shows.
+/// element several of them touch takes their fragments front to back by their depths
+/// at its centre. Two whose planes cross inside the element (a solid through the
+/// ground, or a face hidden behind a nearer one that meets it along an edge through
+/// the element, beyond which the hidden one's plane is the nearer) share its samples
+/// instead: each common sample goes to the nearer at it, and each polygon's share is
+/// its area times the part of its samples it shows.
 ///
 /// `expand` turns the VAS into images, as the seed's video generation does: the tone
 /// listed for the first element, incremented by the gradient for each next element.

@@ -429,9 +429,10 @@ int add_skeleton_roof_building(SolidBuilder& out, const Placement& place,
       // Walls on the outline only, up to the roof (the eave, or a gable's slope): a
       // piece's other sides stand against its neighbours, under their shared roof edge,
       // where nothing can see them. (Drawn, they showed through the anti-aliased edge
-      // elements of the nearer piece in front until the scan compared faces resolved by
-      // depth where they overlap: tests/cases/hipped-footprints' tone RMSE was 1.151
-      // with them against 0.484 without, and is 0.498 with them since.)
+      // elements of the nearer piece in front until the scan gave each sample to the
+      // nearer of two faces that change places inside an element: tests/cases/
+      // hipped-footprints' tone RMSE was 1.151 with them against 0.484 without, and is
+      // 0.483 with them since.)
       for (std::size_t i = 0; i < n; ++i) {
         const dvec2 a = piece[i], b = piece[(i + 1) % n];
         if (!along_sides(skeleton.sides, a, b, on_side)) continue;

@@ -13,8 +13,8 @@
 /// the outline: where two meet, no one sees a wall. (Such walls once showed in the
 /// anti-aliased edge elements of the nearer piece: on `valley-town-low-pass`, every 40th
 /// frame against 4×4 rays per element, tone RMSE 0.637 with them and 0.583 without. Since
-/// the scan compares faces resolved by depth where they overlap, 0.557 and 0.556.) A
-/// self-intersecting outline is an error.
+/// the scan gives each sample to the nearer of two faces that change places inside an
+/// element, 0.401 both.) A self-intersecting outline is an error.
 #include "scene/shapes.hpp"
 
 namespace aeoss {
