@@ -500,17 +500,8 @@ class FrameScanner final : public CoverageQuery {
     const bool whole = area >= 1.0 - 1e-9 && hidden == 0;
     std::uint64_t samples = all_samples;
     float w;
-    if (hidden != 0) {
-      if (pending_[k] != none) draw(pending_[k], x, y);
-      if (pending2_[k] != none) draw(pending2_[k], x, y);
-      samples = mask_of(row.polygon, x, y);
-      const int drawn = std::popcount(samples);
-      w = drawn > 0 ? static_cast<float>(area) *
-                          static_cast<float>(std::popcount(samples & ~mask_[k] & ~hidden)) /
-                          static_cast<float>(drawn)
-                    : static_cast<float>(area);
-      w = std::min(w, 1.0f - weight_[k]);
-      samples &= ~hidden;
+    if (hidden != 0) [[unlikely]] {
+      w = shared_share(row.polygon, x, y, k, area, hidden, samples);
     } else if (whole) {
       w = 1.0f - weight_[k];
     } else if (weight_[k] == 0.0f) {
@@ -574,6 +565,24 @@ class FrameScanner final : public CoverageQuery {
     out.push_back({x, 1, span ? row.tone_at(x) : tone, row.gradient, row.polygon, w, !span});
   }
 
+  /// add_fragment's share of polygon p in element (x, y) (index k) when `hidden` of its
+  /// samples are held in front of it by polygons of its unit: its area times the part
+  /// of its samples nothing holds, and in `samples` the ones it shows.
+  [[gnu::noinline]] float shared_share(std::uint32_t p, int x, int y, std::size_t k, double area,
+                                       std::uint64_t hidden, std::uint64_t& samples) {
+    if (pending_[k] != none) draw(pending_[k], x, y);
+    if (pending2_[k] != none) draw(pending2_[k], x, y);
+    samples = mask_of(p, x, y);
+    const int drawn = std::popcount(samples);
+    const float w = drawn > 0
+                        ? static_cast<float>(area) *
+                              static_cast<float>(std::popcount(samples & ~mask_[k] & ~hidden)) /
+                              static_cast<float>(drawn)
+                        : static_cast<float>(area);
+    samples &= ~hidden;
+    return std::min(w, 1.0f - weight_[k]);
+  }
+
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
   /// is pending no longer.
   void draw(std::uint32_t& pending, int x, int y) {
@@ -585,8 +594,9 @@ class FrameScanner final : public CoverageQuery {
   /// aa_by_depth is drawing, which hold theirs, else computed.
   [[nodiscard]] std::uint64_t mask_of(std::uint32_t p, int x, int y) const {
     if (x == known_x_ && y == known_y_)
-      for (const Entry& e : known_)
-        if (e.masked && rows_[e.row].polygon == p) return e.samples;
+      for (std::size_t k = 0; k < shared_.size(); ++k)
+        if (shared_[k].masked && rows_[entries_[known_first_ + k].row].polygon == p)
+          return shared_[k].samples;
     return sample_mask(prepared_[p], x, y);
   }
 
@@ -714,19 +724,21 @@ class FrameScanner final : public CoverageQuery {
       // the rest keeps the order at the centre, which holds for each pair of the rest.
       // (Two on the two sides of an edge they share hold no sample in common.)
       bool crossing = false;
-      for (std::size_t i = first; i < end; ++i) entries_[i].masked = false;
+      for (std::size_t i = first; i < end; ++i) {
+        const std::uint32_t pi = rows_[entries_[i].row].polygon;
+        for (std::size_t j = i + 1; j < end; ++j) {
+          const std::uint32_t pj = rows_[entries_[j].row].polygon;
+          if (order_over(inverse_[pi], inverse_[pj], x, x + 1.0, y, y + 1.0) != 0 ||
+              across_edge(pi, pj))
+            continue;
+          if (!crossing) shared_.assign(end - first, Shared{}), known_first_ = first;
+          crossing = true;
+          resolve_samples(i, j, x, y);
+        }
+      }
+      if (crossing) known_x_ = x, known_y_ = y;
       for (std::size_t i = first; i < end; ++i)
-        for (std::size_t j = i + 1; j < end; ++j)
-          if (order_over(entries_[i], entries_[j], x, x + 1.0, y, y + 1.0) == 0 &&
-              !across_edge(rows_[entries_[i].row].polygon, rows_[entries_[j].row].polygon)) {
-            resolve_samples(entries_[i], entries_[j], x, y);
-            crossing = true;
-          }
-      if (crossing)
-        known_ = std::span<const Entry>(entries_.data() + first, end - first), known_x_ = x,
-        known_y_ = y;
-      for (std::size_t i = first; i < end; ++i)
-        aa_element(entries_[i].row, x, y, out, entries_[i].masked ? entries_[i].hidden : 0);
+        aa_element(entries_[i].row, x, y, out, crossing ? shared_[i - first].hidden : 0);
       known_x_ = -1;
       first = end;
     }
@@ -746,25 +758,31 @@ class FrameScanner final : public CoverageQuery {
     int x;
     double u;  ///< depth at the element's centre
     std::size_t row;
-    std::uint64_t samples = 0;  ///< the row's polygon's samples of the element
+  };
+  /// Per entry of an element two of whose polygons change places inside it.
+  struct Shared {
+    std::uint64_t samples = 0;  ///< the entry's polygon's samples of the element
     std::uint64_t hidden = 0;   ///< of those, the ones nearer polygons of the unit hold
-    bool masked = false;        ///< samples and hidden set (resolve_samples)
+    bool masked = false;        ///< samples set (resolve_samples)
   };
 
-  /// Entries a and b of element (x, y), which change places inside it: each told which
-  /// of their common samples the other holds in front of it (`hidden`), over the box
-  /// of those samples where one is in front all over it, else sample by sample.
-  void resolve_samples(Entry& a, Entry& b, int x, int y) {
-    for (Entry* e : {&a, &b})
-      if (!e->masked)
-        e->samples = sample_mask(prepared_[rows_[e->row].polygon], x, y), e->hidden = 0,
-        e->masked = true;
+  /// Entries i and j of element (x, y), which change places inside it: each told which
+  /// of their common samples the other holds in front of it (`Shared::hidden`), over
+  /// the box of those samples where one is in front all over it, else sample by sample.
+  void resolve_samples(std::size_t i, std::size_t j, int x, int y) {
+    for (const std::size_t k : {i, j}) {
+      Shared& e = shared_[k - known_first_];
+      if (!e.masked)
+        e.samples = sample_mask(prepared_[rows_[entries_[k].row].polygon], x, y), e.masked = true;
+    }
+    Shared& a = shared_[i - known_first_];
+    Shared& b = shared_[j - known_first_];
     const std::uint64_t common = a.samples & b.samples;
     if (common == 0) return;
-    const int order = pair_order(a, b, y);
+    const int order = pair_order(entries_[i], entries_[j], common, y);
     const std::uint64_t a_front = order > 0   ? common
                                   : order < 0 ? 0
-                                              : front_samples(a, b, common, y);
+                                              : front_samples(entries_[i], entries_[j], common, y);
     b.hidden |= a_front;
     a.hidden |= common & ~a_front;
   }
@@ -787,13 +805,11 @@ class FrameScanner final : public CoverageQuery {
     return out;
   }
 
-  /// Which of entries a and b (of an element of line y) is in front over their common
-  /// samples: +1 a, −1 b, 0 where they change places among them (over the box of
-  /// those samples; within in_front's tolerance of each other there, its answer at
-  /// their mean).
-  [[nodiscard]] int pair_order(const Entry& a, const Entry& b, int y) const {
-    const std::uint64_t common = a.samples & b.samples;
-    if (common == 0) return 1;  // nothing shared: either order
+  /// Which of entries a and b (of an element of line y) is in front over their
+  /// `common` samples (not none): +1 a, −1 b, 0 where they change places among them
+  /// (over the box of those samples; within in_front's tolerance of each other there,
+  /// its answer at their mean).
+  [[nodiscard]] int pair_order(const Entry& a, const Entry& b, std::uint64_t common, int y) const {
     const ProjectedPolygon& pa = view_.polygons[rows_[a.row].polygon];
     const ProjectedPolygon& pb = view_.polygons[rows_[b.row].polygon];
     auto at_mean = [&] {
@@ -807,20 +823,19 @@ class FrameScanner final : public CoverageQuery {
     int i0, i1, j0, j1;
     mask_box(common, i0, i1, j0, j1);
     const int order =
-        order_over(a, b, a.x + (i0 + 0.5) / samples_per_side, a.x + (i1 + 0.5) / samples_per_side,
+        order_over(inverse_[rows_[a.row].polygon], inverse_[rows_[b.row].polygon],
+                   a.x + (i0 + 0.5) / samples_per_side, a.x + (i1 + 0.5) / samples_per_side,
                    y + (j0 + 0.5) / samples_per_side, y + (j1 + 0.5) / samples_per_side);
     return order == 2 ? at_mean() : order;
   }
 
-  /// Which of entries a and b is in front over the screen's box [x0, x1] × [y0, y1]:
-  /// +1 a, −1 b, 0 where they change places inside it, 2 where they are within
-  /// in_front's tolerance of each other all over it (its answer then holds at any one
-  /// point). The inverse of a plane's depth is linear on the screen, so its difference
-  /// is largest and smallest at the box's corners.
-  [[nodiscard]] int order_over(const Entry& a, const Entry& b, double x0, double x1, double y0,
-                               double y1) const {
-    const dvec3& ia = inverse_[rows_[a.row].polygon];
-    const dvec3& ib = inverse_[rows_[b.row].polygon];
+  /// Which of two polygons, with inverse depths ia and ib (`inverse_`), is in front over
+  /// the screen's box [x0, x1] × [y0, y1]: +1 a, −1 b, 0 where they change places inside
+  /// it, 2 where they are within in_front's tolerance of each other all over it (its
+  /// answer then holds at any one point). The inverse of a plane's depth is linear on
+  /// the screen, so its difference is largest and smallest at the box's corners.
+  [[nodiscard]] static int order_over(const dvec3& ia, const dvec3& ib, double x0, double x1,
+                                      double y0, double y1) {
     const dvec3 d = ia - ib;  // a is the nearer where d's function is > 0
     const double lo = d.x + std::min(d.y * x0, d.y * x1) + std::min(d.z * y0, d.z * y1);
     const double hi = d.x + std::max(d.y * x0, d.y * x1) + std::max(d.z * y0, d.z * y1);
@@ -833,7 +848,8 @@ class FrameScanner final : public CoverageQuery {
     return 0;
   }
 
-  std::span<const Entry> known_;  ///< the entries of element (known_x_, known_y_), masks drawn
+  std::vector<Shared> shared_;  ///< per entry from known_first_ of element (known_x_, known_y_)
+  std::size_t known_first_ = 0;
   int known_x_ = -1, known_y_ = -1;
 
   const View& view_;
