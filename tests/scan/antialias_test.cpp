@@ -369,6 +369,14 @@ ProjectedPolygon station_polygon(const Camera& c, const std::vector<dvec3>& corn
   return p;
 }
 
+/// Polygons p and q, listed in that order, as one unit resolved by depth, anti-aliased.
+VideoAssembler depth_unit(const Camera& c, const ProjectedPolygon& p, const ProjectedPolygon& q) {
+  View view;
+  view.polygons = {p, q};
+  view.units.push_back({0, 2, true});
+  return assemble(view, c, true);
+}
+
 /// Each polygon's coverage of element (x, y).
 std::vector<double> shares(const VideoAssembler& vas, std::size_t polygons, int x, int y) {
   std::vector<double> out(polygons, 0.0);
@@ -407,10 +415,7 @@ TEST_CASE(
   for (const ScreenVertex& v : a.corners) plan_a.emplace_back(v.x, v.y);
   for (const bool w_first : {false, true}) {
     CAPTURE(w_first);
-    View view;
-    view.polygons = w_first ? std::vector<ProjectedPolygon>{w, a} : std::vector{a, w};
-    view.units.push_back({0, 2, true});
-    const VideoAssembler vas = assemble(view, c, true);
+    const VideoAssembler vas = w_first ? depth_unit(c, w, a) : depth_unit(c, a, w);
     const std::size_t ia = w_first ? 1 : 0, iw = 1 - ia;
     for (const int y : {4, 5}) {
       CAPTURE(y);
@@ -442,10 +447,7 @@ TEST_CASE("two faces crossing inside an element, resolved by depth, share it by 
   REQUIRE(right == 6);
   for (const bool b_first : {false, true}) {
     CAPTURE(b_first);
-    View view;
-    view.polygons = b_first ? std::vector<ProjectedPolygon>{b, a} : std::vector{a, b};
-    view.units.push_back({0, 2, true});
-    const VideoAssembler vas = assemble(view, c, true);
+    const VideoAssembler vas = b_first ? depth_unit(c, b, a) : depth_unit(c, a, b);
     const std::size_t ia = b_first ? 1 : 0, ib = 1 - ia;
     const std::vector<double> s = shares(vas, 2, 4, 4);
     CHECK(s[ia] == Approx(right / 8.0).margin(1e-6));
