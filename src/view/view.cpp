@@ -513,6 +513,9 @@ struct ViewBuilder::Impl {
   }
 
   static constexpr double terrain_eps = 1e-6;
+  std::vector<const Face*>
+      under_plane;                 ///< per object of place_on_terrain: the ground's plane under it
+  std::vector<char> under_planar;  ///< whether the ground under it is that one plane
 
   /// Per object: the terrain cluster it goes before (`place`; the first under it), whether
   /// it lies over several, the last terrain cluster that may hide it (`last_hider`, −1:
@@ -521,6 +524,8 @@ struct ViewBuilder::Impl {
                         const std::vector<std::uint32_t>& terrain, std::vector<std::size_t>& place,
                         std::vector<long>& last_hider, std::vector<char>& several,
                         std::vector<char>& planar, std::vector<const Face*>& plane_of) {
+    under_plane.assign(objs.size(), nullptr);
+    under_planar.assign(objs.size(), 1);
     const std::size_t n = terrain.size();
     constexpr double eps = terrain_eps;
     double highest = -std::numeric_limits<double>::infinity();
@@ -565,6 +570,12 @@ struct ViewBuilder::Impl {
         if (overlaps(t, lo, hi)) {
           several[k] = several[k] || place[k] != n;
           place[k] = std::min(place[k], p);
+          // The ground under it: one plane, or not.
+          const Face* face = single_face(terrain[p]);
+          if (!face || (under_plane[k] && !same_plane(*face, *under_plane[k])))
+            under_planar[k] = 0;
+          else
+            under_plane[k] = face;
         }
         if (!can_hide || !(t.top > base + eps) || !overlaps(t, between_lo, between_hi)) continue;
         // The part of the cluster between the sensor and the object, in plan.
@@ -606,7 +617,9 @@ struct ViewBuilder::Impl {
   }
 
   /// An object that only terrain on one plane could hide, with the sensor above that
-  /// plane, is drawn cut to the plane: then nothing of the plane hides it.
+  /// plane, is drawn cut to the plane: then nothing of the plane hides it. The ground
+  /// under the whole object must lie on that plane too: cut to the plane of another tile,
+  /// a road over a tile a little lower lost its stretch there.
   void cut_to_planar_ground(const std::vector<std::uint32_t>& objs, std::vector<long>& last_hider,
                             const std::vector<char>& planar,
                             const std::vector<const Face*>& plane_of) {
@@ -614,6 +627,7 @@ struct ViewBuilder::Impl {
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const Face* face = plane_of[k];
       if (last_hider[k] < 0 || !planar[k] || !face) continue;
+      if (!under_planar[k] || (under_plane[k] && !same_plane(*under_plane[k], *face))) continue;
       if (!(glm::dot(face->normal, camera.position) - face->offset > eps) || face->normal.z <= 0.0)
         continue;
       clusters[objs[k]].ground = face;

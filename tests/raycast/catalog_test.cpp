@@ -453,3 +453,34 @@ CATALOG_CASE("narrow-fov")
 CATALOG_CASE("wide-fov")
 CATALOG_CASE("nonconvex-mesh")
 CATALOG_CASE("hipped-footprints")
+
+TEST_CASE(
+    "the city's streets show where ray casting sees them: none is cut to another tile's plane",
+    "[catalog]") {
+  // A street standing on planar ground is drawn cut to the ground's plane. The city's
+  // tiles lie on planes a little apart, so a street part over several tiles, cut to the
+  // plane of the one tile that may hide it, lost its stretch over a lower tile (21
+  // elements of frames 1 and 60 showed the terrain where the rays see the street).
+  const FlightPath path =
+      read_flight_path(test::source_dir() / "flightpaths/city-block-approach.toml");
+  const Environment env = compile_scene(path.scene);
+  const RayCaster caster(env);
+  ToneCache tone_cache(env);
+  std::size_t street_over_terrain = 0, disagreeing = 0;
+  for (const int n : {1, 60}) {
+    FrameSpec spec = frame_spec(path, env, n);
+    spec.render.antialias = false;
+    const RenderedFrame frame = render_frame(env, spec, tone_cache, true);
+    const Comparison c =
+        compare_visibility(env, frame.visible, frame.visible_depth, caster.cast(spec.camera));
+    for (const ObjectPair& p : c.pairs) {
+      const std::string ray = object_name(env, p.ray_object),
+                        scan = object_name(env, p.scan_object);
+      disagreeing += p.total();
+      if (ray.rfind("street-", 0) == 0 && scan.rfind("terrain", 0) == 0)
+        street_over_terrain += p.total();
+    }
+  }
+  CHECK(disagreeing > 0);  // the comparison is live: some edges differ
+  CHECK(street_over_terrain == 0);
+}
