@@ -1,7 +1,6 @@
 // The Video Assembler (scan.hpp): the line scanner and a frame's priority units, front
 // to back, into spans; element coverage comes from coverage.hpp.
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -173,28 +172,14 @@ double depth_at(const ProjectedPolygon& poly, const Camera& camera, int x, int y
   return depth_at_point(poly, camera, x + 0.5, y + 0.5);
 }
 
-/// Per byte of a sample mask (one row of samples): how many samples it holds, and the
-/// sum of their columns.
-struct RowSums {
-  std::array<std::uint8_t, 256> count{}, columns{};
-  constexpr RowSums() {
-    for (int b = 0; b < 256; ++b)
-      for (int i = 0; i < samples_per_side; ++i)
-        if ((b >> i) & 1)
-          ++count[static_cast<std::size_t>(b)],
-              columns[static_cast<std::size_t>(b)] += static_cast<std::uint8_t>(i);
-  }
-};
-constexpr RowSums row_sums;
-
 /// The mean position, in the element's own coordinates ([0, 1]²), of the samples of a
 /// non-empty mask (bit j·8 + i for sample (i, j)). Inside the convex hull of those
 /// samples, so inside every convex polygon that holds them all.
 dvec2 mask_centre(std::uint64_t mask) {
   int count = 0, si = 0, sj = 0;
-  for (int j = 0; j < samples_per_side; ++j) {
-    const auto row = static_cast<std::size_t>((mask >> (samples_per_side * j)) & 0xFFu);
-    count += row_sums.count[row], si += row_sums.columns[row], sj += j * row_sums.count[row];
+  for (; mask != 0; mask &= mask - 1, ++count) {
+    const int bit = std::countr_zero(mask);
+    si += bit % samples_per_side, sj += bit / samples_per_side;
   }
   return {(si / static_cast<double>(count) + 0.5) / samples_per_side,
           (sj / static_cast<double>(count) + 0.5) / samples_per_side};
@@ -348,13 +333,15 @@ class FrameScanner final : public CoverageQuery {
     }
     edge_first_.push_back(edges_.size());
     prepared_.push_back(prepare(poly, edges_));
-    // The inverse of its plane's depth, linear on the screen: (nx + ny·sx + nz·sy) / offset.
-    const double scale = 1.0 / poly.offset;
-    inverse_.emplace_back(
-        (poly.normal.x - poly.normal.y * camera_.tan_half_h + poly.normal.z * camera_.tan_half_v) *
-            scale,
-        2.0 * poly.normal.y * camera_.tan_half_h / camera_.width * scale,
-        -2.0 * poly.normal.z * camera_.tan_half_v / camera_.height * scale);
+    if (antialias_) {
+      // The inverse of its plane's depth, linear on the screen: (nx + ny·sx + nz·sy) / offset.
+      const double scale = 1.0 / poly.offset;
+      inverse_.emplace_back((poly.normal.x - poly.normal.y * camera_.tan_half_h +
+                             poly.normal.z * camera_.tan_half_v) *
+                                scale,
+                            2.0 * poly.normal.y * camera_.tan_half_h / camera_.width * scale,
+                            -2.0 * poly.normal.z * camera_.tan_half_v / camera_.height * scale);
+    }
     const Prepared& pp = prepared_.back();
     const int y0 = antialias_ ? static_cast<int>(std::floor(pp.ymin))
                               : static_cast<int>(std::ceil(pp.ymin - 0.5));
@@ -481,14 +468,20 @@ class FrameScanner final : public CoverageQuery {
     }
   }
 
+  /// Per entry of an element two of whose polygons change places inside it.
+  struct Shared {
+    std::uint64_t samples = 0;  ///< the entry's polygon's samples of the element
+    std::uint64_t hidden = 0;   ///< of those, the ones nearer polygons of the unit hold
+    bool masked = false;        ///< samples set (resolve_samples)
+  };
   /// Adds a polygon's share of element (x, y): `area` of it inside (1: wholly inside).
   /// Sample masks are needed only where two polygons share an element partly, so they
   /// are computed then: the first partial polygon of an element is kept pending.
-  /// `hidden`: those of its samples that polygons of its own unit hold in front of it,
+  /// `shared`: its samples, some of which polygons of its own unit hold in front of it,
   /// where their depths cross inside the element (aa_by_depth); its share is then what
   /// its samples leave uncovered, and only the samples it shows join the element's mask.
   void add_fragment(const Row& row, int x, int y, double area, std::vector<Span>& out,
-                    std::uint64_t hidden = 0) {
+                    const Shared* shared = nullptr) {
     const std::size_t k = at(x, y);
     if (whole_[y].covered(x)) return;
     if (!touched_[y].covered(x))
@@ -497,11 +490,11 @@ class FrameScanner final : public CoverageQuery {
       return;
     // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
     // hair short of it (by 1e-13 of an element), and its last column is still its own.
-    const bool whole = area >= 1.0 - 1e-9 && hidden == 0;
+    const bool whole = area >= 1.0 - 1e-9 && !shared;
     std::uint64_t samples = all_samples;
     float w;
-    if (hidden != 0) [[unlikely]] {
-      w = shared_share(row.polygon, x, y, k, area, hidden, samples);
+    if (shared) [[unlikely]] {
+      w = shared_share(*shared, x, y, k, area, samples);
     } else if (whole) {
       w = 1.0f - weight_[k];
     } else if (weight_[k] == 0.0f) {
@@ -528,7 +521,7 @@ class FrameScanner final : public CoverageQuery {
         pending2_[k] = row.polygon;
         samples = 0;
       } else {
-        samples = mask_of(row.polygon, x, y);
+        samples = sample_mask(prepared_[row.polygon], x, y);
         const int drawn = std::popcount(samples);
         // The polygon's exact area, reduced by the share of its samples nearer polygons
         // hold; a sliver between samples keeps its area (capped below by what is left).
@@ -565,39 +558,29 @@ class FrameScanner final : public CoverageQuery {
     out.push_back({x, 1, span ? row.tone_at(x) : tone, row.gradient, row.polygon, w, !span});
   }
 
-  /// add_fragment's share of polygon p in element (x, y) (index k) when `hidden` of its
-  /// samples are held in front of it by polygons of its unit: its area times the part
-  /// of its samples nothing holds, and in `samples` the ones it shows.
-  [[gnu::noinline]] float shared_share(std::uint32_t p, int x, int y, std::size_t k, double area,
-                                       std::uint64_t hidden, std::uint64_t& samples) {
+  /// add_fragment's share of a polygon in element (x, y) (index k) when some of its
+  /// samples are held in front of it by polygons of its unit (`shared.hidden`): its area
+  /// times the part of its samples nothing holds, and in `samples` the ones it shows.
+  [[gnu::noinline]] float shared_share(const Shared& shared, int x, int y, std::size_t k,
+                                       double area, std::uint64_t& samples) {
     if (pending_[k] != none) draw(pending_[k], x, y);
     if (pending2_[k] != none) draw(pending2_[k], x, y);
-    samples = mask_of(p, x, y);
-    const int drawn = std::popcount(samples);
-    const float w = drawn > 0
-                        ? static_cast<float>(area) *
-                              static_cast<float>(std::popcount(samples & ~mask_[k] & ~hidden)) /
-                              static_cast<float>(drawn)
-                        : static_cast<float>(area);
-    samples &= ~hidden;
+    const int drawn = std::popcount(shared.samples);
+    const float w =
+        drawn > 0
+            ? static_cast<float>(area) *
+                  static_cast<float>(std::popcount(shared.samples & ~mask_[k] & ~shared.hidden)) /
+                  static_cast<float>(drawn)
+            : static_cast<float>(area);
+    samples = shared.samples & ~shared.hidden;
     return std::min(w, 1.0f - weight_[k]);
   }
 
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
   /// is pending no longer.
   void draw(std::uint32_t& pending, int x, int y) {
-    mask_[at(x, y)] |= mask_of(pending, x, y);
+    mask_[at(x, y)] |= sample_mask(prepared_[pending], x, y);
     pending = none;
-  }
-
-  /// Polygon p's sample mask of element (x, y): from the entries of the element
-  /// aa_by_depth is drawing, which hold theirs, else computed.
-  [[nodiscard]] std::uint64_t mask_of(std::uint32_t p, int x, int y) const {
-    if (x == known_x_ && y == known_y_)
-      for (std::size_t k = 0; k < shared_.size(); ++k)
-        if (shared_[k].masked && rows_[entries_[known_first_ + k].row].polygon == p)
-          return shared_[k].samples;
-    return sample_mask(prepared_[p], x, y);
   }
 
   /// opposite_sides of two polygons, remembered: along a shared edge the same two meet
@@ -669,10 +652,10 @@ class FrameScanner final : public CoverageQuery {
 
   /// Row r's share of element x: whole inside its full range, else its area from the
   /// edges of its polygon clipped to the line (the same sums as `aa_row`'s).
-  void aa_element(std::size_t r, int x, int y, std::vector<Span>& out, std::uint64_t hidden) {
+  void aa_element(std::size_t r, int x, int y, std::vector<Span>& out, const Shared* shared) {
     const Row& row = rows_[r];
     if (x >= row.full_first && x < row.full_last) {
-      add_fragment(row, x, y, 1.0, out, hidden);
+      add_fragment(row, x, y, 1.0, out, shared);
       return;
     }
     if (full_[static_cast<std::size_t>(y)].covered(x)) return;  // as in aa_row
@@ -682,7 +665,7 @@ class FrameScanner final : public CoverageQuery {
                           y);
     }
     const double area = row_bands_[r].area(x);
-    if (area > 0.0) add_fragment(row, x, y, area, out, hidden);
+    if (area > 0.0) add_fragment(row, x, y, area, out, shared);
   }
 
   void aa_by_depth(int y, std::vector<Span>& out) {
@@ -731,15 +714,15 @@ class FrameScanner final : public CoverageQuery {
           if (order_over(inverse_[pi], inverse_[pj], x, x + 1.0, y, y + 1.0) != 0 ||
               across_edge(pi, pj))
             continue;
-          if (!crossing) shared_.assign(end - first, Shared{}), known_first_ = first;
+          if (!crossing) shared_.assign(end - first, Shared{});
           crossing = true;
-          resolve_samples(i, j, x, y);
+          resolve_samples(first, i, j, x, y);
         }
       }
-      if (crossing) known_x_ = x, known_y_ = y;
-      for (std::size_t i = first; i < end; ++i)
-        aa_element(entries_[i].row, x, y, out, crossing ? shared_[i - first].hidden : 0);
-      known_x_ = -1;
+      for (std::size_t i = first; i < end; ++i) {
+        const Shared* shared = crossing ? &shared_[i - first] : nullptr;
+        aa_element(entries_[i].row, x, y, out, shared && shared->hidden ? shared : nullptr);
+      }
       first = end;
     }
   }
@@ -759,24 +742,19 @@ class FrameScanner final : public CoverageQuery {
     double u;  ///< depth at the element's centre
     std::size_t row;
   };
-  /// Per entry of an element two of whose polygons change places inside it.
-  struct Shared {
-    std::uint64_t samples = 0;  ///< the entry's polygon's samples of the element
-    std::uint64_t hidden = 0;   ///< of those, the ones nearer polygons of the unit hold
-    bool masked = false;        ///< samples set (resolve_samples)
-  };
 
-  /// Entries i and j of element (x, y), which change places inside it: each told which
-  /// of their common samples the other holds in front of it (`Shared::hidden`), over
-  /// the box of those samples where one is in front all over it, else sample by sample.
-  void resolve_samples(std::size_t i, std::size_t j, int x, int y) {
+  /// Entries i and j of element (x, y), whose entries start at `first` (`shared_`), and
+  /// which change places inside it: each told which of their common samples the other
+  /// holds in front of it (`Shared::hidden`), over the box of those samples where one is
+  /// in front all over it, else sample by sample.
+  void resolve_samples(std::size_t first, std::size_t i, std::size_t j, int x, int y) {
     for (const std::size_t k : {i, j}) {
-      Shared& e = shared_[k - known_first_];
+      Shared& e = shared_[k - first];
       if (!e.masked)
         e.samples = sample_mask(prepared_[rows_[entries_[k].row].polygon], x, y), e.masked = true;
     }
-    Shared& a = shared_[i - known_first_];
-    Shared& b = shared_[j - known_first_];
+    Shared& a = shared_[i - first];
+    Shared& b = shared_[j - first];
     const std::uint64_t common = a.samples & b.samples;
     if (common == 0) return;
     const int order = pair_order(entries_[i], entries_[j], common, y);
@@ -848,9 +826,7 @@ class FrameScanner final : public CoverageQuery {
     return 0;
   }
 
-  std::vector<Shared> shared_;  ///< per entry from known_first_ of element (known_x_, known_y_)
-  std::size_t known_first_ = 0;
-  int known_x_ = -1, known_y_ = -1;
+  std::vector<Shared> shared_;  ///< per entry of the element aa_by_depth is drawing
 
   const View& view_;
   const Camera& camera_;

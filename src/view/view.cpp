@@ -513,19 +513,15 @@ struct ViewBuilder::Impl {
   }
 
   static constexpr double terrain_eps = 1e-6;
-  std::vector<const Face*>
-      under_plane;                 ///< per object of place_on_terrain: the ground's plane under it
-  std::vector<char> under_planar;  ///< whether the ground under it is that one plane
 
   /// Per object: the terrain cluster it goes before (`place`; the first under it), whether
   /// it lies over several, the last terrain cluster that may hide it (`last_hider`, −1:
-  /// none), and whether every terrain that may hide it is one plane (`planar`, `plane_of`).
+  /// none), and whether every terrain under it or that may hide it is one plane
+  /// (`planar`, `plane_of`).
   void place_on_terrain(const std::vector<std::uint32_t>& objs,
                         const std::vector<std::uint32_t>& terrain, std::vector<std::size_t>& place,
                         std::vector<long>& last_hider, std::vector<char>& several,
                         std::vector<char>& planar, std::vector<const Face*>& plane_of) {
-    under_plane.assign(objs.size(), nullptr);
-    under_planar.assign(objs.size(), 1);
     const std::size_t n = terrain.size();
     constexpr double eps = terrain_eps;
     double highest = -std::numeric_limits<double>::infinity();
@@ -545,6 +541,14 @@ struct ViewBuilder::Impl {
              lo.y <= t.hi.y + eps;
     };
     const dvec2 eye(camera.position);
+    // Terrain cluster c joins object k's ground: one plane so far, or not.
+    auto join_plane = [&](std::size_t k, std::uint32_t c) {
+      const Face* face = single_face(c);
+      if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k])))
+        planar[k] = 0;
+      else
+        plane_of[k] = face;
+    };
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const ViewCluster& o = clusters[objs[k]];
       const dvec2 lo(o.lo), hi(o.hi);
@@ -570,12 +574,7 @@ struct ViewBuilder::Impl {
         if (overlaps(t, lo, hi)) {
           several[k] = several[k] || place[k] != n;
           place[k] = std::min(place[k], p);
-          // The ground under it: one plane, or not.
-          const Face* face = single_face(terrain[p]);
-          if (!face || (under_plane[k] && !same_plane(*face, *under_plane[k])))
-            under_planar[k] = 0;
-          else
-            under_plane[k] = face;
+          join_plane(k, terrain[p]);
         }
         if (!can_hide || !(t.top > base + eps) || !overlaps(t, between_lo, between_hi)) continue;
         // The part of the cluster between the sensor and the object, in plan.
@@ -606,20 +605,16 @@ struct ViewBuilder::Impl {
           rises = grid_rises(part_lo, part_hi, eye, eye_z, base, reach, sight, eps);
         if (rises) {
           last_hider[k] = static_cast<long>(p);
-          const Face* face = single_face(terrain[p]);
-          if (!face || (plane_of[k] && !same_plane(*face, *plane_of[k])))
-            planar[k] = 0;
-          else
-            plane_of[k] = face;
+          join_plane(k, terrain[p]);
         }
       }
     }
   }
 
-  /// An object that only terrain on one plane could hide, with the sensor above that
-  /// plane, is drawn cut to the plane: then nothing of the plane hides it. The ground
-  /// under the whole object must lie on that plane too: cut to the plane of another tile,
-  /// a road over a tile a little lower lost its stretch there.
+  /// An object whose ground and whatever terrain could hide it lie on one plane, with the
+  /// sensor above that plane, is drawn cut to the plane: then nothing of the plane hides
+  /// it. (With only the terrain that may hide it on that plane, a road cut to one tile's
+  /// plane lost its stretch over a tile a little lower.)
   void cut_to_planar_ground(const std::vector<std::uint32_t>& objs, std::vector<long>& last_hider,
                             const std::vector<char>& planar,
                             const std::vector<const Face*>& plane_of) {
@@ -627,7 +622,6 @@ struct ViewBuilder::Impl {
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const Face* face = plane_of[k];
       if (last_hider[k] < 0 || !planar[k] || !face) continue;
-      if (!under_planar[k] || (under_plane[k] && !same_plane(*under_plane[k], *face))) continue;
       if (!(glm::dot(face->normal, camera.position) - face->offset > eps) || face->normal.z <= 0.0)
         continue;
       clusters[objs[k]].ground = face;
@@ -724,7 +718,7 @@ struct ViewBuilder::Impl {
     std::vector<std::size_t> place(objs.size(), n);
     std::vector<long> last_hider(objs.size(), -1);
     std::vector<char> several(objs.size(), 0);  // over more than one terrain cluster
-    std::vector<char> planar(objs.size(), 1);   // every terrain that may hide it: one plane
+    std::vector<char> planar(objs.size(), 1);   // its ground and what may hide it: one plane
     std::vector<const Face*> plane_of(objs.size(), nullptr);
     place_on_terrain(objs, terrain, place, last_hider, several, planar, plane_of);
     // Objects by the terrain cluster they go before, then in their own order: an object
@@ -732,8 +726,8 @@ struct ViewBuilder::Impl {
     // other's. An object over several keeps its place before the first; an object of the
     // tree's order (or, for a decal, a solid) placed after it that comes before it in
     // that order and may hide it is resolved with it by depth.
-    // An object that only terrain on one plane could hide, with the sensor above that
-    // plane, is drawn cut to the plane: then nothing of the plane hides it.
+    // An object whose ground and whatever terrain could hide it lie on one plane, with
+    // the sensor above it, is drawn cut to the plane: then nothing of the plane hides it.
     cut_to_planar_ground(objs, last_hider, planar, plane_of);
     hoist_onto_several(objs, place, last_hider, several, n);
     sort_by_place(objs, place, last_hider, several);
