@@ -140,6 +140,16 @@ class CoverageLine {
     return (words_[static_cast<std::size_t>(x) / 64] >> (x % 64)) & 1u;
   }
   void cover(int x) { words_[static_cast<std::size_t>(x) / 64] |= std::uint64_t{1} << (x % 64); }
+  /// Calls f(x), in ascending order, for each element covered here and not in `other`
+  /// (of the same width).
+  template <class F>
+  void each_covered_not(const CoverageLine& other, F&& f) const {
+    for (std::size_t k = 0; k < words_.size(); ++k)
+      for (std::uint64_t bits = words_[k] & ~other.words_[k]; bits != 0; bits &= bits - 1) {
+        const int x = static_cast<int>(k * 64) + std::countr_zero(bits);
+        if (x < width_) f(x);
+      }
+  }
   /// Marks [first, last) covered.
   void cover(int first, int last) {
     for (int x = first; x < last;) {
@@ -283,7 +293,6 @@ class FrameScanner final : public CoverageQuery {
     vas.spans.reserve(total);
     for (int y = 0; y < camera_.height; ++y) {
       std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
-      if (antialias_) close_seams(out, y);
       // Ascending elements, in the order written where they tie (an element's fragments,
       // front to back): the spans starting at each element are chained in the order
       // written, and the elements with spans are visited through a bitset.
@@ -299,6 +308,7 @@ class FrameScanner final : public CoverageQuery {
           starts_.cover(x), head_[e] = k;
         tail_[e] = k;
       }
+      if (antialias_) close_seams(out, y);
       for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
            x = starts_.next_covered(x + 1, camera_.width))
         for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k])
@@ -407,18 +417,17 @@ class FrameScanner final : public CoverageQuery {
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
+  /// Such elements are touched and not full; their spans are chained from `head_`.
   void close_seams(std::vector<Span>& out, int y) {
-    for (Span& span : out) {
-      if (!span.fragment) continue;
-      const std::size_t k = at(span.first, y);
-      if (weight_[k] < 1.0f) {
-        if (pending_[k] != none && deferred_[y].covered(span.first))
-          draw(pending_[k], span.first, y);
-        if (pending2_[k] != none) draw(pending2_[k], span.first, y);
-      }
-      if (mask_[k] == all_samples && weight_[k] > 0.0f && weight_[k] < 1.0f)
-        span.coverage /= weight_[k];
-    }
+    touched_[static_cast<std::size_t>(y)].each_covered_not(
+        full_[static_cast<std::size_t>(y)], [&](int x) {
+          const std::size_t k = at(x, y);
+          if (pending_[k] != none && deferred_[y].covered(x)) draw(pending_[k], x, y);
+          if (pending2_[k] != none) draw(pending2_[k], x, y);
+          if (mask_[k] != all_samples || !(weight_[k] > 0.0f) || !starts_.covered(x)) return;
+          for (std::uint32_t s = head_[static_cast<std::size_t>(x)]; s != none; s = next_[s])
+            if (out[s].fragment) out[s].coverage /= weight_[k];
+        });
   }
 
   void point_in_order(int y, std::vector<Span>& out) {
@@ -522,11 +531,11 @@ class FrameScanner final : public CoverageQuery {
         samples = 0;
       } else {
         samples = sample_mask(prepared_[row.polygon], x, y);
-        const int drawn = std::popcount(samples);
+        const int drawn = count_samples(samples);
         // The polygon's exact area, reduced by the share of its samples nearer polygons
         // hold; a sliver between samples keeps its area (capped below by what is left).
         w = drawn > 0 ? static_cast<float>(area) *
-                            static_cast<float>(std::popcount(samples & ~mask_[k])) /
+                            static_cast<float>(count_samples(samples & ~mask_[k])) /
                             static_cast<float>(drawn)
                       : static_cast<float>(area);
       }
@@ -565,11 +574,11 @@ class FrameScanner final : public CoverageQuery {
                                        double area, std::uint64_t& samples) {
     if (pending_[k] != none) draw(pending_[k], x, y);
     if (pending2_[k] != none) draw(pending2_[k], x, y);
-    const int drawn = std::popcount(shared.samples);
+    const int drawn = count_samples(shared.samples);
     const float w =
         drawn > 0
             ? static_cast<float>(area) *
-                  static_cast<float>(std::popcount(shared.samples & ~mask_[k] & ~shared.hidden)) /
+                  static_cast<float>(count_samples(shared.samples & ~mask_[k] & ~shared.hidden)) /
                   static_cast<float>(drawn)
             : static_cast<float>(area);
     samples = shared.samples & ~shared.hidden;

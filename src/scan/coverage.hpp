@@ -15,6 +15,15 @@ namespace aeoss::scan_detail {
 constexpr int samples_per_side = 8;  // 8 × 8 sub-element samples: one bit each of a uint64
 constexpr std::uint64_t all_samples = ~std::uint64_t{0};
 
+/// How many samples a mask holds: std::popcount inlined (the baseline x86-64 target has
+/// no popcnt instruction, and the library call it falls back to showed in the profiles).
+inline int count_samples(std::uint64_t m) {
+  m = m - ((m >> 1) & 0x5555555555555555u);
+  m = (m & 0x3333333333333333u) + ((m >> 2) & 0x3333333333333333u);
+  m = (m + (m >> 4)) & 0x0F0F0F0F0F0F0F0Fu;
+  return static_cast<int>((m * 0x0101010101010101u) >> 56);
+}
+
 /// An edge with its endpoints in canonical order (by y, then x), so that the two
 /// polygons sharing it compute bit-identical crossings.
 struct Edge {

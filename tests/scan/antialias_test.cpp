@@ -457,3 +457,47 @@ TEST_CASE("two faces crossing inside an element, resolved by depth, share it by 
     CHECK(shares(vas, 2, 3, 4)[ib] == Approx(1.0));
   }
 }
+
+TEST_CASE("a mesh of small triangles covers every element wholly: no sky shows through",
+          "[scan][aa][fill]") {
+  // A grid of cells a few elements wide, each split along a diagonal, its corners
+  // jittered, over the whole window. Every element is covered by the mesh; where its
+  // shares, rounded to float, sum to a hair under 1 and its samples are all held, the
+  // shares are scaled to 1 (the seam is closed, also where the element's last two faces
+  // meet across an edge and their masks were put off). Otherwise the sky (255) shows
+  // through by that hair.
+  const int w = 64, h = 48, cells_x = 24, cells_y = 18;
+  std::uint32_t state = 7;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (state >> 8) / 16777216.0;
+  };
+  Conditions c;
+  c.fog.half_distance = 0.0;
+  c.sky_tone = 255.0;
+  int short_of_whole = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const double sx = 66.0 / cells_x, sy = 50.0 / cells_y;
+    std::vector<ScreenVertex> grid;
+    for (int j = 0; j <= cells_y; ++j)
+      for (int i = 0; i <= cells_x; ++i) {
+        const bool inner = i > 0 && i < cells_x && j > 0 && j < cells_y;
+        grid.push_back({-1 + i * sx + (inner ? uniform(-0.3, 0.3) * sx : 0.0),
+                        -1 + j * sy + (inner ? uniform(-0.3, 0.3) * sy : 0.0), 0.0f});
+      }
+    auto at = [&](int i, int j) { return grid[static_cast<std::size_t>(j * (cells_x + 1) + i)]; };
+    View view;
+    std::uint32_t face = 0;
+    for (int j = 0; j < cells_y; ++j)
+      for (int i = 0; i < cells_x; ++i) {
+        view.polygons.push_back(polygon({at(i, j), at(i + 1, j), at(i + 1, j + 1)}, face++));
+        view.polygons.push_back(polygon({at(i, j), at(i + 1, j + 1), at(i, j + 1)}, face++));
+      }
+    const ToneFrame frame = expand(assemble(view, camera(w, h), true), view, camera(w, h), c);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) short_of_whole += frame.coverage.at(x, y) < 1.0f;
+  }
+  // Measured: 3 of the 6 × 3 072 elements, where the scaled shares' float sum rounds to
+  // a hair under 1. Without the scaling, 856; without the put-off masks drawn, 233.
+  CHECK(short_of_whole <= 12);
+}
