@@ -246,9 +246,7 @@ class FrameScanner final : public CoverageQuery {
         whole_(touched_),
         deferred_(touched_),
         full_(touched_),
-        starts_(camera.width),
-        head_(static_cast<std::size_t>(camera.width)),
-        tail_(static_cast<std::size_t>(camera.width)) {
+        ends_(static_cast<std::size_t>(camera.width) + 1, 0) {
     // The per-element arrays are kept from frame to frame (per thread): an element's
     // state is set when it is first touched, so they need no clearing.
     ScanBuffers& kept = kept_buffers();
@@ -294,25 +292,23 @@ class FrameScanner final : public CoverageQuery {
     for (int y = 0; y < camera_.height; ++y) {
       std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
       // Ascending elements, in the order written where they tie (an element's fragments,
-      // front to back): the spans starting at each element are chained in the order
-      // written, and the elements with spans are visited through a bitset.
-      starts_.reset();
-      next_.resize(out.size());
-      for (std::uint32_t k = 0; k < out.size(); ++k) {
-        const int x = out[k].first;
-        const auto e = static_cast<std::size_t>(x);
-        next_[k] = none;
-        if (starts_.covered(x))
-          next_[tail_[e]] = k;
-        else
-          starts_.cover(x), head_[e] = k;
-        tail_[e] = k;
+      // front to back), by counting: `ends_` is zero outside a line's use. It counts the
+      // spans starting at each element, its running sum then gives where each element's
+      // spans start, and after they are placed, where they end.
+      if (!out.empty()) {
+        int lo = camera_.width, hi = 0;
+        for (const Span& span : out) {
+          ++ends_[static_cast<std::size_t>(span.first) + 1];
+          lo = std::min(lo, span.first), hi = std::max(hi, span.first);
+        }
+        for (auto e = static_cast<std::size_t>(lo) + 1; e <= static_cast<std::size_t>(hi) + 1; ++e)
+          ends_[e] += ends_[e - 1];
+        sorted_.resize(out.size());
+        for (const Span& span : out) sorted_[ends_[static_cast<std::size_t>(span.first)]++] = span;
+        if (antialias_) close_seams(y);
+        vas.spans.insert(vas.spans.end(), sorted_.begin(), sorted_.end());
+        std::fill(ends_.begin() + lo, ends_.begin() + hi + 2, 0u);
       }
-      if (antialias_) close_seams(out, y);
-      for (int x = starts_.next_covered(0, camera_.width); x < camera_.width;
-           x = starts_.next_covered(x + 1, camera_.width))
-        for (std::uint32_t k = head_[static_cast<std::size_t>(x)]; k != none; k = next_[k])
-          vas.spans.push_back(out[k]);
       vas.line_start[static_cast<std::size_t>(y) + 1] = vas.spans.size();
       out.clear();
     }
@@ -417,16 +413,18 @@ class FrameScanner final : public CoverageQuery {
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
-  /// Such elements are touched and not full; their spans are chained from `head_`.
-  void close_seams(std::vector<Span>& out, int y) {
+  /// Such elements are touched and not full; their spans, in element order in `sorted_`,
+  /// end at `ends_`.
+  void close_seams(int y) {
     touched_[static_cast<std::size_t>(y)].each_covered_not(
         full_[static_cast<std::size_t>(y)], [&](int x) {
           const std::size_t k = at(x, y);
           if (pending_[k] != none && deferred_[y].covered(x)) draw(pending_[k], x, y);
           if (pending2_[k] != none) draw(pending2_[k], x, y);
-          if (mask_[k] != all_samples || !(weight_[k] > 0.0f) || !starts_.covered(x)) return;
-          for (std::uint32_t s = head_[static_cast<std::size_t>(x)]; s != none; s = next_[s])
-            if (out[s].fragment) out[s].coverage /= weight_[k];
+          if (mask_[k] != all_samples || !(weight_[k] > 0.0f)) return;
+          const auto e = static_cast<std::size_t>(x);
+          for (std::uint32_t s = e > 0 ? ends_[e - 1] : 0; s < ends_[e]; ++s)
+            if (sorted_[s].fragment) sorted_[s].coverage /= weight_[k];
         });
   }
 
@@ -866,10 +864,9 @@ class FrameScanner final : public CoverageQuery {
   std::vector<std::uint32_t>
       pending2_;  ///< its second, across an edge from the first, mask not yet drawn
   std::vector<Row> rows_;
-  std::vector<std::vector<Span>> lines_;    ///< per line, its spans in the order written
-  CoverageLine starts_;                     ///< elements where spans start
-  std::vector<std::uint32_t> head_, tail_;  ///< per element: its first and last span on the line
-  std::vector<std::uint32_t> next_;  ///< per span of the line: the next starting at its element
+  std::vector<std::vector<Span>> lines_;  ///< per line, its spans in the order written
+  std::vector<std::uint32_t> ends_;       ///< finish: per element of a line, where its spans end
+  std::vector<Span> sorted_;              ///< finish: a line's spans in element order
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
