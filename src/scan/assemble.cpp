@@ -292,23 +292,39 @@ class FrameScanner final : public CoverageQuery {
     for (int y = 0; y < camera_.height; ++y) {
       std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
       // Ascending elements, in the order written where they tie (an element's fragments,
-      // front to back), by counting: `ends_` is zero outside a line's use. It counts the
-      // spans starting at each element, its running sum then gives where each element's
-      // spans start, and after they are placed, where they end.
-      if (!out.empty()) {
+      // front to back). A line of few spans is sorted by insertion; a fuller one by
+      // counting, where `ends_` (zero outside a line's use) counts the spans starting at
+      // each element, its running sum then gives where each element's spans start, and
+      // they are placed there.
+      if (out.size() <= few_spans) {
+        // Keys of element and place written, each unique: sorted as integers, then the
+        // spans gathered in their order.
+        keys_.clear();
+        for (std::size_t k = 0; k < out.size(); ++k)
+          keys_.push_back(static_cast<std::uint64_t>(out[k].first) << 32 | k);
+        for (std::size_t i = 1; i < keys_.size(); ++i) {
+          const std::uint64_t key = keys_[i];
+          std::size_t j = i;
+          for (; j > 0 && keys_[j - 1] > key; --j) keys_[j] = keys_[j - 1];
+          keys_[j] = key;
+        }
+        sorted_.clear();
+        for (const std::uint64_t key : keys_) sorted_.push_back(out[key & 0xFFFFFFFFu]);
+      } else {
         int lo = camera_.width, hi = 0;
         for (const Span& span : out) {
           ++ends_[static_cast<std::size_t>(span.first) + 1];
           lo = std::min(lo, span.first), hi = std::max(hi, span.first);
         }
+        std::uint32_t sum = 0;  // (kept in a register: a sum through memory waits on each store)
         for (auto e = static_cast<std::size_t>(lo) + 1; e <= static_cast<std::size_t>(hi) + 1; ++e)
-          ends_[e] += ends_[e - 1];
+          sum += ends_[e], ends_[e] = sum;
         sorted_.resize(out.size());
         for (const Span& span : out) sorted_[ends_[static_cast<std::size_t>(span.first)]++] = span;
-        if (antialias_) close_seams(y);
-        vas.spans.insert(vas.spans.end(), sorted_.begin(), sorted_.end());
         std::fill(ends_.begin() + lo, ends_.begin() + hi + 2, 0u);
       }
+      if (antialias_) close_seams(y);
+      vas.spans.insert(vas.spans.end(), sorted_.begin(), sorted_.end());
       vas.line_start[static_cast<std::size_t>(y) + 1] = vas.spans.size();
       out.clear();
     }
@@ -413,18 +429,19 @@ class FrameScanner final : public CoverageQuery {
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
-  /// Such elements are touched and not full; their spans, in element order in `sorted_`,
-  /// end at `ends_`.
+  /// Such elements are touched and not full; their spans are found in `sorted_`, the
+  /// line's spans in element order, as the elements are visited in that order.
   void close_seams(int y) {
+    std::size_t s = 0;
     touched_[static_cast<std::size_t>(y)].each_covered_not(
         full_[static_cast<std::size_t>(y)], [&](int x) {
           const std::size_t k = at(x, y);
           if (pending_[k] != none && deferred_[y].covered(x)) draw(pending_[k], x, y);
           if (pending2_[k] != none) draw(pending2_[k], x, y);
+          while (s < sorted_.size() && sorted_[s].first < x) ++s;
           if (mask_[k] != all_samples || !(weight_[k] > 0.0f)) return;
-          const auto e = static_cast<std::size_t>(x);
-          for (std::uint32_t s = e > 0 ? ends_[e - 1] : 0; s < ends_[e]; ++s)
-            if (sorted_[s].fragment) sorted_[s].coverage /= weight_[k];
+          for (std::size_t t = s; t < sorted_.size() && sorted_[t].first == x; ++t)
+            if (sorted_[t].fragment) sorted_[t].coverage /= weight_[k];
         });
   }
 
@@ -864,9 +881,11 @@ class FrameScanner final : public CoverageQuery {
   std::vector<std::uint32_t>
       pending2_;  ///< its second, across an edge from the first, mask not yet drawn
   std::vector<Row> rows_;
-  std::vector<std::vector<Span>> lines_;  ///< per line, its spans in the order written
-  std::vector<std::uint32_t> ends_;       ///< finish: per element of a line, where its spans end
-  std::vector<Span> sorted_;              ///< finish: a line's spans in element order
+  std::vector<std::vector<Span>> lines_;        ///< per line, its spans in the order written
+  static constexpr std::size_t few_spans = 16;  ///< finish: sorted by insertion up to this many
+  std::vector<std::uint32_t> ends_;  ///< finish: per element of a line, where its spans start
+  std::vector<std::uint64_t> keys_;  ///< finish: per span of a line of few, its element and place
+  std::vector<Span> sorted_;         ///< finish: a line's spans in element order
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
