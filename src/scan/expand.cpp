@@ -147,9 +147,13 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         static_cast<float>(((x + 0.5) * 2.0 / w - 1.0) * camera.tan_half_h);
   std::vector<Plane> planes;
   planes.reserve(view.polygons.size());
-  for (const ProjectedPolygon& poly : view.polygons)
+  std::vector<unsigned> faces;  // each polygon's face, side by side
+  faces.reserve(view.polygons.size());
+  for (const ProjectedPolygon& poly : view.polygons) {
+    faces.push_back(poly.face);
     planes.push_back({static_cast<float>(poly.normal.x), static_cast<float>(poly.normal.y),
                       static_cast<float>(poly.normal.z), static_cast<float>(poly.offset)});
+  }
   Fragments fragments;
 
   for (int y = 0; y < h; ++y) {
@@ -200,21 +204,25 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
         // An edge element's fragments (adjacent: the line is in element order), blended
         // front to back and with the sky for what they leave uncovered.
         const int x = span.first;
+        // The face and distance are the first largest share's, chosen without branches.
         float tone = 0.0f, weight = 0.0f, best = 0.0f;
+        std::size_t best_k = k;
+        std::uint32_t best_polygon = spans[s].polygon;
         for (; s < spans.size() && spans[s].fragment && spans[s].first == x; ++s, ++k) {
           const Span& fragment = spans[s];
           tone += fragment.coverage * (fog_tone + (fragment.tone - fog_tone) * fragments.fog[k]);
           weight += fragment.coverage;
-          if (fragment.coverage > best) {
-            best = fragment.coverage;
-            face_row[x] = view.polygons[fragment.polygon].face;
-            depth_row[x] = fragments.distance[k];
-          }
+          const bool larger = fragment.coverage > best;
+          best = larger ? fragment.coverage : best;
+          best_k = larger ? k : best_k;
+          best_polygon = larger ? fragment.polygon : best_polygon;
         }
         if (weight > 0.0f) {
           const float covered = std::min(weight, 1.0f);
           tone_row[x] = tone + (1.0f - covered) * sky;
           cover_row[x] = covered;
+          face_row[x] = faces[best_polygon];
+          depth_row[x] = fragments.distance[best_k];
         } else {
           tone_row[x] = sky, depth_row[x] = inf, face_row[x] = no_face, cover_row[x] = 0.0f;
         }
@@ -235,7 +243,7 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
       // line has room: those elements belong to later spans (or the sky), which write
       // them again, so the loops need no scalar remainder.
       const int run = std::min(w - x, (n + vector_floats - 1) / vector_floats * vector_floats);
-      const unsigned face_id = view.polygons[span.polygon].face;
+      const unsigned face_id = faces[span.polygon];
       if (fog == FogMode::per_span_linear && n > 1)
         linear_fog_span(sf, n, run, face_id, tone_row + x, depth_row + x, face_row + x,
                         cover_row + x);
