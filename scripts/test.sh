@@ -12,8 +12,25 @@ bash scripts/build.sh release
 # The sanitizer build includes the benchmarks and the study (AEOSS_BENCH=ON), so their
 # smoke runs and the reduced study (ctest -R 'bench|study') run under ASan + UBSan too.
 bash scripts/build.sh sanitize
-(cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j "$(nproc)")
+# LeakSanitizer's own tracer sometimes crashes at a process's exit, after the test has
+# passed ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal error": no
+# leak report; google/sanitizers#1353). Only when that is in the log, and no sanitizer
+# finding is, are the failed tests run once more; any other failure fails the run.
+asan_log=$(mktemp)
+trap 'rm -f "$asan_log"' EXIT
+asan_ctest() {
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --output-on-failure "$@")
+}
+if ! asan_ctest -j "$(nproc)" 2>&1 | tee "$asan_log"; then
+  if grep -q "LeakSanitizer has encountered a fatal error" "$asan_log" &&
+     ! grep -qE "ERROR: (AddressSanitizer|LeakSanitizer: detected)|runtime error:" "$asan_log"; then
+    echo "test.sh: LeakSanitizer's tracer crashed at exit; the failed tests once more"
+    asan_ctest --rerun-failed
+  else
+    exit 1
+  fi
+fi
 # The libFuzzer targets, 10 s each (9 targets; with the clang-14 build of the libraries
 # they need: see docs/fuzzing.md for the time this step takes). A finding fails the run.
 bash scripts/fuzz.sh 10
