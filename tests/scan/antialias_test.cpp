@@ -501,3 +501,103 @@ TEST_CASE("a mesh of small triangles covers every element wholly: no sky shows t
   // a hair under 1. Without the scaling, 856; without the put-off masks drawn, 233.
   CHECK(short_of_whole <= 12);
 }
+
+TEST_CASE("overlapping meshes: each face's share of an element is the area of it left visible",
+          "[scan][aa]") {
+  // Two jittered triangle meshes in list order, the first (nearer) over part of the
+  // window, the second behind it over all of it, and a few loose triangles in front of
+  // both: faces share edges within a mesh and overlap across them. The reference, sharing
+  // no code with the renderer, takes 16 × 16 points per element and gives each point to
+  // the first face in list order holding it. Each face's share of each element (its
+  // spans' coverage there) is held to that visible area; an element's shares never sum
+  // to more than 1.
+  const int w = 48, h = 36;
+  std::uint32_t state = 11;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (state >> 8) / 16777216.0;
+  };
+  auto mesh = [&](View& view, double x0, double y0, double x1, double y1, int nx, int ny,
+                  double jitter) {
+    std::vector<ScreenVertex> grid;
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const bool inner = i > 0 && i < nx && j > 0 && j < ny;
+        const double sx = (x1 - x0) / nx, sy = (y1 - y0) / ny;
+        grid.push_back({x0 + i * sx + (inner ? uniform(-jitter, jitter) * sx : 0.0),
+                        y0 + j * sy + (inner ? uniform(-jitter, jitter) * sy : 0.0), 0.0f});
+      }
+    auto at = [&](int i, int j) { return grid[static_cast<std::size_t>(j * (nx + 1) + i)]; };
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const auto f = static_cast<std::uint32_t>(view.polygons.size());
+        view.polygons.push_back(polygon({at(i, j), at(i + 1, j), at(i + 1, j + 1)}, f));
+        view.polygons.push_back(polygon({at(i, j), at(i + 1, j + 1), at(i, j + 1)}, f + 1));
+      }
+  };
+  auto inside = [](const Corners& c, double px, double py) {
+    // Either orientation: every edge's cross product of one sign.
+    int positive = 0, negative = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const ScreenVertex &a = c[i], &b = c[(i + 1) % c.size()];
+      const double cross = (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+      positive += cross > 0.0, negative += cross < 0.0;
+    }
+    return positive == 0 || negative == 0;
+  };
+  int compared = 0, off = 0, over_one = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 3; ++trial) {
+    View view;
+    for (int t = 0; t < 6; ++t) {  // loose triangles in front
+      const double cx = uniform(4, 44), cy = uniform(4, 32);
+      view.polygons.push_back(polygon({{cx + uniform(-6, 6), cy + uniform(-6, 6)},
+                                       {cx + uniform(-6, 6), cy + uniform(-6, 6)},
+                                       {cx + uniform(-6, 6), cy + uniform(-6, 6)}},
+                                      static_cast<std::uint32_t>(view.polygons.size())));
+    }
+    mesh(view, uniform(2, 10), uniform(2, 8), uniform(30, 46), uniform(20, 34), 9, 7, 0.3);
+    mesh(view, -1, -1, w + 1, h + 1, 14, 11, 0.3);
+    const VideoAssembler vas = assemble(view, camera(w, h), true);
+    const std::size_t n = view.polygons.size();
+    for (int y = 0; y < h; ++y) {
+      // Per element of the line: each polygon's share from the spans, and its visible area.
+      std::vector<double> share(static_cast<std::size_t>(w) * n, 0.0);
+      for (const Span& s : vas.line(y))
+        for (int x = s.first; x < s.first + s.count; ++x)
+          share[static_cast<std::size_t>(x) * n + s.polygon] += s.coverage;
+      for (int x = 0; x < w; ++x) {
+        std::vector<double> visible(n, 0.0);
+        constexpr int points = 16;
+        for (int j = 0; j < points; ++j)
+          for (int i = 0; i < points; ++i) {
+            const double px = x + (i + 0.5) / points, py = y + (j + 0.5) / points;
+            for (std::size_t p = 0; p < n; ++p)
+              if (inside(view.polygons[p].corners, px, py)) {
+                visible[p] += 1.0 / (points * points);
+                break;
+              }
+          }
+        double sum = 0.0;
+        for (std::size_t p = 0; p < n; ++p) {
+          const double got = share[static_cast<std::size_t>(x) * n + p];
+          sum += got;
+          if (got == 0.0 && visible[p] == 0.0) continue;
+          ++compared;
+          const double error = std::abs(got - visible[p]);
+          worst = std::max(worst, error);
+          off += error > 0.2;
+        }
+        over_one += sum > 1.0 + 1e-5;
+      }
+    }
+  }
+  // Measured: the worst share 0.078 from its visible area (the shares come from 8 × 8
+  // samples). Without the cap that keeps an element's shares to 1, 306 elements sum over
+  // 1; without a share reduced by the samples nearer faces hold, 108 shares are off by
+  // more than 0.2 (worst 0.375).
+  INFO("worst share error " << worst << ", shares over 0.2 off " << off);
+  CHECK(compared > 10000);
+  CHECK(over_one == 0);
+  CHECK(off == 0);
+}
