@@ -546,13 +546,7 @@ class FrameScanner final : public CoverageQuery {
         samples = 0;
       } else {
         samples = sample_mask(prepared_[row.polygon], x, y);
-        const int drawn = count_samples(samples);
-        // The polygon's exact area, reduced by the share of its samples nearer polygons
-        // hold; a sliver between samples keeps its area (capped below by what is left).
-        w = drawn > 0 ? static_cast<float>(area) *
-                            static_cast<float>(count_samples(samples & ~mask_[k])) /
-                            static_cast<float>(drawn)
-                      : static_cast<float>(area);
+        w = unheld_share(area, samples, mask_[k]);  // capped below by what is left
       }
       w = std::min(w, 1.0f - weight_[k]);
     }
@@ -589,15 +583,19 @@ class FrameScanner final : public CoverageQuery {
                                        double area, std::uint64_t& samples) {
     if (pending_[k] != none) draw(pending_[k], x, y);
     if (pending2_[k] != none) draw(pending2_[k], x, y);
-    const int drawn = count_samples(shared.samples);
-    const float w =
-        drawn > 0
-            ? static_cast<float>(area) *
-                  static_cast<float>(count_samples(shared.samples & ~mask_[k] & ~shared.hidden)) /
-                  static_cast<float>(drawn)
-            : static_cast<float>(area);
     samples = shared.samples & ~shared.hidden;
-    return std::min(w, 1.0f - weight_[k]);
+    return std::min(unheld_share(area, shared.samples, mask_[k] | shared.hidden),
+                    1.0f - weight_[k]);
+  }
+
+  /// A polygon's exact area in an element, reduced by the share of its `samples` that
+  /// `held` holds (nearer polygons); a sliver between samples keeps its area.
+  static float unheld_share(double area, std::uint64_t samples, std::uint64_t held) {
+    const int drawn = count_samples(samples);
+    return drawn > 0
+               ? static_cast<float>(area) * static_cast<float>(count_samples(samples & ~held)) /
+                     static_cast<float>(drawn)
+               : static_cast<float>(area);
   }
 
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it

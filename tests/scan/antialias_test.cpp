@@ -83,6 +83,37 @@ std::vector<dvec2> points_of(const std::vector<ScreenVertex>& corners) {
   return out;
 }
 
+/// A linear congruential stream of uniform numbers in [lo, hi), the same on every machine.
+struct Uniform {
+  std::uint32_t state;
+  double operator()(double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (state >> 8) / 16777216.0;
+  }
+};
+
+/// A grid of nx × ny cells over [x0, x1] × [y0, y1], each split along a diagonal into two
+/// triangles, the inner corners jittered by up to `jitter` of a cell, appended to the view
+/// (face ids counting on from its polygons).
+void jittered_mesh(View& view, double x0, double y0, double x1, double y1, int nx, int ny,
+                   double jitter, Uniform& uniform) {
+  std::vector<ScreenVertex> grid;
+  const double sx = (x1 - x0) / nx, sy = (y1 - y0) / ny;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const bool inner = i > 0 && i < nx && j > 0 && j < ny;
+      grid.push_back({x0 + i * sx + (inner ? uniform(-jitter, jitter) * sx : 0.0),
+                      y0 + j * sy + (inner ? uniform(-jitter, jitter) * sy : 0.0), 0.0f});
+    }
+  auto at = [&](int i, int j) { return grid[static_cast<std::size_t>(j * (nx + 1) + i)]; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const auto f = static_cast<std::uint32_t>(view.polygons.size());
+      view.polygons.push_back(polygon({at(i, j), at(i + 1, j), at(i + 1, j + 1)}, f));
+      view.polygons.push_back(polygon({at(i, j), at(i + 1, j + 1), at(i, j + 1)}, f + 1));
+    }
+}
+
 }  // namespace
 
 TEST_CASE("edge coverage equals the exact area at many angles and offsets", "[scan][aa]") {
@@ -131,11 +162,7 @@ TEST_CASE(
   // reference (clipped_area, above) clips the polygon to the element's square
   // (Sutherland–Hodgman) and takes the shoelace area of what is left. element_coverage,
   // in double, is held to 1e-9 of it; the VAS's float coverage to 1e-6.
-  std::uint32_t state = 2024;
-  auto uniform = [&](double lo, double hi) {
-    state = state * 1664525u + 1013904223u;
-    return lo + (hi - lo) * (state >> 8) / 16777216.0;
-  };
+  Uniform uniform{2024};
   const int w = 40, h = 40;
   int compared = 0, partial = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -466,33 +493,15 @@ TEST_CASE("a mesh of small triangles covers every element wholly: no sky shows t
   // shares are scaled to 1 (the seam is closed, also where the element's last two faces
   // meet across an edge and their masks were put off). Otherwise the sky (255) shows
   // through by that hair.
-  const int w = 64, h = 48, cells_x = 24, cells_y = 18;
-  std::uint32_t state = 7;
-  auto uniform = [&](double lo, double hi) {
-    state = state * 1664525u + 1013904223u;
-    return lo + (hi - lo) * (state >> 8) / 16777216.0;
-  };
+  const int w = 64, h = 48;
+  Uniform uniform{7};
   Conditions c;
   c.fog.half_distance = 0.0;
   c.sky_tone = 255.0;
   int short_of_whole = 0;
   for (int trial = 0; trial < 6; ++trial) {
-    const double sx = 66.0 / cells_x, sy = 50.0 / cells_y;
-    std::vector<ScreenVertex> grid;
-    for (int j = 0; j <= cells_y; ++j)
-      for (int i = 0; i <= cells_x; ++i) {
-        const bool inner = i > 0 && i < cells_x && j > 0 && j < cells_y;
-        grid.push_back({-1 + i * sx + (inner ? uniform(-0.3, 0.3) * sx : 0.0),
-                        -1 + j * sy + (inner ? uniform(-0.3, 0.3) * sy : 0.0), 0.0f});
-      }
-    auto at = [&](int i, int j) { return grid[static_cast<std::size_t>(j * (cells_x + 1) + i)]; };
     View view;
-    std::uint32_t face = 0;
-    for (int j = 0; j < cells_y; ++j)
-      for (int i = 0; i < cells_x; ++i) {
-        view.polygons.push_back(polygon({at(i, j), at(i + 1, j), at(i + 1, j + 1)}, face++));
-        view.polygons.push_back(polygon({at(i, j), at(i + 1, j + 1), at(i, j + 1)}, face++));
-      }
+    jittered_mesh(view, -1, -1, w + 1, h + 1, 24, 18, 0.3, uniform);
     const ToneFrame frame = expand(assemble(view, camera(w, h), true), view, camera(w, h), c);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) short_of_whole += frame.coverage.at(x, y) < 1.0f;
@@ -512,29 +521,7 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
   // spans' coverage there) is held to that visible area; an element's shares never sum
   // to more than 1.
   const int w = 48, h = 36;
-  std::uint32_t state = 11;
-  auto uniform = [&](double lo, double hi) {
-    state = state * 1664525u + 1013904223u;
-    return lo + (hi - lo) * (state >> 8) / 16777216.0;
-  };
-  auto mesh = [&](View& view, double x0, double y0, double x1, double y1, int nx, int ny,
-                  double jitter) {
-    std::vector<ScreenVertex> grid;
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) {
-        const bool inner = i > 0 && i < nx && j > 0 && j < ny;
-        const double sx = (x1 - x0) / nx, sy = (y1 - y0) / ny;
-        grid.push_back({x0 + i * sx + (inner ? uniform(-jitter, jitter) * sx : 0.0),
-                        y0 + j * sy + (inner ? uniform(-jitter, jitter) * sy : 0.0), 0.0f});
-      }
-    auto at = [&](int i, int j) { return grid[static_cast<std::size_t>(j * (nx + 1) + i)]; };
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const auto f = static_cast<std::uint32_t>(view.polygons.size());
-        view.polygons.push_back(polygon({at(i, j), at(i + 1, j), at(i + 1, j + 1)}, f));
-        view.polygons.push_back(polygon({at(i, j), at(i + 1, j + 1), at(i, j + 1)}, f + 1));
-      }
-  };
+  Uniform uniform{11};
   auto inside = [](const Corners& c, double px, double py) {
     // Either orientation: every edge's cross product of one sign.
     int positive = 0, negative = 0;
@@ -556,8 +543,10 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
                                        {cx + uniform(-6, 6), cy + uniform(-6, 6)}},
                                       static_cast<std::uint32_t>(view.polygons.size())));
     }
-    mesh(view, uniform(2, 10), uniform(2, 8), uniform(30, 46), uniform(20, 34), 9, 7, 0.3);
-    mesh(view, -1, -1, w + 1, h + 1, 14, 11, 0.3);
+    const double x0 = uniform(2, 10), y0 = uniform(2, 8);  // (in this order: the stream's)
+    const double x1 = uniform(30, 46), y1 = uniform(20, 34);
+    jittered_mesh(view, x0, y0, x1, y1, 9, 7, 0.3, uniform);
+    jittered_mesh(view, -1, -1, w + 1, h + 1, 14, 11, 0.3, uniform);
     const VideoAssembler vas = assemble(view, camera(w, h), true);
     const std::size_t n = view.polygons.size();
     for (int y = 0; y < h; ++y) {
@@ -592,10 +581,10 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
       }
     }
   }
-  // Measured: the worst share 0.078 from its visible area (the shares come from 8 × 8
-  // samples). Without the cap that keeps an element's shares to 1, 306 elements sum over
-  // 1; without a share reduced by the samples nearer faces hold, 108 shares are off by
-  // more than 0.2 (worst 0.375).
+  // Measured: the worst share 0.067 from its visible area (the shares come from 8 × 8
+  // samples). Without the cap that keeps an element's shares to 1, 341 elements sum over
+  // 1; without a share reduced by the samples nearer faces hold, 104 shares are off by
+  // more than 0.2 (worst 0.48).
   INFO("worst share error " << worst << ", shares over 0.2 off " << off);
   CHECK(compared > 10000);
   CHECK(over_one == 0);
