@@ -590,3 +590,87 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
   CHECK(over_one == 0);
   CHECK(off == 0);
 }
+
+TEST_CASE(
+    "faces across edges from put-off ones: each share leaves out the samples nearer faces hold",
+    "[scan][aa]") {
+  // Faces round one point V, the centre of element (4, 4), in list order. A face that
+  // lies across an edge from the element's pending (first partial) face puts its mask
+  // off as well, when nothing was drawn yet. The reference takes 64 × 64 points per
+  // element and gives each to the first face in list order holding it; each face's share
+  // of the element is held to that visible area.
+  const dvec2 v(4.5, 4.5);
+  const double r = 0.45;
+  auto at = [&](double degrees) {
+    const double a = degrees * std::acos(-1.0) / 180.0;
+    return ScreenVertex{static_cast<float>(v.x + r * std::cos(a)),
+                        static_cast<float>(v.y + r * std::sin(a)), 0.0f};
+  };
+  // A wedge from V: corners on its arc every 25 degrees or less, from `from` to `to`.
+  auto wedge = [&](double from, double to, std::uint32_t face) {
+    std::vector<ScreenVertex> corners{{static_cast<float>(v.x), static_cast<float>(v.y), 0.0f}};
+    const int steps = static_cast<int>(std::ceil(std::abs(to - from) / 25.0));
+    for (int k = 0; k <= steps; ++k) corners.push_back(at(from + (to - from) * k / steps));
+    return polygon(corners, face);
+  };
+  auto inside = [](const Corners& c, double px, double py) {
+    int positive = 0, negative = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const ScreenVertex &a = c[i], &b = c[(i + 1) % c.size()];
+      const double cross = (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+      positive += cross > 0.0, negative += cross < 0.0;
+    }
+    return positive == 0 || negative == 0;
+  };
+  auto check = [&](const View& view) {
+    const std::size_t n = view.polygons.size();
+    const std::vector<double> s = shares(assemble(view, camera(8, 8), true), n, 4, 4);
+    std::vector<double> visible(n, 0.0);
+    constexpr int points = 64;
+    for (int j = 0; j < points; ++j)
+      for (int i = 0; i < points; ++i)
+        for (std::size_t p = 0; p < n; ++p)
+          if (inside(view.polygons[p].corners, 4.0 + (i + 0.5) / points,
+                     4.0 + (j + 0.5) / points)) {
+            visible[p] += 1.0 / (points * points);
+            break;
+          }
+    double worst = 0.0;
+    for (std::size_t p = 0; p < n; ++p) worst = std::max(worst, std::abs(s[p] - visible[p]));
+    INFO("worst share error " << worst);
+    for (std::size_t p = 0; p < n; ++p) {
+      CAPTURE(p, s[p], visible[p]);
+      CHECK(s[p] == Approx(visible[p]).margin(0.06));
+    }
+    return visible;
+  };
+  SECTION("across an edge from the pending face, after a put-off mask was drawn") {
+    // P (120 degrees), then Q across one of P's edges and R across the other, each of
+    // 175 degrees: Q and R overlap over 110 degrees, where Q is seen. At R, Q's put-off
+    // mask has been drawn (R is not across an edge from Q), so R's share must leave out
+    // Q's samples, although R too lies across an edge from the pending P.
+    View view;
+    view.polygons = {wedge(0.0, 120.0, 0), wedge(120.0, 295.0, 1), wedge(360.0, 185.0, 2)};
+    REQUIRE(view.polygons[0].corners.back().x == view.polygons[1].corners[1].x);
+    REQUIRE(view.polygons[0].corners[1].y == view.polygons[2].corners[1].y);
+    const std::vector<double> visible = check(view);
+    REQUIRE(visible[2] == Approx(0.12).margin(0.02));  // about a third of R is seen
+  }
+  SECTION("across edges from both the pending face and the put-off one") {
+    // A fan of three wedges of 120 degrees, each across an edge from the other two, then
+    // S, the element's left half, behind them: S's share must leave out the samples of all
+    // three, Q's (put off, then passed over by R, itself across from both) included.
+    View view;
+    view.polygons = {
+        wedge(0.0, 120.0, 0), wedge(120.0, 240.0, 1), wedge(360.0, 240.0, 2),
+        polygon({{4.0f, 4.0f, 0.0f}, {4.5f, 4.0f, 0.0f}, {4.5f, 5.0f, 0.0f}, {4.0f, 5.0f, 0.0f}},
+                3)};
+    const std::vector<double> visible = check(view);
+    REQUIRE(visible[3] == Approx(0.5 - visible[1] - (visible[0] + visible[2]) / 4.0).margin(0.03));
+  }
+  // Measured: the worst share 0.029 from its visible area (R's, in the first section: its
+  // share comes from 8 × 8 samples). With a face across an edge from the pending one
+  // putting its mask off although one was drawn already, R's share is 0.300 against its
+  // visible 0.113; putting it off although one is put off already (the second is then
+  // never drawn), S's share is 0.382 against its visible 0.192.
+}
