@@ -771,11 +771,18 @@ struct ViewBuilder::Impl {
       const ScreenVertex s = project(camera, p);
       a = std::min(a, s.x), b = std::max(b, s.x), c = std::min(c, s.y), d = std::max(d, s.y);
     }
-    // One element of margin either side for the rounding of the faces' own projections.
-    x0 = static_cast<int>(std::clamp(std::floor(a) - 1.0, 0.0, static_cast<double>(camera.width)));
-    x1 = static_cast<int>(std::clamp(std::ceil(b) + 1.0, 0.0, static_cast<double>(camera.width)));
-    y0 = static_cast<int>(std::clamp(std::floor(c) - 1.0, 0.0, static_cast<double>(camera.height)));
-    y1 = static_cast<int>(std::clamp(std::ceil(d) + 1.0, 0.0, static_cast<double>(camera.height)));
+    // The projection of a point of the box lies within the hull of its corners'; a
+    // margin of a millionth of an element holds the rounding of the faces' own
+    // projections (on the shipped paths they lie at most 3e-14 of an element outside).
+    constexpr double margin = 1e-6;
+    x0 = static_cast<int>(
+        std::clamp(std::floor(a - margin), 0.0, static_cast<double>(camera.width)));
+    x1 =
+        static_cast<int>(std::clamp(std::ceil(b + margin), 0.0, static_cast<double>(camera.width)));
+    y0 = static_cast<int>(
+        std::clamp(std::floor(c - margin), 0.0, static_cast<double>(camera.height)));
+    y1 = static_cast<int>(
+        std::clamp(std::ceil(d + margin), 0.0, static_cast<double>(camera.height)));
     return true;
   }
 
