@@ -711,12 +711,37 @@ class FrameScanner final : public CoverageQuery {
         entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
         ++x;
       }
-    // Each element's rows front to back, by their depths at its centre.
-    std::stable_sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
-      if (a.x != b.x) return a.x < b.x;
-      return in_front(view_.polygons[rows_[a.row].polygon], a.u,
-                      view_.polygons[rows_[b.row].polygon], b.u);
-    });
+    // Each element's rows front to back, by their depths at its centre: the entries put
+    // in element order by counting (an element of several rows has one entry per row,
+    // `count_`, in row order), then each element's sorted by insertion, stably.
+    if (entries_.size() > 1) {
+      const auto n = static_cast<std::size_t>(hi - lo);
+      starts_.resize(n);
+      std::uint32_t sum = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        starts_[i] = sum;
+        if (count_[i] > 1) sum += static_cast<std::uint32_t>(count_[i]);
+      }
+      by_element_.resize(entries_.size());
+      for (const Entry& e : entries_)
+        by_element_[starts_[static_cast<std::size_t>(e.x - lo)]++] = e;
+      entries_.swap(by_element_);
+      for (std::size_t first = 0; first < entries_.size();) {
+        std::size_t end = first + 1;
+        while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
+        for (std::size_t i = first + 1; i < end; ++i) {
+          const Entry e = entries_[i];
+          const ProjectedPolygon& pe = view_.polygons[rows_[e.row].polygon];
+          std::size_t j = i;
+          for (; j > first && in_front(pe, e.u, view_.polygons[rows_[entries_[j - 1].row].polygon],
+                                       entries_[j - 1].u);
+               --j)
+            entries_[j] = entries_[j - 1];
+          entries_[j] = e;
+        }
+        first = end;
+      }
+    }
     for (std::size_t first = 0; first < entries_.size();) {
       std::size_t end = first + 1;
       while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
@@ -887,6 +912,8 @@ class FrameScanner final : public CoverageQuery {
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
+  std::vector<Entry> by_element_;      ///< aa_by_depth: the entries in element order
+  std::vector<std::uint32_t> starts_;  ///< aa_by_depth: per element, where its entries go
 };
 
 }  // namespace
