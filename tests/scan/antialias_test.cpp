@@ -412,6 +412,19 @@ std::vector<double> shares(const VideoAssembler& vas, std::size_t polygons, int 
   return out;
 }
 
+/// Whether point (px, py) lies in the convex polygon (either orientation: every edge's
+/// cross product of one sign, or zero): the references' test, sharing no code with the
+/// renderer.
+bool inside(const Corners& c, double px, double py) {
+  int positive = 0, negative = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const ScreenVertex &a = c[i], &b = c[(i + 1) % c.size()];
+    const double cross = (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+    positive += cross > 0.0, negative += cross < 0.0;
+  }
+  return positive == 0 || negative == 0;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -522,16 +535,6 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
   // to more than 1.
   const int w = 48, h = 36;
   Uniform uniform{11};
-  auto inside = [](const Corners& c, double px, double py) {
-    // Either orientation: every edge's cross product of one sign.
-    int positive = 0, negative = 0;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const ScreenVertex &a = c[i], &b = c[(i + 1) % c.size()];
-      const double cross = (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
-      positive += cross > 0.0, negative += cross < 0.0;
-    }
-    return positive == 0 || negative == 0;
-  };
   int compared = 0, off = 0, over_one = 0;
   double worst = 0.0;
   for (int trial = 0; trial < 3; ++trial) {
@@ -612,15 +615,6 @@ TEST_CASE(
     const int steps = static_cast<int>(std::ceil(std::abs(to - from) / 25.0));
     for (int k = 0; k <= steps; ++k) corners.push_back(at(from + (to - from) * k / steps));
     return polygon(corners, face);
-  };
-  auto inside = [](const Corners& c, double px, double py) {
-    int positive = 0, negative = 0;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const ScreenVertex &a = c[i], &b = c[(i + 1) % c.size()];
-      const double cross = (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
-      positive += cross > 0.0, negative += cross < 0.0;
-    }
-    return positive == 0 || negative == 0;
   };
   auto check = [&](const View& view) {
     const std::size_t n = view.polygons.size();
