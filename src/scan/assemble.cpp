@@ -711,41 +711,33 @@ class FrameScanner final : public CoverageQuery {
         entries_.push_back({x, depth_at(view_.polygons[rows_[r].polygon], camera_, x, y), r});
         ++x;
       }
-    // Each element's rows front to back, by their depths at its centre: the entries put
-    // in element order by counting (an element of several rows has one entry per row,
-    // `count_`, in row order), then each element's sorted by insertion, stably.
-    if (entries_.size() > 1) {
-      const auto n = static_cast<std::size_t>(hi - lo);
-      starts_.resize(n);
-      std::uint32_t sum = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        starts_[i] = sum;
-        if (count_[i] > 1) sum += static_cast<std::uint32_t>(count_[i]);
-      }
-      by_element_.resize(entries_.size());
-      for (const Entry& e : entries_)
-        by_element_[starts_[static_cast<std::size_t>(e.x - lo)]++] = e;
-      entries_.swap(by_element_);
-      for (std::size_t first = 0; first < entries_.size();) {
-        std::size_t end = first + 1;
-        while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
-        for (std::size_t i = first + 1; i < end; ++i) {
-          const Entry e = entries_[i];
-          const ProjectedPolygon& pe = view_.polygons[rows_[e.row].polygon];
-          std::size_t j = i;
-          for (; j > first && in_front(pe, e.u, view_.polygons[rows_[entries_[j - 1].row].polygon],
-                                       entries_[j - 1].u);
-               --j)
-            entries_[j] = entries_[j - 1];
-          entries_[j] = e;
-        }
-        first = end;
-      }
+    if (entries_.empty()) return;
+    // Each element's rows front to back, by their depths at its centre: the entries are
+    // put in element order by counting (an element of several rows has one entry per row,
+    // `count_`, in row order), and each element's are sorted by insertion, stably, as it
+    // is drawn.
+    starts_.resize(static_cast<std::size_t>(hi - lo));
+    for (std::size_t i = 0, sum = 0; i < starts_.size(); ++i) {
+      starts_[i] = static_cast<std::uint32_t>(sum);
+      if (count_[i] > 1) sum += static_cast<std::size_t>(count_[i]);
     }
+    by_element_.resize(entries_.size());
+    for (const Entry& e : entries_) by_element_[starts_[static_cast<std::size_t>(e.x - lo)]++] = e;
+    entries_.swap(by_element_);
     for (std::size_t first = 0; first < entries_.size();) {
-      std::size_t end = first + 1;
-      while (end < entries_.size() && entries_[end].x == entries_[first].x) ++end;
       const int x = entries_[first].x;
+      const std::size_t end =
+          first + static_cast<std::size_t>(count_[static_cast<std::size_t>(x - lo)]);
+      for (std::size_t i = first + 1; i < end; ++i) {
+        const Entry e = entries_[i];
+        const ProjectedPolygon& pe = view_.polygons[rows_[e.row].polygon];
+        std::size_t j = i;
+        for (; j > first && in_front(pe, e.u, view_.polygons[rows_[entries_[j - 1].row].polygon],
+                                     entries_[j - 1].u);
+             --j)
+          entries_[j] = entries_[j - 1];
+        entries_[j] = e;
+      }
       // Where no two of them change places inside the element, the order at its centre
       // holds all over it. Where two do, the centre may lie beyond the line where they
       // cross (a face hidden behind a nearer one, meeting it along an edge through the

@@ -775,14 +775,13 @@ struct ViewBuilder::Impl {
     // margin of a millionth of an element holds the rounding of the faces' own
     // projections (on the shipped paths they lie at most 3e-14 of an element outside).
     constexpr double margin = 1e-6;
-    x0 = static_cast<int>(
-        std::clamp(std::floor(a - margin), 0.0, static_cast<double>(camera.width)));
-    x1 =
-        static_cast<int>(std::clamp(std::ceil(b + margin), 0.0, static_cast<double>(camera.width)));
-    y0 = static_cast<int>(
-        std::clamp(std::floor(c - margin), 0.0, static_cast<double>(camera.height)));
-    y1 = static_cast<int>(
-        std::clamp(std::ceil(d + margin), 0.0, static_cast<double>(camera.height)));
+    auto element = [](double v, int size) {
+      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(size)));
+    };
+    x0 = element(std::floor(a - margin), camera.width);
+    x1 = element(std::ceil(b + margin), camera.width);
+    y0 = element(std::floor(c - margin), camera.height);
+    y1 = element(std::ceil(d + margin), camera.height);
     return true;
   }
 

@@ -425,6 +425,20 @@ bool inside(const Corners& c, double px, double py) {
   return positive == 0 || negative == 0;
 }
 
+/// Each polygon's visible area of element (x, y) by points × points points, each given to
+/// the first polygon in list order holding it (inside).
+std::vector<double> visible_areas(const View& view, int x, int y, int points) {
+  std::vector<double> visible(view.polygons.size(), 0.0);
+  for (int j = 0; j < points; ++j)
+    for (int i = 0; i < points; ++i)
+      for (std::size_t p = 0; p < view.polygons.size(); ++p)
+        if (inside(view.polygons[p].corners, x + (i + 0.5) / points, y + (j + 0.5) / points)) {
+          visible[p] += 1.0 / (points * points);
+          break;
+        }
+  return visible;
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -559,17 +573,7 @@ TEST_CASE("overlapping meshes: each face's share of an element is the area of it
         for (int x = s.first; x < s.first + s.count; ++x)
           share[static_cast<std::size_t>(x) * n + s.polygon] += s.coverage;
       for (int x = 0; x < w; ++x) {
-        std::vector<double> visible(n, 0.0);
-        constexpr int points = 16;
-        for (int j = 0; j < points; ++j)
-          for (int i = 0; i < points; ++i) {
-            const double px = x + (i + 0.5) / points, py = y + (j + 0.5) / points;
-            for (std::size_t p = 0; p < n; ++p)
-              if (inside(view.polygons[p].corners, px, py)) {
-                visible[p] += 1.0 / (points * points);
-                break;
-              }
-          }
+        const std::vector<double> visible = visible_areas(view, x, y, 16);
         double sum = 0.0;
         for (std::size_t p = 0; p < n; ++p) {
           const double got = share[static_cast<std::size_t>(x) * n + p];
@@ -606,12 +610,11 @@ TEST_CASE(
   const double r = 0.45;
   auto at = [&](double degrees) {
     const double a = degrees * std::acos(-1.0) / 180.0;
-    return ScreenVertex{static_cast<float>(v.x + r * std::cos(a)),
-                        static_cast<float>(v.y + r * std::sin(a)), 0.0f};
+    return ScreenVertex{v.x + r * std::cos(a), v.y + r * std::sin(a), 0.0f};
   };
   // A wedge from V: corners on its arc every 25 degrees or less, from `from` to `to`.
   auto wedge = [&](double from, double to, std::uint32_t face) {
-    std::vector<ScreenVertex> corners{{static_cast<float>(v.x), static_cast<float>(v.y), 0.0f}};
+    std::vector<ScreenVertex> corners{{v.x, v.y, 0.0f}};
     const int steps = static_cast<int>(std::ceil(std::abs(to - from) / 25.0));
     for (int k = 0; k <= steps; ++k) corners.push_back(at(from + (to - from) * k / steps));
     return polygon(corners, face);
@@ -619,16 +622,7 @@ TEST_CASE(
   auto check = [&](const View& view) {
     const std::size_t n = view.polygons.size();
     const std::vector<double> s = shares(assemble(view, camera(8, 8), true), n, 4, 4);
-    std::vector<double> visible(n, 0.0);
-    constexpr int points = 64;
-    for (int j = 0; j < points; ++j)
-      for (int i = 0; i < points; ++i)
-        for (std::size_t p = 0; p < n; ++p)
-          if (inside(view.polygons[p].corners, 4.0 + (i + 0.5) / points,
-                     4.0 + (j + 0.5) / points)) {
-            visible[p] += 1.0 / (points * points);
-            break;
-          }
+    const std::vector<double> visible = visible_areas(view, 4, 4, 64);
     double worst = 0.0;
     for (std::size_t p = 0; p < n; ++p) worst = std::max(worst, std::abs(s[p] - visible[p]));
     INFO("worst share error " << worst);
