@@ -29,6 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(GDAL REQUIRED)         # elevation models and vector footprints (src/scene/)
 find_package(assimp REQUIRED)       # mesh models from files (src/scene/models/mesh.cpp)
 find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)         # tests only: zlib's inflate checks output/zlib_stream.cpp
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)   # PNG encoding (src/output/png.cpp)
 find_package(OpenCVCore REQUIRED)   # cmake/FindOpenCVCore.cmake: Debian's -core-dev ships no config
 if(AEOSS_BENCH)

@@ -133,9 +133,9 @@ BENCHMARK_CAPTURE(part, BM_truth_figures / missile - complex / 640x480, 0)
     ->Args({121, 0})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
-// Second argument: none, rle, zips, zip, piz (the table in docs/ground-truth.md).
+// Second argument: none, rle, zips, zip, piz, runs (the table in docs/ground-truth.md).
 BENCHMARK_CAPTURE(part, BM_truth_exr / missile - complex / 640x480, 1)
-    ->ArgsProduct({{121}, {0, 1, 2, 3, 4}})
+    ->ArgsProduct({{121}, {0, 1, 2, 3, 4, 5}})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(part, BM_truth_json / missile - complex / 640x480, 2)

@@ -10,6 +10,7 @@ packages=(
   libembree-dev                                 # ray-casting cross-check (Embree 3)
   libopenimageio-dev libopenexr-dev             # image files, the EXR tape
   libspng-dev                                   # fast PNG encoding of frames
+  zlib1g-dev                                    # tests inflate the truth EXR's zlib streams
   openimageio-tools python3-imath               # OIIO's and Imath's CMake configs reference their files
   libopencv-core-dev libopencv-imgproc-dev      # fast filtering; OIIO's CMake config needs its headers
   libgeographiclib-dev                           # geodesy (FindGeographicLib.cmake)

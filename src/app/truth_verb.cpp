@@ -150,8 +150,8 @@ void add_truth_compression_option(CLI::App& command, const std::string& name,
           [&compression](const std::string& value) {
             compression = *value_named<TruthCompression>(value);
           },
-          "truth EXR compression, all lossless: none (default, least CPU), rle, zips, zip, "
-          "piz (smallest); see docs/ground-truth.md")
+          "truth EXR compression, all lossless: runs (default: zip from the ids' runs, least "
+          "CPU), none, rle, zips, zip, piz (smallest); see docs/ground-truth.md")
       ->check(CLI::IsMember(known));
 }
 

@@ -1,4 +1,5 @@
 add_library(aeoss_output STATIC output.cpp atomic_file.cpp spool.cpp png.cpp tape.cpp rgb_image.cpp
+                                zlib_stream.cpp
                                 image_codec.cpp)
 target_link_libraries(aeoss_output PUBLIC aeoss_sensor nlohmann_json::nlohmann_json
                                    PRIVATE fmt::fmt PkgConfig::SPNG ${CMAKE_DL_LIBS})

@@ -15,6 +15,11 @@
 #include "core/error.hpp"
 #include "output/atomic_file.hpp"
 #include "output/image_codec.hpp"
+#include "output/zlib_stream.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace aeoss {
 
@@ -52,6 +57,7 @@ Imf::Compression exr_compression(TruthCompression c) {
     case TruthCompression::zips:
       return Imf::ZIPS_COMPRESSION;
     case TruthCompression::zip:
+    case TruthCompression::runs:
       return Imf::ZIP_COMPRESSION;
     case TruthCompression::piz:
       return Imf::PIZ_COMPRESSION;
@@ -59,29 +65,23 @@ Imf::Compression exr_compression(TruthCompression c) {
   return Imf::NO_COMPRESSION;
 }
 
-/// The file without compression, byte for byte as OpenEXR 3 writes it (the test
-/// compares the two), built straight from the images: OpenEXR's element-by-element copy
-/// out of the frame buffer took more time than the rest of the write. Layout: the magic
-/// number and version 2 (single-part scan lines, short names); the header's attributes
-/// in name order, then a 0 byte; one 64-bit offset per line; each line a chunk of its y,
-/// its byte count and its rows of the channels in name order (Z, class, object).
-/// Little-endian throughout, as the machine's own order (checked where it is called).
-void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
-                         const DepthImage& range, Bytes& out) {
-  const int w = object.width, h = object.height;
-  const std::size_t row = static_cast<std::size_t>(w) * 4;
-  out.clear();
-  auto put = [&](const void* data, std::size_t size) {
-    const auto* c = static_cast<const char*>(data);
-    out.insert(out.end(), c, c + size);
-  };
-  auto put_i32 = [&](std::int32_t v) { put(&v, 4); };
-  auto put_name = [&](std::string_view s) { put(s.data(), s.size()), out.push_back('\0'); };
+void put(Bytes& out, const void* data, std::size_t size) {
+  const auto* c = static_cast<const char*>(data);
+  out.insert(out.end(), c, c + size);
+}
+void put_i32(Bytes& out, std::int32_t v) { put(out, &v, 4); }
+
+/// The magic number, version 2 (single-part scan lines, short names) and the header:
+/// its attributes in name order, then a 0 byte, as OpenEXR 3 writes them. `compression`
+/// is OpenEXR's number for it (0 none, 3 zip). Little-endian throughout, as the
+/// machine's own order (checked where it is called).
+void put_header(Bytes& out, int w, int h, std::uint8_t compression) {
+  auto put_name = [&](std::string_view s) { put(out, s.data(), s.size()), out.push_back('\0'); };
   auto attribute = [&](std::string_view name, std::string_view type, std::int32_t size) {
-    put_name(name), put_name(type), put_i32(size);
+    put_name(name), put_name(type), put_i32(out, size);
   };
   const unsigned char magic[] = {0x76, 0x2f, 0x31, 0x01};
-  put(magic, 4), put_i32(2);
+  put(out, magic, 4), put_i32(out, 2);
   // chlist: per channel its name, pixel type (0 uint, 2 float), pLinear and three
   // reserved bytes, x and y sampling; then a 0 byte.
   const std::pair<std::string_view, std::int32_t> channels[] = {
@@ -90,19 +90,41 @@ void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::ui
   for (const auto& c : channels) list += static_cast<std::int32_t>(c.first.size()) + 1 + 16;
   attribute("channels", "chlist", list);
   for (const auto& [name, type] : channels) {
-    put_name(name), put_i32(type), put_i32(0), put_i32(1), put_i32(1);
+    put_name(name), put_i32(out, type), put_i32(out, 0), put_i32(out, 1), put_i32(out, 1);
   }
   out.push_back('\0');
-  attribute("compression", "compression", 1), out.push_back('\0');  // NO_COMPRESSION
+  attribute("compression", "compression", 1), out.push_back(static_cast<char>(compression));
   for (const std::string_view window : {"dataWindow", "displayWindow"}) {
-    attribute(window, "box2i", 16), put_i32(0), put_i32(0), put_i32(w - 1), put_i32(h - 1);
+    attribute(window, "box2i", 16), put_i32(out, 0), put_i32(out, 0), put_i32(out, w - 1),
+        put_i32(out, h - 1);
   }
   attribute("lineOrder", "lineOrder", 1), out.push_back('\0');  // INCREASING_Y
   const float one = 1.0f, zero = 0.0f;
-  attribute("pixelAspectRatio", "float", 4), put(&one, 4);
-  attribute("screenWindowCenter", "v2f", 8), put(&zero, 4), put(&zero, 4);
-  attribute("screenWindowWidth", "float", 4), put(&one, 4);
+  attribute("pixelAspectRatio", "float", 4), put(out, &one, 4);
+  attribute("screenWindowCenter", "v2f", 8), put(out, &zero, 4), put(out, &zero, 4);
+  attribute("screenWindowWidth", "float", 4), put(out, &one, 4);
   out.push_back('\0');
+}
+
+/// Line y's rows of the channels in name order (Z, class, object), as they are.
+void put_lines(Bytes& out, const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
+               const DepthImage& range, int y) {
+  const std::size_t row = static_cast<std::size_t>(object.width) * 4;
+  put(out, range.row(y), row);
+  put(out, category.row(y), row);
+  put(out, object.row(y), row);
+}
+
+/// The file without compression, byte for byte as OpenEXR 3 writes it (the test
+/// compares the two), built straight from the images: OpenEXR's element-by-element copy
+/// out of the frame buffer took more time than the rest of the write. After the header,
+/// one 64-bit offset per line; each line a chunk of its y, its byte count and its rows.
+void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
+                         const DepthImage& range, Bytes& out) {
+  const int w = object.width, h = object.height;
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  out.clear();
+  put_header(out, w, h, 0);
   const std::size_t table = out.size();
   const std::size_t chunk = 8 + 3 * row;
   const auto lines = static_cast<std::size_t>(h);
@@ -123,6 +145,154 @@ void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::ui
   }
 }
 
+/// One half of a row in OpenEXR's zip layout: of each 32-bit value, bytes 0 and 2
+/// (`half` 0) or bytes 1 and 3 (`half` 1), after the predictor (each byte minus the one
+/// before it in the chunk, plus 128; `previous` is that byte, updated). 2·n bytes.
+void predicted_half(const void* data, int n, int half, std::uint8_t& previous, std::uint8_t* out) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  int j = 0;
+#if defined(__SSE2__)
+  const __m128i low = _mm_set1_epi16(0x00ff), bias = _mm_set1_epi8(static_cast<char>(-128));
+  __m128i before = _mm_slli_si128(_mm_cvtsi32_si128(previous), 15);
+  for (; j + 8 <= n; j += 8) {
+    __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * j));
+    __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * j + 16));
+    if (half == 1) {
+      a = _mm_srli_epi16(a, 8);
+      b = _mm_srli_epi16(b, 8);
+    } else {
+      a = _mm_and_si128(a, low);
+      b = _mm_and_si128(b, low);
+    }
+    const __m128i t = _mm_packus_epi16(a, b);  // the 16 bytes in order
+    const __m128i shifted = _mm_or_si128(_mm_slli_si128(t, 1), _mm_srli_si128(before, 15));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 2 * j),
+                     _mm_add_epi8(_mm_sub_epi8(t, shifted), bias));
+    before = t;
+  }
+  if (j > 0) previous = static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_srli_si128(before, 15)));
+#endif
+  const unsigned shift = 8u * static_cast<unsigned>(half);
+  for (; j < n; ++j) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes + 4 * j, 4);
+    const auto t0 = static_cast<std::uint8_t>(v >> shift);
+    const auto t1 = static_cast<std::uint8_t>(v >> (16 + shift));
+    out[2 * j] = static_cast<std::uint8_t>(t0 - previous + 128);
+    out[2 * j + 1] = static_cast<std::uint8_t>(t1 - t0 + 128);
+    previous = t1;
+  }
+}
+
+/// Runs of equal values in a row: (first index, value), in order.
+void find_runs(const std::uint32_t* values, int n,
+               std::vector<std::pair<int, std::uint32_t>>& runs) {
+  runs.clear();
+  for (int j = 0; j < n;) {
+    const std::uint32_t v = values[j];
+    runs.emplace_back(j, v);
+    ++j;
+#if defined(__SSE2__)
+    const __m128i same = _mm_set1_epi32(static_cast<int>(v));
+    auto equal = [&](int k) {
+      return _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(values + k)), same);
+    };
+    while (j + 16 <= n &&
+           _mm_movemask_epi8(_mm_and_si128(_mm_and_si128(equal(j), equal(j + 4)),
+                                           _mm_and_si128(equal(j + 8), equal(j + 12)))) == 0xffff)
+      j += 16;
+    while (j + 4 <= n &&
+           _mm_movemask_epi8(_mm_cmpeq_epi32(
+               _mm_loadu_si128(reinterpret_cast<const __m128i*>(values + j)), same)) == 0xffff)
+      j += 4;
+#endif
+    while (j < n && values[j] == v) ++j;
+  }
+}
+
+/// One half of an id row (see predicted_half) from its runs: a run of n values whose
+/// half-bytes are (p, q) gives p − previous + 128, q − p + 128, then the pair
+/// p − q + 128, q − p + 128 n − 1 times, so three literals and a repeat of the last two
+/// bytes. Neighbouring runs with the same half-bytes are one run here.
+void id_half(const std::vector<std::pair<int, std::uint32_t>>& runs, int n, int half,
+             std::uint8_t& previous, ZlibWriter& z) {
+  const unsigned shift = 8u * static_cast<unsigned>(half);
+  for (std::size_t r = 0; r < runs.size();) {
+    const std::uint32_t v = runs[r].second;
+    const auto p = static_cast<std::uint8_t>(v >> shift);
+    const auto q = static_cast<std::uint8_t>(v >> (16 + shift));
+    const int start = runs[r].first;
+    for (++r; r < runs.size(); ++r) {
+      const std::uint32_t u = runs[r].second;
+      if (static_cast<std::uint8_t>(u >> shift) != p ||
+          static_cast<std::uint8_t>(u >> (16 + shift)) != q)
+        break;
+    }
+    const int end = r < runs.size() ? runs[r].first : n;
+    const auto count = static_cast<std::size_t>(end - start);
+    z.literal(static_cast<std::uint8_t>(p - previous + 128));
+    z.literal(static_cast<std::uint8_t>(q - p + 128));
+    if (count >= 2) {
+      z.literal(static_cast<std::uint8_t>(p - q + 128));
+      z.repeat2(2 * count - 3);
+    }
+    previous = q;
+  }
+}
+
+/// OpenEXR's zip compression (chunks of 16 lines; each chunk's bytes split into the
+/// even and the odd bytes, each byte less the one before it, plus 128, then a zlib
+/// stream), encoded from what the ids are known to hold: runs. The id channels are
+/// written as runs (output/zlib_stream.hpp), the range's bytes stored; no match is
+/// searched for. A chunk no smaller so is written as it is, as OpenEXR does.
+void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
+                     const DepthImage& range, Bytes& out) {
+  constexpr int chunk_lines = 16;
+  const int w = object.width, h = object.height;
+  out.clear();
+  put_header(out, w, h, 3);
+  const std::size_t table = out.size();
+  const int chunks = (h + chunk_lines - 1) / chunk_lines;
+  out.resize(table + 8 * static_cast<std::size_t>(chunks));
+  thread_local std::vector<std::uint8_t> half;
+  half.resize(2 * static_cast<std::size_t>(w));
+  thread_local std::vector<std::vector<std::pair<int, std::uint32_t>>> runs;
+  runs.resize(2 * chunk_lines);
+  for (int c = 0; c < chunks; ++c) {
+    const int y0 = c * chunk_lines, y1 = std::min(h, y0 + chunk_lines);
+    const std::uint64_t offset = out.size();
+    std::memcpy(out.data() + table + 8 * static_cast<std::size_t>(c), &offset, 8);
+    put_i32(out, y0), put_i32(out, 0);
+    const std::size_t start = out.size();
+    const std::size_t raw = 12 * static_cast<std::size_t>(w) * static_cast<std::size_t>(y1 - y0);
+    for (int y = y0; y < y1; ++y) {
+      find_runs(category.row(y), w, runs[static_cast<std::size_t>(2 * (y - y0))]);
+      find_runs(object.row(y), w, runs[static_cast<std::size_t>(2 * (y - y0) + 1)]);
+    }
+    {
+      ZlibWriter z(out);
+      std::uint8_t previous = 128;  // the chunk's first byte is kept as it is
+      for (int part = 0; part < 2; ++part) {
+        for (int y = y0; y < y1; ++y) {
+          predicted_half(range.row(y), w, part, previous, half.data());
+          z.stored(half.data(), half.size());
+          id_half(runs[static_cast<std::size_t>(2 * (y - y0))], w, part, previous, z);
+          id_half(runs[static_cast<std::size_t>(2 * (y - y0) + 1)], w, part, previous, z);
+        }
+      }
+      z.finish();
+    }
+    std::size_t size = out.size() - start;
+    if (size >= raw) {
+      out.resize(start);
+      for (int y = y0; y < y1; ++y) put_lines(out, object, category, range, y);
+      size = raw;
+    }
+    const auto size32 = static_cast<std::int32_t>(size);
+    std::memcpy(out.data() + start - 4, &size32, 4);
+  }
+}
+
 }  // namespace
 
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
@@ -132,8 +302,12 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
   if (category.width != w || category.height != h || range.width != w || range.height != h)
     throw std::logic_error("write_truth_image: images of different sizes");
   thread_local Bytes bytes;
-  if (compression == TruthCompression::none && std::endian::native == std::endian::little) {
-    encode_uncompressed(object, category, range, bytes);
+  if (std::endian::native == std::endian::little &&
+      (compression == TruthCompression::none || compression == TruthCompression::runs)) {
+    if (compression == TruthCompression::none)
+      encode_uncompressed(object, category, range, bytes);
+    else
+      encode_zip_runs(object, category, range, bytes);
     write_bytes_atomically(file, bytes.data(), bytes.size());
     return;
   }

@@ -3,14 +3,15 @@
 /// one scan-line OpenEXR file with channels `object` (uint32, the truth object id; 0
 /// where nothing is seen), `class` (uint32, the class id; 0 where nothing is seen) and
 /// `Z` (float, the range in metres from the sensor; infinity where nothing is seen).
-/// Built in memory (without compression, directly: the same bytes OpenEXR writes; with
-/// compression, by OpenEXR), then written atomically like every output; no time stamp
-/// or other varying attribute, so equal images give equal bytes.
+/// Built in memory (without compression and with `runs`, directly: see below; with the
+/// others, by OpenEXR), then written atomically like every output; no time stamp or
+/// other varying attribute, so equal images give equal bytes.
 ///
-/// Compression: lossless only. The default, `none`, was chosen by measurement
-/// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): at 640×480 zip,
-/// zips and piz cost 20–37 ms of CPU a frame and rle 8 ms, against 0.9 ms for none and
-/// 6–9 ms for rendering and writing the frame itself.
+/// Compression: lossless only. The default, `runs`, was chosen by measurement
+/// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): OpenEXR's zip, its
+/// zlib streams written from the ids' runs (output/zlib_stream.hpp) with the range's
+/// bytes stored, 1.3 MB and 0.5 ms of CPU a 640×480 frame, against 3.7 MB and 0.7 ms
+/// for none and 16–26 ms for zip, zips and piz.
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -26,15 +27,14 @@ struct TruthImage {
   DepthImage range;
 };
 
-/// OpenEXR's lossless compressions (zip and zips at zlib level 1).
-enum class TruthCompression { none, rle, zips, zip, piz };
-constexpr TruthCompression default_truth_compression = TruthCompression::none;
+/// OpenEXR's lossless compressions (zip and zips at zlib level 1), and `runs`: OpenEXR's
+/// zip, encoded from the ids' runs with no search for matches (the range stored).
+enum class TruthCompression { none, rle, zips, zip, piz, runs };
+constexpr TruthCompression default_truth_compression = TruthCompression::runs;
 inline constexpr Named<TruthCompression> truth_compression_names[] = {
-    {TruthCompression::none, "none"},
-    {TruthCompression::rle, "rle"},
-    {TruthCompression::zips, "zips"},
-    {TruthCompression::zip, "zip"},
-    {TruthCompression::piz, "piz"}};
+    {TruthCompression::runs, "runs"}, {TruthCompression::none, "none"},
+    {TruthCompression::rle, "rle"},   {TruthCompression::zips, "zips"},
+    {TruthCompression::zip, "zip"},   {TruthCompression::piz, "piz"}};
 constexpr std::span<const Named<TruthCompression>> names(TruthCompression) {
   return truth_compression_names;
 }

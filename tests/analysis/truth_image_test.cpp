@@ -59,7 +59,8 @@ TEST_CASE("the truth EXR decodes to exactly the ids and ranges written", "[truth
       {TruthCompression::rle, Imf::RLE_COMPRESSION},
       {TruthCompression::zips, Imf::ZIPS_COMPRESSION},
       {TruthCompression::zip, Imf::ZIP_COMPRESSION},
-      {TruthCompression::piz, Imf::PIZ_COMPRESSION}};
+      {TruthCompression::piz, Imf::PIZ_COMPRESSION},
+      {TruthCompression::runs, Imf::ZIP_COMPRESSION}};
   for (const auto& [compression, exr] : all) {
     const auto file = (dir / std::to_string(static_cast<int>(exr))).replace_extension(".exr");
     write_truth_image(file, t, compression);
@@ -142,5 +143,64 @@ TEST_CASE("the truth EXR without compression is the file OpenEXR writes, byte fo
     REQUIRE(a.size() == b.size());
     CHECK(a == b);
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE(
+    "the runs compression keeps a frame's ids in their runs, and stores a chunk that "
+    "would not shrink as it is",
+    "[truth]") {
+  const auto dir = test::scratch_dir("truth-image-runs");
+  const int w = 640, h = 480;
+  auto check = [&](const TruthImage& t, const std::string& name) {
+    const auto file = dir / (name + ".exr");
+    write_truth_image(file, t, TruthCompression::runs);
+    Imf::InputFile in(file.c_str());
+    REQUIRE(in.header().compression() == Imf::ZIP_COMPRESSION);
+    const TruthImage back = read_truth_image(file);
+    for (std::size_t i = 0; i < t.object.size(); ++i) {
+      INFO(name << ": element " << i);
+      REQUIRE(back.object.pixels[i] == t.object.pixels[i]);
+      REQUIRE(back.category.pixels[i] == t.category.pixels[i]);
+      REQUIRE(bits(back.range.pixels[i]) == bits(t.range.pixels[i]));
+    }
+    return std::filesystem::file_size(file);
+  };
+  // A frame's layout: sky above a horizon, ground below, boxes of objects on it; ids
+  // small and large (a run's two half-bytes differ), runs of one element too.
+  TruthImage frame{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
+      std::uint32_t id = y < 150 ? 0u : 1u;
+      if (y >= 200 && y < 300 && x >= 100 && x < 260) id = 7;
+      if (y >= 220 && y < 400 && x >= 300 && x < 310) id = 0x00012345u;
+      if (y >= 250 && y < 260 && x % 3 == 0) id = 0xFFFFFFFEu - static_cast<std::uint32_t>(x);
+      frame.object.pixels[i] = id;
+      frame.category.pixels[i] = id == 0 ? 0u : (id == 1 ? 1u : 2u + id % 5);
+      frame.range.pixels[i] =
+          id == 0 ? std::numeric_limits<float>::infinity()
+                  : 50.0f + 0.731f * static_cast<float>(x) + 1.37f * static_cast<float>(h - y);
+    }
+  // The range is stored (4 bytes an element); the ids cost a few bytes a run: measured
+  // 73 783 bytes over the range's (1 302 583 in all), against 2 457 600 for the ids as
+  // they are. The bound allows 20 % more.
+  const std::uintmax_t range_bytes = 4u * static_cast<std::uintmax_t>(w) * h;
+  const std::uintmax_t size = check(frame, "frame");
+  CHECK(size > range_bytes);
+  CHECK(size < range_bytes + 88000);
+  // Every element its own id: no chunk shrinks, so each is stored as it is and the file
+  // is the uncompressed one less the 450 line offsets and chunk heads zip's 30 replace.
+  TruthImage noise{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
+  std::uint32_t state = 99;
+  for (std::size_t i = 0; i < noise.object.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    noise.object.pixels[i] = state;
+    noise.category.pixels[i] = state >> 7;
+    noise.range.pixels[i] = static_cast<float>(state % 100000) * 0.01f;
+  }
+  const std::uintmax_t stored = check(noise, "noise");
+  write_truth_image(dir / "none.exr", noise, TruthCompression::none);
+  CHECK(stored == std::filesystem::file_size(dir / "none.exr") - 450 * (8 + 8));
   std::filesystem::remove_all(dir);
 }

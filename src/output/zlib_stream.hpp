@@ -1,0 +1,55 @@
+#pragma once
+/// A zlib stream (RFC 1950 around RFC 1951's deflate) built from pieces the caller
+/// chooses, with no search for matches: bytes stored as they are, bytes under deflate's
+/// fixed Huffman code, and repeats of the last two bytes (a match at distance 2). It is
+/// for data whose runs the caller already knows, such as the truth EXR's id channels
+/// (output/truth_image.cpp): their cost is per run, not per byte. Any inflater reads
+/// the result.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/image.hpp"
+
+namespace aeoss {
+
+class ZlibWriter {
+ public:
+  using Bytes = std::vector<char, DefaultInitAllocator<char>>;
+  /// Appends to `out` (what it holds already is kept): the zlib header now, the rest as
+  /// it is written.
+  explicit ZlibWriter(Bytes& out);
+  /// `n` bytes in stored blocks.
+  void stored(const std::uint8_t* bytes, std::size_t n);
+  /// One byte under the fixed Huffman code.
+  void literal(std::uint8_t byte);
+  /// `n` more bytes continuing the last two written: b[−2], b[−1], b[−2], … Needs two
+  /// bytes written before; fewer than 3 are written as literals.
+  void repeat2(std::size_t n);
+  /// The last block and the Adler-32 checksum. Nothing may be written after.
+  void finish();
+  /// The uncompressed bytes written so far.
+  std::size_t size() const { return size_; }
+
+ private:
+  void bits(std::uint64_t value, unsigned count);
+  void align();
+  void open_fixed();
+  void close_fixed();
+  /// Adler-32 of bytes, and of a repeat of the last two bytes.
+  void sum(const std::uint8_t* bytes, std::size_t n);
+  void sum_repeat(std::size_t n);
+
+  Bytes& out_;
+  std::uint64_t acc_ = 0;  ///< bits not yet appended, the first in bit 0
+  unsigned held_ = 0;      ///< how many
+  bool fixed_ = false;     ///< in a fixed-code block
+  std::uint32_t a_ = 1, b_ = 0;
+  std::uint8_t last_[2] = {0, 0};  ///< the last two bytes, the latest in [1]
+  std::size_t size_ = 0;
+};
+
+/// The Adler-32 checksum (RFC 1950) of `n` bytes, continuing `adler` (1 to start).
+std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* bytes, std::size_t n);
+
+}  // namespace aeoss
