@@ -1,6 +1,7 @@
 #include "analysis/truth.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -10,11 +11,50 @@
 #include "scan/scan.hpp"
 #include "view/view.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace aeoss {
 
 namespace {
 
 std::string base_name(const std::string& part) { return part.substr(0, part.find('#')); }
+
+/// The first index from x (below n) whose face is not in [first, first + count).
+int run_end(const unsigned* faces, int x, int n, unsigned first, unsigned count) {
+#if defined(__SSE2__)
+  // Unsigned f − first < count, as a signed comparison of both sides less 2^31.
+  const __m128i bias = _mm_set1_epi32(std::numeric_limits<int>::min());
+  const __m128i lo = _mm_set1_epi32(static_cast<int>(first));
+  const __m128i limit = _mm_xor_si128(_mm_set1_epi32(static_cast<int>(count)), bias);
+  for (; x + 4 <= n; x += 4) {
+    const __m128i f = _mm_loadu_si128(reinterpret_cast<const __m128i*>(faces + x));
+    const __m128i inside = _mm_cmplt_epi32(_mm_xor_si128(_mm_sub_epi32(f, lo), bias), limit);
+    const int mask = _mm_movemask_epi8(inside);
+    if (mask != 0xffff) return x + std::countr_zero(static_cast<unsigned>(~mask)) / 4;
+  }
+#endif
+  while (x < n && faces[x] - first < count) ++x;
+  return x;
+}
+
+/// The least of n ≥ 1 ranges (never NaN, so the order of comparison does not matter).
+float least(const float* d, int n) {
+  int k = 0;
+  float m = d[0];
+#if defined(__SSE2__)
+  if (n >= 4) {
+    __m128 v = _mm_loadu_ps(d);
+    for (k = 4; k + 4 <= n; k += 4) v = _mm_min_ps(v, _mm_loadu_ps(d + k));
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, v);
+    m = std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
+  }
+#endif
+  for (; k < n; ++k) m = std::min(m, d[k]);
+  return m;
+}
 
 double cross(const dvec2& a, const dvec2& b) { return a.x * b.y - a.y * b.x; }
 
@@ -69,6 +109,7 @@ TruthLegend make_legend(const Environment& env) {
     o.bounds_max = glm::max(o.bounds_max, part.bounds_max);
     legend.id_of_part[i] = it->second;
   }
+  legend.convex_part = closed_convex_parts(env);
   return legend;
 }
 
@@ -247,14 +288,113 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   return 0.5 * area2;
 }
 
+namespace {
+
+/// Whether an object's faces bound a convex solid: its edges in pairs, each run both ways
+/// (corners shared by index), and every corner on or behind
+/// every face's plane (within a micrometre). Terrain and objects of more than 512 faces
+/// are not tested (the test is quadratic in the faces): false.
+bool closed_convex(const Environment& env, const Object& o) {
+  if (o.layer == Layer::terrain || o.face_count < 4 || o.face_count > 512) return false;
+  thread_local std::vector<std::pair<std::uint64_t, bool>> edges;
+  edges.clear();
+  for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count; ++f) {
+    const std::vector<std::uint32_t>& c = env.faces[f].vertices;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const std::uint32_t a = c[k], b = c[(k + 1) % c.size()];
+      edges.emplace_back(std::uint64_t{std::min(a, b)} << 32 | std::max(a, b), a < b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t k = 0; k < edges.size(); k += 2)
+    if (k + 1 == edges.size() || edges[k].first != edges[k + 1].first || edges[k].second ||
+        !edges[k + 1].second)
+      return false;
+  constexpr double slack = 1e-6;  // metres
+  for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count; ++f) {
+    const Face& face = env.faces[f];
+    for (std::uint32_t g = o.first_face; g < o.first_face + o.face_count; ++g)
+      for (std::uint32_t vi : env.faces[g].vertices)
+        if (glm::dot(face.normal, env.vertices[vi]) > face.offset + slack) return false;
+  }
+  return true;
+}
+
+/// The convex hull of points, counter-clockwise (Andrew's monotone chain), without
+/// collinear corners.
+std::vector<dvec2> convex_hull(std::vector<dvec2>& p) {
+  std::sort(p.begin(), p.end(),
+            [](const dvec2& a, const dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::vector<dvec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0.0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0.0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+}  // namespace
+
+std::vector<char> closed_convex_parts(const Environment& env) {
+  std::vector<char> convex(env.objects.size());
+  for (std::size_t i = 0; i < env.objects.size(); ++i)
+    convex[i] = closed_convex(env, env.objects[i]) ? 1 : 0;
+  return convex;
+}
+
 Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& parts,
-                    const Camera& camera) {
+                    const Camera& camera, const std::vector<char>* convex) {
   Footprint out;
   const dvec3 u = camera.axes[0], v = camera.axes[1], w = camera.axes[2];
   const double th = camera.tan_half_h, tv = camera.tan_half_v;
   std::vector<dvec3> corners;
+  auto outside = [&](const dvec3& p) {
+    return std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12);
+  };
+  auto to_screen = [&](const dvec3& p) {
+    return dvec2{(p.y / p.x / th + 1.0) * camera.width / 2.0,
+                 (1.0 - p.z / p.x / tv) * camera.height / 2.0};
+  };
+  std::vector<dvec2> projected;
   for (std::uint32_t part : parts) {
     const Object& o = env.objects[part];
+    // A convex solid wholly before the near plane projects to the hull of its corners,
+    // which its front faces tile: one polygon for the union instead of one per face.
+    if (convex ? (*convex)[part] != 0 : closed_convex(env, o)) {
+      projected.clear();
+      bool in_front = true, cut = false;
+      for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count && in_front; ++f) {
+        const Face& face = env.faces[f];
+        const bool front = glm::dot(face.normal, camera.position) > face.offset;
+        for (std::uint32_t vi : face.vertices) {
+          const dvec3 d = env.vertices[vi] - camera.position;
+          const dvec3 p{glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)};
+          if (!(p.x >= camera.near)) {
+            in_front = false;
+            break;
+          }
+          if (front && outside(p)) cut = true;
+          projected.push_back(to_screen(p));
+        }
+      }
+      if (in_front) {
+        out.truncated = out.truncated || cut;
+        std::vector<dvec2> s = convex_hull(projected);
+        const double width = camera.width, height = camera.height;
+        s = clip_half_space(s, [](const dvec2& p) { return p.x; });
+        s = clip_half_space(s, [&](const dvec2& p) { return width - p.x; });
+        s = clip_half_space(s, [](const dvec2& p) { return p.y; });
+        s = clip_half_space(s, [&](const dvec2& p) { return height - p.y; });
+        if (s.size() >= 3) out.polygons.push_back(std::move(s));
+        continue;
+      }
+    }
     for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count; ++f) {
       const Face& face = env.faces[f];
       // Front faces only: the sensor on the outward side of the face's plane.
@@ -272,17 +412,14 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
                       [&](const dvec3& p) { return p.x < camera.near; }))
         out.truncated = true;  // partly behind the near plane
       for (const dvec3& p : s)
-        if (std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12))
-          out.truncated = true;
+        if (outside(p)) out.truncated = true;
       s = clip_half_space(s, [&](const dvec3& p) { return p.x * th - p.y; });
       s = clip_half_space(s, [&](const dvec3& p) { return p.x * th + p.y; });
       s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv - p.z; });
       s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv + p.z; });
       if (s.size() < 3) continue;
       std::vector<dvec2> screen;
-      for (const dvec3& p : s)
-        screen.push_back({(p.y / p.x / th + 1.0) * camera.width / 2.0,
-                          (1.0 - p.z / p.x / tv) * camera.height / 2.0});
+      for (const dvec3& p : s) screen.push_back(to_screen(p));
       out.polygons.push_back(std::move(screen));
     }
   }
@@ -336,43 +473,63 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
   FrameTruth out;
   out.object = Image<std::uint32_t>(face.width, face.height, unset);
   out.category = Image<std::uint32_t>(face.width, face.height, unset);
-  // The images and the mask of every object in one pass over runs of one face (the
-  // ids are looked up once per run): bounds, count, nearest range.
+  // The images and the mask of every object in one pass over runs of one object:
+  // bounds, count, nearest range. An Environment object's faces are consecutive, so a
+  // face is looked up only when it leaves the last one's object.
   struct Mask {
     int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1,
         y1 = -1;
     std::uint64_t count = 0;
-    double nearest = std::numeric_limits<double>::infinity();
+    float nearest = std::numeric_limits<float>::infinity();
   };
   std::vector<Mask> masks(legend.objects.size() + 1);
+  unsigned first = 0, count = 0;  // the faces [first, first + count) are of object `part_id`
+  std::uint32_t part_id = 0;
+  auto id_of = [&](unsigned f) {
+    if (f - first < count) return part_id;
+    const std::uint32_t part = env.faces[f].object;
+    const Object& o = env.objects[part];
+    const bool in_range = f >= o.first_face && f - o.first_face < o.face_count;
+    first = in_range ? o.first_face : f;
+    count = in_range ? o.face_count : 1;
+    part_id = legend.id_of_part[part];
+    return part_id;
+  };
   for (int y = 0; y < face.height; ++y) {
     const unsigned* faces = face.row(y);
     std::uint32_t* object = out.object.row(y);
     std::uint32_t* category = out.category.row(y);
     const float* d = depth.row(y);
     for (int x = 0; x < face.width;) {
-      const unsigned f = faces[x];
       const int start = x;
-      float nearest = d[x];
-      for (++x; x < face.width && faces[x] == f; ++x) nearest = std::min(nearest, d[x]);
-      const std::uint32_t id = f == no_face ? 0u : legend.id_of(env, f);
+      const unsigned f = faces[x++];
+      std::uint32_t id = 0;
+      if (f == no_face) {
+        x = run_end(faces, x, face.width, no_face, 1);
+      } else {
+        id = id_of(f);
+        // The run goes on over this object's faces, then over those of its other parts.
+        for (;;) {
+          x = run_end(faces, x, face.width, first, count);
+          if (x == face.width || faces[x] == no_face || id_of(faces[x]) != id) break;
+        }
+      }
       std::fill(object + start, object + x, id);
-      std::fill(category + start, category + x,
-                f == no_face ? 0u : legend.objects[id - 1].class_id);
+      std::fill(category + start, category + x, id == 0 ? 0u : legend.objects[id - 1].class_id);
       Mask& m = masks[id];
       m.x0 = std::min(m.x0, start);
       m.x1 = std::max(m.x1, x - 1);
       m.y0 = std::min(m.y0, y);
       m.y1 = std::max(m.y1, y);
       m.count += static_cast<std::uint64_t>(x - start);
-      m.nearest = std::min(m.nearest, static_cast<double>(nearest));
+      m.nearest = std::min(m.nearest, least(d + start, x - start));
     }
   }
   for (const TruthObject& o : legend.objects) {
     if (o.layer == Layer::terrain) continue;
     double visible = 0.0;
     for (std::uint32_t p : o.parts) visible += coverage[p];
-    const Footprint print = footprint(env, o.parts, camera);
+    const Footprint print = footprint(env, o.parts, camera, &legend.convex_part);
     const Mask& m = masks[o.id];
     if (print.pixels <= 0.0 && visible <= 0.0 && m.count == 0) continue;
     ObjectTruth t;
@@ -388,7 +545,7 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       t.bbox[1] = m.y0;
       t.bbox[2] = m.x1 - m.x0 + 1;
       t.bbox[3] = m.y1 - m.y0 + 1;
-      t.nearest_range = m.nearest;
+      t.nearest_range = static_cast<double>(m.nearest);
       t.rle = rle_in_box(out.object, o.id, m.x0, m.x1, m.y0, m.y1);
     } else {
       t.rle = {static_cast<std::uint32_t>(out.object.size())};

@@ -69,6 +69,7 @@ struct TruthLegend {
   std::vector<TruthObject> objects;       ///< objects[id - 1]
   std::vector<std::string> classes;       ///< classes[class_id - 1]
   std::vector<std::uint32_t> id_of_part;  ///< per Environment object: its truth id
+  std::vector<char> convex_part;          ///< per Environment object: closed_convex_parts
   /// The truth id of the object face `f` of `env` is part of: `env` is the legend's
   /// environment or a frame's (app/frame_terrain.hpp), whose objects are the same but
   /// whose terrain faces are its own.
@@ -95,11 +96,18 @@ double union_area(const std::vector<std::vector<dvec2>>& polygons);
 struct Footprint {
   double pixels = 0.0;     ///< area of the projected front faces clipped to the window
   bool truncated = false;  ///< something of it lies outside the window or the near plane
-  /// The clipped, projected front faces (pixels), for callers that draw them.
+  /// The clipped, projected front faces (pixels), for callers that draw them; a convex
+  /// part wholly before the near plane as one polygon, the hull of its corners.
   std::vector<std::vector<dvec2>> polygons;
 };
+/// `convex`, if given, says per Environment object whether it is a closed convex solid
+/// (closed_convex_parts); otherwise each part is tested.
 Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& parts,
-                    const Camera& camera);
+                    const Camera& camera, const std::vector<char>* convex = nullptr);
+/// Per Environment object: whether its faces bound a convex solid (every corner on or
+/// behind every face's plane, within a micrometre, and its edges in pairs run opposite
+/// ways); terrain and objects of more than 512 faces are not tested: 0.
+std::vector<char> closed_convex_parts(const Environment& env);
 
 struct ObjectTruth {
   std::uint32_t id = 0;

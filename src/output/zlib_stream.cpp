@@ -117,7 +117,8 @@ void ZlibWriter::bits(std::uint64_t value, unsigned count) {
   held_ += count;
   if (held_ < 32) return;
   const char b[4] = {static_cast<char>(acc_ & 0xffu), static_cast<char>((acc_ >> 8) & 0xffu),
-                     static_cast<char>((acc_ >> 16) & 0xffu), static_cast<char>((acc_ >> 24) & 0xffu)};
+                     static_cast<char>((acc_ >> 16) & 0xffu),
+                     static_cast<char>((acc_ >> 24) & 0xffu)};
   out_.insert(out_.end(), b, b + 4);
   acc_ >>= 32;
   held_ -= 32;

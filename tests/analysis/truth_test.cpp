@@ -270,6 +270,81 @@ TEST_CASE("unoccluded pixels equal a render of the object alone", "[truth]") {
   CHECK(compared >= 10);
 }
 
+TEST_CASE("the id images and masks follow any face-id image, element by element", "[truth]") {
+  // Faces drawn at random from each object's first and last (neighbours in the face
+  // list across objects) and nothing; rows of widths that are and are not multiples of
+  // four. The reference maps every element on its own.
+  const Environment env = test::scene(complex_objects);
+  const TruthLegend legend = make_legend(env);
+  std::vector<unsigned> pool = {no_face};
+  for (const Object& o : env.objects) {
+    pool.push_back(o.first_face);
+    pool.push_back(o.first_face + o.face_count - 1);
+  }
+  std::uint32_t state = 5;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (const int w : {37, 40, 3, 1}) {
+    // Rows of random runs, then for each object and its neighbour in the face list its
+    // last face up to each place in the row and the neighbour's first after it.
+    const int random_rows = 9, pairs = static_cast<int>(env.objects.size()) - 1;
+    const int h = random_rows + pairs * std::max(1, w - 1);
+    FaceIdImage faces(w, h);
+    DepthImage depth(w, h);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const auto y = static_cast<int>(i / static_cast<std::size_t>(w)),
+                 x = static_cast<int>(i % static_cast<std::size_t>(w));
+      if (y >= random_rows) {
+        const int pair = (y - random_rows) / std::max(1, w - 1);
+        const int split = 1 + (y - random_rows) % std::max(1, w - 1);
+        const Object& a = env.objects[static_cast<std::size_t>(pair)];
+        faces.pixels[i] = x < split ? a.first_face + a.face_count - 1 : a.first_face + a.face_count;
+      } else if (i == 0 || next() % 4 == 0) {  // runs of 1 to 12 of one face
+        faces.pixels[i] = pool[next() % pool.size()];
+      } else {
+        faces.pixels[i] = faces.pixels[i - 1];
+      }
+      depth.pixels[i] = 10.0f + static_cast<float>(next() % 1000) * 0.5f;
+    }
+    const FrameSpec spec = test::looking_north({0, 0, 5}, w, h);
+    const std::vector<double> coverage(env.objects.size(), 0.0);
+    const FrameTruth truth = frame_truth(env, legend, spec.camera, faces, depth, coverage, 4.0);
+    std::map<std::uint32_t, std::tuple<int, int, int, int, std::uint64_t, float>> masks;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const unsigned f = faces.at(x, y);
+        const std::uint32_t id = f == no_face ? 0u : legend.id_of(env, f);
+        INFO("width " << w << ", element " << x << "," << y);
+        REQUIRE(truth.object.at(x, y) == id);
+        REQUIRE(truth.category.at(x, y) == (id == 0 ? 0u : legend.objects[id - 1].class_id));
+        if (id == 0) continue;
+        auto [it, added] = masks.try_emplace(id, x, y, x, y, 0, depth.at(x, y));
+        auto& [x0, y0, x1, y1, count, nearest] = it->second;
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        ++count;
+        nearest = std::min(nearest, depth.at(x, y));
+      }
+    std::size_t with_mask = 0;
+    for (const auto& [id, mask] : masks)
+      with_mask += legend.objects[id - 1].layer != Layer::terrain;
+    CHECK(static_cast<std::size_t>(
+              std::count_if(truth.objects.begin(), truth.objects.end(),
+                            [](const ObjectTruth& t) { return t.has_mask; })) == with_mask);
+    for (const ObjectTruth& t : truth.objects) {
+      const auto it = masks.find(t.id);
+      INFO("width " << w << ", object " << t.id);
+      REQUIRE(t.has_mask == (it != masks.end()));
+      if (!t.has_mask) continue;
+      const auto& [x0, y0, x1, y1, count, nearest] = it->second;
+      CHECK(t.bbox[0] == x0);
+      CHECK(t.bbox[1] == y0);
+      CHECK(t.bbox[2] == x1 - x0 + 1);
+      CHECK(t.bbox[3] == y1 - y0 + 1);
+      CHECK(t.mask_pixels == count);
+      CHECK(t.nearest_range == static_cast<double>(nearest));
+    }
+  }
+}
+
 TEST_CASE("an object half behind a wall is half visible", "[truth]") {
   // A 10 m wide box 100 m north; a wall 50 m north covering everything west of the
   // boresight. The camera at the box's mid height sees only its south face.
@@ -301,6 +376,8 @@ size = { length = 30, width = 1, height = 30 }
   CHECK_FALSE(it->truncated);
   CHECK_FALSE(it->below_threshold);
   CHECK(it->range == Approx(100.0).epsilon(0.01));
+  // The nearest of its elements: the middle of the south face, 98 m ahead.
+  CHECK(it->nearest_range == Approx(98.0).margin(0.02));
   CHECK(it->azimuth == Approx(0.0).margin(1e-9));
   // The box covers x in [160 - s, 160 + s]: the mask is the right half.
   CHECK(it->bbox[0] == 160);
@@ -311,6 +388,96 @@ size = { length = 30, width = 1, height = 30 }
       frame_truth(env, legend, wide.camera, clear.face, clear.depth, coverage, 4.0);
   for (const ObjectTruth& t : open.objects)
     if (t.id == id) CHECK(t.visible_fraction == Approx(1.0).margin(1e-6));
+}
+
+namespace {
+
+/// A solid of the given corners and faces (corner indices, counter-clockwise from
+/// outside) appended to `env` as one object.
+void add_solid(Environment& env, const std::vector<dvec3>& corners,
+               const std::vector<std::vector<std::uint32_t>>& faces) {
+  const auto base = static_cast<std::uint32_t>(env.vertices.size());
+  env.vertices.insert(env.vertices.end(), corners.begin(), corners.end());
+  Object o;
+  o.name = "solid" + std::to_string(env.objects.size());
+  o.first_face = static_cast<std::uint32_t>(env.faces.size());
+  o.face_count = static_cast<std::uint32_t>(faces.size());
+  for (const auto& f : faces) {
+    Face face;
+    for (std::uint32_t k : f) face.vertices.push_back(base + k);
+    const dvec3 a = env.vertices[face.vertices[0]], b = env.vertices[face.vertices[1]],
+                c = env.vertices[face.vertices[2]];
+    face.normal = glm::normalize(glm::cross(b - a, c - a));
+    face.offset = glm::dot(face.normal, a);
+    face.object = static_cast<std::uint32_t>(env.objects.size());
+    env.faces.push_back(face);
+  }
+  env.objects.push_back(o);
+}
+
+/// A prism over a counter-clockwise polygon (seen from above), from z0 up to z1: the cap
+/// split into the given convex pieces (indices into the polygon), the sides one quad
+/// each; `open` leaves the top cap out.
+void add_prism(Environment& env, const std::vector<dvec2>& ring, double z0, double z1,
+               const std::vector<std::vector<std::uint32_t>>& pieces, bool open = false) {
+  std::vector<dvec3> corners;
+  for (const dvec2& p : ring) corners.push_back({p.x, p.y, z0});
+  for (const dvec2& p : ring) corners.push_back({p.x, p.y, z1});
+  const auto n = static_cast<std::uint32_t>(ring.size());
+  std::vector<std::vector<std::uint32_t>> faces;
+  for (const auto& piece : pieces) {
+    faces.push_back(std::vector<std::uint32_t>(piece.rbegin(), piece.rend()));  // bottom
+    if (!open) {
+      std::vector<std::uint32_t> top;
+      for (std::uint32_t k : piece) top.push_back(k + n);
+      faces.push_back(top);
+    }
+  }
+  for (std::uint32_t k = 0; k < n; ++k) faces.push_back({k, (k + 1) % n, (k + 1) % n + n, k + n});
+  add_solid(env, corners, faces);
+}
+
+}  // namespace
+
+TEST_CASE("a convex solid projects to the hull of its corners, the union of its front faces",
+          "[truth]") {
+  // 0 a box; 1 an L-shaped prism (closed, not convex; each cap two convex pieces); 2 the
+  // box without its top (convex, not closed); 3 a tall thin box, reaching behind the
+  // cameras placed beside it.
+  Environment env;
+  add_prism(env, {{-4, 40}, {4, 40}, {4, 46}, {-4, 46}}, 0, 5, {{0, 1, 2, 3}});
+  add_prism(env, {{10, 50}, {16, 50}, {16, 53}, {13, 53}, {13, 58}, {10, 58}}, 0, 6,
+            {{0, 1, 2, 3, 5}, {5, 3, 4}});
+  add_prism(env, {{-14, 45}, {-8, 45}, {-8, 50}, {-14, 50}}, 0, 4, {{0, 1, 2, 3}}, true);
+  add_prism(env, {{2, -30}, {3, -30}, {3, 60}, {2, 60}}, -1, 1, {{0, 1, 2, 3}});
+  const std::vector<char> convex = closed_convex_parts(env);
+  REQUIRE(convex == std::vector<char>{1, 0, 0, 1});
+  const std::vector<char> none(env.objects.size(), 0);
+  int hulls = 0, near_cut = 0;
+  for (const dvec3 eye : {dvec3(0, 0, 3), dvec3(-6, 20, 8), dvec3(30, 10, 2), dvec3(0, 0, 0.5),
+                          dvec3(2.5, 10, 3), dvec3(-20, 0, 12), dvec3(15, 5, 20)}) {
+    for (const double yaw : {0.0, 8.0, -14.0}) {
+      FrameSpec spec = test::looking_north(eye, 320, 240, 40.0, 30.0);
+      const double a = yaw * degrees;
+      const dvec3 to(std::sin(a), std::cos(a), -0.1);
+      const dvec3 u = glm::normalize(to), right = glm::normalize(glm::cross(u, dvec3(0, 0, 1)));
+      spec.camera.axes = dmat3(u, right, glm::cross(right, u));
+      for (std::uint32_t part = 0; part < env.objects.size(); ++part) {
+        const Footprint hull = footprint(env, {part}, spec.camera, &convex);
+        const Footprint faces = footprint(env, {part}, spec.camera, &none);
+        INFO("part " << part << " from " << eye.x << "," << eye.y << "," << eye.z << " yaw "
+                     << yaw);
+        CHECK(hull.pixels == Approx(faces.pixels).epsilon(1e-9).margin(1e-9));
+        CHECK(hull.truncated == faces.truncated);
+        // With or without the list, the same test.
+        CHECK(footprint(env, {part}, spec.camera).pixels == hull.pixels);
+        if (convex[part] && hull.polygons.size() == 1 && faces.polygons.size() > 1) ++hulls;
+        if (part == 3 && faces.pixels > 1.0 && hull.polygons.size() > 1) ++near_cut;
+      }
+    }
+  }
+  CHECK(hulls >= 7);     // the hull was drawn for the convex solids (in 7 views)
+  CHECK(near_cut >= 2);  // and face by face where the near plane cuts them
 }
 
 TEST_CASE("an object cut by the frame edge is truncated", "[truth]") {

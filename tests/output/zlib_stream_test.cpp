@@ -54,7 +54,8 @@ TEST_CASE("adler32_update is zlib's Adler-32 for every length, alignment and sta
 TEST_CASE("a zlib stream of stored, literal and repeated pieces inflates to those bytes",
           "[zlib]") {
   std::mt19937 rng(2026);
-  const std::size_t repeats[] = {0, 1, 2, 3, 4, 5, 257, 258, 259, 260, 261, 262, 515, 516, 517, 1277};
+  const std::size_t repeats[] = {0,   1,   2,   3,   4,   5,   257, 258,
+                                 259, 260, 261, 262, 515, 516, 517, 1277};
   for (int trial = 0; trial < 200; ++trial) {
     ZlibWriter::Bytes z;
     ZlibWriter w(z);
