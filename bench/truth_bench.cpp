@@ -114,7 +114,7 @@ void part(benchmark::State& state, int which) {
                         compression);
     if (which == 2)
       write_text_atomically(f.dir / "t.json",
-                            frame_truth_json(spec, legend, truth, "t.exr").dump() + "\n");
+                            frame_truth_text(spec, legend, truth, "t.exr", "f.png") + "\n");
   }
   if (which == 1)
     state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(f.dir / "t.exr"));

@@ -1,5 +1,7 @@
 #include "analysis/truth.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -588,6 +590,140 @@ nlohmann::json camera_truth_json(const FrameSpec& spec) {
           {"heading", spec.attitude.heading},
           {"pitch", spec.attitude.pitch},
           {"roll", spec.attitude.roll}};
+}
+
+namespace {
+
+/// JSON text as nlohmann::json's dump() writes it: numbers by its own conversion (the
+/// shortest that reads back, Grisu2; a whole double with ".0"; null for a non-finite
+/// one), strings with its escapes. The callers write keys in the order its std::map
+/// keeps them, sorted.
+class JsonText {
+ public:
+  explicit JsonText(std::string& out) : out_(out) {}
+  JsonText& raw(std::string_view s) {
+    out_ += s;
+    return *this;
+  }
+  JsonText& key(std::string_view k) {
+    string(k);
+    out_ += ':';
+    return *this;
+  }
+  JsonText& number(double x) {
+    if (!std::isfinite(x)) return raw("null");
+    char buffer[64];
+    const char* end = nlohmann::detail::to_chars(buffer, buffer + sizeof buffer, x);
+    out_.append(buffer, static_cast<std::size_t>(end - buffer));
+    return *this;
+  }
+  JsonText& integer(std::int64_t x) { return raw(fmt::format_int(x).c_str()); }
+  JsonText& boolean(bool b) { return raw(b ? "true" : "false"); }
+  JsonText& string(std::string_view s) {
+    out_ += '"';
+    for (const char c : s) {
+      switch (c) {
+        case '"':
+          out_ += "\\\"";
+          break;
+        case '\\':
+          out_ += "\\\\";
+          break;
+        case '\b':
+          out_ += "\\b";
+          break;
+        case '\t':
+          out_ += "\\t";
+          break;
+        case '\n':
+          out_ += "\\n";
+          break;
+        case '\f':
+          out_ += "\\f";
+          break;
+        case '\r':
+          out_ += "\\r";
+          break;
+        default:
+          if (static_cast<unsigned char>(c) <= 0x1f)
+            out_ += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+          else
+            out_ += c;
+      }
+    }
+    out_ += '"';
+    return *this;
+  }
+
+ private:
+  std::string& out_;
+};
+
+}  // namespace
+
+std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
+                             const FrameTruth& truth, const std::string& image_file,
+                             const std::string& display_file) {
+  std::string out;
+  out.reserve(4096);
+  JsonText j(out);
+  const Camera& c = spec.camera;
+  const double fx = c.width / (2.0 * c.tan_half_h), fy = c.height / (2.0 * c.tan_half_v);
+  const double cx = c.width / 2.0, cy = c.height / 2.0;
+  const dvec3 x = c.axes[1], y = -c.axes[2], z = c.axes[0];  // as camera_truth_json
+  j.raw("{").key("camera").raw("{").key("K").raw("[[").number(fx).raw(",").number(0.0).raw(",");
+  j.number(cx).raw("],[").number(0.0).raw(",").number(fy).raw(",").number(cy).raw("],[");
+  j.number(0.0).raw(",").number(0.0).raw(",").number(1.0).raw("]],");
+  j.key("cx").number(cx).raw(",").key("cy").number(cy).raw(",");
+  j.key("fov_horizontal").number(2.0 * std::atan(c.tan_half_h) / degrees).raw(",");
+  j.key("fov_vertical").number(2.0 * std::atan(c.tan_half_v) / degrees).raw(",");
+  j.key("fx").number(fx).raw(",").key("fy").number(fy).raw(",");
+  j.key("heading").number(spec.attitude.heading).raw(",").key("height").integer(c.height);
+  j.raw(",").key("height_ellipsoidal").number(spec.geodetic.height).raw(",");
+  j.key("lat").number(spec.geodetic.lat).raw(",").key("lon").number(spec.geodetic.lon);
+  j.raw(",").key("near").number(c.near).raw(",").key("pitch").number(spec.attitude.pitch);
+  j.raw(",").key("roll").number(spec.attitude.roll).raw(",").key("width").integer(c.width);
+  j.raw(",").key("world_from_camera").raw("[");
+  for (int r = 0; r < 3; ++r) {
+    j.raw("[").number(x[r]).raw(",").number(y[r]).raw(",").number(z[r]).raw(",");
+    j.number(c.position[r]).raw("],");
+  }
+  j.raw("[").number(0.0).raw(",").number(0.0).raw(",").number(0.0).raw(",").number(1.0);
+  j.raw("]]},").key("file").string(display_file).raw(",").key("frame").integer(spec.frame);
+  j.raw(",").key("objects").raw("[");
+  bool first = true;
+  for (const ObjectTruth& t : truth.objects) {
+    const TruthObject& o = legend.objects[t.id - 1];
+    j.raw(first ? "{" : ",{");
+    first = false;
+    j.key("azimuth").number(t.azimuth).raw(",").key("bbox");
+    if (t.has_mask) {
+      j.raw("[").integer(t.bbox[0]).raw(",").integer(t.bbox[1]).raw(",").integer(t.bbox[2]);
+      j.raw(",").integer(t.bbox[3]).raw("]");
+    } else {
+      j.raw("null");
+    }
+    j.raw(",").key("below_threshold").boolean(t.below_threshold).raw(",").key("class");
+    j.string(o.category).raw(",").key("class_id").integer(o.class_id).raw(",");
+    j.key("elevation").number(t.elevation).raw(",").key("id").integer(t.id).raw(",");
+    j.key("mask_pixels").integer(static_cast<std::int64_t>(t.mask_pixels)).raw(",");
+    j.key("name").string(o.name).raw(",").key("nearest_range");
+    if (t.has_mask)
+      j.number(t.nearest_range);
+    else
+      j.raw("null");
+    j.raw(",").key("range").number(t.range).raw(",").key("segmentation").raw("{");
+    j.key("counts").raw("[");
+    for (std::size_t k = 0; k < t.rle.size(); ++k) j.raw(k ? "," : "").integer(t.rle[k]);
+    j.raw("],").key("size").raw("[").integer(truth.object.height).raw(",");
+    j.integer(truth.object.width).raw("]},").key("truncated").boolean(t.truncated).raw(",");
+    j.key("unoccluded_pixels").number(t.unoccluded_pixels).raw(",");
+    j.key("visible_fraction").number(t.visible_fraction).raw(",");
+    j.key("visible_pixels").number(t.visible_pixels).raw("}");
+  }
+  j.raw("],").key("time").number(spec.time).raw(",").key("truth_image").string(image_file);
+  j.raw("}");
+  return out;
 }
 
 nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,

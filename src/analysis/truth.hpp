@@ -149,5 +149,10 @@ nlohmann::json camera_truth_json(const FrameSpec& spec);
 /// camera and each object in view (with its segmentation).
 nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,
                                 const FrameTruth& truth, const std::string& image_file);
+/// The same record with `file` (the display frame) added, as its dump() text, written
+/// without building the tree.
+std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
+                             const FrameTruth& truth, const std::string& image_file,
+                             const std::string& display_file);
 
 }  // namespace aeoss

@@ -53,9 +53,8 @@ nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
   const std::string stem = truth_stem(spec.frame, frame_count_);
   write_truth_image(folder_ / (stem + ".exr"), truth.object, truth.category, frame.depth,
                     compression_);
-  nlohmann::json record = frame_truth_json(spec, legend_, truth, stem + ".exr");
-  record["file"] = display_file;
-  write_text_atomically(folder_ / (stem + ".json"), record.dump() + "\n");
+  write_text_atomically(folder_ / (stem + ".json"),
+                        frame_truth_text(spec, legend_, truth, stem + ".exr", display_file) + "\n");
   std::size_t below = 0;
   for (const ObjectTruth& t : truth.objects) below += t.below_threshold ? 1 : 0;
   return {{"image", "truth/" + stem + ".exr"},

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -343,6 +344,45 @@ TEST_CASE("the id images and masks follow any face-id image, element by element"
       CHECK(t.nearest_range == static_cast<double>(nearest));
     }
   }
+}
+
+TEST_CASE("a frame's truth record is written as nlohmann::json writes it", "[truth]") {
+  // The record's text, written directly, against the same record built as a tree and
+  // dumped: byte for byte, for frames with and without objects in view, and for names
+  // that need escapes.
+  const Environment env = test::scene(complex_objects);
+  TruthLegend legend = make_legend(env);
+  int renamed = 0;
+  for (TruthObject& o : legend.objects) {
+    if (o.layer == Layer::terrain) continue;
+    if (renamed == 0) o.name = "quote \" backslash \\ tab \t newline \n bell \x07 \x1f é ∑";
+    if (renamed == 1) o.category = "x\r\b\f/";
+    ++renamed;
+  }
+  int frames = 0, listed = 0;
+  for (const dvec3 eye : {dvec3(0, 0, 30), dvec3(20, 60, 12), dvec3(0, -5000, 3)}) {
+    FrameSpec spec = test::looking_north(eye);
+    spec.frame = 7 + frames;
+    spec.time = 0.1 * frames - 1e-7;
+    spec.geodetic = {46.5, -7.25, 1234.5};
+    spec.attitude.heading = 359.99999999999994;
+    spec.attitude.pitch = -1e-20;
+    if (frames == 1) spec.geodetic.height = std::numeric_limits<double>::quiet_NaN();  // null
+    ToneCache cache(env);
+    std::vector<double> coverage;
+    const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
+    const FrameTruth truth =
+        frame_truth(env, legend, spec.camera, frame.face, frame.depth, coverage, 4.0);
+    nlohmann::json tree = frame_truth_json(spec, legend, truth, "truth/frame_0007.exr");
+    tree["file"] = "frame_0007.png";
+    INFO("from " << eye.x << "," << eye.y << "," << eye.z << ": " << truth.objects.size()
+                 << " objects");
+    CHECK(frame_truth_text(spec, legend, truth, "truth/frame_0007.exr", "frame_0007.png") ==
+          tree.dump());
+    listed += static_cast<int>(truth.objects.size());
+    ++frames;
+  }
+  CHECK(listed >= 6);  // the renamed objects among them
 }
 
 TEST_CASE("an object half behind a wall is half visible", "[truth]") {
