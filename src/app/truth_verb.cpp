@@ -63,6 +63,17 @@ nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
           {"below_threshold", below}};
 }
 
+namespace {
+/// A CSV field (RFC 4180): as it is, or quoted, with quotes doubled, when it holds a
+/// comma, a quote or a line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
 void TruthWriter::finish(const std::string& sequence) const {
   const nlohmann::json legend = legend_json(legend_);
   nlohmann::json images = nlohmann::json::array(), annotations = nlohmann::json::array();
@@ -76,7 +87,7 @@ void TruthWriter::finish(const std::string& sequence) const {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec)) continue;
     std::ifstream in(file);
-    const nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
+    nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
     if (r.is_discarded() || !r.is_object()) continue;
     const nlohmann::json& cam = r.at("camera");
     images.push_back({{"id", f},
@@ -86,7 +97,7 @@ void TruthWriter::finish(const std::string& sequence) const {
                       {"frame", f},
                       {"time", r.at("time")},
                       {"truth_image", r.at("truth_image")}});
-    for (const nlohmann::json& o : r.at("objects")) {
+    for (nlohmann::json& o : r.at("objects")) {
       const bool has_box = !o.at("bbox").is_null();
       const nlohmann::json box = has_box ? o.at("bbox") : nlohmann::json{0, 0, 0, 0};
       const bool below = o.at("below_threshold").get<bool>();
@@ -96,7 +107,7 @@ void TruthWriter::finish(const std::string& sequence) const {
                           {"category_id", o.at("class_id")},
                           {"bbox", box},
                           {"area", o.at("mask_pixels")},
-                          {"segmentation", o.at("segmentation")},
+                          {"segmentation", nullptr},
                           {"iscrowd", 0},
                           {"object_id", id},
                           {"object", o.at("name")},
@@ -107,10 +118,12 @@ void TruthWriter::finish(const std::string& sequence) const {
                           {"range", o.at("range")},
                           {"below_threshold", below}};
       if (below) a["ignore"] = 1;
+      a["segmentation"] = std::move(o.at("segmentation"));  // the largest part: not copied
       annotations.push_back(std::move(a));
       auto num = [](const nlohmann::json& v) { return v.is_null() ? std::string() : v.dump(); };
-      csv << f << ',' << r.at("time").dump() << ',' << id << ',' << o.at("name").get<std::string>()
-          << ',' << o.at("class").get<std::string>() << ',' << o.at("class_id").dump() << ','
+      csv << f << ',' << r.at("time").dump() << ',' << id << ','
+          << csv_field(o.at("name").get<std::string>()) << ','
+          << csv_field(o.at("class").get<std::string>()) << ',' << o.at("class_id").dump() << ','
           << box[0].dump() << ',' << box[1].dump() << ',' << box[2].dump() << ',' << box[3].dump()
           << ',' << o.at("visible_pixels").dump() << ',' << o.at("mask_pixels").dump() << ','
           << o.at("unoccluded_pixels").dump() << ',' << o.at("visible_fraction").dump() << ','
@@ -122,17 +135,17 @@ void TruthWriter::finish(const std::string& sequence) const {
   nlohmann::json categories = nlohmann::json::array();
   for (const nlohmann::json& c : legend.at("classes"))
     categories.push_back({{"id", c.at("id")}, {"name", c.at("name")}, {"supercategory", "object"}});
-  const nlohmann::json coco = {
+  nlohmann::json coco = {
       {"info",
        {{"description", "aeoss ground truth of " + sequence},
         {"scene", env_.name},
         {"origin",
          {{"lat", env_.origin.lat}, {"lon", env_.origin.lon}, {"height", env_.origin.height}}},
         {"min_visible_pixels", min_pixels_}}},
-      {"images", images},
-      {"annotations", annotations},
       {"categories", categories},
       {"objects", legend.at("objects")}};
+  coco["images"] = std::move(images);  // moved, not copied: the sequence's largest arrays
+  coco["annotations"] = std::move(annotations);
   write_text_atomically(folder_ / "legend.json", legend.dump(2) + "\n");
   write_text_atomically(folder_ / "coco.json", coco.dump() + "\n");
   write_text_atomically(folder_ / "objects.csv", csv.str());

@@ -479,6 +479,78 @@ void add_prism(Environment& env, const std::vector<dvec2>& ring, double z0, doub
 
 }  // namespace
 
+TEST_CASE("objects.csv quotes a name that holds a comma or a quote", "[truth]") {
+  const auto dir = test::scratch_dir("truth-csv");
+  std::ofstream(dir / "scene.toml") << test::scene_text(R"(
+[[object]]
+model = "box_building"
+name = "hangar, \"north\""
+at = { east = 0, north = 150 }
+size = { length = 8, width = 10, height = 6 }
+)");
+  std::ofstream(dir / "path.toml") << R"(
+[sequence]
+scene = "scene.toml"
+fps = 10
+duration = 0.1
+[camera]
+resolution = [160, 120]
+fov = { horizontal = 20.0, vertical = 15.0 }
+look_at = { object = "hangar, \"north\"" }
+[sensor]
+preset = "visual"
+[[waypoint]]
+time = 0.0
+lat = 29.9985
+lon = -86.0002
+height = 40.0
+[[waypoint]]
+time = 0.1
+lat = 29.9986
+lon = -86.0002
+height = 40.0
+[[condition]]
+time = 0.0
+day_night = 1.0
+fog = { tone = 150, half_distance = 5000.0 }
+)";
+  RenderOptions o;
+  o.flightpath = dir / "path.toml";
+  o.out = dir / "out";
+  o.truth = true;
+  o.quiet = true;
+  run_render(o);
+  // RFC 4180: fields split at commas outside quotes; a quoted field's "" is one quote.
+  std::ifstream csv(dir / "out" / "path" / "truth" / "objects.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        fields.emplace_back();
+      } else {
+        fields.back() += c;
+      }
+    }
+    INFO(line);
+    CHECK(static_cast<long>(fields.size()) == columns);
+    CHECK(fields.at(3) == "hangar, \"north\"");
+    ++rows;
+  }
+  CHECK(rows >= 1);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("a convex solid projects to the hull of its corners, the union of its front faces",
           "[truth]") {
   // 0 a box; 1 an L-shaped prism (closed, not convex; each cap two convex pieces); 2 the
