@@ -100,33 +100,9 @@ TEST_CASE("resolvable frequency falls with noise and contrast", "[acquire]") {
 
 namespace {
 std::filesystem::path write_path(const std::filesystem::path& dir, const std::string& target) {
-  std::ofstream(dir / "scene.toml") << test::scene_text(R"(
-[[object]]
-model = "box_building"
-name = "hall"
-at = { east = 0, north = 100 }
-size = { length = 4, width = 10, height = 4 }
-)");
-  std::ofstream(dir / "path.toml") << R"([sequence]
-scene = "scene.toml"
-fps = 10
-duration = 0.2
-[camera]
-resolution = [64, 48]
-fov = { horizontal = 12.0, vertical = 9.0 }
-look_at = { object = "hall" }
-[sensor]
-preset = "visual"
-[[waypoint]]
-time = 0.0
-lat = 29.999
-lon = -86.0
-height = 20.0
-[[condition]]
-time = 0.0
-day_night = 1.0
-fog = { tone = 150, half_distance = 5000.0 }
-)" + target;
+  std::ofstream(dir / "scene.toml") << test::scene_text(test::box_text("hall", 0, 100, 4, 10, 4));
+  std::ofstream(dir / "path.toml")
+      << test::path_text("hall", 0.2, 64, 48, 12.0, 9.0, {{0.0, 29.999, -86.0, 20.0}}) + target;
   return dir / "path.toml";
 }
 }  // namespace

@@ -1,6 +1,8 @@
 #pragma once
-// Small scenes and cameras for the analysis tests.
+// Small scenes, flight paths and cameras for the analysis tests.
 #include <cmath>
+#include <initializer_list>
+#include <sstream>
 #include <string>
 
 #include "core/frame_spec.hpp"
@@ -22,6 +24,42 @@ tones = { day_bright = 100, day_dark = 80, night_bright = 60, night_dark = 50 }
 
 inline Environment scene(const std::string& objects) {
   return compile_scene(read_toml_text(scene_text(objects), "analysis.toml"));
+}
+
+/// One `box_building` object table, its name written as a TOML string.
+inline std::string box_text(const std::string& name, double east, double north, double length,
+                            double width, double height) {
+  std::ostringstream t;
+  t << std::showpoint << "\n[[object]]\nmodel = \"box_building\"\nname = \"";
+  for (const char c : name) t << (c == '"' ? "\\\"" : std::string(1, c));
+  t << "\"\nat = { east = " << east << ", north = " << north << " }\nsize = { length = " << length
+    << ", width = " << width << ", height = " << height << " }\n";
+  return t.str();
+}
+
+struct PathPoint {
+  double time, lat, lon, height;
+};
+
+/// A flight path over `scene.toml` (beside it) at 10 frames a second: the visual sensor
+/// looking at the object named `look_at`, in daylight with light fog, through the
+/// waypoints given.
+inline std::string path_text(const std::string& look_at, double duration, int width, int height,
+                             double fov_h, double fov_v, std::initializer_list<PathPoint> points) {
+  std::string name;
+  for (const char c : look_at) name += c == '"' ? std::string("\\\"") : std::string(1, c);
+  std::ostringstream t;
+  t.precision(17);
+  t << std::showpoint;  // TOML floats, not integers
+  t << "[sequence]\nscene = \"scene.toml\"\nfps = 10\nduration = " << duration
+    << "\n[camera]\nresolution = [" << width << ", " << height
+    << "]\nfov = { horizontal = " << fov_h << ", vertical = " << fov_v
+    << " }\nlook_at = { object = \"" << name << "\" }\n[sensor]\npreset = \"visual\"\n";
+  for (const PathPoint& p : points)
+    t << "[[waypoint]]\ntime = " << p.time << "\nlat = " << p.lat << "\nlon = " << p.lon
+      << "\nheight = " << p.height << "\n";
+  t << "[[condition]]\ntime = 0.0\nday_night = 1.0\nfog = { tone = 150, half_distance = 5000.0 }\n";
+  return t.str();
 }
 
 /// A camera at `position` looking north, level; fields of view in degrees.

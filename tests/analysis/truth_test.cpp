@@ -54,6 +54,17 @@ double coverage_of(const TruthLegend& legend, const std::vector<double>& coverag
   return sum;
 }
 
+/// Renders dir/path.toml into dir/out with the truth, and the tape if asked, quietly.
+void render_with_truth(const std::filesystem::path& dir, bool tape) {
+  RenderOptions o;
+  o.flightpath = dir / "path.toml";
+  o.out = dir / "out";
+  o.tape = tape;
+  o.truth = true;
+  o.quiet = true;
+  run_render(o);
+}
+
 std::uint32_t id_named(const TruthLegend& legend, const std::string& name) {
   for (const TruthObject& o : legend.objects)
     if (o.name == name) return o.id;
@@ -112,39 +123,10 @@ TEST_CASE("union area of polygons that share edges, as a solid's faces do", "[tr
 TEST_CASE("object and class images follow the tape's face ids through face -> object", "[truth]") {
   const auto dir = test::scratch_dir("truth-tape");
   std::ofstream(dir / "scene.toml") << test::scene_text(complex_objects);
-  std::ofstream(dir / "path.toml") << R"(
-[sequence]
-scene = "scene.toml"
-fps = 10
-duration = 0.3
-[camera]
-resolution = [240, 180]
-fov = { horizontal = 12.0, vertical = 9.0 }
-look_at = { object = "missile" }
-[sensor]
-preset = "visual"
-[[waypoint]]
-time = 0.0
-lat = 29.9985
-lon = -86.0002
-height = 40.0
-[[waypoint]]
-time = 0.3
-lat = 29.9988
-lon = -86.0001
-height = 35.0
-[[condition]]
-time = 0.0
-day_night = 1.0
-fog = { tone = 150, half_distance = 5000.0 }
-)";
-  RenderOptions o;
-  o.flightpath = dir / "path.toml";
-  o.out = dir / "out";
-  o.tape = true;
-  o.truth = true;
-  o.quiet = true;
-  run_render(o);
+  std::ofstream(dir / "path.toml")
+      << test::path_text("missile", 0.3, 240, 180, 12.0, 9.0,
+                         {{0.0, 29.9985, -86.0002, 40.0}, {0.3, 29.9988, -86.0001, 35.0}});
+  render_with_truth(dir, true);
   const Environment env = compile_scene(dir / "scene.toml");
   const auto seq = dir / "out" / "path";
   std::map<std::string, std::uint32_t> id_of_name;
@@ -481,45 +463,12 @@ void add_prism(Environment& env, const std::vector<dvec2>& ring, double z0, doub
 
 TEST_CASE("objects.csv quotes a name that holds a comma or a quote", "[truth]") {
   const auto dir = test::scratch_dir("truth-csv");
-  std::ofstream(dir / "scene.toml") << test::scene_text(R"(
-[[object]]
-model = "box_building"
-name = "hangar, \"north\""
-at = { east = 0, north = 150 }
-size = { length = 8, width = 10, height = 6 }
-)");
-  std::ofstream(dir / "path.toml") << R"(
-[sequence]
-scene = "scene.toml"
-fps = 10
-duration = 0.1
-[camera]
-resolution = [160, 120]
-fov = { horizontal = 20.0, vertical = 15.0 }
-look_at = { object = "hangar, \"north\"" }
-[sensor]
-preset = "visual"
-[[waypoint]]
-time = 0.0
-lat = 29.9985
-lon = -86.0002
-height = 40.0
-[[waypoint]]
-time = 0.1
-lat = 29.9986
-lon = -86.0002
-height = 40.0
-[[condition]]
-time = 0.0
-day_night = 1.0
-fog = { tone = 150, half_distance = 5000.0 }
-)";
-  RenderOptions o;
-  o.flightpath = dir / "path.toml";
-  o.out = dir / "out";
-  o.truth = true;
-  o.quiet = true;
-  run_render(o);
+  std::ofstream(dir / "scene.toml")
+      << test::scene_text(test::box_text("hangar, \"north\"", 0, 150, 8, 10, 6));
+  std::ofstream(dir / "path.toml")
+      << test::path_text("hangar, \"north\"", 0.1, 160, 120, 20.0, 15.0,
+                         {{0.0, 29.9985, -86.0002, 40.0}, {0.1, 29.9986, -86.0002, 40.0}});
+  render_with_truth(dir, false);
   // RFC 4180: fields split at commas outside quotes; a quoted field's "" is one quote.
   std::ifstream csv(dir / "out" / "path" / "truth" / "objects.csv");
   std::string header, line;
