@@ -70,7 +70,7 @@ AcquireSample measure_target(const Environment& env, const TruthLegend& legend,
     hi = glm::max(hi, o.bounds_max);
     is_target[id] = 1;
   }
-  const Footprint print = footprint(env, parts, camera);
+  const Footprint print = footprint(env, parts, camera, &legend.convex_part);
   s.unoccluded_pixels = print.pixels;
   s.truncated = print.truncated;
   s.range = glm::length(0.5 * (lo + hi) - camera.position);

@@ -293,9 +293,9 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
 namespace {
 
 /// Whether an object's faces bound a convex solid: its edges in pairs, each run both ways
-/// (corners shared by index), and every corner on or behind
-/// every face's plane (within a micrometre). Terrain and objects of more than 512 faces
-/// are not tested (the test is quadratic in the faces): false.
+/// (corners shared by index), and every corner on or behind every face's plane (within
+/// a micrometre). Terrain and objects of more than 512 faces are not tested (the test is
+/// quadratic in the faces): false.
 bool closed_convex(const Environment& env, const Object& o) {
   if (o.layer == Layer::terrain || o.face_count < 4 || o.face_count > 512) return false;
   thread_local std::vector<std::pair<std::uint64_t, bool>> edges;
@@ -564,12 +564,27 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
   return out;
 }
 
+namespace {
+/// The camera's intrinsics in pixels and the world-from-camera rotation's columns:
+/// camera x right (v), y down (−w), z forward (u).
+struct CameraFigures {
+  double fx, fy, cx, cy;
+  dvec3 x, y, z;
+};
+CameraFigures camera_figures(const Camera& c) {
+  return {c.width / (2.0 * c.tan_half_h),
+          c.height / (2.0 * c.tan_half_v),
+          c.width / 2.0,
+          c.height / 2.0,
+          c.axes[1],
+          -c.axes[2],
+          c.axes[0]};
+}
+}  // namespace
+
 nlohmann::json camera_truth_json(const FrameSpec& spec) {
   const Camera& c = spec.camera;
-  const double fx = c.width / (2.0 * c.tan_half_h), fy = c.height / (2.0 * c.tan_half_v);
-  const double cx = c.width / 2.0, cy = c.height / 2.0;
-  // Camera frame: x right (v), y down (−w), z forward (u); columns of the rotation.
-  const dvec3 x = c.axes[1], y = -c.axes[2], z = c.axes[0];
+  const auto [fx, fy, cx, cy, x, y, z] = camera_figures(c);
   nlohmann::json m = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) m.push_back({x[r], y[r], z[r], c.position[r]});
   m.push_back({0.0, 0.0, 0.0, 1.0});
@@ -668,9 +683,7 @@ std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
   out.reserve(4096);
   JsonText j(out);
   const Camera& c = spec.camera;
-  const double fx = c.width / (2.0 * c.tan_half_h), fy = c.height / (2.0 * c.tan_half_v);
-  const double cx = c.width / 2.0, cy = c.height / 2.0;
-  const dvec3 x = c.axes[1], y = -c.axes[2], z = c.axes[0];  // as camera_truth_json
+  const auto [fx, fy, cx, cy, x, y, z] = camera_figures(c);
   j.raw("{").key("camera").raw("{").key("K").raw("[[").number(fx).raw(",").number(0.0).raw(",");
   j.number(cx).raw("],[").number(0.0).raw(",").number(fy).raw(",").number(cy).raw("],[");
   j.number(0.0).raw(",").number(0.0).raw(",").number(1.0).raw("]],");

@@ -107,7 +107,6 @@ void TruthWriter::finish(const std::string& sequence) const {
                           {"category_id", o.at("class_id")},
                           {"bbox", box},
                           {"area", o.at("mask_pixels")},
-                          {"segmentation", nullptr},
                           {"iscrowd", 0},
                           {"object_id", id},
                           {"object", o.at("name")},

@@ -122,26 +122,19 @@ void put_lines(Bytes& out, const Image<std::uint32_t>& object, const Image<std::
 void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
                          const DepthImage& range, Bytes& out) {
   const int w = object.width, h = object.height;
-  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  const std::size_t chunk = 8 + 12 * static_cast<std::size_t>(w);
+  const auto lines = static_cast<std::size_t>(h);
   out.clear();
   put_header(out, w, h, 0);
   const std::size_t table = out.size();
-  const std::size_t chunk = 8 + 3 * row;
-  const auto lines = static_cast<std::size_t>(h);
-  out.resize(table + 8 * lines + chunk * lines);
-  char* at = out.data() + table;
+  out.reserve(table + (8 + chunk) * lines);
   for (std::size_t y = 0; y < lines; ++y) {
     const std::uint64_t offset = table + 8 * lines + chunk * y;
-    std::memcpy(at + 8 * y, &offset, 8);
+    put(out, &offset, 8);
   }
-  at += 8 * lines;
-  const auto size = static_cast<std::int32_t>(3 * row);
-  for (int y = 0; y < h; ++y, at += chunk) {
-    std::memcpy(at, &y, 4);
-    std::memcpy(at + 4, &size, 4);
-    std::memcpy(at + 8, range.row(y), row);
-    std::memcpy(at + 8 + row, category.row(y), row);
-    std::memcpy(at + 8 + 2 * row, object.row(y), row);
+  for (int y = 0; y < h; ++y) {
+    put_i32(out, y), put_i32(out, static_cast<std::int32_t>(chunk - 8));
+    put_lines(out, object, category, range, y);
   }
 }
 
@@ -201,10 +194,7 @@ void find_runs(const std::uint32_t* values, int n,
            _mm_movemask_epi8(_mm_and_si128(_mm_and_si128(equal(j), equal(j + 4)),
                                            _mm_and_si128(equal(j + 8), equal(j + 12)))) == 0xffff)
       j += 16;
-    while (j + 4 <= n &&
-           _mm_movemask_epi8(_mm_cmpeq_epi32(
-               _mm_loadu_si128(reinterpret_cast<const __m128i*>(values + j)), same)) == 0xffff)
-      j += 4;
+    while (j + 4 <= n && _mm_movemask_epi8(equal(j)) == 0xffff) j += 4;
 #endif
     while (j < n && values[j] == v) ++j;
   }

@@ -26,13 +26,19 @@ inline Environment scene(const std::string& objects) {
   return compile_scene(read_toml_text(scene_text(objects), "analysis.toml"));
 }
 
-/// One `box_building` object table, its name written as a TOML string.
+/// A TOML basic string of `s` (quotes and backslashes escaped).
+inline std::string toml_string(const std::string& s) {
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' || c == '\\' ? std::string{'\\', c} : std::string(1, c);
+  return q + "\"";
+}
+
+/// One `box_building` object table.
 inline std::string box_text(const std::string& name, double east, double north, double length,
                             double width, double height) {
   std::ostringstream t;
-  t << std::showpoint << "\n[[object]]\nmodel = \"box_building\"\nname = \"";
-  for (const char c : name) t << (c == '"' ? "\\\"" : std::string(1, c));
-  t << "\"\nat = { east = " << east << ", north = " << north << " }\nsize = { length = " << length
+  t << std::showpoint << "\n[[object]]\nmodel = \"box_building\"\nname = " << toml_string(name)
+    << "\nat = { east = " << east << ", north = " << north << " }\nsize = { length = " << length
     << ", width = " << width << ", height = " << height << " }\n";
   return t.str();
 }
@@ -46,15 +52,13 @@ struct PathPoint {
 /// waypoints given.
 inline std::string path_text(const std::string& look_at, double duration, int width, int height,
                              double fov_h, double fov_v, std::initializer_list<PathPoint> points) {
-  std::string name;
-  for (const char c : look_at) name += c == '"' ? std::string("\\\"") : std::string(1, c);
   std::ostringstream t;
   t.precision(17);
   t << std::showpoint;  // TOML floats, not integers
   t << "[sequence]\nscene = \"scene.toml\"\nfps = 10\nduration = " << duration
     << "\n[camera]\nresolution = [" << width << ", " << height
     << "]\nfov = { horizontal = " << fov_h << ", vertical = " << fov_v
-    << " }\nlook_at = { object = \"" << name << "\" }\n[sensor]\npreset = \"visual\"\n";
+    << " }\nlook_at = { object = " << toml_string(look_at) << " }\n[sensor]\npreset = \"visual\"\n";
   for (const PathPoint& p : points)
     t << "[[waypoint]]\ntime = " << p.time << "\nlat = " << p.lat << "\nlon = " << p.lon
       << "\nheight = " << p.height << "\n";
