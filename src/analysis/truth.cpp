@@ -10,6 +10,7 @@
 #include <map>
 #include <tuple>
 
+#include "analysis/json_text.hpp"
 #include "scan/scan.hpp"
 #include "view/view.hpp"
 
@@ -607,74 +608,12 @@ nlohmann::json camera_truth_json(const FrameSpec& spec) {
           {"roll", spec.attitude.roll}};
 }
 
-namespace {
-
-/// JSON text as nlohmann::json's dump() writes it: numbers by its own conversion (the
-/// shortest that reads back, Grisu2; a whole double with ".0"; null for a non-finite
-/// one), strings with its escapes. The callers write keys in the order its std::map
-/// keeps them, sorted.
-class JsonText {
- public:
-  explicit JsonText(std::string& out) : out_(out) {}
-  JsonText& raw(std::string_view s) {
-    out_ += s;
-    return *this;
-  }
-  JsonText& key(std::string_view k) {
-    string(k);
-    out_ += ':';
-    return *this;
-  }
-  JsonText& number(double x) {
-    if (!std::isfinite(x)) return raw("null");
-    char buffer[64];
-    const char* end = nlohmann::detail::to_chars(buffer, buffer + sizeof buffer, x);
-    out_.append(buffer, static_cast<std::size_t>(end - buffer));
-    return *this;
-  }
-  JsonText& integer(std::int64_t x) { return raw(fmt::format_int(x).c_str()); }
-  JsonText& boolean(bool b) { return raw(b ? "true" : "false"); }
-  JsonText& string(std::string_view s) {
-    out_ += '"';
-    for (const char c : s) {
-      switch (c) {
-        case '"':
-          out_ += "\\\"";
-          break;
-        case '\\':
-          out_ += "\\\\";
-          break;
-        case '\b':
-          out_ += "\\b";
-          break;
-        case '\t':
-          out_ += "\\t";
-          break;
-        case '\n':
-          out_ += "\\n";
-          break;
-        case '\f':
-          out_ += "\\f";
-          break;
-        case '\r':
-          out_ += "\\r";
-          break;
-        default:
-          if (static_cast<unsigned char>(c) <= 0x1f)
-            out_ += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-          else
-            out_ += c;
-      }
-    }
-    out_ += '"';
-    return *this;
-  }
-
- private:
-  std::string& out_;
-};
-
-}  // namespace
+void segmentation_text(JsonText& j, const std::vector<std::uint32_t>& rle, int height,
+                       int width) {
+  j.raw("{").key("counts").raw("[");
+  for (std::size_t k = 0; k < rle.size(); ++k) j.raw(k ? "," : "").integer(rle[k]);
+  j.raw("],").key("size").raw("[").integer(height).raw(",").integer(width).raw("]}");
+}
 
 std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
                              const FrameTruth& truth, const std::string& image_file,
@@ -725,11 +664,9 @@ std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
       j.number(t.nearest_range);
     else
       j.raw("null");
-    j.raw(",").key("range").number(t.range).raw(",").key("segmentation").raw("{");
-    j.key("counts").raw("[");
-    for (std::size_t k = 0; k < t.rle.size(); ++k) j.raw(k ? "," : "").integer(t.rle[k]);
-    j.raw("],").key("size").raw("[").integer(truth.object.height).raw(",");
-    j.integer(truth.object.width).raw("]},").key("truncated").boolean(t.truncated).raw(",");
+    j.raw(",").key("range").number(t.range).raw(",").key("segmentation");
+    segmentation_text(j, t.rle, truth.object.height, truth.object.width);
+    j.raw(",").key("truncated").boolean(t.truncated).raw(",");
     j.key("unoccluded_pixels").number(t.unoccluded_pixels).raw(",");
     j.key("visible_fraction").number(t.visible_fraction).raw(",");
     j.key("visible_pixels").number(t.visible_pixels).raw("}");

@@ -52,6 +52,7 @@
 
 namespace aeoss {
 
+class JsonText;
 struct VideoAssembler;
 struct View;
 
@@ -149,6 +150,10 @@ nlohmann::json camera_truth_json(const FrameSpec& spec);
 /// camera and each object in view (with its segmentation).
 nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,
                                 const FrameTruth& truth, const std::string& image_file);
+/// An object's `segmentation` as the record holds it: `{"counts": rle, "size": [h, w]}`.
+void segmentation_text(JsonText& out, const std::vector<std::uint32_t>& rle, int height,
+                       int width);
+
 /// The same record with `file` (the display frame) added, as its dump() text, written
 /// without building the tree.
 std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,

@@ -120,7 +120,7 @@ struct FrameRenderer {
   FrameEnvironments& frames;  ///< the per-frame terrain, when it has levels
   const std::map<int, ToneHistogram>& histograms;
   const RayCaster* caster;         ///< --crosscheck
-  const TruthWriter* truth;        ///< --truth
+  TruthWriter* truth;              ///< --truth
   std::vector<double>& agreement;  ///< per selected frame, with --crosscheck
 
   /// Frames 1–4, the frame file (and tape frame, truth), and the record's per-run fields.

@@ -16,10 +16,14 @@
 ///    `iscrowd` 0, `category_id` its class; objects under the visible-pixel threshold
 ///    have `ignore` 1 and `below_threshold` true), `categories` (the classes);
 ///  - `objects.csv`: one row per object in view per frame.
-/// `coco.json` and `objects.csv` are assembled from every `frame_NNNN.json` in the
-/// folder, so runs over parts of a range leave the whole sequence's files, and the bytes
-/// are the same for any thread count or split. Every file is written atomically.
+/// `coco.json` and `objects.csv` are assembled from every frame whose `frame_NNNN.json`
+/// is in the folder: the frames this writer wrote from the text it kept of them, the
+/// others (an earlier run's) from their files. So runs over parts of a range leave the
+/// whole sequence's files, and the bytes are the same for any thread count or split.
+/// Every file is written atomically.
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -53,11 +57,11 @@ class TruthWriter {
   /// its per-frame terrain: app/frame_terrain.hpp). Returns the manifest record's
   /// `truth` entry.
   nlohmann::json write(const Environment& env, const FrameSpec& spec, const ToneFrame& frame,
-                       const std::vector<double>& coverage, const std::string& display_file) const;
+                       const std::vector<double>& coverage, const std::string& display_file);
   /// True when the frame's truth files are there (for `--resume`).
   [[nodiscard]] bool has_frame(int frame) const;
   /// `legend.json`, `coco.json` and `objects.csv` from every frame file in the folder.
-  void finish(const std::string& sequence) const;
+  void finish(const std::string& sequence);
   [[nodiscard]] nlohmann::json legend() const { return legend_json(legend_); }
   [[nodiscard]] const TruthLegend& truth_legend() const { return legend_; }
 
@@ -68,6 +72,13 @@ class TruthWriter {
   int frame_count_;
   double min_pixels_;
   TruthCompression compression_;
+  /// A frame's part of the sequence files, as text: its COCO image entry, its COCO
+  /// annotations (comma-joined) and its objects.csv rows.
+  struct Share {
+    std::string image, annotations, csv;
+  };
+  std::mutex mutex_;
+  std::map<int, Share> shares_;  ///< of the frames written here, by frame
 };
 
 /// Frames 1–3 of one frame (illumination, view, scan), with the per-object coverage.

@@ -500,6 +500,48 @@ TEST_CASE("objects.csv quotes a name that holds a comma or a quote", "[truth]") 
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("coco.json and objects.csv are the same from frames kept and frames read back",
+          "[truth]") {
+  // One run keeps the text of every frame it writes; a run over part of the range reads
+  // the other frames' records back. Both must give the same bytes, and coco.json must be
+  // what nlohmann::json writes of its own tree. A high threshold marks small objects
+  // below it (their annotations carry `ignore`).
+  const auto dir = test::scratch_dir("truth-share");
+  std::ofstream(dir / "scene.toml") << test::scene_text(complex_objects);
+  std::ofstream(dir / "path.toml")
+      << test::path_text("missile", 0.3, 240, 180, 12.0, 9.0,
+                         {{0.0, 29.9985, -86.0002, 40.0}, {0.3, 29.9988, -86.0001, 35.0}});
+  auto render = [&](const std::string& out, const std::string& frames) {
+    RenderOptions o;
+    o.flightpath = dir / "path.toml";
+    o.out = dir / out;
+    o.frames = frames;
+    o.truth = true;
+    o.truth_min_pixels = 200.0;
+    o.quiet = true;
+    run_render(o);
+  };
+  render("whole", "all");
+  render("split", "3,1");
+  render("split", "2");  // frames 1 and 3 read back from their records
+  auto text = [&](const std::string& out, const std::string& file) {
+    std::ifstream in(dir / out / "path" / "truth" / file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string coco = text("whole", "coco.json");
+  CHECK(coco == text("split", "coco.json"));
+  CHECK(text("whole", "objects.csv") == text("split", "objects.csv"));
+  const nlohmann::json tree = nlohmann::json::parse(coco);
+  CHECK(tree.dump() + "\n" == coco);
+  CHECK(tree.at("images").size() == 3);
+  std::size_t ignored = 0, kept = 0;
+  for (const auto& a : tree.at("annotations"))
+    (a.contains("ignore") ? ignored : kept) += 1;
+  CHECK(ignored > 0);
+  CHECK(kept > 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("a convex solid projects to the hull of its corners, the union of its front faces",
           "[truth]") {
   // 0 a box; 1 an L-shaped prism (closed, not convex; each cap two convex pieces); 2 the
