@@ -77,5 +77,4 @@ class JsonText {
   std::string& out_;
 };
 
-
 }  // namespace aeoss

@@ -608,8 +608,7 @@ nlohmann::json camera_truth_json(const FrameSpec& spec) {
           {"roll", spec.attitude.roll}};
 }
 
-void segmentation_text(JsonText& j, const std::vector<std::uint32_t>& rle, int height,
-                       int width) {
+void segmentation_text(JsonText& j, const std::vector<std::uint32_t>& rle, int height, int width) {
   j.raw("{").key("counts").raw("[");
   for (std::size_t k = 0; k < rle.size(); ++k) j.raw(k ? "," : "").integer(rle[k]);
   j.raw("],").key("size").raw("[").integer(height).raw(",").integer(width).raw("]}");

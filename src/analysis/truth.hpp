@@ -151,8 +151,7 @@ nlohmann::json camera_truth_json(const FrameSpec& spec);
 nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,
                                 const FrameTruth& truth, const std::string& image_file);
 /// An object's `segmentation` as the record holds it: `{"counts": rle, "size": [h, w]}`.
-void segmentation_text(JsonText& out, const std::vector<std::uint32_t>& rle, int height,
-                       int width);
+void segmentation_text(JsonText& out, const std::vector<std::uint32_t>& rle, int height, int width);
 
 /// The same record with `file` (the display frame) added, as its dump() text, written
 /// without building the tree.

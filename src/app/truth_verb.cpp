@@ -162,10 +162,9 @@ ShareFrame share_of_record(int frame, const nlohmann::json& r) {
 }
 
 /// The share of a frame just computed.
-ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend,
-                          const FrameTruth& truth, const std::string& image_file,
-                          const std::string& display_file) {
-  ShareFrame f{spec.frame, spec.time,   truth.object.width, truth.object.height, display_file,
+ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend, const FrameTruth& truth,
+                          const std::string& image_file, const std::string& display_file) {
+  ShareFrame f{spec.frame, spec.time, truth.object.width, truth.object.height, display_file,
                image_file, {}};
   for (const ObjectTruth& t : truth.objects) {
     const TruthObject& o = legend.objects[t.id - 1];
@@ -259,14 +258,16 @@ void TruthWriter::finish(const std::string& sequence) {
   const nlohmann::json info = {
       {"description", "aeoss ground truth of " + sequence},
       {"scene", env_.name},
-      {"origin", {{"lat", env_.origin.lat}, {"lon", env_.origin.lon}, {"height", env_.origin.height}}},
+      {"origin",
+       {{"lat", env_.origin.lat}, {"lon", env_.origin.lon}, {"height", env_.origin.height}}},
       {"min_visible_pixels", min_pixels_}};
   // The dump() of {annotations, categories, images, info, objects}, its keys in order,
   // with the two large arrays as the text kept or read of each frame.
   write_text_atomically(folder_ / "legend.json", legend.dump(2) + "\n");
   write_text_atomically(folder_ / "coco.json",
-                        "{\"annotations\":[" + annotations + "],\"categories\":" + categories.dump() +
-                            ",\"images\":[" + images + "],\"info\":" + info.dump() +
+                        "{\"annotations\":[" + annotations +
+                            "],\"categories\":" + categories.dump() + ",\"images\":[" + images +
+                            "],\"info\":" + info.dump() +
                             ",\"objects\":" + legend.at("objects").dump() + "}\n");
   write_text_atomically(folder_ / "objects.csv", csv);
 }

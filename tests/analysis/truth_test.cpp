@@ -535,8 +535,7 @@ TEST_CASE("coco.json and objects.csv are the same from frames kept and frames re
   CHECK(tree.dump() + "\n" == coco);
   CHECK(tree.at("images").size() == 3);
   std::size_t ignored = 0, kept = 0;
-  for (const auto& a : tree.at("annotations"))
-    (a.contains("ignore") ? ignored : kept) += 1;
+  for (const auto& a : tree.at("annotations")) (a.contains("ignore") ? ignored : kept) += 1;
   CHECK(ignored > 0);
   CHECK(kept > 0);
   std::filesystem::remove_all(dir);
