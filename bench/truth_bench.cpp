@@ -109,9 +109,7 @@ void part(benchmark::State& state, int which) {
     if (which == 0)
       benchmark::DoNotOptimize(frame_truth(f.env, legend, spec.camera, frame.tones.face,
                                            frame.tones.depth, coverage, 4.0));
-    if (which == 1)
-      write_truth_image(f.dir / "t.exr", truth.object, truth.category, frame.tones.depth,
-                        compression);
+    if (which == 1) write_truth_image(f.dir / "t.exr", truth.ids, frame.tones.depth, compression);
     if (which == 2)
       write_text_atomically(f.dir / "t.json",
                             frame_truth_text(spec, legend, truth, "t.exr", "f.png") + "\n");

@@ -431,23 +431,26 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
 }
 
 namespace {
-/// COCO RLE of `id` within the box [x0, x1] × [y0, y1] that holds all of its elements.
-std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::uint32_t id, int x0,
-                                      int x1, int y0, int y1) {
+/// COCO RLE of the elements within the box [x0, x1] × [y0, y1] (which holds all that
+/// are inside) for which inside(x, y), column by column.
+template <class Inside>
+std::vector<std::uint32_t> rle_in_box(int width, int height, int x0, int x1, int y0, int y1,
+                                      Inside inside_at) {
   std::vector<std::uint32_t> counts;
-  const auto h = static_cast<std::uint64_t>(image.height);
+  const auto h = static_cast<std::uint64_t>(height);
+  const auto size = static_cast<std::uint64_t>(width) * h;
   std::uint64_t run_start = 0;
   bool inside = false;
   for (int x = x0; x <= x1; ++x) {
     // The elements between the box's columns (below it, then above it) are outside.
-    if (inside && x > x0 && (y1 + 1 < image.height || y0 > 0)) {
+    if (inside && x > x0 && (y1 + 1 < height || y0 > 0)) {
       counts.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(x - 1) * h +
                                                   static_cast<std::uint64_t>(y1 + 1) - run_start));
       run_start = static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1);
       inside = false;
     }
     for (int y = y0; y <= y1; ++y) {
-      const bool is = image.at(x, y) == id;
+      const bool is = inside_at(x, y);
       if (is == inside) continue;
       const std::uint64_t p = static_cast<std::uint64_t>(x) * h + static_cast<std::uint64_t>(y);
       counts.push_back(static_cast<std::uint32_t>(p - run_start));
@@ -457,26 +460,51 @@ std::vector<std::uint32_t> rle_in_box(const Image<std::uint32_t>& image, std::ui
   }
   const std::uint64_t after =
       static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
-  if (inside && after < image.size()) {
+  if (inside && after < size) {
     counts.push_back(static_cast<std::uint32_t>(after - run_start));
     run_start = after;
   }
-  counts.push_back(static_cast<std::uint32_t>(image.size() - run_start));
+  counts.push_back(static_cast<std::uint32_t>(size - run_start));
   return counts;
+}
+
+/// COCO RLE of object `id` from the ids' runs, within the box that holds its elements:
+/// its runs are marked in a column-major byte mask of the box, which is then read in
+/// order (the image's columns are far apart in memory; the mask's are not).
+std::vector<std::uint32_t> rle_of_runs(const IdRuns& ids, std::uint32_t id, int x0, int x1, int y0,
+                                       int y1) {
+  const auto bw = static_cast<std::size_t>(x1 - x0 + 1), bh = static_cast<std::size_t>(y1 - y0 + 1);
+  thread_local std::vector<char> mask;
+  mask.assign(bw * bh, 0);
+  for (int y = y0; y <= y1; ++y)
+    for (std::size_t r = ids.line[static_cast<std::size_t>(y)];
+         r < ids.line[static_cast<std::size_t>(y) + 1]; ++r) {
+      if (ids.runs[r].object != id) continue;
+      char* at = mask.data() + static_cast<std::size_t>(y - y0);
+      for (int x = ids.runs[r].first, end = ids.end(y, r); x < end; ++x)
+        at[static_cast<std::size_t>(x - x0) * bh] = 1;
+    }
+  return rle_in_box(ids.width, ids.height, x0, x1, y0, y1, [&](int x, int y) {
+    return mask[static_cast<std::size_t>(x - x0) * bh + static_cast<std::size_t>(y - y0)] != 0;
+  });
 }
 }  // namespace
 
 std::vector<std::uint32_t> coco_rle(const Image<std::uint32_t>& image, std::uint32_t id) {
-  return rle_in_box(image, id, 0, image.width - 1, 0, image.height - 1);
+  return rle_in_box(image.width, image.height, 0, image.width - 1, 0, image.height - 1,
+                    [&](int x, int y) { return image.at(x, y) == id; });
 }
 
 FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const Camera& camera,
                        const FaceIdImage& face, const DepthImage& depth,
                        const std::vector<double>& coverage, double min_visible_pixels) {
   FrameTruth out;
-  out.object = Image<std::uint32_t>(face.width, face.height, unset);
-  out.category = Image<std::uint32_t>(face.width, face.height, unset);
-  // The images and the mask of every object in one pass over runs of one object:
+  IdRuns& ids = out.ids;
+  ids.width = face.width;
+  ids.height = face.height;
+  ids.line.reserve(static_cast<std::size_t>(face.height) + 1);
+  ids.line.push_back(0);
+  // The ids' runs and the mask of every object in one pass over runs of one object:
   // bounds, count, nearest range. An Environment object's faces are consecutive, so a
   // face is looked up only when it leaves the last one's object.
   struct Mask {
@@ -500,8 +528,6 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
   };
   for (int y = 0; y < face.height; ++y) {
     const unsigned* faces = face.row(y);
-    std::uint32_t* object = out.object.row(y);
-    std::uint32_t* category = out.category.row(y);
     const float* d = depth.row(y);
     for (int x = 0; x < face.width;) {
       const int start = x;
@@ -517,8 +543,7 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
           if (x == face.width || faces[x] == no_face || id_of(faces[x]) != id) break;
         }
       }
-      std::fill(object + start, object + x, id);
-      std::fill(category + start, category + x, id == 0 ? 0u : legend.objects[id - 1].class_id);
+      ids.runs.push_back({start, id, id == 0 ? 0u : legend.objects[id - 1].class_id});
       Mask& m = masks[id];
       m.x0 = std::min(m.x0, start);
       m.x1 = std::max(m.x1, x - 1);
@@ -527,6 +552,7 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       m.count += static_cast<std::uint64_t>(x - start);
       m.nearest = std::min(m.nearest, least(d + start, x - start));
     }
+    ids.line.push_back(ids.runs.size());
   }
   for (const TruthObject& o : legend.objects) {
     if (o.layer == Layer::terrain) continue;
@@ -549,9 +575,9 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       t.bbox[2] = m.x1 - m.x0 + 1;
       t.bbox[3] = m.y1 - m.y0 + 1;
       t.nearest_range = static_cast<double>(m.nearest);
-      t.rle = rle_in_box(out.object, o.id, m.x0, m.x1, m.y0, m.y1);
+      t.rle = rle_of_runs(ids, o.id, m.x0, m.x1, m.y0, m.y1);
     } else {
-      t.rle = {static_cast<std::uint32_t>(out.object.size())};
+      t.rle = {static_cast<std::uint32_t>(face.size())};
     }
     const dvec3 d = 0.5 * (o.bounds_min + o.bounds_max) - camera.position;
     const double su = glm::dot(camera.axes[0], d), sv = glm::dot(camera.axes[1], d),
@@ -664,7 +690,7 @@ std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
     else
       j.raw("null");
     j.raw(",").key("range").number(t.range).raw(",").key("segmentation");
-    segmentation_text(j, t.rle, truth.object.height, truth.object.width);
+    segmentation_text(j, t.rle, truth.ids.height, truth.ids.width);
     j.raw(",").key("truncated").boolean(t.truncated).raw(",");
     j.key("unoccluded_pixels").number(t.unoccluded_pixels).raw(",");
     j.key("visible_fraction").number(t.visible_fraction).raw(",");
@@ -696,7 +722,7 @@ nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend
     j["bbox"] = t.has_mask ? nlohmann::json{t.bbox[0], t.bbox[1], t.bbox[2], t.bbox[3]}
                            : nlohmann::json(nullptr);
     j["nearest_range"] = t.has_mask ? nlohmann::json(t.nearest_range) : nlohmann::json(nullptr);
-    j["segmentation"] = {{"counts", t.rle}, {"size", {truth.object.height, truth.object.width}}};
+    j["segmentation"] = {{"counts", t.rle}, {"size", {truth.ids.height, truth.ids.width}}};
     objects.push_back(std::move(j));
   }
   return {{"frame", spec.frame},

@@ -47,6 +47,7 @@
 
 #include "core/environment.hpp"
 #include "core/frame_spec.hpp"
+#include "core/id_runs.hpp"
 #include "core/image.hpp"
 #include "core/math.hpp"
 
@@ -127,8 +128,9 @@ struct ObjectTruth {
 };
 
 struct FrameTruth {
-  Image<std::uint32_t> object;       ///< truth object id per element (0: nothing)
-  Image<std::uint32_t> category;     ///< class id per element (0: nothing)
+  /// Per element, the truth object id and the class id (0: nothing), as runs; their
+  /// images are ids.object_image() and ids.category_image().
+  IdRuns ids;
   std::vector<ObjectTruth> objects;  ///< objects in view, by id
 };
 

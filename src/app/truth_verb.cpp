@@ -164,7 +164,7 @@ ShareFrame share_of_record(int frame, const nlohmann::json& r) {
 /// The share of a frame just computed.
 ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend, const FrameTruth& truth,
                           const std::string& image_file, const std::string& display_file) {
-  ShareFrame f{spec.frame, spec.time, truth.object.width, truth.object.height, display_file,
+  ShareFrame f{spec.frame, spec.time, truth.ids.width, truth.ids.height, display_file,
                image_file, {}};
   for (const ObjectTruth& t : truth.objects) {
     const TruthObject& o = legend.objects[t.id - 1];
@@ -186,7 +186,7 @@ ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend, cons
     s.truncated = t.truncated;
     s.below_threshold = t.below_threshold;
     JsonText j(s.segmentation);
-    segmentation_text(j, t.rle, truth.object.height, truth.object.width);
+    segmentation_text(j, t.rle, truth.ids.height, truth.ids.width);
     f.objects.push_back(std::move(s));
   }
   return f;
@@ -200,8 +200,7 @@ nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
   const FrameTruth truth =
       frame_truth(env, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
   const std::string stem = truth_stem(spec.frame, frame_count_);
-  write_truth_image(folder_ / (stem + ".exr"), truth.object, truth.category, frame.depth,
-                    compression_);
+  write_truth_image(folder_ / (stem + ".exr"), truth.ids, frame.depth, compression_);
   write_text_atomically(folder_ / (stem + ".json"),
                         frame_truth_text(spec, legend_, truth, stem + ".exr", display_file) + "\n");
   Share share;

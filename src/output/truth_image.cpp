@@ -107,21 +107,26 @@ void put_header(Bytes& out, int w, int h, std::uint8_t compression) {
 }
 
 /// Line y's rows of the channels in name order (Z, class, object), as they are.
-void put_lines(Bytes& out, const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
-               const DepthImage& range, int y) {
-  const std::size_t row = static_cast<std::size_t>(object.width) * 4;
+void put_lines(Bytes& out, const IdRuns& ids, const DepthImage& range, int y) {
+  const std::size_t row = static_cast<std::size_t>(ids.width) * 4;
   put(out, range.row(y), row);
-  put(out, category.row(y), row);
-  put(out, object.row(y), row);
+  thread_local std::vector<std::uint32_t> values;  // (the file's rows need not be aligned)
+  values.resize(static_cast<std::size_t>(ids.width));
+  for (std::uint32_t IdRuns::Run::*id : {&IdRuns::Run::category, &IdRuns::Run::object}) {
+    for (std::size_t r = ids.line[static_cast<std::size_t>(y)];
+         r < ids.line[static_cast<std::size_t>(y) + 1]; ++r)
+      std::fill(values.begin() + ids.runs[r].first, values.begin() + ids.end(y, r),
+                ids.runs[r].*id);
+    put(out, values.data(), row);
+  }
 }
 
 /// The file without compression, byte for byte as OpenEXR 3 writes it (the test
 /// compares the two), built straight from the images: OpenEXR's element-by-element copy
 /// out of the frame buffer took more time than the rest of the write. After the header,
 /// one 64-bit offset per line; each line a chunk of its y, its byte count and its rows.
-void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
-                         const DepthImage& range, Bytes& out) {
-  const int w = object.width, h = object.height;
+void encode_uncompressed(const IdRuns& ids, const DepthImage& range, Bytes& out) {
+  const int w = ids.width, h = ids.height;
   const std::size_t chunk = 8 + 12 * static_cast<std::size_t>(w);
   const auto lines = static_cast<std::size_t>(h);
   out.clear();
@@ -134,7 +139,7 @@ void encode_uncompressed(const Image<std::uint32_t>& object, const Image<std::ui
   }
   for (int y = 0; y < h; ++y) {
     put_i32(out, y), put_i32(out, static_cast<std::int32_t>(chunk - 8));
-    put_lines(out, object, category, range, y);
+    put_lines(out, ids, range, y);
   }
 }
 
@@ -177,48 +182,26 @@ void predicted_half(const void* data, int n, int half, std::uint8_t& previous, s
   }
 }
 
-/// Runs of equal values in a row: (first index, value), in order.
-void find_runs(const std::uint32_t* values, int n,
-               std::vector<std::pair<int, std::uint32_t>>& runs) {
-  runs.clear();
-  for (int j = 0; j < n;) {
-    const std::uint32_t v = values[j];
-    runs.emplace_back(j, v);
-    ++j;
-#if defined(__SSE2__)
-    const __m128i same = _mm_set1_epi32(static_cast<int>(v));
-    auto equal = [&](int k) {
-      return _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(values + k)), same);
-    };
-    while (j + 16 <= n &&
-           _mm_movemask_epi8(_mm_and_si128(_mm_and_si128(equal(j), equal(j + 4)),
-                                           _mm_and_si128(equal(j + 8), equal(j + 12)))) == 0xffff)
-      j += 16;
-    while (j + 4 <= n && _mm_movemask_epi8(equal(j)) == 0xffff) j += 4;
-#endif
-    while (j < n && values[j] == v) ++j;
-  }
-}
-
 /// One half of an id row (see predicted_half) from its runs: a run of n values whose
 /// half-bytes are (p, q) gives p − previous + 128, q − p + 128, then the pair
 /// p − q + 128, q − p + 128 n − 1 times, so three literals and a repeat of the last two
 /// bytes. Neighbouring runs with the same half-bytes are one run here.
-void id_half(const std::vector<std::pair<int, std::uint32_t>>& runs, int n, int half,
+void id_half(const IdRuns& ids, int y, std::uint32_t IdRuns::Run::*id, int half,
              std::uint8_t& previous, ZlibWriter& z) {
   const unsigned shift = 8u * static_cast<unsigned>(half);
-  for (std::size_t r = 0; r < runs.size();) {
-    const std::uint32_t v = runs[r].second;
+  const std::size_t last = ids.line[static_cast<std::size_t>(y) + 1];
+  for (std::size_t r = ids.line[static_cast<std::size_t>(y)]; r < last;) {
+    const std::uint32_t v = ids.runs[r].*id;
     const auto p = static_cast<std::uint8_t>(v >> shift);
     const auto q = static_cast<std::uint8_t>(v >> (16 + shift));
-    const int start = runs[r].first;
-    for (++r; r < runs.size(); ++r) {
-      const std::uint32_t u = runs[r].second;
+    const int start = ids.runs[r].first;
+    for (++r; r < last; ++r) {
+      const std::uint32_t u = ids.runs[r].*id;
       if (static_cast<std::uint8_t>(u >> shift) != p ||
           static_cast<std::uint8_t>(u >> (16 + shift)) != q)
         break;
     }
-    const int end = r < runs.size() ? runs[r].first : n;
+    const int end = r < last ? ids.runs[r].first : ids.width;
     const auto count = static_cast<std::size_t>(end - start);
     z.literal(static_cast<std::uint8_t>(p - previous + 128));
     z.literal(static_cast<std::uint8_t>(q - p + 128));
@@ -235,10 +218,9 @@ void id_half(const std::vector<std::pair<int, std::uint32_t>>& runs, int n, int 
 /// stream), encoded from what the ids are known to hold: runs. The id channels are
 /// written as runs (output/zlib_stream.hpp), the range's bytes stored; no match is
 /// searched for. A chunk no smaller so is written as it is, as OpenEXR does.
-void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32_t>& category,
-                     const DepthImage& range, Bytes& out) {
+void encode_zip_runs(const IdRuns& ids, const DepthImage& range, Bytes& out) {
   constexpr int chunk_lines = 16;
-  const int w = object.width, h = object.height;
+  const int w = ids.width, h = ids.height;
   out.clear();
   put_header(out, w, h, 3);
   const std::size_t table = out.size();
@@ -246,8 +228,6 @@ void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32
   out.resize(table + 8 * static_cast<std::size_t>(chunks));
   thread_local std::vector<std::uint8_t> half;
   half.resize(2 * static_cast<std::size_t>(w));
-  thread_local std::vector<std::vector<std::pair<int, std::uint32_t>>> runs;
-  runs.resize(2 * chunk_lines);
   for (int c = 0; c < chunks; ++c) {
     const int y0 = c * chunk_lines, y1 = std::min(h, y0 + chunk_lines);
     const std::uint64_t offset = out.size();
@@ -255,10 +235,6 @@ void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32
     put_i32(out, y0), put_i32(out, 0);
     const std::size_t start = out.size();
     const std::size_t raw = 12 * static_cast<std::size_t>(w) * static_cast<std::size_t>(y1 - y0);
-    for (int y = y0; y < y1; ++y) {
-      find_runs(category.row(y), w, runs[static_cast<std::size_t>(2 * (y - y0))]);
-      find_runs(object.row(y), w, runs[static_cast<std::size_t>(2 * (y - y0) + 1)]);
-    }
     {
       ZlibWriter z(out);
       std::uint8_t previous = 128;  // the chunk's first byte is kept as it is
@@ -266,8 +242,8 @@ void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32
         for (int y = y0; y < y1; ++y) {
           predicted_half(range.row(y), w, part, previous, half.data());
           z.stored(half.data(), half.size());
-          id_half(runs[static_cast<std::size_t>(2 * (y - y0))], w, part, previous, z);
-          id_half(runs[static_cast<std::size_t>(2 * (y - y0) + 1)], w, part, previous, z);
+          id_half(ids, y, &IdRuns::Run::category, part, previous, z);
+          id_half(ids, y, &IdRuns::Run::object, part, previous, z);
         }
       }
       z.finish();
@@ -275,7 +251,7 @@ void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32
     std::size_t size = out.size() - start;
     if (size >= raw) {
       out.resize(start);
-      for (int y = y0; y < y1; ++y) put_lines(out, object, category, range, y);
+      for (int y = y0; y < y1; ++y) put_lines(out, ids, range, y);
       size = raw;
     }
     const auto size32 = static_cast<std::int32_t>(size);
@@ -285,49 +261,82 @@ void encode_zip_runs(const Image<std::uint32_t>& object, const Image<std::uint32
 
 }  // namespace
 
+namespace {
+
+/// The file through OpenEXR (every compression but none and runs).
+void encode_with_openexr(const std::filesystem::path& file, const Image<std::uint32_t>& object,
+                         const Image<std::uint32_t>& category, const DepthImage& range,
+                         TruthCompression compression, Bytes& bytes) try {
+  const int w = object.width, h = object.height;
+  Imf::Header header(w, h);
+  header.compression() = exr_compression(compression);
+  header.zipCompressionLevel() = 1;
+  header.channels().insert("object", Imf::Channel(Imf::UINT));
+  header.channels().insert("class", Imf::Channel(Imf::UINT));
+  header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+  // Slices straight from the images: no interleaved copy.
+  auto slice = [&](Imf::PixelType type, const void* data, std::size_t size) {
+    return Imf::Slice(type, static_cast<char*>(const_cast<void*>(data)), size,
+                      size * static_cast<std::size_t>(w));
+  };
+  Imf::FrameBuffer frame;
+  frame.insert("object", slice(Imf::UINT, object.pixels.data(), sizeof(std::uint32_t)));
+  frame.insert("class", slice(Imf::UINT, category.pixels.data(), sizeof(std::uint32_t)));
+  frame.insert("Z", slice(Imf::FLOAT, range.pixels.data(), sizeof(float)));
+  MemoryStream stream(bytes);
+  // No OpenEXR worker threads: frames are already written in parallel.
+  Imf::OutputFile out(stream, header, 0);
+  out.setFrameBuffer(frame);
+  out.writePixels(h);
+  // (the line offset table is written at the close)
+} catch (const std::exception& e) {
+  throw OutputError(file.string() + ": cannot encode the truth image: " + e.what());
+}
+
+/// Whether the file is built here, from the runs (none and runs, on a little-endian
+/// machine: the layout is OpenEXR's, little-endian).
+bool built_here(TruthCompression c) {
+  return std::endian::native == std::endian::little &&
+         (c == TruthCompression::none || c == TruthCompression::runs);
+}
+
+void write_encoded(const std::filesystem::path& file, const Image<std::uint32_t>* object,
+                   const Image<std::uint32_t>* category, const IdRuns* ids, const DepthImage& range,
+                   TruthCompression compression) {
+  thread_local Bytes bytes;
+  if (built_here(compression)) {
+    const IdRuns found = ids ? IdRuns{} : id_runs(*object, *category);
+    const IdRuns& runs = ids ? *ids : found;
+    if (compression == TruthCompression::none)
+      encode_uncompressed(runs, range, bytes);
+    else
+      encode_zip_runs(runs, range, bytes);
+  } else if (ids) {
+    encode_with_openexr(file, ids->object_image(), ids->category_image(), range, compression,
+                        bytes);
+  } else {
+    encode_with_openexr(file, *object, *category, range, compression, bytes);
+  }
+  write_bytes_atomically(file, bytes.data(), bytes.size());
+}
+
+}  // namespace
+
+void write_truth_image(const std::filesystem::path& file, const IdRuns& ids,
+                       const DepthImage& range, TruthCompression compression) {
+  if (range.width != ids.width || range.height != ids.height ||
+      ids.line.size() != static_cast<std::size_t>(ids.height) + 1)
+    throw std::logic_error("write_truth_image: images of different sizes");
+  write_encoded(file, nullptr, nullptr, &ids, range, compression);
+}
+
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
                        const Image<std::uint32_t>& category, const DepthImage& range,
                        TruthCompression compression) {
   const int w = object.width, h = object.height;
   if (category.width != w || category.height != h || range.width != w || range.height != h)
     throw std::logic_error("write_truth_image: images of different sizes");
-  thread_local Bytes bytes;
-  if (std::endian::native == std::endian::little &&
-      (compression == TruthCompression::none || compression == TruthCompression::runs)) {
-    if (compression == TruthCompression::none)
-      encode_uncompressed(object, category, range, bytes);
-    else
-      encode_zip_runs(object, category, range, bytes);
-    write_bytes_atomically(file, bytes.data(), bytes.size());
-    return;
-  }
-  try {
-    Imf::Header header(w, h);
-    header.compression() = exr_compression(compression);
-    header.zipCompressionLevel() = 1;
-    header.channels().insert("object", Imf::Channel(Imf::UINT));
-    header.channels().insert("class", Imf::Channel(Imf::UINT));
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    // Slices straight from the images: no interleaved copy.
-    auto slice = [&](Imf::PixelType type, const void* data, std::size_t size) {
-      return Imf::Slice(type, static_cast<char*>(const_cast<void*>(data)), size,
-                        size * static_cast<std::size_t>(w));
-    };
-    Imf::FrameBuffer frame;
-    frame.insert("object", slice(Imf::UINT, object.pixels.data(), sizeof(std::uint32_t)));
-    frame.insert("class", slice(Imf::UINT, category.pixels.data(), sizeof(std::uint32_t)));
-    frame.insert("Z", slice(Imf::FLOAT, range.pixels.data(), sizeof(float)));
-    MemoryStream stream(bytes);
-    {
-      // No OpenEXR worker threads: frames are already written in parallel.
-      Imf::OutputFile out(stream, header, 0);
-      out.setFrameBuffer(frame);
-      out.writePixels(h);
-    }  // the line offset table is written at the close
-  } catch (const std::exception& e) {
-    throw OutputError(file.string() + ": cannot encode the truth image: " + e.what());
-  }
-  write_bytes_atomically(file, bytes.data(), bytes.size());
+  write_encoded(file, &object, &category, nullptr, range, compression);
 }
 
 TruthImage read_truth_image(const std::filesystem::path& file) {

@@ -3,9 +3,10 @@
 /// one scan-line OpenEXR file with channels `object` (uint32, the truth object id; 0
 /// where nothing is seen), `class` (uint32, the class id; 0 where nothing is seen) and
 /// `Z` (float, the range in metres from the sensor; infinity where nothing is seen).
-/// Built in memory (without compression and with `runs`, directly: see below; with the
-/// others, by OpenEXR), then written atomically like every output; no time stamp or
-/// other varying attribute, so equal images give equal bytes.
+/// Built in memory (without compression and with `runs`, directly from the ids' runs,
+/// core/id_runs.hpp: see below; with the others, by OpenEXR from the images), then
+/// written atomically like every output; no time stamp or other varying attribute, so
+/// equal images give equal bytes.
 ///
 /// Compression: lossless only. The default, `runs`, was chosen by measurement
 /// (truth_bench's BM_truth_exr, the table in docs/ground-truth.md): OpenEXR's zip, its
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <span>
 
+#include "core/id_runs.hpp"
 #include "core/image.hpp"
 #include "core/named.hpp"
 
@@ -39,6 +41,10 @@ constexpr std::span<const Named<TruthCompression>> names(TruthCompression) {
   return truth_compression_names;
 }
 
+/// Writes the ids' runs and the range (equal sizes) as one truth EXR.
+void write_truth_image(const std::filesystem::path& file, const IdRuns& ids,
+                       const DepthImage& range,
+                       TruthCompression compression = default_truth_compression);
 /// Writes the three images (equal sizes) as one truth EXR.
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
                        const Image<std::uint32_t>& category, const DepthImage& range,

@@ -291,14 +291,18 @@ TEST_CASE("the id images and masks follow any face-id image, element by element"
     const FrameSpec spec = test::looking_north({0, 0, 5}, w, h);
     const std::vector<double> coverage(env.objects.size(), 0.0);
     const FrameTruth truth = frame_truth(env, legend, spec.camera, faces, depth, coverage, 4.0);
+    const Image<std::uint32_t> object_ids = truth.ids.object_image(),
+                               class_ids = truth.ids.category_image();
     std::map<std::uint32_t, std::tuple<int, int, int, int, std::uint64_t, float>> masks;
+    Image<std::uint32_t> expected(w, h);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const unsigned f = faces.at(x, y);
         const std::uint32_t id = f == no_face ? 0u : legend.id_of(env, f);
+        expected.at(x, y) = id;
         INFO("width " << w << ", element " << x << "," << y);
-        REQUIRE(truth.object.at(x, y) == id);
-        REQUIRE(truth.category.at(x, y) == (id == 0 ? 0u : legend.objects[id - 1].class_id));
+        REQUIRE(object_ids.at(x, y) == id);
+        REQUIRE(class_ids.at(x, y) == (id == 0 ? 0u : legend.objects[id - 1].class_id));
         if (id == 0) continue;
         auto [it, added] = masks.try_emplace(id, x, y, x, y, 0, depth.at(x, y));
         auto& [x0, y0, x1, y1, count, nearest] = it->second;
@@ -324,8 +328,39 @@ TEST_CASE("the id images and masks follow any face-id image, element by element"
       CHECK(t.bbox[3] == y1 - y0 + 1);
       CHECK(t.mask_pixels == count);
       CHECK(t.nearest_range == static_cast<double>(nearest));
+      CHECK(t.rle == coco_rle(expected, t.id));  // the runs' mask, as the whole image's
     }
   }
+}
+
+TEST_CASE("an object's run-length mask leaves out what else lies in its box", "[truth]") {
+  // Two objects and the sky interleaved, each inside the other's box: f front, b back,
+  // . nothing.
+  const Environment env = test::scene(complex_objects);
+  const TruthLegend legend = make_legend(env);
+  const std::vector<std::string> rows = {"..ffbb.", "bbff.fb", "fbbfffb", ".bfbb..", "ff.bbf."};
+  const int w = static_cast<int>(rows[0].size()), h = static_cast<int>(rows.size());
+  FaceIdImage faces(w, h);
+  const DepthImage depth(w, h, 50.0f);
+  Image<std::uint32_t> expected(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const char c = rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
+      const std::uint32_t id = c == '.' ? 0u : id_named(legend, c == 'f' ? "front" : "back");
+      faces.at(x, y) = id == 0 ? no_face : env.objects[legend.objects[id - 1].parts[0]].first_face;
+      expected.at(x, y) = id;
+    }
+  const FrameSpec spec = test::looking_north({0, 0, 5}, w, h);
+  const FrameTruth truth = frame_truth(env, legend, spec.camera, faces, depth,
+                                       std::vector<double>(env.objects.size(), 0.0), 4.0);
+  int checked = 0;
+  for (const ObjectTruth& t : truth.objects) {
+    if (!t.has_mask) continue;
+    INFO("object " << legend.objects[t.id - 1].name);
+    CHECK(t.rle == coco_rle(expected, t.id));
+    ++checked;
+  }
+  CHECK(checked == 2);
 }
 
 TEST_CASE("a frame's truth record is written as nlohmann::json writes it", "[truth]") {

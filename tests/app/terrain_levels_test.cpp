@@ -337,6 +337,8 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
   const TruthLegend legend = make_legend(base);
   const FrameTruth truth =
       frame_truth(a, legend, spec.camera, frame.face, frame.depth, coverage, 4.0);
+  const Image<std::uint32_t> object_ids = truth.ids.object_image(),
+                             class_ids = truth.ids.category_image();
   int beyond = 0, hall = 0;
   for (std::size_t i = 0; i < frame.face.size(); ++i) {
     const unsigned id = frame.face.pixels[i];
@@ -344,8 +346,8 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
     beyond += id >= base.faces.size() ? 1 : 0;
     const Object& object = a.objects[a.faces[id].object];
     hall += object.name == "hall" ? 1 : 0;
-    REQUIRE(truth.object.pixels[i] == legend.id_of_part[a.faces[id].object]);
-    CHECK(legend.classes[truth.category.pixels[i] - 1] ==
+    REQUIRE(object_ids.pixels[i] == legend.id_of_part[a.faces[id].object]);
+    CHECK(legend.classes[class_ids.pixels[i] - 1] ==
           (object.layer == Layer::terrain ? "terrain" : "building"));
   }
   CHECK(beyond > 0);
