@@ -128,7 +128,9 @@ BENCHMARK(cost)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(part, BM_truth_figures / missile - complex / 640x480, 0)
+    ->Args({1, 0})
     ->Args({121, 0})
+    ->Args({240, 0})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 // Second argument: none, rle, zips, zip, piz, runs (the table in docs/ground-truth.md).

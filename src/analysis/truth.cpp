@@ -468,25 +468,93 @@ std::vector<std::uint32_t> rle_in_box(int width, int height, int x0, int x1, int
   return counts;
 }
 
-/// COCO RLE of object `id` from the ids' runs, within the box that holds its elements:
-/// its runs are marked in a column-major byte mask of the box, which is then read in
-/// order (the image's columns are far apart in memory; the mask's are not).
+/// COCO RLE of object `id` from the ids' runs, within the box [x0, x1] × [y0, y1] that
+/// holds its elements, without visiting the box element by element: what a column walk
+/// needs is, per column, whether its first element is inside and the lines where the
+/// element differs from the one above it. Those are where the object's intervals on a
+/// line and on the line above differ (their symmetric difference), found by merging the
+/// two lines' interval ends; they are put in column order by counting, each column's in
+/// line order. Then the same walk as rle_in_box's, change by change.
 std::vector<std::uint32_t> rle_of_runs(const IdRuns& ids, std::uint32_t id, int x0, int x1, int y0,
                                        int y1) {
-  const auto bw = static_cast<std::size_t>(x1 - x0 + 1), bh = static_cast<std::size_t>(y1 - y0 + 1);
-  thread_local std::vector<char> mask;
-  mask.assign(bw * bh, 0);
-  for (int y = y0; y <= y1; ++y)
+  const auto bw = static_cast<std::size_t>(x1 - x0 + 1);
+  thread_local std::vector<int> above, below;  // a line's interval ends: a0, b0, a1, b1, …
+  thread_local std::vector<std::pair<int, int>> changes;  // (x, y)
+  thread_local std::vector<char> top;                     // per column: its element y0 inside
+  thread_local std::vector<std::uint32_t> start;          // per column: its first change
+  thread_local std::vector<int> change_y;                 // the changes' lines, by column
+  auto ends = [&](int y, std::vector<int>& out) {
+    out.clear();
     for (std::size_t r = ids.line[static_cast<std::size_t>(y)];
          r < ids.line[static_cast<std::size_t>(y) + 1]; ++r) {
-      if (ids.runs[r].object != id) continue;
-      char* at = mask.data() + static_cast<std::size_t>(y - y0);
-      for (int x = ids.runs[r].first, end = ids.end(y, r); x < end; ++x)
-        at[static_cast<std::size_t>(x - x0) * bh] = 1;
+      // (Two intervals that touch give one end twice, passed twice: no change.)
+      if (ids.runs[r].object == id) out.push_back(ids.runs[r].first), out.push_back(ids.end(y, r));
     }
-  return rle_in_box(ids.width, ids.height, x0, x1, y0, y1, [&](int x, int y) {
-    return mask[static_cast<std::size_t>(x - x0) * bh + static_cast<std::size_t>(y - y0)] != 0;
-  });
+  };
+  ends(y0, above);
+  top.assign(bw, 0);
+  for (std::size_t k = 0; k < above.size(); k += 2)
+    std::fill(top.begin() + (above[k] - x0), top.begin() + (above[k + 1] - x0), 1);
+  changes.clear();
+  for (int y = y0 + 1; y <= y1; ++y) {
+    ends(y, below);
+    // Inside one line and not the other: an odd count of ends passed on the two lines.
+    std::size_t i = 0, j = 0;
+    bool odd = false;
+    int from = 0;
+    while (i < above.size() || j < below.size()) {
+      int x;
+      if (j == below.size() || (i < above.size() && above[i] < below[j])) {
+        x = above[i++];
+      } else if (i == above.size() || below[j] < above[i]) {
+        x = below[j++];
+      } else {  // an end of both lines: the count stays even or odd
+        ++i, ++j;
+        continue;
+      }
+      if (odd)
+        for (int t = from; t < x; ++t) changes.emplace_back(t, y);
+      from = x;
+      odd = !odd;
+    }
+    std::swap(above, below);
+  }
+  start.assign(bw + 1, 0);
+  for (const auto& c : changes) ++start[static_cast<std::size_t>(c.first - x0) + 1];
+  for (std::size_t k = 1; k <= bw; ++k) start[k] += start[k - 1];
+  change_y.resize(changes.size());
+  {
+    thread_local std::vector<std::uint32_t> fill;
+    fill.assign(start.begin(), start.end() - 1);
+    for (const auto& c : changes)
+      change_y[fill[static_cast<std::size_t>(c.first - x0)]++] = c.second;
+  }
+  std::vector<std::uint32_t> counts;
+  const auto h = static_cast<std::uint64_t>(ids.height);
+  const auto size = static_cast<std::uint64_t>(ids.width) * h;
+  std::uint64_t run_start = 0;
+  bool inside = false;
+  auto change = [&](int x, int y) {
+    const std::uint64_t p = static_cast<std::uint64_t>(x) * h + static_cast<std::uint64_t>(y);
+    counts.push_back(static_cast<std::uint32_t>(p - run_start));
+    run_start = p;
+    inside = !inside;
+  };
+  for (int x = x0; x <= x1; ++x) {
+    const auto c = static_cast<std::size_t>(x - x0);
+    // The elements between the box's columns (below it, then above it) are outside.
+    if (inside && x > x0 && (y1 + 1 < ids.height || y0 > 0)) change(x - 1, y1 + 1);
+    if ((top[c] != 0) != inside) change(x, y0);
+    for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) change(x, change_y[k]);
+  }
+  const std::uint64_t after =
+      static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
+  if (inside && after < size) {
+    counts.push_back(static_cast<std::uint32_t>(after - run_start));
+    run_start = after;
+  }
+  counts.push_back(static_cast<std::uint32_t>(size - run_start));
+  return counts;
 }
 }  // namespace
 
