@@ -35,7 +35,11 @@ class JsonText {
     out_.append(buffer, static_cast<std::size_t>(end - buffer));
     return *this;
   }
-  JsonText& integer(std::int64_t x) { return raw(fmt::format_int(x).c_str()); }
+  JsonText& integer(std::int64_t x) {
+    const fmt::format_int digits(x);
+    out_.append(digits.data(), digits.size());
+    return *this;
+  }
   JsonText& boolean(bool b) { return raw(b ? "true" : "false"); }
   JsonText& string(std::string_view s) {
     out_ += '"';
