@@ -226,8 +226,6 @@ void encode_zip_runs(const IdRuns& ids, const DepthImage& range, Bytes& out) {
   const std::size_t table = out.size();
   const int chunks = (h + chunk_lines - 1) / chunk_lines;
   out.resize(table + 8 * static_cast<std::size_t>(chunks));
-  thread_local std::vector<std::uint8_t> half;
-  half.resize(2 * static_cast<std::size_t>(w));
   for (int c = 0; c < chunks; ++c) {
     const int y0 = c * chunk_lines, y1 = std::min(h, y0 + chunk_lines);
     const std::uint64_t offset = out.size();
@@ -240,8 +238,17 @@ void encode_zip_runs(const IdRuns& ids, const DepthImage& range, Bytes& out) {
       std::uint8_t previous = 128;  // the chunk's first byte is kept as it is
       for (int part = 0; part < 2; ++part) {
         for (int y = y0; y < y1; ++y) {
-          predicted_half(range.row(y), w, part, previous, half.data());
-          z.stored(half.data(), half.size());
+          const std::size_t n = 2 * static_cast<std::size_t>(w);
+          if (n <= 65535) {  // one stored block, filled in place
+            z.stored_in_place(n, [&](std::uint8_t* bytes) {
+              predicted_half(range.row(y), w, part, previous, bytes);
+            });
+          } else {
+            thread_local std::vector<std::uint8_t> half;
+            half.resize(n);
+            predicted_half(range.row(y), w, part, previous, half.data());
+            z.stored(half.data(), n);
+          }
           id_half(ids, y, &IdRuns::Run::category, part, previous, z);
           id_half(ids, y, &IdRuns::Run::object, part, previous, z);
         }

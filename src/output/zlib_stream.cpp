@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -166,24 +167,31 @@ void ZlibWriter::sum_repeat(std::size_t n) {
   b_ = static_cast<std::uint32_t>(b);
 }
 
-void ZlibWriter::stored(const std::uint8_t* bytes, std::size_t n) {
-  if (n == 0) return;
+std::uint8_t* ZlibWriter::open_stored(std::size_t n) {
   close_fixed();
-  sum(bytes, n);
+  bits(0b000, 3);  // not the last block; type 00, stored
+  align();
+  const auto len = static_cast<std::uint16_t>(n);
+  const auto nlen = static_cast<std::uint16_t>(~len);
+  const char header[4] = {static_cast<char>(len & 0xff), static_cast<char>(len >> 8),
+                          static_cast<char>(nlen & 0xff), static_cast<char>(nlen >> 8)};
+  out_.insert(out_.end(), header, header + 4);
+  out_.resize(out_.size() + n);
+  return reinterpret_cast<std::uint8_t*>(out_.data() + (out_.size() - n));
+}
+
+void ZlibWriter::close_stored(const std::uint8_t* p, std::size_t n) {
+  sum(p, n);
   size_ += n;
-  last_[0] = n >= 2 ? bytes[n - 2] : last_[1];
-  last_[1] = bytes[n - 1];
+  last_[0] = n >= 2 ? p[n - 2] : last_[1];
+  last_[1] = p[n - 1];
+}
+
+void ZlibWriter::stored(const std::uint8_t* bytes, std::size_t n) {
   while (n > 0) {
     const std::size_t chunk = std::min<std::size_t>(n, 65535);
-    bits(0b000, 3);  // not the last block; type 00, stored
-    align();
-    const auto len = static_cast<std::uint16_t>(chunk);
-    const auto nlen = static_cast<std::uint16_t>(~len);
-    const char header[4] = {static_cast<char>(len & 0xff), static_cast<char>(len >> 8),
-                            static_cast<char>(nlen & 0xff), static_cast<char>(nlen >> 8)};
-    out_.insert(out_.end(), header, header + 4);
-    out_.insert(out_.end(), reinterpret_cast<const char*>(bytes),
-                reinterpret_cast<const char*>(bytes) + chunk);
+    std::memcpy(open_stored(chunk), bytes, chunk);
+    close_stored(reinterpret_cast<const std::uint8_t*>(out_.data() + (out_.size() - chunk)), chunk);
     bytes += chunk;
     n -= chunk;
   }

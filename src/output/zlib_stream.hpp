@@ -7,6 +7,7 @@
 /// the result.
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "core/image.hpp"
@@ -21,6 +22,16 @@ class ZlibWriter {
   explicit ZlibWriter(Bytes& out);
   /// `n` bytes in stored blocks.
   void stored(const std::uint8_t* bytes, std::size_t n);
+  /// `n` (1 to 65 535) bytes in one stored block, which `fill(p)` writes at p in place:
+  /// no copy of them is made.
+  template <class Fill>
+  void stored_in_place(std::size_t n, Fill fill) {
+    if (n == 0 || n > 65535)
+      throw std::logic_error("ZlibWriter::stored_in_place: 1 to 65535 bytes");
+    std::uint8_t* p = open_stored(n);
+    fill(p);
+    close_stored(p, n);
+  }
   /// One byte under the fixed Huffman code.
   void literal(std::uint8_t byte);
   /// `n` more bytes continuing the last two written: b[−2], b[−1], b[−2], … Needs two
@@ -32,6 +43,10 @@ class ZlibWriter {
   std::size_t size() const { return size_; }
 
  private:
+  /// A stored block's header, and room for its n bytes at the end of the output.
+  std::uint8_t* open_stored(std::size_t n);
+  /// The checksum and the last bytes of the n bytes at p, now written.
+  void close_stored(const std::uint8_t* p, std::size_t n);
   void bits(std::uint64_t value, unsigned count);
   void align();
   void open_fixed();

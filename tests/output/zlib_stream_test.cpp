@@ -5,6 +5,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <random>
@@ -67,7 +68,10 @@ TEST_CASE("a zlib stream of stored, literal and repeated pieces inflates to thos
         const std::size_t sizes[] = {1, 2, 3, 100, 1280, 65535, 65536, 70001};
         const std::size_t n = sizes[rng() % (trial < 20 ? 8 : 5)];
         const std::vector<std::uint8_t> b = random_bytes(rng, n);
-        w.stored(b.data(), b.size());
+        if (n <= 65535 && rng() % 2)  // the same bytes written in place
+          w.stored_in_place(n, [&](std::uint8_t* at) { std::copy(b.begin(), b.end(), at); });
+        else
+          w.stored(b.data(), b.size());
         expected.insert(expected.end(), b.begin(), b.end());
       } else if (kind == 1) {
         const auto b = static_cast<std::uint8_t>(rng() & 0xffu);
