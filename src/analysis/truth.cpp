@@ -431,41 +431,60 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
 }
 
 namespace {
+/// COCO RLE counts written change by change, in column-major order, of an image of
+/// `width` × `height` whose inside elements all lie in the box [x0, x1] × [y0, y1]: the
+/// walk visits the box's columns in order, `column` at the start of each, `change` where
+/// an element differs from the one before it in the walk, `finish` after the last.
+class RleWriter {
+ public:
+  RleWriter(int width, int height, int x0, int x1, int y0, int y1)
+      : h_(static_cast<std::uint64_t>(height)),
+        size_(static_cast<std::uint64_t>(width) * h_),
+        x0_(x0),
+        x1_(x1),
+        y0_(y0),
+        y1_(y1),
+        gap_(y1 + 1 < height || y0 > 0) {}
+  [[nodiscard]] bool inside() const { return inside_; }
+  void column(int x) {
+    // The elements between the box's columns (below it, then above it) are outside.
+    if (inside_ && x > x0_ && gap_) change(x - 1, y1_ + 1);
+  }
+  void change(int x, int y) {
+    const std::uint64_t p = static_cast<std::uint64_t>(x) * h_ + static_cast<std::uint64_t>(y);
+    counts_.push_back(static_cast<std::uint32_t>(p - run_start_));
+    run_start_ = p;
+    inside_ = !inside_;
+  }
+  std::vector<std::uint32_t> finish() {
+    const std::uint64_t after =
+        static_cast<std::uint64_t>(x1_) * h_ + static_cast<std::uint64_t>(y1_ + 1);
+    if (inside_ && after < size_) change(x1_, y1_ + 1);
+    counts_.push_back(static_cast<std::uint32_t>(size_ - run_start_));
+    return std::move(counts_);
+  }
+
+ private:
+  std::uint64_t h_, size_;
+  int x0_, x1_, y0_, y1_;
+  bool gap_;
+  std::uint64_t run_start_ = 0;
+  bool inside_ = false;
+  std::vector<std::uint32_t> counts_;
+};
+
 /// COCO RLE of the elements within the box [x0, x1] × [y0, y1] (which holds all that
 /// are inside) for which inside(x, y), column by column.
 template <class Inside>
 std::vector<std::uint32_t> rle_in_box(int width, int height, int x0, int x1, int y0, int y1,
                                       Inside inside_at) {
-  std::vector<std::uint32_t> counts;
-  const auto h = static_cast<std::uint64_t>(height);
-  const auto size = static_cast<std::uint64_t>(width) * h;
-  std::uint64_t run_start = 0;
-  bool inside = false;
+  RleWriter rle(width, height, x0, x1, y0, y1);
   for (int x = x0; x <= x1; ++x) {
-    // The elements between the box's columns (below it, then above it) are outside.
-    if (inside && x > x0 && (y1 + 1 < height || y0 > 0)) {
-      counts.push_back(static_cast<std::uint32_t>(static_cast<std::uint64_t>(x - 1) * h +
-                                                  static_cast<std::uint64_t>(y1 + 1) - run_start));
-      run_start = static_cast<std::uint64_t>(x - 1) * h + static_cast<std::uint64_t>(y1 + 1);
-      inside = false;
-    }
-    for (int y = y0; y <= y1; ++y) {
-      const bool is = inside_at(x, y);
-      if (is == inside) continue;
-      const std::uint64_t p = static_cast<std::uint64_t>(x) * h + static_cast<std::uint64_t>(y);
-      counts.push_back(static_cast<std::uint32_t>(p - run_start));
-      run_start = p;
-      inside = is;
-    }
+    rle.column(x);
+    for (int y = y0; y <= y1; ++y)
+      if (inside_at(x, y) != rle.inside()) rle.change(x, y);
   }
-  const std::uint64_t after =
-      static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
-  if (inside && after < size) {
-    counts.push_back(static_cast<std::uint32_t>(after - run_start));
-    run_start = after;
-  }
-  counts.push_back(static_cast<std::uint32_t>(size - run_start));
-  return counts;
+  return rle.finish();
 }
 
 /// COCO RLE of object `id` from the ids' runs, within the box [x0, x1] × [y0, y1] that
@@ -529,32 +548,14 @@ std::vector<std::uint32_t> rle_of_runs(const IdRuns& ids, std::uint32_t id, int 
     for (const auto& c : changes)
       change_y[fill[static_cast<std::size_t>(c.first - x0)]++] = c.second;
   }
-  std::vector<std::uint32_t> counts;
-  const auto h = static_cast<std::uint64_t>(ids.height);
-  const auto size = static_cast<std::uint64_t>(ids.width) * h;
-  std::uint64_t run_start = 0;
-  bool inside = false;
-  auto change = [&](int x, int y) {
-    const std::uint64_t p = static_cast<std::uint64_t>(x) * h + static_cast<std::uint64_t>(y);
-    counts.push_back(static_cast<std::uint32_t>(p - run_start));
-    run_start = p;
-    inside = !inside;
-  };
+  RleWriter rle(ids.width, ids.height, x0, x1, y0, y1);
   for (int x = x0; x <= x1; ++x) {
     const auto c = static_cast<std::size_t>(x - x0);
-    // The elements between the box's columns (below it, then above it) are outside.
-    if (inside && x > x0 && (y1 + 1 < ids.height || y0 > 0)) change(x - 1, y1 + 1);
-    if ((top[c] != 0) != inside) change(x, y0);
-    for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) change(x, change_y[k]);
+    rle.column(x);
+    if ((top[c] != 0) != rle.inside()) rle.change(x, y0);
+    for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) rle.change(x, change_y[k]);
   }
-  const std::uint64_t after =
-      static_cast<std::uint64_t>(x1) * h + static_cast<std::uint64_t>(y1 + 1);
-  if (inside && after < size) {
-    counts.push_back(static_cast<std::uint32_t>(after - run_start));
-    run_start = after;
-  }
-  counts.push_back(static_cast<std::uint32_t>(size - run_start));
-  return counts;
+  return rle.finish();
 }
 }  // namespace
 

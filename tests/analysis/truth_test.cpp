@@ -65,6 +65,23 @@ void render_with_truth(const std::filesystem::path& dir, bool tape) {
   run_render(o);
 }
 
+/// COCO's uncompressed RLE decoded on its own: alternate runs, outside first, down each
+/// column then the next; the mask row by row (empty when the counts do not add up).
+std::vector<char> decode_rle(const std::vector<std::size_t>& counts, int w, int h) {
+  std::vector<char> mask(static_cast<std::size_t>(w * h), 0);
+  std::size_t at = 0;
+  bool inside = false;
+  for (const std::size_t n : counts) {
+    for (std::size_t k = 0; k < n; ++k, ++at) {
+      if (at >= mask.size()) return {};
+      const std::size_t x = at / static_cast<std::size_t>(h), y = at % static_cast<std::size_t>(h);
+      mask[y * static_cast<std::size_t>(w) + x] = inside;
+    }
+    inside = !inside;
+  }
+  return at == mask.size() ? mask : std::vector<char>{};
+}
+
 std::uint32_t id_named(const TruthLegend& legend, const std::string& name) {
   for (const TruthObject& o : legend.objects)
     if (o.name == name) return o.id;
@@ -178,21 +195,9 @@ TEST_CASE("object and class images follow the tape's face ids through face -> ob
     const int h = a.at("segmentation").at("size").at(0), w = a.at("segmentation").at("size").at(1);
     REQUIRE(w == truth.object.width);
     REQUIRE(h == truth.object.height);
-    // Decode: alternate runs, outside first, down each column then the next.
-    std::vector<char> mask(static_cast<std::size_t>(w * h), 0);
-    std::size_t at = 0;
-    bool inside = false;
-    for (const auto& run : a.at("segmentation").at("counts")) {
-      const std::size_t n = run.get<std::size_t>();
-      for (std::size_t k = 0; k < n; ++k, ++at) {
-        REQUIRE(at < mask.size());
-        const std::size_t x = at / static_cast<std::size_t>(h),
-                          y = at % static_cast<std::size_t>(h);
-        mask[y * static_cast<std::size_t>(w) + x] = inside;
-      }
-      inside = !inside;
-    }
-    REQUIRE(at == mask.size());
+    const std::vector<char> mask =
+        decode_rle(a.at("segmentation").at("counts").get<std::vector<std::size_t>>(), w, h);
+    REQUIRE(mask.size() == static_cast<std::size_t>(w * h));
     std::size_t area = 0;
     int x0 = w, y0 = h, x1 = -1, y1 = -1;
     for (int y = 0; y < h; ++y)
@@ -335,32 +340,43 @@ TEST_CASE("the id images and masks follow any face-id image, element by element"
 
 TEST_CASE("an object's run-length mask leaves out what else lies in its box", "[truth]") {
   // Two objects and the sky interleaved, each inside the other's box: f front, b back,
-  // . nothing.
+  // . nothing. In the second pattern their boxes start below the top line and end on
+  // the bottom one, so that a column's last element and the next column's first are
+  // not neighbours.
   const Environment env = test::scene(complex_objects);
   const TruthLegend legend = make_legend(env);
-  const std::vector<std::string> rows = {"..ffbb.", "bbff.fb", "fbbfffb", ".bfbb..", "ff.bbf."};
-  const int w = static_cast<int>(rows[0].size()), h = static_cast<int>(rows.size());
-  FaceIdImage faces(w, h);
-  const DepthImage depth(w, h, 50.0f);
-  Image<std::uint32_t> expected(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const char c = rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
-      const std::uint32_t id = c == '.' ? 0u : id_named(legend, c == 'f' ? "front" : "back");
-      faces.at(x, y) = id == 0 ? no_face : env.objects[legend.objects[id - 1].parts[0]].first_face;
-      expected.at(x, y) = id;
+  const std::vector<std::string> pattern = {"..ffbb.", "bbff.fb", "fbbfffb", ".bfbb..", "ff.bbf."};
+  std::vector<std::string> lower = pattern;
+  lower.insert(lower.begin(), ".......");
+  for (const std::vector<std::string>& rows : {pattern, lower}) {
+    const int w = static_cast<int>(rows[0].size()), h = static_cast<int>(rows.size());
+    FaceIdImage faces(w, h);
+    const DepthImage depth(w, h, 50.0f);
+    Image<std::uint32_t> expected(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const char c = rows[static_cast<std::size_t>(y)][static_cast<std::size_t>(x)];
+        const std::uint32_t id = c == '.' ? 0u : id_named(legend, c == 'f' ? "front" : "back");
+        faces.at(x, y) =
+            id == 0 ? no_face : env.objects[legend.objects[id - 1].parts[0]].first_face;
+        expected.at(x, y) = id;
+      }
+    const FrameSpec spec = test::looking_north({0, 0, 5}, w, h);
+    const FrameTruth truth = frame_truth(env, legend, spec.camera, faces, depth,
+                                         std::vector<double>(env.objects.size(), 0.0), 4.0);
+    int checked = 0;
+    for (const ObjectTruth& t : truth.objects) {
+      if (!t.has_mask) continue;
+      INFO("object " << legend.objects[t.id - 1].name << ", " << h << " lines");
+      CHECK(t.rle == coco_rle(expected, t.id));
+      const std::vector<char> mask = decode_rle({t.rle.begin(), t.rle.end()}, w, h);
+      REQUIRE(mask.size() == expected.size());
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        CHECK((mask[i] != 0) == (expected.pixels[i] == t.id));
+      ++checked;
     }
-  const FrameSpec spec = test::looking_north({0, 0, 5}, w, h);
-  const FrameTruth truth = frame_truth(env, legend, spec.camera, faces, depth,
-                                       std::vector<double>(env.objects.size(), 0.0), 4.0);
-  int checked = 0;
-  for (const ObjectTruth& t : truth.objects) {
-    if (!t.has_mask) continue;
-    INFO("object " << legend.objects[t.id - 1].name);
-    CHECK(t.rle == coco_rle(expected, t.id));
-    ++checked;
+    CHECK(checked == 2);
   }
-  CHECK(checked == 2);
 }
 
 TEST_CASE("a frame's truth record is written as nlohmann::json writes it", "[truth]") {
