@@ -7,6 +7,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace aeoss {
 
@@ -63,8 +66,50 @@ constexpr std::array<Code, 259> match2_codes = [] {
 
 }  // namespace
 
+#if defined(__x86_64__)
+namespace {
+/// The sum of a register's eight 32-bit lanes.
+__attribute__((target("avx2"))) std::uint64_t lanes_avx2(__m256i x) {
+  alignas(32) std::uint32_t l[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(l), x);
+  std::uint64_t t = 0;
+  for (const std::uint32_t v : l) t += v;
+  return t;
+}
+
+/// Adler-32's sums over the whole 32-byte blocks of `n` bytes at `p` (advanced past
+/// them), with AVX2: per block v after a sum A, A += Σ v and B += 32 A + Σ (32 − i) v_i;
+/// over K blocks, B gains 32 K A₀ + 32 Σ_k (bytes before block k) + Σ the weighted sums.
+__attribute__((target("avx2"))) void adler32_blocks_avx2(std::uint64_t& a, std::uint64_t& b,
+                                                         const std::uint8_t*& p, std::size_t& n) {
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi16(1);
+  const __m256i weights =
+      _mm256_setr_epi8(32, 31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15, 14,
+                       13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1);
+  while (n >= 32) {
+    const std::size_t blocks = std::min(n / 32, adler_run / 32);
+    __m256i sum = zero, before = zero, weighted = zero;
+    for (std::size_t k = 0; k < blocks; ++k, p += 32) {
+      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+      before = _mm256_add_epi32(before, sum);
+      sum = _mm256_add_epi32(sum, _mm256_sad_epu8(v, zero));
+      weighted =
+          _mm256_add_epi32(weighted, _mm256_madd_epi16(_mm256_maddubs_epi16(v, weights), ones));
+    }
+    b = (b + 32 * blocks * a + 32 * lanes_avx2(before) + lanes_avx2(weighted)) % adler_mod;
+    a = (a + lanes_avx2(sum)) % adler_mod;
+    n -= blocks * 32;
+  }
+}
+}  // namespace
+#endif
+
 std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* p, std::size_t n) {
   std::uint64_t a = adler & 0xffffu, b = adler >> 16;
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) adler32_blocks_avx2(a, b, p, n);  // then what is left, under 32 bytes, below
+#endif
 #if defined(__SSE2__)
   const __m128i zero = _mm_setzero_si128();
   const __m128i weights_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9);
