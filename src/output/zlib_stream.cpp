@@ -104,12 +104,9 @@ __attribute__((target("avx2"))) void adler32_blocks_avx2(std::uint64_t& a, std::
 }  // namespace
 #endif
 
-std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* p, std::size_t n) {
-  std::uint64_t a = adler & 0xffffu, b = adler >> 16;
-#if defined(__x86_64__)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) adler32_blocks_avx2(a, b, p, n);  // then what is left, under 32 bytes, below
-#endif
+namespace {
+/// Adler-32's sums continued over n bytes without AVX2.
+std::uint32_t adler32_sums(std::uint64_t a, std::uint64_t b, const std::uint8_t* p, std::size_t n) {
 #if defined(__SSE2__)
   const __m128i zero = _mm_setzero_si128();
   const __m128i weights_lo = _mm_setr_epi16(16, 15, 14, 13, 12, 11, 10, 9);
@@ -148,6 +145,20 @@ std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* p, std::si
     n -= run;
   }
   return static_cast<std::uint32_t>(b << 16 | a);
+}
+}  // namespace
+
+std::uint32_t adler32_update_portable(std::uint32_t adler, const std::uint8_t* p, std::size_t n) {
+  return adler32_sums(adler & 0xffffu, adler >> 16, p, n);
+}
+
+std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* p, std::size_t n) {
+  std::uint64_t a = adler & 0xffffu, b = adler >> 16;
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) adler32_blocks_avx2(a, b, p, n);  // then what is left, under 32 bytes
+#endif
+  return adler32_sums(a, b, p, n);
 }
 
 ZlibWriter::ZlibWriter(Bytes& out) : out_(out) {

@@ -66,5 +66,8 @@ class ZlibWriter {
 
 /// The Adler-32 checksum (RFC 1950) of `n` bytes, continuing `adler` (1 to start).
 std::uint32_t adler32_update(std::uint32_t adler, const std::uint8_t* bytes, std::size_t n);
+/// The same without AVX2 (SSE2 and plain C++), as on machines that lack it: for the tests.
+std::uint32_t adler32_update_portable(std::uint32_t adler, const std::uint8_t* bytes,
+                                      std::size_t n);
 
 }  // namespace aeoss

@@ -43,13 +43,15 @@ TEST_CASE("adler32_update is zlib's Adler-32 for every length, alignment and sta
     for (const std::size_t offset : {0u, 1u, 7u, 15u})
       for (const std::uint32_t s : {1u, 65520u << 16 | 54321u}) {  // halves below 65521
         INFO(n << " bytes at " << offset << " from " << s);
-        REQUIRE(adler32_update(s, data.data() + offset, n) ==
-                adler32(s, data.data() + offset, static_cast<uInt>(n)));
+        const uLong expected = adler32(s, data.data() + offset, static_cast<uInt>(n));
+        REQUIRE(adler32_update(s, data.data() + offset, n) == expected);
+        REQUIRE(adler32_update_portable(s, data.data() + offset, n) == expected);  // no AVX2
       }
   // All 0xff: the largest sums before a reduction.
   const std::vector<std::uint8_t> ones(200000, 0xff);
-  REQUIRE(adler32_update(1, ones.data(), ones.size()) ==
-          adler32(1, ones.data(), static_cast<uInt>(ones.size())));
+  const uLong expected = adler32(1, ones.data(), static_cast<uInt>(ones.size()));
+  REQUIRE(adler32_update(1, ones.data(), ones.size()) == expected);
+  REQUIRE(adler32_update_portable(1, ones.data(), ones.size()) == expected);
 }
 
 TEST_CASE("a zlib stream of stored, literal and repeated pieces inflates to those bytes",
