@@ -106,11 +106,12 @@ void put_header(Bytes& out, int w, int h, std::uint8_t compression) {
   out.push_back('\0');
 }
 
-/// Line y's rows of the channels in name order (Z, class, object), as they are.
-void put_lines(Bytes& out, const IdRuns& ids, const DepthImage& range, int y) {
+/// Line y's rows of the channels in name order (Z, class, object), as they are;
+/// `values` a line's worth of room (the file's rows need not be aligned).
+void put_lines(Bytes& out, const IdRuns& ids, const DepthImage& range, int y,
+               std::vector<std::uint32_t>& values) {
   const std::size_t row = static_cast<std::size_t>(ids.width) * 4;
   put(out, range.row(y), row);
-  thread_local std::vector<std::uint32_t> values;  // (the file's rows need not be aligned)
   values.resize(static_cast<std::size_t>(ids.width));
   for (std::uint32_t IdRuns::Run::*id : {&IdRuns::Run::category, &IdRuns::Run::object}) {
     for (std::size_t r = ids.line[static_cast<std::size_t>(y)];
@@ -127,6 +128,7 @@ void put_lines(Bytes& out, const IdRuns& ids, const DepthImage& range, int y) {
 /// one 64-bit offset per line; each line a chunk of its y, its byte count and its rows.
 void encode_uncompressed(const IdRuns& ids, const DepthImage& range, Bytes& out) {
   const int w = ids.width, h = ids.height;
+  std::vector<std::uint32_t> values;
   const std::size_t chunk = 8 + 12 * static_cast<std::size_t>(w);
   const auto lines = static_cast<std::size_t>(h);
   out.clear();
@@ -139,7 +141,7 @@ void encode_uncompressed(const IdRuns& ids, const DepthImage& range, Bytes& out)
   }
   for (int y = 0; y < h; ++y) {
     put_i32(out, y), put_i32(out, static_cast<std::int32_t>(chunk - 8));
-    put_lines(out, ids, range, y);
+    put_lines(out, ids, range, y, values);
   }
 }
 
@@ -221,6 +223,7 @@ void id_half(const IdRuns& ids, int y, std::uint32_t IdRuns::Run::*id, int half,
 void encode_zip_runs(const IdRuns& ids, const DepthImage& range, Bytes& out) {
   constexpr int chunk_lines = 16;
   const int w = ids.width, h = ids.height;
+  std::vector<std::uint32_t> values;  // (for chunks stored as they are)
   out.clear();
   put_header(out, w, h, 3);
   const std::size_t table = out.size();
@@ -258,7 +261,7 @@ void encode_zip_runs(const IdRuns& ids, const DepthImage& range, Bytes& out) {
     std::size_t size = out.size() - start;
     if (size >= raw) {
       out.resize(start);
-      for (int y = y0; y < y1; ++y) put_lines(out, ids, range, y);
+      for (int y = y0; y < y1; ++y) put_lines(out, ids, range, y, values);
       size = raw;
     }
     const auto size32 = static_cast<std::int32_t>(size);
