@@ -12,14 +12,21 @@ bash scripts/build.sh release
 # The sanitizer build includes the benchmarks and the study (AEOSS_BENCH=ON), so their
 # smoke runs and the reduced study (ctest -R 'bench|study') run under ASan + UBSan too.
 bash scripts/build.sh sanitize
-# LeakSanitizer's own tracer sometimes crashes at a process's exit, after the test has
-# passed ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal error": no
-# leak report; google/sanitizers#1353). Only when that is in the log, and no sanitizer
-# finding is, are the failed tests run once more; any other failure fails the run.
+# intercept_tls_get_addr=0: with the interception, the sanitizer runtime of GCC 12 here
+# recorded garbage bounds for a dynamic TLS block (LSAN_OPTIONS=verbosity=1:log_threads=1
+# showed "DTLS 20 at 0x000000001eb9-0x002c00002fbb"), and LeakSanitizer's tracer crashed
+# at the process's exit scanning it ("Tracer caught signal 11 ... LeakSanitizer has
+# encountered a fatal error", google/sanitizers#1353): in one test now and then, and in
+# another every time after a change to what it allocates. Without the interception,
+# dynamic TLS is not scanned for pointers; fewer roots can only add leak reports, never
+# hide one. Should the tracer crash still, and only when that is in the log and no
+# sanitizer finding is, the failed tests are run once more; any other failure fails the
+# run.
 asan_log=$(mktemp)
 trap 'rm -f "$asan_log"' EXIT
 asan_ctest() {
-  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 \
+    UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --output-on-failure "$@")
 }
 if ! asan_ctest -j "$(nproc)" 2>&1 | tee "$asan_log"; then
