@@ -17,7 +17,7 @@ bash scripts/build.sh sanitize
 # showed "DTLS 20 at 0x000000001eb9-0x002c00002fbb"), and LeakSanitizer's tracer crashed
 # at the process's exit scanning it ("Tracer caught signal 11 ... LeakSanitizer has
 # encountered a fatal error", google/sanitizers#1353): in one test now and then, and in
-# another every time after a change to what it allocates. Without the interception,
+# another every time after the truth ids became runs. Without the interception,
 # dynamic TLS is not scanned for pointers; fewer roots can only add leak reports, never
 # hide one. Should the tracer crash still, and only when that is in the log and no
 # sanitizer finding is, the failed tests are run once more; any other failure fails the

@@ -703,15 +703,23 @@ nlohmann::json camera_truth_json(const FrameSpec& spec) {
           {"roll", spec.attitude.roll}};
 }
 
-void segmentation_text(JsonText& j, const std::vector<std::uint32_t>& rle, int height, int width) {
-  j.raw("{").key("counts").raw("[");
-  for (std::size_t k = 0; k < rle.size(); ++k) j.raw(k ? "," : "").integer(rle[k]);
-  j.raw("],").key("size").raw("[").integer(height).raw(",").integer(width).raw("]}");
+std::vector<std::string> segmentation_texts(const FrameTruth& truth) {
+  std::vector<std::string> texts(truth.objects.size());
+  for (std::size_t k = 0; k < texts.size(); ++k) {
+    JsonText j(texts[k]);
+    const std::vector<std::uint32_t>& rle = truth.objects[k].rle;
+    j.raw("{").key("counts").raw("[");
+    for (std::size_t i = 0; i < rle.size(); ++i) j.raw(i ? "," : "").integer(rle[i]);
+    j.raw("],").key("size").raw("[").integer(truth.ids.height).raw(",");
+    j.integer(truth.ids.width).raw("]}");
+  }
+  return texts;
 }
 
 std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
                              const FrameTruth& truth, const std::string& image_file,
-                             const std::string& display_file) {
+                             const std::string& display_file,
+                             const std::vector<std::string>& segmentations) {
   std::string out;
   out.reserve(4096);
   JsonText j(out);
@@ -737,11 +745,10 @@ std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
   j.raw("[").number(0.0).raw(",").number(0.0).raw(",").number(0.0).raw(",").number(1.0);
   j.raw("]]},").key("file").string(display_file).raw(",").key("frame").integer(spec.frame);
   j.raw(",").key("objects").raw("[");
-  bool first = true;
-  for (const ObjectTruth& t : truth.objects) {
+  for (std::size_t k = 0; k < truth.objects.size(); ++k) {
+    const ObjectTruth& t = truth.objects[k];
     const TruthObject& o = legend.objects[t.id - 1];
-    j.raw(first ? "{" : ",{");
-    first = false;
+    j.raw(k ? ",{" : "{");
     j.key("azimuth").number(t.azimuth).raw(",").key("bbox");
     if (t.has_mask) {
       j.raw("[").integer(t.bbox[0]).raw(",").integer(t.bbox[1]).raw(",").integer(t.bbox[2]);
@@ -758,8 +765,7 @@ std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
       j.number(t.nearest_range);
     else
       j.raw("null");
-    j.raw(",").key("range").number(t.range).raw(",").key("segmentation");
-    segmentation_text(j, t.rle, truth.ids.height, truth.ids.width);
+    j.raw(",").key("range").number(t.range).raw(",").key("segmentation").raw(segmentations[k]);
     j.raw(",").key("truncated").boolean(t.truncated).raw(",");
     j.key("unoccluded_pixels").number(t.unoccluded_pixels).raw(",");
     j.key("visible_fraction").number(t.visible_fraction).raw(",");

@@ -53,7 +53,6 @@
 
 namespace aeoss {
 
-class JsonText;
 struct VideoAssembler;
 struct View;
 
@@ -148,17 +147,26 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
 /// x right, y down, z forward), geodetic position and heading/pitch/roll.
 nlohmann::json camera_truth_json(const FrameSpec& spec);
 
+/// Each object's `segmentation` as the record holds it, `{"counts": rle, "size": [h, w]}`,
+/// in the order of truth.objects.
+std::vector<std::string> segmentation_texts(const FrameTruth& truth);
+
 /// One frame's truth record (`truth/frame_NNNN.json`): frame, time, the files, the
 /// camera and each object in view (with its segmentation).
 nlohmann::json frame_truth_json(const FrameSpec& spec, const TruthLegend& legend,
                                 const FrameTruth& truth, const std::string& image_file);
-/// An object's `segmentation` as the record holds it: `{"counts": rle, "size": [h, w]}`.
-void segmentation_text(JsonText& out, const std::vector<std::uint32_t>& rle, int height, int width);
 
 /// The same record with `file` (the display frame) added, as its dump() text, written
-/// without building the tree.
+/// without building the tree; `segmentations` are segmentation_texts(truth), for a
+/// caller that writes them elsewhere too.
 std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
                              const FrameTruth& truth, const std::string& image_file,
-                             const std::string& display_file);
+                             const std::string& display_file,
+                             const std::vector<std::string>& segmentations);
+inline std::string frame_truth_text(const FrameSpec& spec, const TruthLegend& legend,
+                                    const FrameTruth& truth, const std::string& image_file,
+                                    const std::string& display_file) {
+  return frame_truth_text(spec, legend, truth, image_file, display_file, segmentation_texts(truth));
+}
 
 }  // namespace aeoss

@@ -53,8 +53,7 @@ namespace {
 struct ShareObject {
   std::int64_t id = 0, class_id = 0;
   std::string name, category;
-  bool has_box = false;
-  std::int64_t bbox[4] = {0, 0, 0, 0};
+  std::int64_t bbox[4] = {0, 0, 0, 0};  ///< all 0 when the mask is empty
   std::uint64_t mask_pixels = 0;
   double visible_pixels = 0.0, unoccluded_pixels = 0.0, visible_fraction = 0.0, range = 0.0;
   double nearest_range = 0.0;  ///< not finite: none (no mask, or null in the record)
@@ -142,8 +141,7 @@ ShareFrame share_of_record(int frame, const nlohmann::json& r) {
     s.class_id = o.at("class_id").get<std::int64_t>();
     s.name = o.at("name").get<std::string>();
     s.category = o.at("class").get<std::string>();
-    s.has_box = !o.at("bbox").is_null();
-    if (s.has_box)
+    if (!o.at("bbox").is_null())
       for (int k = 0; k < 4; ++k) s.bbox[k] = o.at("bbox").at(k).get<std::int64_t>();
     s.mask_pixels = o.at("mask_pixels").get<std::uint64_t>();
     s.visible_pixels = number_of(o.at("visible_pixels"));
@@ -161,19 +159,20 @@ ShareFrame share_of_record(int frame, const nlohmann::json& r) {
   return f;
 }
 
-/// The share of a frame just computed.
+/// The share of a frame just computed; `segmentations` its objects' texts, moved in.
 ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend, const FrameTruth& truth,
-                          const std::string& image_file, const std::string& display_file) {
+                          const std::string& image_file, const std::string& display_file,
+                          std::vector<std::string>& segmentations) {
   ShareFrame f{spec.frame, spec.time, truth.ids.width, truth.ids.height, display_file,
                image_file, {}};
-  for (const ObjectTruth& t : truth.objects) {
+  for (std::size_t k = 0; k < truth.objects.size(); ++k) {
+    const ObjectTruth& t = truth.objects[k];
     const TruthObject& o = legend.objects[t.id - 1];
     ShareObject s;
     s.id = t.id;
     s.class_id = o.class_id;
     s.name = o.name;
     s.category = o.category;
-    s.has_box = t.has_mask;
     if (t.has_mask) std::copy(std::begin(t.bbox), std::end(t.bbox), s.bbox);
     s.mask_pixels = t.mask_pixels;
     s.visible_pixels = t.visible_pixels;
@@ -185,8 +184,7 @@ ShareFrame share_of_truth(const FrameSpec& spec, const TruthLegend& legend, cons
     s.elevation = t.elevation;
     s.truncated = t.truncated;
     s.below_threshold = t.below_threshold;
-    JsonText j(s.segmentation);
-    segmentation_text(j, t.rle, truth.ids.height, truth.ids.width);
+    s.segmentation = std::move(segmentations[k]);
     f.objects.push_back(std::move(s));
   }
   return f;
@@ -201,10 +199,14 @@ nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
       frame_truth(env, legend_, spec.camera, frame.face, frame.depth, coverage, min_pixels_);
   const std::string stem = truth_stem(spec.frame, frame_count_);
   write_truth_image(folder_ / (stem + ".exr"), truth.ids, frame.depth, compression_);
-  write_text_atomically(folder_ / (stem + ".json"),
-                        frame_truth_text(spec, legend_, truth, stem + ".exr", display_file) + "\n");
+  // The masks' text, the record's largest part, is written once for the record and the
+  // sequence files both.
+  std::vector<std::string> segmentations = segmentation_texts(truth);
+  write_text_atomically(
+      folder_ / (stem + ".json"),
+      frame_truth_text(spec, legend_, truth, stem + ".exr", display_file, segmentations) + "\n");
   Share share;
-  write_share(share_of_truth(spec, legend_, truth, stem + ".exr", display_file),
+  write_share(share_of_truth(spec, legend_, truth, stem + ".exr", display_file, segmentations),
               static_cast<std::int64_t>(legend_.objects.size()), share.image, share.annotations,
               share.csv);
   {

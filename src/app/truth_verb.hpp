@@ -60,7 +60,8 @@ class TruthWriter {
                        const std::vector<double>& coverage, const std::string& display_file);
   /// True when the frame's truth files are there (for `--resume`).
   [[nodiscard]] bool has_frame(int frame) const;
-  /// `legend.json`, `coco.json` and `objects.csv` from every frame file in the folder.
+  /// `legend.json`, `coco.json` and `objects.csv` of every frame whose record is in the
+  /// folder: from the text kept of the frames written here, from the files for the rest.
   void finish(const std::string& sequence);
   [[nodiscard]] nlohmann::json legend() const { return legend_json(legend_); }
   [[nodiscard]] const TruthLegend& truth_legend() const { return legend_; }

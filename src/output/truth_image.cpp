@@ -28,9 +28,8 @@ namespace {
 /// Bytes not zeroed when the buffer grows: every one is written before it is read.
 using Bytes = std::vector<char, DefaultInitAllocator<char>>;
 
-/// OpenEXR's output stream into a byte buffer kept per thread (a frame's few MB are
-/// not allocated, faulted in and freed again for every frame). The buffer's size is
-/// the furthest byte written: OpenEXR seeks back to fill in the line offset table.
+/// OpenEXR's output stream into a byte buffer (frame_bytes). The buffer's size is the
+/// furthest byte written: OpenEXR seeks back to fill in the line offset table.
 class MemoryStream final : public Imf::OStream {
  public:
   explicit MemoryStream(Bytes& bytes) : Imf::OStream("memory"), bytes_(bytes) { bytes_.clear(); }
@@ -310,24 +309,11 @@ bool built_here(TruthCompression c) {
          (c == TruthCompression::none || c == TruthCompression::runs);
 }
 
-void write_encoded(const std::filesystem::path& file, const Image<std::uint32_t>* object,
-                   const Image<std::uint32_t>* category, const IdRuns* ids, const DepthImage& range,
-                   TruthCompression compression) {
+/// The file's bytes, built in memory: one buffer per thread (a frame's few MB are not
+/// allocated, faulted in and freed again for every frame).
+Bytes& frame_bytes() {
   thread_local Bytes bytes;
-  if (built_here(compression)) {
-    const IdRuns found = ids ? IdRuns{} : id_runs(*object, *category);
-    const IdRuns& runs = ids ? *ids : found;
-    if (compression == TruthCompression::none)
-      encode_uncompressed(runs, range, bytes);
-    else
-      encode_zip_runs(runs, range, bytes);
-  } else if (ids) {
-    encode_with_openexr(file, ids->object_image(), ids->category_image(), range, compression,
-                        bytes);
-  } else {
-    encode_with_openexr(file, *object, *category, range, compression, bytes);
-  }
-  write_bytes_atomically(file, bytes.data(), bytes.size());
+  return bytes;
 }
 
 }  // namespace
@@ -337,7 +323,14 @@ void write_truth_image(const std::filesystem::path& file, const IdRuns& ids,
   if (range.width != ids.width || range.height != ids.height ||
       ids.line.size() != static_cast<std::size_t>(ids.height) + 1)
     throw std::logic_error("write_truth_image: images of different sizes");
-  write_encoded(file, nullptr, nullptr, &ids, range, compression);
+  Bytes& bytes = frame_bytes();
+  if (!built_here(compression))
+    encode_with_openexr(file, ids.object_image(), ids.category_image(), range, compression, bytes);
+  else if (compression == TruthCompression::none)
+    encode_uncompressed(ids, range, bytes);
+  else
+    encode_zip_runs(ids, range, bytes);
+  write_bytes_atomically(file, bytes.data(), bytes.size());
 }
 
 void write_truth_image(const std::filesystem::path& file, const Image<std::uint32_t>& object,
@@ -346,7 +339,13 @@ void write_truth_image(const std::filesystem::path& file, const Image<std::uint3
   const int w = object.width, h = object.height;
   if (category.width != w || category.height != h || range.width != w || range.height != h)
     throw std::logic_error("write_truth_image: images of different sizes");
-  write_encoded(file, &object, &category, nullptr, range, compression);
+  if (built_here(compression)) {
+    write_truth_image(file, id_runs(object, category), range, compression);
+    return;
+  }
+  Bytes& bytes = frame_bytes();
+  encode_with_openexr(file, object, category, range, compression, bytes);
+  write_bytes_atomically(file, bytes.data(), bytes.size());
 }
 
 TruthImage read_truth_image(const std::filesystem::path& file) {

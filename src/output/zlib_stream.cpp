@@ -64,6 +64,15 @@ constexpr std::array<Code, 259> match2_codes = [] {
   return t;
 }();
 
+/// Adler-32's sums after `blocks` blocks of `width` bytes from (a, b), given the totals
+/// over their lanes of the bytes (`sum`), of the sums before each block (`before`) and
+/// of the bytes weighted width, width − 1, … 1 within their block (`weighted`).
+void add_blocks(std::uint64_t& a, std::uint64_t& b, std::uint64_t width, std::size_t blocks,
+                std::uint64_t sum, std::uint64_t before, std::uint64_t weighted) {
+  b = (b + width * blocks * a + width * before + weighted) % adler_mod;
+  a = (a + sum) % adler_mod;
+}
+
 }  // namespace
 
 #if defined(__x86_64__)
@@ -78,8 +87,7 @@ __attribute__((target("avx2"))) std::uint64_t lanes_avx2(__m256i x) {
 }
 
 /// Adler-32's sums over the whole 32-byte blocks of `n` bytes at `p` (advanced past
-/// them), with AVX2: per block v after a sum A, A += Σ v and B += 32 A + Σ (32 − i) v_i;
-/// over K blocks, B gains 32 K A₀ + 32 Σ_k (bytes before block k) + Σ the weighted sums.
+/// them), with AVX2 (add_blocks, as the 16-byte blocks below).
 __attribute__((target("avx2"))) void adler32_blocks_avx2(std::uint64_t& a, std::uint64_t& b,
                                                          const std::uint8_t*& p, std::size_t& n) {
   const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi16(1);
@@ -96,8 +104,7 @@ __attribute__((target("avx2"))) void adler32_blocks_avx2(std::uint64_t& a, std::
       weighted =
           _mm256_add_epi32(weighted, _mm256_madd_epi16(_mm256_maddubs_epi16(v, weights), ones));
     }
-    b = (b + 32 * blocks * a + 32 * lanes_avx2(before) + lanes_avx2(weighted)) % adler_mod;
-    a = (a + lanes_avx2(sum)) % adler_mod;
+    add_blocks(a, b, 32, blocks, lanes_avx2(sum), lanes_avx2(before), lanes_avx2(weighted));
     n -= blocks * 32;
   }
 }
@@ -128,8 +135,7 @@ std::uint32_t adler32_sums(std::uint64_t a, std::uint64_t b, const std::uint8_t*
       _mm_store_si128(reinterpret_cast<__m128i*>(l), x);
       return std::uint64_t{l[0]} + l[1] + l[2] + l[3];
     };
-    b = (b + 16 * blocks * a + 16 * lanes(before) + lanes(weighted)) % adler_mod;
-    a = (a + lanes(sum)) % adler_mod;
+    add_blocks(a, b, 16, blocks, lanes(sum), lanes(before), lanes(weighted));
     n -= blocks * 16;
   }
 #endif
