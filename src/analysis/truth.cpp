@@ -140,43 +140,48 @@ std::vector<double> part_coverage(const VideoAssembler& vas, const View& view,
 
 double union_area(const std::vector<std::vector<dvec2>>& input) {
   // Counter-clockwise (positive area) copies with their bounds; degenerate ones dropped.
+  // Their corners, and each edge's line as unit inward normal n and offset (n·x − offset
+  // is the signed distance of x from the line, positive inside; n zero for a
+  // zero-length edge), lie in arrays shared by all, kept per thread: a frame's
+  // footprints are many calls of a few small polygons each.
   struct Poly {
-    std::vector<dvec2> p;
-    /// Each edge's line as unit inward normal n and offset: n·x − offset is the signed
-    /// distance of x from the line, positive inside (n zero for a zero-length edge).
-    std::vector<dvec2> normal;
-    std::vector<double> offset;
+    std::size_t first, size;  ///< its corners point[first, first + size)
     dvec2 lo, hi;
   };
-  std::vector<Poly> polys;
+  thread_local std::vector<Poly> polys;
+  thread_local std::vector<dvec2> point, normal;
+  thread_local std::vector<double> offset;
+  polys.clear(), point.clear(), normal.clear(), offset.clear();
   for (const auto& p : input) {
     if (p.size() < 3) continue;
     const double a = signed_area(p);
     if (!(std::abs(a) > 0.0)) continue;
-    Poly q;
-    q.p = p;
-    if (a < 0.0) std::reverse(q.p.begin(), q.p.end());
-    for (std::size_t k = 0; k < q.p.size(); ++k) {
-      const dvec2 c = q.p[k], g = q.p[(k + 1) % q.p.size()] - c;
+    Poly q{point.size(), p.size(), {}, {}};
+    if (a < 0.0)
+      point.insert(point.end(), p.rbegin(), p.rend());
+    else
+      point.insert(point.end(), p.begin(), p.end());
+    for (std::size_t k = 0; k < q.size; ++k) {
+      const dvec2 c = point[q.first + k], g = point[q.first + (k + 1) % q.size] - c;
       const double length = std::sqrt(g.x * g.x + g.y * g.y);
       const dvec2 n = length > 0.0 ? dvec2(-g.y, g.x) / length : dvec2(0.0);
-      q.normal.push_back(n);
-      q.offset.push_back(glm::dot(n, c));
+      normal.push_back(n);
+      offset.push_back(glm::dot(n, c));
     }
-    q.lo = q.hi = q.p.front();
-    for (const dvec2& v : q.p) {
-      q.lo = glm::min(q.lo, v);
-      q.hi = glm::max(q.hi, v);
+    q.lo = q.hi = point[q.first];
+    for (std::size_t k = 0; k < q.size; ++k) {
+      q.lo = glm::min(q.lo, point[q.first + k]);
+      q.hi = glm::max(q.hi, point[q.first + k]);
     }
-    polys.push_back(std::move(q));
+    polys.push_back(q);
   }
-  // The bounds densely, ordered by their left side: an edge's candidates are a prefix.
+  // The bounds densely, ordered by their left side: an edge's candidates are a stretch.
   struct Bounds {
     double lo_x, hi_x, lo_y, hi_y;
     std::size_t index;
   };
-  std::vector<Bounds> by_left;
-  by_left.reserve(polys.size());
+  thread_local std::vector<Bounds> by_left;
+  by_left.clear();
   for (std::size_t i = 0; i < polys.size(); ++i)
     by_left.push_back({polys[i].lo.x, polys[i].hi.x, polys[i].lo.y, polys[i].hi.y, i});
   std::sort(by_left.begin(), by_left.end(), [](const Bounds& l, const Bounds& r) {
@@ -184,7 +189,8 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   });
   // The furthest right side among the first k: the boxes before the first whose value
   // reaches an edge's left end all lie left of the edge, and are not visited.
-  std::vector<double> reach(by_left.size());
+  thread_local std::vector<double> reach;
+  reach.resize(by_left.size());
   for (std::size_t k = 0; k < by_left.size(); ++k)
     reach[k] =
         std::max(k > 0 ? reach[k - 1] : -std::numeric_limits<double>::infinity(), by_left[k].hi_x);
@@ -198,20 +204,21 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     bool forward;           ///< the edge runs from (x0, y0) to (x1, y1)
     std::uint32_t poly, edge;
   };
-  std::vector<Directed> directed;
-  std::vector<std::size_t> first_edge;  // per polygon, its first edge's place in `shared`
+  // (A polygon's edge e is edge q.first + e of all: the one from its corner e.)
+  thread_local std::vector<Directed> directed;
+  directed.clear();
   for (std::size_t qi = 0; qi < polys.size(); ++qi) {
-    const std::vector<dvec2>& p = polys[qi].p;
-    first_edge.push_back(directed.size());
-    for (std::size_t e = 0; e < p.size(); ++e) {
-      dvec2 a = p[e], b = p[(e + 1) % p.size()];
+    const Poly& q = polys[qi];
+    for (std::size_t e = 0; e < q.size; ++e) {
+      dvec2 a = point[q.first + e], b = point[q.first + (e + 1) % q.size];
       const bool forward = a.x < b.x || (a.x == b.x && a.y < b.y);
       if (!forward) std::swap(a, b);
       directed.push_back({a.x, a.y, b.x, b.y, forward, static_cast<std::uint32_t>(qi),
                           static_cast<std::uint32_t>(e)});
     }
   }
-  std::vector<char> shared(directed.size(), 0);
+  thread_local std::vector<char> shared;
+  shared.assign(directed.size(), 0);
   auto corners = [](const Directed& d) { return std::tie(d.x0, d.y0, d.x1, d.y1); };
   std::sort(directed.begin(), directed.end(),
             [&](const Directed& l, const Directed& r) { return corners(l) < corners(r); });
@@ -222,37 +229,42 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
       (directed[j].forward ? forward : backward) = true;
     if (forward && backward)
       for (std::size_t k = i; k < j; ++k)
-        shared[first_edge[directed[k].poly] + directed[k].edge] = 1;
+        shared[polys[directed[k].poly].first + directed[k].edge] = 1;
     i = j;
   }
   // Distances below this (pixels) are rounding: points on a line, edges on one line.
   constexpr double tolerance = 1e-7;
   double area2 = 0.0;
-  std::vector<std::pair<double, double>> covered;
+  thread_local std::vector<std::pair<double, double>> covered;
+  // (Plain pointers in the loops: the vectors are not reread after every store.)
+  const Bounds* const boxes = by_left.data();
+  const std::size_t box_count = by_left.size();
+  const dvec2* const normals = normal.data();
+  const double* const offsets = offset.data();
   for (std::size_t qi = 0; qi < polys.size(); ++qi) {
     const Poly& q = polys[qi];
-    for (std::size_t e = 0; e < q.p.size(); ++e) {
-      if (shared[first_edge[qi] + e]) continue;
-      const dvec2 a = q.p[e], b = q.p[(e + 1) % q.p.size()];
+    for (std::size_t e = 0; e < q.size; ++e) {
+      if (shared[q.first + e]) continue;
+      const dvec2 a = point[q.first + e], b = point[q.first + (e + 1) % q.size];
       const dvec2 d = b - a;
       if (d.x == 0.0 && d.y == 0.0) continue;
       const dvec2 lo = glm::min(a, b) - tolerance, hi = glm::max(a, b) + tolerance;
       covered.clear();
       const auto first = static_cast<std::size_t>(
           std::lower_bound(reach.begin(), reach.end(), lo.x) - reach.begin());
-      for (std::size_t c = first; c < by_left.size(); ++c) {
-        const Bounds& box = by_left[c];
+      for (std::size_t c = first; c < box_count; ++c) {
+        const Bounds& box = boxes[c];
         if (box.lo_x > hi.x) break;  // the rest start further right
         const std::size_t pj = box.index;
         if (pj == qi || box.hi_x < lo.x || box.hi_y < lo.y || box.lo_y > hi.y) continue;
         const Poly& p = polys[pj];
         // The part of a + t·d, t in [0, 1], inside p (closed), half plane by half plane.
         double t0 = 0.0, t1 = 1.0;
-        for (std::size_t k = 0; k < p.p.size() && t0 < t1; ++k) {
-          const dvec2 n = p.normal[k];
+        for (std::size_t k = p.first; k < p.first + p.size && t0 < t1; ++k) {
+          const dvec2 n = normals[k];
           if (n.x == 0.0 && n.y == 0.0) continue;
           // Signed distances of a and b from the edge's line, positive inside.
-          const double fa = glm::dot(n, a) - p.offset[k], fb = glm::dot(n, b) - p.offset[k];
+          const double fa = glm::dot(n, a) - offsets[k], fb = glm::dot(n, b) - offsets[k];
           if (std::abs(fa) <= tolerance && std::abs(fb) <= tolerance) {
             // On this edge's line: opposite directions put the two polygons on opposite
             // sides (inside the union); the same direction on one side, and the edge
@@ -356,7 +368,11 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
   Footprint out;
   const dvec3 u = camera.axes[0], v = camera.axes[1], w = camera.axes[2];
   const double th = camera.tan_half_h, tv = camera.tan_half_v;
-  std::vector<dvec3> corners;
+  const double width = camera.width, height = camera.height;
+  auto station = [&](std::uint32_t vi) {
+    const dvec3 d = env.vertices[vi] - camera.position;
+    return dvec3{glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)};
+  };
   auto outside = [&](const dvec3& p) {
     return std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12);
   };
@@ -364,36 +380,57 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
     return dvec2{(p.y / p.x / th + 1.0) * camera.width / 2.0,
                  (1.0 - p.z / p.x / tv) * camera.height / 2.0};
   };
-  std::vector<dvec2> projected;
+  // Scratch kept per thread: a frame's footprints are many small polygons.
+  thread_local std::vector<std::uint32_t> ids;  // a convex part's distinct corners
+  thread_local std::vector<dvec3> corners, clipped;
+  thread_local std::vector<dvec2> projected, screen_clipped;
+  // The window's four sides, as clip_half_space takes them; a polygon inside all four
+  // is what clipping it would give.
+  const auto left = [](const dvec2& p) { return p.x; };
+  const auto right = [&](const dvec2& p) { return width - p.x; };
+  const auto top = [](const dvec2& p) { return p.y; };
+  const auto bottom = [&](const dvec2& p) { return height - p.y; };
   for (std::uint32_t part : parts) {
     const Object& o = env.objects[part];
     // A convex solid wholly before the near plane projects to the hull of its corners,
     // which its front faces tile: one polygon for the union instead of one per face.
     if (convex ? (*convex)[part] != 0 : closed_convex(env, o)) {
-      projected.clear();
-      bool in_front = true, cut = false;
-      for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count && in_front; ++f) {
-        const Face& face = env.faces[f];
-        const bool front = glm::dot(face.normal, camera.position) > face.offset;
-        for (std::uint32_t vi : face.vertices) {
-          const dvec3 d = env.vertices[vi] - camera.position;
-          const dvec3 p{glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)};
-          if (!(p.x >= camera.near)) {
-            in_front = false;
-            break;
-          }
-          if (front && outside(p)) cut = true;
-          projected.push_back(to_screen(p));
+      ids.clear();
+      for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count; ++f)
+        ids.insert(ids.end(), env.faces[f].vertices.begin(), env.faces[f].vertices.end());
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      corners.clear();
+      bool in_front = true;
+      for (std::uint32_t vi : ids) {
+        corners.push_back(station(vi));
+        if (!(corners.back().x >= camera.near)) {
+          in_front = false;
+          break;
         }
       }
       if (in_front) {
-        out.truncated = out.truncated || cut;
+        // Cut by the window: a corner of a front face outside it.
+        for (std::uint32_t f = o.first_face; f < o.first_face + o.face_count && !out.truncated;
+             ++f) {
+          const Face& face = env.faces[f];
+          if (!(glm::dot(face.normal, camera.position) > face.offset)) continue;
+          for (std::uint32_t vi : face.vertices) {
+            const auto at = std::lower_bound(ids.begin(), ids.end(), vi) - ids.begin();
+            if (outside(corners[static_cast<std::size_t>(at)])) out.truncated = true;
+          }
+        }
+        projected.clear();
+        for (const dvec3& p : corners) projected.push_back(to_screen(p));
         std::vector<dvec2> s = convex_hull(projected);
-        const double width = camera.width, height = camera.height;
-        s = clip_half_space(s, [](const dvec2& p) { return p.x; });
-        s = clip_half_space(s, [&](const dvec2& p) { return width - p.x; });
-        s = clip_half_space(s, [](const dvec2& p) { return p.y; });
-        s = clip_half_space(s, [&](const dvec2& p) { return height - p.y; });
+        if (!std::all_of(s.begin(), s.end(), [&](const dvec2& p) {
+              return left(p) >= 0.0 && right(p) >= 0.0 && top(p) >= 0.0 && bottom(p) >= 0.0;
+            })) {
+          clip_half_space(s, left, screen_clipped);
+          clip_half_space(screen_clipped, right, s);
+          clip_half_space(s, top, screen_clipped);
+          clip_half_space(screen_clipped, bottom, s);
+        }
         if (s.size() >= 3) out.polygons.push_back(std::move(s));
         continue;
       }
@@ -403,26 +440,28 @@ Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& pa
       // Front faces only: the sensor on the outward side of the face's plane.
       if (!(glm::dot(face.normal, camera.position) > face.offset)) continue;
       corners.clear();
-      for (std::uint32_t vi : face.vertices) {
-        const dvec3 d = env.vertices[vi] - camera.position;
-        corners.push_back({glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)});
-      }
+      for (std::uint32_t vi : face.vertices) corners.push_back(station(vi));
       // Station point coordinates (u, v, w): near plane, then the four window planes.
-      std::vector<dvec3> s =
-          clip_half_space(corners, [&](const dvec3& p) { return p.x - camera.near; });
-      if (s.size() < 3) continue;
+      clip_half_space(
+          corners, [&](const dvec3& p) { return p.x - camera.near; }, clipped);
+      if (clipped.size() < 3) continue;
       if (std::any_of(corners.begin(), corners.end(),
                       [&](const dvec3& p) { return p.x < camera.near; }))
         out.truncated = true;  // partly behind the near plane
-      for (const dvec3& p : s)
+      for (const dvec3& p : clipped)
         if (outside(p)) out.truncated = true;
-      s = clip_half_space(s, [&](const dvec3& p) { return p.x * th - p.y; });
-      s = clip_half_space(s, [&](const dvec3& p) { return p.x * th + p.y; });
-      s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv - p.z; });
-      s = clip_half_space(s, [&](const dvec3& p) { return p.x * tv + p.z; });
-      if (s.size() < 3) continue;
+      clip_half_space(
+          clipped, [&](const dvec3& p) { return p.x * th - p.y; }, corners);
+      clip_half_space(
+          corners, [&](const dvec3& p) { return p.x * th + p.y; }, clipped);
+      clip_half_space(
+          clipped, [&](const dvec3& p) { return p.x * tv - p.z; }, corners);
+      clip_half_space(
+          corners, [&](const dvec3& p) { return p.x * tv + p.z; }, clipped);
+      if (clipped.size() < 3) continue;
       std::vector<dvec2> screen;
-      for (const dvec3& p : s) screen.push_back(to_screen(p));
+      screen.reserve(clipped.size());
+      for (const dvec3& p : clipped) screen.push_back(to_screen(p));
       out.polygons.push_back(std::move(screen));
     }
   }
@@ -564,6 +603,27 @@ std::vector<std::uint32_t> coco_rle(const Image<std::uint32_t>& image, std::uint
                     [&](int x, int y) { return image.at(x, y) == id; });
 }
 
+namespace {
+/// Whether the box [lo, hi] lies wholly beyond one of the planes of the camera's view
+/// (the near plane, or a side of the window through the station point), by more than
+/// rounding: then every point in it lies beyond, and nothing of it is in view.
+bool box_beyond_view(const dvec3& lo, const dvec3& hi, const Camera& camera) {
+  const double th = camera.tan_half_h, tv = camera.tan_half_v;
+  bool beyond[5] = {true, true, true, true, true};
+  for (int k = 0; k < 8; ++k) {
+    const dvec3 corner{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z};
+    const dvec3 d = corner - camera.position;
+    const dvec3 p{glm::dot(camera.axes[0], d), glm::dot(camera.axes[1], d),
+                  glm::dot(camera.axes[2], d)};
+    const double slack = 1e-9 * (std::abs(p.x) + std::abs(p.y) + std::abs(p.z) + camera.near);
+    const double inside[5] = {p.x - camera.near, p.x * th - p.y, p.x * th + p.y, p.x * tv - p.z,
+                              p.x * tv + p.z};
+    for (int s = 0; s < 5; ++s) beyond[s] = beyond[s] && inside[s] < -slack;
+  }
+  return beyond[0] || beyond[1] || beyond[2] || beyond[3] || beyond[4];
+}
+}  // namespace
+
 FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const Camera& camera,
                        const FaceIdImage& face, const DepthImage& depth,
                        const std::vector<double>& coverage, double min_visible_pixels) {
@@ -627,8 +687,11 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
     if (o.layer == Layer::terrain) continue;
     double visible = 0.0;
     for (std::uint32_t p : o.parts) visible += coverage[p];
-    const Footprint print = footprint(env, o.parts, camera, &legend.convex_part);
     const Mask& m = masks[o.id];
+    // Not drawn, and its bounds beyond one of the view's sides: its footprint is empty.
+    if (visible <= 0.0 && m.count == 0 && box_beyond_view(o.bounds_min, o.bounds_max, camera))
+      continue;
+    const Footprint print = footprint(env, o.parts, camera, &legend.convex_part);
     if (print.pixels <= 0.0 && visible <= 0.0 && m.count == 0) continue;
     ObjectTruth t;
     t.id = o.id;

@@ -204,12 +204,11 @@ void id_half(const IdRuns& ids, int y, std::uint32_t IdRuns::Run::*id, int half,
     }
     const int end = r < last ? ids.runs[r].first : ids.width;
     const auto count = static_cast<std::size_t>(end - start);
-    z.literal(static_cast<std::uint8_t>(p - previous + 128));
-    z.literal(static_cast<std::uint8_t>(q - p + 128));
-    if (count >= 2) {
-      z.literal(static_cast<std::uint8_t>(p - q + 128));
-      z.repeat2(2 * count - 3);
-    }
+    const std::uint8_t first[3] = {static_cast<std::uint8_t>(p - previous + 128),
+                                   static_cast<std::uint8_t>(q - p + 128),
+                                   static_cast<std::uint8_t>(p - q + 128)};
+    z.literals(first, count >= 2 ? 3 : 2);
+    if (count >= 2) z.repeat2(2 * count - 3);
     previous = q;
   }
 }

@@ -179,15 +179,25 @@ void ZlibWriter::bits(std::uint64_t value, unsigned count) {
   acc_ |= value << held_;
   held_ += count;
   if (held_ < 32) return;
-  const char b[4] = {static_cast<char>(acc_ & 0xffu), static_cast<char>((acc_ >> 8) & 0xffu),
-                     static_cast<char>((acc_ >> 16) & 0xffu),
-                     static_cast<char>((acc_ >> 24) & 0xffu)};
-  out_.insert(out_.end(), b, b + 4);
+  std::uint8_t* b = stage_ + staged_;
+  b[0] = static_cast<std::uint8_t>(acc_ & 0xffu);
+  b[1] = static_cast<std::uint8_t>((acc_ >> 8) & 0xffu);
+  b[2] = static_cast<std::uint8_t>((acc_ >> 16) & 0xffu);
+  b[3] = static_cast<std::uint8_t>((acc_ >> 24) & 0xffu);
   acc_ >>= 32;
   held_ -= 32;
+  staged_ += 4;
+  if (staged_ == sizeof stage_) unstage();
+}
+
+void ZlibWriter::unstage() {
+  const char* p = reinterpret_cast<const char*>(stage_);
+  out_.insert(out_.end(), p, p + staged_);
+  staged_ = 0;
 }
 
 void ZlibWriter::align() {
+  unstage();
   for (; held_ > 0; held_ = held_ > 8 ? held_ - 8 : 0, acc_ >>= 8)
     out_.push_back(static_cast<char>(acc_ & 0xffu));
   acc_ = 0;
@@ -205,8 +215,14 @@ void ZlibWriter::close_fixed() {
   fixed_ = false;
 }
 
+void ZlibWriter::reduce() {
+  a_ %= adler_mod;
+  b_ %= adler_mod;
+}
+
 void ZlibWriter::sum(const std::uint8_t* bytes, std::size_t n) {
-  const std::uint32_t s = adler32_update(b_ << 16 | a_, bytes, n);
+  reduce();
+  const std::uint32_t s = adler32_update(static_cast<std::uint32_t>(b_ << 16 | a_), bytes, n);
   a_ = s & 0xffffu;
   b_ = s >> 16;
 }
@@ -216,17 +232,17 @@ void ZlibWriter::sum_repeat(std::size_t n) {
   // A gains m (q0 + q1) and B gains 2m A + q0 m (m + 1) + q1 m² (the bytes' weights
   // 2m, 2m − 2, … for q0 and 2m − 1, 2m − 3, … for q1). m is reduced first: the sums
   // are polynomials in it.
+  // With m under the modulus, a under 2^32 and the bytes under 256, B gains less than
+  // 2^50 and A less than 2^25 (bound keeps them in range).
   const std::uint64_t q0 = last_[0], q1 = last_[1];
   const std::uint64_t m = (n / 2) % adler_mod;
-  std::uint64_t a = a_, b = b_;
-  b = (b + 2 * m * a + q0 * (m * (m + 1) % adler_mod) + q1 * (m * m % adler_mod)) % adler_mod;
-  a = (a + m * (q0 + q1)) % adler_mod;
+  b_ += 2 * m * a_ + q0 * (m * (m + 1)) + q1 * (m * m);
+  a_ += m * (q0 + q1);
   if (n % 2 == 1) {
-    a = (a + q0) % adler_mod;
-    b = (b + a) % adler_mod;
+    a_ += q0;
+    b_ += a_;
   }
-  a_ = static_cast<std::uint32_t>(a);
-  b_ = static_cast<std::uint32_t>(b);
+  bound();
 }
 
 std::uint8_t* ZlibWriter::open_stored(std::size_t n) {
@@ -259,17 +275,19 @@ void ZlibWriter::stored(const std::uint8_t* bytes, std::size_t n) {
   }
 }
 
-void ZlibWriter::literal(std::uint8_t byte) {
+void ZlibWriter::literals(const std::uint8_t* bytes, std::size_t n) {
+  if (n == 0) return;
   open_fixed();
-  const Code c = literal_codes[byte];
-  bits(c.bits, c.count);
-  a_ += byte;
-  if (a_ >= adler_mod) a_ -= adler_mod;
-  b_ += a_;
-  if (b_ >= adler_mod) b_ -= adler_mod;
-  last_[0] = last_[1];
-  last_[1] = byte;
-  ++size_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Code c = literal_codes[bytes[i]];
+    bits(c.bits, c.count);
+    a_ += bytes[i];
+    b_ += a_;
+    bound();
+  }
+  last_[0] = n >= 2 ? bytes[n - 2] : last_[1];
+  last_[1] = bytes[n - 1];
+  size_ += n;
 }
 
 void ZlibWriter::repeat2(std::size_t n) {
@@ -295,7 +313,8 @@ void ZlibWriter::finish() {
   bits(0b011, 3);  // the last block; type 01
   bits(0, 7);      // empty: its end at once
   align();
-  const std::uint32_t adler = b_ << 16 | a_;
+  reduce();
+  const auto adler = static_cast<std::uint32_t>(b_ << 16 | a_);
   for (int shift = 24; shift >= 0; shift -= 8)
     out_.push_back(static_cast<char>((adler >> shift) & 0xffu));
 }

@@ -33,7 +33,9 @@ class ZlibWriter {
     close_stored(p, n);
   }
   /// One byte under the fixed Huffman code.
-  void literal(std::uint8_t byte);
+  void literal(std::uint8_t byte) { literals(&byte, 1); }
+  /// `n` bytes under the fixed Huffman code.
+  void literals(const std::uint8_t* bytes, std::size_t n);
   /// `n` more bytes continuing the last two written: b[−2], b[−1], b[−2], … Needs two
   /// bytes written before; fewer than 3 are written as literals.
   void repeat2(std::size_t n);
@@ -48,18 +50,31 @@ class ZlibWriter {
   /// The checksum and the last bytes of the n bytes at p, now written.
   void close_stored(const std::uint8_t* p, std::size_t n);
   void bits(std::uint64_t value, unsigned count);
+  /// The staged bytes appended to the output.
+  void unstage();
   void align();
   void open_fixed();
   void close_fixed();
   /// Adler-32 of bytes, and of a repeat of the last two bytes.
   void sum(const std::uint8_t* bytes, std::size_t n);
   void sum_repeat(std::size_t n);
+  /// Adler-32's sums reduced (a_ and b_ under the modulus).
+  void reduce();
+  /// Reduced when they could outgrow what sum_repeat and literals add safely.
+  void bound() {
+    if (a_ >= std::uint64_t{1} << 32 || b_ >= std::uint64_t{1} << 61) reduce();
+  }
 
   Bytes& out_;
   std::uint64_t acc_ = 0;  ///< bits not yet appended, the first in bit 0
   unsigned held_ = 0;      ///< how many
-  bool fixed_ = false;     ///< in a fixed-code block
-  std::uint32_t a_ = 1, b_ = 0;
+  /// Whole bytes of bits, gathered here before they are appended to the output in one go.
+  std::uint8_t stage_[256];
+  unsigned staged_ = 0;
+  bool fixed_ = false;  ///< in a fixed-code block
+  /// Adler-32's sums, reduced modulo 65 521 only when they grow large (bound) and
+  /// before they are used.
+  std::uint64_t a_ = 1, b_ = 0;
   std::uint8_t last_[2] = {0, 0};  ///< the last two bytes, the latest in [1]
   std::size_t size_ = 0;
 };

@@ -659,6 +659,74 @@ size = { length = 4, width = 10, height = 4 }
       footprint(env, legend.objects[id_named(legend, "edge") - 1].parts, centred.camera).truncated);
 }
 
+TEST_CASE("hidden objects across each side of the view are listed, those beyond it are not",
+          "[truth]") {
+  // A wall 50 m north fills the view. Behind it, boxes cross the window's left, right and
+  // top sides 200 m north (where its bottom is below the ground) and its bottom side
+  // 100 m north; one box lies wholly beyond the left side. Nothing of them is drawn.
+  const Environment env = test::scene(R"(
+[[object]]
+model = "box_building"
+name = "wall"
+at = { east = 0, north = 50 }
+heading = 90
+size = { length = 60, width = 1, height = 60 }
+[[object]]
+model = "box_building"
+name = "left"
+at = { east = -35.3, north = 200 }
+size = { length = 4, width = 4, height = 10 }
+[[object]]
+model = "box_building"
+name = "right"
+at = { east = 35.3, north = 200 }
+size = { length = 4, width = 4, height = 10 }
+[[object]]
+model = "box_building"
+name = "top"
+at = { east = 0, north = 200 }
+size = { length = 4, width = 4, height = 60 }
+[[object]]
+model = "box_building"
+name = "bottom"
+at = { east = 0, north = 100 }
+size = { length = 4, width = 6, height = 10 }
+[[object]]
+model = "box_building"
+name = "beyond"
+at = { east = -100, north = 200 }
+size = { length = 4, width = 4, height = 10 }
+)");
+  const TruthLegend legend = make_legend(env);
+  const FrameSpec spec = test::looking_north({0, 0, 20});  // at 200 m: east ±35.3, up to 46.3 m
+  ToneCache cache(env);
+  std::vector<double> coverage;
+  const ToneFrame frame = frames_one_to_three(env, spec, cache, coverage);
+  const FrameTruth truth =
+      frame_truth(env, legend, spec.camera, frame.face, frame.depth, coverage, 4.0);
+  auto listed = [&](const char* name) -> const ObjectTruth* {
+    const std::uint32_t id = id_named(legend, name);
+    for (const ObjectTruth& t : truth.objects)
+      if (t.id == id) return &t;
+    return nullptr;
+  };
+  for (const char* name : {"left", "right", "top", "bottom"}) {
+    INFO(name);
+    const ObjectTruth* t = listed(name);
+    REQUIRE(t != nullptr);
+    CHECK(t->visible_pixels == 0.0);
+    CHECK(t->mask_pixels == 0);
+    CHECK(t->visible_fraction == 0.0);
+    CHECK(t->truncated);
+    CHECK(t->unoccluded_pixels > 1.0);
+    CHECK(t->unoccluded_pixels ==
+          footprint(env, legend.objects[id_named(legend, name) - 1].parts, spec.camera).pixels);
+  }
+  CHECK(listed("beyond") == nullptr);
+  CHECK(footprint(env, legend.objects[id_named(legend, "beyond") - 1].parts, spec.camera).pixels ==
+        0.0);
+}
+
 TEST_CASE("COCO run-length encoding of a small image", "[truth]") {
   Image<std::uint32_t> image(3, 2, 0u);
   image.at(0, 1) = 7;  // column-major positions: (0,0)=0, (0,1)=1, (1,0)=2 ...

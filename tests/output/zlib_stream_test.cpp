@@ -110,3 +110,31 @@ TEST_CASE("a repeat costs bits per 258 bytes, not per byte", "[zlib]") {
   REQUIRE(back.size() == 1'000'002);
   for (std::size_t i = 0; i < back.size(); ++i) REQUIRE(back[i] == (i % 2 == 0 ? 17 : 200));
 }
+
+TEST_CASE("the checksum holds over repeats whose sums outgrow 64 bits unless reduced", "[zlib]") {
+  // Each repeat of 2 · 65 520 bytes (m = 65 520, the most below the modulus) adds about
+  // 2^25 to A and 2^17 · A to B: without reductions in between, B passes 2^64 within the
+  // 3 000 repeats. Then a stored block, whose sum starts from the reduced sums.
+  constexpr std::size_t n = 2 * 65520;
+  const std::vector<std::uint8_t> pattern = [] {
+    std::vector<std::uint8_t> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = i % 2 == 0 ? 0xff : 0xfe;
+    return p;
+  }();
+  const std::uint8_t tail[] = {1, 2, 3, 250};
+  ZlibWriter::Bytes z;
+  ZlibWriter w(z);
+  w.literals(pattern.data(), 2);
+  uLong expected = adler32(1, pattern.data(), 2);
+  for (int k = 0; k < 3000; ++k) {
+    w.repeat2(n);
+    expected = adler32(expected, pattern.data(), static_cast<uInt>(n));
+  }
+  w.stored(tail, sizeof tail);
+  expected = adler32(expected, tail, sizeof tail);
+  w.finish();
+  REQUIRE(z.size() >= 4);
+  const auto* end = reinterpret_cast<const unsigned char*>(z.data() + z.size());
+  const uLong written = uLong{end[-4]} << 24 | uLong{end[-3]} << 16 | uLong{end[-2]} << 8 | end[-1];
+  CHECK(written == expected);
+}
