@@ -175,25 +175,45 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     }
     polys.push_back(q);
   }
-  // The bounds densely, ordered by their left side: an edge's candidates are a stretch.
+  // Distances below this (pixels) are rounding: points on a line, edges on one line.
+  constexpr double tolerance = 1e-7;
+  // Each polygon's neighbours: the others whose bounds meet its own, widened by the
+  // tolerance (an edge's candidates are among its polygon's neighbours), found by a sweep
+  // over the bounds ordered by their left side. As offsets into one list (`near_first`).
   struct Bounds {
     double lo_x, hi_x, lo_y, hi_y;
-    std::size_t index;
+    std::uint32_t index;
   };
   thread_local std::vector<Bounds> by_left;
   by_left.clear();
   for (std::size_t i = 0; i < polys.size(); ++i)
-    by_left.push_back({polys[i].lo.x, polys[i].hi.x, polys[i].lo.y, polys[i].hi.y, i});
+    by_left.push_back({polys[i].lo.x, polys[i].hi.x, polys[i].lo.y, polys[i].hi.y,
+                       static_cast<std::uint32_t>(i)});
   std::sort(by_left.begin(), by_left.end(), [](const Bounds& l, const Bounds& r) {
     return l.lo_x < r.lo_x || (l.lo_x == r.lo_x && l.index < r.index);
   });
-  // The furthest right side among the first k: the boxes before the first whose value
-  // reaches an edge's left end all lie left of the edge, and are not visited.
-  thread_local std::vector<double> reach;
-  reach.resize(by_left.size());
-  for (std::size_t k = 0; k < by_left.size(); ++k)
-    reach[k] =
-        std::max(k > 0 ? reach[k - 1] : -std::numeric_limits<double>::infinity(), by_left[k].hi_x);
+  thread_local std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  pairs.clear();
+  for (std::size_t c = 0; c < by_left.size(); ++c) {
+    const Bounds& l = by_left[c];
+    for (std::size_t k = c + 1; k < by_left.size() && by_left[k].lo_x <= l.hi_x + tolerance; ++k) {
+      const Bounds& r = by_left[k];
+      if (r.hi_y < l.lo_y - tolerance || r.lo_y > l.hi_y + tolerance) continue;
+      pairs.emplace_back(l.index, r.index);
+      pairs.emplace_back(r.index, l.index);
+    }
+  }
+  thread_local std::vector<std::size_t> near_first;
+  thread_local std::vector<std::uint32_t> near;
+  near_first.assign(polys.size() + 1, 0);
+  for (const auto& [i, j] : pairs) ++near_first[i + 1];
+  for (std::size_t i = 0; i < polys.size(); ++i) near_first[i + 1] += near_first[i];
+  near.resize(pairs.size());
+  {
+    thread_local std::vector<std::size_t> fill;
+    fill.assign(near_first.begin(), near_first.end() - 1);
+    for (const auto& [i, j] : pairs) near[fill[i]++] = j;
+  }
   // An edge another polygon has reversed (the same two corners, as adjacent faces of a
   // solid share them) lies inside that polygon, on its boundary, on the other side: the
   // loop below would find it covered and add nothing for it. Such edges are found at
@@ -232,13 +252,9 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
         shared[polys[directed[k].poly].first + directed[k].edge] = 1;
     i = j;
   }
-  // Distances below this (pixels) are rounding: points on a line, edges on one line.
-  constexpr double tolerance = 1e-7;
   double area2 = 0.0;
   thread_local std::vector<std::pair<double, double>> covered;
   // (Plain pointers in the loops: the vectors are not reread after every store.)
-  const Bounds* const boxes = by_left.data();
-  const std::size_t box_count = by_left.size();
   const dvec2* const normals = normal.data();
   const double* const offsets = offset.data();
   for (std::size_t qi = 0; qi < polys.size(); ++qi) {
@@ -250,14 +266,10 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
       if (d.x == 0.0 && d.y == 0.0) continue;
       const dvec2 lo = glm::min(a, b) - tolerance, hi = glm::max(a, b) + tolerance;
       covered.clear();
-      const auto first = static_cast<std::size_t>(
-          std::lower_bound(reach.begin(), reach.end(), lo.x) - reach.begin());
-      for (std::size_t c = first; c < box_count; ++c) {
-        const Bounds& box = boxes[c];
-        if (box.lo_x > hi.x) break;  // the rest start further right
-        const std::size_t pj = box.index;
-        if (pj == qi || box.hi_x < lo.x || box.hi_y < lo.y || box.lo_y > hi.y) continue;
+      for (std::size_t c = near_first[qi]; c < near_first[qi + 1]; ++c) {
+        const std::uint32_t pj = near[c];
         const Poly& p = polys[pj];
+        if (p.hi.x < lo.x || p.lo.x > hi.x || p.hi.y < lo.y || p.lo.y > hi.y) continue;
         // The part of a + t·d, t in [0, 1], inside p (closed), half plane by half plane.
         double t0 = 0.0, t1 = 1.0;
         for (std::size_t k = p.first; k < p.first + p.size && t0 < t1; ++k) {
@@ -643,6 +655,8 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
     float nearest = std::numeric_limits<float>::infinity();
   };
   std::vector<Mask> masks(legend.objects.size() + 1);
+  std::vector<char> listed(legend.objects.size() + 1, 0);  // per id: not the terrain
+  for (const TruthObject& o : legend.objects) listed[o.id] = o.layer != Layer::terrain;
   unsigned first = 0, count = 0;  // the faces [first, first + count) are of object `part_id`
   std::uint32_t part_id = 0;
   auto id_of = [&](unsigned f) {
@@ -679,7 +693,8 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       m.y0 = std::min(m.y0, y);
       m.y1 = std::max(m.y1, y);
       m.count += static_cast<std::uint64_t>(x - start);
-      m.nearest = std::min(m.nearest, least(d + start, x - start));
+      // (The nearest range is not listed for the sky and the terrain.)
+      if (listed[id]) m.nearest = std::min(m.nearest, least(d + start, x - start));
     }
     ids.line.push_back(ids.runs.size());
   }

@@ -175,7 +175,7 @@ ZlibWriter::ZlibWriter(Bytes& out) : out_(out) {
 }
 
 void ZlibWriter::bits(std::uint64_t value, unsigned count) {
-  // At most 25 bits come at a time, onto fewer than 32 held: four bytes leave at once.
+  // At most 32 bits come at a time, onto fewer than 32 held: four bytes leave at once.
   acc_ |= value << held_;
   held_ += count;
   if (held_ < 32) return;
@@ -278,13 +278,22 @@ void ZlibWriter::stored(const std::uint8_t* bytes, std::size_t n) {
 void ZlibWriter::literals(const std::uint8_t* bytes, std::size_t n) {
   if (n == 0) return;
   open_fixed();
+  // The codes gathered, up to 32 bits at a time.
+  std::uint64_t codes = 0;
+  unsigned count = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Code c = literal_codes[bytes[i]];
-    bits(c.bits, c.count);
+    if (count + c.count > 32) {
+      bits(codes, count);
+      codes = 0, count = 0;
+    }
+    codes |= std::uint64_t{c.bits} << count;
+    count += c.count;
     a_ += bytes[i];
     b_ += a_;
     bound();
   }
+  bits(codes, count);
   last_[0] = n >= 2 ? bytes[n - 2] : last_[1];
   last_[1] = bytes[n - 1];
   size_ += n;
@@ -299,13 +308,22 @@ void ZlibWriter::repeat2(std::size_t n) {
   sum_repeat(n);
   size_ += n;
   if (n % 2 == 1) std::swap(last_[0], last_[1]);
+  // The matches' codes gathered, up to 32 bits at a time (two of 258 bytes take 26).
+  std::uint64_t codes = 0;
+  unsigned count = 0;
   while (n > 0) {
     std::size_t length = std::min<std::size_t>(n, 258);
     if (n - length > 0 && n - length < 3) length = n - 3;  // what is left is a match too
     const Code c = match2_codes[length];
-    bits(c.bits, c.count);
+    if (count + c.count > 32) {
+      bits(codes, count);
+      codes = 0, count = 0;
+    }
+    codes |= std::uint64_t{c.bits} << count;
+    count += c.count;
     n -= length;
   }
+  bits(codes, count);
 }
 
 void ZlibWriter::finish() {

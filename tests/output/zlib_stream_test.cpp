@@ -76,9 +76,13 @@ TEST_CASE("a zlib stream of stored, literal and repeated pieces inflates to thos
           w.stored(b.data(), b.size());
         expected.insert(expected.end(), b.begin(), b.end());
       } else if (kind == 1) {
-        const auto b = static_cast<std::uint8_t>(rng() & 0xffu);
-        w.literal(b);
-        expected.push_back(b);
+        // One literal, or a few at once (their codes gathered before they are written).
+        const std::vector<std::uint8_t> b = random_bytes(rng, rng() % 2 ? 1 : 1 + rng() % 40);
+        if (b.size() == 1)
+          w.literal(b[0]);
+        else
+          w.literals(b.data(), b.size());
+        expected.insert(expected.end(), b.begin(), b.end());
       } else {
         const std::size_t n = rng() % 2 ? repeats[rng() % std::size(repeats)] : rng() % 3000;
         w.repeat2(n);
