@@ -20,6 +20,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace aeoss {
 
@@ -147,12 +150,47 @@ void encode_uncompressed(const IdRuns& ids, const DepthImage& range, Bytes& out)
 /// One half of a row in OpenEXR's zip layout: of each 32-bit value, bytes 0 and 2
 /// (`half` 0) or bytes 1 and 3 (`half` 1), after the predictor (each byte minus the one
 /// before it in the chunk, plus 128; `previous` is that byte, updated). 2·n bytes.
+#if defined(__x86_64__)
+/// predicted_half's values j, j + 16, … while 16 are left, with AVX2 (32 bytes a step).
+__attribute__((target("avx2"))) void predicted_half_avx2(const unsigned char* bytes, int n,
+                                                         int half, std::uint8_t& previous,
+                                                         std::uint8_t* out, int& j) {
+  const __m256i low = _mm256_set1_epi16(0x00ff), bias = _mm256_set1_epi8(static_cast<char>(-128));
+  __m256i before = _mm256_set1_epi8(static_cast<char>(previous));  // (its last byte counts)
+  const int first = j;
+  for (; j + 16 <= n; j += 16) {
+    __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + 4 * j));
+    __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + 4 * j + 32));
+    if (half == 1) {
+      a = _mm256_srli_epi16(a, 8);
+      b = _mm256_srli_epi16(b, 8);
+    } else {
+      a = _mm256_and_si256(a, low);
+      b = _mm256_and_si256(b, low);
+    }
+    // Packed within each 128-bit lane (a₀ b₀ | a₁ b₁), then put in order (a₀ a₁ b₀ b₁).
+    const __m256i t = _mm256_permute4x64_epi64(_mm256_packus_epi16(a, b), 0xD8);
+    // Each byte's predecessor: t shifted up one byte, the last of `before` first.
+    const __m256i shifted = _mm256_alignr_epi8(t, _mm256_permute2x128_si256(before, t, 0x21), 15);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 2 * j),
+                        _mm256_add_epi8(_mm256_sub_epi8(t, shifted), bias));
+    before = t;
+  }
+  if (j > first) previous = static_cast<std::uint8_t>(_mm256_extract_epi8(before, 31));
+}
+#endif
+
 void predicted_half(const void* data, int n, int half, std::uint8_t& previous, std::uint8_t* out) {
   const auto* bytes = static_cast<const unsigned char*>(data);
   int j = 0;
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) predicted_half_avx2(bytes, n, half, previous, out, j);  // then fewer than 16
+#endif
 #if defined(__SSE2__)
   const __m128i low = _mm_set1_epi16(0x00ff), bias = _mm_set1_epi8(static_cast<char>(-128));
   __m128i before = _mm_slli_si128(_mm_cvtsi32_si128(previous), 15);
+  const int first = j;
   for (; j + 8 <= n; j += 8) {
     __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * j));
     __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * j + 16));
@@ -169,7 +207,8 @@ void predicted_half(const void* data, int n, int half, std::uint8_t& previous, s
                      _mm_add_epi8(_mm_sub_epi8(t, shifted), bias));
     before = t;
   }
-  if (j > 0) previous = static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_srli_si128(before, 15)));
+  if (j > first)
+    previous = static_cast<std::uint8_t>(_mm_cvtsi128_si32(_mm_srli_si128(before, 15)));
 #endif
   const unsigned shift = 8u * static_cast<unsigned>(half);
   for (; j < n; ++j) {

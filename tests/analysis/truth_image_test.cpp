@@ -35,9 +35,10 @@ std::string bytes_of(const std::filesystem::path& file) {
 }  // namespace
 
 TEST_CASE("the truth EXR decodes to exactly the ids and ranges written", "[truth]") {
-  // 37 × 23: neither a multiple of zip's 16 lines nor of a word; ids up to 2^32 − 1;
-  // ranges with infinity, zero, a denormal and neighbouring floats.
-  const int w = 37, h = 23;
+  // 37 or 61 × 23: neither a multiple of zip's 16 lines nor of a word, and lines that
+  // leave the range's byte split 5 values after its 16-value steps, or 8 + 5; ids up to
+  // 2^32 − 1; ranges with infinity, zero, a denormal and neighbouring floats.
+  const int w = GENERATE(37, 61), h = 23;
   TruthImage t{Image<std::uint32_t>(w, h), Image<std::uint32_t>(w, h), DepthImage(w, h)};
   std::uint32_t state = 12345;
   for (std::size_t i = 0; i < t.object.size(); ++i) {
