@@ -235,7 +235,7 @@ void ZlibWriter::sum_repeat(std::size_t n) {
   // With m under the modulus, a under 2^32 and the bytes under 256, B gains less than
   // 2^50 and A less than 2^25 (bound keeps them in range).
   const std::uint64_t q0 = last_[0], q1 = last_[1];
-  const std::uint64_t m = (n / 2) % adler_mod;
+  const std::uint64_t m = n / 2 < adler_mod ? n / 2 : (n / 2) % adler_mod;
   b_ += 2 * m * a_ + q0 * (m * (m + 1)) + q1 * (m * m);
   a_ += m * (q0 + q1);
   if (n % 2 == 1) {
