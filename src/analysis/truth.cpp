@@ -141,11 +141,13 @@ std::vector<double> part_coverage(const VideoAssembler& vas, const View& view,
 double union_area(const std::vector<std::vector<dvec2>>& input) {
   // Counter-clockwise (positive area) copies with their bounds; degenerate ones dropped.
   // Their corners, and each edge's line as unit inward normal n and offset (n·x − offset
-  // is the signed distance of x from the line, positive inside; n zero for a
-  // zero-length edge), lie in arrays shared by all, kept per thread: a frame's
-  // footprints are many calls of a few small polygons each.
+  // is the signed distance of x from the line, positive inside; none for a zero-length
+  // edge), lie in arrays shared by all, kept per thread: a frame's footprints are many
+  // calls of a few small polygons each.
   struct Poly {
-    std::size_t first, size;  ///< its corners point[first, first + size)
+    std::size_t first, size;    ///< its corners point[first, first + size)
+    std::size_t planes, sides;  ///< its edges' lines normal[planes, planes + sides), but
+                                ///< those of zero length (no line)
     dvec2 lo, hi;
   };
   thread_local std::vector<Poly> polys;
@@ -156,7 +158,7 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
     if (p.size() < 3) continue;
     const double a = signed_area(p);
     if (!(std::abs(a) > 0.0)) continue;
-    Poly q{point.size(), p.size(), {}, {}};
+    Poly q{point.size(), p.size(), normal.size(), 0, {}, {}};
     if (a < 0.0)
       point.insert(point.end(), p.rbegin(), p.rend());
     else
@@ -165,8 +167,10 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
       const dvec2 c = point[q.first + k], g = point[q.first + (k + 1) % q.size] - c;
       const double length = std::sqrt(g.x * g.x + g.y * g.y);
       const dvec2 n = length > 0.0 ? dvec2(-g.y, g.x) / length : dvec2(0.0);
+      if (n.x == 0.0 && n.y == 0.0) continue;
       normal.push_back(n);
       offset.push_back(glm::dot(n, c));
+      ++q.sides;
     }
     q.lo = q.hi = point[q.first];
     for (std::size_t k = 0; k < q.size; ++k) {
@@ -272,9 +276,8 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
         if (p.hi.x < lo.x || p.lo.x > hi.x || p.hi.y < lo.y || p.lo.y > hi.y) continue;
         // The part of a + t·d, t in [0, 1], inside p (closed), half plane by half plane.
         double t0 = 0.0, t1 = 1.0;
-        for (std::size_t k = p.first; k < p.first + p.size && t0 < t1; ++k) {
+        for (std::size_t k = p.planes; k < p.planes + p.sides && t0 < t1; ++k) {
           const dvec2 n = normals[k];
-          if (n.x == 0.0 && n.y == 0.0) continue;
           // Signed distances of a and b from the edge's line, positive inside.
           const double fa = glm::dot(n, a) - offsets[k], fb = glm::dot(n, b) - offsets[k];
           if (std::abs(fa) <= tolerance && std::abs(fb) <= tolerance) {
