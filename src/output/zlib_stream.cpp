@@ -174,22 +174,6 @@ ZlibWriter::ZlibWriter(Bytes& out) : out_(out) {
   out_.push_back(static_cast<char>(0x01));
 }
 
-void ZlibWriter::bits(std::uint64_t value, unsigned count) {
-  // At most 32 bits come at a time, onto fewer than 32 held: four bytes leave at once.
-  acc_ |= value << held_;
-  held_ += count;
-  if (held_ < 32) return;
-  std::uint8_t* b = stage_ + staged_;
-  b[0] = static_cast<std::uint8_t>(acc_ & 0xffu);
-  b[1] = static_cast<std::uint8_t>((acc_ >> 8) & 0xffu);
-  b[2] = static_cast<std::uint8_t>((acc_ >> 16) & 0xffu);
-  b[3] = static_cast<std::uint8_t>((acc_ >> 24) & 0xffu);
-  acc_ >>= 32;
-  held_ -= 32;
-  staged_ += 4;
-  if (staged_ == sizeof stage_) unstage();
-}
-
 void ZlibWriter::unstage() {
   const char* p = reinterpret_cast<const char*>(stage_);
   out_.insert(out_.end(), p, p + staged_);

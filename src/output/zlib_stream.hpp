@@ -49,7 +49,22 @@ class ZlibWriter {
   std::uint8_t* open_stored(std::size_t n);
   /// The checksum and the last bytes of the n bytes at p, now written.
   void close_stored(const std::uint8_t* p, std::size_t n);
-  void bits(std::uint64_t value, unsigned count);
+  /// `count` (up to 32) more bits of the stream, the first in bit 0 of `value`.
+  void bits(std::uint64_t value, unsigned count) {
+    // Onto fewer than 32 held: four bytes leave at once.
+    acc_ |= value << held_;
+    held_ += count;
+    if (held_ < 32) return;
+    std::uint8_t* b = stage_ + staged_;
+    b[0] = static_cast<std::uint8_t>(acc_ & 0xffu);
+    b[1] = static_cast<std::uint8_t>((acc_ >> 8) & 0xffu);
+    b[2] = static_cast<std::uint8_t>((acc_ >> 16) & 0xffu);
+    b[3] = static_cast<std::uint8_t>((acc_ >> 24) & 0xffu);
+    acc_ >>= 32;
+    held_ -= 32;
+    staged_ += 4;
+    if (staged_ == sizeof stage_) unstage();
+  }
   /// The staged bytes appended to the output.
   void unstage();
   void align();

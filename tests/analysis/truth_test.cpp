@@ -418,6 +418,23 @@ TEST_CASE("a frame's truth record is written as nlohmann::json writes it", "[tru
   CHECK(listed >= 6);  // the renamed objects among them
 }
 
+TEST_CASE("a mask of thousands of runs is written as nlohmann::json writes it", "[truth]") {
+  // Counts of every length of digits, more of them than one buffer of text holds.
+  FrameTruth truth;
+  truth.ids.width = 1000;
+  truth.ids.height = 7;
+  ObjectTruth o;
+  for (std::uint32_t i = 0; i < 5000; ++i)
+    o.rle.push_back(i % 5 == 0 ? 0u : i % 5 == 1 ? 4294967295u : i * 7919u % (1u << (i % 31)));
+  truth.objects.push_back(o);
+  truth.objects.push_back(ObjectTruth{});  // no counts
+  const std::vector<std::string> texts = segmentation_texts(truth);
+  REQUIRE(texts.size() == 2);
+  CHECK(texts[0] == nlohmann::json({{"counts", o.rle}, {"size", {7, 1000}}}).dump());
+  CHECK(texts[1] ==
+        nlohmann::json({{"counts", nlohmann::json::array()}, {"size", {7, 1000}}}).dump());
+}
+
 TEST_CASE("an object half behind a wall is half visible", "[truth]") {
   // A 10 m wide box 100 m north; a wall 50 m north covering everything west of the
   // boresight. The camera at the box's mid height sees only its south face.
