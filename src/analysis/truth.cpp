@@ -24,6 +24,20 @@ namespace {
 
 std::string base_name(const std::string& part) { return part.substr(0, part.find('#')); }
 
+/// The items' values grouped by their keys (0 … keys − 1), by counting: the values of the
+/// items of key k are values[first[k]] … values[first[k + 1] − 1], in the items' order.
+template <class Item, class Key, class Value, class Index, class T>
+void group_by_key(const std::vector<Item>& items, std::size_t keys, Key key, Value value,
+                  std::vector<Index>& first, std::vector<T>& values) {
+  first.assign(keys + 1, 0);
+  for (const Item& item : items) ++first[key(item) + 1];
+  for (std::size_t k = 0; k < keys; ++k) first[k + 1] += first[k];
+  values.resize(items.size());
+  thread_local std::vector<Index> fill;
+  fill.assign(first.begin(), first.end() - 1);
+  for (const Item& item : items) values[fill[key(item)]++] = value(item);
+}
+
 /// The first index from x (below n) whose face is not in [first, first + count).
 int run_end(const unsigned* faces, int x, int n, unsigned first, unsigned count) {
 #if defined(__SSE2__)
@@ -209,15 +223,10 @@ double union_area(const std::vector<std::vector<dvec2>>& input) {
   }
   thread_local std::vector<std::size_t> near_first;
   thread_local std::vector<std::uint32_t> near;
-  near_first.assign(polys.size() + 1, 0);
-  for (const auto& [i, j] : pairs) ++near_first[i + 1];
-  for (std::size_t i = 0; i < polys.size(); ++i) near_first[i + 1] += near_first[i];
-  near.resize(pairs.size());
-  {
-    thread_local std::vector<std::size_t> fill;
-    fill.assign(near_first.begin(), near_first.end() - 1);
-    for (const auto& [i, j] : pairs) near[fill[i]++] = j;
-  }
+  using Pair = std::pair<std::uint32_t, std::uint32_t>;
+  group_by_key(
+      pairs, polys.size(), [](const Pair& p) { return p.first; },
+      [](const Pair& p) { return p.second; }, near_first, near);
   // An edge another polygon has reversed (the same two corners, as adjacent faces of a
   // solid share them) lies inside that polygon, on its boundary, on the other side: the
   // loop below would find it covered and add nothing for it. Such edges are found at
@@ -381,13 +390,9 @@ std::vector<char> closed_convex_parts(const Environment& env) {
 Footprint footprint(const Environment& env, const std::vector<std::uint32_t>& parts,
                     const Camera& camera, const std::vector<char>* convex) {
   Footprint out;
-  const dvec3 u = camera.axes[0], v = camera.axes[1], w = camera.axes[2];
   const double th = camera.tan_half_h, tv = camera.tan_half_v;
   const double width = camera.width, height = camera.height;
-  auto station = [&](std::uint32_t vi) {
-    const dvec3 d = env.vertices[vi] - camera.position;
-    return dvec3{glm::dot(u, d), glm::dot(v, d), glm::dot(w, d)};
-  };
+  auto station = [&](std::uint32_t vi) { return to_station(camera, env.vertices[vi]); };
   auto outside = [&](const dvec3& p) {
     return std::abs(p.y) > p.x * th * (1.0 + 1e-12) || std::abs(p.z) > p.x * tv * (1.0 + 1e-12);
   };
@@ -592,16 +597,10 @@ std::vector<std::uint32_t> rle_of_runs(const IdRuns& ids, std::uint32_t id, int 
     }
     std::swap(above, below);
   }
-  start.assign(bw + 1, 0);
-  for (const auto& c : changes) ++start[static_cast<std::size_t>(c.first - x0) + 1];
-  for (std::size_t k = 1; k <= bw; ++k) start[k] += start[k - 1];
-  change_y.resize(changes.size());
-  {
-    thread_local std::vector<std::uint32_t> fill;
-    fill.assign(start.begin(), start.end() - 1);
-    for (const auto& c : changes)
-      change_y[fill[static_cast<std::size_t>(c.first - x0)]++] = c.second;
-  }
+  using Change = std::pair<int, int>;
+  group_by_key(
+      changes, bw, [&](const Change& c) { return static_cast<std::size_t>(c.first - x0); },
+      [](const Change& c) { return c.second; }, start, change_y);
   RleWriter rle(ids.width, ids.height, x0, x1, y0, y1);
   for (int x = x0; x <= x1; ++x) {
     const auto c = static_cast<std::size_t>(x - x0);
@@ -617,27 +616,6 @@ std::vector<std::uint32_t> coco_rle(const Image<std::uint32_t>& image, std::uint
   return rle_in_box(image.width, image.height, 0, image.width - 1, 0, image.height - 1,
                     [&](int x, int y) { return image.at(x, y) == id; });
 }
-
-namespace {
-/// Whether the box [lo, hi] lies wholly beyond one of the planes of the camera's view
-/// (the near plane, or a side of the window through the station point), by more than
-/// rounding: then every point in it lies beyond, and nothing of it is in view.
-bool box_beyond_view(const dvec3& lo, const dvec3& hi, const Camera& camera) {
-  const double th = camera.tan_half_h, tv = camera.tan_half_v;
-  bool beyond[5] = {true, true, true, true, true};
-  for (int k = 0; k < 8; ++k) {
-    const dvec3 corner{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z};
-    const dvec3 d = corner - camera.position;
-    const dvec3 p{glm::dot(camera.axes[0], d), glm::dot(camera.axes[1], d),
-                  glm::dot(camera.axes[2], d)};
-    const double slack = 1e-9 * (std::abs(p.x) + std::abs(p.y) + std::abs(p.z) + camera.near);
-    const double inside[5] = {p.x - camera.near, p.x * th - p.y, p.x * th + p.y, p.x * tv - p.z,
-                              p.x * tv + p.z};
-    for (int s = 0; s < 5; ++s) beyond[s] = beyond[s] && inside[s] < -slack;
-  }
-  return beyond[0] || beyond[1] || beyond[2] || beyond[3] || beyond[4];
-}
-}  // namespace
 
 FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const Camera& camera,
                        const FaceIdImage& face, const DepthImage& depth,
@@ -658,8 +636,6 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
     float nearest = std::numeric_limits<float>::infinity();
   };
   std::vector<Mask> masks(legend.objects.size() + 1);
-  std::vector<char> listed(legend.objects.size() + 1, 0);  // per id: not the terrain
-  for (const TruthObject& o : legend.objects) listed[o.id] = o.layer != Layer::terrain;
   unsigned first = 0, count = 0;  // the faces [first, first + count) are of object `part_id`
   std::uint32_t part_id = 0;
   auto id_of = [&](unsigned f) {
@@ -697,7 +673,8 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
       m.y1 = std::max(m.y1, y);
       m.count += static_cast<std::uint64_t>(x - start);
       // (The nearest range is not listed for the sky and the terrain.)
-      if (listed[id]) m.nearest = std::min(m.nearest, least(d + start, x - start));
+      if (id != 0 && legend.objects[id - 1].layer != Layer::terrain)
+        m.nearest = std::min(m.nearest, least(d + start, x - start));
     }
     ids.line.push_back(ids.runs.size());
   }
@@ -706,11 +683,12 @@ FrameTruth frame_truth(const Environment& env, const TruthLegend& legend, const 
     double visible = 0.0;
     for (std::uint32_t p : o.parts) visible += coverage[p];
     const Mask& m = masks[o.id];
-    // Not drawn, and its bounds beyond one of the view's sides: its footprint is empty.
-    if (visible <= 0.0 && m.count == 0 && box_beyond_view(o.bounds_min, o.bounds_max, camera))
-      continue;
+    const bool drawn = visible > 0.0 || m.count > 0;
+    // Not drawn, and its bounds beyond one of the view's planes (as Frame 2 culls): its
+    // footprint is empty.
+    if (!drawn && box_outside(camera, o.bounds_min, o.bounds_max)) continue;
     const Footprint print = footprint(env, o.parts, camera, &legend.convex_part);
-    if (print.pixels <= 0.0 && visible <= 0.0 && m.count == 0) continue;
+    if (!drawn && print.pixels <= 0.0) continue;
     ObjectTruth t;
     t.id = o.id;
     t.visible_pixels = visible;

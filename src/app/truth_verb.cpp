@@ -202,9 +202,10 @@ nlohmann::json TruthWriter::write(const Environment& env, const FrameSpec& spec,
   // The masks' text, the record's largest part, is written once for the record and the
   // sequence files both.
   std::vector<std::string> segmentations = segmentation_texts(truth);
-  write_text_atomically(
-      folder_ / (stem + ".json"),
-      frame_truth_text(spec, legend_, truth, stem + ".exr", display_file, segmentations) + "\n");
+  std::string record =
+      frame_truth_text(spec, legend_, truth, stem + ".exr", display_file, segmentations);
+  record += '\n';
+  write_text_atomically(folder_ / (stem + ".json"), record);
   Share share;
   write_share(share_of_truth(spec, legend_, truth, stem + ".exr", display_file, segmentations),
               static_cast<std::int64_t>(legend_.objects.size()), share.image, share.annotations,

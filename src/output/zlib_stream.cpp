@@ -174,6 +174,27 @@ ZlibWriter::ZlibWriter(Bytes& out) : out_(out) {
   out_.push_back(static_cast<char>(0x01));
 }
 
+/// Codes gathered, then given to bits() up to 32 bits at a time.
+class ZlibWriter::Codes {
+ public:
+  explicit Codes(ZlibWriter& z) : z_(z) {}
+  void add(Code c) {
+    if (count_ + c.count > 32) flush();
+    codes_ |= std::uint64_t{c.bits} << count_;
+    count_ += c.count;
+  }
+  void flush() {
+    z_.bits(codes_, count_);
+    codes_ = 0;
+    count_ = 0;
+  }
+
+ private:
+  ZlibWriter& z_;
+  std::uint64_t codes_ = 0;
+  unsigned count_ = 0;
+};
+
 void ZlibWriter::unstage() {
   const char* p = reinterpret_cast<const char*>(stage_);
   out_.insert(out_.end(), p, p + staged_);
@@ -262,22 +283,14 @@ void ZlibWriter::stored(const std::uint8_t* bytes, std::size_t n) {
 void ZlibWriter::literals(const std::uint8_t* bytes, std::size_t n) {
   if (n == 0) return;
   open_fixed();
-  // The codes gathered, up to 32 bits at a time.
-  std::uint64_t codes = 0;
-  unsigned count = 0;
+  Codes codes(*this);
   for (std::size_t i = 0; i < n; ++i) {
-    const Code c = literal_codes[bytes[i]];
-    if (count + c.count > 32) {
-      bits(codes, count);
-      codes = 0, count = 0;
-    }
-    codes |= std::uint64_t{c.bits} << count;
-    count += c.count;
+    codes.add(literal_codes[bytes[i]]);
     a_ += bytes[i];
     b_ += a_;
     bound();
   }
-  bits(codes, count);
+  codes.flush();
   last_[0] = n >= 2 ? bytes[n - 2] : last_[1];
   last_[1] = bytes[n - 1];
   size_ += n;
@@ -292,22 +305,14 @@ void ZlibWriter::repeat2(std::size_t n) {
   sum_repeat(n);
   size_ += n;
   if (n % 2 == 1) std::swap(last_[0], last_[1]);
-  // The matches' codes gathered, up to 32 bits at a time (two of 258 bytes take 26).
-  std::uint64_t codes = 0;
-  unsigned count = 0;
+  Codes codes(*this);  // (two matches of 258 bytes take 26 bits)
   while (n > 0) {
     std::size_t length = std::min<std::size_t>(n, 258);
     if (n - length > 0 && n - length < 3) length = n - 3;  // what is left is a match too
-    const Code c = match2_codes[length];
-    if (count + c.count > 32) {
-      bits(codes, count);
-      codes = 0, count = 0;
-    }
-    codes |= std::uint64_t{c.bits} << count;
-    count += c.count;
+    codes.add(match2_codes[length]);
     n -= length;
   }
-  bits(codes, count);
+  codes.flush();
 }
 
 void ZlibWriter::finish() {

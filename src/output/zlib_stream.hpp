@@ -67,6 +67,7 @@ class ZlibWriter {
   }
   /// The staged bytes appended to the output.
   void unstage();
+  class Codes;
   void align();
   void open_fixed();
   void close_fixed();
