@@ -61,7 +61,11 @@ RenderedFrame render_frame(const Environment& env, const FrameSpec& spec, ToneCa
   // Tone, depth and face id per element from the spans, with fog.
   out.tones = expand(visible.vas, view, spec.camera, spec.conditions, spec.render.fog);
   out.times.scan_ms = since_ms(t);
-  if (coverage) *coverage = part_coverage(visible.vas, view, env.objects.size());
+  if (coverage) {
+    t = clock::now();
+    *coverage = part_coverage(visible.vas, view, env.objects.size());
+    out.times.coverage_ms = since_ms(t);
+  }
   if (visibility && spec.render.antialias) {
     // The cross-check compares point samples: the same frame point sampled.
     const VisibleFrame points = render_visible(env, *tones, spec.camera, view_options(spec), false,

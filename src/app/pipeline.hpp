@@ -17,6 +17,7 @@ namespace aeoss {
 
 struct StageTimes {
   double illuminate_ms = 0, view_ms = 0, scan_ms = 0, sensor_ms = 0;
+  double coverage_ms = 0;  ///< the objects' coverage, when asked for (part of the truth's cost)
 };
 
 struct RenderedFrame {

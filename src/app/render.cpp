@@ -143,17 +143,20 @@ struct FrameRenderer {
                           frame.tones.depth,
                           frame.tones.face});
     });
+    const double write_ms = ms_since(written);
     if (truth) {
+      // The truth's time: the objects' coverage (taken in render_frame) and its writing;
+      // no other stage's time holds either.
       const auto t0 = steady_clock::now();
       record["truth"] = truth->write(at, spec, frame.tones, coverage, batch.file(i));
-      record["truth"]["ms"] = ms_since(t0);
+      record["truth"]["ms"] = frame.times.coverage_ms + ms_since(t0);
     }
     record["faces"] = faces_json(frame.stats);
     record["timings_ms"] = {{"illuminate", frame.times.illuminate_ms},
                             {"view", frame.times.view_ms},
                             {"scan", frame.times.scan_ms},
                             {"sensor", frame.times.sensor_ms},
-                            {"write", ms_since(written)}};
+                            {"write", write_ms}};
     if (caster) {
       const RayCaster& frame_caster = frame_env->caster(*caster);  // the frame's terrain
       const auto t0 = steady_clock::now();
