@@ -1,6 +1,7 @@
 #include "app/frame_terrain.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "scene/terrain_levels.hpp"
@@ -12,9 +13,33 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
   if (!env.levels) return {};
   const TerrainLevels& l = *env.levels;
   const HeightField& f = env.terrain;
+  // Two bounds on the elements a tile's height error δ spans, each over every point of
+  // the tile and every direction of the frame; the level is chosen by the smaller.
+  // - Any displacement δ at slant distance r moves a point by at most
+  //   δ·K·(1 + sx² + sy²) / r elements (K elements per unit tangent, (sx, sy) the
+  //   ray's tangents, at most the frame corner's): r is the tile's nearest point.
   const double elements_per_radian =
       camera.width / (2.0 * camera.tan_half_h) *
       (1.0 + camera.tan_half_h * camera.tan_half_h + camera.tan_half_v * camera.tan_half_v);
+  // - The error is vertical: moved by t along the up axis, a point at depth u (along the
+  //   boresight) with tangents (sx, sy) moves on the screen by
+  //   t / (u + t·up_u) · (K_h·(up_v − sx·up_u), K_v·(up_w − sy·up_u)), where up_u, up_v,
+  //   up_w are the up axis in the sensor's axes. The vector's length is convex in
+  //   (sx, sy), so its largest over the frame (widened by an element each side) is at a
+  //   corner; u is at least the tile's least depth (no nearer than the near plane, where
+  //   nearer points are cut off), and u + t·up_u at least u − δ·|up_u|.
+  const dvec3 up(0.0, 0.0, 1.0);
+  const double up_u = glm::dot(up, camera.axes[0]), up_v = glm::dot(up, camera.axes[1]),
+               up_w = glm::dot(up, camera.axes[2]);
+  const double k_h = camera.width / (2.0 * camera.tan_half_h),
+               k_v = camera.height / (2.0 * camera.tan_half_v);
+  const double sx_edge = camera.tan_half_h * (1.0 + 2.0 / camera.width),
+               sy_edge = camera.tan_half_v * (1.0 + 2.0 / camera.height);
+  double per_metre_at_depth = 0.0;  // the largest screen movement, elements per metre at depth 1
+  for (const double sx : {-sx_edge, sx_edge})
+    for (const double sy : {-sy_edge, sy_edge})
+      per_metre_at_depth = std::max(per_metre_at_depth,
+                                    std::hypot(k_h * (up_v - sx * up_u), k_v * (up_w - sy * up_u)));
   std::vector<std::uint8_t> out(l.coarsest);
   const double tile = f.spacing * terrain_tile_cells;
   const double east_edge = f.west + (f.columns - 1) * f.spacing;
@@ -28,9 +53,18 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
     if (box_outside(camera, lo, hi)) continue;
     const double distance =
         glm::length(glm::max(glm::max(lo - camera.position, camera.position - hi), dvec3(0.0)));
+    // The least depth over the box: at a corner, as depth is linear.
+    const dvec3 from = lo - camera.position, size = hi - lo;
+    double depth = glm::dot(from, camera.axes[0]);
+    for (int a = 0; a < 3; ++a) depth += std::min(0.0, size[a] * camera.axes[0][a]);
+    depth = std::max(depth, camera.near);
+    auto spans = [&](double error) {
+      if (error * elements_per_radian <= l.error_px * distance) return true;
+      const double moved = depth - error * std::abs(up_u);
+      return moved > 0.0 && error * per_metre_at_depth <= l.error_px * moved;
+    };
     int level = l.coarsest[static_cast<std::size_t>(t)];
-    while (level > 0 && !(l.tile_error(t, level) * elements_per_radian <= l.error_px * distance))
-      --level;
+    while (level > 0 && !spans(l.tile_error(t, level))) --level;
     out[static_cast<std::size_t>(t)] = static_cast<std::uint8_t>(level);
   }
   return out;

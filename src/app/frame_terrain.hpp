@@ -2,12 +2,17 @@
 /// The terrain a frame is drawn from, when the scene's terrain has levels
 /// (`[terrain] error_px`, scene/terrain_levels.hpp).
 ///
-/// Each frame picks per tile the coarsest level whose height error, seen from the
-/// sensor at the tile's nearest point, spans at most `error_px` elements. The bound on
-/// elements per radian is the projection's largest: `width / (2 tan(h/2))` times
-/// 1 + tan²(h/2) + tan²(v/2), at the frame's corner. A tile wholly outside the field
-/// of view takes its coarsest level. Everything downstream (Frames 2 and 3, the tape,
-/// the ground truth, the ray-casting cross-check) sees the same per-frame terrain.
+/// Each frame picks per tile the coarsest level whose height error δ, as a vertical
+/// shift of any point of the tile, moves it by at most `error_px` elements. Of two
+/// bounds on that movement the smaller decides (frame_terrain.cpp derives both):
+/// - δ·K·(1 + tan²(h/2) + tan²(v/2)) / r, with r the distance to the tile's nearest point
+///   and K = width / (2 tan(h/2)): any shift, in the frame's worst direction;
+/// - δ·G / (u − δ·|up_u|), with u the tile's least depth along the boresight (at least
+///   the near distance) and G the largest length, over the frame's corners, of the
+///   screen movement per metre of height at unit depth.
+/// A tile wholly outside the field of view takes its coarsest level. Everything downstream (Frames
+/// 2 and 3, the tape, the ground truth, the ray-casting cross-check) sees the same per-frame
+/// terrain.
 #include <cstdint>
 #include <memory>
 #include <mutex>

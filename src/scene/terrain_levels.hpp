@@ -9,8 +9,9 @@
 /// Each tile and level carries its height error: the largest vertical distance from a
 /// grid point in the tile (its edges included) to the level's surface, made monotone
 /// (never below a finer level's). A frame picks per tile the coarsest level whose error,
-/// seen from the sensor at the tile's nearest point, covers at most `error_px` elements
-/// (app/frame_terrain.hpp).
+/// raised or lowered anywhere in the tile and seen anywhere in the frame, moves a point
+/// by at most `error_px` elements (app/frame_terrain.cpp bounds it from the tile's least
+/// depth and the up axis's direction on the screen, or from its nearest point).
 ///
 /// No crack opens where tiles of different levels meet. Along a shared side the finer
 /// tile's vertices are moved onto the coarser tile's edge (heights interpolated along

@@ -204,17 +204,26 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
   auto levels = std::make_shared<TerrainLevels>(build_terrain_levels(f, TerrainTones{}, 0.5));
   env.levels = levels;
   const TerrainLevels& l = *levels;
+  // How far on the screen, in elements, a point moves when raised by dz (both ends in
+  // front of the sensor and inside the frame widened by an element; else -1).
+  auto moved = [](const Camera& camera, const dvec3& p, double dz) {
+    const dvec3 a = to_station(camera, p), b = to_station(camera, p + dvec3(0.0, 0.0, dz));
+    if (a.x < camera.near || b.x < camera.near) return -1.0;
+    const ScreenVertex pa = project(camera, a), pb = project(camera, b);
+    for (const ScreenVertex& q : {pa, pb})
+      if (q.x < -1.0 || q.x > camera.width + 1.0 || q.y < -1.0 || q.y > camera.height + 1.0)
+        return -1.0;
+    return std::hypot(pb.x - pa.x, pb.y - pa.y);
+  };
   // Sensors along an approach from 40 km out (the noise's 2–3 m error per level spans
   // half an element only from about 5 km), at three heights, looking at the grid.
-  int finer = 0, coarser = 0, levels_seen[5] = {};
+  int finer = 0, coarser = 0, levels_seen[5] = {}, near_tight = 0;
+  double worst = 0.0;
   for (int step = 0; step < 40; ++step)
     for (const double up : {20.0, 300.0, 2000.0}) {
       const double out = 40000.0 * std::pow(0.93, step);
       const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
       const Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
-      const double per_radian =
-          camera.width / (2.0 * camera.tan_half_h) *
-          (1.0 + camera.tan_half_h * camera.tan_half_h + camera.tan_half_v * camera.tan_half_v);
       const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
       REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
       for (int t = 0; t < l.tiles(); ++t) {
@@ -227,22 +236,45 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
             lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
         const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
         const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
-        const double d = glm::length(
-            glm::max(glm::max(blo - camera.position, camera.position - bhi), dvec3(0.0)));
         // A tile out of view takes its coarsest level.
         if (box_outside(camera, blo, bhi)) {
           CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
           continue;
         }
-        if (level > 0) CHECK(l.tile_error(t, level) * per_radian <= 0.5 * d * (1 + 1e-9));
+        // Its grid points and box corners, raised and lowered by the chosen level's
+        // error, move by at most error_px on the screen.
+        std::vector<dvec3> points;
+        for (int j = b.j0; j <= b.j1; ++j)
+          for (int i = b.i0; i <= b.i1; ++i)
+            points.emplace_back(f.west + i * f.spacing, f.south + j * f.spacing, at(f, i, j));
+        for (int c = 0; c < 8; ++c)
+          points.emplace_back(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y, c & 4 ? bhi.z : blo.z);
+        if (level > 0) {
+          const double error = l.tile_error(t, level);
+          for (const dvec3& p : points)
+            for (const double dz : {error, -error}) worst = std::max(worst, moved(camera, p, dz));
+        }
         if (level < l.coarsest[static_cast<std::size_t>(t)]) {
-          CHECK(l.tile_error(t, level + 1) * per_radian > 0.5 * d * (1 - 1e-9));
+          // The next level's error would move a corner of the box by more than two thirds of
+          // error_px (the bound is not loose by more than its directions and depths allow).
+          const double error = l.tile_error(t, level + 1);
+          double most = -1.0;
+          for (std::size_t c = points.size() - 8; c < points.size(); ++c)
+            for (const double dz : {error, -error})
+              most = std::max(most, moved(camera, points[c], dz));
+          if (most >= 0.0) {
+            CHECK(most > 0.5 / 1.5);
+            ++near_tight;
+          }
           ++finer;
         } else {
           ++coarser;
         }
       }
     }
+  CHECK(worst <= 0.5 * (1 + 1e-9));
+  CHECK(worst > 0.25);  // (the levels use most of what error_px allows)
+  CHECK(near_tight > 50);
   CHECK(finer > 100);  // near tiles are finer than their coarsest
   CHECK(coarser > 100);
   for (const int seen : levels_seen) CHECK(seen > 20);
