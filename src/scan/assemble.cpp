@@ -111,12 +111,12 @@ bool band_row(const Prepared& p, std::uint32_t polygon, int y, int width, Row& r
 }
 
 /// Which elements of a scan line are covered, one bit each, so that front-to-back
-/// writing finds a row's uncovered runs a word at a time and touches each element once.
+/// writing finds a row's uncovered runs a word at a time and touches each element once:
+/// a view of the line's words in its frame's `CoverageLines`.
 class CoverageLine {
  public:
-  explicit CoverageLine(int width)
-      : width_(width), words_(static_cast<std::size_t>(width) / 64 + 1, 0) {}
-  void reset() { std::fill(words_.begin(), words_.end(), std::uint64_t{0}); }
+  /// `words`: width / 64 + 1 of them; the last word's bits past the width stay free.
+  CoverageLine(std::uint64_t* words, int width) : width_(width), words_(words) {}
   /// The first uncovered element at or after x (the width when there is none).
   [[nodiscard]] int next_free(int x) const {
     if (x >= width_) return width_;
@@ -144,7 +144,8 @@ class CoverageLine {
   /// (of the same width).
   template <class F>
   void each_covered_not(const CoverageLine& other, F&& f) const {
-    for (std::size_t k = 0; k < words_.size(); ++k)
+    const std::size_t words = static_cast<std::size_t>(width_) / 64 + 1;
+    for (std::size_t k = 0; k < words; ++k)
       for (std::uint64_t bits = words_[k] & ~other.words_[k]; bits != 0; bits &= bits - 1) {
         const int x = static_cast<int>(k * 64) + std::countr_zero(bits);
         if (x < width_) f(x);
@@ -164,6 +165,25 @@ class CoverageLine {
  private:
   static constexpr std::uint64_t all_bits = ~std::uint64_t{0};
   int width_;
+  std::uint64_t* words_;
+};
+
+/// A frame's lines of coverage bits in one array (all uncovered at first).
+class CoverageLines {
+ public:
+  CoverageLines(int lines, int width)
+      : width_(width),
+        per_line_(static_cast<std::size_t>(width) / 64 + 1),
+        words_(static_cast<std::size_t>(lines) * per_line_, 0) {}
+  CoverageLine operator[](std::size_t y) { return {words_.data() + y * per_line_, width_}; }
+  /// (A view of a const frame's line: only its const members are for use.)
+  const CoverageLine operator[](std::size_t y) const {
+    return {const_cast<std::uint64_t*>(words_.data()) + y * per_line_, width_};
+  }
+
+ private:
+  int width_;
+  std::size_t per_line_;
   std::vector<std::uint64_t> words_;
 };
 
@@ -215,11 +235,21 @@ bool in_front(const ProjectedPolygon& a, double ua, const ProjectedPolygon& b, d
   return ua < ub;
 }
 
+constexpr std::uint32_t none = 0xFFFFFFFFu;  ///< no polygon
+
+/// What the anti-aliased scan keeps per element, side by side: an element's fragments
+/// read and write all of it at once.
+struct ElementState {
+  std::uint64_t mask;  ///< the samples nearer polygons hold
+  float weight;        ///< the shares given so far
+  /// The element's first partial polygon, mask not yet drawn (`none`: no such), and its
+  /// second, across an edge from the first, mask not yet drawn.
+  std::uint32_t pending, pending2;
+};
+
 /// Per-element arrays of a frame scan, kept for the next frame of the same thread.
 struct ScanBuffers {
-  std::vector<std::uint64_t> mask;
-  std::vector<float> weight;
-  std::vector<std::uint32_t> pending, pending2;
+  std::vector<ElementState> state;
   std::vector<std::vector<Span>> lines;
 };
 
@@ -239,10 +269,8 @@ class FrameScanner final : public CoverageQuery {
       : view_(view),
         camera_(camera),
         antialias_(antialias),
-        coverage_(static_cast<std::size_t>(camera.height),
-                  CoverageLine(antialias ? 0 : camera.width)),
-        touched_(static_cast<std::size_t>(camera.height),
-                 CoverageLine(antialias ? camera.width : 0)),
+        coverage_(camera.height, antialias ? 0 : camera.width),
+        touched_(camera.height, antialias ? camera.width : 0),
         whole_(touched_),
         deferred_(touched_),
         full_(touched_),
@@ -250,17 +278,14 @@ class FrameScanner final : public CoverageQuery {
     // The per-element arrays are kept from frame to frame (per thread): an element's
     // state is set when it is first touched, so they need no clearing.
     ScanBuffers& kept = kept_buffers();
-    mask_.swap(kept.mask), weight_.swap(kept.weight);
-    pending_.swap(kept.pending), pending2_.swap(kept.pending2), lines_.swap(kept.lines);
-    const std::size_t n = antialias ? elements() : 0;
-    mask_.resize(n), weight_.resize(n), pending_.resize(n, none), pending2_.resize(n, none);
+    state_.swap(kept.state), lines_.swap(kept.lines);
+    state_.resize(antialias ? elements() : 0, ElementState{0, 0.0f, none, none});
     lines_.resize(static_cast<std::size_t>(camera.height));
     for (std::vector<Span>& line : lines_) line.clear();
   }
   ~FrameScanner() override {
     ScanBuffers& kept = kept_buffers();
-    mask_.swap(kept.mask), weight_.swap(kept.weight);
-    pending_.swap(kept.pending), pending2_.swap(kept.pending2), lines_.swap(kept.lines);
+    state_.swap(kept.state), lines_.swap(kept.lines);
   }
   FrameScanner(const FrameScanner&) = delete;
   FrameScanner& operator=(const FrameScanner&) = delete;
@@ -274,7 +299,7 @@ class FrameScanner final : public CoverageQuery {
   /// Elements whose centre a polygon holds (point sampled), or that no later polygon
   /// can add to (anti-aliased: wholly covered, or with shares summing to 1).
   [[nodiscard]] bool closed(int x0, int y0, int x1, int y1) const override {
-    const std::vector<CoverageLine>& lines = antialias_ ? full_ : coverage_;
+    const CoverageLines& lines = antialias_ ? full_ : coverage_;
     for (int y = y0; y < y1; ++y)
       if (lines[static_cast<std::size_t>(y)].next_free(x0) < x1) return false;
     return true;
@@ -436,12 +461,12 @@ class FrameScanner final : public CoverageQuery {
     touched_[static_cast<std::size_t>(y)].each_covered_not(
         full_[static_cast<std::size_t>(y)], [&](int x) {
           const std::size_t k = at(x, y);
-          if (pending_[k] != none && deferred_[y].covered(x)) draw(pending_[k], x, y);
-          if (pending2_[k] != none) draw(pending2_[k], x, y);
+          if (state_[k].pending != none && deferred_[y].covered(x)) draw(state_[k].pending, x, y);
+          if (state_[k].pending2 != none) draw(state_[k].pending2, x, y);
           while (s < sorted_.size() && sorted_[s].first < x) ++s;
-          if (mask_[k] != all_samples || !(weight_[k] > 0.0f)) return;
+          if (state_[k].mask != all_samples || !(state_[k].weight > 0.0f)) return;
           for (std::size_t t = s; t < sorted_.size() && sorted_[t].first == x; ++t)
-            if (sorted_[t].fragment) sorted_[t].coverage /= weight_[k];
+            if (sorted_[t].fragment) sorted_[t].coverage /= state_[k].weight;
         });
   }
 
@@ -509,8 +534,9 @@ class FrameScanner final : public CoverageQuery {
     const std::size_t k = at(x, y);
     if (whole_[y].covered(x)) return;
     if (!touched_[y].covered(x))
-      weight_[k] = 0.0f, mask_[k] = 0, pending_[k] = none, pending2_[k] = none;
-    else if (weight_[k] >= 1.0f)
+      state_[k].weight = 0.0f, state_[k].mask = 0, state_[k].pending = none,
+      state_[k].pending2 = none;
+    else if (state_[k].weight >= 1.0f)
       return;
     // Within rounding of 1 is whole: a polygon clipped to the window's edge may end a
     // hair short of it (by 1e-13 of an element), and its last column is still its own.
@@ -520,47 +546,49 @@ class FrameScanner final : public CoverageQuery {
     if (shared) [[unlikely]] {
       w = shared_share(*shared, x, y, k, area, samples);
     } else if (whole) {
-      w = 1.0f - weight_[k];
-    } else if (weight_[k] == 0.0f) {
+      w = 1.0f - state_[k].weight;
+    } else if (state_[k].weight == 0.0f) {
       w = static_cast<float>(area);  // nothing nearer here: the exact area
-      pending_[k] = row.polygon;
+      state_[k].pending = row.polygon;
       samples = 0;
     } else {
       // A pending polygon on the other side of an edge this one shares holds none of
       // its samples: its mask can wait (close_seams draws it if it is still needed).
-      if (pending2_[k] != none && !across_edge(pending2_[k], row.polygon)) draw(pending2_[k], x, y);
+      if (state_[k].pending2 != none && !across_edge(state_[k].pending2, row.polygon))
+        draw(state_[k].pending2, x, y);
       bool waits = false;
-      if (pending_[k] != none) {
-        if (across_edge(pending_[k], row.polygon)) {
+      if (state_[k].pending != none) {
+        if (across_edge(state_[k].pending, row.polygon)) {
           deferred_[y].cover(x);
-          waits = mask_[k] == 0 && pending2_[k] == none;
+          waits = state_[k].mask == 0 && state_[k].pending2 == none;
         } else {
-          draw(pending_[k], x, y);
+          draw(state_[k].pending, x, y);
         }
       }
       if (waits) {
         // The second polygon here, across an edge from the first: no drawn sample is
         // one of its own, so its share is its area, and its mask can wait as well.
         w = static_cast<float>(area);
-        pending2_[k] = row.polygon;
+        state_[k].pending2 = row.polygon;
         samples = 0;
       } else {
         samples = sample_mask(prepared_[row.polygon], x, y);
-        w = unheld_share(area, samples, mask_[k]);  // capped below by what is left
+        w = unheld_share(area, samples, state_[k].mask);  // capped below by what is left
       }
-      w = std::min(w, 1.0f - weight_[k]);
+      w = std::min(w, 1.0f - state_[k].weight);
     }
     // Only an element nothing covered before becomes part of a whole span; a share
     // added to earlier fragments stays a fragment, so that they are blended.
-    const bool fresh = weight_[k] == 0.0f;
-    if (whole) pending_[k] = none, pending2_[k] = none;
-    mask_[k] |= samples;
+    const bool fresh = state_[k].weight == 0.0f;
+    if (whole) state_[k].pending = none, state_[k].pending2 = none;
+    state_[k].mask |= samples;
     if (whole)
-      weight_[k] = 1.0f, whole_[y].cover(x);
+      state_[k].weight = 1.0f, whole_[y].cover(x);
     else
-      weight_[k] += w;
-    if (weight_[k] >= 1.0f) full_[y].cover(x);
-    if (weight_[k] > 0.0f) touched_[y].cover(x);  // (a share rounding to 0 leaves it untouched)
+      state_[k].weight += w;
+    if (state_[k].weight >= 1.0f) full_[y].cover(x);
+    if (state_[k].weight > 0.0f)
+      touched_[y].cover(x);  // (a share rounding to 0 leaves it untouched)
     if (w <= 0.0f) return;
     const float tone =
         std::clamp(row.tone_at(x), prepared_[row.polygon].tmin, prepared_[row.polygon].tmax);
@@ -581,11 +609,11 @@ class FrameScanner final : public CoverageQuery {
   /// times the part of its samples nothing holds, and in `samples` the ones it shows.
   [[gnu::noinline]] float shared_share(const Shared& shared, int x, int y, std::size_t k,
                                        double area, std::uint64_t& samples) {
-    if (pending_[k] != none) draw(pending_[k], x, y);
-    if (pending2_[k] != none) draw(pending2_[k], x, y);
+    if (state_[k].pending != none) draw(state_[k].pending, x, y);
+    if (state_[k].pending2 != none) draw(state_[k].pending2, x, y);
     samples = shared.samples & ~shared.hidden;
-    return std::min(unheld_share(area, shared.samples, mask_[k] | shared.hidden),
-                    1.0f - weight_[k]);
+    return std::min(unheld_share(area, shared.samples, state_[k].mask | shared.hidden),
+                    1.0f - state_[k].weight);
   }
 
   /// A polygon's exact area in an element, reduced by the share of its `samples` that
@@ -601,7 +629,7 @@ class FrameScanner final : public CoverageQuery {
   /// Draws the mask of a polygon pending at element (x, y) into the element's mask; it
   /// is pending no longer.
   void draw(std::uint32_t& pending, int x, int y) {
-    mask_[at(x, y)] |= sample_mask(prepared_[pending], x, y);
+    state_[at(x, y)].mask |= sample_mask(prepared_[pending], x, y);
     pending = none;
   }
 
@@ -878,23 +906,18 @@ class FrameScanner final : public CoverageQuery {
   std::vector<std::pair<int, int>> column_range_;  ///< per polygon: columns it can touch
   std::vector<std::size_t> bucket_start_, fill_;
   std::vector<std::uint32_t> buckets_;
-  std::vector<std::uint32_t> open_;     ///< the unit's polygons not wholly behind closed elements
-  std::vector<CoverageLine> coverage_;  ///< point: per line, elements assigned
+  std::vector<std::uint32_t> open_;  ///< the unit's polygons not wholly behind closed elements
+  CoverageLines coverage_;           ///< point: per line, elements assigned
   ClipBuffer clip_;
   std::vector<Section> sections_;  ///< AA: per polygon, its extent at the bottom of its last line
   BandEdges band_;
   std::vector<BandEdges> row_bands_;  ///< AA by depth: per row of the line, its clipped edges
   std::vector<char> band_built_;
-  std::vector<CoverageLine> touched_;  ///< AA: per line, elements with a share (weight, mask valid)
-  std::vector<CoverageLine> whole_;    ///< AA: elements wholly covered
-  std::vector<CoverageLine> deferred_;  ///< AA: elements whose pending polygon's mask was put off
-  std::vector<CoverageLine> full_;      ///< AA: elements no later polygon adds to (weight 1)
-  std::vector<std::uint64_t> mask_;     ///< per element (y · width + x)
-  std::vector<float> weight_;
-  static constexpr std::uint32_t none = 0xFFFFFFFFu;
-  std::vector<std::uint32_t> pending_;  ///< the element's first partial polygon, mask not yet drawn
-  std::vector<std::uint32_t>
-      pending2_;  ///< its second, across an edge from the first, mask not yet drawn
+  CoverageLines touched_;            ///< AA: per line, elements with a share (weight, mask valid)
+  CoverageLines whole_;              ///< AA: elements wholly covered
+  CoverageLines deferred_;           ///< AA: elements whose pending polygon's mask was put off
+  CoverageLines full_;               ///< AA: elements no later polygon adds to (weight 1)
+  std::vector<ElementState> state_;  ///< AA: per element (y · width + x)
   std::vector<Row> rows_;
   std::vector<std::vector<Span>> lines_;        ///< per line, its spans in the order written
   static constexpr std::size_t few_spans = 16;  ///< finish: sorted by insertion up to this many
