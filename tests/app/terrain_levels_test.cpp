@@ -216,62 +216,69 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
     return std::hypot(pb.x - pa.x, pb.y - pa.y);
   };
   // Sensors along an approach from 40 km out (the noise's 2–3 m error per level spans
-  // half an element only from about 5 km), at three heights, looking at the grid.
+  // half an element only from about 5 km), at three heights, looking at the grid, level
+  // and rolled 40° (so that heights also move across the screen).
   int finer = 0, coarser = 0, levels_seen[5] = {}, near_tight = 0;
   double worst = 0.0;
   for (int step = 0; step < 40; ++step)
-    for (const double up : {20.0, 300.0, 2000.0}) {
-      const double out = 40000.0 * std::pow(0.93, step);
-      const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
-      const Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
-      const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
-      REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
-      for (int t = 0; t < l.tiles(); ++t) {
-        const Box b = box_of(f, l.tiles_east, t);
-        const int level = chosen[static_cast<std::size_t>(t)];
-        ++levels_seen[level];
-        double lo = 1e300, hi = -1e300;
-        for (int j = b.j0; j <= b.j1; ++j)
-          for (int i = b.i0; i <= b.i1; ++i)
-            lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
-        const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
-        const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
-        // A tile out of view takes its coarsest level.
-        if (box_outside(camera, blo, bhi)) {
-          CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
-          continue;
-        }
-        // Its grid points and box corners, raised and lowered by the chosen level's
-        // error, move by at most error_px on the screen.
-        std::vector<dvec3> points;
-        for (int j = b.j0; j <= b.j1; ++j)
-          for (int i = b.i0; i <= b.i1; ++i)
-            points.emplace_back(f.west + i * f.spacing, f.south + j * f.spacing, at(f, i, j));
-        for (int c = 0; c < 8; ++c)
-          points.emplace_back(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y, c & 4 ? bhi.z : blo.z);
-        if (level > 0) {
-          const double error = l.tile_error(t, level);
-          for (const dvec3& p : points)
-            for (const double dz : {error, -error}) worst = std::max(worst, moved(camera, p, dz));
-        }
-        if (level < l.coarsest[static_cast<std::size_t>(t)]) {
-          // The next level's error would move a corner of the box by more than two thirds of
-          // error_px (the bound is not loose by more than its directions and depths allow).
-          const double error = l.tile_error(t, level + 1);
-          double most = -1.0;
-          for (std::size_t c = points.size() - 8; c < points.size(); ++c)
-            for (const double dz : {error, -error})
-              most = std::max(most, moved(camera, points[c], dz));
-          if (most >= 0.0) {
-            CHECK(most > 0.5 / 1.5);
-            ++near_tight;
+    for (const double up : {20.0, 300.0, 2000.0})
+      for (const double roll : {0.0, 40.0}) {
+        const double out = 40000.0 * std::pow(0.93, step);
+        const double down = std::atan2(up, out) * 180.0 / 3.14159265358979;
+        Camera camera = camera_at({-out * 0.5, -out * 0.866, up}, 30.0, down);
+        const double r = roll * 3.14159265358979 / 180.0;
+        const dvec3 v = camera.axes[1], w = camera.axes[2];
+        camera.axes[1] = std::cos(r) * v - std::sin(r) * w;
+        camera.axes[2] = std::sin(r) * v + std::cos(r) * w;
+        const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+        REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
+        for (int t = 0; t < l.tiles(); ++t) {
+          const Box b = box_of(f, l.tiles_east, t);
+          const int level = chosen[static_cast<std::size_t>(t)];
+          ++levels_seen[level];
+          double lo = 1e300, hi = -1e300;
+          for (int j = b.j0; j <= b.j1; ++j)
+            for (int i = b.i0; i <= b.i1; ++i)
+              lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
+          const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
+          const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
+          // A tile out of view takes its coarsest level.
+          if (box_outside(camera, blo, bhi)) {
+            CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
+            continue;
           }
-          ++finer;
-        } else {
-          ++coarser;
+          // Its grid points and box corners, raised and lowered by the chosen level's
+          // error, move by at most error_px on the screen.
+          std::vector<dvec3> points;
+          for (int j = b.j0; j <= b.j1; ++j)
+            for (int i = b.i0; i <= b.i1; ++i)
+              points.emplace_back(f.west + i * f.spacing, f.south + j * f.spacing, at(f, i, j));
+          for (int c = 0; c < 8; ++c)
+            points.emplace_back(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
+                                c & 4 ? bhi.z : blo.z);
+          if (level > 0) {
+            const double error = l.tile_error(t, level);
+            for (const dvec3& p : points)
+              for (const double dz : {error, -error}) worst = std::max(worst, moved(camera, p, dz));
+          }
+          if (level < l.coarsest[static_cast<std::size_t>(t)]) {
+            // The next level's error would move a corner of the box by more than two thirds of
+            // error_px (the bound is not loose by more than its directions and depths allow).
+            const double error = l.tile_error(t, level + 1);
+            double most = -1.0;
+            for (std::size_t c = points.size() - 8; c < points.size(); ++c)
+              for (const double dz : {error, -error})
+                most = std::max(most, moved(camera, points[c], dz));
+            if (most >= 0.0) {
+              CHECK(most > 0.5 / 1.5);
+              ++near_tight;
+            }
+            ++finer;
+          } else {
+            ++coarser;
+          }
         }
       }
-    }
   CHECK(worst <= 0.5 * (1 + 1e-9));
   CHECK(worst > 0.25);  // (the levels use most of what error_px allows)
   CHECK(near_tight > 50);
