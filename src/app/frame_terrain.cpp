@@ -25,16 +25,18 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
   //   boresight) with tangents (sx, sy) moves on the screen by
   //   t / (u + t·up_u) · (K_h·(up_v − sx·up_u), K_v·(up_w − sy·up_u)), where up_u, up_v,
   //   up_w are the up axis in the sensor's axes. The vector's length is convex in
-  //   (sx, sy), so its largest over the frame (widened by an element each side) is at a
-  //   corner; u is at least the tile's least depth (no nearer than the near plane, where
+  //   (sx, sy), so its largest over the frame is at a corner. The frame is widened by
+  //   error_px (at least an element) each side, for points just outside it that move
+  //   in. u is at least the tile's least depth (no nearer than the near plane, where
   //   nearer points are cut off), and u + t·up_u at least u − δ·|up_u|.
   const dvec3 up(0.0, 0.0, 1.0);
   const double up_u = glm::dot(up, camera.axes[0]), up_v = glm::dot(up, camera.axes[1]),
                up_w = glm::dot(up, camera.axes[2]);
   const double k_h = camera.width / (2.0 * camera.tan_half_h),
                k_v = camera.height / (2.0 * camera.tan_half_v);
-  const double sx_edge = camera.tan_half_h * (1.0 + 2.0 / camera.width),
-               sy_edge = camera.tan_half_v * (1.0 + 2.0 / camera.height);
+  const double margin = 2.0 * std::max(1.0, l.error_px);
+  const double sx_edge = camera.tan_half_h * (1.0 + margin / camera.width),
+               sy_edge = camera.tan_half_v * (1.0 + margin / camera.height);
   double per_metre_at_depth = 0.0;  // the largest screen movement, elements per metre at depth 1
   for (const double sx : {-sx_edge, sx_edge})
     for (const double sy : {-sy_edge, sy_edge})
