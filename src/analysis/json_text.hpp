@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -38,6 +40,24 @@ class JsonText {
   JsonText& integer(std::int64_t x) {
     const fmt::format_int digits(x);
     out_.append(digits.data(), digits.size());
+    return *this;
+  }
+  /// The values separated by commas (no brackets), through a buffer on the stack: a
+  /// mask's run lengths are thousands of them.
+  JsonText& integers(std::span<const std::uint32_t> values) {
+    char buffer[4096];
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (used > sizeof buffer - 16) {  // room for a comma and ten digits
+        out_.append(buffer, used);
+        used = 0;
+      }
+      if (i > 0) buffer[used++] = ',';
+      const fmt::format_int digits(values[i]);
+      std::memcpy(buffer + used, digits.data(), digits.size());
+      used += digits.size();
+    }
+    out_.append(buffer, used);
     return *this;
   }
   JsonText& boolean(bool b) { return raw(b ? "true" : "false"); }

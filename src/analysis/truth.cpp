@@ -767,22 +767,15 @@ std::vector<std::string> segmentation_texts(const FrameTruth& truth) {
   for (std::size_t k = 0; k < texts.size(); ++k) {
     JsonText j(texts[k]);
     const std::vector<std::uint32_t>& rle = truth.objects[k].rle;
-    j.raw("{").key("counts").raw("[");
-    // The counts through a buffer on the stack: a mask has thousands of them.
-    char buffer[4096];
-    std::size_t used = 0;
-    for (std::size_t i = 0; i < rle.size(); ++i) {
-      if (used > sizeof buffer - 16) {
-        texts[k].append(buffer, used);
-        used = 0;
-      }
-      if (i > 0) buffer[used++] = ',';
-      const fmt::format_int digits(rle[i]);
-      std::memcpy(buffer + used, digits.data(), digits.size());
-      used += digits.size();
-    }
-    texts[k].append(buffer, used);
-    j.raw("],").key("size").raw("[").integer(truth.ids.height).raw(",");
+    j.raw("{")
+        .key("counts")
+        .raw("[")
+        .integers(rle)
+        .raw("],")
+        .key("size")
+        .raw("[")
+        .integer(truth.ids.height)
+        .raw(",");
     j.integer(truth.ids.width).raw("]}");
   }
   return texts;

@@ -60,13 +60,13 @@ std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camer
     double depth = glm::dot(from, camera.axes[0]);
     for (int a = 0; a < 3; ++a) depth += std::min(0.0, size[a] * camera.axes[0][a]);
     depth = std::max(depth, camera.near);
-    auto spans = [&](double error) {
+    auto allowed = [&](double error) {
       if (error * elements_per_radian <= l.error_px * distance) return true;
       const double moved = depth - error * std::abs(up_u);
       return moved > 0.0 && error * per_metre_at_depth <= l.error_px * moved;
     };
     int level = l.coarsest[static_cast<std::size_t>(t)];
-    while (level > 0 && !spans(l.tile_error(t, level))) --level;
+    while (level > 0 && !allowed(l.tile_error(t, level))) --level;
     out[static_cast<std::size_t>(t)] = static_cast<std::uint8_t>(level);
   }
   return out;

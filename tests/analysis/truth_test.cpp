@@ -681,39 +681,10 @@ TEST_CASE("hidden objects across each side of the view are listed, those beyond 
   // A wall 50 m north fills the view. Behind it, boxes cross the window's left, right and
   // top sides 200 m north (where its bottom is below the ground) and its bottom side
   // 100 m north; one box lies wholly beyond the left side. Nothing of them is drawn.
-  const Environment env = test::scene(R"(
-[[object]]
-model = "box_building"
-name = "wall"
-at = { east = 0, north = 50 }
-heading = 90
-size = { length = 60, width = 1, height = 60 }
-[[object]]
-model = "box_building"
-name = "left"
-at = { east = -35.3, north = 200 }
-size = { length = 4, width = 4, height = 10 }
-[[object]]
-model = "box_building"
-name = "right"
-at = { east = 35.3, north = 200 }
-size = { length = 4, width = 4, height = 10 }
-[[object]]
-model = "box_building"
-name = "top"
-at = { east = 0, north = 200 }
-size = { length = 4, width = 4, height = 60 }
-[[object]]
-model = "box_building"
-name = "bottom"
-at = { east = 0, north = 100 }
-size = { length = 4, width = 6, height = 10 }
-[[object]]
-model = "box_building"
-name = "beyond"
-at = { east = -100, north = 200 }
-size = { length = 4, width = 4, height = 10 }
-)");
+  const Environment env = test::scene(
+      test::box_text("wall", 0, 50, 1, 60, 60) + test::box_text("left", -35.3, 200, 4, 4, 10) +
+      test::box_text("right", 35.3, 200, 4, 4, 10) + test::box_text("top", 0, 200, 4, 4, 60) +
+      test::box_text("bottom", 0, 100, 4, 6, 10) + test::box_text("beyond", -100, 200, 4, 4, 10));
   const TruthLegend legend = make_legend(env);
   const FrameSpec spec = test::looking_north({0, 0, 20});  // at 200 m: east ±35.3, up to 46.3 m
   ToneCache cache(env);
