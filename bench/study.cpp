@@ -821,12 +821,14 @@ json terrain_study(const StudyOptions& o) {
     std::optional<Environment> full;
     if (side <= full_up_to) {
       full = env;
-      replace_terrain_faces(*full, std::vector<std::uint8_t>(env.levels->coarsest.size(), 0));
+      replace_terrain_faces(
+          *full, uniform_selection(*env.levels,
+                                   std::vector<std::uint8_t>(env.levels->coarsest.size(), 0)));
     }
     for (int k = 0; k < frames; ++k) {
       const FrameSpec spec = low_pass(env, k, frames, w, h);
-      terrain_ms +=
-          median_ms([&] { replace_terrain_faces(frame, select_tile_levels(frame, spec.camera)); });
+      terrain_ms += median_ms(
+          [&] { replace_terrain_faces(frame, select_terrain_blocks(frame, spec.camera)); });
       const SceneTones tones = scene_tones(frame, spec.conditions);
       ScanResult r;
       aa_ms += median_ms([&] { r = scan(frame, tones, spec, true); });
@@ -860,7 +862,9 @@ json terrain_study(const StudyOptions& o) {
   // Accuracy against error_px on the 0.3 M grid (0.04 M with --quick).
   Environment base = levelled_terrain(rough_terrain(o.quick ? 201 : 548), 0.5);
   Environment full = base;
-  replace_terrain_faces(full, std::vector<std::uint8_t>(base.levels->coarsest.size(), 0));
+  replace_terrain_faces(
+      full,
+      uniform_selection(*base.levels, std::vector<std::uint8_t>(base.levels->coarsest.size(), 0)));
   const int pass = o.quick ? 3 : 12;
   std::vector<ToneFrame> reference;
   for (int k = 0; k < pass; ++k) {
@@ -875,10 +879,10 @@ json terrain_study(const StudyOptions& o) {
     env.levels = levels;
     double worst_rmse = 0, sum_rmse = 0, ms = 0, faces = 0, pop_rmse = 0, pop_max = 0;
     int shift = 0;
-    std::vector<std::uint8_t> previous;
+    TerrainSelection previous;
     for (int k = 0; k < pass; ++k) {
       const FrameSpec spec = low_pass(env, k, pass, w, h);
-      const std::vector<std::uint8_t> chosen = select_tile_levels(env, spec.camera);
+      const TerrainSelection chosen = select_terrain_blocks(env, spec.camera);
       replace_terrain_faces(env, chosen);
       const SceneTones tones = scene_tones(env, spec.conditions);
       ScanResult r;

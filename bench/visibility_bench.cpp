@@ -131,8 +131,8 @@ void frame_terrain(benchmark::State& state, const std::string& name) {
   const FrameSpec spec = frame_spec(f.path, f.env, frame_of(f, which));
   Environment env = f.env;
   for (auto _ : state) {
-    const std::vector<std::uint8_t> levels = select_tile_levels(env, spec.camera);
-    replace_terrain_faces(env, levels);
+    const TerrainSelection blocks = select_terrain_blocks(env, spec.camera);
+    replace_terrain_faces(env, blocks);
     benchmark::DoNotOptimize(env.faces.data());
   }
   state.counters["terrain_faces"] = static_cast<double>(env.faces.size() - env.levels->first_face);

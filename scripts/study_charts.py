@@ -226,7 +226,7 @@ def terrain_chart(r, charts):
     a2.plot([v["frames23_ms"] for v in sw], [v["rmse_worst"] for v in sw], marker="o",
             label="worst tone RMSE against every cell")
     a2.plot([v["frames23_ms"] for v in sw], [v["pop_rmse_worst"] for v in sw], marker="s",
-            linestyle="--", label="worst pop (RMSE, same view, previous levels)")
+            linestyle="--", label="worst pop (RMSE, same view, previous blocks)")
     for v in sw:
         a2.annotate(f"{v['error_px']:g} px", (v["frames23_ms"], v["rmse_worst"]), fontsize=7,
                     textcoords="offset points", xytext=(4, 4))
@@ -516,7 +516,7 @@ def page(r, charts_rel, slopes):
         L.append("Generated rough height fields at 10 m spacing (broad hills and ten octaves of ridged noise), "
                  "drawn with terrain levels (`error_px`, scene/terrain_levels.hpp) along a low pass: 100 m above "
                  f"the ground, 8° down, 40°×30°, {t['frames']} frames from 40 % of the grid south of its centre to "
-                 "30 % north of it, one thread. \"Frame's terrain\" is selecting the levels and building the "
+                 "30 % north of it, one thread. \"Frame's terrain\" is selecting the blocks and building the "
                  "frame's faces (before Frame 2); plain Embree casts the same per-frame terrain. \"Every cell\" "
                  "draws the full grid (two triangles per cell) where it fits in the study. Fitted log-log slopes "
                  "against cells: " + ", ".join(f"{k[len('terrain_'):].replace('_', ' ')} {v:.2f}"
@@ -534,7 +534,7 @@ def page(r, charts_rel, slopes):
         L.append(f"Against `error_px` on the {t['sweep_cells']}-cell grid, {t['pass_frames']} frames of the pass: "
                  f"the error of the levels against every cell drawn ({t['full_grid_faces']} faces), the largest "
                  "shift of the skyline (per column, the first element from the top that is not sky), and the pop: "
-                 "each frame drawn with its own levels against the same view drawn with the previous frame's.\n")
+                 "each frame drawn with its own blocks against the same view drawn with the previous frame's.\n")
         L.append("| error_px | faces drawn | Frames 2+3 AA ms | mean RMSE | worst RMSE | skyline shift px | "
                  "worst pop RMSE | largest pop |")
         L.append("|---:|---:|---:|---:|---:|---:|---:|---:|")

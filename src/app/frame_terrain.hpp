@@ -2,17 +2,19 @@
 /// The terrain a frame is drawn from, when the scene's terrain has levels
 /// (`[terrain] error_px`, scene/terrain_levels.hpp).
 ///
-/// Each frame picks per tile the coarsest level whose height error δ, as a vertical
-/// shift of any point of the tile, moves it by at most `error_px` elements. Of two
-/// bounds on that movement the smaller decides (frame_terrain.cpp derives both):
-/// - δ·K·(1 + tan²(h/2) + tan²(v/2)) / r, with r the distance to the tile's nearest point
+/// Each frame draws per tile the coarsest blocks whose height error δ, as a vertical
+/// shift of any point of the block, moves it by at most `error_px` elements: from the
+/// tile down, a block in view is split into its quarters where its error moves a point by
+/// more. Of two bounds on that movement the smaller decides (frame_terrain.cpp derives
+/// both):
+/// - δ·K·(1 + tan²(h/2) + tan²(v/2)) / r, with r the distance to the block's nearest point
 ///   and K = width / (2 tan(h/2)): any shift, in the frame's worst direction;
-/// - δ·G / (u − δ·|up_u|), with u the tile's least depth along the boresight (at least
+/// - δ·G / (u − δ·|up_u|), with u the block's least depth along the boresight (at least
 ///   the near distance) and G the largest length, over the frame's corners, of the
 ///   screen movement per metre of height at unit depth.
-/// A tile wholly outside the field of view takes its coarsest level. Everything downstream (Frames
-/// 2 and 3, the tape, the ground truth, the ray-casting cross-check) sees the same per-frame
-/// terrain.
+/// A block's box is its extent with its tile's heights. A block wholly outside the field
+/// of view is not split. Everything downstream (Frames 2 and 3, the tape, the ground
+/// truth, the ray-casting cross-check) sees the same per-frame terrain.
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -23,11 +25,12 @@
 #include "core/frame_spec.hpp"
 #include "illuminate/illuminate.hpp"
 #include "raycast/raycast.hpp"
+#include "scene/terrain_levels.hpp"
 
 namespace aeoss {
 
-/// Per tile of `env.levels`, the level this camera asks for.
-std::vector<std::uint8_t> select_tile_levels(const Environment& env, const Camera& camera);
+/// Per tile of `env.levels`, the blocks this camera asks for (empty without levels).
+TerrainSelection select_terrain_blocks(const Environment& env, const Camera& camera);
 
 /// The environment of one frame at a time: the compiled scene itself without levels,
 /// else a copy whose terrain follows the camera (rebuilt only when the selection
@@ -36,8 +39,8 @@ class FrameEnvironment {
  public:
   explicit FrameEnvironment(const Environment& base) : base_(base) {}
   const Environment& at(const Camera& camera);
-  /// The tiles' levels of the environment `at` last returned (empty without levels).
-  [[nodiscard]] const std::vector<std::uint8_t>& levels() const { return levels_; }
+  /// The blocks drawn in the environment `at` last returned (empty without levels).
+  [[nodiscard]] const TerrainSelection& levels() const { return levels_; }
   /// A tone cache for the environment `at` last returned: `shared` without levels.
   ToneCache& tones(ToneCache& shared);
   /// Embree's scene of the environment `at` last returned (built once per terrain,
@@ -47,7 +50,7 @@ class FrameEnvironment {
  private:
   const Environment& base_;
   std::optional<Environment> own_;
-  std::vector<std::uint8_t> levels_;
+  TerrainSelection levels_;
   std::unique_ptr<ToneCache> tones_;
   std::unique_ptr<RayCaster> caster_;
 };

@@ -19,7 +19,7 @@
 ///                                     # ("relative", default) or ellipsoidal ("ellipsoidal")
 ///     tolerance = 0.05                # merge tolerance, metres, 0..10 (default 0.05), or
 ///     error_px  = 0.5                 # levels of detail instead: each frame draws each
-///                                     # 16-cell tile at the coarsest level whose height
+///                                     # 16-cell tile as the coarsest blocks whose height
 ///                                     # error spans at most this many elements, 0..100
 ///                                     # (scene/terrain_levels.hpp; the terrain is then
 ///                                     # compiled after the objects, and a surround needs

@@ -31,33 +31,108 @@ double grid_height(const HeightField& f, int i, int j) {
                    static_cast<std::size_t>(i)];
 }
 
-/// The height at `pos` along a line of grid points sampled every `step` from `start`:
-/// the grid's own where `pos` is a sample, else interpolated between the two samples
-/// around it. `at(k)` is the grid height at position k along the line. Both tiles of a
-/// shared side call this with the same arguments, so they get the same bits.
-template <class At>
-double along(int pos, int start, int step, At at) {
-  const int a = start + (pos - start) / step * step;
-  if (a == pos) return at(pos);
-  const double t = static_cast<double>(pos - a) / step;
-  const double ha = at(a), hb = at(a + step);
-  return ha + (hb - ha) * t;
-}
-
-/// The height of level `level`'s surface of tile `tile` at grid point (i, j) in the
-/// tile, without any neighbour's adjustment.
-double level_height(const HeightField& f, const TerrainLevels& l, int tile, int level, int i,
-                    int j) {
-  const TileBox b = tile_box(f, l, tile);
-  const int s = 1 << level;
-  const int ci = std::min(b.i0 + (i - b.i0) / s * s, b.i1 - s);
-  const int cj = std::min(b.j0 + (j - b.j0) / s * s, b.j1 - s);
-  const double u = static_cast<double>(i - ci) / s, v = static_cast<double>(j - cj) / s;
+/// The largest vertical distance from a grid point of block (ci, cj) of s cells (its
+/// edges included) to the block's two triangles.
+double block_distance(const HeightField& f, int ci, int cj, int s) {
   const double sw = grid_height(f, ci, cj), se = grid_height(f, ci + s, cj),
                ne = grid_height(f, ci + s, cj + s), nw = grid_height(f, ci, cj + s);
-  if (u >= v) return sw + u * (se - sw) + v * (ne - se);  // the south-east triangle
-  return sw + u * (ne - nw) + v * (nw - sw);
+  double worst = 0.0;
+  for (int j = cj; j <= cj + s; ++j)
+    for (int i = ci; i <= ci + s; ++i) {
+      const double u = static_cast<double>(i - ci) / s, v = static_cast<double>(j - cj) / s;
+      const double z = u >= v ? sw + u * (se - sw) + v * (ne - se)   // the south-east triangle
+                              : sw + u * (ne - nw) + v * (nw - sw);  // the north-west one
+      worst = std::max(worst, std::abs(grid_height(f, i, j) - z));
+    }
+  return worst;
 }
+
+/// A drawn block: its south-west cell and level (2^level cells a side).
+struct Block {
+  int ci, cj, level;
+  [[nodiscard]] int size() const { return 1 << level; }
+};
+
+/// The blocks a selection draws, and the heights their corners take.
+class DrawnBlocks {
+ public:
+  DrawnBlocks(const HeightField& f, const TerrainLevels& l, const TerrainSelection& selection)
+      : f_(f), l_(l), selection_(selection) {}
+
+  /// The drawn block holding cell (i, j) of the grid.
+  [[nodiscard]] Block at(int i, int j) const {
+    const int ti = i / terrain_tile_cells, tj = j / terrain_tile_cells;
+    const int t = tj * l_.tiles_east + ti;
+    const int i0 = ti * terrain_tile_cells, j0 = tj * terrain_tile_cells;
+    int level = l_.coarsest[static_cast<std::size_t>(t)];
+    Block b{i0 + ((i - i0) >> level << level), j0 + ((j - j0) >> level << level), level};
+    const TileSplit& split = selection_[static_cast<std::size_t>(t)];
+    while (b.level > 0 && split.split(terrain_block_slot(b.level, (b.ci - i0) >> b.level,
+                                                         (b.cj - j0) >> b.level))) {
+      --b.level;
+      const int half = b.size();
+      if (i >= b.ci + half) b.ci += half;
+      if (j >= b.cj + half) b.cj += half;
+    }
+    return b;
+  }
+
+  /// The height of grid point (i, j) as drawn: strictly inside a side of a drawn block
+  /// (at most one holds it so, and it is larger than every block with a corner there),
+  /// interpolated along that side between its ends as drawn; else the grid's. Every
+  /// block calls this for the same point with the same arguments: the same bits.
+  [[nodiscard]] double height(int i, int j) const {
+    // Strictly inside a side of s cells, a point is off the multiples of s along it:
+    // tile corners (multiples of 16 both ways) are on no side.
+    if (i % terrain_tile_cells == 0 && j % terrain_tile_cells == 0) return grid_height(f_, i, j);
+    for (const auto& [di, dj] : {std::pair{-1, -1}, {0, -1}, {-1, 0}, {0, 0}}) {
+      const int ci = i + di, cj = j + dj;
+      if (ci < 0 || cj < 0 || ci >= f_.columns - 1 || cj >= f_.rows - 1) continue;
+      const Block b = at(ci, cj);
+      const int s = b.size();
+      if ((j == b.cj || j == b.cj + s) && i > b.ci && i < b.ci + s)
+        return between(height(b.ci, j), height(b.ci + s, j), i - b.ci, s);
+      if ((i == b.ci || i == b.ci + s) && j > b.cj && j < b.cj + s)
+        return between(height(i, b.cj), height(i, b.cj + s), j - b.cj, s);
+    }
+    return grid_height(f_, i, j);
+  }
+
+  /// Tile t's drawn blocks, south row first, then west to east.
+  void of_tile(int t, std::vector<Block>& out) const {
+    out.clear();
+    const TileBox b = tile_box(f_, l_, t);
+    const int c = l_.coarsest[static_cast<std::size_t>(t)];
+    const int s = 1 << c;
+    for (int cj = b.j0; cj < b.j1; cj += s)
+      for (int ci = b.i0; ci < b.i1; ci += s) descend(t, b, {ci, cj, c}, out);
+    std::sort(out.begin(), out.end(), [](const Block& x, const Block& y) {
+      return x.cj != y.cj ? x.cj < y.cj : x.ci < y.ci;
+    });
+  }
+
+ private:
+  /// The height at `k` of `s` steps from a side's end at height ha to its other at hb.
+  static double between(double ha, double hb, int k, int s) {
+    const double t = static_cast<double>(k) / s;
+    return ha + (hb - ha) * t;
+  }
+
+  void descend(int t, const TileBox& box, Block b, std::vector<Block>& out) const {
+    if (b.level == 0 || !selection_[static_cast<std::size_t>(t)].split(terrain_block_slot(
+                            b.level, (b.ci - box.i0) >> b.level, (b.cj - box.j0) >> b.level))) {
+      out.push_back(b);
+      return;
+    }
+    const int half = b.size() / 2;
+    for (const auto& [di, dj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
+      descend(t, box, {b.ci + di * half, b.cj + dj * half, b.level - 1}, out);
+  }
+
+  const HeightField& f_;
+  const TerrainLevels& l_;
+  const TerrainSelection& selection_;
+};
 
 }  // namespace
 
@@ -76,6 +151,8 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
   l.low.assign(n, 0.0f);
   l.high.assign(n, 0.0f);
   l.error.assign(n * 5, 0.0f);
+  l.block_error.assign(n * terrain_tile_blocks, 0.0f);
+  std::vector<double> worst(terrain_tile_blocks);  // per block, before rounding
   for (int t = 0; t < l.tiles(); ++t) {
     const TileBox b = tile_box(f, l, t);
     int coarsest = 0;
@@ -92,34 +169,72 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
     // Rounded outward, so that the float bounds still hold every height.
     l.low[static_cast<std::size_t>(t)] = std::nextafter(static_cast<float>(lo), -1e30f);
     l.high[static_cast<std::size_t>(t)] = std::nextafter(static_cast<float>(hi), 1e30f);
-    double worst = 0.0;
+    // Each block's error, finest first so that a block's quarters are known before it
+    // (monotone: never below a quarter's); a level's error is its largest block's.
+    double level_worst = 0.0;
     for (int level = 1; level <= terrain_coarsest_level; ++level) {
-      if (level <= coarsest)
-        for (int j = b.j0; j <= b.j1; ++j)
-          for (int i = b.i0; i <= b.i1; ++i)
-            worst = std::max(worst,
-                             std::abs(grid_height(f, i, j) - level_height(f, l, t, level, i, j)));
-      // Rounded up: the stored error never understates the computed one.
+      if (level <= coarsest) {
+        const int s = 1 << level;
+        for (int bj = 0; b.j0 + bj * s < b.j1; ++bj)
+          for (int bi = 0; b.i0 + bi * s < b.i1; ++bi) {
+            double e = block_distance(f, b.i0 + bi * s, b.j0 + bj * s, s);
+            if (level > 1)
+              for (const auto& [qi, qj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
+                e = std::max(e, worst[static_cast<std::size_t>(
+                                    terrain_block_slot(level - 1, 2 * bi + qi, 2 * bj + qj))]);
+            const int slot = terrain_block_slot(level, bi, bj);
+            worst[static_cast<std::size_t>(slot)] = e;
+            level_worst = std::max(level_worst, e);
+            // Rounded up: the stored error never understates the computed one.
+            l.block_error[static_cast<std::size_t>(t) * terrain_tile_blocks +
+                          static_cast<std::size_t>(slot)] =
+                std::nextafter(static_cast<float>(e), 1e30f);
+          }
+      }
       l.error[static_cast<std::size_t>(t) * 5 + static_cast<std::size_t>(level)] =
-          std::nextafter(static_cast<float>(worst), 1e30f);
+          std::nextafter(static_cast<float>(level_worst), 1e30f);
     }
   }
   return l;
 }
 
-void for_each_level_face(const HeightField& f, const TerrainLevels& l,
-                         const std::vector<std::uint8_t>& tile_levels,
-                         const std::function<void(TerrainFace&)>& emit) {
+TerrainSelection uniform_selection(const TerrainLevels& l,
+                                   const std::vector<std::uint8_t>& tile_levels) {
   if (tile_levels.size() != static_cast<std::size_t>(l.tiles()))
-    throw std::invalid_argument("level_faces: one level per tile");
-  auto step_of = [&](int ti, int tj) {
-    return 1 << std::min(tile_levels[static_cast<std::size_t>(tj * l.tiles_east + ti)],
-                         l.coarsest[static_cast<std::size_t>(tj * l.tiles_east + ti)]);
-  };
+    throw std::invalid_argument("uniform_selection: one level per tile");
+  TerrainSelection out(tile_levels.size());
+  for (std::size_t t = 0; t < out.size(); ++t)
+    for (int level = std::min<int>(tile_levels[t], l.coarsest[t]) + 1; level <= l.coarsest[t];
+         ++level)
+      for (int bj = 0; bj < terrain_tile_cells >> level; ++bj)
+        for (int bi = 0; bi < terrain_tile_cells >> level; ++bi)
+          out[t].set(terrain_block_slot(level, bi, bj));
+  return out;
+}
+
+std::vector<TerrainBlock> drawn_blocks(const HeightField& f, const TerrainLevels& l,
+                                       const TerrainSelection& selection, int tile) {
+  if (selection.size() != static_cast<std::size_t>(l.tiles()))
+    throw std::invalid_argument("drawn_blocks: one split mask per tile");
+  std::vector<Block> blocks;
+  DrawnBlocks(f, l, selection).of_tile(tile, blocks);
+  std::vector<TerrainBlock> out;
+  for (const Block& b : blocks) out.push_back({b.ci, b.cj, b.size(), TerrainBlock::Part::square});
+  return out;
+}
+
+void for_each_level_face(const HeightField& f, const TerrainLevels& l,
+                         const TerrainSelection& selection,
+                         const std::function<void(TerrainFace&)>& emit) {
+  if (selection.size() != static_cast<std::size_t>(l.tiles()))
+    throw std::invalid_argument("level_faces: one split mask per tile");
+  const DrawnBlocks drawn(f, l, selection);
   // Faces on the grid's edge, for the surround's corners.
   std::vector<TerrainFace> edge;
   TerrainFace face;
-  std::vector<dvec3> lower, upper;  // a square's two triangles, kept across squares
+  std::vector<dvec3> lower, upper;  // a block's two triangles, kept across blocks
+  std::vector<Block> blocks;
+  std::vector<int> along;  // a side's corners from smaller neighbours
   const TerrainTones& tt = l.tones;
   const double steep_cos = std::cos(tt.steep_slope * degrees);
   const int cell_columns = f.columns - 1;
@@ -129,74 +244,76 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
                                                      static_cast<std::size_t>(cell_columns) +
                                                  static_cast<std::size_t>(i)];
   };
+  // The tile's grid points' heights as drawn, each found once per tile (`seen`: the
+  // tile a slot was last found for).
+  constexpr int side = terrain_tile_cells + 1;
+  std::vector<double> heights(side * side);
+  std::vector<int> seen(side * side, -1);
+  int tile = -1, i0 = 0, j0 = 0;
+  auto point = [&](int i, int j) {
+    const auto k = static_cast<std::size_t>((j - j0) * side + (i - i0));
+    if (seen[k] != tile) seen[k] = tile, heights[k] = drawn.height(i, j);
+    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, heights[k]);
+  };
+  // The corners that smaller blocks across a side put on it: walking the cells beside the
+  // side from `first` (the cell beside its start) by `step`, each smaller block's far
+  // corner short of the side's end, as offsets from its start.
+  auto side_corners = [&](int s, int ci, int cj, int di, int dj) {
+    along.clear();
+    for (int k = 0; k < s;) {
+      const Block n = drawn.at(ci + k * di, cj + k * dj);
+      if (n.size() >= s) break;
+      k = (di != 0 ? n.ci - ci : n.cj - cj) + n.size();
+      if (k < s) along.push_back(k);
+    }
+  };
   for (int t = 0; t < l.tiles(); ++t) {
-    const TileBox b = tile_box(f, l, t);
-    const int ti = t % l.tiles_east, tj = t / l.tiles_east;
-    const int s = step_of(ti, tj);
-    // The step of each side: the coarser of this tile's and its neighbour's (the grid's
-    // edge has no neighbour).
-    const int south = tj > 0 ? std::max(s, step_of(ti, tj - 1)) : s;
-    const int north = tj + 1 < l.tiles_north ? std::max(s, step_of(ti, tj + 1)) : s;
-    const int west = ti > 0 ? std::max(s, step_of(ti - 1, tj)) : s;
-    const int east = ti + 1 < l.tiles_east ? std::max(s, step_of(ti + 1, tj)) : s;
-    // The finer neighbour's step where it is finer (its vertices become our corners).
-    const int south_fine = tj > 0 ? std::min(s, step_of(ti, tj - 1)) : s;
-    const int north_fine = tj + 1 < l.tiles_north ? std::min(s, step_of(ti, tj + 1)) : s;
-    const int west_fine = ti > 0 ? std::min(s, step_of(ti - 1, tj)) : s;
-    const int east_fine = ti + 1 < l.tiles_east ? std::min(s, step_of(ti + 1, tj)) : s;
-    auto x = [&](int i) { return f.west + i * f.spacing; };
-    auto y = [&](int j) { return f.south + j * f.spacing; };
-    auto row = [&](int j) { return [&f, j](int i) { return grid_height(f, i, j); }; };
-    auto column = [&](int i) { return [&f, i](int j) { return grid_height(f, i, j); }; };
-    // A vertex of this tile at its own step: on a side toward a coarser tile, on that
-    // tile's edge.
-    auto point = [&](int i, int j) {
-      double z = grid_height(f, i, j);
-      if (j == b.j0 && south > s) z = along(i, b.i0, south, row(j));
-      if (j == b.j1 && north > s) z = along(i, b.i0, north, row(j));
-      if (i == b.i0 && west > s) z = along(j, b.j0, west, column(i));
-      if (i == b.i1 && east > s) z = along(j, b.j0, east, column(i));
-      return dvec3(x(i), y(j), z);
-    };
-    for (int cj = b.j0; cj < b.j1; cj += s)
-      for (int ci = b.i0; ci < b.i1; ci += s) {
-        const dvec3 sw = point(ci, cj), se = point(ci + s, cj), ne = point(ci + s, cj + s),
-                    nw = point(ci, cj + s);
-        lower.assign({sw});
-        if (cj == b.j0 && south_fine < s)
-          for (int i = ci + south_fine; i < ci + s; i += south_fine)
-            lower.emplace_back(x(i), y(cj), along(i, b.i0, s, row(cj)));
-        lower.push_back(se);
-        if (ci + s == b.i1 && east_fine < s)
-          for (int j = cj + east_fine; j < cj + s; j += east_fine)
-            lower.emplace_back(x(ci + s), y(j), along(j, b.j0, s, column(ci + s)));
-        lower.push_back(ne);
-        upper.assign({sw, ne});
-        if (cj + s == b.j1 && north_fine < s)
-          for (int i = ci + s - north_fine; i > ci; i -= north_fine)
-            upper.emplace_back(x(i), y(cj + s), along(i, b.i0, s, row(cj + s)));
-        upper.push_back(nw);
-        if (ci == b.i0 && west_fine < s)
-          for (int j = cj + s - west_fine; j > cj; j -= west_fine)
-            upper.emplace_back(x(ci), y(j), along(j, b.j0, s, column(ci)));
-        const FourTones lower_tones =
-            terrain_tones_for(tt, steep_cos, cell_class(ci + 2 * s / 3, cj + s / 3), sw, se, ne,
-                              (sw.z + se.z + ne.z) / 3.0);
-        const FourTones upper_tones =
-            terrain_tones_for(tt, steep_cos, cell_class(ci + s / 3, cj + 2 * s / 3), sw, ne, nw,
-                              (sw.z + ne.z + nw.z) / 3.0);
-        const bool on_edge = cj == 0 || ci == 0 || cj + s == f.rows - 1 || ci + s == f.columns - 1;
-        for (const bool is_lower : {true, false}) {
-          const std::vector<dvec3>& corners = is_lower ? lower : upper;
-          face.corners.assign(corners.begin(), corners.end());
-          face.tones = is_lower ? lower_tones : upper_tones;
-          face.tile = t;
-          face.block = {ci, cj, s,
-                        is_lower ? TerrainBlock::Part::lower : TerrainBlock::Part::upper};
-          if (l.surround && on_edge) edge.push_back(face);
-          emit(face);
-        }
+    drawn.of_tile(t, blocks);
+    tile = t, i0 = t % l.tiles_east * terrain_tile_cells,
+    j0 = t / l.tiles_east * terrain_tile_cells;
+    for (const Block& b : blocks) {
+      const int s = b.size(), ci = b.ci, cj = b.cj;
+      const dvec3 sw = point(ci, cj), se = point(ci + s, cj), ne = point(ci + s, cj + s),
+                  nw = point(ci, cj + s);
+      lower.assign({sw});
+      if (cj > 0) {
+        side_corners(s, ci, cj - 1, 1, 0);
+        for (const int k : along) lower.push_back(point(ci + k, cj));
       }
+      lower.push_back(se);
+      if (ci + s < cell_columns) {
+        side_corners(s, ci + s, cj, 0, 1);
+        for (const int k : along) lower.push_back(point(ci + s, cj + k));
+      }
+      lower.push_back(ne);
+      upper.assign({sw, ne});
+      if (cj + s < f.rows - 1) {
+        side_corners(s, ci, cj + s, 1, 0);
+        for (auto k = along.rbegin(); k != along.rend(); ++k)
+          upper.push_back(point(ci + *k, cj + s));
+      }
+      upper.push_back(nw);
+      if (ci > 0) {
+        side_corners(s, ci - 1, cj, 0, 1);
+        for (auto k = along.rbegin(); k != along.rend(); ++k) upper.push_back(point(ci, cj + *k));
+      }
+      const FourTones lower_tones =
+          terrain_tones_for(tt, steep_cos, cell_class(ci + 2 * s / 3, cj + s / 3), sw, se, ne,
+                            (sw.z + se.z + ne.z) / 3.0);
+      const FourTones upper_tones =
+          terrain_tones_for(tt, steep_cos, cell_class(ci + s / 3, cj + 2 * s / 3), sw, ne, nw,
+                            (sw.z + ne.z + nw.z) / 3.0);
+      const bool on_edge = cj == 0 || ci == 0 || cj + s == f.rows - 1 || ci + s == f.columns - 1;
+      for (const bool is_lower : {true, false}) {
+        const std::vector<dvec3>& corners = is_lower ? lower : upper;
+        face.corners.assign(corners.begin(), corners.end());
+        face.tones = is_lower ? lower_tones : upper_tones;
+        face.tile = t;
+        face.block = {ci, cj, s, is_lower ? TerrainBlock::Part::lower : TerrainBlock::Part::upper};
+        if (l.surround && on_edge) edge.push_back(face);
+        emit(face);
+      }
+    }
   }
   if (l.surround) {
     const std::size_t grid_faces = edge.size();
@@ -208,13 +325,13 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
 }
 
 std::vector<TerrainFace> level_faces(const HeightField& f, const TerrainLevels& l,
-                                     const std::vector<std::uint8_t>& tile_levels) {
+                                     const TerrainSelection& selection) {
   std::vector<TerrainFace> faces;
-  for_each_level_face(f, l, tile_levels, [&](TerrainFace& face) { faces.push_back(face); });
+  for_each_level_face(f, l, selection, [&](TerrainFace& face) { faces.push_back(face); });
   return faces;
 }
 
-void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& tile_levels) {
+void replace_terrain_faces(Environment& env, const TerrainSelection& selection) {
   if (!env.levels) throw std::logic_error("replace_terrain_faces: the terrain has no levels");
   const TerrainLevels& l = *env.levels;
   const HeightField& f = env.terrain;
@@ -246,7 +363,7 @@ void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& ti
     c.bounds_max = o.bounds_max;
     ++object;
   };
-  for_each_level_face(f, l, tile_levels, [&](TerrainFace& face) {
+  for_each_level_face(f, l, selection, [&](TerrainFace& face) {
     if (face.tile != current || face.tile < 0) {
       close();
       if (object >= env.objects.size())
@@ -331,7 +448,8 @@ std::size_t append_terrain_levels(Environment& env, std::shared_ptr<TerrainLevel
                                   const SourceLocation& where) {
   levels->first_vertex = static_cast<std::uint32_t>(env.vertices.size());
   levels->first_face = static_cast<std::uint32_t>(env.faces.size());
-  std::vector<TerrainFace> faces = level_faces(env.terrain, *levels, levels->coarsest);
+  std::vector<TerrainFace> faces =
+      level_faces(env.terrain, *levels, uniform_selection(*levels, levels->coarsest));
   const std::size_t count = faces.size();
   levels->first_object = append_terrain_objects(env, std::move(faces), where);
   env.levels = std::move(levels);

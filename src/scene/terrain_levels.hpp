@@ -1,24 +1,27 @@
 #pragma once
 /// Terrain detail by screen-space error: each tile of the grid (`terrain_tile_cells`
-/// cells a side) can be drawn at level 0 (every cell, two triangles each, as the
-/// reference surface) up to level 4 (one square of 16 cells, two triangles). Level k
-/// samples the grid every 2^k cells and splits each square along its south-west to
-/// north-east diagonal, like a cell. A tile whose sides are not multiples of 2^k (at
-/// the grid's north and east edges) has no level k.
+/// cells a side) is a quadtree of square blocks, from the tile itself (level 4, 16
+/// cells) down to single cells (level 0, as the reference surface). A block of 2^k
+/// cells is drawn as two triangles on its corner grid points, split along its
+/// south-west to north-east diagonal, like a cell. A tile whose sides are not multiples
+/// of 2^k (at the grid's north and east edges) has no blocks of level k: its quadtrees
+/// start at its coarsest level.
 ///
-/// Each tile and level carries its height error: the largest vertical distance from a
-/// grid point in the tile (its edges included) to the level's surface, made monotone
-/// (never below a finer level's). A frame picks per tile the coarsest level whose error,
-/// raised or lowered anywhere in the tile and seen anywhere in the frame, moves a point
-/// by at most `error_px` elements (app/frame_terrain.cpp bounds it from the tile's least
-/// depth and the up axis's direction on the screen, or from its nearest point).
+/// Each block carries its height error: the largest vertical distance from a grid point
+/// in the block (its edges included) to its two triangles, made monotone (never below
+/// one of its quarters'). A frame draws per tile the coarsest blocks whose error,
+/// raised or lowered anywhere in the block and seen anywhere in the frame, moves a point
+/// by at most `error_px` elements (app/frame_terrain.cpp bounds it from the block's least
+/// depth and the up axis's direction on the screen, or from its nearest point): a block
+/// is split into its quarters where it is in view and its error is too large.
 ///
-/// No crack opens where tiles of different levels meet. Along a shared side the finer
-/// tile's vertices are moved onto the coarser tile's edge (heights interpolated along
-/// it), and the coarser tile's triangles take the finer tile's vertices as corners, so
-/// both sides have the same corners at the same points. Tile corners are grid points
-/// at every level. The surface on such a side is therefore within the coarser tile's
-/// error, and a triangle touching it within the sum of the two tiles' errors.
+/// No crack opens where blocks of different sizes meet, inside a tile or across tiles.
+/// A grid point strictly inside a side of a drawn block is moved onto that side (its
+/// height interpolated between the side's ends, which may themselves lie on a larger
+/// block's side), and the larger block's triangles take the smaller blocks' corners
+/// along the side as corners, so both sides have the same corners at the same points.
+/// Tile corners are grid points at every level and never move. The surface on such a
+/// side is therefore within the larger block's error, plus the moves of its ends.
 ///
 /// Tones are chosen as for the merged terrain (`terrain.hpp`): steep, then the class of
 /// the cell under the triangle's centroid, then a height band.
@@ -36,15 +39,42 @@ namespace aeoss {
 /// Coarsest level: a tile drawn as one square (2^4 = `terrain_tile_cells`).
 constexpr int terrain_coarsest_level = 4;
 
+/// Blocks of a tile that can be split (2 to 16 cells a side): 1 + 4 + 16 + 64.
+constexpr int terrain_tile_blocks = 85;
+
+/// The slot of a tile's block of 2^level cells (level 1 to 4) at (bi, bj) blocks from the
+/// tile's south-west corner: level 4 first, then 3, 2 and 1, each south row first.
+constexpr int terrain_block_slot(int level, int bi, int bj) {
+  return (level == 4   ? 0
+          : level == 3 ? 1
+          : level == 2 ? 5
+                       : 21) +
+         bj * (terrain_tile_cells >> level) + bi;
+}
+
+/// Which blocks a frame draws: per tile, one bit per block of 2 cells or more (by its
+/// slot), set where the block is split into its four quarters. A tile's roots are its
+/// blocks at its coarsest level; the bits of blocks no root reaches are not read.
+struct TileSplit {
+  std::uint64_t bits[2] = {0, 0};
+  [[nodiscard]] bool split(int slot) const { return (bits[slot / 64] >> (slot % 64) & 1u) != 0; }
+  void set(int slot) { bits[slot / 64] |= std::uint64_t{1} << (slot % 64); }
+  friend bool operator==(const TileSplit&, const TileSplit&) = default;
+};
+using TerrainSelection = std::vector<TileSplit>;
+
 struct TerrainLevels {
   double error_px = 0.5;  ///< elements: the largest projected height error a frame allows
   int tiles_east = 0, tiles_north = 0;
   /// Per tile (row-major, south row first): its coarsest level, its height bounds
-  /// (metres, ENU up) and per level its height error (metres; levels above the
-  /// coarsest repeat its error).
+  /// (metres, ENU up) and per level its height error, the largest of its blocks' at that
+  /// level (metres; levels above the coarsest repeat its error).
   std::vector<std::uint8_t> coarsest;
   std::vector<float> low, high;
   std::vector<float> error;  ///< tile * 5 + level
+  /// Per tile and block of 2 cells or more: the block's height error (metres), at
+  /// tile * terrain_tile_blocks + terrain_block_slot (0 where the tile has no such block).
+  std::vector<float> block_error;
   TerrainTones tones;
   /// The flat surround out to [-east/2, east/2] × [-north/2, north/2], when asked for
   /// (the grid's edge must then be level).
@@ -58,6 +88,10 @@ struct TerrainLevels {
   [[nodiscard]] double tile_error(int tile, int level) const {
     return error[static_cast<std::size_t>(tile) * 5 + static_cast<std::size_t>(level)];
   }
+  [[nodiscard]] double block_height_error(int tile, int slot) const {
+    return block_error[static_cast<std::size_t>(tile) * terrain_tile_blocks +
+                       static_cast<std::size_t>(slot)];
+  }
 };
 
 /// The levels of a grid: every tile's error at every level. Throws std::invalid_argument
@@ -65,22 +99,32 @@ struct TerrainLevels {
 TerrainLevels build_terrain_levels(const HeightField& field, const TerrainTones& tones,
                                    double error_px);
 
-/// The faces of the tiles at `tile_levels` (one per tile, each at most its coarsest),
-/// crack-free where levels differ, each with its tile and block; then the surround's,
-/// if any. Faces are grouped by tile, in tile order.
+/// Every tile at one level: its blocks coarser than `tile_levels[t]` (at most its
+/// coarsest) split, its blocks at that level drawn.
+TerrainSelection uniform_selection(const TerrainLevels& levels,
+                                   const std::vector<std::uint8_t>& tile_levels);
+
+/// The blocks `selection` draws in tile `tile`, south row first, then west to east (each
+/// as its south-west cell, its size and Part::square).
+std::vector<TerrainBlock> drawn_blocks(const HeightField& field, const TerrainLevels& levels,
+                                       const TerrainSelection& selection, int tile);
+
+/// The faces of the blocks `selection` draws (one split mask per tile), crack-free where
+/// block sizes differ, each with its tile and block; then the surround's, if any. Faces
+/// are grouped by tile, in tile order.
 std::vector<TerrainFace> level_faces(const HeightField& field, const TerrainLevels& levels,
-                                     const std::vector<std::uint8_t>& tile_levels);
+                                     const TerrainSelection& selection);
 
 /// The same faces one at a time, in the same order (`emit` may take the corners).
 void for_each_level_face(const HeightField& field, const TerrainLevels& levels,
-                         const std::vector<std::uint8_t>& tile_levels,
+                         const TerrainSelection& selection,
                          const std::function<void(TerrainFace&)>& emit);
 
 /// Replaces the terrain of `env` (with `env.levels`: its last objects, one per tile, then
-/// one per surround face) by the tiles at `tile_levels`, in place: the objects keep their
-/// indices, names and clusters' places. Throws std::logic_error if the terrain's object
-/// count would change.
-void replace_terrain_faces(Environment& env, const std::vector<std::uint8_t>& tile_levels);
+/// one per surround face) by the blocks `selection` draws, in place: the objects keep
+/// their indices, names and clusters' places. Throws std::logic_error if the terrain's
+/// object count would change.
+void replace_terrain_faces(Environment& env, const TerrainSelection& selection);
 
 /// Appends the terrain faces as the compiler does: one object per grid tile (its
 /// faces in block order) and one per face outside the grid; sets `env.tiles`. Returns

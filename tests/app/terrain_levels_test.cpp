@@ -1,9 +1,10 @@
 // Terrain detail by screen-space error (scene/terrain_levels.hpp, app/frame_terrain.hpp):
-// every level's faces stay within the tile's stated height error of the grid, tiles of
-// different levels meet without a crack, each frame takes the coarsest level its
+// every block's faces stay within its stated height error of the grid, blocks of
+// different sizes meet without a crack, each frame draws the coarsest blocks its
 // viewpoint allows, and a frame's terrain does not depend on the frames before it.
 #include "scene/terrain_levels.hpp"
 
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -84,9 +85,37 @@ Camera camera_at(const dvec3& position, double heading_deg, double down_deg) {
   return c;
 }
 
+/// Selections to test the faces with: every tile at each level, then random split masks
+/// (`count` of them).
+std::vector<TerrainSelection> selections(const TerrainLevels& l, int count) {
+  std::vector<TerrainSelection> out;
+  for (int level = 0; level <= terrain_coarsest_level; ++level)
+    out.push_back(
+        uniform_selection(l, std::vector<std::uint8_t>(static_cast<std::size_t>(l.tiles()),
+                                                       static_cast<std::uint8_t>(level))));
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < count; ++k) {
+    TerrainSelection s(static_cast<std::size_t>(l.tiles()));
+    // Sparser splits below the tile, so that large and small blocks meet.
+    for (TileSplit& t : s)
+      for (int slot = 0; slot < terrain_tile_blocks; ++slot)
+        if (rng() % (slot == 0 ? 4 : 3) != 0) t.set(slot);
+    out.push_back(s);
+  }
+  return out;
+}
+
+int level_of(int size) { return std::countr_zero(static_cast<unsigned>(size)); }
+
+/// The slot of a drawn block (level 1 and up) in its tile.
+int slot_of(const TerrainBlock& b) {
+  const int level = level_of(b.size);
+  return terrain_block_slot(level, b.i0 % 16 >> level, b.j0 % 16 >> level);
+}
+
 }  // namespace
 
-TEST_CASE("every level's faces lie within the tile's stated error of the grid", "[levels]") {
+TEST_CASE("every block's faces lie within its stated error of the grid", "[levels]") {
   const HeightField f = rough_field();
   const TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
   REQUIRE(l.tiles_east == 5);
@@ -94,72 +123,124 @@ TEST_CASE("every level's faces lie within the tile's stated error of the grid", 
   CHECK(l.coarsest[0] == 4);   // a whole tile
   CHECK(l.coarsest[4] == 0);   // 5 cells wide
   CHECK(l.coarsest[15] == 2);  // 16 × 4 cells
-  int pitched = 0, exact = 0;
-  for (int level = 0; level <= terrain_coarsest_level; ++level) {
-    std::vector<std::uint8_t> levels(static_cast<std::size_t>(l.tiles()));
-    for (int t = 0; t < l.tiles(); ++t)
-      levels[static_cast<std::size_t>(t)] =
-          static_cast<std::uint8_t>(std::min<int>(level, l.coarsest[static_cast<std::size_t>(t)]));
-    const std::vector<TerrainFace> faces = level_faces(f, l, levels);
-    for (int t = 0; t < l.tiles(); ++t) {
-      const Box b = box_of(f, l.tiles_east, t);
-      const int used = levels[static_cast<std::size_t>(t)];
-      // A side toward a coarser tile follows that tile's edge: the bound adds its error.
-      const int ti = t % l.tiles_east, tj = t / l.tiles_east;
-      double neighbour = 0.0;
-      for (const auto& [di, dj] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
-        const int ni = ti + di, nj = tj + dj;
-        if (ni < 0 || nj < 0 || ni >= l.tiles_east || nj >= l.tiles_north) continue;
-        const int n = nj * l.tiles_east + ni;
-        if (levels[static_cast<std::size_t>(n)] > used)
-          neighbour = std::max(neighbour, l.tile_error(n, levels[static_cast<std::size_t>(n)]));
-      }
-      const double bound = l.tile_error(t, used) + neighbour;
-      double worst = 0.0;
-      for (int j = b.j0; j <= b.j1; ++j)
-        for (int i = b.i0; i <= b.i1; ++i) {
-          const double x = f.west + i * f.spacing, y = f.south + j * f.spacing;
-          bool found = false;
-          for (const TerrainFace& face : faces) {
-            if (face.tile != t) continue;
-            // A fan from the first corner (extra corners where a neighbour is finer lie
-            // on the edges).
-            for (std::size_t k = 1; k + 1 < face.corners.size(); ++k) {
-              double z = 0.0;
-              if (!on_triangle(face.corners[0], face.corners[k], face.corners[k + 1], x, y, z))
-                continue;
-              found = true;
-              worst = std::max(worst, std::abs(at(f, i, j) - z));
-              CHECK(std::abs(at(f, i, j) - z) <= bound + 1e-9);
-            }
-          }
-          REQUIRE(found);
+  // Errors are monotone: never below a quarter's; a tile's level error is its largest
+  // block's there.
+  for (int t = 0; t < l.tiles(); ++t)
+    for (int level = 1; level <= l.coarsest[static_cast<std::size_t>(t)]; ++level) {
+      double largest = 0.0;
+      const Box box = box_of(f, l.tiles_east, t);
+      for (int bj = 0; box.j0 + (bj << level) < box.j1; ++bj)
+        for (int bi = 0; box.i0 + (bi << level) < box.i1; ++bi) {
+          const double e = l.block_height_error(t, terrain_block_slot(level, bi, bj));
+          largest = std::max(largest, e);
+          if (level > 1)
+            for (int q = 0; q < 4; ++q)
+              CHECK(e >= l.block_height_error(
+                             t, terrain_block_slot(level - 1, 2 * bi + q % 2, 2 * bj + q / 2)));
         }
-      // The stated error is the largest (or a finer level's, kept monotone), not a loose
-      // bound: float rounding only (a tile beside a coarser one is checked against the sum).
-      if (neighbour == 0.0) {
-        const double finer = used > 0 ? l.tile_error(t, used - 1) : 0.0;
-        CHECK(l.tile_error(t, used) <= std::max(worst, finer) * (1 + 1e-6) + 1e-9);
-        ++exact;
-      }
-      if (used > 0) ++pitched;
-      if (used > 0) CHECK(l.tile_error(t, used) >= l.tile_error(t, used - 1));
+      CHECK(l.tile_error(t, level) == largest);
     }
+  int exact = 0, moved_blocks = 0, moved_points = 0;
+  for (const TerrainSelection& selection : selections(l, 12)) {
+    const std::vector<TerrainFace> faces = level_faces(f, l, selection);
+    // Every face corner's height, by grid point.
+    std::map<std::pair<int, int>, double> drawn;
+    for (const TerrainFace& face : faces)
+      for (const dvec3& c : face.corners) {
+        const auto key = std::pair{static_cast<int>(std::lround((c.x - f.west) / f.spacing)),
+                                   static_cast<int>(std::lround((c.y - f.south) / f.spacing))};
+        const auto [it, fresh] = drawn.emplace(key, c.z);
+        CHECK(it->second == c.z);  // one height per point
+      }
+    std::vector<TerrainBlock> all;
+    for (int t = 0; t < l.tiles(); ++t)
+      for (const TerrainBlock& b : drawn_blocks(f, l, selection, t)) all.push_back(b);
+    // A corner moves only where it lies strictly inside a side of a drawn block, onto that
+    // side: between the side's ends as drawn.
+    for (const auto& [point, z] : drawn) {
+      const auto [i, j] = point;
+      int holders = 0;
+      double expected = at(f, i, j);
+      for (const TerrainBlock& b : all) {
+        const int s = b.size;
+        const bool on_row = (j == b.j0 || j == b.j0 + s) && i > b.i0 && i < b.i0 + s;
+        const bool on_column = (i == b.i0 || i == b.i0 + s) && j > b.j0 && j < b.j0 + s;
+        if (!on_row && !on_column) continue;
+        ++holders;
+        const double ha = on_row ? drawn.at({b.i0, j}) : drawn.at({i, b.j0});
+        const double hb = on_row ? drawn.at({b.i0 + s, j}) : drawn.at({i, b.j0 + s});
+        const double t =
+            on_row ? (i - b.i0) / static_cast<double>(s) : (j - b.j0) / static_cast<double>(s);
+        expected = ha + (hb - ha) * t;
+      }
+      CHECK(holders <= 1);
+      CHECK(z == Approx(expected).margin(1e-9));
+      moved_points += holders;
+    }
+    // Inside each drawn block the surface is within the block's error of the grid, plus the
+    // largest move of its corners; exactly its error where no corner moved.
+    for (int t = 0; t < l.tiles(); ++t)
+      for (const TerrainBlock& b : drawn_blocks(f, l, selection, t)) {
+        const int s = b.size;
+        const double error = s > 1 ? l.block_height_error(t, slot_of(b)) : 0.0;
+        double corner_move = 0.0;
+        for (const auto& [i, j] :
+             {std::pair{b.i0, b.j0}, {b.i0 + s, b.j0}, {b.i0, b.j0 + s}, {b.i0 + s, b.j0 + s}})
+          corner_move = std::max(corner_move, std::abs(drawn.at({i, j}) - at(f, i, j)));
+        double worst = 0.0;
+        for (int j = b.j0; j <= b.j0 + s; ++j)
+          for (int i = b.i0; i <= b.i0 + s; ++i) {
+            const double x = f.west + i * f.spacing, y = f.south + j * f.spacing;
+            bool found = false;
+            for (const TerrainFace& face : faces) {
+              if (face.tile != t || face.block.i0 != b.i0 || face.block.j0 != b.j0) continue;
+              // A fan from the first corner (corners from smaller neighbours lie on the
+              // edges).
+              for (std::size_t k = 1; k + 1 < face.corners.size(); ++k) {
+                double z = 0.0;
+                if (!on_triangle(face.corners[0], face.corners[k], face.corners[k + 1], x, y, z))
+                  continue;
+                found = true;
+                worst = std::max(worst, std::abs(at(f, i, j) - z));
+                CHECK(std::abs(at(f, i, j) - z) <= error + corner_move + 1e-9);
+              }
+            }
+            REQUIRE(found);
+          }
+        if (corner_move > 0.0) ++moved_blocks;
+        if (corner_move == 0.0 && s > 1) {
+          // The stated error is the largest (or a quarter's, kept monotone), not a loose
+          // bound: float rounding only.
+          double quarters = 0.0;
+          if (s > 2)
+            for (int q = 0; q < 4; ++q)
+              quarters = std::max(
+                  quarters, l.block_height_error(
+                                t, slot_of({b.i0 + q % 2 * s / 2, b.j0 + q / 2 * s / 2, s / 2})));
+          CHECK(error <= std::max(worst, quarters) * (1 + 1e-6) + 1e-9);
+          ++exact;
+        }
+      }
   }
-  CHECK(pitched > 0);
-  CHECK(exact > 40);
+  CHECK(exact > 400);
+  CHECK(moved_blocks > 100);
+  CHECK(moved_points > 400);
 }
 
-TEST_CASE("tiles of different levels meet without a crack", "[levels]") {
+TEST_CASE("blocks of different sizes meet without a crack", "[levels]") {
   const HeightField f = rough_field();
   const TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
   const double east = f.west + (f.columns - 1) * f.spacing,
                north = f.south + (f.rows - 1) * f.spacing;
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 20; ++trial) {
+  std::vector<TerrainSelection> cases = selections(l, 20);
+  for (int trial = 0; trial < 20; ++trial) {  // and every tile at one random level
     std::vector<std::uint8_t> levels(static_cast<std::size_t>(l.tiles()));
     for (auto& v : levels) v = static_cast<std::uint8_t>(rng() % 5);
-    const std::vector<TerrainFace> faces = level_faces(f, l, levels);
+    cases.push_back(uniform_selection(l, levels));
+  }
+  for (const TerrainSelection& selection : cases) {
+    const std::vector<TerrainFace> faces = level_faces(f, l, selection);
     using Point = std::tuple<double, double, double>;
     std::map<std::pair<Point, Point>, int> edges;
     double area = 0.0;
@@ -197,7 +278,7 @@ TEST_CASE("tiles of different levels meet without a crack", "[levels]") {
   }
 }
 
-TEST_CASE("each tile takes the coarsest level whose error spans at most error_px", "[levels]") {
+TEST_CASE("each tile draws the coarsest blocks whose error spans at most error_px", "[levels]") {
   Environment env;
   env.terrain = rough_field();
   const HeightField& f = env.terrain;
@@ -215,6 +296,24 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
         return -1.0;
     return std::hypot(pb.x - pa.x, pb.y - pa.y);
   };
+  // A block's box: its extent, with its tile's grid heights.
+  std::vector<double> tile_lo, tile_hi;
+  for (int t = 0; t < l.tiles(); ++t) {
+    const Box b = box_of(f, l.tiles_east, t);
+    double lo = 1e300, hi = -1e300;
+    for (int j = b.j0; j <= b.j1; ++j)
+      for (int i = b.i0; i <= b.i1; ++i)
+        lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
+    tile_lo.push_back(lo), tile_hi.push_back(hi);
+  }
+  auto corners_of = [&](int t, int i0, int j0, int s) {
+    const dvec3 lo(f.west + i0 * f.spacing, f.south + j0 * f.spacing,
+                   tile_lo[static_cast<std::size_t>(t)]);
+    const dvec3 hi(f.west + std::min(i0 + s, f.columns - 1) * f.spacing,
+                   f.south + std::min(j0 + s, f.rows - 1) * f.spacing,
+                   tile_hi[static_cast<std::size_t>(t)]);
+    return std::pair{lo, hi};
+  };
   // Sensors along an approach from 40 km out (the noise's 2–3 m error per level spans
   // half an element only from about 5 km), at three heights, looking at the grid, level
   // and rolled 40° (so that heights also move across the screen).
@@ -230,73 +329,90 @@ TEST_CASE("each tile takes the coarsest level whose error spans at most error_px
         const dvec3 v = camera.axes[1], w = camera.axes[2];
         camera.axes[1] = std::cos(r) * v - std::sin(r) * w;
         camera.axes[2] = std::sin(r) * v + std::cos(r) * w;
-        const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+        const TerrainSelection chosen = select_terrain_blocks(env, camera);
         REQUIRE(chosen.size() == static_cast<std::size_t>(l.tiles()));
         for (int t = 0; t < l.tiles(); ++t) {
-          const Box b = box_of(f, l.tiles_east, t);
-          const int level = chosen[static_cast<std::size_t>(t)];
-          ++levels_seen[level];
-          double lo = 1e300, hi = -1e300;
-          for (int j = b.j0; j <= b.j1; ++j)
-            for (int i = b.i0; i <= b.i1; ++i)
-              lo = std::min(lo, at(f, i, j)), hi = std::max(hi, at(f, i, j));
-          const dvec3 blo(f.west + b.i0 * f.spacing, f.south + b.j0 * f.spacing, lo);
-          const dvec3 bhi(f.west + b.i1 * f.spacing, f.south + b.j1 * f.spacing, hi);
-          // A tile out of view takes its coarsest level.
-          if (box_outside(camera, blo, bhi)) {
-            CHECK(level == l.coarsest[static_cast<std::size_t>(t)]);
-            continue;
-          }
-          // Its grid points and box corners, raised and lowered by the chosen level's
-          // error, move by at most error_px on the screen.
-          std::vector<dvec3> points;
-          for (int j = b.j0; j <= b.j1; ++j)
-            for (int i = b.i0; i <= b.i1; ++i)
-              points.emplace_back(f.west + i * f.spacing, f.south + j * f.spacing, at(f, i, j));
-          for (int c = 0; c < 8; ++c)
-            points.emplace_back(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
-                                c & 4 ? bhi.z : blo.z);
-          if (level > 0) {
-            const double error = l.tile_error(t, level);
+          const int coarsest = l.coarsest[static_cast<std::size_t>(t)];
+          for (const TerrainBlock& b : drawn_blocks(f, l, chosen, t)) {
+            const int level = level_of(b.size);
+            ++levels_seen[level];
+            const auto [blo, bhi] = corners_of(t, b.i0, b.j0, b.size);
+            if (level < coarsest) {
+              // Its parent was split: in view, and its error would move a corner of its box
+              // by more than two thirds of error_px (the bound is not loose by more than its
+              // directions and depths allow).
+              const int ps = 2 * b.size;
+              const int pi = b.i0 / ps * ps, pj = b.j0 / ps * ps;
+              const auto [plo, phi] = corners_of(t, pi, pj, ps);
+              CHECK_FALSE(box_outside(camera, plo, phi));
+              const double error = l.block_height_error(
+                  t, terrain_block_slot(level + 1, pi % 16 / ps, pj % 16 / ps));
+              double most = -1.0;
+              for (int c = 0; c < 8; ++c)
+                for (const double dz : {error, -error})
+                  most = std::max(most, moved(camera,
+                                              {c & 1 ? phi.x : plo.x, c & 2 ? phi.y : plo.y,
+                                               c & 4 ? phi.z : plo.z},
+                                              dz));
+              if (most >= 0.0) {
+                CHECK(most > 0.5 / 1.5);
+                ++near_tight;
+              }
+              ++finer;
+            } else {
+              ++coarser;
+            }
+            // Its grid points and box corners, raised and lowered by its error, move by at
+            // most error_px on the screen (a block out of view is not asked).
+            if (level == 0 || box_outside(camera, blo, bhi)) continue;
+            const double error = l.block_height_error(t, slot_of(b));
+            std::vector<dvec3> points;
+            for (int j = b.j0; j <= b.j0 + b.size; ++j)
+              for (int i = b.i0; i <= b.i0 + b.size; ++i)
+                points.emplace_back(f.west + i * f.spacing, f.south + j * f.spacing, at(f, i, j));
+            for (int c = 0; c < 8; ++c)
+              points.emplace_back(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
+                                  c & 4 ? bhi.z : blo.z);
             for (const dvec3& p : points)
               for (const double dz : {error, -error}) worst = std::max(worst, moved(camera, p, dz));
-          }
-          if (level < l.coarsest[static_cast<std::size_t>(t)]) {
-            // The next level's error would move a corner of the box by more than two thirds of
-            // error_px (the bound is not loose by more than its directions and depths allow).
-            const double error = l.tile_error(t, level + 1);
-            double most = -1.0;
-            for (std::size_t c = points.size() - 8; c < points.size(); ++c)
-              for (const double dz : {error, -error})
-                most = std::max(most, moved(camera, points[c], dz));
-            if (most >= 0.0) {
-              CHECK(most > 0.5 / 1.5);
-              ++near_tight;
-            }
-            ++finer;
-          } else {
-            ++coarser;
           }
         }
       }
   CHECK(worst <= 0.5 * (1 + 1e-9));
-  CHECK(worst > 0.25);  // (the levels use most of what error_px allows)
+  CHECK(worst > 0.25);  // (the blocks use most of what error_px allows)
   CHECK(near_tight > 50);
-  CHECK(finer > 100);  // near tiles are finer than their coarsest
+  CHECK(finer > 100);  // near blocks are finer than their tile's coarsest
   CHECK(coarser > 100);
   for (const int seen : levels_seen) CHECK(seen > 20);
-  // From farther back along the same sight line, no tile is finer.
+  // From farther back along the same sight line, no block the nearer sensor sees is drawn
+  // finer.
   const Camera camera = camera_at({-300.0, -400.0, 60.0}, 30.0, 10.0);
-  const std::vector<std::uint8_t> chosen = select_tile_levels(env, camera);
+  const TerrainSelection chosen = select_terrain_blocks(env, camera);
   const Camera back = camera_at(camera.position - 2000.0 * camera.axes[0], 30.0, 10.0);
-  const std::vector<std::uint8_t> far = select_tile_levels(env, back);
-  int compared = 0;
-  for (int t = 0; t < l.tiles(); ++t)
-    if (chosen[static_cast<std::size_t>(t)] < l.coarsest[static_cast<std::size_t>(t)]) {
-      CHECK(far[static_cast<std::size_t>(t)] >= chosen[static_cast<std::size_t>(t)]);
-      ++compared;
+  const TerrainSelection far = select_terrain_blocks(env, back);
+  int compared = 0, split_in_view = 0;
+  for (int t = 0; t < l.tiles(); ++t) {
+    // Blocks beside and behind this sensor are out of view: only blocks in view are split.
+    for (const TerrainBlock& b : drawn_blocks(f, l, chosen, t)) {
+      if (level_of(b.size) == l.coarsest[static_cast<std::size_t>(t)]) continue;
+      const int ps = 2 * b.size;
+      const auto [plo, phi] = corners_of(t, b.i0 / ps * ps, b.j0 / ps * ps, ps);
+      CHECK_FALSE(box_outside(camera, plo, phi));
+      ++split_in_view;
     }
-  CHECK(compared > 0);
+    const std::vector<TerrainBlock> from_far = drawn_blocks(f, l, far, t);
+    for (const TerrainBlock& b : drawn_blocks(f, l, chosen, t)) {
+      const auto [blo, bhi] = corners_of(t, b.i0, b.j0, b.size);
+      if (b.size == 16 || box_outside(camera, blo, bhi)) continue;
+      for (const TerrainBlock& c : from_far)
+        if (c.i0 >= b.i0 && c.i0 < b.i0 + b.size && c.j0 >= b.j0 && c.j0 < b.j0 + b.size) {
+          CHECK(c.size >= b.size);
+          ++compared;
+        }
+    }
+  }
+  CHECK(compared > 100);
+  CHECK(split_in_view > 100);
 }
 
 TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
@@ -334,7 +450,7 @@ TEST_CASE("a frame's terrain depends on its viewpoint alone", "[levels]") {
   const Environment& a = fresh.at(near);
   used.at(other);
   const Environment& b = used.at(near);
-  CHECK(fresh.levels() != base.levels->coarsest);
+  CHECK(fresh.levels() != uniform_selection(*base.levels, base.levels->coarsest));
   REQUIRE(a.faces.size() == b.faces.size());
   REQUIRE(a.vertices.size() == b.vertices.size());
   CHECK(a.vertices == b.vertices);
