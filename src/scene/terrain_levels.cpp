@@ -255,9 +255,10 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
     if (seen[k] != tile) seen[k] = tile, heights[k] = drawn.height(i, j);
     return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, heights[k]);
   };
-  // The corners that smaller blocks across a side put on it: walking the cells beside the
-  // side from `first` (the cell beside its start) by `step`, each smaller block's far
-  // corner short of the side's end, as offsets from its start.
+  // The corners that smaller blocks across a side of s cells put on it, into `along`:
+  // walking the cells beside the side from (ci, cj), the cell beside its start, along
+  // (di, dj), each smaller block's far corner short of the side's end, as offsets from
+  // its start (none where one block as large as the side or larger lies across it).
   auto side_corners = [&](int s, int ci, int cj, int di, int dj) {
     along.clear();
     for (int k = 0; k < s;) {
