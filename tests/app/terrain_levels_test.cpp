@@ -113,6 +113,45 @@ int slot_of(const TerrainBlock& b) {
   return terrain_block_slot(level, b.i0 % 16 >> level, b.j0 % 16 >> level);
 }
 
+/// The faces are closed over [x0, x1] × [y0, y1]: every edge but the rectangle's sides is
+/// shared, the other way round, by exactly one other face; every face is planar; and the
+/// faces cover the rectangle once.
+void check_closed(const std::vector<TerrainFace>& faces, double x0, double x1, double y0,
+                  double y1) {
+  using Point = std::tuple<double, double, double>;
+  std::map<std::pair<Point, Point>, int> edges;
+  double area = 0.0;
+  for (const TerrainFace& face : faces) {
+    const std::size_t n = face.corners.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
+      ++edges[{{p.x, p.y, p.z}, {q.x, q.y, q.z}}];
+      area += (p.x * q.y - q.x * p.y) / 2.0;
+    }
+    // Planar: every corner on the plane (Newell's normal).
+    dvec3 normal(0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
+      normal +=
+          dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x), (p.x - q.x) * (p.y + q.y));
+    }
+    normal = glm::normalize(normal);
+    for (const dvec3& c : face.corners)
+      CHECK(std::abs(glm::dot(normal, c - face.corners[0])) < 1e-9);
+  }
+  int open = 0;
+  for (const auto& [edge, count] : edges) {
+    CHECK(count == 1);
+    const auto& [p, q] = edge;
+    const bool boundary =
+        (std::get<0>(p) == std::get<0>(q) && (std::get<0>(p) == x0 || std::get<0>(p) == x1)) ||
+        (std::get<1>(p) == std::get<1>(q) && (std::get<1>(p) == y0 || std::get<1>(p) == y1));
+    if (!boundary && !edges.contains({q, p})) ++open;
+  }
+  CHECK(open == 0);
+  CHECK(area == Approx((x1 - x0) * (y1 - y0)).epsilon(1e-12));
+}
+
 }  // namespace
 
 TEST_CASE("every block's faces lie within its stated error of the grid", "[levels]") {
@@ -239,42 +278,30 @@ TEST_CASE("blocks of different sizes meet without a crack", "[levels]") {
     for (auto& v : levels) v = static_cast<std::uint8_t>(rng() % 5);
     cases.push_back(uniform_selection(l, levels));
   }
-  for (const TerrainSelection& selection : cases) {
+  for (const TerrainSelection& selection : cases)
+    check_closed(level_faces(f, l, selection), f.west, east, f.south, north);
+}
+
+TEST_CASE("a surround meets the grid's blocks without a crack", "[levels]") {
+  // The rough grid with its edge made level, as a surround with levels needs.
+  HeightField f = rough_field();
+  for (int j = 0; j < f.rows; ++j)
+    for (int i = 0; i < f.columns; ++i)
+      if (i == 0 || j == 0 || i == f.columns - 1 || j == f.rows - 1)
+        f.heights[static_cast<std::size_t>(j) * static_cast<std::size_t>(f.columns) +
+                  static_cast<std::size_t>(i)] = 4.0;
+  TerrainLevels l = build_terrain_levels(f, TerrainTones{}, 0.5);
+  l.surround = dvec2(2000.0, 1600.0);
+  std::size_t surround_faces = 0;
+  for (const TerrainSelection& selection : selections(l, 12)) {
     const std::vector<TerrainFace> faces = level_faces(f, l, selection);
-    using Point = std::tuple<double, double, double>;
-    std::map<std::pair<Point, Point>, int> edges;
-    double area = 0.0;
-    for (const TerrainFace& face : faces) {
-      const std::size_t n = face.corners.size();
-      for (std::size_t k = 0; k < n; ++k) {
-        const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
-        ++edges[{{p.x, p.y, p.z}, {q.x, q.y, q.z}}];
-        area += (p.x * q.y - q.x * p.y) / 2.0;
-      }
-      // Planar: every corner on the plane (Newell's normal).
-      dvec3 normal(0.0);
-      for (std::size_t k = 0; k < n; ++k) {
-        const dvec3 &p = face.corners[k], &q = face.corners[(k + 1) % n];
-        normal +=
-            dvec3((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x), (p.x - q.x) * (p.y + q.y));
-      }
-      normal = glm::normalize(normal);
-      for (const dvec3& c : face.corners)
-        CHECK(std::abs(glm::dot(normal, c - face.corners[0])) < 1e-9);
-    }
-    int open = 0;
-    for (const auto& [edge, count] : edges) {
-      CHECK(count == 1);
-      const auto& [p, q] = edge;
-      const bool boundary = (std::get<0>(p) == std::get<0>(q) &&
-                             (std::get<0>(p) == f.west || std::get<0>(p) == east)) ||
-                            (std::get<1>(p) == std::get<1>(q) &&
-                             (std::get<1>(p) == f.south || std::get<1>(p) == north));
-      if (!boundary && !edges.contains({q, p})) ++open;
-    }
-    CHECK(open == 0);
-    // Nothing overlaps and nothing is missing: the faces cover the grid once.
-    CHECK(area == Approx((east - f.west) * (north - f.south)).epsilon(1e-12));
+    check_closed(faces, -1000.0, 1000.0, -800.0, 800.0);
+    // Its faces are as many whatever the blocks (a frame's terrain keeps its objects).
+    const auto n = static_cast<std::size_t>(std::count_if(
+        faces.begin(), faces.end(), [](const TerrainFace& face) { return face.tile < 0; }));
+    CHECK(n > 0);
+    if (surround_faces == 0) surround_faces = n;
+    CHECK(n == surround_faces);
   }
 }
 
