@@ -47,32 +47,24 @@ double block_distance(const HeightField& f, int ci, int cj, int s) {
   return worst;
 }
 
-/// A drawn block: its south-west cell and level (2^level cells a side).
-struct Block {
-  int ci, cj, level;
-  [[nodiscard]] int size() const { return 1 << level; }
-};
-
-/// The blocks a selection draws, and the heights their corners take.
+/// The blocks a selection draws (each as its south-west cell and size, Part::square),
+/// and the heights their corners take.
 class DrawnBlocks {
  public:
   DrawnBlocks(const HeightField& f, const TerrainLevels& l, const TerrainSelection& selection)
       : f_(f), l_(l), selection_(selection) {}
 
   /// The drawn block holding cell (i, j) of the grid.
-  [[nodiscard]] Block at(int i, int j) const {
+  [[nodiscard]] TerrainBlock at(int i, int j) const {
     const int ti = i / terrain_tile_cells, tj = j / terrain_tile_cells;
-    const int t = tj * l_.tiles_east + ti;
+    const auto t = static_cast<std::size_t>(tj * l_.tiles_east + ti);
     const int i0 = ti * terrain_tile_cells, j0 = tj * terrain_tile_cells;
-    int level = l_.coarsest[static_cast<std::size_t>(t)];
-    Block b{i0 + ((i - i0) >> level << level), j0 + ((j - j0) >> level << level), level};
-    const TileSplit& split = selection_[static_cast<std::size_t>(t)];
-    while (b.level > 0 && split.split(terrain_block_slot(b.level, (b.ci - i0) >> b.level,
-                                                         (b.cj - j0) >> b.level))) {
-      --b.level;
-      const int half = b.size();
-      if (i >= b.ci + half) b.ci += half;
-      if (j >= b.cj + half) b.cj += half;
+    const int root = 1 << l_.coarsest[t];
+    TerrainBlock b{i0 + (i - i0) / root * root, j0 + (j - j0) / root * root, root};
+    while (b.size > 1 && selection_[t].split(terrain_block_slot(b))) {
+      b.size /= 2;
+      if (i >= b.i0 + b.size) b.i0 += b.size;
+      if (j >= b.j0 + b.size) b.j0 += b.size;
     }
     return b;
   }
@@ -88,26 +80,25 @@ class DrawnBlocks {
     for (const auto& [di, dj] : {std::pair{-1, -1}, {0, -1}, {-1, 0}, {0, 0}}) {
       const int ci = i + di, cj = j + dj;
       if (ci < 0 || cj < 0 || ci >= f_.columns - 1 || cj >= f_.rows - 1) continue;
-      const Block b = at(ci, cj);
-      const int s = b.size();
-      if ((j == b.cj || j == b.cj + s) && i > b.ci && i < b.ci + s)
-        return between(height(b.ci, j), height(b.ci + s, j), i - b.ci, s);
-      if ((i == b.ci || i == b.ci + s) && j > b.cj && j < b.cj + s)
-        return between(height(i, b.cj), height(i, b.cj + s), j - b.cj, s);
+      const TerrainBlock b = at(ci, cj);
+      const int s = b.size;
+      if ((j == b.j0 || j == b.j0 + s) && i > b.i0 && i < b.i0 + s)
+        return between(height(b.i0, j), height(b.i0 + s, j), i - b.i0, s);
+      if ((i == b.i0 || i == b.i0 + s) && j > b.j0 && j < b.j0 + s)
+        return between(height(i, b.j0), height(i, b.j0 + s), j - b.j0, s);
     }
     return grid_height(f_, i, j);
   }
 
   /// Tile t's drawn blocks, south row first, then west to east.
-  void of_tile(int t, std::vector<Block>& out) const {
+  void of_tile(int t, std::vector<TerrainBlock>& out) const {
     out.clear();
     const TileBox b = tile_box(f_, l_, t);
-    const int c = l_.coarsest[static_cast<std::size_t>(t)];
-    const int s = 1 << c;
+    const int s = 1 << l_.coarsest[static_cast<std::size_t>(t)];
     for (int cj = b.j0; cj < b.j1; cj += s)
-      for (int ci = b.i0; ci < b.i1; ci += s) descend(t, b, {ci, cj, c}, out);
-    std::sort(out.begin(), out.end(), [](const Block& x, const Block& y) {
-      return x.cj != y.cj ? x.cj < y.cj : x.ci < y.ci;
+      for (int ci = b.i0; ci < b.i1; ci += s) descend(t, {ci, cj, s}, out);
+    std::sort(out.begin(), out.end(), [](const TerrainBlock& x, const TerrainBlock& y) {
+      return x.j0 != y.j0 ? x.j0 < y.j0 : x.i0 < y.i0;
     });
   }
 
@@ -118,15 +109,14 @@ class DrawnBlocks {
     return ha + (hb - ha) * t;
   }
 
-  void descend(int t, const TileBox& box, Block b, std::vector<Block>& out) const {
-    if (b.level == 0 || !selection_[static_cast<std::size_t>(t)].split(terrain_block_slot(
-                            b.level, (b.ci - box.i0) >> b.level, (b.cj - box.j0) >> b.level))) {
+  void descend(int t, const TerrainBlock& b, std::vector<TerrainBlock>& out) const {
+    if (b.size == 1 || !selection_[static_cast<std::size_t>(t)].split(terrain_block_slot(b))) {
       out.push_back(b);
       return;
     }
-    const int half = b.size() / 2;
+    const int half = b.size / 2;
     for (const auto& [di, dj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
-      descend(t, box, {b.ci + di * half, b.cj + dj * half, b.level - 1}, out);
+      descend(t, {b.i0 + di * half, b.j0 + dj * half, half}, out);
   }
 
   const HeightField& f_;
@@ -150,7 +140,6 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
   l.coarsest.assign(n, 0);
   l.low.assign(n, 0.0f);
   l.high.assign(n, 0.0f);
-  l.error.assign(n * 5, 0.0f);
   l.block_error.assign(n * terrain_tile_blocks, 0.0f);
   std::vector<double> worst(terrain_tile_blocks);  // per block, before rounding
   for (int t = 0; t < l.tiles(); ++t) {
@@ -170,29 +159,23 @@ TerrainLevels build_terrain_levels(const HeightField& f, const TerrainTones& ton
     l.low[static_cast<std::size_t>(t)] = std::nextafter(static_cast<float>(lo), -1e30f);
     l.high[static_cast<std::size_t>(t)] = std::nextafter(static_cast<float>(hi), 1e30f);
     // Each block's error, finest first so that a block's quarters are known before it
-    // (monotone: never below a quarter's); a level's error is its largest block's.
-    double level_worst = 0.0;
-    for (int level = 1; level <= terrain_coarsest_level; ++level) {
-      if (level <= coarsest) {
-        const int s = 1 << level;
-        for (int bj = 0; b.j0 + bj * s < b.j1; ++bj)
-          for (int bi = 0; b.i0 + bi * s < b.i1; ++bi) {
-            double e = block_distance(f, b.i0 + bi * s, b.j0 + bj * s, s);
-            if (level > 1)
-              for (const auto& [qi, qj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
-                e = std::max(e, worst[static_cast<std::size_t>(
-                                    terrain_block_slot(level - 1, 2 * bi + qi, 2 * bj + qj))]);
-            const int slot = terrain_block_slot(level, bi, bj);
-            worst[static_cast<std::size_t>(slot)] = e;
-            level_worst = std::max(level_worst, e);
-            // Rounded up: the stored error never understates the computed one.
-            l.block_error[static_cast<std::size_t>(t) * terrain_tile_blocks +
-                          static_cast<std::size_t>(slot)] =
-                std::nextafter(static_cast<float>(e), 1e30f);
-          }
-      }
-      l.error[static_cast<std::size_t>(t) * 5 + static_cast<std::size_t>(level)] =
-          std::nextafter(static_cast<float>(level_worst), 1e30f);
+    // (monotone: never below a quarter's).
+    for (int level = 1; level <= coarsest; ++level) {
+      const int s = 1 << level;
+      for (int bj = 0; b.j0 + bj * s < b.j1; ++bj)
+        for (int bi = 0; b.i0 + bi * s < b.i1; ++bi) {
+          double e = block_distance(f, b.i0 + bi * s, b.j0 + bj * s, s);
+          if (level > 1)
+            for (const auto& [qi, qj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}})
+              e = std::max(e, worst[static_cast<std::size_t>(
+                                  terrain_block_slot(level - 1, 2 * bi + qi, 2 * bj + qj))]);
+          const int slot = terrain_block_slot(level, bi, bj);
+          worst[static_cast<std::size_t>(slot)] = e;
+          // Rounded up: the stored error never understates the computed one.
+          l.block_error[static_cast<std::size_t>(t) * terrain_tile_blocks +
+                        static_cast<std::size_t>(slot)] =
+              std::nextafter(static_cast<float>(e), 1e30f);
+        }
     }
   }
   return l;
@@ -216,11 +199,9 @@ std::vector<TerrainBlock> drawn_blocks(const HeightField& f, const TerrainLevels
                                        const TerrainSelection& selection, int tile) {
   if (selection.size() != static_cast<std::size_t>(l.tiles()))
     throw std::invalid_argument("drawn_blocks: one split mask per tile");
-  std::vector<Block> blocks;
+  std::vector<TerrainBlock> blocks;
   DrawnBlocks(f, l, selection).of_tile(tile, blocks);
-  std::vector<TerrainBlock> out;
-  for (const Block& b : blocks) out.push_back({b.ci, b.cj, b.size(), TerrainBlock::Part::square});
-  return out;
+  return blocks;
 }
 
 void for_each_level_face(const HeightField& f, const TerrainLevels& l,
@@ -233,7 +214,7 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
   std::vector<TerrainFace> edge;
   TerrainFace face;
   std::vector<dvec3> lower, upper;  // a block's two triangles, kept across blocks
-  std::vector<Block> blocks;
+  std::vector<TerrainBlock> blocks;
   std::vector<int> along;  // a side's corners from smaller neighbours
   const TerrainTones& tt = l.tones;
   const double steep_cos = std::cos(tt.steep_slope * degrees);
@@ -262,18 +243,18 @@ void for_each_level_face(const HeightField& f, const TerrainLevels& l,
   auto side_corners = [&](int s, int ci, int cj, int di, int dj) {
     along.clear();
     for (int k = 0; k < s;) {
-      const Block n = drawn.at(ci + k * di, cj + k * dj);
-      if (n.size() >= s) break;
-      k = (di != 0 ? n.ci - ci : n.cj - cj) + n.size();
+      const TerrainBlock n = drawn.at(ci + k * di, cj + k * dj);
+      if (n.size >= s) break;
+      k = (di != 0 ? n.i0 - ci : n.j0 - cj) + n.size;
       if (k < s) along.push_back(k);
     }
   };
   for (int t = 0; t < l.tiles(); ++t) {
     drawn.of_tile(t, blocks);
-    tile = t, i0 = t % l.tiles_east * terrain_tile_cells,
-    j0 = t / l.tiles_east * terrain_tile_cells;
-    for (const Block& b : blocks) {
-      const int s = b.size(), ci = b.ci, cj = b.cj;
+    const TileBox box = tile_box(f, l, t);
+    tile = t, i0 = box.i0, j0 = box.j0;
+    for (const TerrainBlock& b : blocks) {
+      const int s = b.size, ci = b.i0, cj = b.j0;
       const dvec3 sw = point(ci, cj), se = point(ci + s, cj), ne = point(ci + s, cj + s),
                   nw = point(ci, cj + s);
       lower.assign({sw});

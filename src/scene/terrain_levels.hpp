@@ -25,6 +25,7 @@
 ///
 /// Tones are chosen as for the merged terrain (`terrain.hpp`): steep, then the class of
 /// the cell under the triangle's centroid, then a height band.
+#include <bit>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -52,6 +53,13 @@ constexpr int terrain_block_slot(int level, int bi, int bj) {
          bj * (terrain_tile_cells >> level) + bi;
 }
 
+/// The slot of a block of 2 cells or more (its south-west cell and size) in its tile.
+constexpr int terrain_block_slot(const TerrainBlock& block) {
+  const int level = std::countr_zero(static_cast<unsigned>(block.size));
+  return terrain_block_slot(level, block.i0 % terrain_tile_cells >> level,
+                            block.j0 % terrain_tile_cells >> level);
+}
+
 /// Which blocks a frame draws: per tile, one bit per block of 2 cells or more (by its
 /// slot), set where the block is split into its four quarters. A tile's roots are its
 /// blocks at its coarsest level; the bits of blocks no root reaches are not read.
@@ -66,12 +74,10 @@ using TerrainSelection = std::vector<TileSplit>;
 struct TerrainLevels {
   double error_px = 0.5;  ///< elements: the largest projected height error a frame allows
   int tiles_east = 0, tiles_north = 0;
-  /// Per tile (row-major, south row first): its coarsest level, its height bounds
-  /// (metres, ENU up) and per level its height error, the largest of its blocks' at that
-  /// level (metres; levels above the coarsest repeat its error).
+  /// Per tile (row-major, south row first): its coarsest level and its height bounds
+  /// (metres, ENU up).
   std::vector<std::uint8_t> coarsest;
   std::vector<float> low, high;
-  std::vector<float> error;  ///< tile * 5 + level
   /// Per tile and block of 2 cells or more: the block's height error (metres), at
   /// tile * terrain_tile_blocks + terrain_block_slot (0 where the tile has no such block).
   std::vector<float> block_error;
@@ -85,9 +91,6 @@ struct TerrainLevels {
   std::uint32_t first_vertex = 0, first_face = 0, first_object = 0;
 
   [[nodiscard]] int tiles() const { return tiles_east * tiles_north; }
-  [[nodiscard]] double tile_error(int tile, int level) const {
-    return error[static_cast<std::size_t>(tile) * 5 + static_cast<std::size_t>(level)];
-  }
   [[nodiscard]] double block_height_error(int tile, int slot) const {
     return block_error[static_cast<std::size_t>(tile) * terrain_tile_blocks +
                        static_cast<std::size_t>(slot)];

@@ -107,12 +107,6 @@ std::vector<TerrainSelection> selections(const TerrainLevels& l, int count) {
 
 int level_of(int size) { return std::countr_zero(static_cast<unsigned>(size)); }
 
-/// The slot of a drawn block (level 1 and up) in its tile.
-int slot_of(const TerrainBlock& b) {
-  const int level = level_of(b.size);
-  return terrain_block_slot(level, b.i0 % 16 >> level, b.j0 % 16 >> level);
-}
-
 /// The faces are closed over [x0, x1] × [y0, y1]: every edge but the rectangle's sides is
 /// shared, the other way round, by exactly one other face; every face is planar; and the
 /// faces cover the rectangle once.
@@ -162,22 +156,18 @@ TEST_CASE("every block's faces lie within its stated error of the grid", "[level
   CHECK(l.coarsest[0] == 4);   // a whole tile
   CHECK(l.coarsest[4] == 0);   // 5 cells wide
   CHECK(l.coarsest[15] == 2);  // 16 × 4 cells
-  // Errors are monotone: never below a quarter's; a tile's level error is its largest
-  // block's there.
+  // Errors are monotone: never below a quarter's.
   for (int t = 0; t < l.tiles(); ++t)
     for (int level = 1; level <= l.coarsest[static_cast<std::size_t>(t)]; ++level) {
-      double largest = 0.0;
       const Box box = box_of(f, l.tiles_east, t);
       for (int bj = 0; box.j0 + (bj << level) < box.j1; ++bj)
         for (int bi = 0; box.i0 + (bi << level) < box.i1; ++bi) {
           const double e = l.block_height_error(t, terrain_block_slot(level, bi, bj));
-          largest = std::max(largest, e);
           if (level > 1)
             for (int q = 0; q < 4; ++q)
               CHECK(e >= l.block_height_error(
                              t, terrain_block_slot(level - 1, 2 * bi + q % 2, 2 * bj + q / 2)));
         }
-      CHECK(l.tile_error(t, level) == largest);
     }
   int exact = 0, moved_blocks = 0, moved_points = 0;
   for (const TerrainSelection& selection : selections(l, 12)) {
@@ -221,7 +211,7 @@ TEST_CASE("every block's faces lie within its stated error of the grid", "[level
     for (int t = 0; t < l.tiles(); ++t)
       for (const TerrainBlock& b : drawn_blocks(f, l, selection, t)) {
         const int s = b.size;
-        const double error = s > 1 ? l.block_height_error(t, slot_of(b)) : 0.0;
+        const double error = s > 1 ? l.block_height_error(t, terrain_block_slot(b)) : 0.0;
         double corner_move = 0.0;
         for (const auto& [i, j] :
              {std::pair{b.i0, b.j0}, {b.i0 + s, b.j0}, {b.i0, b.j0 + s}, {b.i0 + s, b.j0 + s}})
@@ -254,8 +244,9 @@ TEST_CASE("every block's faces lie within its stated error of the grid", "[level
           if (s > 2)
             for (int q = 0; q < 4; ++q)
               quarters = std::max(
-                  quarters, l.block_height_error(
-                                t, slot_of({b.i0 + q % 2 * s / 2, b.j0 + q / 2 * s / 2, s / 2})));
+                  quarters,
+                  l.block_height_error(
+                      t, terrain_block_slot({b.i0 + q % 2 * s / 2, b.j0 + q / 2 * s / 2, s / 2})));
           CHECK(error <= std::max(worst, quarters) * (1 + 1e-6) + 1e-9);
           ++exact;
         }
@@ -392,7 +383,7 @@ TEST_CASE("each tile draws the coarsest blocks whose error spans at most error_p
             // Its grid points and box corners, raised and lowered by its error, move by at
             // most error_px on the screen (a block out of view is not asked).
             if (level == 0 || box_outside(camera, blo, bhi)) continue;
-            const double error = l.block_height_error(t, slot_of(b));
+            const double error = l.block_height_error(t, terrain_block_slot(b));
             std::vector<dvec3> points;
             for (int j = b.j0; j <= b.j0 + b.size; ++j)
               for (int i = b.i0; i <= b.i0 + b.size; ++i)
