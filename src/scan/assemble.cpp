@@ -641,6 +641,12 @@ class FrameScanner final : public CoverageQuery {
     return slot.opposite;
   }
 
+  /// Polygon p's band on line y, its extent at the line's bottom from its last band_row.
+  void build_band(BandEdges& band, std::uint32_t p, int y) const {
+    const Section& bottom = sections_[p];
+    band.build(prepared_[p], y, prepared_[p].ymax > y + 1.0, bottom.left, bottom.right);
+  }
+
   /// Row `row`'s shares of elements [a, b) of line y (within the row's extent): runs of
   /// elements wholly inside that nothing touched yet become one span each; elements
   /// partly inside take their area from the polygon clipped to the line (`band`, built
@@ -651,13 +657,40 @@ class FrameScanner final : public CoverageQuery {
     // return at once, so their areas are not computed (in the city approach's middle
     // frame, 211 000 of the 304 000 edge elements asked for).
     const CoverageLine& closed = full_[static_cast<std::size_t>(y)];
+    CoverageLine touched = touched_[static_cast<std::size_t>(y)];
+    const Prepared& prepared = prepared_[row.polygon];
     auto partial = [&](int x) {
       if (closed.covered(x)) return;
-      if (!built)
-        band.build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_), y),
-            built = 1;
+      if (!built) build_band(band, row.polygon, y), built = 1;
       const double area = band.area(x);
-      if (area > 0.0) add_fragment(row, x, y, area, out);
+      if (!(area > 0.0)) return;
+      // The two commonest shares, as add_fragment gives them (an element not closed is
+      // not whole, and its weight is below 1), both partly inside: an element's first
+      // share, and its second, across an edge from the first while nothing is drawn.
+      if (const auto w = static_cast<float>(area); area < 1.0 - 1e-9 && w < 1.0f) {
+        ElementState& state = state_[at(x, y)];
+        if (!touched.covered(x)) {
+          if (w > 0.0f) {
+            state = {0, w, row.polygon, none};
+            touched.cover(x);
+            out.push_back({x, 1, std::clamp(row.tone_at(x), prepared.tmin, prepared.tmax),
+                           row.gradient, row.polygon, w, true});
+            return;
+          }
+        } else if (state.pending != none && state.pending2 == none && state.mask == 0 &&
+                   across_edge(state.pending, row.polygon)) {
+          deferred_[static_cast<std::size_t>(y)].cover(x);
+          const float share = std::min(w, 1.0f - state.weight);
+          state.pending2 = row.polygon;
+          state.weight += share;
+          if (state.weight >= 1.0f) full_[static_cast<std::size_t>(y)].cover(x);
+          if (share > 0.0f)
+            out.push_back({x, 1, std::clamp(row.tone_at(x), prepared.tmin, prepared.tmax),
+                           row.gradient, row.polygon, share, true});
+          return;
+        }
+      }
+      add_fragment(row, x, y, area, out);
     };
     const int full_last = std::clamp(row.full_last, a, b);
     const int full_first = std::clamp(row.full_first, a, full_last);
@@ -711,8 +744,7 @@ class FrameScanner final : public CoverageQuery {
     if (full_[static_cast<std::size_t>(y)].covered(x)) return;  // as in aa_row
     if (!band_built_[r]) {
       band_built_[r] = 1;
-      row_bands_[r].build(clip_.band, clip_to_band(view_.polygons[row.polygon].corners, y, clip_),
-                          y);
+      build_band(row_bands_[r], row.polygon, y);
     }
     const double area = row_bands_[r].area(x);
     if (area > 0.0) add_fragment(row, x, y, area, out, shared);
@@ -908,8 +940,7 @@ class FrameScanner final : public CoverageQuery {
   std::vector<std::uint32_t> buckets_;
   std::vector<std::uint32_t> open_;  ///< the unit's polygons not wholly behind closed elements
   CoverageLines coverage_;           ///< point: per line, elements assigned
-  ClipBuffer clip_;
-  std::vector<Section> sections_;  ///< AA: per polygon, its extent at the bottom of its last line
+  std::vector<Section> sections_;    ///< AA: per polygon, its extent at the bottom of its last line
   BandEdges band_;
   std::vector<BandEdges> row_bands_;  ///< AA by depth: per row of the line, its clipped edges
   std::vector<char> band_built_;

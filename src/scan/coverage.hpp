@@ -42,10 +42,11 @@ struct Prepared {
 };
 
 /// Exact area of a convex polygon inside an element by Sutherland–Hodgman clipping to
-/// its square, then the shoelace formula: first to the element's line (y <= py <= y + 1),
-/// then to its column. A line's elements share the first two passes. A convex n-gon
-/// clipped by four lines has at most n + 4 corners; each pass's input is closed by a
-/// copy of its first corner (one slot more), so no index wraps.
+/// its square, then the shoelace formula (`element_coverage`): first to the element's
+/// line (y <= py <= y + 1), then to its column. A convex n-gon clipped by four lines has
+/// at most n + 4 corners; each pass's input is closed by a copy of its first corner (one
+/// slot more), so no index wraps. (The scan finds areas from `BandEdges` instead, and
+/// takes nothing of a polygon of more corners than this allows either.)
 constexpr std::size_t clip_capacity = 64;
 struct ClipBuffer {
   dvec2 band[clip_capacity + 1];        ///< the polygon clipped to the line
@@ -61,40 +62,40 @@ Prepared prepare(const ProjectedPolygon& poly, std::vector<Edge>& store);
 /// (coverage.cpp tells how; with AVX-512 where the machine has it).
 std::uint64_t sample_mask(const Prepared& p, int x, int y);
 
-/// The polygon clipped to y <= py <= y + 1 into `buffer.band`; its corner count (below
-/// 3: nothing of it on the line).
-std::size_t clip_to_band(std::span<const ScreenVertex> corners, int y, ClipBuffer& buffer);
-
 /// Whether the two polygons share an edge (the same endpoints) and lie on its two
 /// sides: then no sample is in both masks (the edge's test is the same in both, its
 /// sign and tie rule opposite).
 bool opposite_sides(const Prepared& a, const Prepared& b);
 
-/// The areas of a line's elements inside the band polygon, without clipping per
-/// element. The polygon's signed area is the sum over its edges of ∫ y dx along each;
-/// restricted to a column x <= px <= x + 1 the sum gives the area inside the column,
-/// since the cuts along the column's sides are vertical and add nothing. So an
-/// element's area is the sum of its edges' trapezoids within the column.
+/// The areas of a line's elements inside a polygon clipped to the line (the band
+/// polygon), without clipping per element. The polygon's signed area is the sum over its
+/// edges of ∫ y dx along each; restricted to a column x <= px <= x + 1 the sum gives the
+/// area inside the column, since the cuts along the column's sides are vertical and add
+/// nothing. So an element's area is the sum of its edges' trapezoids within the column.
 class BandEdges {
  public:
-  /// The edges of the band polygon (n corners) of line y.
-  void build(const dvec2* band, std::size_t n, int y) {
+  /// The band polygon of line y, from the polygon's edges: each clipped to the line
+  /// (its ends where it crosses the line's top or bottom found as `cross_section` finds
+  /// them), in the order of a traversal of positive area (along an edge's canonical
+  /// direction where its inside is positive), and, where the polygon reaches below the
+  /// line, the cut along the line's bottom from `right` to `left` (its extent there),
+  /// where that traversal runs from the right side to the left. The cut along the
+  /// line's top, at height 0, adds nothing, and neither do vertical edges.
+  void build(const Prepared& p, int y, bool below, double left, double right) {
     count_ = 0;
-    if (n < 3) return;
-    const auto base = static_cast<double>(y);  // heights from the line's top, in [0, 1]
-    for (std::size_t i = 0; i < n; ++i) {
-      const dvec2& a = band[i];
-      const dvec2& b = band[i + 1 < n ? i + 1 : 0];
-      if (a.x == b.x) continue;  // vertical: no area
-      Piece& e = pieces_[count_++];
-      const bool rightward = a.x < b.x;
-      const dvec2& l = rightward ? a : b;
-      const dvec2& r = rightward ? b : a;
-      e.x0 = l.x, e.x1 = r.x;
-      e.y0 = l.y - base, e.y1 = r.y - base;
-      e.slope = (e.y1 - e.y0) / (e.x1 - e.x0);
-      e.sign = rightward ? -1.0 : 1.0;
+    if (p.edges.size() + 4 > clip_capacity) return;  // as clip_to_band: nothing of it
+    const auto top = static_cast<double>(y), bottom = top + 1.0;
+    for (const Edge& e : p.edges) {
+      const double ya = std::max(e.y0, top), yb = std::min(e.y1, bottom);
+      if (e.y0 == e.y1 ? !(e.y0 > top && e.y0 <= bottom) : !(ya < yb)) continue;
+      const double xa = ya == e.y0 ? e.x0 : e.x0 + (e.x1 - e.x0) * ((ya - e.y0) / (e.y1 - e.y0));
+      const double xb = yb == e.y1 ? e.x1 : e.x0 + (e.x1 - e.x0) * ((yb - e.y0) / (e.y1 - e.y0));
+      if (e.inside_sign > 0.0)
+        add(xa, ya - top, xb, yb - top);
+      else
+        add(xb, yb - top, xa, ya - top);
     }
+    if (below) add(right, 1.0, left, 1.0);
   }
 
   /// The polygon's area inside element x of the line (at most 1).
@@ -114,13 +115,24 @@ class BandEdges {
   }
 
  private:
+  /// The piece of the traversal from (ax, ay) to (bx, by) (heights from the line's top).
+  void add(double ax, double ay, double bx, double by) {
+    if (ax == bx) return;  // vertical: no area
+    Piece& e = pieces_[count_++];
+    const bool rightward = ax < bx;
+    e.x0 = rightward ? ax : bx, e.x1 = rightward ? bx : ax;
+    e.y0 = rightward ? ay : by, e.y1 = rightward ? by : ay;
+    e.slope = (e.y1 - e.y0) / (e.x1 - e.x0);
+    e.sign = rightward ? -1.0 : 1.0;
+  }
+
   struct Piece {
     double x0, x1;  ///< its extent, x0 < x1
     double y0, y1;  ///< its heights there, from the line's top
     double slope;
     double sign;  ///< −1 running rightward, +1 leftward
   };
-  Piece pieces_[clip_capacity + 1];
+  Piece pieces_[clip_capacity];
   std::size_t count_ = 0;
 };
 

@@ -538,6 +538,25 @@ TEST_CASE("a mesh of small triangles covers every element wholly: no sky shows t
   CHECK(short_of_whole <= 12);
 }
 
+TEST_CASE("two faces across an edge that hold every sample of an element cover it wholly",
+          "[scan][aa][fill]") {
+  // A quadrilateral from x = 4.03 (left of element (4, 4)'s first column of samples, at
+  // 4.0625) split along a diagonal through the element: its two triangles hold every
+  // sample of the element, with shares summing to 0.97 (the sky's 0.03 lies between
+  // samples). Both masks are put off (the second face lies across an edge from the
+  // first); drawn at the end, they hold every sample, and the shares are scaled to 1.
+  const ScreenVertex a{4.03, 3.5, 0.0f}, b{6.0, 3.5, 0.0f}, d{6.0, 6.0, 0.0f}, e{4.03, 6.0, 0.0f};
+  View view;
+  view.polygons = {polygon({a, b, d}, 0), polygon({a, d, e}, 1)};
+  const VideoAssembler vas = assemble(view, camera(8, 8), true);
+  double shares = 0.0;
+  int fragments = 0;
+  for (const Span& s : vas.line(4))
+    if (s.first == 4) shares += s.coverage, fragments += s.fragment;
+  CHECK(fragments == 2);
+  CHECK(shares == Approx(1.0).margin(1e-6));  // unscaled: 0.97
+}
+
 TEST_CASE("overlapping meshes: each face's share of an element is the area of it left visible",
           "[scan][aa]") {
   // Two jittered triangle meshes in list order, the first (nearer) over part of the
@@ -643,6 +662,18 @@ TEST_CASE(
     REQUIRE(view.polygons[0].corners[1].y == view.polygons[2].corners[1].y);
     const std::vector<double> visible = check(view);
     REQUIRE(visible[2] == Approx(0.12).margin(0.02));  // about a third of R is seen
+  }
+  SECTION("across an edge from the pending face, once masks were drawn") {
+    // As the first section, then S (60 degrees) across P's first edge too, wholly behind
+    // R: at S only P is put off, others' masks were drawn, so S's share must leave out
+    // R's samples (none of it is seen), although S lies across an edge from P.
+    View view;
+    view.polygons = {wedge(0.0, 120.0, 0), wedge(120.0, 295.0, 1), wedge(360.0, 185.0, 2),
+                     wedge(360.0, 300.0, 3)};
+    REQUIRE(view.polygons[3].corners[1].x == view.polygons[0].corners[1].x);
+    REQUIRE(view.polygons[3].corners[1].y == view.polygons[0].corners[1].y);
+    const std::vector<double> visible = check(view);
+    REQUIRE(visible[3] < 0.01);  // (the chords of the two arcs differ)
   }
   SECTION("across edges from both the pending face and the put-off one") {
     // A fan of three wedges of 120 degrees, each across an edge from the other two, then
