@@ -164,12 +164,11 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
     float* cover_row = out.coverage.row(y);
     const std::span<const Span> spans = vas.line(y);
 
-    // The fragments' distances and fog factors first, all at once.
-    std::size_t n_fragments = 0;
-    for (const Span& span : spans) n_fragments += span.fragment;
-    // Whole vectors: the count rounded up, the rest a copy of the first.
-    const std::size_t padded = (n_fragments + vector_floats - 1) / vector_floats * vector_floats;
-    fragments.resize(padded);
+    // The fragments' distances and fog factors first, all at once: room for as many
+    // as the line has spans, in whole vectors, the count rounded up and the rest a copy
+    // of the first.
+    if (fragments.nx.size() < spans.size() + vector_floats)
+      fragments.resize(spans.size() + vector_floats);
     std::size_t k = 0;
     for (const Span& span : spans) {
       if (!span.fragment) continue;
@@ -178,6 +177,7 @@ ToneFrame expand(const VideoAssembler& vas, const View& view, const Camera& came
       fragments.offset[k] = p.offset;
       fragments.sx[k++] = column_sx[static_cast<std::size_t>(span.first)];
     }
+    const std::size_t padded = (k + vector_floats - 1) / vector_floats * vector_floats;
     for (; k < padded; ++k) {
       fragments.nx[k] = fragments.nx[0], fragments.ny[k] = fragments.ny[0],
       fragments.nz[k] = fragments.nz[0];
