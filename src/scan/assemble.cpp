@@ -659,7 +659,9 @@ class FrameScanner final : public CoverageQuery {
     const CoverageLine& closed = full_[static_cast<std::size_t>(y)];
     CoverageLine touched = touched_[static_cast<std::size_t>(y)];
     const Prepared& prepared = prepared_[row.polygon];
-    auto partial = [&](int x) {
+    // (Inlined in both loops below: as a call per edge element it cost 2 % of a frame's
+    // instructions.)
+    auto partial = [&](int x) __attribute__((always_inline)) {
       if (closed.covered(x)) return;
       if (!built) build_band(band, row.polygon, y), built = 1;
       const double area = band.area(x);
