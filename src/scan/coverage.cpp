@@ -138,11 +138,12 @@ __attribute__((target("avx512f,avx512bw"))) std::uint64_t sample_mask_avx512(con
   return mask;
 }
 
-std::uint64_t sample_mask(const Prepared& p, int x, int y) {
-  static const bool avx512 =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
-  return avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
-}
+// (Set before main: the features are read after __builtin_cpu_init, which a static
+// initializer must call itself.)
+const bool has_avx512 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
+}();
 
 /// One pass: keeps the side of the line `axis` = limit at or above it (keep_above) or
 /// at or below it. `in` holds n corners and one free slot.

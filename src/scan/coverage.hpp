@@ -59,8 +59,14 @@ struct ClipBuffer {
 Prepared prepare(const ProjectedPolygon& poly, std::vector<Edge>& store);
 
 /// The 8 × 8 samples of element (x, y) inside the polygon, bit j·8 + i for sample (i, j)
-/// (coverage.cpp tells how; with AVX-512 where the machine has it).
-std::uint64_t sample_mask(const Prepared& p, int x, int y);
+/// (coverage.cpp tells how), without instruction-set extensions and with AVX-512 (the
+/// same bits); `sample_mask` takes the second where the machine has it (`has_avx512`).
+std::uint64_t sample_mask_portable(const Prepared& p, int x, int y);
+std::uint64_t sample_mask_avx512(const Prepared& p, int x, int y);
+extern const bool has_avx512;
+inline std::uint64_t sample_mask(const Prepared& p, int x, int y) {
+  return has_avx512 ? sample_mask_avx512(p, x, y) : sample_mask_portable(p, x, y);
+}
 
 /// Whether the two polygons share an edge (the same endpoints) and lie on its two
 /// sides: then no sample is in both masks (the edge's test is the same in both, its
