@@ -121,6 +121,13 @@ ModelPage mesh_page() {
           std::vector<std::uint32_t> ids(mesh->mNumVertices);
           for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
             const dvec3 p = local(mesh->mVertices[i]);
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+              const aiVector3D& v = mesh->mVertices[i];
+              object.fail("file", file.string() + ": a vertex of mesh '" + mesh->mName.C_Str() +
+                                      "' is not a finite number once scaled (" +
+                                      std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                                      std::to_string(v.z) + ")");
+            }
             const auto key = std::make_tuple(p.x, p.y, p.z);
             const auto [pos, added] =
                 shared.emplace(key, static_cast<std::uint32_t>(vertices.size()));
@@ -136,7 +143,9 @@ ModelPage mesh_page() {
                        0.0};
             const dvec3 n = glm::cross(vertices[t.v[1]] - vertices[t.v[0]],
                                        vertices[t.v[2]] - vertices[t.v[0]]);
-            if (glm::length(n) < 1e-12) continue;  // degenerate: no face
+            // Degenerate (or so large that its normal overflows): no face.
+            if (const double length = glm::length(n); !(length >= 1e-12) || !std::isfinite(length))
+              continue;
             t.normal = glm::normalize(n);
             t.offset = glm::dot(t.normal, vertices[t.v[0]]);
             triangles.push_back(t);
