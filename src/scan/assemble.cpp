@@ -669,6 +669,10 @@ class FrameScanner final : public CoverageQuery {
       // The two commonest shares, as add_fragment gives them (an element not closed is
       // not whole, and its weight is below 1), both partly inside: an element's first
       // share, and its second, across an edge from the first while nothing is drawn.
+      // add_fragment keeps both cases too: a face resolved by depth comes only through
+      // it, and it reaches the second case in one more way, after a put-off mask that
+      // turned out to hold no sample was drawn. (Taking them here saves 1.6 % of
+      // valley-wide's first frame's instructions over add_fragment inlined everywhere.)
       if (const auto w = static_cast<float>(area); area < 1.0 - 1e-9 && w < 1.0f) {
         ElementState& state = state_[at(x, y)];
         if (!touched.covered(x)) {
