@@ -9,9 +9,11 @@
 // truth / plain and cost_pct = 100 (ratio − 1); with repetitions, read the median row.
 #include <benchmark/benchmark.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "app/pipeline.hpp"
 #include "app/truth_verb.hpp"
@@ -35,7 +37,9 @@ struct Fixture {
       : path(read_flight_path(std::filesystem::path(AEOSS_SOURCE_DIR) /
                               "flightpaths/missile-complex-fly-in.toml")),
         env(compile_scene(path.scene)),
-        dir(std::filesystem::temp_directory_path() / "aeoss-truth-bench") {
+        // Per process: two runs at once (a test run beside a benchmark) share no folder.
+        dir(std::filesystem::temp_directory_path() /
+            ("aeoss-truth-bench-" + std::to_string(getpid()))) {
     std::filesystem::create_directories(dir);
     truth = std::make_unique<TruthWriter>(env, dir, path.frame_count, default_truth_min_pixels);
     cache = std::make_unique<ToneCache>(env);
