@@ -305,17 +305,20 @@ class FrameScanner final : public CoverageQuery {
     return true;
   }
 
-  /// Closes the seams and puts each line's spans in element order.
+  /// Closes the seams and puts each line's spans in element order, straight into the
+  /// frame's array (each line's place in it known from the lines' counts).
   VideoAssembler finish() {
     VideoAssembler vas;
     vas.width = camera_.width;
     vas.height = camera_.height;
     vas.line_start.assign(static_cast<std::size_t>(camera_.height) + 1, 0);
-    std::size_t total = 0;
-    for (const std::vector<Span>& line : lines_) total += line.size();
-    vas.spans.reserve(total);
+    for (std::size_t y = 0; y < lines_.size(); ++y)
+      vas.line_start[y + 1] = vas.line_start[y] + lines_[y].size();
+    vas.spans.resize(vas.line_start.back());
     for (int y = 0; y < camera_.height; ++y) {
       std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
+      const std::span<Span> sorted(vas.spans.data() + vas.line_start[static_cast<std::size_t>(y)],
+                                   out.size());
       // Ascending elements, in the order written where they tie (an element's fragments,
       // front to back). A line of few spans is sorted by insertion; a fuller one by
       // counting, where `ends_` (zero outside a line's use) counts the spans starting at
@@ -333,8 +336,7 @@ class FrameScanner final : public CoverageQuery {
           for (; j > 0 && keys_[j - 1] > key; --j) keys_[j] = keys_[j - 1];
           keys_[j] = key;
         }
-        sorted_.clear();
-        for (const std::uint64_t key : keys_) sorted_.push_back(out[key & 0xFFFFFFFFu]);
+        for (std::size_t k = 0; k < keys_.size(); ++k) sorted[k] = out[keys_[k] & 0xFFFFFFFFu];
       } else {
         int lo = camera_.width, hi = 0;
         for (const Span& span : out) {
@@ -344,13 +346,10 @@ class FrameScanner final : public CoverageQuery {
         std::uint32_t sum = 0;  // (kept in a register: a sum through memory waits on each store)
         for (auto e = static_cast<std::size_t>(lo) + 1; e <= static_cast<std::size_t>(hi) + 1; ++e)
           sum += ends_[e], ends_[e] = sum;
-        sorted_.resize(out.size());
-        for (const Span& span : out) sorted_[ends_[static_cast<std::size_t>(span.first)]++] = span;
+        for (const Span& span : out) sorted[ends_[static_cast<std::size_t>(span.first)]++] = span;
         std::fill(ends_.begin() + lo, ends_.begin() + hi + 2, 0u);
       }
-      if (antialias_) close_seams(y);
-      vas.spans.insert(vas.spans.end(), sorted_.begin(), sorted_.end());
-      vas.line_start[static_cast<std::size_t>(y) + 1] = vas.spans.size();
+      if (antialias_) close_seams(y, sorted);
       out.clear();
     }
     return vas;
@@ -454,19 +453,19 @@ class FrameScanner final : public CoverageQuery {
   /// Where the polygons' samples cover every sample of an element but their weights,
   /// estimated from the masks, sum to less than 1 (three or more polygons sharing it
   /// partly), scales the element's fragments to sum to 1: no background shows through.
-  /// Such elements are touched and not full; their spans are found in `sorted_`, the
+  /// Such elements are touched and not full; their spans are found in `sorted`, the
   /// line's spans in element order, as the elements are visited in that order.
-  void close_seams(int y) {
+  void close_seams(int y, std::span<Span> sorted) {
     std::size_t s = 0;
     touched_[static_cast<std::size_t>(y)].each_covered_not(
         full_[static_cast<std::size_t>(y)], [&](int x) {
           const std::size_t k = at(x, y);
           if (state_[k].pending != none && deferred_[y].covered(x)) draw(state_[k].pending, x, y);
           if (state_[k].pending2 != none) draw(state_[k].pending2, x, y);
-          while (s < sorted_.size() && sorted_[s].first < x) ++s;
+          while (s < sorted.size() && sorted[s].first < x) ++s;
           if (state_[k].mask != all_samples || !(state_[k].weight > 0.0f)) return;
-          for (std::size_t t = s; t < sorted_.size() && sorted_[t].first == x; ++t)
-            if (sorted_[t].fragment) sorted_[t].coverage /= state_[k].weight;
+          for (std::size_t t = s; t < sorted.size() && sorted[t].first == x; ++t)
+            if (sorted[t].fragment) sorted[t].coverage /= state_[k].weight;
         });
   }
 
@@ -960,7 +959,6 @@ class FrameScanner final : public CoverageQuery {
   static constexpr std::size_t few_spans = 16;  ///< finish: sorted by insertion up to this many
   std::vector<std::uint32_t> ends_;  ///< finish: per element of a line, where its spans start
   std::vector<std::uint64_t> keys_;  ///< finish: per span of a line of few, its element and place
-  std::vector<Span> sorted_;         ///< finish: a line's spans in element order
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
