@@ -142,6 +142,7 @@ struct ViewBuilder::Impl {
             {o, obj.layer, {&own[o], 1}, obj.bounds_min, obj.bounds_max, obj.centroid});
       }
     } else {
+      clusters.reserve(env.clusters.size());
       for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
         const Cluster& cl = env.clusters[c];
         clusters.push_back({c, cl.layer, cl.objects, cl.bounds_min, cl.bounds_max, cl.centroid});
