@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace aeoss {
@@ -64,6 +65,8 @@ void clip(const std::vector<ClipVertex>& in, ClipPlane plane, const Camera& c,
   }
 }
 
+constexpr std::uint32_t no_cluster = 0xFFFFFFFFu;
+
 /// The clusters the view orders; an environment without clusters has one per object.
 struct ViewCluster {
   std::uint32_t id = 0;
@@ -85,6 +88,38 @@ struct ViewCluster {
 }  // namespace view_internal
 
 using namespace view_internal;
+
+namespace {
+
+/// Where a box lies against the view volume, by more than the rounding of any point's
+/// test: +1 outside one of its planes (then so is every box inside it: each of its
+/// corners is found outside that plane by box_outside), −1 inside all of them (then
+/// box_outside finds no box inside it outside one), 0 neither. The margin, a millionth
+/// of a millimetre per metre of the corner's distance, is some 10^6 times the rounding
+/// of a corner's station coordinates and of its plane's sum.
+int box_side(const Camera& camera, const dvec3& lo, const dvec3& hi) {
+  dvec3 corners[8];
+  double margin[8];
+  for (int i = 0; i < 8; ++i) {
+    corners[i] =
+        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+    const dvec3& c = corners[i];
+    margin[i] = 1e-9 * (1.0 + std::abs(c.x) + std::abs(c.y) + std::abs(c.z) + camera.near);
+  }
+  bool inside = true;
+  for (ClipPlane plane : clip_planes) {
+    bool all_out = true;
+    for (int i = 0; i < 8; ++i) {
+      const double d = plane(corners[i], camera);
+      all_out = all_out && d < -margin[i];
+      inside = inside && d > margin[i];
+    }
+    if (all_out) return 1;
+  }
+  return inside ? -1 : 0;
+}
+
+}  // namespace
 
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
   dvec3 corners[8];
@@ -123,6 +158,10 @@ struct ViewBuilder::Impl {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> face_order;
   std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
   double pixels_per_tangent = 0.0;
+  /// Per cluster, for a terrain tile inside a quadtree node well outside the view volume
+  /// or well inside it (`cull_tiles`): +1 outside, −1 inside (box_outside's answer for
+  /// it, so it is not asked), 0 not known.
+  std::vector<signed char> tile_side;
 
   Impl(const Environment& environment, const SceneTones& scene_tones, const Camera& sensor,
        const ViewOptions& view_options)
@@ -209,6 +248,59 @@ struct ViewBuilder::Impl {
     }
   }
 
+  /// Marks in `tile_side` the tiles (`tile_at`, by place) of each node of a quadtree
+  /// over them that lies well outside or well inside the view volume (`box_side`), from
+  /// the root down: a node so marked whole is not looked into, so a frame tests some
+  /// hundreds of boxes, not one per tile (43 681 tiles on an 11 M-cell grid).
+  void cull_tiles(const std::vector<std::uint32_t>& tile_at, int east, int north) {
+    tile_side.assign(clusters.size(), 0);
+    // The nodes' bounds, level by level: level 0 the tiles, each level's node (i, j)
+    // the union of (2i, 2j) to (2i + 1, 2j + 1) of the level below.
+    struct Box {
+      dvec3 lo{std::numeric_limits<double>::infinity()};
+      dvec3 hi{-std::numeric_limits<double>::infinity()};
+    };
+    std::vector<std::vector<Box>> level(1);
+    std::vector<std::pair<int, int>> size{{east, north}};
+    level[0].resize(static_cast<std::size_t>(east) * static_cast<std::size_t>(north));
+    for (std::size_t k = 0; k < tile_at.size(); ++k)
+      if (tile_at[k] != no_cluster)
+        level[0][k] = {clusters[tile_at[k]].lo, clusters[tile_at[k]].hi};
+    while (size.back().first > 1 || size.back().second > 1) {
+      const auto [w, h] = size.back();
+      const int w2 = (w + 1) / 2, h2 = (h + 1) / 2;
+      std::vector<Box> up(static_cast<std::size_t>(w2) * static_cast<std::size_t>(h2));
+      const std::vector<Box>& below = level.back();
+      for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+          const Box& b = below[static_cast<std::size_t>(j) * w + i];
+          Box& u = up[static_cast<std::size_t>(j / 2) * w2 + i / 2];
+          u.lo = glm::min(u.lo, b.lo), u.hi = glm::max(u.hi, b.hi);
+        }
+      level.push_back(std::move(up));
+      size.push_back({w2, h2});
+    }
+    auto mark = [&](auto&& self, std::size_t l, int i, int j) -> void {
+      const auto [w, h] = size[l];
+      if (i >= w || j >= h) return;
+      const Box& b = level[l][static_cast<std::size_t>(j) * w + i];
+      if (!(b.lo.x <= b.hi.x)) return;  // no tile under it
+      if (l == 0) return;               // a tile: box_outside asks it in draw_cluster
+      if (const int side = box_side(camera, b.lo, b.hi); side != 0) {
+        const int span = 1 << l;
+        for (int tj = j * span; tj < std::min(north, (j + 1) * span); ++tj)
+          for (int ti = i * span; ti < std::min(east, (i + 1) * span); ++ti)
+            if (const std::uint32_t c = tile_at[static_cast<std::size_t>(tj) * east + ti];
+                c != no_cluster)
+              tile_side[c] = static_cast<signed char>(side);
+        return;
+      }
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) self(self, l - 1, 2 * i + di, 2 * j + dj);
+    };
+    mark(mark, level.size() - 1, 0, 0);
+  }
+
   /// The terrain's clusters front to back. The grid's tiles follow the quadtree over
   /// tiles (the quarter holding the sensor, or nearest it, first); the faces outside the
   /// grid lie in the eight regions the grid's edge lines cut the plane into, which are
@@ -238,34 +330,69 @@ struct ViewBuilder::Impl {
       double distance;
       std::uint32_t cluster;
     };
+    auto before = [](const Item& a, const Item& b) {
+      return std::tie(a.region, a.key, a.distance) < std::tie(b.region, b.key, b.distance);
+    };
+    // The grid's tiles by place (each tile's key follows from its place, and their order
+    // from a walk of the quadtree, so they need no sort); the other terrain clusters are
+    // sorted, then merged with them.
+    const int tiles_east = grid ? (f.columns - 1 + terrain_tile_cells - 1) / terrain_tile_cells : 0;
+    const int tiles_north = grid ? (f.rows - 1 + terrain_tile_cells - 1) / terrain_tile_cells : 0;
+    std::vector<std::uint32_t> tile_at(
+        static_cast<std::size_t>(tiles_east) * static_cast<std::size_t>(tiles_north), no_cluster);
+    const int tile_region = std::abs(1 - eye_row) * 3 + std::abs(1 - eye_col);
     std::vector<Item> items;
+    std::size_t tile_count = 0;
     for (std::uint32_t c = 0; c < clusters.size(); ++c) {
       const ViewCluster& k = clusters[c];
       if (k.layer != Layer::terrain) continue;
-      std::uint64_t key = 0;
-      int region = 0;
       const int t = k.objects.size() == 1 ? tile_of_object[k.objects[0]] : -1;
       if (grid && t >= 0 && !env.tiles[static_cast<std::size_t>(t)].blocks.empty()) {
-        region = std::abs(1 - eye_row) * 3 + std::abs(1 - eye_col);
         const TerrainBlock& b = env.tiles[static_cast<std::size_t>(t)].blocks.front();
         const int ti = b.i0 / terrain_tile_cells, tj = b.j0 / terrain_tile_cells;
-        for (int level = levels - 1; level >= 0; --level) {
-          const int half = 1 << level;
-          const int mask = ~(2 * half - 1);
-          const double mx = (ti & mask) + half, my = (tj & mask) + half;
-          const bool qx = ((ti & half) != 0) != (tx >= mx), qy = ((tj & half) != 0) != (ty >= my);
-          key = key << 2 | static_cast<std::uint64_t>(qy) << 1 | static_cast<std::uint64_t>(qx);
-        }
-      } else if (grid) {
+        if (ti < 0 || tj < 0 || ti >= tiles_east || tj >= tiles_north)
+          throw std::logic_error("terrain_order: a tile outside its grid");
+        std::uint32_t& slot = tile_at[static_cast<std::size_t>(tj) * tiles_east + ti];
+        if (slot != no_cluster) throw std::logic_error("terrain_order: two clusters of one tile");
+        slot = c, ++tile_count;
+        continue;
+      }
+      int region = 0;
+      if (grid) {
         const dvec2 centre = (dvec2(k.lo) + dvec2(k.hi)) / 2.0;
         region = std::abs(band(centre.y, gy0, gy1) - eye_row) * 3 +
                  std::abs(band(centre.x, gx0, gx1) - eye_col);
       }
-      items.push_back({region, key, k.distance, c});
+      items.push_back({region, 0, k.distance, c});
     }
-    std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
-      return std::tie(a.region, a.key, a.distance) < std::tie(b.region, b.key, b.distance);
-    });
+    std::sort(items.begin(), items.end(), before);
+    if (tile_count > 0) cull_tiles(tile_at, tiles_east, tiles_north);
+    // A node of 2^(level + 1) tiles a side at (ox, oy): its quarters in the order of their
+    // two bits of the key, (qy, qx) from (0, 0), where a quarter's bit is 0 on the
+    // sensor's side of the node's middle (qx = east quarter != sensor east of the middle).
+    std::vector<Item> tiles;
+    tiles.reserve(tile_count);
+    auto walk = [&](auto&& self, int level, int ox, int oy, std::uint64_t key) -> void {
+      if (ox >= tiles_east || oy >= tiles_north) return;
+      if (level < 0) {
+        const std::uint32_t c = tile_at[static_cast<std::size_t>(oy) * tiles_east + ox];
+        if (c != no_cluster) tiles.push_back({tile_region, key, clusters[c].distance, c});
+        return;
+      }
+      const int half = 1 << level;
+      const int east_first = tx >= ox + half, north_first = ty >= oy + half;
+      for (int qy = 0; qy < 2; ++qy)
+        for (int qx = 0; qx < 2; ++qx)
+          self(self, level - 1, ox + ((qx ^ east_first) ? half : 0),
+               oy + ((qy ^ north_first) ? half : 0),
+               key << 2 | static_cast<std::uint64_t>(qy) << 1 | static_cast<std::uint64_t>(qx));
+    };
+    if (tile_count > 0) walk(walk, levels - 1, 0, 0, 0);
+    {
+      std::vector<Item> merged(items.size() + tiles.size());
+      std::merge(items.begin(), items.end(), tiles.begin(), tiles.end(), merged.begin(), before);
+      items.swap(merged);
+    }
     std::vector<std::uint32_t> out;
     for (std::size_t i = 0; i < items.size(); ++i) {
       out.push_back(items[i].cluster);
@@ -934,7 +1061,8 @@ struct ViewBuilder::Impl {
   /// view volume or behind closed elements.
   bool draw_cluster(std::uint32_t ci, View& view, const CoverageQuery* coverage) {
     ViewCluster& cluster = clusters[ci];
-    if (box_outside(camera, cluster.lo, cluster.hi)) {
+    const int side = ci < tile_side.size() ? tile_side[ci] : 0;
+    if (side > 0 || (side == 0 && box_outside(camera, cluster.lo, cluster.hi))) {
       view.stats.culled_cluster += cluster.faces;
       ++view.stats.culled_cluster_units;
       return false;
