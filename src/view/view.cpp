@@ -162,6 +162,9 @@ struct ViewBuilder::Impl {
   /// or well inside it (`cull_tiles`): +1 outside, −1 inside (box_outside's answer for
   /// it, so it is not asked), 0 not known.
   std::vector<signed char> tile_side;
+  /// Per cluster, its faces (`ViewCluster::faces`), side by side: a tile culled whole
+  /// counts them without reading its cluster.
+  std::vector<int> cluster_faces;
 
   Impl(const Environment& environment, const SceneTones& scene_tones, const Camera& sensor,
        const ViewOptions& view_options)
@@ -182,6 +185,7 @@ struct ViewBuilder::Impl {
       }
     } else {
       clusters.reserve(env.clusters.size());
+      cluster_faces.reserve(env.clusters.size());
       for (std::uint32_t c = 0; c < env.clusters.size(); ++c) {
         const Cluster& cl = env.clusters[c];
         clusters.push_back({c, cl.layer, cl.objects, cl.bounds_min, cl.bounds_max, cl.centroid});
@@ -190,6 +194,7 @@ struct ViewBuilder::Impl {
     for (ViewCluster& c : clusters) {
       c.distance = glm::length(c.centroid - camera.position);
       for (std::uint32_t o : c.objects) c.faces += static_cast<int>(env.objects[o].face_count);
+      cluster_faces.push_back(c.faces);
     }
     if (!env.clusters.empty())
       for (const UnseparatedPair& p : env.unseparated)
@@ -329,6 +334,7 @@ struct ViewBuilder::Impl {
       std::uint64_t key;  // tiles: quadtree key
       double distance;
       std::uint32_t cluster;
+      bool tile = false;  // a grid tile (of tile_at)
     };
     auto before = [](const Item& a, const Item& b) {
       return std::tie(a.region, a.key, a.distance) < std::tie(b.region, b.key, b.distance);
@@ -363,7 +369,7 @@ struct ViewBuilder::Impl {
         region = std::abs(band(centre.y, gy0, gy1) - eye_row) * 3 +
                  std::abs(band(centre.x, gx0, gx1) - eye_col);
       }
-      items.push_back({region, 0, k.distance, c});
+      items.push_back({region, 0, k.distance, c, false});
     }
     std::sort(items.begin(), items.end(), before);
     if (tile_count > 0) cull_tiles(tile_at, tiles_east, tiles_north);
@@ -376,7 +382,7 @@ struct ViewBuilder::Impl {
       if (ox >= tiles_east || oy >= tiles_north) return;
       if (level < 0) {
         const std::uint32_t c = tile_at[static_cast<std::size_t>(oy) * tiles_east + ox];
-        if (c != no_cluster) tiles.push_back({tile_region, key, clusters[c].distance, c});
+        if (c != no_cluster) tiles.push_back({tile_region, key, clusters[c].distance, c, true});
         return;
       }
       const int half = 1 << level;
@@ -396,15 +402,15 @@ struct ViewBuilder::Impl {
     std::vector<std::uint32_t> out;
     for (std::size_t i = 0; i < items.size(); ++i) {
       out.push_back(items[i].cluster);
-      const int t = clusters[items[i].cluster].objects.size() == 1
-                        ? tile_of_object[clusters[items[i].cluster].objects[0]]
-                        : -1;
-      if (t >= 0 || !grid) continue;
+      // (A tile of tile_at is a tile object; another cluster is asked.)
+      auto tile_object = [&](const Item& item) {
+        return item.tile || (clusters[item.cluster].objects.size() == 1 &&
+                             tile_of_object[clusters[item.cluster].objects[0]] >= 0);
+      };
+      if (!grid || tile_object(items[i])) continue;
       std::size_t j = i;
       while (j + 1 < items.size() && items[j + 1].region == items[i].region &&
-             items[j + 1].key == 0 &&
-             (clusters[items[j + 1].cluster].objects.size() != 1 ||
-              tile_of_object[clusters[items[j + 1].cluster].objects[0]] < 0))
+             items[j + 1].key == 0 && !tile_object(items[j + 1]))
         ++j;
       if (j > i) runs.push_back({i, j});
       for (std::size_t k = i + 1; k <= j; ++k) out.push_back(items[k].cluster);
@@ -1063,7 +1069,7 @@ struct ViewBuilder::Impl {
     ViewCluster& cluster = clusters[ci];
     const int side = ci < tile_side.size() ? tile_side[ci] : 0;
     if (side > 0 || (side == 0 && box_outside(camera, cluster.lo, cluster.hi))) {
-      view.stats.culled_cluster += cluster.faces;
+      view.stats.culled_cluster += cluster_faces[ci];
       ++view.stats.culled_cluster_units;
       return false;
     }

@@ -64,7 +64,8 @@ TEST_CASE("terrain tiles are culled by the view volume exactly where their own b
     for (const double north : {-2200.0, 40.0, 2300.0})
       for (int h = 0; h < 8; ++h)
         for (const double down : {0.02, 0.3}) {
-          const Camera camera = low_camera(env.terrain, east, north, h * 3.14159265358979 / 4, down);
+          const Camera camera =
+              low_camera(env.terrain, east, north, h * 3.14159265358979 / 4, down);
           // The clusters box_outside finds outside, one by one.
           int outside = 0;
           for (const Cluster& c : env.clusters)
