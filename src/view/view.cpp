@@ -255,8 +255,9 @@ struct ViewBuilder::Impl {
 
   /// Marks in `tile_side` the tiles (`tile_at`, by place) of each node of a quadtree
   /// over them that lies well outside or well inside the view volume (`box_side`), from
-  /// the root down: a node so marked whole is not looked into, so a frame tests some
-  /// hundreds of boxes, not one per tile (43 681 tiles on an 11 M-cell grid).
+  /// the root down: a node so marked whole is not looked into. (On an 11 M-cell grid of
+  /// 43 681 tiles, a low pass 40° wide tests some 1 000 nodes a frame here and 1 000
+  /// tiles in draw_cluster, where every tile was tested before.)
   void cull_tiles(const std::vector<std::uint32_t>& tile_at, int east, int north) {
     tile_side.assign(clusters.size(), 0);
     // The nodes' bounds, level by level: level 0 the tiles, each level's node (i, j)
