@@ -76,7 +76,6 @@ struct ViewCluster {
   bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
   int leaf = -1;      ///< tree node that holds it
   double distance = 0.0;
-  int faces = 0;
   /// Set: the object stands in planar ground on this face's plane; only its part above
   /// the plane is drawn (the rest is under the ground), so the ground hides none of it.
   const Face* ground = nullptr;
@@ -91,18 +90,23 @@ using namespace view_internal;
 
 namespace {
 
+/// The box's eight corners in station point coordinates.
+void station_corners(const Camera& camera, const dvec3& lo, const dvec3& hi, dvec3 (&out)[8]) {
+  for (int i = 0; i < 8; ++i)
+    out[i] = to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+}
+
 /// Where a box lies against the view volume, by more than the rounding of any point's
 /// test: +1 outside one of its planes (then so is every box inside it: each of its
 /// corners is found outside that plane by box_outside), −1 inside all of them (then
-/// box_outside finds no box inside it outside one), 0 neither. The margin, a millionth
-/// of a millimetre per metre of the corner's distance, is some 10^6 times the rounding
-/// of a corner's station coordinates and of its plane's sum.
+/// box_outside finds no box inside it outside one), 0 neither. The margin is 1e-9 of the
+/// corner's coordinates (plus 1e-9 m and the near distance); a double rounds to 1.1e-16
+/// of a value, and a corner's station coordinates and plane sum take a few roundings.
 int box_side(const Camera& camera, const dvec3& lo, const dvec3& hi) {
   dvec3 corners[8];
+  station_corners(camera, lo, hi, corners);
   double margin[8];
   for (int i = 0; i < 8; ++i) {
-    corners[i] =
-        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
     const dvec3& c = corners[i];
     margin[i] = 1e-9 * (1.0 + std::abs(c.x) + std::abs(c.y) + std::abs(c.z) + camera.near);
   }
@@ -123,9 +127,7 @@ int box_side(const Camera& camera, const dvec3& lo, const dvec3& hi) {
 
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
   dvec3 corners[8];
-  for (int i = 0; i < 8; ++i)
-    corners[i] =
-        to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  station_corners(camera, lo, hi, corners);
   for (ClipPlane plane : clip_planes) {
     bool all_out = true;
     for (const dvec3& c : corners) all_out = all_out && plane(c, camera) < 0.0;
@@ -162,8 +164,8 @@ struct ViewBuilder::Impl {
   /// or well inside it (`cull_tiles`): +1 outside, −1 inside (box_outside's answer for
   /// it, so it is not asked), 0 not known.
   std::vector<signed char> tile_side;
-  /// Per cluster, its faces (`ViewCluster::faces`), side by side: a tile culled whole
-  /// counts them without reading its cluster.
+  /// Per cluster, its faces, side by side: a tile culled whole counts them without
+  /// reading its cluster.
   std::vector<int> cluster_faces;
 
   Impl(const Environment& environment, const SceneTones& scene_tones, const Camera& sensor,
@@ -193,8 +195,9 @@ struct ViewBuilder::Impl {
     }
     for (ViewCluster& c : clusters) {
       c.distance = glm::length(c.centroid - camera.position);
-      for (std::uint32_t o : c.objects) c.faces += static_cast<int>(env.objects[o].face_count);
-      cluster_faces.push_back(c.faces);
+      int faces = 0;
+      for (std::uint32_t o : c.objects) faces += static_cast<int>(env.objects[o].face_count);
+      cluster_faces.push_back(faces);
     }
     if (!env.clusters.empty())
       for (const UnseparatedPair& p : env.unseparated)
@@ -400,14 +403,14 @@ struct ViewBuilder::Impl {
       std::merge(items.begin(), items.end(), tiles.begin(), tiles.end(), merged.begin(), before);
       items.swap(merged);
     }
+    // (A tile of tile_at is a tile object; another cluster is asked.)
+    auto tile_object = [&](const Item& item) {
+      return item.tile || (clusters[item.cluster].objects.size() == 1 &&
+                           tile_of_object[clusters[item.cluster].objects[0]] >= 0);
+    };
     std::vector<std::uint32_t> out;
     for (std::size_t i = 0; i < items.size(); ++i) {
       out.push_back(items[i].cluster);
-      // (A tile of tile_at is a tile object; another cluster is asked.)
-      auto tile_object = [&](const Item& item) {
-        return item.tile || (clusters[item.cluster].objects.size() == 1 &&
-                             tile_of_object[clusters[item.cluster].objects[0]] >= 0);
-      };
       if (!grid || tile_object(items[i])) continue;
       std::size_t j = i;
       while (j + 1 < items.size() && items[j + 1].region == items[i].region &&
@@ -1075,7 +1078,7 @@ struct ViewBuilder::Impl {
       return false;
     }
     if (hidden(cluster.lo, cluster.hi, coverage)) {
-      view.stats.occluded += cluster.faces;
+      view.stats.occluded += cluster_faces[ci];
       ++view.stats.occluded_units;
       return false;
     }
