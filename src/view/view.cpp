@@ -39,6 +39,23 @@ double inside_top(const dvec3& p, const Camera& c) { return p.x * c.tan_half_v -
 double inside_bottom(const dvec3& p, const Camera& c) { return p.x * c.tan_half_v + p.z; }
 constexpr ClipPlane clip_planes[] = {inside_near, inside_right, inside_left, inside_top,
                                      inside_bottom};
+constexpr int plane_count = static_cast<int>(std::size(clip_planes));
+
+/// clip_planes[k](p, c), the same sums without a call through the table.
+inline double inside_plane(int k, const dvec3& p, const Camera& c) {
+  switch (k) {
+    case 0:
+      return inside_near(p, c);
+    case 1:
+      return inside_right(p, c);
+    case 2:
+      return inside_left(p, c);
+    case 3:
+      return inside_top(p, c);
+    default:
+      return inside_bottom(p, c);
+  }
+}
 
 /// The point where segment a–b crosses the plane. Computed from the endpoints in a
 /// canonical order, so two polygons sharing an edge get bit-identical cut points.
@@ -74,7 +91,10 @@ struct ViewCluster {
   std::span<const std::uint32_t> objects;  ///< the environment's (or `ViewBuilder::Impl::own`)
   dvec3 lo{0.0}, hi{0.0}, centroid{0.0};
   bool sunk = false;  ///< a solid whose base lies below the terrain somewhere under it
-  int leaf = -1;      ///< tree node that holds it
+  /// Set while drawing: its box lies inside every plane of the view volume by a margin
+  /// (box_side, box_test), so its faces' corners need no clip test.
+  bool inside = false;
+  int leaf = -1;  ///< tree node that holds it
   double distance = 0.0;
   /// Set: the object stands in planar ground on this face's plane; only its part above
   /// the plane is drawn (the rest is under the ground), so the ground hides none of it.
@@ -96,41 +116,60 @@ void station_corners(const Camera& camera, const dvec3& lo, const dvec3& hi, dve
     out[i] = to_station(camera, {i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
 }
 
-/// Where a box lies against the view volume, by more than the rounding of any point's
-/// test: +1 outside one of its planes (then so is every box inside it: each of its
-/// corners is found outside that plane by box_outside), −1 inside all of them (then
-/// box_outside finds no box inside it outside one), 0 neither. The margin is 1e-9 of the
-/// corner's coordinates (plus 1e-9 m and the near distance); a double rounds to 1.1e-16
-/// of a value, and a corner's station coordinates and plane sum take a few roundings.
-int box_side(const Camera& camera, const dvec3& lo, const dvec3& hi) {
+/// The margin by which a box's corners must lie outside or inside a plane of the view
+/// volume for box_side and box_test to say so: 1e-9 of the largest of the corners'
+/// station coordinates (summed, plus 1 m and the near distance). A double rounds to
+/// 1.1e-16 of a value, and a point's station coordinates and plane sum take a few
+/// roundings of values no larger than that, so any point of the box is found on the
+/// same side as all of its corners, whatever its own coordinates.
+double side_margin(const Camera& camera, const dvec3 (&corners)[8]) {
+  double largest = 0.0;
+  for (const dvec3& c : corners)
+    largest = std::max(largest, std::abs(c.x) + std::abs(c.y) + std::abs(c.z));
+  return 1e-9 * (1.0 + largest + camera.near);
+}
+
+/// Where a box lies against the view volume: +1 outside one of its planes (every
+/// corner below 0, or with `outside_by_margin` below −side_margin), −1 inside all of
+/// them by side_margin (then every point of the box is kept by each plane's test), 0
+/// neither.
+int box_sides(const Camera& camera, const dvec3& lo, const dvec3& hi, bool outside_by_margin) {
   dvec3 corners[8];
   station_corners(camera, lo, hi, corners);
-  double margin[8];
-  for (int i = 0; i < 8; ++i) {
-    const dvec3& c = corners[i];
-    margin[i] = 1e-9 * (1.0 + std::abs(c.x) + std::abs(c.y) + std::abs(c.z) + camera.near);
-  }
+  const double margin = side_margin(camera, corners);
+  const double out_below = outside_by_margin ? -margin : 0.0;
   bool inside = true;
-  for (ClipPlane plane : clip_planes) {
+  for (int k = 0; k < plane_count; ++k) {
     bool all_out = true;
-    for (int i = 0; i < 8; ++i) {
-      const double d = plane(corners[i], camera);
-      all_out = all_out && d < -margin[i];
-      inside = inside && d > margin[i];
+    for (const dvec3& c : corners) {
+      const double d = inside_plane(k, c, camera);
+      all_out = all_out && d < out_below;
+      inside = inside && d > margin;
     }
     if (all_out) return 1;
   }
   return inside ? -1 : 0;
 }
 
+/// box_sides outside by the margin: +1 then means every box inside this one is
+/// outside the same plane by box_outside's test (each of its corners is), and −1 that
+/// box_outside finds no box inside it outside one.
+int box_side(const Camera& camera, const dvec3& lo, const dvec3& hi) {
+  return box_sides(camera, lo, hi, true);
+}
+
 }  // namespace
+
+int box_test(const Camera& camera, const dvec3& lo, const dvec3& hi) {
+  return box_sides(camera, lo, hi, false);
+}
 
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
   dvec3 corners[8];
   station_corners(camera, lo, hi, corners);
-  for (ClipPlane plane : clip_planes) {
+  for (int k = 0; k < plane_count; ++k) {
     bool all_out = true;
-    for (const dvec3& c : corners) all_out = all_out && plane(c, camera) < 0.0;
+    for (const dvec3& c : corners) all_out = all_out && inside_plane(k, c, camera) < 0.0;
     if (all_out) return true;
   }
   return false;
@@ -160,10 +199,11 @@ struct ViewBuilder::Impl {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> face_order;
   std::set<std::pair<std::uint32_t, std::uint32_t>> unseparated;
   double pixels_per_tangent = 0.0;
-  /// Per cluster, for a terrain tile inside a quadtree node well outside the view volume
-  /// or well inside it (`cull_tiles`): +1 outside, −1 inside (box_outside's answer for
-  /// it, so it is not asked), 0 not known.
-  std::vector<signed char> tile_side;
+  /// Per cluster, where it lies against the view volume when a node over it told (a
+  /// terrain tile under a quadtree node well outside or well inside it, `cull_tiles`; a
+  /// solid under a tree node well inside it, `walk_tree`): +1 outside, −1 inside
+  /// (box_test's answer for it, so it is not asked), 0 not known.
+  std::vector<signed char> known_side;
   /// Per cluster, its faces, side by side: a tile culled whole counts them without
   /// reading its cluster.
   std::vector<int> cluster_faces;
@@ -199,6 +239,7 @@ struct ViewBuilder::Impl {
       for (std::uint32_t o : c.objects) faces += static_cast<int>(env.objects[o].face_count);
       cluster_faces.push_back(faces);
     }
+    known_side.assign(clusters.size(), 0);
     if (!env.clusters.empty())
       for (const UnseparatedPair& p : env.unseparated)
         unseparated.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
@@ -231,18 +272,24 @@ struct ViewBuilder::Impl {
   /// The solids in the tree's order: at each node the subtree on the sensor's side of
   /// its plane first, a leaf's clusters by distance; a subtree whose bounds lie outside
   /// the view volume is culled whole.
-  void walk_tree(std::int32_t id, std::vector<std::uint32_t>& out) {
+  void walk_tree(std::int32_t id, std::vector<std::uint32_t>& out, bool inside = false) {
     if (id < 0 || static_cast<std::size_t>(id) >= env.priority.size()) return;
     const PriorityNode& n = env.priority[static_cast<std::size_t>(id)];
-    if (n.units > 1 && box_outside(camera, n.bounds_min, n.bounds_max)) {
-      tree_stats.culled_cluster += n.faces;
-      tree_stats.culled_cluster_units += n.units;
-      return;
+    // Under a node well inside the view volume every box is inside (box_test), so
+    // neither it nor its clusters are asked.
+    if (!inside && n.units > 1) {
+      const int side = box_test(camera, n.bounds_min, n.bounds_max);
+      if (side > 0) {
+        tree_stats.culled_cluster += n.faces;
+        tree_stats.culled_cluster_units += n.units;
+        return;
+      }
+      inside = side < 0;
     }
     if (!n.is_leaf()) {
       const bool front = glm::dot(n.normal, camera.position) > n.offset;
-      walk_tree(front ? n.front : n.back, out);
-      walk_tree(front ? n.back : n.front, out);
+      walk_tree(front ? n.front : n.back, out, inside);
+      walk_tree(front ? n.back : n.front, out, inside);
       return;
     }
     leaf.assign(n.clusters.begin(), n.clusters.end());
@@ -252,17 +299,17 @@ struct ViewBuilder::Impl {
     for (std::uint32_t c : leaf) {
       if (c >= clusters.size()) continue;
       clusters[c].leaf = id;
+      if (inside) known_side[c] = -1;
       out.push_back(c);
     }
   }
 
-  /// Marks in `tile_side` the tiles (`tile_at`, by place) of each node of a quadtree
+  /// Marks in `known_side` the tiles (`tile_at`, by place) of each node of a quadtree
   /// over them that lies well outside or well inside the view volume (`box_side`), from
   /// the root down: a node so marked whole is not looked into. (On an 11 M-cell grid of
   /// 43 681 tiles, a low pass 40° wide tests some 1 000 nodes a frame here and 1 000
   /// tiles in draw_cluster, where every tile was tested before.)
   void cull_tiles(const std::vector<std::uint32_t>& tile_at, int east, int north) {
-    tile_side.assign(clusters.size(), 0);
     // The nodes' bounds, level by level: level 0 the tiles, each level's node (i, j)
     // the union of (2i, 2j) to (2i + 1, 2j + 1) of the level below.
     struct Box {
@@ -294,14 +341,14 @@ struct ViewBuilder::Impl {
       if (i >= w || j >= h) return;
       const Box& b = level[l][static_cast<std::size_t>(j) * w + i];
       if (!(b.lo.x <= b.hi.x)) return;  // no tile under it
-      if (l == 0) return;               // a tile: box_outside asks it in draw_cluster
+      if (l == 0) return;               // a tile: box_test asks it in draw_cluster
       if (const int side = box_side(camera, b.lo, b.hi); side != 0) {
         const int span = 1 << l;
         for (int tj = j * span; tj < std::min(north, (j + 1) * span); ++tj)
           for (int ti = i * span; ti < std::min(east, (i + 1) * span); ++ti)
             if (const std::uint32_t c = tile_at[static_cast<std::size_t>(tj) * east + ti];
                 c != no_cluster)
-              tile_side[c] = static_cast<signed char>(side);
+              known_side[c] = static_cast<signed char>(side);
         return;
       }
       for (int dj = 0; dj < 2; ++dj)
@@ -1029,12 +1076,14 @@ struct ViewBuilder::Impl {
     }
     // Planes that keep every corner leave the polygon as it is; at the first plane
     // that does not, a polygon wholly outside it is culled without clipping.
+    // A cluster inside the view volume by a margin keeps every corner of its faces.
     std::size_t first_cut = std::size(clip_planes);
     bool outside = false;
-    for (std::size_t k = 0; k < std::size(clip_planes) && first_cut == std::size(clip_planes);
+    for (std::size_t k = 0;
+         !cluster.inside && k < std::size(clip_planes) && first_cut == std::size(clip_planes);
          ++k) {
       std::size_t kept = 0;
-      for (const ClipVertex& v : poly) kept += clip_planes[k](v.p, camera) >= 0;
+      for (const ClipVertex& v : poly) kept += inside_plane(static_cast<int>(k), v.p, camera) >= 0;
       if (kept < poly.size()) first_cut = k, outside = kept == 0;
     }
     if (outside) poly.clear();
@@ -1071,8 +1120,10 @@ struct ViewBuilder::Impl {
   /// view volume or behind closed elements.
   bool draw_cluster(std::uint32_t ci, View& view, const CoverageQuery* coverage) {
     ViewCluster& cluster = clusters[ci];
-    const int side = ci < tile_side.size() ? tile_side[ci] : 0;
-    if (side > 0 || (side == 0 && box_outside(camera, cluster.lo, cluster.hi))) {
+    int side = known_side[ci];
+    if (side == 0) side = box_test(camera, cluster.lo, cluster.hi);
+    cluster.inside = side < 0;
+    if (side > 0) {
       view.stats.culled_cluster += cluster_faces[ci];
       ++view.stats.culled_cluster_units;
       return false;

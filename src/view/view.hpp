@@ -211,6 +211,14 @@ class ViewBuilder {
 /// (the near plane or a side of the field of view).
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi);
 
+/// +1 where box_outside holds; −1 where every corner of the box lies inside every plane
+/// of the view volume by a margin above the rounding of any point's test (1e-9 of the
+/// largest corner's station coordinates, summed, plus 1 m and the near distance), so
+/// that every point of the box is kept by the clip tests; 0 otherwise. A cluster so
+/// found inside, or under a tree node so found, has its faces projected without a clip
+/// test.
+int box_test(const Camera& camera, const dvec3& lo, const dvec3& hi);
+
 /// The whole priority list, without occlusion culling.
 View build_view(const Environment& env, const SceneTones& tones, const Camera& camera,
                 const ViewOptions& options = {});
