@@ -51,9 +51,9 @@ TEST_CASE("box_test: outside exactly as box_outside, inside only where every poi
     for (int k = 0; k < 400; ++k) {
       const dvec3 position(origin + 1000.0 * unit(rng), -origin + 1000.0 * unit(rng),
                            50.0 + 500.0 * unit(rng));
-      const Camera c = camera_at(position, 6.28 * unit(rng), -1.2 * unit(rng) + 0.3,
-                                 0.6 * (unit(rng) - 0.5), 5.0 + 40.0 * unit(rng),
-                                 k % 3 == 0 ? 1e-3 : 0.5 + 5.0 * unit(rng));
+      const Camera c =
+          camera_at(position, 6.28 * unit(rng), -1.2 * unit(rng) + 0.3, 0.6 * (unit(rng) - 0.5),
+                    5.0 + 40.0 * unit(rng), k % 3 == 0 ? 1e-3 : 0.5 + 5.0 * unit(rng));
       for (int b = 0; b < 20; ++b) {
         // A box about a point along a ray of the field (or beyond it), of a size from
         // centimetres to kilometres.
@@ -95,7 +95,8 @@ TEST_CASE("box_test: a box with a corner a hair inside a plane is not inside", "
   // Looking east along +x, level: the near plane is x = position.x + near, and the
   // right-hand plane is y = position.y - (x - position.x)·tan_half_h.
   for (const double origin : {0.0, 2.0e6}) {
-    const Camera c = camera_at(dvec3(origin, 0.0, 100.0), 3.14159265358979 / 2, 0.0, 0.0, 20.0, 1.0);
+    const Camera c =
+        camera_at(dvec3(origin, 0.0, 100.0), 3.14159265358979 / 2, 0.0, 0.0, 20.0, 1.0);
     const double near_x = c.position.x + c.near;
     // Its west face on (or just east of) the near plane, the rest well inside: within
     // the margin (3e-9 m here: the corners' station coordinates sum to about 1.1 m), it
