@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "view/plan_index.hpp"
+
 namespace aeoss {
 
 dvec3 to_station(const Camera& camera, const dvec3& enu) {
@@ -734,6 +736,14 @@ struct ViewBuilder::Impl {
       else
         plane_of[k] = face;
     };
+    // Places whose bounds may meet a rectangle: with many terrain clusters (a grid's
+    // tiles), from buckets over them, else all. A place whose bounds meet neither the
+    // object's footprint nor the rectangle between the sensor and it (which holds the
+    // footprint) changes nothing below, so only those the index gives are visited.
+    std::vector<dvec2> box_lo(n), box_hi(n);
+    for (std::size_t p = 0; p < n; ++p) box_lo[p] = boxes[p].lo, box_hi[p] = boxes[p].hi;
+    PlanIndex index(box_lo, box_hi, 4.0 * eps);
+    std::vector<std::uint32_t> near;
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const ViewCluster& o = clusters[objs[k]];
       const dvec2 lo(o.lo), hi(o.hi);
@@ -741,11 +751,19 @@ struct ViewBuilder::Impl {
       // terrain between the sensor and the object, in the terrain's order: it hides none
       // (and lies under none of the object), so the loop below ends there.
       std::size_t last_under = n;
-      for (std::size_t p = n; p-- > 0;)
-        if (overlaps(boxes[p], lo, hi)) {
-          last_under = p;
-          break;
-        }
+      if (index.used() && index.gather(lo, hi, n, near)) {
+        for (std::size_t q = near.size(); q-- > 0;)
+          if (overlaps(boxes[near[q]], lo, hi)) {
+            last_under = near[q];
+            break;
+          }
+      } else {
+        for (std::size_t p = n; p-- > 0;)
+          if (overlaps(boxes[p], lo, hi)) {
+            last_under = p;
+            break;
+          }
+      }
       const std::size_t end = last_under < n ? last_under + 1 : n;
       const double base = std::min(camera.position.z, o.lo.z);
       const bool can_hide = highest > base + eps;
@@ -754,14 +772,15 @@ struct ViewBuilder::Impl {
       // the sensor's height towards the base no faster than over that distance.
       const double reach = glm::length(glm::max(glm::max(lo - eye, eye - hi), dvec2(0.0)));
       const double eye_z = camera.position.z;
-      for (std::size_t p = 0; p < end; ++p) {
+      // Place p: whether it lies under the object, and whether it may hide it.
+      auto visit = [&](std::size_t p) __attribute__((always_inline)) {
         const Box& t = boxes[p];
         if (overlaps(t, lo, hi)) {
           several[k] = several[k] || place[k] != n;
           place[k] = std::min(place[k], p);
           join_plane(k, terrain[p]);
         }
-        if (!can_hide || !(t.top > base + eps) || !overlaps(t, between_lo, between_hi)) continue;
+        if (!can_hide || !(t.top > base + eps) || !overlaps(t, between_lo, between_hi)) return;
         // The part of the cluster between the sensor and the object, in plan.
         const dvec2 part_lo = glm::max(t.lo, between_lo), part_hi = glm::min(t.hi, between_hi);
         // The lowest a sight line from the sensor to the object (at or above its base)
@@ -792,6 +811,11 @@ struct ViewBuilder::Impl {
           last_hider[k] = static_cast<long>(p);
           join_plane(k, terrain[p]);
         }
+      };
+      if (index.used() && index.gather(between_lo, between_hi, end, near)) {
+        for (const std::uint32_t p : near) visit(p);
+      } else {
+        for (std::size_t p = 0; p < end; ++p) visit(p);
       }
     }
   }
