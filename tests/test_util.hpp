@@ -1,9 +1,12 @@
 #pragma once
-// Small helpers shared by the tests: paths to test data and a scratch folder.
+// Small helpers shared by the tests: paths to test data, a scratch folder, a camera.
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
+
+#include "core/frame_spec.hpp"
 
 namespace aeoss::test {
 
@@ -18,6 +21,22 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// A camera at `position` looking along `boresight` (unit), level (its right axis
+/// horizontal), `half_h_degrees` half the horizontal field, the vertical from the raster.
+inline Camera camera_along(const dvec3& position, const dvec3& boresight, double half_h_degrees,
+                           int width, int height, double near = 1.0) {
+  Camera c;
+  c.position = position;
+  const dvec3 v = glm::normalize(glm::cross(boresight, dvec3(0.0, 0.0, 1.0)));
+  c.axes = dmat3(boresight, v, glm::cross(v, boresight));
+  c.tan_half_h = std::tan(half_h_degrees * 3.14159265358979 / 180.0);
+  c.width = width;
+  c.height = height;
+  c.tan_half_v = c.tan_half_h * height / width;
+  c.near = near;
+  return c;
 }
 
 }  // namespace aeoss::test

@@ -19,8 +19,8 @@ using namespace aeoss;
 
 namespace {
 
-/// The scene: a Gaussian ridge (80 m, 40 m spread, level beyond 200 m) along y = 0 over 273 × 273 points at
-/// 10 m (tiles of 160 m from x, y = −1360; the quadtree over them splits at x = −80), a
+/// The scene: a Gaussian ridge (80 m, 40 m spread, level beyond 200 m) along y = 0 over 273 × 273
+/// points at 10 m (tiles of 160 m from x, y = −1360; the quadtree over them splits at x = −80), a
 /// flat surround, halls at y = 650 from x = −600 to 600 and a long one over x = −300 to
 /// −60 at y = 440 (on flat tiles, a tile north of the ridge's), towers at y = −200 before each
 /// sensor.
@@ -43,37 +43,33 @@ std::filesystem::path write_scene() {
            "size = { east = 6000.0, north = 6000.0 }\n"
            "tones = { day_bright = 110, day_dark = 90, night_bright = 70, night_dark = 60 }\n";
   for (int k = 0; k < 9; ++k)
-    scene << "[[object]]\nmodel = \"box_building\"\nname = \"hall" << k << "\"\n"
-          << "at = { east = " << -600 + 150 * k << ", north = 650 }\nheading = 0\n"
-          << "size = { length = 60, width = 30, height = 20 }\n"
-          << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-          << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 }\n";
+    scene
+        << "[[object]]\nmodel = \"box_building\"\nname = \"hall" << k << "\"\n"
+        << "at = { east = " << -600 + 150 * k << ", north = 650 }\nheading = 0\n"
+        << "size = { length = 60, width = 30, height = 20 }\n"
+        << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
+        << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
+           "}\n";
   scene << "[[object]]\nmodel = \"box_building\"\nname = \"hall-long\"\n"
            "at = { east = -280, north = 440 }\nheading = 90\n"
            "size = { length = 440, width = 30, height = 20 }\n"
            "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-           "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 }\n";
+           "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
+           "}\n";
   for (const int east : {-500, 100, 500})
-    scene << "[[object]]\nmodel = \"box_building\"\nname = \"tower" << east << "\"\n"
-          << "at = { east = " << east << ", north = -200 }\nheading = 0\n"
-          << "size = { length = 8, width = 8, height = 30 }\n"
-          << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-          << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 }\n";
+    scene
+        << "[[object]]\nmodel = \"box_building\"\nname = \"tower" << east << "\"\n"
+        << "at = { east = " << east << ", north = -200 }\nheading = 0\n"
+        << "size = { length = 8, width = 8, height = 30 }\n"
+        << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
+        << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
+           "}\n";
   return dir / "scene.toml";
 }
 
 Camera sensor_at(double east) {
-  Camera c;
-  c.position = dvec3(east, -280.0, 20.0);
-  const dvec3 u = glm::normalize(dvec3(0.0, 530.0, -10.0));
-  const dvec3 v = glm::normalize(glm::cross(u, dvec3(0.0, 0.0, 1.0)));
-  c.axes = dmat3(u, v, glm::cross(v, u));
-  c.tan_half_h = std::tan(35.0 * 3.14159265358979 / 180.0);
-  c.width = 320;
-  c.height = 160;
-  c.tan_half_v = c.tan_half_h * 160.0 / 320.0;
-  c.near = 1.0;
-  return c;
+  return test::camera_along(dvec3(east, -280.0, 20.0), glm::normalize(dvec3(0.0, 530.0, -10.0)),
+                            35.0, 320, 160);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "../test_util.hpp"
 #include "scene/priority.hpp"
 #include "scene/scene.hpp"
 #include "scene/terrain_levels.hpp"
@@ -38,18 +39,9 @@ Environment rolling_ground() {
 }
 
 Camera low_camera(const HeightField& f, double east, double north, double heading, double down) {
-  Camera c;
-  c.position = dvec3(east, north, f.height_at(east, north) + 30.0);
   const dvec3 u(std::sin(heading) * std::cos(down), std::cos(heading) * std::cos(down),
                 -std::sin(down));
-  const dvec3 v = glm::normalize(glm::cross(u, dvec3(0.0, 0.0, 1.0)));
-  c.axes = dmat3(u, v, glm::cross(v, u));
-  c.tan_half_h = std::tan(20.0 * 3.14159265358979 / 180.0);
-  c.width = 160;
-  c.height = 120;
-  c.tan_half_v = c.tan_half_h * 120.0 / 160.0;
-  c.near = 1.0;
-  return c;
+  return test::camera_along(dvec3(east, north, f.height_at(east, north) + 30.0), u, 20.0, 160, 120);
 }
 
 }  // namespace
