@@ -1,9 +1,13 @@
 // Hills that hide on a grid of many tiles: a ridge 80 m high across a grid of 17 × 17
 // tiles (enough that the view stage looks up the terrain under and before each object in
 // its bucket index over the tiles, src/view/plan_index.hpp) hides ten halls beyond it
-// from three low sensors in front of it, point sampled and anti-aliased, while the tower
+// from four low sensors in front of it, point sampled and anti-aliased, while the tower
 // before each sensor shows. One hall, 440 m long, lies over tiles of two quarters of the
-// quadtree over tiles.
+// quadtree over tiles. Another, 840 m long, lies over tiles of both northern quarters:
+// from the sensor at east −100 (in the south-western quarter) it goes before its first
+// tile, in the north-western quarter, and the ridge's tiles that hide its eastern part
+// come later, in the north-eastern quarter, outside the buckets of its footprint; only
+// the index's answer for the rectangle between the sensor and it finds them.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -22,8 +26,8 @@ namespace {
 /// The scene: a Gaussian ridge (80 m, 40 m spread, level beyond 200 m) along y = 0 over 273 × 273
 /// points at 10 m (tiles of 160 m from x, y = −1360; the quadtree over them splits at x = −80), a
 /// flat surround, halls at y = 650 from x = −600 to 600 and a long one over x = −300 to
-/// −60 at y = 440 (on flat tiles, a tile north of the ridge's), towers at y = −200 before each
-/// sensor.
+/// −60 at y = 440 (on flat tiles, a tile north of the ridge's), a longer one over x = −420 to
+/// 420 at y = 500, towers at y = −200 before each sensor.
 std::filesystem::path write_scene() {
   const auto dir = test::scratch_dir("ridge-wide");
   {
@@ -56,7 +60,13 @@ std::filesystem::path write_scene() {
            "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
            "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
            "}\n";
-  for (const int east : {-500, 100, 500})
+  scene << "[[object]]\nmodel = \"box_building\"\nname = \"hall-wide\"\n"
+           "at = { east = 0, north = 500 }\nheading = 90\n"
+           "size = { length = 840, width = 20, height = 20 }\n"
+           "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
+           "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
+           "}\n";
+  for (const int east : {-500, -100, 100, 500})
     scene
         << "[[object]]\nmodel = \"box_building\"\nname = \"tower" << east << "\"\n"
         << "at = { east = " << east << ", north = -200 }\nheading = 0\n"
@@ -80,11 +90,11 @@ TEST_CASE("a ridge hides the halls beyond it on a grid of many tiles", "[scan][t
   std::set<std::uint32_t> halls;
   for (std::uint32_t o = 0; o < env.objects.size(); ++o)
     if (env.objects[o].name.rfind("hall", 0) == 0) halls.insert(o);
-  REQUIRE(halls.size() == 10u);
+  REQUIRE(halls.size() == 11u);
   Conditions conditions;
   conditions.illumination = glm::normalize(dvec3(0.3, -0.5, 0.8));
   const SceneTones tones = scene_tones(env, conditions);
-  for (const double east : {-500.0, 100.0, 500.0}) {
+  for (const double east : {-500.0, -100.0, 100.0, 500.0}) {
     const Camera camera = sensor_at(east);
     INFO("sensor at east " << east);
     std::uint32_t tower = 0;
