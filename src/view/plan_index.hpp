@@ -29,7 +29,7 @@ class PlanIndex {
   /// for fewer than `least` rectangles, or where the grid would have more than 4 n + 64
   /// buckets.
   PlanIndex(const std::vector<dvec2>& lo, const std::vector<dvec2>& hi, double pad)
-      : pad_(pad), stamp_(lo.size(), 0) {
+      : pad_(pad) {
     const std::size_t n = lo.size();
     if (n < least) return;
     std::vector<double> sides(n);
@@ -84,8 +84,12 @@ class PlanIndex {
         for (int i = i0; i <= i1; ++i)
           places_[count[static_cast<std::size_t>(j) * nx_ + i]++] = static_cast<std::uint32_t>(p);
     }
+    stamp_.assign(n, 0);
     used_ = true;
   }
+
+  /// Fewer rectangles than this are not indexed.
+  static constexpr std::size_t least = 256;
 
   [[nodiscard]] bool used() const { return used_; }
 
@@ -123,7 +127,6 @@ class PlanIndex {
   }
 
  private:
-  static constexpr std::size_t least = 256;
   static constexpr int wide = 8;
 
   /// Whether [lo, hi] reaches beyond the grid's buckets.

@@ -740,8 +740,10 @@ struct ViewBuilder::Impl {
     // tiles), from buckets over them, else all. A place whose bounds meet neither the
     // object's footprint nor the rectangle between the sensor and it (which holds the
     // footprint) changes nothing below, so only those the index gives are visited.
-    std::vector<dvec2> box_lo(n), box_hi(n);
-    for (std::size_t p = 0; p < n; ++p) box_lo[p] = boxes[p].lo, box_hi[p] = boxes[p].hi;
+    // (Fewer places than the index takes: none of its input is made.)
+    const std::size_t indexed = n >= PlanIndex::least ? n : 0;
+    std::vector<dvec2> box_lo(indexed), box_hi(indexed);
+    for (std::size_t p = 0; p < indexed; ++p) box_lo[p] = boxes[p].lo, box_hi[p] = boxes[p].hi;
     PlanIndex index(box_lo, box_hi, 4.0 * eps);
     std::vector<std::uint32_t> near;
     for (std::size_t k = 0; k < objs.size(); ++k) {
