@@ -28,8 +28,7 @@ class PlanIndex {
   /// Over `lo`/`hi` (n rectangles), buckets the size of their median side; not used
   /// for fewer than `least` rectangles, or where the grid would have more than 4 n + 64
   /// buckets.
-  PlanIndex(const std::vector<dvec2>& lo, const std::vector<dvec2>& hi, double pad)
-      : pad_(pad) {
+  PlanIndex(const std::vector<dvec2>& lo, const std::vector<dvec2>& hi, double pad) : pad_(pad) {
     const std::size_t n = lo.size();
     if (n < least) return;
     std::vector<double> sides(n);
