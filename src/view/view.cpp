@@ -134,23 +134,34 @@ double side_margin(const Camera& camera, const dvec3 (&corners)[8]) {
 /// Where a box lies against the view volume: +1 outside one of its planes (every
 /// corner below 0, or with `outside_by_margin` below −side_margin), −1 inside all of
 /// them by side_margin (then every point of the box is kept by each plane's test), 0
-/// neither.
-int box_sides(const Camera& camera, const dvec3& lo, const dvec3& hi, bool outside_by_margin) {
+/// neither. Without `find_inside`, only +1 or 0: no margin is computed and the corners
+/// are compared with 0 alone (box_outside).
+template <bool find_inside>
+int box_sides_of(const Camera& camera, const dvec3& lo, const dvec3& hi, bool outside_by_margin) {
   dvec3 corners[8];
   station_corners(camera, lo, hi, corners);
-  const double margin = side_margin(camera, corners);
-  const double out_below = outside_by_margin ? -margin : 0.0;
+  const double margin = find_inside ? side_margin(camera, corners) : 0.0;
+  const double out_below = find_inside && outside_by_margin ? -margin : 0.0;
   bool inside = true;
   for (int k = 0; k < plane_count; ++k) {
     bool all_out = true;
     for (const dvec3& c : corners) {
-      const double d = inside_plane(k, c, camera);
-      all_out = all_out && d < out_below;
-      inside = inside && d > margin;
+      if constexpr (find_inside) {
+        const double d = inside_plane(k, c, camera);
+        all_out = all_out && d < out_below;
+        inside = inside && d > margin;
+      } else if (!(inside_plane(k, c, camera) < out_below)) {
+        all_out = false;  // (the plane's other corners need no test)
+        break;
+      }
     }
     if (all_out) return 1;
   }
-  return inside ? -1 : 0;
+  return find_inside && inside ? -1 : 0;
+}
+
+int box_sides(const Camera& camera, const dvec3& lo, const dvec3& hi, bool outside_by_margin) {
+  return box_sides_of<true>(camera, lo, hi, outside_by_margin);
 }
 
 /// box_sides outside by the margin: +1 then means every box inside this one is
@@ -167,14 +178,7 @@ int box_test(const Camera& camera, const dvec3& lo, const dvec3& hi) {
 }
 
 bool box_outside(const Camera& camera, const dvec3& lo, const dvec3& hi) {
-  dvec3 corners[8];
-  station_corners(camera, lo, hi, corners);
-  for (int k = 0; k < plane_count; ++k) {
-    bool all_out = true;
-    for (const dvec3& c : corners) all_out = all_out && inside_plane(k, c, camera) < 0.0;
-    if (all_out) return true;
-  }
-  return false;
+  return box_sides_of<false>(camera, lo, hi, false) > 0;
 }
 
 /// Frame 2, lazily: the tree is walked front to back, one leaf at a time.
