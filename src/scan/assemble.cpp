@@ -305,8 +305,10 @@ class FrameScanner final : public CoverageQuery {
     return true;
   }
 
-  /// Closes the seams and puts each line's spans in element order, straight into the
-  /// frame's array (each line's place in it known from the lines' counts).
+  /// Closes the seams and puts each line's spans in element order: sorted into a
+  /// buffer of one line, which stays in the cache, then appended to the frame's array,
+  /// reserved, not filled first (a frame's spans are megabytes: one pass of writing
+  /// them fewer).
   VideoAssembler finish() {
     VideoAssembler vas;
     vas.width = camera_.width;
@@ -314,11 +316,11 @@ class FrameScanner final : public CoverageQuery {
     vas.line_start.assign(static_cast<std::size_t>(camera_.height) + 1, 0);
     for (std::size_t y = 0; y < lines_.size(); ++y)
       vas.line_start[y + 1] = vas.line_start[y] + lines_[y].size();
-    vas.spans.resize(vas.line_start.back());
+    vas.spans.reserve(vas.line_start.back());
     for (int y = 0; y < camera_.height; ++y) {
       std::vector<Span>& out = lines_[static_cast<std::size_t>(y)];
-      const std::span<Span> sorted(vas.spans.data() + vas.line_start[static_cast<std::size_t>(y)],
-                                   out.size());
+      if (line_sorted_.size() < out.size()) line_sorted_.resize(out.size());
+      const std::span<Span> sorted(line_sorted_.data(), out.size());
       // Ascending elements, in the order written where they tie (an element's fragments,
       // front to back). A line of few spans is sorted by insertion; a fuller one by
       // counting, where `ends_` (zero outside a line's use) counts the spans starting at
@@ -350,6 +352,7 @@ class FrameScanner final : public CoverageQuery {
         std::fill(ends_.begin() + lo, ends_.begin() + hi + 2, 0u);
       }
       if (antialias_) close_seams(y, sorted);
+      vas.spans.insert(vas.spans.end(), sorted.begin(), sorted.end());
       out.clear();
     }
     return vas;
@@ -959,6 +962,7 @@ class FrameScanner final : public CoverageQuery {
   static constexpr std::size_t few_spans = 16;  ///< finish: sorted by insertion up to this many
   std::vector<std::uint32_t> ends_;  ///< finish: per element of a line, where its spans start
   std::vector<std::uint64_t> keys_;  ///< finish: per span of a line of few, its element and place
+  std::vector<Span> line_sorted_;    ///< finish: a line's spans in element order
   std::vector<Best> best_;
   std::vector<int> count_;
   std::vector<Entry> entries_;
