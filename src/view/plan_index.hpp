@@ -28,11 +28,20 @@ class PlanIndex {
   /// Over `lo`/`hi` (n rectangles), buckets the size of their median side; not used
   /// for fewer than `least` rectangles, or where the grid would have more than 4 n + 64
   /// buckets.
-  PlanIndex(const std::vector<dvec2>& lo, const std::vector<dvec2>& hi, double pad) : pad_(pad) {
-    const std::size_t n = lo.size();
+  PlanIndex(const std::vector<dvec2>& lo, const std::vector<dvec2>& hi, double pad)
+      : PlanIndex(
+            lo.size(), [&](std::size_t p) { return lo[p]; }, [&](std::size_t p) { return hi[p]; },
+            pad) {}
+
+  /// The same over n rectangles read in place: rectangle p is [lo_of(p), hi_of(p)].
+  template <class Lo, class Hi>
+  PlanIndex(std::size_t n, Lo lo_of, Hi hi_of, double pad) : pad_(pad) {
     if (n < least) return;
     std::vector<double> sides(n);
-    for (std::size_t p = 0; p < n; ++p) sides[p] = std::max(hi[p].x - lo[p].x, hi[p].y - lo[p].y);
+    for (std::size_t p = 0; p < n; ++p) {
+      const dvec2 side = hi_of(p) - lo_of(p);
+      sides[p] = std::max(side.x, side.y);
+    }
     std::nth_element(sides.begin(), sides.begin() + n / 2, sides.end());
     size_ = sides[n / 2];
     if (!(size_ > 0.0) || !std::isfinite(size_)) return;
@@ -41,10 +50,10 @@ class PlanIndex {
     std::vector<char> small(n);
     dvec2 from(std::numeric_limits<double>::infinity()), to(-from);
     for (std::size_t p = 0; p < n; ++p) {
-      small[p] = std::isfinite(lo[p].x) && std::isfinite(lo[p].y) && std::isfinite(hi[p].x) &&
-                 std::isfinite(hi[p].y) && hi[p].x - lo[p].x <= wide * size_ &&
-                 hi[p].y - lo[p].y <= wide * size_;
-      if (small[p]) from = glm::min(from, lo[p]), to = glm::max(to, hi[p]);
+      const dvec2 lo = lo_of(p), hi = hi_of(p);
+      small[p] = std::isfinite(lo.x) && std::isfinite(lo.y) && std::isfinite(hi.x) &&
+                 std::isfinite(hi.y) && hi.x - lo.x <= wide * size_ && hi.y - lo.y <= wide * size_;
+      if (small[p]) from = glm::min(from, lo), to = glm::max(to, hi);
     }
     if (!(from.x <= to.x)) return;
     origin_ = from - dvec2(0.5 * size_ + pad_);
@@ -61,7 +70,7 @@ class PlanIndex {
     std::size_t entries = 0;
     for (std::size_t p = 0; p < n; ++p) {
       range[p] = {0, 0, -1, -1};
-      const dvec2 a = lo[p] - dvec2(pad_), b = hi[p] + dvec2(pad_);
+      const dvec2 a = lo_of(p) - dvec2(pad_), b = hi_of(p) + dvec2(pad_);
       if (!(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(b.x) && std::isfinite(b.y))) {
         everywhere_.push_back(static_cast<std::uint32_t>(p));
         continue;
@@ -86,9 +95,6 @@ class PlanIndex {
     stamp_.assign(n, 0);
     used_ = true;
   }
-
-  /// Fewer rectangles than this are not indexed.
-  static constexpr std::size_t least = 256;
 
   [[nodiscard]] bool used() const { return used_; }
 
@@ -126,6 +132,7 @@ class PlanIndex {
   }
 
  private:
+  static constexpr std::size_t least = 256;
   static constexpr int wide = 8;
 
   /// Whether [lo, hi] reaches beyond the grid's buckets.

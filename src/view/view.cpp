@@ -744,11 +744,9 @@ struct ViewBuilder::Impl {
     // tiles), from buckets over them, else all. A place whose bounds meet neither the
     // object's footprint nor the rectangle between the sensor and it (which holds the
     // footprint) changes nothing below, so only those the index gives are visited.
-    // (Fewer places than the index takes: none of its input is made.)
-    const std::size_t indexed = n >= PlanIndex::least ? n : 0;
-    std::vector<dvec2> box_lo(indexed), box_hi(indexed);
-    for (std::size_t p = 0; p < indexed; ++p) box_lo[p] = boxes[p].lo, box_hi[p] = boxes[p].hi;
-    PlanIndex index(box_lo, box_hi, 4.0 * eps);
+    PlanIndex index(
+        n, [&](std::size_t p) { return boxes[p].lo; }, [&](std::size_t p) { return boxes[p].hi; },
+        4.0 * eps);
     std::vector<std::uint32_t> near;
     for (std::size_t k = 0; k < objs.size(); ++k) {
       const ViewCluster& o = clusters[objs[k]];
@@ -757,7 +755,7 @@ struct ViewBuilder::Impl {
       // terrain between the sensor and the object, in the terrain's order: it hides none
       // (and lies under none of the object), so the loop below ends there.
       std::size_t last_under = n;
-      if (index.used() && index.gather(lo, hi, n, near)) {
+      if (index.gather(lo, hi, n, near)) {
         for (std::size_t q = near.size(); q-- > 0;)
           if (overlaps(boxes[near[q]], lo, hi)) {
             last_under = near[q];
@@ -818,7 +816,7 @@ struct ViewBuilder::Impl {
           join_plane(k, terrain[p]);
         }
       };
-      if (index.used() && index.gather(between_lo, between_hi, end, near)) {
+      if (index.gather(between_lo, between_hi, end, near)) {
         for (const std::uint32_t p : near) visit(p);
       } else {
         for (std::size_t p = 0; p < end; ++p) visit(p);
