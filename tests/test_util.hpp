@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/frame_spec.hpp"
+#include "flight/attitude.hpp"
 
 namespace aeoss::test {
 
@@ -29,9 +30,8 @@ inline Camera camera_along(const dvec3& position, const dvec3& boresight, double
                            int width, int height, double near = 1.0) {
   Camera c;
   c.position = position;
-  const dvec3 v = glm::normalize(glm::cross(boresight, dvec3(0.0, 0.0, 1.0)));
-  c.axes = dmat3(boresight, v, glm::cross(v, boresight));
-  c.tan_half_h = std::tan(half_h_degrees * 3.14159265358979 / 180.0);
+  c.axes = look_along(boresight);
+  c.tan_half_h = std::tan(half_h_degrees * degrees);
   c.width = width;
   c.height = height;
   c.tan_half_v = c.tan_half_h * height / width;
