@@ -46,34 +46,24 @@ std::filesystem::path write_scene() {
            "[terrain]\ngrid = \"ground.asc\"\ntolerance = 0.05\n"
            "size = { east = 6000.0, north = 6000.0 }\n"
            "tones = { day_bright = 110, day_dark = 90, night_bright = 70, night_dark = 60 }\n";
+  // One box building (every one has the same tones).
+  auto building = [&](const std::string& name, int east, int north, int heading, int length,
+                      int width, int height) {
+    scene
+        << "[[object]]\nmodel = \"box_building\"\nname = \"" << name << "\"\n"
+        << "at = { east = " << east << ", north = " << north << " }\nheading = " << heading
+        << "\nsize = { length = " << length << ", width = " << width << ", height = " << height
+        << " }\n"
+        << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
+        << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
+           "}\n";
+  };
   for (int k = 0; k < 9; ++k)
-    scene
-        << "[[object]]\nmodel = \"box_building\"\nname = \"hall" << k << "\"\n"
-        << "at = { east = " << -600 + 150 * k << ", north = 650 }\nheading = 0\n"
-        << "size = { length = 60, width = 30, height = 20 }\n"
-        << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-        << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
-           "}\n";
-  scene << "[[object]]\nmodel = \"box_building\"\nname = \"hall-long\"\n"
-           "at = { east = -280, north = 440 }\nheading = 90\n"
-           "size = { length = 440, width = 30, height = 20 }\n"
-           "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-           "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
-           "}\n";
-  scene << "[[object]]\nmodel = \"box_building\"\nname = \"hall-wide\"\n"
-           "at = { east = 0, north = 500 }\nheading = 90\n"
-           "size = { length = 840, width = 20, height = 20 }\n"
-           "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-           "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
-           "}\n";
+    building("hall" + std::to_string(k), -600 + 150 * k, 650, 0, 60, 30, 20);
+  building("hall-long", -280, 440, 90, 440, 30, 20);
+  building("hall-wide", 0, 500, 90, 840, 20, 20);
   for (const int east : {-500, -100, 100, 500})
-    scene
-        << "[[object]]\nmodel = \"box_building\"\nname = \"tower" << east << "\"\n"
-        << "at = { east = " << east << ", north = -200 }\nheading = 0\n"
-        << "size = { length = 8, width = 8, height = 30 }\n"
-        << "tones.roof = { day_bright = 230, day_dark = 150, night_bright = 40, night_dark = 35 }\n"
-        << "tones.walls = { day_bright = 200, day_dark = 140, night_bright = 160, night_dark = 150 "
-           "}\n";
+    building("tower" + std::to_string(east), east, -200, 0, 8, 8, 30);
   return dir / "scene.toml";
 }
 
