@@ -166,11 +166,18 @@ struct HeightField {
 /// `size` cells from cell (i0, j0), or one of a cell's two triangles (split along its
 /// south-west to north-east diagonal: `lower` is the south-east one).
 struct TerrainBlock {
-  enum class Part : std::uint8_t { square, lower, upper };
+  /// A square of one plane, a cell's south-east or north-west triangle, or a rectangle of
+  /// one plane (merged terrain: `size` cells east, `north` cells north).
+  enum class Part : std::uint8_t { square, lower, upper, rectangle };
   int i0 = 0;
   int j0 = 0;
   int size = 1;
   Part part = Part::square;
+  int north = 0;  ///< a rectangle's cells north
+  /// A rectangle's place in its tile's order, from where its tile lies against its plane:
+  /// +1 every grid point of the tile on or above the plane, −1 on or below (see
+  /// TerrainTile).
+  std::int8_t ground = 0;
 };
 
 /// Side of a terrain tile, in grid cells (a power of two); tiles start at the grid's
@@ -182,6 +189,13 @@ constexpr int terrain_tile_cells = 16;
 /// viewpoint, the faces in the quadtree's front-to-back order (at each node, the
 /// quarter the viewpoint is in, or nearest, first; the opposite quarter last) are in
 /// priority order: a face can hide only faces after it.
+///
+/// A rectangle (merged terrain) is a union of such leaves on one plane, where every grid
+/// point of the tile lies on one side of that plane or on it (`ground`). It takes the
+/// place of its first leaf in that order or of its last. A ray that meets the plane
+/// passes from the sensor's side to the other; so where the tile lies on the sensor's
+/// side, nothing of the tile lies behind the rectangle and it goes last, and where the
+/// tile lies on the other side, nothing of it lies in front and it goes first.
 struct TerrainTile {
   std::uint32_t object = 0;
   std::vector<TerrainBlock> blocks;

@@ -1,14 +1,18 @@
 #include "scene/terrain.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace aeoss {
 
@@ -261,6 +265,7 @@ using CellList = std::vector<std::pair<int, int>>;
 struct Regions {
   std::vector<int> region, owner;
   std::vector<Plane> planes;
+  std::vector<int> plane_of;  ///< per region, its plane
   int count = 0;
 };
 
@@ -304,6 +309,7 @@ class RegionGrower {
           r_.planes.push_back(p);
         }
         const int r = r_.count++;
+        r_.plane_of.push_back(plane);
         for (const auto& [ci, cj] : best) {
           r_.region[g_.cell(ci, cj)] = r;
           for (int dj = 0; dj <= 1; ++dj)
@@ -435,6 +441,12 @@ struct Block {
 /// triangles each); `used` marks every vertex that is a corner of a block.
 struct Cover {
   std::vector<Block> squares, unmerged;
+  /// Squares of one plane and class in one tile, merged (merge_rectangles).
+  struct Rectangle {
+    int i0, j0, east, north;
+    std::int8_t ground;  ///< TerrainBlock::ground
+  };
+  std::vector<Rectangle> rectangles;
   std::vector<char> used;
 };
 
@@ -480,6 +492,145 @@ Cover cover_with_squares(const GridIndex& g, const std::vector<int>& region, std
   return out;
 }
 
+/// Merges the squares of one plane and class in one tile (one or more regions) into
+/// fewer rectangles, where the tile's order allows it (TerrainTile) and where their faces
+/// take one tone whatever their heights (the same at their lowest and highest points). A
+/// rectangle takes the place of its first or its last cell in the quadtree's order; the
+/// faces whose places that moves it past lie in the smallest quadtree node holding it, so
+/// every grid point of that node must lie on the plane or on one side of it (nothing is
+/// to check where the rectangle is the node). Each rectangle is the largest so allowed
+/// left of the squares' cells (the first found in row order where several are as large),
+/// at most 28 cells east and north together (so at most 56 corners along its sides); the
+/// squares stay where that makes no fewer faces. Then every vertex a face has as a corner
+/// is marked `used` again.
+void merge_rectangles(const HeightField& f, const TerrainTones& tt, const GridIndex& g,
+                      const Regions& r, const std::vector<double>& z, Cover& cover) {
+  const double steep_cos = std::cos(tt.steep_slope * degrees);
+  auto point = [&](int i, int j) {
+    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
+  };
+  // The squares by tile, plane and class (regions of one class may share a plane), in
+  // their order.
+  std::map<std::tuple<int, int, int>, std::vector<std::size_t>> groups;
+  for (std::size_t k = 0; k < cover.squares.size(); ++k) {
+    const Block& q = cover.squares[k];
+    const int region = r.region[g.cell(q.i0, q.j0)];
+    groups[{g.tile(q.i0, q.j0), r.plane_of[static_cast<std::size_t>(region)],
+            tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(q.i0, q.j0)]}]
+        .push_back(k);
+  }
+  constexpr int side = terrain_tile_cells;
+  constexpr int levels = std::countr_zero(static_cast<unsigned>(side)) + 1;
+  std::vector<char> merged(cover.squares.size(), 0);
+  std::vector<Cover::Rectangle> found;
+  for (const auto& [key, squares] : groups) {
+    if (squares.size() < 2) continue;
+    const Block& first = cover.squares[squares.front()];
+    const Plane& plane = r.planes[static_cast<std::size_t>(std::get<1>(key))];
+    const int ti0 = first.i0 / side * side, tj0 = first.j0 / side * side;
+    // One tone at the squares' lowest and highest points.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const std::size_t k : squares) {
+      const Block& q = cover.squares[k];
+      for (const auto& [di, dj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}}) {
+        const double h = z[g.vertex(q.i0 + di * q.size, q.j0 + dj * q.size)];
+        lo = std::min(lo, h), hi = std::max(hi, h);
+      }
+    }
+    const int cls = std::get<2>(key);
+    const dvec3 a = point(first.i0, first.j0), b = point(first.i0 + first.size, first.j0),
+                c = point(first.i0 + first.size, first.j0 + first.size);
+    const FourTones low = terrain_tones_for(tt, steep_cos, cls, a, b, c, lo);
+    const FourTones high = terrain_tones_for(tt, steep_cos, cls, a, b, c, hi);
+    if (low.day_bright != high.day_bright || low.day_dark != high.day_dark ||
+        low.night_bright != high.night_bright || low.night_dark != high.night_dark)
+      continue;
+    // Per quadtree node of the tile (level l: 2^l cells a side), where its grid points lie
+    // against the plane: bit 0 none below it, bit 1 none above it.
+    std::array<std::array<std::array<char, side>, side>, levels> node_side{};
+    for (int l = 0; l < levels; ++l) {
+      const int s = 1 << l;
+      for (int nj = 0; nj < side / s; ++nj)
+        for (int ni = 0; ni < side / s; ++ni) {
+          bool above = true, below = true;
+          for (int j = tj0 + nj * s; j <= std::min(tj0 + (nj + 1) * s, g.cell_rows); ++j)
+            for (int i = ti0 + ni * s; i <= std::min(ti0 + (ni + 1) * s, g.cell_columns); ++i) {
+              const double d = z[g.vertex(i, j)] - plane.at(i, j);
+              above = above && d >= 0.0, below = below && d <= 0.0;
+            }
+          node_side[l][nj][ni] = static_cast<char>((above ? 1 : 0) | (below ? 2 : 0));
+        }
+    }
+    // The rectangle [i, i + w) × [j, j + h) of the tile's cells: 0 not allowed, else its
+    // TerrainBlock::ground.
+    auto ground_of = [&](int i, int j, int w, int h) -> int {
+      int l = 0;
+      while ((i >> l) != ((i + w - 1) >> l) || (j >> l) != ((j + h - 1) >> l)) ++l;
+      const char where = node_side[l][j >> l][i >> l];
+      if (w == h && w == (1 << l)) return (where & 2) != 0 && (where & 1) == 0 ? -1 : 1;
+      return (where & 1) != 0 ? 1 : (where & 2) != 0 ? -1 : 0;
+    };
+    // The squares' cells, then the largest rectangles of them.
+    std::array<std::array<char, side>, side> cell{};
+    for (const std::size_t k : squares) {
+      const Block& q = cover.squares[k];
+      for (int j = q.j0; j < q.j0 + q.size; ++j)
+        for (int i = q.i0; i < q.i0 + q.size; ++i) cell[j - tj0][i - ti0] = 1;
+    }
+    found.clear();
+    for (;;) {
+      int best = 0, bi = 0, bj = 0, bw = 0, bh = 0, bg = 0;
+      for (int j = 0; j < side; ++j)
+        for (int i = 0; i < side; ++i) {
+          if (!cell[j][i]) continue;
+          // Rectangles from (i, j) east and north: of each height, the widest allowed.
+          int width = side;
+          for (int h = 1; j + h <= side; ++h) {
+            int w = 0;
+            while (w < width && i + w < side && cell[j + h - 1][i + w]) ++w;
+            width = std::min(width, w);
+            if (width == 0) break;
+            for (int wc = std::min(width, 28 - h); wc > 0 && wc * h > best; --wc)
+              if (const int gr = ground_of(i, j, wc, h); gr != 0) {
+                best = wc * h, bi = i, bj = j, bw = wc, bh = h, bg = gr;
+                break;
+              }
+          }
+        }
+      if (best == 0) break;
+      for (int j = bj; j < bj + bh; ++j)
+        for (int i = bi; i < bi + bw; ++i) cell[j][i] = 0;
+      found.push_back({ti0 + bi, tj0 + bj, bw, bh, static_cast<std::int8_t>(bg)});
+    }
+    if (found.size() >= squares.size()) continue;
+    for (const std::size_t k : squares) merged[k] = 1;
+    // A rectangle that is a square of the region stays that square.
+    for (const Cover::Rectangle& q : found) {
+      if (q.east == q.north) {
+        bool square = false;
+        for (const std::size_t k : squares) {
+          const Block& s = cover.squares[k];
+          if (s.i0 == q.i0 && s.j0 == q.j0 && s.size == q.east) merged[k] = 0, square = true;
+        }
+        if (square) continue;
+      }
+      cover.rectangles.push_back(q);
+    }
+  }
+  std::vector<Block> kept;
+  for (std::size_t k = 0; k < cover.squares.size(); ++k)
+    if (!merged[k]) kept.push_back(cover.squares[k]);
+  cover.squares.swap(kept);
+  std::fill(cover.used.begin(), cover.used.end(), 0);
+  auto corners = [&](int i0, int j0, int east, int north) {
+    cover.used[g.vertex(i0, j0)] = cover.used[g.vertex(i0 + east, j0)] = 1;
+    cover.used[g.vertex(i0 + east, j0 + north)] = cover.used[g.vertex(i0, j0 + north)] = 1;
+  };
+  for (const Block& q : cover.squares) corners(q.i0, q.j0, q.size, q.size);
+  for (const Cover::Rectangle& q : cover.rectangles) corners(q.i0, q.j0, q.east, q.north);
+  for (const Block& q : cover.unmerged) corners(q.i0, q.j0, 1, 1);
+}
+
 }  // namespace
 
 FourTones terrain_tones_for(const TerrainTones& tt, double steep_cos, int cell_class,
@@ -514,17 +665,23 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
   auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(i, j)]; };
   const double steep_cos = std::cos(tt.steep_slope * degrees);
   std::vector<TerrainFace> faces;
+  // A square's or rectangle's corners: every used vertex along its sides, counter-clockwise
+  // from its south-west corner.
+  auto outline = [&](int i0, int j0, int i1, int j1) {
+    std::vector<dvec3> c;
+    for (int i = i0; i < i1; ++i)
+      if (cover.used[g.vertex(i, j0)]) c.push_back(point(i, j0));
+    for (int j = j0; j < j1; ++j)
+      if (cover.used[g.vertex(i1, j)]) c.push_back(point(i1, j));
+    for (int i = i1; i > i0; --i)
+      if (cover.used[g.vertex(i, j1)]) c.push_back(point(i, j1));
+    for (int j = j1; j > j0; --j)
+      if (cover.used[g.vertex(i0, j)]) c.push_back(point(i0, j));
+    return c;
+  };
   for (const Block& q : cover.squares) {
     const int i1 = q.i0 + q.size, j1 = q.j0 + q.size;
-    std::vector<dvec3> c;
-    for (int i = q.i0; i < i1; ++i)
-      if (cover.used[g.vertex(i, q.j0)]) c.push_back(point(i, q.j0));
-    for (int j = q.j0; j < j1; ++j)
-      if (cover.used[g.vertex(i1, j)]) c.push_back(point(i1, j));
-    for (int i = i1; i > q.i0; --i)
-      if (cover.used[g.vertex(i, j1)]) c.push_back(point(i, j1));
-    for (int j = j1; j > q.j0; --j)
-      if (cover.used[g.vertex(q.i0, j)]) c.push_back(point(q.i0, j));
+    std::vector<dvec3> c = outline(q.i0, q.j0, i1, j1);
     // The block's own corners are the first of each side's run: SW, SE, NE are never
     // collinear.
     std::vector<dvec3> tri{point(q.i0, q.j0), point(i1, q.j0), point(i1, j1)};
@@ -535,19 +692,37 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
          g.tile(q.i0, q.j0),
          {q.i0, q.j0, q.size, TerrainBlock::Part::square}});
   }
+  for (const Cover::Rectangle& q : cover.rectangles) {
+    std::vector<dvec3> c = outline(q.i0, q.j0, q.i0 + q.east, q.j0 + q.north);
+    const dvec3 sw = point(q.i0, q.j0), se = point(q.i0 + q.east, q.j0),
+                ne = point(q.i0 + q.east, q.j0 + q.north);
+    const double height = mean_height(c);
+    faces.push_back({std::move(c),
+                     terrain_tones_for(tt, steep_cos, cls(q.i0, q.j0), sw, se, ne, height),
+                     g.tile(q.i0, q.j0),
+                     {q.i0, q.j0, q.east, TerrainBlock::Part::rectangle, q.north, q.ground}});
+  }
   for (const Block& q : cover.unmerged) {
     const int i = q.i0, j = q.j0;
     const dvec3 sw = point(i, j), se = point(i + 1, j), ne = point(i + 1, j + 1),
                 nw = point(i, j + 1);
     const std::vector<dvec3> lower{sw, se, ne}, upper{sw, ne, nw};
-    faces.push_back({lower,
-                     terrain_tones_for(tt, steep_cos, cls(i, j), sw, se, ne, mean_height(lower)),
-                     g.tile(i, j),
-                     {i, j, 1, TerrainBlock::Part::lower}});
-    faces.push_back({upper,
-                     terrain_tones_for(tt, steep_cos, cls(i, j), sw, ne, nw, mean_height(upper)),
-                     g.tile(i, j),
-                     {i, j, 1, TerrainBlock::Part::upper}});
+    const FourTones lower_tones =
+        terrain_tones_for(tt, steep_cos, cls(i, j), sw, se, ne, mean_height(lower));
+    const FourTones upper_tones =
+        terrain_tones_for(tt, steep_cos, cls(i, j), sw, ne, nw, mean_height(upper));
+    // A cell on one plane (its diagonals' midpoints at one height, exactly) whose two
+    // triangles take one tone is one square: they would meet along a seam of nothing.
+    if (sw.z + ne.z == se.z + nw.z && lower_tones.day_bright == upper_tones.day_bright &&
+        lower_tones.day_dark == upper_tones.day_dark &&
+        lower_tones.night_bright == upper_tones.night_bright &&
+        lower_tones.night_dark == upper_tones.night_dark) {
+      faces.push_back(
+          {{sw, se, ne, nw}, lower_tones, g.tile(i, j), {i, j, 1, TerrainBlock::Part::square}});
+      continue;
+    }
+    faces.push_back({lower, lower_tones, g.tile(i, j), {i, j, 1, TerrainBlock::Part::lower}});
+    faces.push_back({upper, upper_tones, g.tile(i, j), {i, j, 1, TerrainBlock::Part::upper}});
   }
   return faces;
 }
@@ -560,7 +735,8 @@ std::vector<TerrainFace> terrain_faces(const HeightField& f, const TerrainTones&
   const GridIndex g(f);
   const Regions regions = RegionGrower(f, tt, tolerance, pin_edge).grow();
   const std::vector<double> z = flatten(f, g, regions, stats.largest_shift);
-  const Cover cover = cover_with_squares(g, regions.region, f.heights.size());
+  Cover cover = cover_with_squares(g, regions.region, f.heights.size());
+  merge_rectangles(f, tt, g, regions, z, cover);
   std::vector<TerrainFace> faces = emit_faces(f, tt, g, cover, z);
   stats.cells = static_cast<int>(g.cells());
   stats.unmerged_faces = static_cast<int>(2 * g.cells());

@@ -19,6 +19,15 @@
 /// different classes on one plane may, since the shared vertex lies on both. So each
 /// vertex is on one plane and moves at most `tolerance`, and therefore no point of the
 /// surface moves by more than `tolerance`.
+///
+/// Within a tile, the squares of one plane and class are then drawn as fewer rectangles
+/// (each the largest left, at most 28 cells east and north together) wherever the
+/// tile's priority order allows it: the grid points of the smallest quadtree node
+/// holding the rectangle lie on the plane or on one side of it (TerrainTile tells why),
+/// and the region takes one tone at its lowest and highest points. An unmerged cell whose
+/// corners lie on one plane and whose two triangles take one tone is one square. (A seam
+/// between two faces of one plane and tone shows nothing, but the anti-aliased scan
+/// draws every element along it as two edge fragments.)
 #include <filesystem>
 #include <string>
 #include <vector>

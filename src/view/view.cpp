@@ -1015,22 +1015,39 @@ struct ViewBuilder::Impl {
     const double ex = (camera.position.x - f.west) / f.spacing;
     const double ey = (camera.position.y - f.south) / f.spacing;
     face_order.clear();
-    for (std::size_t k = 0; k < tile.blocks.size(); ++k) {
-      const TerrainBlock& b = tile.blocks[k];
+    auto leaf_key = [&](int i0, int j0) {
       std::uint64_t key = 0;
       for (int half = terrain_tile_cells / 2; half >= 1; half /= 2) {
         const int mask = ~(2 * half - 1);
-        const double mx = (b.i0 & mask) + half, my = (b.j0 & mask) + half;
-        const bool east = (b.i0 & half) != 0, north = (b.j0 & half) != 0;
+        const double mx = (i0 & mask) + half, my = (j0 & mask) + half;
+        const bool east = (i0 & half) != 0, north = (j0 & half) != 0;
         const bool qx = east != (ex >= mx), qy = north != (ey >= my);
         key = key << 2 | static_cast<std::uint64_t>(qy) << 1 | static_cast<std::uint64_t>(qx);
       }
-      key <<= 1;
-      if (b.part != TerrainBlock::Part::square) {
-        const bool sensor_south_east = ex - b.i0 > ey - b.j0;
-        key |= (b.part == TerrainBlock::Part::lower) != sensor_south_east;
+      return key << 1;
+    };
+    for (std::size_t k = 0; k < tile.blocks.size(); ++k) {
+      const TerrainBlock& b = tile.blocks[k];
+      const std::uint32_t face = object.first_face + static_cast<std::uint32_t>(k);
+      std::uint64_t key;
+      if (b.part == TerrainBlock::Part::rectangle) {
+        // Its first cell's place or its last's (TerrainTile): last where the sensor is on
+        // the side of its plane the tile lies on.
+        const Face& plane = env.faces[face];
+        const bool sensor_above = glm::dot(plane.normal, camera.position) > plane.offset;
+        const bool last = sensor_above == (b.ground > 0);
+        key = last ? 0 : ~std::uint64_t{0};
+        for (int j = b.j0; j < b.j0 + b.north; ++j)
+          for (int i = b.i0; i < b.i0 + b.size; ++i)
+            key = last ? std::max(key, leaf_key(i, j)) : std::min(key, leaf_key(i, j));
+      } else {
+        key = leaf_key(b.i0, b.j0);
+        if (b.part != TerrainBlock::Part::square) {
+          const bool sensor_south_east = ex - b.i0 > ey - b.j0;
+          key |= (b.part == TerrainBlock::Part::lower) != sensor_south_east;
+        }
       }
-      face_order.emplace_back(key, object.first_face + static_cast<std::uint32_t>(k));
+      face_order.emplace_back(key, face);
     }
     std::sort(face_order.begin(), face_order.end());
   }

@@ -83,7 +83,10 @@ const std::vector<std::string> catalog = {"pole-through-roof",
                                           "narrow-fov",
                                           "wide-fov",
                                           "nonconvex-mesh",
-                                          "hipped-footprints"};
+                                          "hipped-footprints",
+                                          "hill-before-plain",
+                                          "pit-in-plateau",
+                                          "pit-and-mound"};
 
 bool has_nan(const Image<float>& img) {
   for (float v : img.pixels)
@@ -453,6 +456,9 @@ CATALOG_CASE("narrow-fov")
 CATALOG_CASE("wide-fov")
 CATALOG_CASE("nonconvex-mesh")
 CATALOG_CASE("hipped-footprints")
+CATALOG_CASE("hill-before-plain")
+CATALOG_CASE("pit-in-plateau")
+CATALOG_CASE("pit-and-mound")
 
 TEST_CASE(
     "the city's streets show where ray casting sees them: none is cut to another tile's plane",
