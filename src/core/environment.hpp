@@ -174,9 +174,9 @@ struct TerrainBlock {
   int size = 1;
   Part part = Part::square;
   int north = 0;  ///< a rectangle's cells north
-  /// A rectangle's place in its tile's order, from where its tile lies against its plane:
-  /// +1 every grid point of the tile on or above the plane, −1 on or below (see
-  /// TerrainTile).
+  /// A rectangle's place in its tile's order, from where the smallest quadtree node
+  /// holding it lies against its plane: +1 every grid point of the node on or above the
+  /// plane, −1 on or below (see TerrainTile).
   std::int8_t ground = 0;
 };
 
@@ -190,12 +190,13 @@ constexpr int terrain_tile_cells = 16;
 /// quarter the viewpoint is in, or nearest, first; the opposite quarter last) are in
 /// priority order: a face can hide only faces after it.
 ///
-/// A rectangle (merged terrain) is a union of such leaves on one plane, where every grid
-/// point of the tile lies on one side of that plane or on it (`ground`). It takes the
-/// place of its first leaf in that order or of its last. A ray that meets the plane
-/// passes from the sensor's side to the other; so where the tile lies on the sensor's
-/// side, nothing of the tile lies behind the rectangle and it goes last, and where the
-/// tile lies on the other side, nothing of it lies in front and it goes first.
+/// A rectangle (merged terrain) is a union of such leaves on one plane. It takes the place
+/// of its first leaf in that order or of its last, which moves it past faces of the
+/// smallest quadtree node holding it only; every grid point of that node lies on the
+/// plane or on one side of it (`ground`). A ray that meets the plane passes from the
+/// sensor's side to the other; so where the node lies on the sensor's side, nothing of it
+/// lies behind the rectangle and it goes last, and where the node lies on the other side,
+/// nothing of it lies in front and it goes first.
 struct TerrainTile {
   std::uint32_t object = 0;
   std::vector<TerrainBlock> blocks;

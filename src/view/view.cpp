@@ -1032,7 +1032,7 @@ struct ViewBuilder::Impl {
       std::uint64_t key;
       if (b.part == TerrainBlock::Part::rectangle) {
         // Its first cell's place or its last's (TerrainTile): last where the sensor is on
-        // the side of its plane the tile lies on.
+        // the side of its plane its quadtree node lies on.
         const Face& plane = env.faces[face];
         const bool sensor_above = glm::dot(plane.normal, camera.position) > plane.offset;
         const bool last = sensor_above == (b.ground > 0);
