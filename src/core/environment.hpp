@@ -31,6 +31,7 @@ struct FourTones {
   float day_dark = 0.0f;
   float night_bright = 0.0f;
   float night_dark = 0.0f;
+  friend bool operator==(const FourTones&, const FourTones&) = default;
 };
 
 /// Explicit priority layers, nearest first when objects of different layers overlap

@@ -258,6 +258,17 @@ struct GridIndex {
   }
 };
 
+/// Cell (i, j)'s class: 0 where the terrain has no class grid.
+int class_of(const TerrainTones& tt, const GridIndex& g, int i, int j) {
+  return tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(i, j)];
+}
+
+/// Grid point (i, j) at its height `z` as merged (ENU metres).
+dvec3 grid_point(const HeightField& f, const GridIndex& g, const std::vector<double>& z, int i,
+                 int j) {
+  return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
+}
+
 using CellList = std::vector<std::pair<int, int>>;
 
 /// The planar regions: per cell its region (−1: none), per vertex the plane it was put
@@ -321,9 +332,7 @@ class RegionGrower {
 
  private:
   [[nodiscard]] double height(int i, int j) const { return f_.heights[g_.vertex(i, j)]; }
-  [[nodiscard]] int cell_class(int i, int j) const {
-    return tt_.cell_class.empty() ? 0 : tt_.cell_class[g_.cell(i, j)];
-  }
+  [[nodiscard]] int cell_class(int i, int j) const { return class_of(tt_, g_, i, j); }
 
   /// Whether the cell's corners lie on `p` (within the tolerance; pinned edge vertices
   /// exactly).
@@ -506,9 +515,7 @@ Cover cover_with_squares(const GridIndex& g, const std::vector<int>& region, std
 void merge_rectangles(const HeightField& f, const TerrainTones& tt, const GridIndex& g,
                       const Regions& r, const std::vector<double>& z, Cover& cover) {
   const double steep_cos = std::cos(tt.steep_slope * degrees);
-  auto point = [&](int i, int j) {
-    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
-  };
+  auto point = [&](int i, int j) { return grid_point(f, g, z, i, j); };
   // The squares by tile, plane and class (regions of one class may share a plane), in
   // their order.
   std::map<std::tuple<int, int, int>, std::vector<std::size_t>> groups;
@@ -516,7 +523,7 @@ void merge_rectangles(const HeightField& f, const TerrainTones& tt, const GridIn
     const Block& q = cover.squares[k];
     const int region = r.region[g.cell(q.i0, q.j0)];
     groups[{g.tile(q.i0, q.j0), r.plane_of[static_cast<std::size_t>(region)],
-            tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(q.i0, q.j0)]}]
+            class_of(tt, g, q.i0, q.j0)}]
         .push_back(k);
   }
   constexpr int side = terrain_tile_cells;
@@ -542,9 +549,7 @@ void merge_rectangles(const HeightField& f, const TerrainTones& tt, const GridIn
                 c = point(first.i0 + first.size, first.j0 + first.size);
     const FourTones low = terrain_tones_for(tt, steep_cos, cls, a, b, c, lo);
     const FourTones high = terrain_tones_for(tt, steep_cos, cls, a, b, c, hi);
-    if (low.day_bright != high.day_bright || low.day_dark != high.day_dark ||
-        low.night_bright != high.night_bright || low.night_dark != high.night_dark)
-      continue;
+    if (!(low == high)) continue;
     // Per quadtree node of the tile (level l: 2^l cells a side), where its grid points lie
     // against the plane: bit 0 none below it, bit 1 none above it.
     std::array<std::array<std::array<char, side>, side>, levels> node_side{};
@@ -659,10 +664,8 @@ double mean_height(const std::vector<dvec3>& c) {
 std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt,
                                     const GridIndex& g, const Cover& cover,
                                     const std::vector<double>& z) {
-  auto point = [&](int i, int j) {
-    return dvec3(f.west + i * f.spacing, f.south + j * f.spacing, z[g.vertex(i, j)]);
-  };
-  auto cls = [&](int i, int j) { return tt.cell_class.empty() ? 0 : tt.cell_class[g.cell(i, j)]; };
+  auto point = [&](int i, int j) { return grid_point(f, g, z, i, j); };
+  auto cls = [&](int i, int j) { return class_of(tt, g, i, j); };
   const double steep_cos = std::cos(tt.steep_slope * degrees);
   std::vector<TerrainFace> faces;
   // A square's or rectangle's corners: every used vertex along its sides, counter-clockwise
@@ -713,10 +716,7 @@ std::vector<TerrainFace> emit_faces(const HeightField& f, const TerrainTones& tt
         terrain_tones_for(tt, steep_cos, cls(i, j), sw, ne, nw, mean_height(upper));
     // A cell on one plane (its diagonals' midpoints at one height, exactly) whose two
     // triangles take one tone is one square: they would meet along a seam of nothing.
-    if (sw.z + ne.z == se.z + nw.z && lower_tones.day_bright == upper_tones.day_bright &&
-        lower_tones.day_dark == upper_tones.day_dark &&
-        lower_tones.night_bright == upper_tones.night_bright &&
-        lower_tones.night_dark == upper_tones.night_dark) {
+    if (sw.z + ne.z == se.z + nw.z && lower_tones == upper_tones) {
       faces.push_back(
           {{sw, se, ne, nw}, lower_tones, g.tile(i, j), {i, j, 1, TerrainBlock::Part::square}});
       continue;
